@@ -1,0 +1,1 @@
+"""compiler stage of gracelang (see DESIGN.md §2)."""

@@ -1,0 +1,76 @@
+"""The exception hierarchy: one root, one subclass per stage.
+
+Every exception carries its facts as attributes (what was asked, what exists) so that callers can
+render or test them without parsing messages.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from gracelang.lang.diagnostics import Diagnostic
+
+
+class GraceError(Exception):
+    """Root of every error gracelang raises on purpose."""
+
+
+class GraceSourceError(GraceError):
+    """A `.grace` source has problems; `diagnostics` lists all of them (errors and warnings)."""
+
+    def __init__(self, diagnostics: Sequence[Diagnostic], sources: dict[str, str] | None = None):
+        self.diagnostics = tuple(diagnostics)
+        self.sources = dict(sources or {})
+        errors = [d for d in self.diagnostics if d.severity == "error"]
+        first = errors[0].headline() if errors else "no errors"
+        more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
+        super().__init__(first + more)
+
+    def render(self) -> str:
+        """All diagnostics rendered with their source lines and carets."""
+        from gracelang.lang.diagnostics import render_all
+
+        return render_all(self.diagnostics, self.sources)
+
+
+class GraceSyntaxError(GraceSourceError):
+    """The source does not parse."""
+
+
+class GraceSemanticError(GraceSourceError):
+    """The source parses but breaks a rule of the language (names, units, priorities, ...)."""
+
+
+class BackendError(GraceError):
+    """A criterion backend failed or was used with inputs it cannot handle."""
+
+    def __init__(self, backend: str, message: str):
+        self.backend = backend
+        super().__init__(f"{backend}: {message}")
+
+
+class BackendUnavailableError(BackendError):
+    """A backend is known but cannot run here (missing dependency or not implemented yet)."""
+
+    def __init__(self, backend: str, reason: str, hint: str = ""):
+        self.reason = reason
+        self.hint = hint
+        super().__init__(backend, reason + (f" ({hint})" if hint else ""))
+
+
+class UnknownBackendError(BackendError):
+    """No backend is registered under that name."""
+
+    def __init__(self, backend: str, available: Sequence[str], suggestion: str | None = None):
+        self.available = tuple(available)
+        self.suggestion = suggestion
+        hint = f"did you mean '{suggestion}'? " if suggestion else ""
+        super().__init__(
+            backend, f"no such criterion backend; {hint}available: {', '.join(self.available)}"
+        )
+
+
+class GraceRuntimeError(GraceError):
+    """Running a job failed for a reason outside the `.grace` source (scene, simulator, I/O)."""

@@ -1,0 +1,1 @@
+"""lang stage of gracelang (see DESIGN.md §2)."""

@@ -1,0 +1,78 @@
+"""Parameter schemas: what a backend (or optimizer) accepts, as plain data.
+
+The language checks `.grace` files against these schemas without importing any backend code;
+backends declare them next to their implementation (see `gracelang.criteria.registry`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Protocol
+
+KINDS = ("length", "angle", "number", "integer", "string", "boolean")
+
+
+@dataclass(frozen=True)
+class Param:
+    """One parameter: `default` and the range are in SI; `None` default means required."""
+
+    name: str
+    kind: str
+    default: float | int | str | bool | None
+    doc: str
+    low: float | None = None
+    high: float | None = None
+    choices: tuple[str, ...] = ()
+    low_open: bool = False  # True: value must be > low rather than >= low
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ValueError(f"parameter {self.name!r}: kind {self.kind!r} not in {KINDS}")
+
+    @property
+    def dimension(self) -> str | None:
+        return self.kind if self.kind in ("length", "angle") else None
+
+    @property
+    def required(self) -> bool:
+        return self.default is None
+
+    def describe_range(self) -> str:
+        """A human range such as `> 0`, `0 .. 1`, or one of the choices."""
+        if self.choices:
+            return "one of " + ", ".join(f'"{c}"' for c in self.choices)
+        if self.low is not None and self.high is not None:
+            return f"{self.low:g} .. {self.high:g}"
+        if self.low is not None:
+            return f"{'>' if self.low_open else '>='} {self.low:g}"
+        if self.high is not None:
+            return f"<= {self.high:g}"
+        return "any"
+
+
+@dataclass(frozen=True)
+class BackendSchema:
+    """What a registered name accepts and a one-line description of it."""
+
+    name: str
+    params: tuple[Param, ...]
+    doc: str = ""
+    extras: dict[str, str] = field(default_factory=dict)
+
+    def param(self, name: str) -> Param | None:
+        return next((p for p in self.params if p.name == name), None)
+
+    @property
+    def param_names(self) -> list[str]:
+        return [p.name for p in self.params]
+
+
+class SchemaLookup(Protocol):
+    """Where the checker finds schemas: the criteria registry, or a test's fake."""
+
+    def schema(self, name: str) -> BackendSchema | None: ...
+
+    def names(self) -> Sequence[str]: ...
+
+    def unavailable_reason(self, name: str) -> str | None: ...

@@ -1,0 +1,1 @@
+"""optim stage of gracelang (see DESIGN.md §2)."""

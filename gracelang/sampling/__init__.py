@@ -1,0 +1,1 @@
+"""sampling stage of gracelang (see DESIGN.md §2)."""

@@ -1,0 +1,1 @@
+"""scenes stage of gracelang (see DESIGN.md §2)."""

@@ -1,0 +1,1 @@
+"""sim stage of gracelang (see DESIGN.md §2)."""

@@ -1,0 +1,115 @@
+"""The compiler facade: source → checked spec → `Hierarchy`.
+
+`analyze_*` never raises for problems in the source: it returns every diagnostic. `compile_*`
+raises `GraceSyntaxError` / `GraceSemanticError` carrying all of them, and warnings ride along on
+the result.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from gracelang.compiler.ir import HierarchySpec
+from gracelang.compiler.lower import lower
+from gracelang.errors import GraceSemanticError, GraceSyntaxError
+from gracelang.lang.checks import CHECKS, CheckState
+from gracelang.lang.diagnostics import Diagnostic, DiagnosticSink
+from gracelang.lang.loader import Program, load_file, load_source
+from gracelang.lang.schema import SchemaLookup
+from gracelang.optim.methods import MethodLookup
+
+if TYPE_CHECKING:
+    from gracelang.compiler.hierarchy import Hierarchy
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """The outcome of checking: a spec when there were no errors, and all diagnostics."""
+
+    spec: HierarchySpec | None
+    diagnostics: tuple[Diagnostic, ...]
+    sources: dict[str, str]
+    syntax_failed: bool = False
+
+    @property
+    def ok(self) -> bool:
+        return self.spec is not None
+
+    def raise_for_errors(self) -> HierarchySpec:
+        if self.spec is not None:
+            return self.spec
+        error = GraceSyntaxError if self.syntax_failed else GraceSemanticError
+        raise error(self.diagnostics, self.sources)
+
+
+def _backends(registry: SchemaLookup | None) -> SchemaLookup:
+    if registry is not None:
+        return registry
+    from gracelang.criteria.registry import REGISTRY
+
+    return REGISTRY
+
+
+def _analyze(
+    program: Program | None,
+    sink: DiagnosticSink,
+    sources: dict[str, str],
+    registry: SchemaLookup | None,
+) -> Analysis:
+    if program is None or (sink.has_errors and not program.main.items):
+        return Analysis(None, tuple(sink.sorted()), sources, syntax_failed=True)
+    if sink.has_errors:  # a used file failed to load or parse: report that alone
+        return Analysis(None, tuple(sink.sorted()), sources, syntax_failed=True)
+    state = CheckState(program, _backends(registry), MethodLookup(), sink)
+    for check in CHECKS:
+        check(state)
+    diagnostics = tuple(sink.sorted())
+    if sink.has_errors:
+        return Analysis(None, diagnostics, sources)
+    return Analysis(lower(state), diagnostics, sources)
+
+
+def analyze_source(
+    text: str,
+    path: str = "<string>",
+    base_dir: str | Path | None = None,
+    registry: SchemaLookup | None = None,
+) -> Analysis:
+    """Check `text`; `use` paths resolve against `base_dir` (default: the current folder)."""
+    sink = DiagnosticSink()
+    program = load_source(text, path, sink, Path(base_dir or "."))
+    sources = program.sources if program else {path: text}
+    return _analyze(program, sink, sources, registry)
+
+
+def analyze_file(path: str | Path, registry: SchemaLookup | None = None) -> Analysis:
+    sink = DiagnosticSink()
+    program, sources = load_file(path, sink)
+    return _analyze(program, sink, sources, registry)
+
+
+def compile_source(
+    text: str,
+    path: str = "<string>",
+    base_dir: str | Path | None = None,
+    registry: SchemaLookup | None = None,
+) -> Hierarchy:
+    """Compile `.grace` text to a `Hierarchy`, raising with every diagnostic on errors."""
+    from gracelang.compiler.hierarchy import Hierarchy
+
+    spec = analyze_source(text, path, base_dir, registry).raise_for_errors()
+    return Hierarchy(spec, registry if _is_registry(registry) else None)
+
+
+def compile_file(path: str | Path, registry: SchemaLookup | None = None) -> Hierarchy:
+    """Compile the `.grace` file at `path` to a `Hierarchy`."""
+    from gracelang.compiler.hierarchy import Hierarchy
+
+    spec = analyze_file(path, registry).raise_for_errors()
+    return Hierarchy(spec, registry if _is_registry(registry) else None)
+
+
+def _is_registry(lookup: SchemaLookup | None):  # a real Registry can also create backends
+    return lookup is not None and hasattr(lookup, "create")

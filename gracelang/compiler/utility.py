@@ -1,0 +1,72 @@
+"""The utility maths of DESIGN.md §1, batched in torch from criterion logits.
+
+With N levels, level i (1 = most important) has weight w_i = 2^(N-i) and probability
+P_i = prod_j p_ij, p = sigmoid(logit):
+
+    U(g) = sum_i w_i P_i - 2^N                      (paper eq. 1), in [-2^N, -1]
+    L(g) = C + (1/N) sum_i sum_j log p_ij,  C = log N + (1/N) sum_i log w_i
+
+L is Jensen's bound on log(U + 2^N) = log sum_i (1/N)(N w_i P_i), so L <= log(U + 2^N).
+The "rank" variant weights level i by alpha_i = w_i / W (W = 2^N - 1):
+    L_rank(g) = log W + sum_i alpha_i log P_i <= log(U + 2^N).
+Log-probabilities come from logsigmoid (never log(sigmoid)), so steep criteria keep gradients.
+Everything is float64: U must tell ranks apart exactly up to the deepest allowed hierarchy.
+"""
+
+from __future__ import annotations
+
+import math
+
+import torch
+import torch.nn.functional as F
+
+# Infinite logits (probability exactly 0 or 1) are legal; L clamps them to this magnitude so
+# that it stays finite (its gradient there is zero either way).
+LOGIT_LIMIT = 1e30
+
+
+def level_weights(n_levels: int) -> torch.Tensor:
+    """(N,) float64: 2^(N-1), ..., 2, 1."""
+    return torch.pow(2.0, torch.arange(n_levels - 1, -1, -1, dtype=torch.float64))
+
+
+def level_log_probs(logits: torch.Tensor, level_of: torch.Tensor, n_levels: int) -> torch.Tensor:
+    """(B, N) log P_i from logits (B, C); `level_of` (C,) holds each criterion's 0-based level."""
+    log_p = F.logsigmoid(logits.to(torch.float64))
+    out = torch.zeros(logits.shape[0], n_levels, dtype=torch.float64, device=logits.device)
+    return out.index_add(1, level_of, log_p)
+
+
+def utility(logits: torch.Tensor, level_of: torch.Tensor, n_levels: int) -> torch.Tensor:
+    """(B,) U in [-2^N, -1]."""
+    probs = torch.exp(level_log_probs(logits, level_of, n_levels))
+    return probs @ level_weights(n_levels) - 2.0**n_levels
+
+
+def lower_bound(
+    logits: torch.Tensor, level_of: torch.Tensor, n_levels: int, weighting: str = "uniform"
+) -> torch.Tensor:
+    """(B,) L, the Jensen lower bound of log(U + 2^N); `weighting` is "uniform" or "rank"."""
+    finite = logits.to(torch.float64).clamp(-LOGIT_LIMIT, LOGIT_LIMIT)
+    log_levels = level_log_probs(finite, level_of, n_levels)
+    weights = level_weights(n_levels)
+    if weighting == "uniform":
+        constant = math.log(n_levels) + torch.log(weights).mean()
+        return constant + log_levels.sum(-1) / n_levels
+    if weighting == "rank":
+        total = weights.sum()
+        return torch.log(total) + log_levels @ (weights / total)
+    raise ValueError(f"weighting must be 'uniform' or 'rank', not {weighting!r}")
+
+
+def satisfied_levels(level_probs: torch.Tensor, threshold: float = 0.5) -> torch.Tensor:
+    """(B,) int: how many levels from the top hold (P_i > threshold) before the first that fails."""
+    holds = (level_probs > threshold).to(torch.int64)
+    return torch.cumprod(holds, dim=-1).sum(-1)
+
+
+def hard_rank(level_probs: torch.Tensor, threshold: float = 0.5) -> torch.Tensor:
+    """(B,) the rank 2^N - sum_i 2^(N-i) [P_i > threshold]: 1 is best."""
+    n_levels = level_probs.shape[-1]
+    holds = (level_probs > threshold).to(torch.float64)
+    return 2.0**n_levels - holds @ level_weights(n_levels)

@@ -1,0 +1,137 @@
+"""Reading `.grace` files and following their `use` statements.
+
+A `use` imports the criterion declarations of another file (its priorities are its own business).
+Paths are relative to the file that says `use`; a file reached twice is read once; a cycle is an
+error at the `use` that closes it.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from gracelang.lang import ast
+from gracelang.lang.diagnostics import DiagnosticSink
+from gracelang.lang.parser import parse
+
+
+@dataclass(frozen=True)
+class ImportedCriterion:
+    decl: ast.CriterionDecl
+    path: str  # the file it was declared in, as diagnostics print it
+
+
+@dataclass
+class Program:
+    """The main module, the criteria its `use` statements bring in, and every source read."""
+
+    main: ast.Module
+    imported: list[ImportedCriterion] = field(default_factory=list)
+    sources: dict[str, str] = field(default_factory=dict)
+
+
+def read_text(
+    path: Path, shown: str, sink: DiagnosticSink, at: tuple[str, ast.Span] | None
+) -> str | None:
+    """The file's text, or None after reporting why it cannot be had (at `at`, or at 1:1)."""
+    where_path, where_span = at if at else (shown, ast.Span.point())
+    try:
+        data = path.read_bytes()
+    except FileNotFoundError:
+        sink.error(
+            where_path,
+            where_span,
+            "missing-file",
+            f"cannot find '{shown}'",
+            f"looked for {path.resolve()}",
+        )
+        return None
+    except OSError as e:
+        sink.error(
+            where_path, where_span, "unreadable-file", f"cannot read '{shown}': {e.strerror or e}"
+        )
+        return None
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = data.count(b"\n", 0, e.start) + 1
+        column = e.start - (data.rfind(b"\n", 0, e.start) + 1) + 1
+        sink.error(
+            shown,
+            ast.Span.point(line, column),
+            "not-utf8",
+            f"'{shown}' is not UTF-8 text (byte 0x{data[e.start]:02x} at offset {e.start})",
+            "save the file as UTF-8",
+        )
+        return None
+
+
+def load_source(text: str, path: str, sink: DiagnosticSink, base_dir: Path) -> Program | None:
+    """Parse `text` (shown as `path`) and resolve its `use` statements from `base_dir`."""
+    module, errors = parse(text, path)
+    sink.extend(errors)
+    if module is None:
+        return None
+    program = Program(module, sources={path: text})
+    _follow_uses(module, base_dir, program, sink, stack=[_key(base_dir / Path(path).name)])
+    return program
+
+
+def load_file(path: str | Path, sink: DiagnosticSink) -> tuple[Program | None, dict[str, str]]:
+    """Read and parse the file at `path`; returns the program and the sources read so far."""
+    shown = str(path)
+    text = read_text(Path(path), shown, sink, None)
+    if text is None:
+        return None, {}
+    module, errors = parse(text, shown)
+    sink.extend(errors)
+    if module is None:
+        return None, {shown: text}
+    program = Program(module, sources={shown: text})
+    _follow_uses(module, Path(path).parent, program, sink, stack=[_key(Path(path))])
+    return program, program.sources
+
+
+def _key(path: Path) -> str:
+    return os.path.normcase(os.path.realpath(path))
+
+
+def _follow_uses(
+    module: ast.Module,
+    base_dir: Path,
+    program: Program,
+    sink: DiagnosticSink,
+    stack: list[str],
+    done: set[str] | None = None,
+) -> None:
+    done = set() if done is None else done
+    for use in module.of_type(ast.UseDecl):
+        target = base_dir / use.path.value
+        shown = os.path.normpath(os.path.join(os.path.dirname(module.path), use.path.value))
+        key = _key(target)
+        if key in stack:
+            cycle = " → ".join([*(Path(k).name for k in stack[stack.index(key) :]), Path(key).name])
+            sink.error(
+                module.path,
+                use.path.span,
+                "use-cycle",
+                f"'use' cycle: {cycle}",
+                "a file cannot use itself, directly or through others",
+            )
+            continue
+        if key in done:
+            continue
+        done.add(key)
+        text = read_text(target, shown, sink, (module.path, use.path.span))
+        if text is None:
+            continue
+        program.sources[shown] = text
+        used, errors = parse(text, shown)
+        sink.extend(errors)
+        if used is None:
+            continue
+        program.imported.extend(
+            ImportedCriterion(d, shown) for d in used.of_type(ast.CriterionDecl)
+        )
+        _follow_uses(used, target.parent, program, sink, [*stack, key], done)

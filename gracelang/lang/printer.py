@@ -1,0 +1,54 @@
+"""AST back to text: canonical `.grace` source (parse → print → parse is the identity on the
+AST, spans aside) and an indented dump with spans for `gracec explain --emit ast`."""
+
+from __future__ import annotations
+
+import json
+
+from gracelang.lang import ast
+
+
+def format_value(value: ast.Value) -> str:
+    if isinstance(value, ast.Number):
+        return value.text + (f" {value.unit.text}" if value.unit else "")
+    if isinstance(value, ast.String):
+        return json.dumps(value.value)
+    return "true" if value.value else "false"
+
+
+def _arguments(arguments: tuple[ast.Argument, ...]) -> str:
+    return ", ".join(f"{a.name.text} = {format_value(a.value)}" for a in arguments)
+
+
+def format_item(item: ast.Item) -> str:
+    if isinstance(item, ast.HierarchyDecl):
+        return f"hierarchy {item.name.text}"
+    if isinstance(item, ast.UseDecl):
+        return f"use {json.dumps(item.path.value)}"
+    if isinstance(item, ast.CriterionDecl):
+        return f"criterion {item.name.text} = {item.backend.text}({_arguments(item.arguments)})"
+    if isinstance(item, ast.PriorityDecl):
+        return f"priority {item.level}: {' and '.join(n.text for n in item.names)}"
+    return f"optimize {item.method.text}({_arguments(item.arguments)})"
+
+
+def format_module(module: ast.Module) -> str:
+    return "".join(format_item(item) + "\n" for item in module.items)
+
+
+def _at(span: ast.Span) -> str:
+    return f"@{span.line}:{span.column}-{span.end_line}:{span.end_column}"
+
+
+def dump_ast(module: ast.Module) -> str:
+    lines = [f"Module {module.path}"]
+    for item in module.items:
+        lines.append(f"  {type(item).__name__} {_at(item.span)}: {format_item(item)}")
+        for arg in getattr(item, "arguments", ()):
+            unit = getattr(arg.value, "unit", None)
+            lines.append(
+                f"    Argument {arg.name.text} {_at(arg.span)} = "
+                f"{type(arg.value).__name__}({format_value(arg.value)})"
+                + (f" unit {unit.text}" if unit else "")
+            )
+    return "\n".join(lines)

@@ -1,0 +1,106 @@
+"""Friendly wording for lark's syntax errors: token names become what a user would call them."""
+
+from __future__ import annotations
+
+from lark import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
+from lark.exceptions import UnexpectedToken
+
+LABELS: dict[str, str] = {
+    "NAME": "a name",
+    "UNIT": "a unit",
+    "INT": "a priority number",
+    "NUMBER": "a number",
+    "STRING": "a string in double quotes",
+    "LPAR": "'('",
+    "RPAR": "')'",
+    "COMMA": "','",
+    "EQUAL": "'='",
+    "COLON": "':'",
+    "DOT": "'.'",
+    "HIERARCHY": "'hierarchy'",
+    "USE": "'use'",
+    "CRITERION": "'criterion'",
+    "PRIORITY": "'priority'",
+    "OPTIMIZE": "'optimize'",
+    "AND": "'and'",
+    "TRUE": "'true'",
+    "FALSE": "'false'",
+    "$END": "end of file",
+}
+STATEMENTS = {"HIERARCHY", "USE", "CRITERION", "PRIORITY", "OPTIMIZE"}
+
+
+def expected_labels(expected: set[str] | frozenset[str]) -> str:
+    """`'criterion', 'priority' or end of file`; statements folded into `a statement`."""
+    names = set(expected)
+    labels = []
+    if names >= STATEMENTS:
+        names -= STATEMENTS
+        labels.append("a statement (hierarchy, use, criterion, priority, optimize)")
+    if {"TRUE", "FALSE", "NUMBER", "STRING"} <= names:
+        names -= {"TRUE", "FALSE", "NUMBER", "STRING"}
+        labels.append("a value (number, string, true or false)")
+    labels += sorted(LABELS.get(n, n) for n in names)
+    return labels[0] if len(labels) == 1 else ", ".join(labels[:-1]) + " or " + labels[-1]
+
+
+def _found(e: UnexpectedToken) -> str:
+    token = e.token
+    if token.type == "$END":
+        return "end of file"
+    label = LABELS.get(token.type, "")
+    text = str(token)
+    if token.type in ("NAME", "UNIT"):
+        return f"name '{text}'"
+    if token.type in ("INT", "NUMBER"):
+        return f"number {text}"
+    return f"{label or repr(text)}" if token.type in LABELS else f"'{text}'"
+
+
+def describe_error(e: UnexpectedInput, text: str) -> tuple[str, str]:
+    """(message, hint) for a lark error."""
+    if isinstance(e, UnexpectedCharacters):
+        char = text[e.pos_in_stream] if e.pos_in_stream < len(text) else ""
+        allowed = expected_labels(e.allowed) if e.allowed else "a statement"
+        hint = _char_hint(char, e.allowed or set())
+        return f"unexpected character {char!r}; expected {allowed}", hint
+    if isinstance(e, UnexpectedEOF):
+        return f"unexpected end of file; expected {expected_labels(e.expected)}", ""
+    assert isinstance(e, UnexpectedToken)
+    expected = e.expected or set()
+    if e.token.type in STATEMENTS and not expected & STATEMENTS:
+        message = f"expected {expected_labels(expected)} before {_found(e)}"
+        return message, _token_hint(e, expected)
+    message = f"unexpected {_found(e)}; expected {expected_labels(expected)}"
+    return message, _token_hint(e, expected)
+
+
+def _token_hint(e: UnexpectedToken, expected: set[str]) -> str:
+    kind = "NAME" if e.token.type == "UNIT" else e.token.type
+    if kind == "NAME" and "STRING" in expected and "NUMBER" in expected:
+        return f'strings are written in double quotes: "{e.token}"'
+    if kind == "NAME" and "AND" in expected:
+        return "criteria of one priority are joined with 'and': priority 2: a and b"
+    if kind == "NAME" and expected >= STATEMENTS:
+        return "every statement starts with a keyword, e.g. 'criterion NAME = BACKEND(...)'"
+    if kind == "NUMBER" and ("INT" in expected or "COLON" in expected):
+        return "priorities are whole numbers 1, 2, 3, ..."
+    if kind in STATEMENTS | {"$END"} and "RPAR" in expected:
+        return "an argument list is missing its closing ')'"
+    if kind == "EQUAL" and "COLON" in expected:
+        return "a priority is written 'priority 1: name'"
+    if kind == "RPAR" and "EQUAL" in expected:
+        return "arguments are written NAME = VALUE"
+    return ""
+
+
+def _char_hint(char: str, allowed: set[str]) -> str:
+    if char == "'":
+        return 'strings are written in double quotes: "like this"'
+    if char == "&":
+        return "join criteria with 'and'"
+    if char == '"' and "STRING" not in allowed:
+        return "a string may only stand after 'use' or as a parameter value"
+    if char == "-" and allowed and "INT" in allowed:
+        return "priorities are whole numbers 1, 2, 3, ..."
+    return ""

@@ -1,0 +1,246 @@
+"""Checking argument lists against a parameter schema and converting values to SI."""
+
+from __future__ import annotations
+
+import difflib
+import math
+from dataclasses import dataclass
+
+from gracelang.lang import ast
+from gracelang.lang.diagnostics import DiagnosticSink
+from gracelang.lang.schema import BackendSchema, Param
+from gracelang.lang.units import SI_SYMBOL, UNITS, format_si, units_of
+
+ParamValue = float | int | str | bool
+
+
+@dataclass(frozen=True)
+class ResolvedArguments:
+    """Every parameter of the schema with its SI value; `explicit` are those written in source."""
+
+    values: dict[str, ParamValue]
+    explicit: frozenset[str]
+
+
+def suggest(name: str, candidates: list[str]) -> str | None:
+    found = difflib.get_close_matches(name, candidates, n=1, cutoff=0.6)
+    return found[0] if found else None
+
+
+def resolve_arguments(
+    arguments: tuple[ast.Argument, ...],
+    schema: BackendSchema,
+    path: str,
+    sink: DiagnosticSink,
+    owner: str,
+) -> ResolvedArguments:
+    """Check each argument; report problems to `sink`; fill defaults for the rest."""
+    values: dict[str, ParamValue] = {}
+    seen: dict[str, ast.Argument] = {}
+    for arg in arguments:
+        name = arg.name.text
+        param = schema.param(name)
+        if param is None:
+            _unknown_parameter(arg, schema, path, sink, owner)
+            continue
+        if name in seen:
+            sink.error(
+                path,
+                arg.name.span,
+                "duplicate-argument",
+                f"parameter '{name}' of {owner} is given twice",
+                f"first given at line {seen[name].span.line}",
+            )
+            continue
+        seen[name] = arg
+        value = convert_value(arg.value, param, path, sink, owner)
+        if value is not None:
+            values[name] = value
+    for param in schema.params:
+        if param.name in values or param.name in seen:
+            continue
+        if param.required:
+            sink.error(
+                path,
+                _owner_span(arguments),
+                "missing-argument",
+                f"{owner} needs parameter '{param.name}'",
+                f"{param.name}: {param.doc}",
+            )
+        else:
+            values[param.name] = param.default  # type: ignore[assignment]
+    return ResolvedArguments(values, frozenset(seen))
+
+
+def _owner_span(arguments: tuple[ast.Argument, ...]) -> ast.Span:
+    return arguments[0].span if arguments else ast.Span.point()
+
+
+def _unknown_parameter(
+    arg: ast.Argument, schema: BackendSchema, path: str, sink: DiagnosticSink, owner: str
+) -> None:
+    valid = schema.param_names
+    guess = suggest(arg.name.text, valid)
+    lead = f"did you mean '{guess}'? " if guess else ""
+    listing = f"valid parameters: {', '.join(valid)}" if valid else f"{owner} takes no parameters"
+    sink.error(
+        path,
+        arg.name.span,
+        "unknown-parameter",
+        f"unknown parameter '{arg.name.text}' for {owner}",
+        lead + listing,
+    )
+
+
+def convert_value(
+    value: ast.Value, param: Param, path: str, sink: DiagnosticSink, owner: str
+) -> ParamValue | None:
+    """The SI value of `value` for `param`, or None after reporting why it does not fit."""
+    where = f"parameter '{param.name}' of {owner}"
+    if param.kind == "string":
+        return _string(value, param, path, sink, where)
+    if param.kind == "boolean":
+        if isinstance(value, ast.Boolean):
+            return value.value
+        sink.error(
+            path,
+            value.span,
+            "wrong-type",
+            f"{where} takes true or false",
+            f"{param.name}: {param.doc}",
+        )
+        return None
+    if not isinstance(value, ast.Number):
+        sink.error(path, value.span, "wrong-type", f"{where} takes a number", _number_hint(param))
+        return None
+    return _number(value, param, path, sink, where)
+
+
+def _string(
+    value: ast.Value, param: Param, path: str, sink: DiagnosticSink, where: str
+) -> str | None:
+    if not isinstance(value, ast.String):
+        sink.error(
+            path,
+            value.span,
+            "wrong-type",
+            f"{where} takes a string in double quotes",
+            param.describe_range() if param.choices else f"{param.name}: {param.doc}",
+        )
+        return None
+    if param.choices and value.value not in param.choices:
+        guess = suggest(value.value, list(param.choices))
+        lead = f'did you mean "{guess}"? ' if guess else ""
+        sink.error(
+            path,
+            value.span,
+            "out-of-range",
+            f'{where} cannot be "{value.value}"',
+            lead + param.describe_range(),
+        )
+        return None
+    return value.value
+
+
+def _number(
+    value: ast.Number, param: Param, path: str, sink: DiagnosticSink, where: str
+) -> float | int | None:
+    si = _to_si(value, param, path, sink, where)
+    if si is None:
+        return None
+    if not math.isfinite(si):
+        sink.error(path, value.span, "out-of-range", f"{where} must be finite")
+        return None
+    if param.kind == "integer":
+        if not value.is_integer:
+            sink.error(
+                path,
+                value.span,
+                "wrong-type",
+                f"{where} takes a whole number",
+                f"write {round(si)} instead of {value.text}",
+            )
+            return None
+        si = int(value.text)
+    if not _in_range(si, param):
+        sink.error(
+            path,
+            value.span,
+            "out-of-range",
+            f"{where} is {format_si(si, param.dimension)}, outside its range",
+            _range_hint(value, param),
+        )
+        return None
+    return si
+
+
+def _to_si(
+    value: ast.Number, param: Param, path: str, sink: DiagnosticSink, where: str
+) -> float | None:
+    dimension = param.dimension
+    if value.unit is None:
+        if dimension is not None:
+            sink.warning(
+                path,
+                value.span,
+                "missing-unit",
+                f"{where} has no unit; taken as {value.text} {SI_SYMBOL[dimension]}",
+                f"write the unit to be explicit: {', '.join(units_of(dimension))}",
+            )
+        return value.value
+    unit = UNITS.get(value.unit.text)
+    if unit is None:
+        units = units_of(dimension) if dimension else list(UNITS)
+        guess = suggest(value.unit.text, units)
+        lead = f"did you mean '{guess}'? " if guess else ""
+        sink.error(
+            path,
+            value.unit.span,
+            "unknown-unit",
+            f"unknown unit '{value.unit.text}'",
+            lead + f"units: {', '.join(units)}",
+        )
+        return None
+    if dimension is None:
+        sink.error(
+            path,
+            value.unit.span,
+            "wrong-unit",
+            f"{where} is a plain {param.kind}; it takes no unit",
+            f"remove '{unit.symbol}'",
+        )
+        return None
+    if unit.dimension != dimension:
+        sink.error(
+            path,
+            value.unit.span,
+            "wrong-unit",
+            f"{where} is {'a' if dimension == 'length' else 'an'} {dimension}, "
+            f"not {'a' if unit.dimension == 'length' else 'an'} {unit.dimension}",
+            f"use one of: {', '.join(units_of(dimension))}",
+        )
+        return None
+    return value.value * unit.to_si
+
+
+def _in_range(si: float, param: Param) -> bool:
+    if param.low is not None and (si < param.low or (param.low_open and si == param.low)):
+        return False
+    return param.high is None or si <= param.high
+
+
+def _range_hint(value: ast.Number, param: Param) -> str:
+    hint = f"{param.name} must be {_range_si(param)}"
+    if param.dimension and value.unit is None:
+        hint += f"; did you forget a unit, e.g. {value.text} {units_of(param.dimension)[-1]}?"
+    return hint
+
+
+def _range_si(param: Param) -> str:
+    symbol = f" {SI_SYMBOL[param.dimension]}" if param.dimension else ""
+    return param.describe_range().replace(" .. ", f"{symbol} .. ") + symbol
+
+
+def _number_hint(param: Param) -> str:
+    unit = f" with a unit ({', '.join(units_of(param.dimension))})" if param.dimension else ""
+    return f"{param.name}: {param.doc}; a number{unit}"

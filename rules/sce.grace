@@ -1,0 +1,7 @@
+# rules/sce.grace — Table V variant S > C > E: clearance outranks reachability.
+hierarchy sce
+use "common.grace"
+
+priority 1: stable
+priority 2: clear
+priority 3: reachable

@@ -25,14 +25,19 @@ class Evaluation:
         return torch.tensor(self.level_of, dtype=torch.int64, device=self.logits.device)
 
     @cached_property
+    def log_level_probabilities(self) -> torch.Tensor:
+        """(B, N) log P_i, shared by U and L."""
+        return maths.level_log_probs(self.logits, self._level_index, self.n_levels)
+
+    @cached_property
     def utility(self) -> torch.Tensor:
         """(B,) U = -E[rank], in [-2^N, -1]."""
-        return maths.utility(self.logits, self._level_index, self.n_levels)
+        return maths.utility_from_levels(self.log_level_probabilities)
 
     @cached_property
     def lower_bound(self) -> torch.Tensor:
         """(B,) L <= log(U + 2^N); only for gradient steps, not rank preserving."""
-        return maths.lower_bound(self.logits, self._level_index, self.n_levels, self.weighting)
+        return maths.lower_bound_from_levels(self.log_level_probabilities, self.weighting)
 
     @cached_property
     def expected_rank(self) -> torch.Tensor:
@@ -50,7 +55,7 @@ class Evaluation:
     @cached_property
     def level_probabilities(self) -> torch.Tensor:
         """(B, N) P_i = prod_j p_ij."""
-        return torch.exp(maths.level_log_probs(self.logits, self._level_index, self.n_levels))
+        return torch.exp(self.log_level_probabilities)
 
     @cached_property
     def level_satisfied(self) -> torch.Tensor:

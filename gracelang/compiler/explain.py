@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+from collections.abc import Mapping
 
 from gracelang.compiler.ir import CriterionNode, HierarchySpec
 from gracelang.lang.values import ParamValue
@@ -19,7 +20,7 @@ def format_value(value: ParamValue, unit: str | None = None) -> str:
 
 
 def _params(
-    node_params: dict[str, ParamValue], units: dict[str, str | None], explicit: frozenset[str]
+    node_params: dict[str, ParamValue], units: Mapping[str, str | None], explicit: frozenset[str]
 ) -> str:
     parts = []
     for name, value in node_params.items():

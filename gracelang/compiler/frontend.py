@@ -22,6 +22,7 @@ from gracelang.optim.methods import MethodLookup
 
 if TYPE_CHECKING:
     from gracelang.compiler.hierarchy import Hierarchy
+    from gracelang.criteria.registry import Registry
 
 
 @dataclass(frozen=True)
@@ -100,7 +101,7 @@ def compile_source(
     from gracelang.compiler.hierarchy import Hierarchy
 
     spec = analyze_source(text, path, base_dir, registry).raise_for_errors()
-    return Hierarchy(spec, registry if _is_registry(registry) else None)
+    return Hierarchy(spec, _registry_of(registry))
 
 
 def compile_file(path: str | Path, registry: SchemaLookup | None = None) -> Hierarchy:
@@ -108,8 +109,11 @@ def compile_file(path: str | Path, registry: SchemaLookup | None = None) -> Hier
     from gracelang.compiler.hierarchy import Hierarchy
 
     spec = analyze_file(path, registry).raise_for_errors()
-    return Hierarchy(spec, registry if _is_registry(registry) else None)
+    return Hierarchy(spec, _registry_of(registry))
 
 
-def _is_registry(lookup: SchemaLookup | None):  # a real Registry can also create backends
-    return lookup is not None and hasattr(lookup, "create")
+def _registry_of(lookup: SchemaLookup | None) -> Registry | None:
+    """The lookup when it can also create backends (a `Registry`), else the global one."""
+    from gracelang.criteria.registry import Registry
+
+    return lookup if isinstance(lookup, Registry) else None

@@ -20,8 +20,8 @@ import math
 import torch
 import torch.nn.functional as F
 
-# Infinite logits (probability exactly 0 or 1) are legal; L clamps them to this magnitude so
-# that it stays finite (its gradient there is zero either way).
+# Infinite logits (probability exactly 0 or 1) are legal; they are clamped to this magnitude so
+# that U and L stay finite (the gradient there is zero either way).
 LOGIT_LIMIT = 1e30
 
 
@@ -30,25 +30,32 @@ def level_weights(n_levels: int) -> torch.Tensor:
     return torch.pow(2.0, torch.arange(n_levels - 1, -1, -1, dtype=torch.float64))
 
 
+def membership(level_of: torch.Tensor, n_levels: int) -> torch.Tensor:
+    """(C, N) float64 with a 1 where criterion c belongs to level i."""
+    matrix = torch.zeros(len(level_of), n_levels, dtype=torch.float64, device=level_of.device)
+    matrix[torch.arange(len(level_of), device=level_of.device), level_of] = 1.0
+    return matrix
+
+
 def level_log_probs(logits: torch.Tensor, level_of: torch.Tensor, n_levels: int) -> torch.Tensor:
-    """(B, N) log P_i from logits (B, C); `level_of` (C,) holds each criterion's 0-based level."""
-    log_p = F.logsigmoid(logits.to(torch.float64))
-    out = torch.zeros(logits.shape[0], n_levels, dtype=torch.float64, device=logits.device)
-    return out.index_add(1, level_of, log_p)
+    """(B, N) log P_i from logits (B, C); `level_of` (C,) holds each criterion's 0-based level.
+
+    Infinite logits are clamped to ±LOGIT_LIMIT first: exp(-1e30) is exactly 0, and the sum over
+    a level stays free of inf - inf.
+    """
+    log_p = F.logsigmoid(logits.to(torch.float64).clamp(-LOGIT_LIMIT, LOGIT_LIMIT))
+    return log_p @ membership(level_of, n_levels)
 
 
-def utility(logits: torch.Tensor, level_of: torch.Tensor, n_levels: int) -> torch.Tensor:
-    """(B,) U in [-2^N, -1]."""
-    probs = torch.exp(level_log_probs(logits, level_of, n_levels))
-    return probs @ level_weights(n_levels) - 2.0**n_levels
+def utility_from_levels(log_levels: torch.Tensor) -> torch.Tensor:
+    """(B,) U from (B, N) log P_i."""
+    n_levels = log_levels.shape[-1]
+    return torch.exp(log_levels) @ level_weights(n_levels) - 2.0**n_levels
 
 
-def lower_bound(
-    logits: torch.Tensor, level_of: torch.Tensor, n_levels: int, weighting: str = "uniform"
-) -> torch.Tensor:
-    """(B,) L, the Jensen lower bound of log(U + 2^N); `weighting` is "uniform" or "rank"."""
-    finite = logits.to(torch.float64).clamp(-LOGIT_LIMIT, LOGIT_LIMIT)
-    log_levels = level_log_probs(finite, level_of, n_levels)
+def lower_bound_from_levels(log_levels: torch.Tensor, weighting: str = "uniform") -> torch.Tensor:
+    """(B,) L from (B, N) log P_i; `weighting` is "uniform" (the paper) or "rank"."""
+    n_levels = log_levels.shape[-1]
     weights = level_weights(n_levels)
     if weighting == "uniform":
         constant = math.log(n_levels) + torch.log(weights).mean()
@@ -57,6 +64,18 @@ def lower_bound(
         total = weights.sum()
         return torch.log(total) + log_levels @ (weights / total)
     raise ValueError(f"weighting must be 'uniform' or 'rank', not {weighting!r}")
+
+
+def utility(logits: torch.Tensor, level_of: torch.Tensor, n_levels: int) -> torch.Tensor:
+    """(B,) U in [-2^N, -1]."""
+    return utility_from_levels(level_log_probs(logits, level_of, n_levels))
+
+
+def lower_bound(
+    logits: torch.Tensor, level_of: torch.Tensor, n_levels: int, weighting: str = "uniform"
+) -> torch.Tensor:
+    """(B,) L, the Jensen lower bound of log(U + 2^N)."""
+    return lower_bound_from_levels(level_log_probs(logits, level_of, n_levels), weighting)
 
 
 def satisfied_levels(level_probs: torch.Tensor, threshold: float = 0.5) -> torch.Tensor:

@@ -32,9 +32,16 @@ class Program:
 
 
 def read_text(
-    path: Path, shown: str, sink: DiagnosticSink, at: tuple[str, ast.Span] | None
+    path: Path,
+    shown: str,
+    sink: DiagnosticSink,
+    at: tuple[str, ast.Span] | None,
+    sources: dict[str, str],
 ) -> str | None:
-    """The file's text, or None after reporting why it cannot be had (at `at`, or at 1:1)."""
+    """The file's text, or None after reporting why it cannot be had (at `at`, or at 1:1).
+
+    A file that is not UTF-8 is still kept in `sources` (bad bytes replaced) for the caret.
+    """
     where_path, where_span = at if at else (shown, ast.Span.point())
     try:
         data = path.read_bytes()
@@ -44,7 +51,8 @@ def read_text(
             where_span,
             "missing-file",
             f"cannot find '{shown}'",
-            f"looked for {path.resolve()}",
+            "paths are relative to the file that uses them; looked "
+            + (f"next to '{where_path}'" if at else "from the current folder"),
         )
         return None
     except OSError as e:
@@ -55,8 +63,10 @@ def read_text(
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:
+        line_start = data.rfind(b"\n", 0, e.start) + 1
         line = data.count(b"\n", 0, e.start) + 1
-        column = e.start - (data.rfind(b"\n", 0, e.start) + 1) + 1
+        column = len(data[line_start : e.start].decode("utf-8", errors="replace")) + 1
+        sources[shown] = data.decode("utf-8", errors="replace")
         sink.error(
             shown,
             ast.Span.point(line, column),
@@ -81,9 +91,10 @@ def load_source(text: str, path: str, sink: DiagnosticSink, base_dir: Path) -> P
 def load_file(path: str | Path, sink: DiagnosticSink) -> tuple[Program | None, dict[str, str]]:
     """Read and parse the file at `path`; returns the program and the sources read so far."""
     shown = str(path)
-    text = read_text(Path(path), shown, sink, None)
+    sources: dict[str, str] = {}
+    text = read_text(Path(path), shown, sink, None, sources)
     if text is None:
-        return None, {}
+        return None, sources
     module, errors = parse(text, shown)
     sink.extend(errors)
     if module is None:
@@ -123,7 +134,7 @@ def _follow_uses(
         if key in done:
             continue
         done.add(key)
-        text = read_text(target, shown, sink, (module.path, use.path.span))
+        text = read_text(target, shown, sink, (module.path, use.path.span), program.sources)
         if text is None:
             continue
         program.sources[shown] = text

@@ -1,14 +1,16 @@
 """Parsing: text → `Module` AST, with every syntax error in the file reported at once.
 
-Lark's LALR parser stops at the first error. To report the others, the statement that holds the
-error is blanked out (newlines kept, so positions stay true) and the text parsed again, until it
-parses or nothing is left to blank.
+Lark's LALR parser stops at the first error. To report the others, a file that fails is cut into
+statements (a keyword at the start of a line begins one) and each is parsed alone, with the rest
+of the text blanked so that lines and columns stay true.
 """
 
 from __future__ import annotations
 
+import itertools
 import re
 from functools import cache
+from typing import Any
 
 from lark import Lark, Token, Tree, UnexpectedEOF, UnexpectedInput
 from lark.exceptions import UnexpectedToken
@@ -16,7 +18,7 @@ from lark.exceptions import UnexpectedToken
 from gracelang.lang import ast
 from gracelang.lang.diagnostics import Diagnostic, DiagnosticSink
 from gracelang.lang.grammar import grammar_text
-from gracelang.lang.syntax_messages import STATEMENTS, describe_error
+from gracelang.lang.syntax_messages import describe_error
 
 _STATEMENT_START = re.compile(r"^[ \t]*(hierarchy|use|criterion|priority|optimize)\b", re.M)
 _MAX_SYNTAX_ERRORS = 50
@@ -29,28 +31,43 @@ def _lark() -> Lark:
 
 def parse(text: str, path: str = "<string>") -> tuple[ast.Module | None, list[Diagnostic]]:
     """Parse `text`; the module is None when there were syntax errors."""
+    try:
+        return _to_module(_lark().parse(text), path), []
+    except UnexpectedInput as whole_file_error:
+        first = whole_file_error
     sink = DiagnosticSink()
-    current = text
-    for _ in range(_MAX_SYNTAX_ERRORS):
+    chunks = _statement_chunks(text)
+    for begin, end in chunks[:_MAX_SYNTAX_ERRORS]:
+        isolated = _blank_outside(text, begin, end)
         try:
-            tree = _lark().parse(current)
+            _lark().parse(isolated)
         except UnexpectedInput as e:
-            sink.error(path, _error_span(e, current), "syntax", *describe_error(e, current))
-            blanked = _blank_statement(current, _error_offset(e, current))
-            if blanked == current:
-                break
-            current = blanked
-            continue
-        if sink.has_errors:
-            break
-        return _to_module(tree, path), []
+            message, hint = describe_error(e, isolated, statement_follows=end < len(text))
+            sink.error(path, _error_span(e, isolated), "syntax", message, hint)
+    if not sink.items:  # every statement parses alone, but not together
+        sink.error(path, _error_span(first, text), "syntax", *describe_error(first, text))
     return None, sink.items
 
 
+def _statement_chunks(text: str) -> list[tuple[int, int]]:
+    """(begin, end) offsets of each statement: a keyword at a line start begins one."""
+    starts = [m.start(1) for m in _STATEMENT_START.finditer(text)]
+    bounds = sorted({0, *starts, len(text)})
+    return [(b, e) for b, e in itertools.pairwise(bounds) if text[b:e].strip()]
+
+
+def _blank_outside(text: str, begin: int, end: int) -> str:
+    """`text` with everything outside [begin, end) made spaces; newlines kept for positions."""
+
+    def blank(part: str) -> str:
+        return "".join(c if c == "\n" else " " for c in part)
+
+    return blank(text[:begin]) + text[begin:end] + blank(text[end:])
+
+
 def _error_offset(e: UnexpectedInput, text: str) -> int:
-    if isinstance(e, UnexpectedEOF) or (
-        getattr(e, "token", None) is not None and (getattr(e.token, "type", "") == "$END")
-    ):
+    token = getattr(e, "token", None)
+    if isinstance(e, UnexpectedEOF) or getattr(token, "type", "") == "$END":
         return len(text)
     pos = getattr(e, "pos_in_stream", None)
     return len(text) if pos is None else pos
@@ -63,11 +80,6 @@ def _error_span(e: UnexpectedInput, text: str) -> ast.Span:
         offset = max(len(stripped) - 1, 0) if stripped else 0
         line, column = _line_column(text, offset)
         return ast.Span.point(line, column + (1 if stripped else 0))
-    if _is_statement_keyword(e):  # point after the unfinished statement, not at the next one
-        before = text[:offset].rstrip()
-        if before:
-            line, column = _line_column(text, len(before) - 1)
-            return ast.Span.point(line, column + 1)
     line, column = _line_column(text, offset)
     width = 1
     if isinstance(e, UnexpectedToken) and isinstance(e.token, Token) and e.token.type != "$END":
@@ -75,29 +87,10 @@ def _error_span(e: UnexpectedInput, text: str) -> ast.Span:
     return ast.Span(line, column, line, column + width)
 
 
-def _is_statement_keyword(e: UnexpectedInput) -> bool:
-    token = getattr(e, "token", None)
-    return isinstance(e, UnexpectedToken) and getattr(token, "type", "") in STATEMENTS
-
-
 def _line_column(text: str, offset: int) -> tuple[int, int]:
     line = text.count("\n", 0, offset) + 1
     column = offset - (text.rfind("\n", 0, offset) + 1) + 1
     return line, column
-
-
-def _blank_statement(text: str, offset: int) -> str:
-    """Replace the statement around `offset` with spaces, keeping newlines."""
-    starts = [m.start(1) for m in _STATEMENT_START.finditer(text)]
-    if offset in starts:  # the statement before this keyword is the unfinished one
-        begin = max((s for s in starts if s < offset), default=0)
-    else:
-        begin = max((s for s in starts if s <= offset), default=0)
-    end = min((s for s in starts if s > begin), default=len(text))
-    if end <= begin:
-        return text
-    blank = "".join(c if c == "\n" else " " for c in text[begin:end])
-    return text[:begin] + blank + text[end:]
 
 
 def _span(meta_or_token: object) -> ast.Span:
@@ -111,11 +104,12 @@ def _name(token: Token) -> ast.Name:
 
 def _value(tree: Tree) -> ast.Value:
     span = _span(tree.meta)
+    kids: list[Any] = tree.children
     if tree.data == "number":
-        number, unit = tree.children
+        number, unit = kids
         return ast.Number(float(number), str(number), _name(unit) if unit else None, span)
     if tree.data == "string":
-        return ast.String(_unquote(str(tree.children[0])), span)
+        return ast.String(_unquote(str(kids[0])), span)
     return ast.Boolean(tree.data == "true", span)
 
 
@@ -130,13 +124,13 @@ def _arguments(tree: Tree | None) -> tuple[ast.Argument, ...]:
     args = []
     for arg in tree.children:
         if isinstance(arg, Tree):
-            name, value = arg.children
+            name, value = list[Any](arg.children)
             args.append(ast.Argument(_name(name), _value(value), _span(arg.meta)))
     return tuple(args)
 
 
 def _item(tree: Tree) -> ast.Item:
-    span, kids = _span(tree.meta), tree.children
+    span, kids = _span(tree.meta), list[Any](tree.children)
     if tree.data == "hierarchy_decl":
         return ast.HierarchyDecl(_name(kids[0]), span)
     if tree.data == "use_decl":

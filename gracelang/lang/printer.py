@@ -3,16 +3,20 @@ AST, spans aside) and an indented dump with spans for `gracec explain --emit ast
 
 from __future__ import annotations
 
-import json
-
 from gracelang.lang import ast
+
+
+def quote(text: str) -> str:
+    """A string literal that the parser reads back as `text`."""
+    escaped = text.replace("\\", "\\\\").replace('"', '\\"')
+    return '"' + escaped.replace("\n", "\\n").replace("\t", "\\t") + '"'
 
 
 def format_value(value: ast.Value) -> str:
     if isinstance(value, ast.Number):
         return value.text + (f" {value.unit.text}" if value.unit else "")
     if isinstance(value, ast.String):
-        return json.dumps(value.value)
+        return quote(value.value)
     return "true" if value.value else "false"
 
 
@@ -24,7 +28,7 @@ def format_item(item: ast.Item) -> str:
     if isinstance(item, ast.HierarchyDecl):
         return f"hierarchy {item.name.text}"
     if isinstance(item, ast.UseDecl):
-        return f"use {json.dumps(item.path.value)}"
+        return f"use {quote(item.path.value)}"
     if isinstance(item, ast.CriterionDecl):
         return f"criterion {item.name.text} = {item.backend.text}({_arguments(item.arguments)})"
     if isinstance(item, ast.PriorityDecl):

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 from lark import UnexpectedCharacters, UnexpectedEOF, UnexpectedInput
 from lark.exceptions import UnexpectedToken
 
@@ -30,7 +32,7 @@ LABELS: dict[str, str] = {
 STATEMENTS = {"HIERARCHY", "USE", "CRITERION", "PRIORITY", "OPTIMIZE"}
 
 
-def expected_labels(expected: set[str] | frozenset[str]) -> str:
+def expected_labels(expected: Iterable[str]) -> str:
     """`'criterion', 'priority' or end of file`; statements folded into `a statement`."""
     names = set(expected)
     labels = []
@@ -57,21 +59,23 @@ def _found(e: UnexpectedToken) -> str:
     return f"{label or repr(text)}" if token.type in LABELS else f"'{text}'"
 
 
-def describe_error(e: UnexpectedInput, text: str) -> tuple[str, str]:
-    """(message, hint) for a lark error."""
+def describe_error(
+    e: UnexpectedInput, text: str, statement_follows: bool = False
+) -> tuple[str, str]:
+    """(message, hint) for a lark error; `statement_follows`: the text ends at a next statement."""
+    end = "end of statement" if statement_follows else "end of file"
     if isinstance(e, UnexpectedCharacters):
-        char = text[e.pos_in_stream] if e.pos_in_stream < len(text) else ""
-        allowed = expected_labels(e.allowed) if e.allowed else "a statement"
+        pos = e.pos_in_stream or 0
+        char = text[pos] if pos < len(text) else ""
+        allowed = expected_labels(map(str, e.allowed)) if e.allowed else "a statement"
         hint = _char_hint(char, e.allowed or set())
         return f"unexpected character {char!r}; expected {allowed}", hint
     if isinstance(e, UnexpectedEOF):
-        return f"unexpected end of file; expected {expected_labels(e.expected)}", ""
+        return f"unexpected {end}; expected {expected_labels(e.expected)}", ""
     assert isinstance(e, UnexpectedToken)
     expected = e.expected or set()
-    if e.token.type in STATEMENTS and not expected & STATEMENTS:
-        message = f"expected {expected_labels(expected)} before {_found(e)}"
-        return message, _token_hint(e, expected)
-    message = f"unexpected {_found(e)}; expected {expected_labels(expected)}"
+    found = end if e.token.type == "$END" else _found(e)
+    message = f"unexpected {found}; expected {expected_labels(expected)}"
     return message, _token_hint(e, expected)
 
 
@@ -85,7 +89,7 @@ def _token_hint(e: UnexpectedToken, expected: set[str]) -> str:
         return "every statement starts with a keyword, e.g. 'criterion NAME = BACKEND(...)'"
     if kind == "NUMBER" and ("INT" in expected or "COLON" in expected):
         return "priorities are whole numbers 1, 2, 3, ..."
-    if kind in STATEMENTS | {"$END"} and "RPAR" in expected:
+    if kind == "$END" and "RPAR" in expected:
         return "an argument list is missing its closing ')'"
     if kind == "EQUAL" and "COLON" in expected:
         return "a priority is written 'priority 1: name'"

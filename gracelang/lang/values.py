@@ -171,6 +171,14 @@ def _number(
             _range_hint(value, param),
         )
         return None
+    if value.unit is None and param.dimension is not None:
+        sink.warning(
+            path,
+            value.span,
+            "missing-unit",
+            f"{where} has no unit; taken as {value.text} {SI_SYMBOL[param.dimension]}",
+            f"write the unit to be explicit: {', '.join(units_of(param.dimension))}",
+        )
     return si
 
 
@@ -178,15 +186,7 @@ def _to_si(
     value: ast.Number, param: Param, path: str, sink: DiagnosticSink, where: str
 ) -> float | None:
     dimension = param.dimension
-    if value.unit is None:
-        if dimension is not None:
-            sink.warning(
-                path,
-                value.span,
-                "missing-unit",
-                f"{where} has no unit; taken as {value.text} {SI_SYMBOL[dimension]}",
-                f"write the unit to be explicit: {', '.join(units_of(dimension))}",
-            )
+    if value.unit is None:  # SI; `_number` warns once the value is known to be in range
         return value.value
     unit = UNITS.get(value.unit.text)
     if unit is None:
@@ -243,4 +243,5 @@ def _range_si(param: Param) -> str:
 
 def _number_hint(param: Param) -> str:
     unit = f" with a unit ({', '.join(units_of(param.dimension))})" if param.dimension else ""
-    return f"{param.name}: {param.doc}; a number{unit}"
+    kind = "a whole number" if param.kind == "integer" else "a number"
+    return f"{param.name}: {param.doc}; {kind}{unit}"

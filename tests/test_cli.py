@@ -1,0 +1,95 @@
+"""`gracec` through `main(argv)`: exit codes, what is printed, and the help that teaches."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import pytest
+
+from gracelang.cli import main
+
+ROOT = Path(__file__).parents[1]
+RULES = sorted(str(p) for p in (ROOT / "rules").glob("*.grace"))
+FIXTURES = ROOT / "tests" / "lang" / "fixtures"
+
+
+def run(*argv: str) -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    code = main(list(argv), stdout=out, stderr=err)
+    return code, out.getvalue(), err.getvalue()
+
+
+def test_check_shipped_rules_exit_zero() -> None:
+    code, out, err = run("check", *RULES)
+    assert code == 0, err
+    assert out.count(": ok (") == len(RULES)
+
+
+def test_check_reports_every_file_and_exits_one() -> None:
+    bad = str(FIXTURES / "unknown_parameter__invalid.grace")
+    code, out, err = run("check", RULES[0], bad)
+    assert code == 1
+    assert "ok (" in out
+    assert "unknown parameter 'clearence'" in err and "2 errors" in err
+
+
+def test_check_strict_turns_warnings_into_failure() -> None:
+    warning = str(FIXTURES / "unused__warning.grace")
+    assert run("check", warning)[0] == 0
+    assert run("check", "--strict", warning)[0] == 1
+
+
+def test_check_missing_file_is_a_diagnostic() -> None:
+    code, _, err = run("check", "no/such.grace")
+    assert code == 1 and "cannot find 'no/such.grace'" in err
+
+
+def test_explain_shows_levels_formula_and_si_parameters() -> None:
+    code, out, _ = run("explain", str(ROOT / "rules/handover.grace"))
+    assert code == 0
+    assert "U(g) = 4·p(stable) + 2·p(reachable)·p(clear) + 1·p(handover) − 8" in out
+    assert "clearance = 0.0025 m" in out and "pregrasp = 0.05 m" in out
+
+
+@pytest.mark.parametrize(
+    "emit, needle",
+    [("ir", "level 2 weight=2"), ("json", '"spec_hash"'), ("ast", "CriterionDecl @")],
+)
+def test_explain_emits_each_stage(emit: str, needle: str) -> None:
+    code, out, _ = run("explain", str(ROOT / "rules/handover.grace"), "--emit", emit)
+    assert code == 0 and needle in out
+
+
+def test_backends_lists_and_details() -> None:
+    code, out, _ = run("backends")
+    assert code == 0 and "collision.boxes" in out and "execution.reach" in out
+    code, out, _ = run("backends", "collision.boxes")
+    assert code == 0 and "clearance" in out and "[m]" in out
+    code, _, err = run("backends", "collision.boxs")
+    assert code == 2 and "did you mean 'collision.boxes'" in err
+
+
+def test_run_form_compiles_then_reports_missing_runner() -> None:
+    code, _, err = run(str(ROOT / "rules/handover.grace"), "--scene", "shelf")
+    assert code == 3 and "not available" in err
+
+
+def test_run_form_with_bad_rules_exits_one() -> None:
+    code, _, err = run(str(FIXTURES / "syntax__invalid.grace"), "--scene", "shelf")
+    assert code == 1 and "error:" in err
+
+
+def test_usage_errors_exit_two() -> None:
+    assert run()[0] == 2
+    assert run("check")[0] == 2
+    code, _, err = run(str(ROOT / "rules/handover.grace"))  # --scene is required
+    assert code == 2 and "--scene" in err
+    assert run("explain", "x.grace", "--emit", "bytecode")[0] == 2
+
+
+def test_help_and_version(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["--help"]) == 0
+    text = capsys.readouterr().out
+    assert "gracec check rules/*.grace" in text and "exit codes" in text
+    assert run("--version")[1].startswith("gracec ")

@@ -118,6 +118,15 @@ def _follow_uses(
 ) -> None:
     done = set() if done is None else done
     for use in module.of_type(ast.UseDecl):
+        if not use.path.value.strip() or "\x00" in use.path.value:
+            sink.error(
+                module.path,
+                use.path.span,
+                "bad-path",
+                "'use' needs the path of a .grace file",
+                'e.g. use "common.grace"',
+            )
+            continue
         target = base_dir / use.path.value
         shown = os.path.normpath(os.path.join(os.path.dirname(module.path), use.path.value))
         key = _key(target)

@@ -6,9 +6,10 @@ replaced by tokens of the language or by arbitrary text, lines swapped or droppe
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from gracelang.compiler import analyze_source
@@ -77,8 +78,16 @@ def mutated(draw: st.DrawFn) -> str:
     return text
 
 
-@settings(max_examples=3000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(
+    max_examples=int(os.environ.get("GRACE_FUZZ_EXAMPLES", "3000")),
+    deadline=None,
+    derandomize=os.environ.get("CI") == "true",  # fixed inputs in CI, fresh ones locally
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(mutated())
+@example('use "\x00cycle_b.grace"\npriority 1: stable\n')
+@example('use ""\ncriterion s = stability.net()\npriority 1: s\n')
+@example('use "."\ncriterion s = stability.net()\npriority 1: s\n')
 def test_mutated_sources_never_raise(text: str) -> None:
     analysis = analyze_source(text, "fuzz.grace", base_dir=ROOT / "rules")
     rendered = render_all(analysis.diagnostics, analysis.sources)

@@ -1,8 +1,13 @@
 """The Panda hand in the grasp frame (DESIGN.md §4): +z approach, +x finger closing direction.
 
-Numbers from the example-robot-data Panda collision meshes (hand.stl, finger.stl) and URDF:
-fingers mounted 0.0584 m along the hand's z axis, TCP at 0.1034 m, stroke 0..0.04 m per finger.
-The URDF `panda_hand` frame has its fingers along y: T_world_panda_hand = T_world_grasp · Rz(-π/2).
+Numbers from the example-robot-data Panda (panda.urdf, meshes/collision/hand.stl, finger.stl):
+the hand mesh spans x ∈ [-0.0316, 0.0316], y ∈ [-0.1040, 0.1004], z ∈ [-0.0259, 0.0660] in the
+`panda_hand` frame; the fingers are mounted 0.0584 m along its z axis and slide along ±y by
+0..0.04 m each; the finger collision pieces span 0..0.0264 m outwards from the pad, ±0.011 m
+across and 0..0.0545 m along z; the TCP (`panda_hand_tcp`) sits 0.1034 m along z. The URDF
+`panda_hand` frame has its fingers along y: T_world_panda_hand = T_world_grasp · Rz(-π/2), so
+grasp x = hand y and grasp y = -hand x. `tests/geometry/test_gripper.py` checks that the boxes
+below enclose the URDF's collision geometry.
 """
 
 from __future__ import annotations
@@ -13,15 +18,22 @@ import numpy as np
 
 TCP_OFFSET = 0.1034  # [m] hand base to the TCP, along +z
 FINGER_MOUNT = 0.0584  # [m] hand base to the finger joint, along +z
-FINGER_LENGTH = 0.0538  # [m] along +z
+FINGER_LENGTH = 0.0545  # [m] along +z, finger joint to fingertip
 FINGER_THICKNESS = 0.0264  # [m] along x, from the inner pad outwards
-FINGER_WIDTH = 0.021  # [m] along y
+FINGER_WIDTH = 0.022  # [m] along y
+PAD_WIDTH = 0.0175  # [m] along y, the rubber tip
+PAD_LENGTH = 0.0185  # [m] along z, the rubber tip
 MAX_OPENING = 0.08  # [m] distance between the finger pads, fully open
+PALM_CENTER = np.array([-0.0018, 0.0, 0.0200])  # [m] grasp frame
+PALM_HALF_EXTENTS = np.array([0.1022, 0.0317, 0.0460])  # [m] grasp frame
+DEFAULT_PADDING = 0.002  # [m] added on every side by `collision_boxes`
 
 # Rotation that takes the grasp frame to the URDF panda_hand frame: R_world_hand = R_world_grasp @ R
 R_GRASP_PANDA_HAND = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # Rz(-π/2)
 T_GRASP_PANDA_HAND = np.eye(4)
 T_GRASP_PANDA_HAND[:3, :3] = R_GRASP_PANDA_HAND
+T_GRASP_TCP = np.eye(4)
+T_GRASP_TCP[2, 3] = TCP_OFFSET
 
 
 @dataclass(frozen=True)
@@ -34,12 +46,40 @@ class HandBox:
 
 
 def hand_boxes(opening: float = MAX_OPENING, padding: float = 0.0) -> tuple[HandBox, ...]:
-    """Palm and both fingers at a given opening (distance between the finger pads) [m]."""
+    """Palm and both fingers at a given opening (distance between the finger pads) [m].
+
+    These are the solid parts of the hand that must stay clear of the environment.
+    """
+    if not 0.0 <= opening <= MAX_OPENING:
+        raise ValueError(f"opening must be in [0, {MAX_OPENING}] m, got {opening}")
     z_mid = FINGER_MOUNT + FINGER_LENGTH / 2
     finger_half = np.array([FINGER_THICKNESS / 2, FINGER_WIDTH / 2, FINGER_LENGTH / 2]) + padding
     x_finger = opening / 2 + FINGER_THICKNESS / 2
     return (
-        HandBox("palm", np.array([0.0, 0.0, 0.02]), np.array([0.104, 0.0316, 0.046]) + padding),
+        HandBox("palm", PALM_CENTER.copy(), PALM_HALF_EXTENTS + padding),
         HandBox("finger_left", np.array([x_finger, 0.0, z_mid]), finger_half),
-        HandBox("finger_right", np.array([-x_finger, 0.0, z_mid]), finger_half),
+        HandBox("finger_right", np.array([-x_finger, 0.0, z_mid]), finger_half.copy()),
     )
+
+
+def closing_region(opening: float = MAX_OPENING) -> HandBox:
+    """The free space between the finger pads, where the object must be for the grasp to hold."""
+    z_mid = FINGER_MOUNT + FINGER_LENGTH - PAD_LENGTH / 2
+    return HandBox(
+        "closing_region",
+        np.array([0.0, 0.0, z_mid]),
+        np.array([opening / 2, PAD_WIDTH / 2, PAD_LENGTH / 2]),
+    )
+
+
+def box_arrays(
+    opening: float = MAX_OPENING, padding: float = DEFAULT_PADDING
+) -> tuple[np.ndarray, np.ndarray]:
+    """Centres (K, 3) and half extents (K, 3) [m] of `hand_boxes`, for batched distance code."""
+    boxes = hand_boxes(opening, padding)
+    return np.stack([b.center for b in boxes]), np.stack([b.half_extents for b in boxes])
+
+
+def finger_joint_positions(opening: float) -> float:
+    """The URDF finger joint value [m] (each finger, mimic) for a pad-to-pad opening [m]."""
+    return float(np.clip(opening / 2, 0.0, MAX_OPENING / 2))

@@ -2,16 +2,54 @@
 
 from __future__ import annotations
 
-from gracelang.criteria.base import NotAvailableYet
+from typing import TYPE_CHECKING
+
+import torch
+
+from gracelang.criteria.base import Criterion
+from gracelang.criteria.execution import ik, kinematics
+from gracelang.criteria.execution.ik_dls import dls_step
+from gracelang.criteria.execution.robot import PandaModel, load_panda
+from gracelang.criteria.execution.warm_start import store_for
 from gracelang.criteria.registry import register
+from gracelang.geometry import se3
+from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
+
+if TYPE_CHECKING:
+    from gracelang.context import Context
+
+PSEUDO_INVERSE_DAMPING = 1e-6  # λ of J⁺ in the implicit-function gradient
+
+
+def logit_and(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """logit(σ(a) σ(b)) = -logsumexp(-a, -b, -a-b), exact and stable for any a, b."""
+    return -torch.logsumexp(torch.stack((-a, -b, -a - b)), 0)
+
+
+def _translation_z(offset: float) -> torch.Tensor:
+    T = torch.eye(4, dtype=torch.float64)
+    T[2, 3] = offset
+    return T
 
 
 @register("execution.reach")
-class ReachCriterion(NotAvailableYet):
-    """Reachability: p = σ(-C d) if IK fails (d ≥ ik_tolerance), else σ(C (ω - ω_min))."""
+class ReachCriterion(Criterion):
+    """Reachability: p = σ(-C d) if IK fails (d ≥ ik_tolerance), else σ(C (ω - ω_min)).
 
-    issue = "issue #3 (execution and collision criteria)"
+    d is the SE(3) distance (‖Δt‖ + w·∠ΔR, the paper's ref. [32]) between the target and FK of
+    the IK solution q*, ω = sqrt(det(J Jᵀ)) the manipulability at q*. The target is `panda_hand`
+    at T_base_world · T_world_grasp · Rz(-π/2). The pre-grasp (`pregrasp` back along -z of the
+    grasp frame) must pass the same test; the two probabilities multiply (a conjunction).
+
+    Gradient: q*(g) is differentiated as an implicit function, dq* = J⁺ dξ with dξ the body-frame
+    change of the target, implemented as one autograd-visible Newton step
+    q* + J⁺ log(FK(q*)⁻¹ T*) whose value is q* (to the IK residual) and whose derivative is J⁺.
+    ω(q) is differentiated by autograd through the torch kinematics. On the IK-failure branch, d
+    is differentiated with q* held fixed (q* minimises the error locally, envelope theorem).
+    """
+
     params = (
         Param("omega_min", "number", 0.001, "manipulability threshold ω_th", 0.0, None),
         Param("ik_tolerance", "length", 0.01, "SE(3) distance under which IK succeeded", 0.0,
@@ -21,4 +59,63 @@ class ReachCriterion(NotAvailableYet):
         Param("sharpness", "number", 1000.0, "slope C_m = C_w of the logits", 0.0, None,
               low_open=True),
         Param("solver", "string", "dls", "IK solver", choices=("dls", "ipopt")),
+        Param("rotation_weight", "number", 0.1, "metres of SE(3) distance per radian [m/rad]",
+              0.0, None),
     )
+
+    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        require_grasps(T_world_grasp, self.name)
+        panda = load_panda()
+        T_base_world = se3.inverse(torch.as_tensor(context.T_world_base, dtype=torch.float64))
+        T_hand = torch.from_numpy(T_GRASP_PANDA_HAND)
+        T_base_grasp = T_base_world @ T_world_grasp
+        T_base_hand = T_base_grasp @ T_hand  # (B, 4, 4)
+        store = store_for(context.cache, panda.chain.dof)
+        with torch.no_grad():
+            seeds = store.seeds(T_base_hand, panda.q_ready)
+            grasp = ik.solve(panda, T_base_hand.detach(), seeds, self.settings["solver"])
+            store.add(T_base_hand, grasp.q, ik.converged(grasp))
+        logit = self._pose_logit(panda, grasp.q, T_base_hand)
+        offset = float(self.settings["pregrasp"])
+        if offset > 0:
+            T_base_pre = T_base_grasp @ _translation_z(-offset) @ T_hand
+            with torch.no_grad():
+                pre = ik.solve(panda, T_base_pre.detach(), grasp.q, self.settings["solver"])
+            logit = logit_and(logit, self._pose_logit(panda, pre.q, T_base_pre))
+        return logit
+
+    def _pose_logit(self, panda: PandaModel, q: torch.Tensor, T_base_target: torch.Tensor):
+        """Logits (B,) of one pose from its IK solution q (B, n), differentiable in the target."""
+        s = self.settings
+        with torch.no_grad():
+            T_solution, J = kinematics.fk_and_local_jacobian(panda.chain, q)
+        d = se3.distance(T_solution, T_base_target, s["rotation_weight"])  # (B,) [m]
+        residual = se3.log(se3.inverse(T_solution) @ T_base_target)  # (B, 6), ≈ 0 when reached
+        q_star = q + dls_step(J, residual, PSEUDO_INVERSE_DAMPING)
+        _, J_star = kinematics.fk_and_local_jacobian(panda.chain, q_star)
+        omega = kinematics.manipulability(J_star)
+        reached = d.detach() < s["ik_tolerance"]
+        C = s["sharpness"]
+        return torch.where(reached, C * (omega - s["omega_min"]), -C * d)
+
+    def solve(self, T_world_grasp: torch.Tensor, context: Context) -> dict[str, torch.Tensor]:
+        """Diagnostics without gradients: q, d, ω for the grasp (and the pre-grasp if any)."""
+        panda = load_panda()
+        with torch.no_grad():
+            T_base_world = se3.inverse(torch.as_tensor(context.T_world_base, dtype=torch.float64))
+            T_base_grasp = T_base_world @ T_world_grasp
+            T_hand = torch.from_numpy(T_GRASP_PANDA_HAND)
+            out: dict[str, torch.Tensor] = {}
+            targets = {"grasp": T_base_grasp @ T_hand}
+            if self.settings["pregrasp"] > 0:
+                offset = _translation_z(-float(self.settings["pregrasp"]))
+                targets["pregrasp"] = T_base_grasp @ offset @ T_hand
+            q0 = store_for(context.cache, panda.chain.dof).seeds(targets["grasp"], panda.q_ready)
+            for name, T in targets.items():
+                result = ik.solve(panda, T, q0, self.settings["solver"])
+                T_sol, J = kinematics.fk_and_local_jacobian(panda.chain, result.q)
+                out[f"{name}_q"] = result.q
+                out[f"{name}_distance"] = se3.distance(T_sol, T, self.settings["rotation_weight"])
+                out[f"{name}_omega"] = kinematics.manipulability(J)
+                q0 = result.q
+            return out

@@ -1,0 +1,72 @@
+"""IK for a batch of targets: warm start, solve, retry the failures from other seeds.
+
+The solver is DLS (`ik_dls`, vectorised over the batch) or Ipopt (`ik_ipopt`, one NLP per
+target). Rows that stay unconverged are retried from the ready pose and from seeded random poses,
+except targets that are plainly beyond the arm's reach, which no seed can fix.
+"""
+
+from __future__ import annotations
+
+import torch
+
+from gracelang.criteria.execution import ik_dls
+from gracelang.criteria.execution.robot import PandaModel
+
+CONVERGED = 1e-5  # ‖body error‖ under which a solution is final and worth remembering
+SHOULDER = (0.0, 0.0, 0.333)  # [m] panda_joint2 in the base frame
+MAX_REACH = 0.9  # [m] shoulder to panda_hand, fully stretched (0.86) plus a margin
+RESTARTS = 3
+RESTART_SEED = 0
+
+
+def _solve_once(
+    panda: PandaModel, T_base_target: torch.Tensor, q0: torch.Tensor, solver: str
+) -> ik_dls.IKResult:
+    if solver == "ipopt":
+        from gracelang.criteria.execution import ik_ipopt
+
+        return ik_ipopt.solve(panda.chain, T_base_target, q0)
+    return ik_dls.solve(panda.chain, T_base_target, q0)
+
+
+def _restart_seeds(panda: PandaModel, n: int, attempt: int) -> torch.Tensor:
+    """Seeds (n, dof): the ready pose on the first retry, then seeded random poses."""
+    chain = panda.chain
+    if attempt == 0:
+        return panda.q_ready.expand(n, -1).clone()
+    gen = torch.Generator().manual_seed(RESTART_SEED + attempt)
+    u = torch.rand(n, chain.dof, generator=gen, dtype=torch.float64)
+    mid, half = (chain.upper + chain.lower) / 2, (chain.upper - chain.lower) / 2
+    return mid + 0.8 * half * (2 * u - 1)
+
+
+def in_reach(T_base_target: torch.Tensor) -> torch.Tensor:
+    """(B,) False for targets that no configuration can reach (too far from the shoulder)."""
+    shoulder = torch.tensor(SHOULDER, dtype=T_base_target.dtype)
+    return (T_base_target[:, :3, 3] - shoulder).norm(dim=-1) <= MAX_REACH
+
+
+@torch.no_grad()
+def solve(
+    panda: PandaModel, T_base_target: torch.Tensor, q0: torch.Tensor, solver: str = "dls"
+) -> ik_dls.IKResult:
+    """Solutions for targets (B, 4, 4) from seeds q0 (B, n), retrying unconverged rows."""
+    result = _solve_once(panda, T_base_target, q0, solver)
+    q, error, iterations = result.q.clone(), result.error.clone(), result.iterations.clone()
+    reachable = in_reach(T_base_target)
+    for attempt in range(RESTARTS):
+        retry = torch.nonzero((error.norm(dim=-1) >= CONVERGED) & reachable)[:, 0]
+        if retry.numel() == 0:
+            break
+        seeds = _restart_seeds(panda, retry.numel(), attempt)
+        again = _solve_once(panda, T_base_target[retry], seeds, solver)
+        better = again.error.norm(dim=-1) < error[retry].norm(dim=-1)
+        rows = retry[better]
+        q[rows], error[rows] = again.q[better], again.error[better]
+        iterations[retry] += again.iterations
+    return ik_dls.IKResult(q, error, iterations)
+
+
+def converged(result: ik_dls.IKResult) -> torch.Tensor:
+    """(B,) rows whose solution is exact to `CONVERGED`."""
+    return result.error.norm(dim=-1) < CONVERGED

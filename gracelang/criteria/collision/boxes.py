@@ -2,17 +2,80 @@
 
 from __future__ import annotations
 
-from gracelang.criteria.base import NotAvailableYet
+from typing import TYPE_CHECKING
+
+import numpy as np
+import torch
+from scipy.spatial import cKDTree
+
+from gracelang.criteria.base import Criterion
+from gracelang.criteria.collision import point_boxes
 from gracelang.criteria.registry import register
+from gracelang.geometry.gripper import DEFAULT_PADDING, MAX_OPENING, box_arrays
+from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
+
+if TYPE_CHECKING:
+    from gracelang.context import Context
+
+SATURATION = 20.0  # logit at which the horizon sits: beyond it p > 1 - 2e-9 and is not refined
+CACHE_KEY = "collision.boxes/cloud"
+
+
+def cloud_index(context: Context) -> tuple[cKDTree, torch.Tensor] | None:
+    """KD-tree and tensor of the environment cloud, built once per context (None if empty)."""
+    points = context.environment_points
+    if points is None or len(points) == 0:
+        return None
+    cached = context.cache.get(CACHE_KEY)
+    if cached is not None and cached[0] is points:
+        return cached[1], cached[2]
+    tree = cKDTree(points)
+    tensor = torch.from_numpy(np.ascontiguousarray(points, dtype=np.float64))
+    context.cache[CACHE_KEY] = (points, tree, tensor)
+    return tree, tensor
 
 
 @register("collision.boxes")
-class BoxesCollision(NotAvailableYet):
-    """Clearance: p = σ(C_c (d_min - clearance)), d_min over points and gripper boxes."""
+class BoxesCollision(Criterion):
+    """Clearance: p = σ(C_c (d_min - clearance)), d_min over points and gripper boxes.
 
-    issue = "issue #3 (execution and collision criteria)"
+    The paper's formulation: the hand as three boxes in the grasp frame (palm and two fingers at
+    `opening`, grown by `padding`), the signed distance of every environment point to every box,
+    and a smooth minimum d_min = -τ log Σ exp(-sd/τ) with τ = `smoothing` (a lower bound of the
+    hard minimum by at most τ ln n, so it errs towards "in collision"). The sum also holds one
+    term at the horizon H = clearance + SATURATION/C + SATURATION·τ, so points beyond H are not
+    needed and the logit saturates smoothly near +SATURATION. Gradients by autograd.
+    An empty environment cloud means nothing to hit: d_min = H.
+    """
+
     params = (
         Param("clearance", "length", 0.0025, "required distance d_th", 0.0, 0.1),
         Param("sharpness", "number", 1000.0, "slope C_c of the logit", 0.0, None, low_open=True),
+        Param("smoothing", "length", 0.0002, "temperature τ of the smooth minimum", 0.0, 0.01,
+              low_open=True),
+        Param("opening", "length", MAX_OPENING, "finger opening (pad to pad)", 0.0, MAX_OPENING),
+        Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
     )
+
+    @property
+    def horizon(self) -> float:
+        s = self.settings
+        return float(s["clearance"] + SATURATION / s["sharpness"] + SATURATION * s["smoothing"])
+
+    def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        """d_min (B,) [m], differentiable w.r.t. the grasps."""
+        require_grasps(T_world_grasp, self.name)
+        index = cloud_index(context)
+        B = T_world_grasp.shape[0]
+        if index is None or B == 0:
+            return torch.full((B,), self.horizon, dtype=torch.float64) + 0 * T_world_grasp.sum()
+        centers, halves = box_arrays(self.settings["opening"], self.settings["padding"])
+        tree, points = index
+        return point_boxes.smooth_min_distance(
+            T_world_grasp, tree, points, centers, halves, self.settings["smoothing"], self.horizon
+        )
+
+    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        d_min = self.distances(T_world_grasp, context)
+        return self.settings["sharpness"] * (d_min - self.settings["clearance"])

@@ -1,0 +1,85 @@
+"""collision.boxes: brute-force agreement, gradients, geometry sanity, bad input."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from collision_scenes import grasps_near_object, shelf_cloud
+
+from gracelang.context import Context
+from gracelang.criteria.collision import point_boxes
+from gracelang.criteria.collision.boxes import BoxesCollision
+from gracelang.errors import BackendError
+from gracelang.geometry import se3
+from gracelang.geometry.gripper import box_arrays
+
+
+@pytest.fixture(scope="module")
+def shelf_context() -> Context:
+    return Context(environment_points=shelf_cloud(20000, seed=0))
+
+
+def _brute(criterion: BoxesCollision, T: torch.Tensor, context: Context) -> torch.Tensor:
+    s = criterion.settings
+    centers, halves = box_arrays(s["opening"], s["padding"])
+    points = torch.from_numpy(context.environment_points)
+    return point_boxes.brute_force_min(T, points, centers, halves, s["smoothing"], criterion.horizon)
+
+
+def test_culled_distance_equals_brute_force(shelf_context):
+    criterion = BoxesCollision()
+    T = grasps_near_object(60, seed=1)
+    fast = criterion.distances(T, shelf_context)
+    brute = _brute(criterion, T, shelf_context)
+    H, tau = criterion.horizon, criterion.settings["smoothing"]
+    exact = brute < H - point_boxes.KEEP * tau
+    assert exact.sum() > 20  # the scene does put many grasps close to the boards
+    assert torch.allclose(fast[exact], brute[exact], atol=1e-9)
+    # near the horizon both are saturated: within (KEEP + ln N)·τ of H
+    slack = (point_boxes.KEEP + np.log(3 * 20000)) * tau
+    assert ((fast[~exact] - brute[~exact]).abs() <= slack).all()
+
+
+def test_logits_sign_matches_geometry():
+    # one point between the fingers is free; one inside the palm is a collision
+    T = torch.eye(4, dtype=torch.float64)[None].repeat(2, 1, 1)
+    T[1, :3, 3] = torch.tensor([0.0, 0.0, 0.07])  # 7 cm higher: the point is now in the palm
+    ctx = Context(environment_points=np.array([[0.0, 0.0, 0.09]]))
+    logits = BoxesCollision().logits(T, ctx)
+    assert logits[0] > 0 > logits[1]
+
+
+def test_gradient_matches_finite_differences(shelf_context):
+    criterion = BoxesCollision(sharpness=50.0, smoothing=0.002)
+    T0 = grasps_near_object(8, seed=2)
+    delta = torch.zeros(8, 6, dtype=torch.float64, requires_grad=True)
+    criterion.logits(se3.perturb(T0, delta), shelf_context).sum().backward()
+    eps = 1e-6
+    fd = torch.zeros(8, 6, dtype=torch.float64)
+    for k in range(6):
+        step = torch.zeros(8, 6, dtype=torch.float64)
+        step[:, k] = eps
+        up = criterion.logits(se3.perturb(T0, step), shelf_context)
+        down = criterion.logits(se3.perturb(T0, -step), shelf_context)
+        fd[:, k] = (up - down) / (2 * eps)
+    assert torch.allclose(delta.grad, fd, atol=1e-4, rtol=1e-4)
+    assert delta.grad.abs().sum() > 0
+
+
+def test_empty_cloud_is_clear_and_nan_cloud_is_refused():
+    T = torch.eye(4, dtype=torch.float64)[None].requires_grad_(True)
+    criterion = BoxesCollision()
+    logit = criterion.logits(T, Context(environment_points=np.zeros((0, 3))))
+    assert logit.item() > 10
+    logit.sum().backward()
+    assert torch.isfinite(T.grad).all()
+    with pytest.raises(Exception, match="NaN"):
+        Context(environment_points=np.array([[0.0, np.nan, 0.0]]))
+
+
+def test_non_rigid_grasp_is_a_clear_error(shelf_context):
+    T = torch.eye(4, dtype=torch.float64)[None].repeat(3, 1, 1)
+    T[2, :3, :3] *= 2.0
+    with pytest.raises(BackendError, match="not rigid"):
+        BoxesCollision().logits(T, shelf_context)

@@ -2,18 +2,121 @@
 
 from __future__ import annotations
 
-from gracelang.criteria.base import NotAvailableYet
+from typing import TYPE_CHECKING
+
+import numpy as np
+import torch
+
+from gracelang.criteria.base import Criterion
+from gracelang.criteria.collision.engines import make_engine
+from gracelang.criteria.collision.scene_objects import SceneObjects, build_scene, lower_bounds
 from gracelang.criteria.registry import register
+from gracelang.geometry.gripper import DEFAULT_PADDING, MAX_OPENING, box_arrays
+from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
+
+if TYPE_CHECKING:
+    from gracelang.context import Context
+
+SATURATION = 20.0  # logit at the horizon; pairs farther than that are not computed exactly
 
 
 @register("collision.coal")
-class ExactCollision(NotAvailableYet):
-    """Exact clearance with coal (or python-fcl): p = σ(C (d_min - clearance))."""
+class ExactCollision(Criterion):
+    """Exact clearance with coal (or python-fcl): p = σ(C (d_min - clearance)).
 
-    issue = "issue #3 (execution and collision criteria)"
+    d_min is the smallest signed distance between the gripper's convex pieces (palm and fingers,
+    the boxes of `gracelang.geometry.gripper`) and the scene's collision geometry: the context's
+    scene boxes and meshes, or, when it has none, an octree (`resolution`) of the environment
+    cloud. d_min is capped at the horizon H = clearance + SATURATION / C.
+
+    Broad phase: a vectorised lower bound (piece bounding sphere vs object OBB) orders the pairs of
+    each grasp and skips those that cannot beat the best distance so far or H.
+    Gradient from the witness points: with n the unit normal from the gripper's witness p_g to the
+    scene's, dd = -n · dp_g, and p_g moves with the grasp as T · u (u fixed in the grasp frame).
+    """
+
     params = (
         Param("clearance", "length", 0.0025, "required distance", 0.0, 0.1),
         Param("sharpness", "number", 1000.0, "slope of the logit", 0.0, None, low_open=True),
         Param("engine", "string", "coal", "distance engine", choices=("coal", "fcl")),
+        Param("resolution", "length", 0.01, "octree voxel size for a cloud scene", 0.001, 0.1),
+        Param("opening", "length", MAX_OPENING, "finger opening (pad to pad)", 0.0, MAX_OPENING),
+        Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
     )
+
+    def __init__(self, **values: object) -> None:
+        super().__init__(**values)
+        self._engine = make_engine(self.settings["engine"])
+        self._centers, self._halves = box_arrays(self.settings["opening"], self.settings["padding"])
+        self._pieces = tuple(self._engine.box(h) for h in self._halves)
+
+    @property
+    def horizon(self) -> float:
+        return float(self.settings["clearance"] + SATURATION / self.settings["sharpness"])
+
+    def _scene(self, context: Context) -> SceneObjects:
+        key = ("collision.coal/scene", self.settings["engine"], self.settings["resolution"])
+        cached = context.cache.get(key)
+        stamp = (id(context.scene), id(context.environment_points))
+        if cached is None or cached[0] != stamp:
+            cached = (stamp, build_scene(context, self._engine, self.settings["resolution"]))
+            context.cache[key] = cached
+        return cached[1]
+
+    def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        """d_min (B,) [m], capped at the horizon, differentiable w.r.t. the grasps."""
+        require_grasps(T_world_grasp, self.name)
+        scene = self._scene(context)
+        T = T_world_grasp.detach().numpy()
+        d, local, normal = self._exact(T, scene)  # (B,), (B, 3) grasp frame, (B, 3) world
+        witness = (T_world_grasp[:, :3, :3] @ torch.from_numpy(local)[:, :, None])[:, :, 0]
+        witness = witness + T_world_grasp[:, :3, 3]  # p_g(T), equal to the witness in value
+        moved = witness - torch.from_numpy(np.einsum("bij,bj->bi", T[:, :3, :3], local) + T[:, :3, 3])
+        return torch.from_numpy(d) - (torch.from_numpy(normal) * moved).sum(-1)
+
+    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        d_min = self.distances(T_world_grasp, context)
+        return self.settings["sharpness"] * (d_min - self.settings["clearance"])
+
+    def _exact(self, T: np.ndarray, scene: SceneObjects):
+        """Per grasp: d_min, the gripper witness in the grasp frame, the normal to the scene."""
+        B, H = len(T), self.horizon
+        d = np.full(B, H)
+        local = np.zeros((B, 3))
+        normal = np.zeros((B, 3))
+        if len(scene) == 0 or B == 0:
+            return d, local, normal
+        piece_T = np.tile(T[:, None], (1, len(self._centers), 1, 1))  # (B, K, 4, 4)
+        piece_T[:, :, :3, 3] += np.einsum("bij,kj->bki", T[:, :3, :3], self._centers)
+        bounds = lower_bounds(piece_T[:, :, :3, 3], np.linalg.norm(self._halves, axis=1), scene)
+        flat = bounds.reshape(B, -1)  # (B, K·O)
+        order = np.argsort(flat, axis=1)
+        n_obj = len(scene)
+        for b in np.nonzero(flat.min(1) < H)[0]:  # coal and fcl take one pair per call
+            for j in order[b]:
+                if flat[b, j] >= d[b]:
+                    break
+                k, o = divmod(int(j), n_obj)
+                dist, w1, w2 = self._engine.raw_distance(
+                    self._pieces[k], piece_T[b, k], scene.handles[o], scene.T_world_object[o]
+                )
+                if dist < d[b]:
+                    d[b], local[b], normal[b] = dist, *self._witness(T[b], k, dist, w1, w2)
+        return d, local, normal
+
+    def _witness(self, T_b: np.ndarray, k: int, dist: float, w1: np.ndarray, w2: np.ndarray):
+        """(gripper witness in the grasp frame, unit normal gripper -> scene), whichever order."""
+        u1 = T_b[:3, :3].T @ (np.asarray(w1) - T_b[:3, 3])
+        u2 = T_b[:3, :3].T @ (np.asarray(w2) - T_b[:3, 3])
+        gap1, gap2 = (abs(_box_sd(u - self._centers[k], self._halves[k])) for u in (u1, u2))
+        (u_g, p_g, p_s) = (u1, w1, w2) if gap1 <= gap2 else (u2, w2, w1)
+        if abs(dist) < 1e-9:
+            return u_g, np.zeros(3)
+        return u_g, (np.asarray(p_s) - np.asarray(p_g)) / dist
+
+
+def _box_sd(u: np.ndarray, half: np.ndarray) -> float:
+    """Signed distance of a local point u (3,) to a centred box of half extents (3,)."""
+    q = np.abs(u) - half
+    return float(np.linalg.norm(np.maximum(q, 0.0)) + min(q.max(), 0.0))

@@ -188,7 +188,7 @@ def rigidity_error(T: torch.Tensor) -> torch.Tensor:
     R = T[..., :3, :3]
     eye = torch.eye(3, dtype=T.dtype, device=T.device)
     orth = (R.transpose(-1, -2) @ R - eye).abs().amax(dim=(-1, -2))
-    det = (torch.linalg.det(R) - 1).abs()
+    det = ((R[..., 0] * torch.linalg.cross(R[..., 1], R[..., 2], dim=-1)).sum(-1) - 1).abs()
     last = (T[..., 3, :] - torch.tensor([0.0, 0, 0, 1], dtype=T.dtype)).abs().amax(-1)
     err = torch.maximum(torch.maximum(orth, det), last)
     return torch.where(torch.isfinite(T).all(-1).all(-1), err, torch.full_like(err, float("inf")))

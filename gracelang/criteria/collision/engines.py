@@ -52,6 +52,7 @@ class CoalEngine(DistanceEngine):
         self._request = coal.DistanceRequest()
         self._request.enable_signed_distance = True
         self._result = coal.DistanceResult()
+        self._object_tf: dict[int, tuple[Any, Any]] = {}
 
     def box(self, half_extents: np.ndarray) -> Any:
         return self._coal.Box(*(2.0 * np.asarray(half_extents, dtype=float)))
@@ -70,8 +71,11 @@ class CoalEngine(DistanceEngine):
         c = self._coal
         self._result.clear()
         tf1 = c.Transform3s(T_piece[:3, :3], T_piece[:3, 3])
-        tf2 = c.Transform3s(T_obj[:3, :3], T_obj[:3, 3])
-        d = c.distance(piece, tf1, obj, tf2, self._request, self._result)
+        tf2 = self._object_tf.get(id(obj))
+        if tf2 is None or tf2[0] is not obj:  # scene objects do not move: one transform each
+            tf2 = (obj, c.Transform3s(T_obj[:3, :3], T_obj[:3, 3]))
+            self._object_tf[id(obj)] = tf2
+        d = c.distance(piece, tf1, obj, tf2[1], self._request, self._result)
         return d, self._result.getNearestPoint1(), self._result.getNearestPoint2()
 
 

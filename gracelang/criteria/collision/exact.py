@@ -83,17 +83,21 @@ class ExactCollision(Criterion):
         """Per grasp: d_min, the gripper witness in the grasp frame, the normal to the scene."""
         B, H = len(T), self.horizon
         d = np.full(B, H)
-        local = np.zeros((B, 3))
-        normal = np.zeros((B, 3))
-        if len(scene) == 0 or B == 0:
-            return d, local, normal
+        piece = np.zeros(B, dtype=np.int64)
+        witnesses = np.zeros((2, B, 3))
+        if len(scene) and B:
+            self._narrow_phase(T, scene, d, piece, witnesses)
+        return (d, *self._witness(T, d, piece, witnesses))
+
+    def _narrow_phase(self, T, scene, d, piece, witnesses) -> None:
+        """Exact distances pair by pair (coal and fcl take one pair per call), best first."""
         piece_T = np.tile(T[:, None], (1, len(self._centers), 1, 1))  # (B, K, 4, 4)
         piece_T[:, :, :3, 3] += np.einsum("bij,kj->bki", T[:, :3, :3], self._centers)
         bounds = lower_bounds(piece_T[:, :, :3, 3], np.linalg.norm(self._halves, axis=1), scene)
-        flat = bounds.reshape(B, -1)  # (B, K·O)
+        flat = bounds.reshape(len(T), -1)  # (B, K·O)
         order = np.argsort(flat, axis=1)
         n_obj = len(scene)
-        for b in np.nonzero(flat.min(1) < H)[0]:  # coal and fcl take one pair per call
+        for b in np.nonzero(flat.min(1) < d)[0]:
             for j in order[b]:
                 if flat[b, j] >= d[b]:
                     break
@@ -102,21 +106,21 @@ class ExactCollision(Criterion):
                     self._pieces[k], piece_T[b, k], scene.handles[o], scene.T_world_object[o]
                 )
                 if dist < d[b]:
-                    d[b], local[b], normal[b] = dist, *self._witness(T[b], k, dist, w1, w2)
-        return d, local, normal
+                    d[b], piece[b], witnesses[0, b], witnesses[1, b] = dist, k, w1, w2
 
-    def _witness(self, T_b: np.ndarray, k: int, dist: float, w1: np.ndarray, w2: np.ndarray):
-        """(gripper witness in the grasp frame, unit normal gripper -> scene), whichever order."""
-        u1 = T_b[:3, :3].T @ (np.asarray(w1) - T_b[:3, 3])
-        u2 = T_b[:3, :3].T @ (np.asarray(w2) - T_b[:3, 3])
-        gap1, gap2 = (abs(_box_sd(u - self._centers[k], self._halves[k])) for u in (u1, u2))
-        (u_g, p_g, p_s) = (u1, w1, w2) if gap1 <= gap2 else (u2, w2, w1)
-        if abs(dist) < 1e-9:
-            return u_g, np.zeros(3)
-        return u_g, (np.asarray(p_s) - np.asarray(p_g)) / dist
+    def _witness(self, T: np.ndarray, d: np.ndarray, piece: np.ndarray, witnesses: np.ndarray):
+        """(gripper witness in the grasp frame (B, 3), unit normal gripper -> scene (B, 3)).
 
-
-def _box_sd(u: np.ndarray, half: np.ndarray) -> float:
-    """Signed distance of a local point u (3,) to a centred box of half extents (3,)."""
-    q = np.abs(u) - half
-    return float(np.linalg.norm(np.maximum(q, 0.0)) + min(q.max(), 0.0))
+        The witness on the gripper is the one on its piece's surface (engines differ in order).
+        """
+        R, t = T[:, :3, :3], T[:, :3, 3]
+        u = np.einsum("bji,nbj->nbi", R, witnesses - t)  # (2, B, 3) grasp frame
+        q = np.abs(u - self._centers[piece]) - self._halves[piece]
+        sd = np.linalg.norm(np.maximum(q, 0.0), axis=-1) + np.minimum(q.max(-1), 0.0)  # (2, B)
+        first = np.abs(sd[0]) <= np.abs(sd[1])
+        u_g = np.where(first[:, None], u[0], u[1])
+        p_g = np.where(first[:, None], witnesses[0], witnesses[1])
+        p_s = np.where(first[:, None], witnesses[1], witnesses[0])
+        ok = np.abs(d) > 1e-9
+        normal = np.where(ok[:, None], (p_s - p_g) / np.where(ok, d, 1.0)[:, None], 0.0)
+        return u_g, normal

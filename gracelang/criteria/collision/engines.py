@@ -58,9 +58,11 @@ class CoalEngine(DistanceEngine):
         return self._coal.Box(*(2.0 * np.asarray(half_extents, dtype=float)))
 
     def mesh(self, vertices: np.ndarray, faces: np.ndarray) -> Any:
-        model = self._coal.BVHModelOBBRSS()
+        c = self._coal
+        model = c.BVHModelOBBRSS()
         model.beginModel(len(faces), len(vertices))
-        model.addSubModel(np.asarray(vertices, dtype=float), np.asarray(faces, dtype=np.int64))
+        model.addVertices(np.asarray(vertices, dtype=float))
+        model.addTriangles(np.asarray(faces, dtype=np.int64))
         model.endModel()
         return model
 

@@ -2,21 +2,189 @@
 
 from __future__ import annotations
 
-from gracelang.criteria.base import NotAvailableYet
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import torch
+
+from gracelang.criteria.base import Criterion
+from gracelang.criteria.intention.contact import region_signed_distances
+from gracelang.criteria.intention.table import TaskRow, TaskTable, task_table
 from gracelang.criteria.registry import register
+from gracelang.errors import BackendError
 from gracelang.lang.schema import Param
+
+if TYPE_CHECKING:
+    from gracelang.context import Context, ObjectCloud
+
+AUTO = "auto"
+
+
+@dataclass(frozen=True)
+class RegionDistances:
+    """Distances [m] from each grasp's contact region to the parts (negative: parts inside it)."""
+
+    preferred: torch.Tensor  # (B,) [m] soft minimum; `radius` when the object has no such part
+    avoided: torch.Tensor  # (B,) [m] likewise for the avoided parts
+    object: torch.Tensor  # (B,) [m] to the nearest point of the whole cloud
+
+
+@dataclass(frozen=True)
+class _Parts:
+    """The object's points as a tensor and which of them are preferred / avoided for the task."""
+
+    cloud: ObjectCloud  # identity check for the cache
+    points: torch.Tensor  # (N, 3) [m] world
+    preferred: torch.Tensor  # (P,) point indices
+    avoided: torch.Tensor  # (A,) point indices
 
 
 @register("intention.region")
-class RegionIntention(NotAvailableYet):
-    """Task regions: contacts on preferred parts, none within `radius` of the object → p = 0."""
+class RegionIntention(Criterion):
+    """Task regions: the contact region on preferred parts, off avoided ones, near the object.
 
-    issue = "issue #7 (intention)"
+    The contact region is the box between the Panda finger pads (grasp frame: |x| <= opening/2,
+    |y| <= finger width/2, z over the finger length); `s_k` is the signed distance from that box
+    to object point k (negative inside). Over the preferred points P and the avoided points A
+    take soft minima with temperature τ (`smoothing`),
+
+        d_P = -τ log Σ_{k∈P} exp(-s_k / τ),    d_A likewise,    d_obj = min_k s_k,
+
+        p = sigmoid(a) * sigmoid(b),   a = sharpness * (d_A - d_P),
+                                       b = gate_sharpness * (radius - d_obj).
+
+    Apart from the object, d_P and d_A are the distances to the nearest preferred and avoided
+    points; once points lie inside the region, a = sharpness·τ·log(W_P / W_A) compares how many
+    preferred and avoided points the fingers enclose (W the soft counts), so p rises smoothly
+    while the grasp slides from an avoided part onto a preferred one, straddling included. The
+    gate b sends p to ~0 once the region is more than `radius` from the cloud (the paper's
+    zero; the logit stays finite with a gradient back towards the object). A part absent from
+    the object counts as `radius` away. Which parts suit which task on which object kind is
+    data: see `tasks.toml` (the `table` parameter merges a user file over it). The logit of the
+    product is computed in log space, so steep sharpness values neither overflow nor lose their
+    gradient.
+    """
+
     params = (
-        Param("task", "string", "auto",
+        Param("task", "string", AUTO,
               'task name ("use", "handover", ...); "auto" takes the intent from the context'),
         Param("radius", "length", 0.03, "beyond this distance from the cloud p = 0", 0.0, 0.5,
               low_open=True),
         Param("sharpness", "number", 200.0, "slope of the logit per metre", 0.0, None,
               low_open=True),
+        Param("gate_sharpness", "number", 1000.0,
+              "slope per metre of the gate that zeroes p beyond `radius`", 0.0, None,
+              low_open=True),
+        Param("smoothing", "length", 0.002,
+              "temperature τ of the soft minimum over the part points", 0.0, 0.05,
+              low_open=True),
+        Param("table", "string", "",
+              "path of a TOML task table merged over the built-in one (empty: built-in only)"),
     )
+
+    def __init__(self, **values: Any) -> None:
+        super().__init__(**values)
+        self._table: TaskTable | None = None
+
+    @property
+    def table(self) -> TaskTable:
+        """The task table (built-in, merged with the user's `table` file), loaded once."""
+        if self._table is None:
+            self._table = task_table(self.settings["table"] or None)
+        return self._table
+
+    def task(self, context: Context) -> str:
+        """The task this criterion scores: its `task` parameter, or the context's for `auto`."""
+        task = self.settings["task"]
+        if task != AUTO:
+            return str(task)
+        if context.task is None:
+            raise BackendError(
+                self.name,
+                'no task was given: set it in the rule file, e.g. '
+                'intention.region(task = "handover"), or say it on the command line, e.g. '
+                '--say "hand over the scissors"',
+            )
+        return context.task
+
+    def row(self, context: Context) -> TaskRow:
+        """The table row (preferred and avoided parts) for the task and the object's kind."""
+        kind = context.object.kind if context.object is not None else None
+        return self.table.row(self.task(context), kind)
+
+    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        d = self.distances(T_world_grasp, context)
+        s = self.settings
+        a = s["sharpness"] * (d.avoided - d.preferred)  # (B,)
+        b = s["gate_sharpness"] * (s["radius"] - d.object)  # (B,)
+        return _logit_of_product(a, b)
+
+    def distances(self, T_world_grasp: torch.Tensor, context: Context) -> RegionDistances:
+        """The three region distances for grasps (B, 4, 4); `explain` reports these."""
+        parts = self._parts(context, T_world_grasp)
+        sdf = region_signed_distances(T_world_grasp, parts.points)  # (B, N) [m]
+        absent = torch.full_like(sdf[:, 0], float(self.settings["radius"]))
+        tau = float(self.settings["smoothing"])
+        return RegionDistances(
+            preferred=_soft_nearest(sdf, parts.preferred, tau, absent),
+            avoided=_soft_nearest(sdf, parts.avoided, tau, absent),
+            object=sdf.amin(dim=1),
+        )
+
+    def _parts(self, context: Context, like: torch.Tensor) -> _Parts:
+        cloud = _labelled_cloud(self.name, context)
+        key = (self.name, id(self), self.settings["table"], self.task(context))
+        cached = context.cache.get(key)
+        if cached is not None and cached.cloud is cloud and cached.points.device == like.device:
+            return cached
+        prefer_part, avoid_part = self.row(context).masks(cloud.part_names)  # (K,), (K,)
+        labels = cloud.part_labels  # (N,) int
+        parts = _Parts(
+            cloud=cloud,
+            points=torch.as_tensor(cloud.points, dtype=like.dtype, device=like.device),
+            preferred=torch.as_tensor(np.flatnonzero(prefer_part[labels]), device=like.device),
+            avoided=torch.as_tensor(np.flatnonzero(avoid_part[labels]), device=like.device),
+        )
+        context.cache[key] = parts
+        return parts
+
+
+def _labelled_cloud(name: str, context: Context) -> ObjectCloud:
+    cloud = context.object
+    if cloud is None:
+        raise BackendError(name, "needs the target object's point cloud (context.object)")
+    if cloud.part_labels is None or not cloud.part_names:
+        raise BackendError(
+            name,
+            "needs part labels on the object cloud: pass part_labels (one index per point) and "
+            "part_names, e.g. Context.from_arrays(points, part_labels=labels, "
+            'part_names=("handle", "blade"), object_kind="knife")',
+        )
+    return cloud
+
+
+def _soft_nearest(
+    sdf: torch.Tensor, index: torch.Tensor, tau: float, absent: torch.Tensor
+) -> torch.Tensor:
+    """Soft minimum (B,) [m] of the signed distances over the points `index` (`absent` if none).
+
+    -τ log Σ exp(-s/τ): the nearest distance when the points are apart, and more negative the
+    more of them the region encloses.
+    """
+    if index.numel() == 0:
+        return absent
+    return -tau * torch.logsumexp(-sdf.index_select(1, index) / tau, dim=1)
+
+
+def _logit_of_product(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
+    """logit(sigmoid(a) * sigmoid(b)), finite with finite gradients for any finite a, b.
+
+    log p = logσ(a) + logσ(b) and log(1 - p) = log(σ(-a) + σ(a) σ(-b)), both in log space.
+    """
+    log_p = torch.nn.functional.logsigmoid(a) + torch.nn.functional.logsigmoid(b)
+    log_not_p = torch.logaddexp(
+        torch.nn.functional.logsigmoid(-a),
+        torch.nn.functional.logsigmoid(a) + torch.nn.functional.logsigmoid(-b),
+    )
+    return log_p - log_not_p

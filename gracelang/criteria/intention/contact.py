@@ -13,7 +13,9 @@ REGION_HALF_EXTENTS = (MAX_OPENING / 2, FINGER_WIDTH / 2, FINGER_LENGTH / 2)  # 
 _EPS = 1e-9  # [m] keeps the gradient of the outside distance finite on the box surface
 
 
-def region_signed_distances(T_world_grasp: torch.Tensor, points_world: torch.Tensor) -> torch.Tensor:
+def region_signed_distances(
+    T_world_grasp: torch.Tensor, points_world: torch.Tensor
+) -> torch.Tensor:
     """Signed distance (B, N) [m] from each grasp's contact box to each point.
 
     Positive outside the box (Euclidean distance to it), negative inside (minus the distance to
@@ -26,8 +28,9 @@ def region_signed_distances(T_world_grasp: torch.Tensor, points_world: torch.Ten
     R_world_grasp = T_world_grasp[:, :3, :3]  # (B, 3, 3)
     t_world_grasp = T_world_grasp[:, :3, 3]  # (B, 3)
     # p_grasp = R^T (p_world - t): row vectors, (B, N, 3)
-    points_grasp = torch.einsum("bnj,bjk->bnk", points_world[None] - t_world_grasp[:, None],
-                                R_world_grasp)
+    points_grasp = torch.einsum(
+        "bnj,bjk->bnk", points_world[None] - t_world_grasp[:, None], R_world_grasp
+    )
     center = points_grasp.new_tensor(REGION_CENTER)
     half = points_grasp.new_tensor(REGION_HALF_EXTENTS)
     q = (points_grasp - center).abs() - half  # (B, N, 3) [m]

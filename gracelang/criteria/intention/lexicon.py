@@ -14,8 +14,24 @@ from importlib import resources
 
 GAP = "*"
 MAX_GAP = 4
-DETERMINERS = frozenset({"the", "a", "an", "my", "your", "our", "his", "her", "their", "this",
-                         "that", "these", "those", "some"})
+DETERMINERS = frozenset(
+    {
+        "the",
+        "a",
+        "an",
+        "my",
+        "your",
+        "our",
+        "his",
+        "her",
+        "their",
+        "this",
+        "that",
+        "these",
+        "those",
+        "some",
+    }
+)
 
 
 @dataclass(frozen=True)
@@ -76,8 +92,9 @@ class Lexicon:
         return None if used is None else CueMatch(cue, start, used)
 
 
-def _match(lex: Lexicon, elements: tuple[str, ...], tokens: list[str], i: int,
-           used: tuple[int, ...]) -> tuple[int, ...] | None:
+def _match(
+    lex: Lexicon, elements: tuple[str, ...], tokens: list[str], i: int, used: tuple[int, ...]
+) -> tuple[int, ...] | None:
     """Token indices used by `elements` matched from token i (gaps try shortest first)."""
     if not elements:
         return used
@@ -94,8 +111,7 @@ def _match(lex: Lexicon, elements: tuple[str, ...], tokens: list[str], i: int,
         starts = [i, i + 1] if i < len(tokens) and tokens[i] in DETERMINERS else [i]
         for j in starts:  # the class word itself first ("her"), then after a determiner
             end = _class_end(lex, head[1:-1], tokens, j)
-            found = None if end is None else _match(lex, rest, tokens, end,
-                                                    (*used, *range(j, end)))
+            found = None if end is None else _match(lex, rest, tokens, end, (*used, *range(j, end)))
             if found is not None:
                 return found
         return None
@@ -121,8 +137,11 @@ def _regular_forms(word: str) -> set[str]:
 
 
 def _cues(data: dict) -> tuple[Cue, ...]:
-    cues = [Cue(task, text, tuple(text.split()), float(weight))
-            for task, body in data["tasks"].items() for text, weight in body["cues"].items()]
+    cues = [
+        Cue(task, text, tuple(text.split()), float(weight))
+        for task, body in data["tasks"].items()
+        for text, weight in body["cues"].items()
+    ]
     cues += [Cue(None, text, tuple(text.split()), 0.0) for text in data["neutral"]["cues"]]
     return tuple(cues)
 

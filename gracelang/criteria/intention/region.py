@@ -67,20 +67,48 @@ class RegionIntention(Criterion):
     """
 
     params = (
-        Param("task", "string", AUTO,
-              'task name ("use", "handover", ...); "auto" takes the intent from the context'),
-        Param("radius", "length", 0.03, "beyond this distance from the cloud p = 0", 0.0, 0.5,
-              low_open=True),
-        Param("sharpness", "number", 200.0, "slope of the logit per metre", 0.0, None,
-              low_open=True),
-        Param("gate_sharpness", "number", 1000.0,
-              "slope per metre of the gate that zeroes p beyond `radius`", 0.0, None,
-              low_open=True),
-        Param("smoothing", "length", 0.002,
-              "temperature τ of the soft minimum over the part points", 0.0, 0.05,
-              low_open=True),
-        Param("table", "string", "",
-              "path of a TOML task table merged over the built-in one (empty: built-in only)"),
+        Param(
+            "task",
+            "string",
+            AUTO,
+            'task name ("use", "handover", ...); "auto" takes the intent from the context',
+        ),
+        Param(
+            "radius",
+            "length",
+            0.03,
+            "beyond this distance from the cloud p = 0",
+            0.0,
+            0.5,
+            low_open=True,
+        ),
+        Param(
+            "sharpness", "number", 200.0, "slope of the logit per metre", 0.0, None, low_open=True
+        ),
+        Param(
+            "gate_sharpness",
+            "number",
+            1000.0,
+            "slope per metre of the gate that zeroes p beyond `radius`",
+            0.0,
+            None,
+            low_open=True,
+        ),
+        Param(
+            "smoothing",
+            "length",
+            0.002,
+            "temperature τ of the soft minimum over the part points",
+            0.0,
+            0.05,
+            low_open=True,
+        ),
+        Param(
+            "table",
+            "string",
+            "",
+            "path of a TOML task table merged over the built-in one (empty: built-in only)",
+        ),
     )
 
     def __init__(self, **values: Any) -> None:
@@ -102,7 +130,7 @@ class RegionIntention(Criterion):
         if context.task is None:
             raise BackendError(
                 self.name,
-                'no task was given: set it in the rule file, e.g. '
+                "no task was given: set it in the rule file, e.g. "
                 'intention.region(task = "handover"), or say it on the command line, e.g. '
                 '--say "hand over the scissors"',
             )

@@ -12,8 +12,13 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import asdict, dataclass
+from functools import cache
+from typing import TYPE_CHECKING
 
 from gracelang.criteria.intention.lexicon import CueMatch, Lexicon, lexicon
+
+if TYPE_CHECKING:
+    from gracelang.criteria.intention.embedding import EmbeddingIntentReader
 
 MIN_CONFIDENCE = 0.5  # below this the reading is reported as unclear
 CONFLICT_MARGIN = 0.15  # two tasks whose best cues are closer than this: unclear
@@ -79,7 +84,7 @@ def tokenize(sentence: str, lex: Lexicon | None = None) -> list[str]:
 def find_cues(tokens: list[str], lex: Lexicon) -> list[CueMatch]:
     """At each word, the most specific (then longest) cue starting there; its words are taken."""
     taken: set[int] = set(_subordinate_words(tokens, lex))
-    for i, end, _ in _objects(tokens, lex):  # "frying pan" is an object, not "fry"
+    for i, end, _ in find_objects(tokens, lex):  # "frying pan" is an object, not "fry"
         taken.update(range(i, end))
     found: list[CueMatch] = []
     for start in range(len(tokens)):
@@ -94,8 +99,18 @@ def find_cues(tokens: list[str], lex: Lexicon) -> list[CueMatch]:
     return found
 
 
-def read_intent(sentence: str) -> Intent:
-    """Read the task, the object named and a confidence from a sentence (see module doc)."""
+def read_intent(sentence: str, method: str = "parser") -> Intent:
+    """Read the task, the object named and a confidence from a sentence (see module doc).
+
+    Args:
+        sentence: what the user said, e.g. "hand over the scissors".
+        method: "parser" (default, the lexicon patterns) or "embedding" (the optional learned
+            matcher; needs `pip install gracelang[intent-embed]`).
+    """
+    if method == "embedding":
+        return _embedding_reader().read(sentence)
+    if method != "parser":
+        raise ValueError(f"unknown intent method {method!r}; valid: parser, embedding")
     lex = lexicon()
     tokens = tokenize(sentence, lex)
     if not tokens:
@@ -117,14 +132,32 @@ def read_intent(sentence: str) -> Intent:
     confidence = top.weight * (1 - 0.5 * (rival.weight / top.weight if rival else 0.0))
     confidence *= 1.0 if obj is not None else NO_OBJECT_FACTOR
     if confidence < MIN_CONFIDENCE:
-        return _unclear(obj, evidence, f"too weak a cue for {top.task} ({confidence:.2f}"
-                        f" < {MIN_CONFIDENCE}){'; ' + top.note if top.note else ''}")
+        return _unclear(
+            obj,
+            evidence,
+            f"too weak a cue for {top.task} ({confidence:.2f}"
+            f" < {MIN_CONFIDENCE}){'; ' + top.note if top.note else ''}",
+        )
     confidence = round(confidence, 3)
     if top.task not in lex.supported:
-        return Intent(None, obj, confidence, evidence,
-                      f"asks to {top.task}, a task the grasp criteria do not support "
-                      f"(supported: {', '.join(lex.supported)})", "unsupported", top.task)
+        return Intent(
+            None,
+            obj,
+            confidence,
+            evidence,
+            f"asks to {top.task}, a task the grasp criteria do not support "
+            f"(supported: {', '.join(lex.supported)})",
+            "unsupported",
+            top.task,
+        )
     return Intent(top.task, obj, confidence, evidence, f"read as {top.task}")
+
+
+@cache
+def _embedding_reader() -> EmbeddingIntentReader:
+    from gracelang.criteria.intention.embedding import EmbeddingIntentReader
+
+    return EmbeddingIntentReader()
 
 
 def _unclear(obj: str | None, evidence: tuple[str, ...], reason: str) -> Intent:
@@ -150,8 +183,11 @@ def _score(match: CueMatch, tokens: list[str], lex: Lexicon) -> _Scored:
     if marker is None and match.start > 0 and tokens[match.start - 1] in ("to", "for"):
         marker = tokens[match.start - 1] if _task_cue_before(tokens, match.start, lex) else None
     if marker is not None and match.cue.task is not None:
-        return _Scored(match, match.cue.weight * SUBORDINATE_FACTOR,
-                       f"x{SUBORDINATE_FACTOR} after '{marker}': what the person will do")
+        return _Scored(
+            match,
+            match.cue.weight * SUBORDINATE_FACTOR,
+            f"x{SUBORDINATE_FACTOR} after '{marker}': what the person will do",
+        )
     return _Scored(match, match.cue.weight, "")
 
 
@@ -184,7 +220,7 @@ def _task_cue_before(tokens: list[str], i: int, lex: Lexicon) -> bool:
     return any(m.cue.task is not None and m.start < i for m in find_cues(tokens[:i], lex))
 
 
-def _objects(tokens: list[str], lex: Lexicon) -> list[tuple[int, int, str]]:
+def find_objects(tokens: list[str], lex: Lexicon) -> list[tuple[int, int, str]]:
     """(start, end, kind) of every object phrase, skipping modal uses ('can you ...')."""
     found: list[tuple[int, int, str]] = []
     i = 0
@@ -209,17 +245,20 @@ def _object(tokens: list[str], top: _Scored | None, lex: Lexicon) -> tuple[str, 
     """(kind, words) of the object the decisive cue is about: the tool after 'with'/'using'
     for use, else the first object from the cue to the end of its clause, else the first in
     the sentence."""
-    objects = _objects(tokens, lex)
+    objects = find_objects(tokens, lex)
     if not objects:
         return None
     chosen = objects[0]
     if top is not None:
         start = top.match.start
-        end = next((j for j in range(start, len(tokens)) if lex.is_break(tokens[j])),
-                   len(tokens))
+        end = next((j for j in range(start, len(tokens)) if lex.is_break(tokens[j])), len(tokens))
         in_clause = [o for o in objects if start <= o[0] < end]
-        tools = [o for o in in_clause if "with" in tokens[max(0, o[0] - 2) : o[0]]
-                 or "using" in tokens[max(0, o[0] - 2) : o[0]]]
+        tools = [
+            o
+            for o in in_clause
+            if "with" in tokens[max(0, o[0] - 2) : o[0]]
+            or "using" in tokens[max(0, o[0] - 2) : o[0]]
+        ]
         if top.task == "use" and tools:
             chosen = tools[0]
         elif in_clause:

@@ -90,8 +90,10 @@ def _row(where: str, data: object) -> TaskRow:
     unknown = sorted(set(data) - {"prefer", "avoid"})
     if unknown:
         raise BackendError(BACKEND, f"{where}: unknown keys {unknown}; valid: avoid, prefer")
-    row = TaskRow(_parts(f"{where}.prefer", data.get("prefer", [])),
-                  _parts(f"{where}.avoid", data.get("avoid", [])))
+    row = TaskRow(
+        _parts(f"{where}.prefer", data.get("prefer", [])),
+        _parts(f"{where}.avoid", data.get("avoid", [])),
+    )
     both = sorted(set(row.prefer) & set(row.avoid))
     if both:
         raise BackendError(BACKEND, f"{where}: {both} both preferred and avoided")
@@ -106,7 +108,9 @@ def parse_table(data: Mapping[str, object], source: str) -> TaskTable:
     for task, by_kind in data.items():
         if not isinstance(by_kind, dict):
             raise BackendError(BACKEND, f"{source}: [{task}] must hold [{task}.KIND] rows")
-        rows[task] = {kind: _row(f"{source}: [{task}.{kind}]", row) for kind, row in by_kind.items()}
+        rows[task] = {
+            kind: _row(f"{source}: [{task}.{kind}]", row) for kind, row in by_kind.items()
+        }
     return TaskTable(rows)
 
 

@@ -18,19 +18,22 @@ BOX_TO_STICK = THICKNESS / 2 + FINGER_LENGTH / 2
 def stick_cloud(n: int = 600, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """A stick along world y: handle (label 0) for y < 0, blade (label 1) for y > 0."""
     rng = np.random.default_rng(seed)
-    points = np.column_stack([
-        rng.uniform(-THICKNESS / 2, THICKNESS / 2, n),
-        rng.uniform(-HALF_LENGTH, HALF_LENGTH, n),
-        rng.uniform(-THICKNESS / 2, THICKNESS / 2, n),
-    ])  # (n, 3) [m]
+    points = np.column_stack(
+        [
+            rng.uniform(-THICKNESS / 2, THICKNESS / 2, n),
+            rng.uniform(-HALF_LENGTH, HALF_LENGTH, n),
+            rng.uniform(-THICKNESS / 2, THICKNESS / 2, n),
+        ]
+    )  # (n, 3) [m]
     labels = (points[:, 1] > 0).astype(np.int64)  # (n,)
     return points, labels
 
 
 def stick_context(kind: str = "knife", task: str | None = None, seed: int = 0) -> Context:
     points, labels = stick_cloud(seed=seed)
-    return Context.from_arrays(points, part_labels=labels, part_names=("handle", "blade"),
-                               object_kind=kind, task=task)
+    return Context.from_arrays(
+        points, part_labels=labels, part_names=("handle", "blade"), object_kind=kind, task=task
+    )
 
 
 def top_down_grasps(y: np.ndarray, height: float = 0.0, yaw: float = 0.0) -> torch.Tensor:
@@ -51,11 +54,14 @@ def top_down_grasps(y: np.ndarray, height: float = 0.0, yaw: float = 0.0) -> tor
 def hat(w: torch.Tensor) -> torch.Tensor:
     """Skew matrices (B, 3, 3) of vectors (B, 3)."""
     zero = torch.zeros_like(w[:, 0])
-    return torch.stack([
-        torch.stack([zero, -w[:, 2], w[:, 1]], -1),
-        torch.stack([w[:, 2], zero, -w[:, 0]], -1),
-        torch.stack([-w[:, 1], w[:, 0], zero], -1),
-    ], -2)
+    return torch.stack(
+        [
+            torch.stack([zero, -w[:, 2], w[:, 1]], -1),
+            torch.stack([w[:, 2], zero, -w[:, 0]], -1),
+            torch.stack([-w[:, 1], w[:, 0], zero], -1),
+        ],
+        -2,
+    )
 
 
 def se3_exp(delta: torch.Tensor) -> torch.Tensor:

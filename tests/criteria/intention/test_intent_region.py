@@ -25,8 +25,9 @@ def test_registered_as_real_criterion() -> None:
     }
 
 
-@pytest.mark.parametrize(("task", "good_y", "bad_y"), [("use", -0.05, 0.05),
-                                                        ("handover", 0.05, -0.05)])
+@pytest.mark.parametrize(
+    ("task", "good_y", "bad_y"), [("use", -0.05, 0.05), ("handover", 0.05, -0.05)]
+)
 def test_preferred_part_high_avoided_part_low(task: str, good_y: float, bad_y: float) -> None:
     crit = RegionIntention(task=task)
     p = prob(crit, top_down_grasps(np.array([good_y, bad_y])), stick_context("knife"))
@@ -120,7 +121,7 @@ def test_auto_task_from_context_and_clear_error_without_one() -> None:
 
 
 def test_unknown_task_lists_the_known_ones() -> None:
-    with pytest.raises(BackendError, match="unknown task 'place'.*handover, use"):
+    with pytest.raises(BackendError, match=r"unknown task 'place'.*handover, use"):
         RegionIntention(task="place").logits(top_down_grasps(np.zeros(1)), stick_context())
 
 
@@ -139,8 +140,12 @@ def test_unknown_kind_uses_the_task_default_row() -> None:
 def test_part_missing_on_object_counts_as_radius_away() -> None:
     """A one-part object (all 'body') for a task that prefers the body scores high on it."""
     points, _ = stick_context().object.points, None
-    ctx = Context.from_arrays(points, part_labels=np.zeros(len(points), dtype=int),
-                              part_names=("body",), object_kind="can")
+    ctx = Context.from_arrays(
+        points,
+        part_labels=np.zeros(len(points), dtype=int),
+        part_names=("body",),
+        object_kind="can",
+    )
     assert prob(RegionIntention(task="use"), top_down_grasps(np.array([0.0])), ctx)[0] > 0.99
 
 
@@ -151,7 +156,8 @@ def test_cache_follows_a_new_object() -> None:
     before = prob(crit, T, ctx)[0]
     flipped = ctx.object.part_labels[::-1].copy()
     points = ctx.object.points[::-1].copy()
-    ctx.object = Context.from_arrays(-points, part_labels=flipped,
-                                     part_names=("handle", "blade"), object_kind="knife").object
+    ctx.object = Context.from_arrays(
+        -points, part_labels=flipped, part_names=("handle", "blade"), object_kind="knife"
+    ).object
     assert before > 0.99
     assert prob(crit, T, ctx)[0] < 0.01  # mirrored stick: handle now at y > 0

@@ -13,8 +13,21 @@ from gracelang.criteria.intention import RegionIntention, TaskRow, task_table
 from gracelang.criteria.intention.table import PART_NAMES, builtin_table
 from gracelang.errors import BackendError
 
-KINDS = ("mug", "pan", "spatula", "scissors", "fork", "knife", "spoon", "wooden_spoon", "bowl",
-         "bottle", "can", "box", "screwdriver")
+KINDS = (
+    "mug",
+    "pan",
+    "spatula",
+    "scissors",
+    "fork",
+    "knife",
+    "spoon",
+    "wooden_spoon",
+    "bowl",
+    "bottle",
+    "can",
+    "box",
+    "screwdriver",
+)
 
 
 def test_builtin_table_covers_every_kind_for_use_and_handover() -> None:
@@ -51,8 +64,10 @@ def test_unknown_kind_falls_back_to_default_row() -> None:
 
 def test_user_file_adds_a_task_and_replaces_a_row(tmp_path: Path) -> None:
     path = tmp_path / "mine.toml"
-    path.write_text('[cut.knife]\nprefer = ["handle"]\navoid = ["blade"]\n'
-                    '[handover.knife]\nprefer = ["handle"]\navoid = ["blade"]\n')
+    path.write_text(
+        '[cut.knife]\nprefer = ["handle"]\navoid = ["blade"]\n'
+        '[handover.knife]\nprefer = ["handle"]\navoid = ["blade"]\n'
+    )
     table = task_table(path)
     assert table.row("cut", "knife").prefer == ("handle",)
     assert table.row("handover", "knife").prefer == ("handle",)  # replaced
@@ -63,16 +78,18 @@ def test_user_file_adds_a_task_and_replaces_a_row(tmp_path: Path) -> None:
     assert p[0] > 0.99 and p[1] < 0.01  # the user's row now prefers the handle
 
 
-@pytest.mark.parametrize(("text", "message"), [
-    ('[use.knife]\nprefer = "handle"\n', "must be a list"),
-    ('[use.knife]\nprefer = ["handle"]\navoid = ["handle"]\n', "both preferred and avoided"),
-    ('[use.knife]\nprefer = ["handle"]\nforbid = ["blade"]\n', "unknown keys"),
-    ('[use.knife]\navoid = ["blade"]\n', "prefer names no part"),
-    ('use = 3\n', "must hold"),
-    ('[use.knife\n', "not valid TOML"),
-])
-def test_bad_user_tables_are_reported_with_the_row(tmp_path: Path, text: str,
-                                                    message: str) -> None:
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ('[use.knife]\nprefer = "handle"\n', "must be a list"),
+        ('[use.knife]\nprefer = ["handle"]\navoid = ["handle"]\n', "both preferred and avoided"),
+        ('[use.knife]\nprefer = ["handle"]\nforbid = ["blade"]\n', "unknown keys"),
+        ('[use.knife]\navoid = ["blade"]\n', "prefer names no part"),
+        ("use = 3\n", "must hold"),
+        ("[use.knife\n", "not valid TOML"),
+    ],
+)
+def test_bad_user_tables_are_reported_with_the_row(tmp_path: Path, text: str, message: str) -> None:
     path = tmp_path / "bad.toml"
     path.write_text(text)
     with pytest.raises(BackendError, match=message):

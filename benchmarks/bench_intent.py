@@ -93,9 +93,65 @@ def bench_region(batch: int = 500, points: int = 2000, repeats: int = 7) -> None
     )
 
 
+def plot_region(path: str) -> None:
+    """p along a stick (handle y < 0, blade y > 0) for use and handover, and p against height."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rng = np.random.default_rng(0)
+    cloud = np.column_stack(
+        [
+            rng.uniform(-0.0075, 0.0075, 600),
+            rng.uniform(-0.1, 0.1, 600),
+            rng.uniform(-0.0075, 0.0075, 600),
+        ]
+    )
+    ctx = Context.from_arrays(
+        cloud,
+        part_labels=(cloud[:, 1] > 0).astype(int),
+        part_names=("handle", "blade"),
+        object_kind="knife",
+    )
+    z_box = 0.0584 + 0.0538 / 2  # contact box centre along the approach axis [m]
+
+    def grasps(y: np.ndarray, lift: np.ndarray) -> torch.Tensor:
+        T = np.tile(np.diag([1.0, -1.0, -1.0, 1.0]), (len(y), 1, 1))  # approach straight down
+        T[:, 1, 3], T[:, 2, 3] = y, z_box + lift
+        return torch.as_tensor(T)
+
+    ys = np.linspace(-0.12, 0.12, 241)
+    heights = np.linspace(0.0, 0.08, 161)
+    fig, (left, right) = plt.subplots(1, 2, figsize=(10, 3.6))
+    for task in ("use", "handover"):
+        crit = RegionIntention(task=task)
+        p = torch.sigmoid(crit.logits(grasps(ys, np.zeros_like(ys)), ctx)).numpy()
+        left.plot(ys * 100, p, label=task)
+    left.axvspan(-10, 0, color="tab:brown", alpha=0.15, label="handle")
+    left.axvspan(0, 10, color="tab:gray", alpha=0.15, label="blade")
+    left.set(xlabel="grasp position along the knife y [cm]", ylabel="p", title="slide along")
+    left.legend()
+    gap = heights - 0.0075 - 0.0538 / 2  # box bottom above the knife's top [m]
+    for radius in (0.03, 0.05):
+        crit = RegionIntention(task="use", radius=radius)
+        p = torch.sigmoid(crit.logits(grasps(np.full_like(heights, -0.05), heights), ctx))
+        right.plot(gap * 100, p.numpy(), label=f"radius {radius * 100:.0f} cm")
+    right.set(
+        xlabel="gap between contact region and cloud [cm]",
+        ylabel="p",
+        title="lift off the handle (use)",
+    )
+    right.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    print(f"  wrote {path}")
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--embedding", action="store_true", help="also the learned matcher")
+    parser.add_argument("--plot", metavar="PNG", help="also draw p along a synthetic knife")
     args = parser.parse_args(argv)
     print(
         f"machine: {platform.machine()} {platform.processor() or ''} {os.cpu_count()} cpus, "
@@ -111,6 +167,8 @@ def main(argv: list[str] | None = None) -> int:
         for phrasing_set in ("phrasings.toml", "phrasings_heldout.toml"):
             evaluate(phrasing_set, reader)
     bench_region()
+    if args.plot:
+        plot_region(args.plot)
     return 0
 
 

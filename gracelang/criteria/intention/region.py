@@ -19,6 +19,7 @@ if TYPE_CHECKING:
     from gracelang.context import Context, ObjectCloud
 
 AUTO = "auto"
+CHUNK_ELEMENTS = 2_000_000  # grasp-point pairs per chunk: ~50 MB of float64 (B, N, 3)
 
 
 @dataclass(frozen=True)
@@ -149,20 +150,31 @@ class RegionIntention(Criterion):
         return _logit_of_product(a, b)
 
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> RegionDistances:
-        """The three region distances for grasps (B, 4, 4); `explain` reports these."""
+        """The three region distances for grasps (B, 4, 4); `explain` reports these.
+
+        Grasps go through in chunks of about `CHUNK_ELEMENTS` grasp-point pairs, so memory
+        stays bounded for large batches on dense clouds.
+        """
         parts = self._parts(context, T_world_grasp)
-        sdf = region_signed_distances(T_world_grasp, parts.points)  # (B, N) [m]
+        chunk = max(1, CHUNK_ELEMENTS // max(1, len(parts.points)))
+        pieces = [self._chunk_distances(T, parts) for T in T_world_grasp.split(chunk)]
+        return RegionDistances(*(torch.cat(d) for d in zip(*pieces, strict=True)))
+
+    def _chunk_distances(
+        self, T_world_grasp: torch.Tensor, parts: _Parts
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        sdf = region_signed_distances(T_world_grasp, parts.points)  # (b, N) [m]
         absent = torch.full_like(sdf[:, 0], float(self.settings["radius"]))
         tau = float(self.settings["smoothing"])
-        return RegionDistances(
-            preferred=_soft_nearest(sdf, parts.preferred, tau, absent),
-            avoided=_soft_nearest(sdf, parts.avoided, tau, absent),
-            object=sdf.amin(dim=1),
+        return (
+            _soft_nearest(sdf, parts.preferred, tau, absent),
+            _soft_nearest(sdf, parts.avoided, tau, absent),
+            sdf.amin(dim=1),
         )
 
     def _parts(self, context: Context, like: torch.Tensor) -> _Parts:
         cloud = _labelled_cloud(self.name, context)
-        key = (self.name, id(self), self.settings["table"], self.task(context))
+        key = f"{self.name}:{id(self)}:{self.settings['table']}:{self.task(context)}"
         cached = context.cache.get(key)
         if cached is not None and cached.cloud is cloud and cached.points.device == like.device:
             return cached

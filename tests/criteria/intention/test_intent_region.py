@@ -161,3 +161,16 @@ def test_cache_follows_a_new_object() -> None:
     ).object
     assert before > 0.99
     assert prob(crit, T, ctx)[0] < 0.01  # mirrored stick: handle now at y > 0
+
+
+def test_chunked_batches_match(monkeypatch: pytest.MonkeyPatch) -> None:
+    crit = RegionIntention(task="use")
+    ctx = stick_context("knife")
+    T = top_down_grasps(np.linspace(-0.08, 0.08, 9), height=0.003).requires_grad_(True)
+    whole = crit.logits(T, ctx)
+    (grad_whole,) = torch.autograd.grad(whole.sum(), T)
+    monkeypatch.setattr("gracelang.criteria.intention.region.CHUNK_ELEMENTS", 1000)
+    chunked = crit.logits(T, ctx)  # 600 points: one grasp per chunk
+    (grad_chunked,) = torch.autograd.grad(chunked.sum(), T)
+    torch.testing.assert_close(whole, chunked)
+    torch.testing.assert_close(grad_whole, grad_chunked)

@@ -51,11 +51,13 @@ class Cue:
 
 @dataclass(frozen=True)
 class CueMatch:
-    """A cue found in a sentence: `used` are the token indices its words and classes took."""
+    """A cue found in a sentence: `used` are the token indices its words and classes took,
+    `literal` those its literal words took."""
 
     cue: Cue
     start: int
     used: tuple[int, ...]
+    literal: tuple[int, ...]
 
 
 @dataclass(frozen=True)
@@ -89,13 +91,19 @@ class Lexicon:
     def match(self, cue: Cue, tokens: list[str], start: int) -> CueMatch | None:
         """The match of `cue` starting at token `start`, or None."""
         used = _match(self, cue.elements, tokens, start, ())
-        return None if used is None else CueMatch(cue, start, used)
+        if used is None:
+            return None
+        return CueMatch(cue, start, tuple(i for i, _ in used), tuple(i for i, lit in used if lit))
 
 
 def _match(
-    lex: Lexicon, elements: tuple[str, ...], tokens: list[str], i: int, used: tuple[int, ...]
-) -> tuple[int, ...] | None:
-    """Token indices used by `elements` matched from token i (gaps try shortest first)."""
+    lex: Lexicon,
+    elements: tuple[str, ...],
+    tokens: list[str],
+    i: int,
+    used: tuple[tuple[int, bool], ...],
+) -> tuple[tuple[int, bool], ...] | None:
+    """(token index, is literal) used by `elements` matched from token i (shortest gaps first)."""
     if not elements:
         return used
     head, rest = elements[0], elements[1:]
@@ -111,12 +119,16 @@ def _match(
         starts = [i, i + 1] if i < len(tokens) and tokens[i] in DETERMINERS else [i]
         for j in starts:  # the class word itself first ("her"), then after a determiner
             end = _class_end(lex, head[1:-1], tokens, j)
-            found = None if end is None else _match(lex, rest, tokens, end, (*used, *range(j, end)))
+            found = (
+                None
+                if end is None
+                else _match(lex, rest, tokens, end, (*used, *((k, False) for k in range(j, end))))
+            )
             if found is not None:
                 return found
         return None
     if i < len(tokens) and lex.word_matches(head, tokens[i]):
-        return _match(lex, rest, tokens, i + 1, (*used, i))
+        return _match(lex, rest, tokens, i + 1, (*used, (i, True)))
     return None
 
 

@@ -84,14 +84,19 @@ def tokenize(sentence: str, lex: Lexicon | None = None) -> list[str]:
 def find_cues(tokens: list[str], lex: Lexicon) -> list[CueMatch]:
     """At each word, the most specific (then longest) cue starting there; its words are taken."""
     taken: set[int] = set(_subordinate_words(tokens, lex))
-    for i, end, _ in find_objects(tokens, lex):  # "frying pan" is an object, not "fry"
-        taken.update(range(i, end))
+    object_words: set[int] = set()  # "frying pan" is an object, not "fry"; "<object>" may take it
+    for i, end, _ in find_objects(tokens, lex):
+        object_words.update(range(i, end))
     found: list[CueMatch] = []
     for start in range(len(tokens)):
-        if start in taken:
+        if start in taken or start in object_words:
             continue
         matches = [m for c in lex.cues if (m := lex.match(c, tokens, start)) is not None]
-        matches = [m for m in matches if not taken.intersection(m.used)]
+        matches = [
+            m
+            for m in matches
+            if not taken.intersection(m.used) and not object_words.intersection(m.literal)
+        ]
         if matches:
             best = max(matches, key=lambda m: (m.cue.specificity, len(m.used), m.cue.weight))
             found.append(best)

@@ -91,7 +91,7 @@ def test_evidence_names_the_deciding_and_the_discounted_words() -> None:
     intent = read_intent("hand me the knife so I can cut the bread")
     assert intent.task == "handover"
     assert any(e.startswith("'hand me'") and "handover" in e for e in intent.evidence)
-    assert any(e.startswith("'cut'") and "'so'" in e for e in intent.evidence)
+    assert any(e.startswith("'cut'") and "after 'so i'" in e for e in intent.evidence)
     negated = read_intent("don't use the scissors, hand them over")
     assert any("negated by 'not'" in e for e in negated.evidence)
 
@@ -129,3 +129,19 @@ def test_default_reader_does_not_import_the_embedding_model() -> None:
         cwd=HERE.parents[2],
     )
     assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize(
+    ("sentence", "reading"),
+    [
+        ("bring me the mug", ("handover", None)),
+        ("bring the mug to the sink", (None, "move")),
+        ("bring the mug here", ("handover", None)),
+        ("take the pan to the stove", (None, "move")),
+        ("hand the scissors", ("handover", None)),
+        ("could you be so kind as to pass me the fork", ("handover", None)),
+    ],
+)
+def test_the_most_specific_pattern_decides(sentence: str, reading: tuple) -> None:
+    intent = read_intent(sentence)
+    assert (intent.task, intent.asks) == reading, intent

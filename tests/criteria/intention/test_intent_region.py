@@ -5,6 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from intent_testkit import BOX_TO_STICK, se3_exp, stick_context, top_down_grasps
 
 from gracelang.context import Context
@@ -174,3 +176,44 @@ def test_chunked_batches_match(monkeypatch: pytest.MonkeyPatch) -> None:
     (grad_chunked,) = torch.autograd.grad(chunked.sum(), T)
     torch.testing.assert_close(whole, chunked)
     torch.testing.assert_close(grad_whole, grad_chunked)
+
+
+def random_poses(rng: np.random.Generator, n: int, spread: float) -> torch.Tensor:
+    """Random rigid poses: rotations from normalised Gaussian quaternions, translations ±spread."""
+    q = rng.normal(size=(n, 4))
+    w, x, y, z = (q / np.linalg.norm(q, axis=1, keepdims=True)).T
+    R = np.stack(
+        [
+            [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+            [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+            [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+        ]
+    ).transpose(2, 0, 1)
+    T = np.tile(np.eye(4), (n, 1, 1))
+    T[:, :3, :3] = R
+    T[:, :3, 3] = rng.uniform(-spread, spread, (n, 3))
+    return torch.as_tensor(T)
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**31), spread=st.sampled_from([0.05, 0.2, 3.0]))
+def test_any_pose_gives_finite_logits_and_gradients(seed: int, spread: float) -> None:
+    T = random_poses(np.random.default_rng(seed), 16, spread).requires_grad_(True)
+    logit = RegionIntention(task="handover").logits(T, stick_context("knife"))
+    (grad,) = torch.autograd.grad(logit.sum(), T)
+    assert torch.isfinite(logit).all() and torch.isfinite(grad).all()
+
+
+@settings(max_examples=25, deadline=None)
+@given(seed=st.integers(0, 2**31))
+def test_use_and_handover_are_mirror_images_on_a_knife(seed: int) -> None:
+    """On a knife the two rows swap the parts, so a_use = -a_handover: with the gate open the
+    two probabilities sum to 1 (the gate multiplies both)."""
+    T = random_poses(np.random.default_rng(seed), 16, 0.05)
+    ctx = stick_context("knife")
+    use = RegionIntention(task="use")
+    d = use.distances(T, ctx)
+    p_use = torch.sigmoid(use.logits(T, ctx))
+    p_handover = torch.sigmoid(RegionIntention(task="handover").logits(T, ctx))
+    gate = torch.sigmoid(1000.0 * (0.03 - d.object))
+    torch.testing.assert_close(p_use + p_handover, gate, rtol=1e-6, atol=1e-9)

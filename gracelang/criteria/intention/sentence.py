@@ -126,35 +126,33 @@ def read_intent(sentence: str, method: str = "parser") -> Intent:
     if not tasks:
         found = _object(tokens, None, lex)
         return _unclear(found and found[0], evidence, _no_task_reason(scored))
-    top = tasks[0]
-    rival = next((s for s in tasks if s.task != top.task), None)
-    found = _object(tokens, top, lex)
-    obj = found[0] if found else None
+    found = _object(tokens, tasks[0], lex)
     if found is not None:
         evidence += (f"'{found[1]}' -> object {found[0]}",)
+    return _decide(tasks, found[0] if found else None, evidence, lex)
+
+
+def _decide(
+    tasks: list[_Scored], obj: str | None, evidence: tuple[str, ...], lex: Lexicon
+) -> Intent:
+    """The reading from the task cues, strongest first: a task, unsupported, or unclear."""
+    top = tasks[0]
+    rival = next((s for s in tasks if s.task != top.task), None)
     if rival is not None and top.weight - rival.weight < CONFLICT_MARGIN:
         return _unclear(obj, evidence, f"conflicting tasks: {top.task} and {rival.task}")
     confidence = top.weight * (1 - 0.5 * (rival.weight / top.weight if rival else 0.0))
     confidence *= 1.0 if obj is not None else NO_OBJECT_FACTOR
     if confidence < MIN_CONFIDENCE:
-        return _unclear(
-            obj,
-            evidence,
-            f"too weak a cue for {top.task} ({confidence:.2f}"
-            f" < {MIN_CONFIDENCE}){'; ' + top.note if top.note else ''}",
-        )
+        note = f"; {top.note}" if top.note else ""
+        reason = f"too weak a cue for {top.task} ({confidence:.2f} < {MIN_CONFIDENCE}){note}"
+        return _unclear(obj, evidence, reason)
     confidence = round(confidence, 3)
     if top.task not in lex.supported:
-        return Intent(
-            None,
-            obj,
-            confidence,
-            evidence,
+        reason = (
             f"asks to {top.task}, a task the grasp criteria do not support "
-            f"(supported: {', '.join(lex.supported)})",
-            "unsupported",
-            top.task,
+            f"(supported: {', '.join(lex.supported)})"
         )
+        return Intent(None, obj, confidence, evidence, reason, "unsupported", top.task)
     return Intent(top.task, obj, confidence, evidence, f"read as {top.task}")
 
 

@@ -14,7 +14,7 @@ from typing import TextIO
 from gracelang.errors import GraceError
 
 EXIT_OK, EXIT_DIAGNOSTICS, EXIT_USAGE, EXIT_RUNTIME = 0, 1, 2, 3
-SUBCOMMANDS = ("check", "explain", "backends", "run")
+SUBCOMMANDS = ("check", "explain", "backends", "intent", "run")
 
 DESCRIPTION = """\
 Compile ranked grasp criteria written in the .grace language and find grasps that satisfy them.
@@ -24,6 +24,7 @@ Compile ranked grasp criteria written in the .grace language and find grasps tha
   gracec explain FILE                 show the levels, the utility U and each criterion's
                                       parameters in SI units
   gracec backends [NAME]              list the criterion backends and their parameters
+  gracec intent "SENTENCE"            read the task a sentence asks for, as JSON
 """
 
 EPILOG = """\
@@ -32,6 +33,7 @@ examples:
   gracec explain rules/handover.grace
   gracec explain rules/handover.grace --emit ir
   gracec backends collision.boxes
+  gracec intent "hand over the scissors"
   gracec rules/handover.grace --scene shelf --samples 50 --seed 1
 
 exit codes: 0 ok, 1 problems in a .grace file, 2 bad command line, 3 runtime failure.
@@ -90,6 +92,22 @@ def build_parser() -> argparse.ArgumentParser:
         description="List the registered criterion backends.",
     )
     backends.add_argument("name", nargs="?", help="show one backend's parameters in full")
+
+    intent = commands.add_parser(
+        "intent",
+        help="read the task a sentence asks for",
+        description="Read the task (use, handover), the object and a confidence from a "
+        "sentence, with the words that decided it; an unclear or unsupported sentence gives "
+        "task null and the reason.",
+    )
+    intent.add_argument("sentence", metavar="SENTENCE")
+    intent.add_argument(
+        "--method",
+        choices=("parser", "embedding"),
+        default="parser",
+        help="the transparent lexicon parser (default) or the optional "
+        "sentence-embedding matcher (pip install 'gracelang[intent-embed]')",
+    )
 
     _add_run_parser(commands)
     return parser

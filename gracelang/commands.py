@@ -87,6 +87,14 @@ def cmd_backends(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return EXIT_OK
 
 
+def cmd_intent(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """Print the reading as JSON; an unclear sentence is an answer (task null), not an error."""
+    from gracelang.criteria.intention import read_intent
+
+    print(read_intent(args.sentence, method=args.method).to_json(), file=out)
+    return EXIT_OK
+
+
 def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Compile the rules, then perceive, optimize and execute (once the runner has landed)."""
     analysis = analyze_file(args.rules)

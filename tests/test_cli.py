@@ -93,3 +93,15 @@ def test_help_and_version(capsys: pytest.CaptureFixture[str]) -> None:
     text = capsys.readouterr().out
     assert "gracec check rules/*.grace" in text and "exit codes" in text
     assert run("--version")[1].startswith("gracec ")
+
+
+def test_intent_prints_json_with_evidence_and_refuses_to_guess() -> None:
+    import json
+
+    code, out, _ = run("intent", "hand over the scissors")
+    reading = json.loads(out)
+    assert code == 0 and reading["task"] == "handover" and reading["object"] == "scissors"
+    assert reading["evidence"]
+    code, out, _ = run("intent", "throw the ball")
+    reading = json.loads(out)
+    assert code == 0 and reading["task"] is None and reading["reason"]

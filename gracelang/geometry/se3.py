@@ -145,9 +145,7 @@ def rotation_angle(R: torch.Tensor) -> torch.Tensor:
     return so3_log(R).norm(dim=-1)
 
 
-def distance(
-    T_a: torch.Tensor, T_b: torch.Tensor, rotation_weight: float = 0.1
-) -> torch.Tensor:
+def distance(T_a: torch.Tensor, T_b: torch.Tensor, rotation_weight: float = 0.1) -> torch.Tensor:
     """The weighted SE(3) distance of the paper's ref. [32]: ‖t_a - t_b‖ + w · ∠(R_aᵀ R_b).
 
     `rotation_weight` w [m/rad] trades angle for length: with 0.1, 1 cm equals about 5.7°.

@@ -68,8 +68,14 @@ class ReachCriterion(Criterion):
             "sharpness", "number", 1000.0, "slope C_m = C_w of the logits", 0.0, None, low_open=True
         ),
         Param("solver", "string", "dls", "IK solver", choices=("dls", "ipopt")),
-        Param("rotation_weight", "number", 0.1, "metres of SE(3) distance per radian [m/rad]",
-              0.0, None),
+        Param(
+            "rotation_weight",
+            "number",
+            0.1,
+            "metres of SE(3) distance per radian [m/rad]",
+            0.0,
+            None,
+        ),
     )
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:

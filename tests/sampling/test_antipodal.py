@@ -1,0 +1,77 @@
+"""The antipodal sampler on synthetic clouds with known geometry."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from gracelang.context import ObjectCloud
+from gracelang.geometry import gripper, se3
+from gracelang.sampling import AntipodalSampler, SamplingError, estimate_normals
+
+
+def box_cloud(half: tuple[float, float, float], n: int = 3000, seed: int = 0) -> ObjectCloud:
+    """Points on the faces of a box centred at (0.5, 0, 0.3), with outward normals."""
+    rng = np.random.default_rng(seed)
+    half_arr = np.asarray(half)
+    axis = rng.integers(0, 3, n)
+    sign = rng.choice([-1.0, 1.0], n)
+    points = rng.uniform(-1, 1, (n, 3)) * half_arr
+    points[np.arange(n), axis] = sign * half_arr[axis]
+    normals = np.zeros((n, 3))
+    normals[np.arange(n), axis] = sign
+    return ObjectCloud(points + [0.5, 0.0, 0.3], normals)
+
+
+def test_grasps_straddle_the_box_across_its_thin_sides() -> None:
+    cloud = box_cloud((0.02, 0.02, 0.08))
+    T = AntipodalSampler().sample(cloud, 64, seed=1)
+    assert T.shape == (64, 4, 4) and T.dtype == torch.float64
+    assert (se3.rigidity_error(T) < 1e-9).all()
+    x = T[:, :3, 0]
+    # closing axis along world x or y (the 4 cm sides), never along z (16 cm: too wide)
+    assert (x[:, 2].abs() < 0.3).all()
+    tcp = T[:, :3, 3] + gripper.TCP_OFFSET * T[:, :3, 2]
+    centre = torch.tensor([0.5, 0.0, 0.3], dtype=torch.float64)
+    offset = tcp - centre
+    assert (offset[:, :2].abs() < 0.035).all()  # the TCP sits within the box's footprint
+    assert (offset[:, 2].abs() < 0.09).all()
+
+
+def test_same_seed_same_grasps_other_seed_other_grasps() -> None:
+    cloud = box_cloud((0.02, 0.03, 0.05))
+    sampler = AntipodalSampler()
+    a, b = sampler.sample(cloud, 20, seed=7), sampler.sample(cloud, 20, seed=7)
+    assert torch.equal(a, b)
+    assert not torch.equal(a, sampler.sample(cloud, 20, seed=8))
+
+
+def test_no_palm_inside_the_object() -> None:
+    cloud = box_cloud((0.015, 0.015, 0.06))
+    T = AntipodalSampler().sample(cloud, 40, seed=3)
+    points = torch.as_tensor(cloud.points)
+    local = se3.transform_points(se3.inverse(T)[:, None], points[None])  # (K, N, 3)
+    palm = gripper.hand_boxes(gripper.MAX_OPENING)[0]
+    depth = torch.as_tensor(palm.half_extents) - (local - torch.as_tensor(palm.center)).abs()
+    assert not (depth > 0.002).all(-1).any()  # sparse clouds: nothing 2 mm or more inside
+
+
+def test_object_too_wide_everywhere_raises() -> None:
+    with pytest.raises(SamplingError, match="no antipodal grasp"):
+        AntipodalSampler().sample(box_cloud((0.1, 0.1, 0.1)), 10, seed=0)
+
+
+def test_estimated_normals_point_outwards_on_a_sphere() -> None:
+    rng = np.random.default_rng(0)
+    directions = rng.normal(size=(2000, 3))
+    directions /= np.linalg.norm(directions, axis=1, keepdims=True)
+    normals = estimate_normals(0.05 * directions)
+    assert (np.sum(normals * directions, axis=1) > 0.95).mean() > 0.98
+
+
+def test_clouds_without_normals_still_sample() -> None:
+    cloud = box_cloud((0.02, 0.02, 0.05))
+    bare = ObjectCloud(cloud.points)
+    T = AntipodalSampler().sample(bare, 16, seed=0)
+    assert len(T) == 16

@@ -21,6 +21,7 @@ from gracelang.errors import (
     GraceSyntaxError,
     UnknownBackendError,
 )
+from gracelang.optim import OptimizationResult, optimize
 
 __version__ = "0.1.0"
 
@@ -39,11 +40,13 @@ __all__ = [
     "GraceSyntaxError",
     "Hierarchy",
     "ObjectCloud",
+    "OptimizationResult",
     "UnknownBackendError",
     "__version__",
     "analyze_file",
     "analyze_source",
     "compile_file",
     "compile_source",
+    "optimize",
     "register",
 ]

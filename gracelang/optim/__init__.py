@@ -1,1 +1,7 @@
-"""optim stage of gracelang (see DESIGN.md §2)."""
+"""optim stage: GRaCE-OPT and the baselines (filter, es, gradient) behind `optimize`."""
+
+from gracelang.optim.methods import METHODS
+from gracelang.optim.optimize import optimize, resolve_params
+from gracelang.optim.result import IterationStats, OptimizationResult
+
+__all__ = ["METHODS", "IterationStats", "OptimizationResult", "optimize", "resolve_params"]

@@ -21,7 +21,7 @@ def box_cloud(half: tuple[float, float, float], n: int = 3000, seed: int = 0) ->
     points[np.arange(n), axis] = sign * half_arr[axis]
     normals = np.zeros((n, 3))
     normals[np.arange(n), axis] = sign
-    return ObjectCloud(points + [0.5, 0.0, 0.3], normals)
+    return ObjectCloud(points + np.array([0.5, 0.0, 0.3]), normals)
 
 
 def test_grasps_straddle_the_box_across_its_thin_sides() -> None:

@@ -1,0 +1,111 @@
+"""GRaCE-OPT (paper Algorithm 1) and its ES-only ablation.
+
+For t = 1..T: each of the R kept grasps spawns Θ children g · Exp(δ), δ ~ N(0, diag(σ_t², σ_r²));
+each child climbs L for K gradient steps; parents and children are pooled and the R with the
+highest U are kept. With K = 0 this is the plain evolution strategy (`es`). `adaptive` applies
+the 1/5 success rule to Σ: widen when more than a fifth of the kept grasps are new children.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import torch
+
+from gracelang.compiler.evaluation import Evaluation
+from gracelang.geometry import se3
+from gracelang.optim.result import IterationStats
+from gracelang.optim.tangent import Evaluate, ascend
+
+ProgressFn = Callable[[int, int, float], None]  # (iteration, total, best U so far)
+
+
+@dataclass(frozen=True)
+class EvolutionSettings:
+    steps: int  # T
+    perturbations: int  # Θ
+    inner_steps: int  # K
+    sigma_translation: float  # [m]
+    sigma_rotation: float  # [rad]
+    step_translation: float = 0.0
+    step_rotation: float = 0.0
+    grad_clip: float = 0.0
+    adaptive: bool = False
+
+
+@dataclass(frozen=True)
+class Population:
+    grasps: torch.Tensor  # (R, 4, 4)
+    logits: torch.Tensor  # (R, C)
+    utility: torch.Tensor  # (R,)
+
+
+def evolve(
+    evaluate: Evaluate,
+    initial: torch.Tensor,
+    settings: EvolutionSettings,
+    generator: torch.Generator,
+    progress: ProgressFn | None = None,
+) -> tuple[Population, list[IterationStats], int]:
+    """Run T iterations from `initial` (R, 4, 4); returns the kept population, stats, count."""
+    with torch.no_grad():
+        first = evaluate(initial)
+    population = Population(initial, first.logits, first.utility)
+    sigma = torch.tensor(
+        [settings.sigma_translation] * 3 + [settings.sigma_rotation] * 3, dtype=torch.float64
+    )
+    history = [_stats(0, population, sigma)]
+    count = len(initial)
+    for t in range(1, settings.steps + 1):
+        children, evaluated = _children(evaluate, population, settings, sigma, generator)
+        count += evaluated
+        population, from_children = _select(population, children, len(initial))
+        if settings.adaptive:
+            sigma = sigma * (1.22 if from_children > 0.2 else 0.82)
+        history.append(_stats(t, population, sigma))
+        if progress is not None:
+            progress(t, settings.steps, history[-1].best_utility)
+    return population, history, count
+
+
+def _children(
+    evaluate: Evaluate,
+    parents: Population,
+    settings: EvolutionSettings,
+    sigma: torch.Tensor,
+    generator: torch.Generator,
+) -> tuple[Population, int]:
+    base = parents.grasps.repeat_interleave(settings.perturbations, dim=0)
+    noise = torch.randn(len(base), 6, dtype=torch.float64, generator=generator) * sigma
+    kids, count = ascend(
+        evaluate,
+        se3.perturb(base, noise),
+        settings.inner_steps,
+        settings.step_translation,
+        settings.step_rotation,
+        settings.grad_clip,
+    )
+    with torch.no_grad():
+        ev: Evaluation = evaluate(kids)
+    return Population(kids, ev.logits, ev.utility), count + len(kids)
+
+
+def _select(parents: Population, children: Population, keep: int) -> tuple[Population, float]:
+    """The `keep` best of parents and children by U (ties: earlier first); share from children."""
+    utility = torch.cat([parents.utility, children.utility])
+    order = torch.sort(utility, descending=True, stable=True).indices[:keep]
+    grasps = torch.cat([parents.grasps, children.grasps])[order]
+    logits = torch.cat([parents.logits, children.logits])[order]
+    from_children = float((order >= len(parents.utility)).double().mean())
+    return Population(grasps, logits, utility[order]), from_children
+
+
+def _stats(t: int, population: Population, sigma: torch.Tensor) -> IterationStats:
+    return IterationStats(
+        t,
+        float(population.utility.max()),
+        float(population.utility.mean()),
+        float(sigma[0]),
+        float(sigma[3]),
+    )

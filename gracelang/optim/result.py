@@ -1,0 +1,67 @@
+"""One result type for GRaCE-OPT and every baseline."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from gracelang.compiler.evaluation import Evaluation
+from gracelang.lang.values import ParamValue
+
+
+@dataclass(frozen=True)
+class IterationStats:
+    """The kept population after one outer iteration (0 = the initial samples)."""
+
+    iteration: int
+    best_utility: float
+    mean_utility: float
+    sigma_translation: float = 0.0
+    sigma_rotation: float = 0.0
+
+
+@dataclass(frozen=True)
+class OptimizationResult:
+    """Grasps sorted by utility, best first, with what the hierarchy says of each."""
+
+    method: str
+    params: Mapping[str, ParamValue]
+    grasps: torch.Tensor  # (R, 4, 4) float64, world frame
+    evaluation: Evaluation  # of `grasps`, same order
+    initial: Evaluation  # of the sampler's grasps, before optimizing
+    history: tuple[IterationStats, ...]
+    timings: dict[str, float] = field(default_factory=dict)  # [s] per stage
+    evaluations: int = 0  # grasps passed through the criteria, all calls summed
+
+    @property
+    def utility(self) -> np.ndarray:
+        return self.evaluation.utility.detach().numpy()
+
+    @property
+    def probabilities(self) -> dict[str, np.ndarray]:
+        return {k: v.detach().numpy() for k, v in self.evaluation.probabilities.items()}
+
+    @property
+    def level_satisfied(self) -> np.ndarray:
+        return self.evaluation.level_satisfied.numpy()
+
+    def __len__(self) -> int:
+        return len(self.grasps)
+
+    def save_npz(self, path: str | Path) -> Path:
+        """grasps (R,4,4), utility, expected_rank, level_satisfied, p_<criterion> per criterion."""
+        path = Path(path)
+        arrays = {
+            "grasps": self.grasps.detach().numpy(),
+            "utility": self.utility,
+            "expected_rank": -self.utility,
+            "level_satisfied": self.level_satisfied,
+            "criteria": np.array(self.evaluation.criteria),
+        }
+        arrays.update({f"p_{k}": v for k, v in self.probabilities.items()})
+        np.savez_compressed(path, **arrays)
+        return path

@@ -1,0 +1,114 @@
+"""GRaCE-OPT and the baselines on a fixed synthetic context with smooth test criteria."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+import torch
+
+import gracelang
+from gracelang.context import Context
+from gracelang.criteria.registry import Registry
+from gracelang.errors import GraceRuntimeError
+from gracelang.geometry import se3
+from gracelang.optim import optimize
+
+SOURCE = """
+criterion high = test.height(height = 30 cm, sharpness = 40)
+criterion down = test.upright(sharpness = 4)
+priority 1: high
+priority 2: down
+optimize grace(samples = 12, steps = 6, inner_steps = 2, perturbations = 6,
+               step_translation = 0.002, step_rotation = 0.05, sigma_translation = 2 cm,
+               sigma_rotation = 0.3 rad, seed = 3)
+"""
+
+
+def start_grasps(n: int = 12, seed: int = 0) -> torch.Tensor:
+    """Grasps below the height threshold, approach axes spread around the horizontal."""
+    gen = torch.Generator().manual_seed(seed)
+    xi = torch.randn(n, 6, generator=gen, dtype=torch.float64) * torch.tensor(
+        [0.05, 0.05, 0.02, 1.0, 1.0, 1.0], dtype=torch.float64
+    )
+    T = se3.exp(xi)
+    T[:, 2, 3] += 0.2
+    return T
+
+
+@pytest.fixture
+def hierarchy(test_registry: Registry) -> gracelang.Hierarchy:
+    return gracelang.compile_source(SOURCE, registry=test_registry)
+
+
+def test_grace_improves_utility_over_its_initial_samples(hierarchy: gracelang.Hierarchy) -> None:
+    result = optimize(hierarchy, Context(), initial=start_grasps())
+    assert result.method == "grace" and len(result) == 12
+    assert result.utility.max() > result.initial.utility.max()
+    assert result.utility.mean() > result.initial.utility.mean().item() + 0.5
+    assert list(result.utility) == sorted(result.utility, reverse=True)
+    bests = [s.best_utility for s in result.history]
+    assert bests == sorted(bests) and len(bests) == 7  # elitist: never worse; T + 1 entries
+
+
+def test_same_seed_same_grasps(hierarchy: gracelang.Hierarchy) -> None:
+    a = optimize(hierarchy, Context(), initial=start_grasps())
+    b = optimize(hierarchy, Context(), initial=start_grasps())
+    c = optimize(hierarchy, Context(), initial=start_grasps(), seed=4)
+    assert torch.equal(a.grasps, b.grasps)
+    assert not torch.equal(a.grasps, c.grasps)
+
+
+@pytest.mark.parametrize("method", ["grace", "filter", "es", "gradient"])
+def test_every_method_returns_the_same_result_type(
+    hierarchy: gracelang.Hierarchy, method: str
+) -> None:
+    result = optimize(hierarchy, Context(), method, initial=start_grasps())
+    assert isinstance(result, gracelang.OptimizationResult)
+    assert result.grasps.shape == (12, 4, 4)
+    assert (se3.rigidity_error(result.grasps) < 1e-9).all()
+    assert set(result.probabilities) == {"high", "down"}
+    assert result.level_satisfied.shape == (12,)
+    assert result.timings["optimization"] >= 0 and result.evaluations >= 12
+    if method != "filter":
+        assert result.utility.mean() >= result.initial.utility.mean().item()
+
+
+def test_gradient_steps_move_grasps_and_es_does_not_use_gradients(
+    hierarchy: gracelang.Hierarchy,
+) -> None:
+    grad = optimize(hierarchy, Context(), "gradient", initial=start_grasps(), steps=5)
+    assert grad.utility.mean() > grad.initial.utility.mean().item()
+    es = optimize(hierarchy, Context(), "es", initial=start_grasps())
+    assert es.params.get("inner_steps") is None
+
+
+def test_overrides_beat_the_file_and_unknown_names_are_refused(
+    hierarchy: gracelang.Hierarchy,
+) -> None:
+    result = optimize(hierarchy, Context(), initial=start_grasps(), steps=2)
+    assert result.params["steps"] == 2 and result.params["perturbations"] == 6
+    assert len(result.history) == 3
+    with pytest.raises(GraceRuntimeError, match="no parameter"):
+        optimize(hierarchy, Context(), initial=start_grasps(), temperature=3)
+
+
+def test_no_object_and_no_initial_grasps_is_a_clear_error(hierarchy: gracelang.Hierarchy) -> None:
+    with pytest.raises(GraceRuntimeError, match="no object cloud"):
+        optimize(hierarchy, Context())
+
+
+def test_adaptive_sigma_changes_with_success(hierarchy: gracelang.Hierarchy) -> None:
+    result = optimize(hierarchy, Context(), initial=start_grasps(), adaptive=True)
+    sigmas = {round(s.sigma_translation, 6) for s in result.history}
+    assert len(sigmas) > 1 and all(math.isfinite(s) for s in sigmas)
+
+
+def test_save_npz_round_trips(hierarchy: gracelang.Hierarchy, tmp_path) -> None:
+    import numpy as np
+
+    result = optimize(hierarchy, Context(), initial=start_grasps())
+    data = np.load(result.save_npz(tmp_path / "grasps.npz"))
+    assert data["grasps"].shape == (12, 4, 4)
+    assert np.allclose(data["utility"], result.utility)
+    assert set(data["criteria"]) == {"high", "down"} and "p_high" in data

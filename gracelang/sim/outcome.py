@@ -1,0 +1,26 @@
+"""The result of one simulated grasp trial, with the paper's Table IV failure categories."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+SUCCESS = "success"
+ROBOT_ERROR = "robot_error"  # no IK solution or no collision-free plan to the pre-grasp
+GRASP_FAILURE = "grasp_failure"  # collision on the way in, or the object was dropped
+NO_GRASP = "no_grasp"  # no grasp above the utility threshold (decided by the caller)
+SIM_ERROR = "sim_error"  # PyBullet itself failed during the trial (not a paper category)
+CATEGORIES = (SUCCESS, ROBOT_ERROR, GRASP_FAILURE, NO_GRASP, SIM_ERROR)
+
+
+@dataclass(frozen=True)
+class TrialOutcome:
+    """What happened to one grasp: `category` is one of CATEGORIES; `detail` says why."""
+
+    success: bool
+    category: str
+    detail: str
+    timings: dict[str, float] = field(default_factory=dict)  # [s] wall time per phase
+
+    @classmethod
+    def failed(cls, category: str, detail: str, timings: dict[str, float]) -> TrialOutcome:
+        return cls(False, category, detail, dict(timings))

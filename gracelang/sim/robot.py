@@ -1,0 +1,135 @@
+"""The Panda arm from pybullet_data: joints, forward and inverse kinematics, collision queries.
+
+The URDF's `panda_hand` link has its fingers along its y axis; our grasp frame closes along x, so
+T_world_panda_hand = T_world_grasp · T_GRASP_PANDA_HAND (Rz(-π/2), DESIGN.md §4).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as pb
+
+from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from gracelang.sim.assets import PANDA_URDF
+from gracelang.sim.bodies import pose_to_pq, pq_to_pose
+
+ARM_JOINTS = tuple(range(7))
+FINGER_JOINTS = (9, 10)
+HAND_LINK = 8
+FINGER_LINKS = (9, 10)
+FINGER_FRICTION = 1.5
+FINGER_OPEN = 0.04  # [m] per finger, fully open
+ARM_FORCE = 240.0  # [N m] position-control effort while holding a pose
+IK_POSITION_TOLERANCE = 0.003  # [m]
+IK_ANGLE_TOLERANCE = 0.03  # [rad]
+
+
+def rotation_angle(R: np.ndarray) -> float:
+    """Angle of a rotation matrix [rad]."""
+    return float(np.arccos(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)))
+
+
+class Panda:
+    """A fixed-base Panda in a PyBullet client, with its fingers open at home."""
+
+    def __init__(self, client: int, T_world_base: np.ndarray, home: tuple[float, ...]):
+        self.client, self.home = client, np.asarray(home, dtype=float)
+        position, quaternion = pose_to_pq(T_world_base)
+        self.body = pb.loadURDF(PANDA_URDF, position, quaternion, useFixedBase=True,
+                                flags=pb.URDF_ENABLE_CACHED_GRAPHICS_SHAPES,
+                                physicsClientId=client)
+        info = [pb.getJointInfo(self.body, j, physicsClientId=client) for j in ARM_JOINTS]
+        self.lower = np.array([i[8] for i in info])
+        self.upper = np.array([i[9] for i in info])
+        for link in FINGER_LINKS:
+            pb.changeDynamics(self.body, link, lateralFriction=FINGER_FRICTION,
+                              spinningFriction=0.05, physicsClientId=client)
+        self.reset_controls()
+
+    # -- joint state ----------------------------------------------------------------------
+    def set_arm(self, q: np.ndarray) -> None:
+        """Teleport the arm joints (no dynamics), e.g. along a collision-checked path."""
+        for j, value in zip(ARM_JOINTS, q, strict=True):
+            pb.resetJointState(self.body, j, float(value), physicsClientId=self.client)
+
+    def set_fingers(self, per_finger: float) -> None:
+        for j in FINGER_JOINTS:
+            pb.resetJointState(self.body, j, per_finger, physicsClientId=self.client)
+
+    def arm_q(self) -> np.ndarray:
+        states = pb.getJointStates(self.body, ARM_JOINTS, physicsClientId=self.client)
+        return np.array([s[0] for s in states])
+
+    def opening(self) -> float:
+        """[m] distance between the finger pads."""
+        states = pb.getJointStates(self.body, FINGER_JOINTS, physicsClientId=self.client)
+        return float(states[0][0] + states[1][0])
+
+    def reset_controls(self) -> None:
+        """Home configuration, fingers open, motors holding there."""
+        self.set_arm(self.home)
+        self.set_fingers(FINGER_OPEN)
+        self.hold_arm(self.home)
+        self.command_fingers(FINGER_OPEN, 40.0)
+
+    def hold_arm(self, q: np.ndarray) -> None:
+        pb.setJointMotorControlArray(self.body, ARM_JOINTS, pb.POSITION_CONTROL,
+                                     targetPositions=list(q), forces=[ARM_FORCE] * 7,
+                                     physicsClientId=self.client)
+
+    def command_fingers(self, per_finger: float, force: float) -> None:
+        pb.setJointMotorControlArray(self.body, FINGER_JOINTS, pb.POSITION_CONTROL,
+                                     targetPositions=[per_finger] * 2, forces=[force] * 2,
+                                     positionGains=[0.05] * 2, physicsClientId=self.client)
+
+    # -- kinematics -----------------------------------------------------------------------
+    def hand_pose(self) -> np.ndarray:
+        """(4, 4) current pose of the `panda_hand` link."""
+        state = pb.getLinkState(self.body, HAND_LINK, computeForwardKinematics=True,
+                                physicsClientId=self.client)
+        return pq_to_pose(state[4], state[5])
+
+    def grasp_pose(self) -> np.ndarray:
+        """(4, 4) current pose of the hand in our grasp frame convention."""
+        return self.hand_pose() @ np.linalg.inv(T_GRASP_PANDA_HAND)
+
+    def ik(self, T_world_hand: np.ndarray, seeds: list[np.ndarray]) -> np.ndarray | None:
+        """Joint angles putting `panda_hand` at the pose, trying each seed; None if none works."""
+        position, quaternion = pose_to_pq(T_world_hand)
+        saved = self.arm_q()
+        try:
+            for seed in seeds:
+                q = self._ik_from(np.clip(seed, self.lower, self.upper), position, quaternion,
+                                  T_world_hand)
+                if q is not None:
+                    return q
+            return None
+        finally:
+            self.set_arm(saved)
+
+    def _ik_from(self, seed, position, quaternion, T_target) -> np.ndarray | None:
+        self.set_arm(seed)
+        ranges = list(self.upper - self.lower) + [0.04, 0.04]
+        for _ in range(6):
+            solution = pb.calculateInverseKinematics(
+                self.body, HAND_LINK, position, quaternion,
+                lowerLimits=list(self.lower) + [0, 0], upperLimits=list(self.upper) + [0.04, 0.04],
+                jointRanges=ranges, restPoses=list(self.home) + [0.04, 0.04],
+                maxNumIterations=60, residualThreshold=1e-6, physicsClientId=self.client)
+            q = np.clip(np.array(solution[:7]), self.lower, self.upper)
+            self.set_arm(q)
+            T = self.hand_pose()
+            dp = np.linalg.norm(T[:3, 3] - T_target[:3, 3])
+            da = rotation_angle(T[:3, :3].T @ T_target[:3, :3])
+            if dp < IK_POSITION_TOLERANCE and da < IK_ANGLE_TOLERANCE:
+                return q
+        return None
+
+    # -- collisions -----------------------------------------------------------------------
+    def contacts(self, bodies: list[int], margin: float = 0.0) -> list[tuple[int, int, float]]:
+        """(body, robot link, distance) of every obstacle closer than `margin` at the current q."""
+        hits = []
+        for body in bodies:
+            for c in pb.getClosestPoints(self.body, body, margin, physicsClientId=self.client):
+                hits.append((body, c[3], c[8]))
+        return hits

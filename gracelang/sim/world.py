@@ -1,0 +1,157 @@
+"""A PyBullet world built from a Scene: one DIRECT client owned by one object.
+
+The world is settled once after building and its state saved, so every trial starts from exactly
+the same physics state (`reset`). Close it (or use it as a context manager) to free the client.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+
+from gracelang.errors import GraceRuntimeError
+from gracelang.scenes import Scene, load_scene
+from gracelang.scenes.fixtures import fixture_boxes
+from gracelang.scenes.objects import PartedObject, make_object
+from gracelang.sim import bodies
+from gracelang.sim.robot import Panda
+
+TIME_STEP = 1.0 / 240.0  # [s]
+SETTLE_STEPS = 240  # one second of simulated time
+
+
+class SimError(GraceRuntimeError):
+    """PyBullet failed or was used on a closed world."""
+
+
+@dataclass(frozen=True)
+class ObjectBody:
+    """A library object in the world: its body id, its spec name and its part-labelled model."""
+
+    name: str
+    body: int
+    model: PartedObject
+
+
+class World:
+    """The simulated scene: fixtures, objects and (optionally) the Panda, in one DIRECT client."""
+
+    def __init__(self, scene: Scene, seed: int = 0, with_robot: bool = True):
+        self.scene, self.seed = scene, seed
+        self.client = pb.connect(pb.DIRECT)
+        if self.client < 0:
+            raise SimError("could not start a PyBullet DIRECT client")
+        self._folder = Path(tempfile.mkdtemp(prefix="gracelang_world_"))
+        self.objects: dict[str, ObjectBody] = {}
+        self.fixture_bodies: list[int] = []
+        self.robot: Panda | None = None
+        try:
+            self._build(with_robot)
+        except pb.error as e:
+            self.close()
+            raise SimError(f"building scene '{scene.name}' failed: {e}") from e
+
+    def _build(self, with_robot: bool) -> None:
+        c = self.client
+        pb.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, numSolverIterations=60,
+                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        pb.setGravity(0, 0, -9.81, physicsClientId=c)
+        self.floor = bodies.add_floor(c, self.scene.floor_z)
+        for f in self.scene.fixtures:
+            if f.type == "bowl":
+                model = make_object("bowl", radius=f.size[0], height=f.size[1])
+                body = bodies.add_object(c, model, f.T_world_fixture, self._folder, f.name,
+                                         fixed=True, color=f.color)
+            else:
+                body = bodies.add_boxes(c, fixture_boxes(f, self.scene.floor_z), f.color)
+            self.fixture_bodies.append(body)
+        for spec in self.scene.objects:
+            model = make_object(spec.kind, **spec.params)
+            body = bodies.add_object(c, model, spec.T_world_object, self._folder, spec.name,
+                                     fixed=spec.fixed)
+            self.objects[spec.name] = ObjectBody(spec.name, body, model)
+        if with_robot:
+            self.robot = Panda(c, self.scene.robot.T_world_base, self.scene.robot.home)
+        self.settle()
+        self._state = pb.saveState(physicsClientId=c)
+
+    # -- state ----------------------------------------------------------------------------
+    def settle(self, steps: int = SETTLE_STEPS) -> None:
+        """Let objects come to rest under gravity (the robot holds its home configuration)."""
+        for _ in range(steps):
+            pb.stepSimulation(physicsClientId=self.client)
+
+    def reset(self) -> None:
+        """Restore the settled state exactly (positions, velocities, contacts, robot joints)."""
+        self._check_open()
+        pb.restoreState(self._state, physicsClientId=self.client)
+        if self.robot is not None:
+            self.robot.reset_controls()
+
+    @property
+    def is_open(self) -> bool:
+        return self.client >= 0 and pb.isConnected(physicsClientId=self.client)
+
+    def _check_open(self) -> None:
+        if not self.is_open:
+            raise SimError(f"the world of scene '{self.scene.name}' is closed")
+
+    # -- queries --------------------------------------------------------------------------
+    def object_pose(self, name: str) -> np.ndarray:
+        """(4, 4) current pose of object `name` in the world frame."""
+        ob = self.objects[name]
+        return bodies.object_pose(self.client, ob.body, ob.model)
+
+    def object_poses(self) -> dict[str, np.ndarray]:
+        """Current poses of every object."""
+        return {name: self.object_pose(name) for name in self.objects}
+
+    def body_names(self) -> dict[int, str]:
+        """Body id to a readable name (objects, fixtures, floor, robot)."""
+        names = {ob.body: ob.name for ob in self.objects.values()}
+        names.update({b: f.name for b, f in zip(self.fixture_bodies, self.scene.fixtures,
+                                                 strict=True)})
+        names[self.floor] = "floor"
+        if self.robot is not None:
+            names[self.robot.body] = "robot"
+        return names
+
+    def obstacle_bodies(self, exclude: tuple[int, ...] = ()) -> list[int]:
+        """Every body but the robot (and `exclude`): what the robot must not hit."""
+        all_ids = [self.floor, *self.fixture_bodies, *(o.body for o in self.objects.values())]
+        return [b for b in all_ids if b not in exclude]
+
+    # -- lifetime -------------------------------------------------------------------------
+    def close(self) -> None:
+        """Disconnect the client and delete the generated assets (idempotent)."""
+        if self.client >= 0:
+            try:
+                if pb.isConnected(physicsClientId=self.client):
+                    pb.disconnect(physicsClientId=self.client)
+            finally:
+                self.client = -1
+                shutil.rmtree(self._folder, ignore_errors=True)
+
+    def __enter__(self) -> World:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:  # a forgotten world must not leak a client
+        try:
+            self.close()
+        except Exception:
+            pass
+
+
+def build_world(scene: Scene | str | Path, seed: int = 0, with_robot: bool = True) -> World:
+    """Build and settle a world from a Scene, a built-in scene name or a scene file path."""
+    if not isinstance(scene, Scene):
+        scene = load_scene(scene)
+    return World(scene, seed, with_robot)

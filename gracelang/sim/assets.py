@@ -43,7 +43,7 @@ def write_object_assets(obj: PartedObject, folder: Path, stem: str) -> tuple[str
 _HAND_URDF = """<?xml version="1.0"?>
 <robot name="panda_hand_floating">
   <link name="panda_hand">
-    <inertial><origin xyz="0 0 0.04"/><mass value="0.73"/>
+    <inertial><origin xyz="0 0 0"/><mass value="0.73"/>
       <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>
     <visual><geometry><mesh filename="{m}/visual/hand.obj"/></geometry></visual>
     <collision><geometry><mesh filename="{m}/collision/hand.obj"/></geometry></collision>

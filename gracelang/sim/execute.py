@@ -27,6 +27,8 @@ CLOSE_STEPS, LIFT_STEPS, HOLD_STEPS = 60, 180, 60  # at 240 Hz
 TARGET_PENETRATION = 0.003  # [m] the open hand may graze the target this deep on approach
 OBSTACLE_PENETRATION = 0.001  # [m]
 HELD_DISTANCE = 0.005  # [m] object within this of both fingers counts as held
+LIFT_WAYPOINTS = 5
+FLIP = np.diag([-1.0, -1.0, 1.0, 1.0])  # Rz(π): the same grasp with the fingers swapped
 
 
 def translate(T: np.ndarray, offset) -> np.ndarray:
@@ -65,21 +67,46 @@ class _Trial:
         return self._collision(allow_target=0.0) is None
 
     def kinematics(self, T_world_grasp: np.ndarray) -> str | None:
-        home = self.robot.home
+        """IK along pre-grasp → grasp → lift; the hand is symmetric, so G·Rz(π) is tried too."""
+        failure = "no IK solution for the pre-grasp"
+        for T_grasp in (T_world_grasp, T_world_grasp @ FLIP):
+            failure = self._chain(T_grasp)
+            if failure is None:
+                self.T_world_grasp = T_grasp
+                return None
+        return failure
+
+    def _chain(self, T_world_grasp: np.ndarray) -> str | None:
+        robot = self.robot
+        seeds = [robot.home] + [self.rng.uniform(robot.lower, robot.upper) for _ in range(4)]
         T_pre = translate(T_world_grasp, (0, 0, -PREGRASP)) @ T_GRASP_PANDA_HAND
-        seeds = [home] + [self.rng.uniform(self.robot.lower, self.robot.upper) for _ in range(3)]
-        self.q_pre = self.robot.ik(T_pre, seeds)
+        self.q_pre = robot.ik(T_pre, seeds)
         if self.q_pre is None:
             return "no IK solution for the pre-grasp"
-        self.approach = []
-        for s in np.linspace(0, 1, APPROACH_STEPS + 1)[1:]:
-            T = translate(T_world_grasp, (0, 0, -PREGRASP * (1 - s))) @ T_GRASP_PANDA_HAND
-            seed = self.approach[-1] if self.approach else self.q_pre
-            q = self.robot.ik(T, [seed])
-            if q is None:
-                return "no IK solution along the approach"
-            self.approach.append(q)
+        self.approach = self._line(self.q_pre, [
+            translate(T_world_grasp, (0, 0, -PREGRASP * (1 - s))) @ T_GRASP_PANDA_HAND
+            for s in np.linspace(0, 1, APPROACH_STEPS + 1)[1:]])
+        if self.approach is None:
+            return "no IK solution along the approach"
+        lifts = []
+        for s in np.linspace(0, 1, LIFT_WAYPOINTS + 1)[1:]:
+            T = T_world_grasp.copy()
+            T[2, 3] += LIFT * s
+            lifts.append(T @ T_GRASP_PANDA_HAND)
+        self.lift = self._line(self.approach[-1], lifts)
+        if self.lift is None:
+            return "no IK solution for the lift"
         return None
+
+    def _line(self, q_start: np.ndarray, poses: list[np.ndarray]) -> list[np.ndarray] | None:
+        """IK for a sequence of nearby hand poses, each seeded by the previous solution."""
+        out: list[np.ndarray] = []
+        for T in poses:
+            q = self.robot.ik(T, [out[-1] if out else q_start])
+            if q is None:
+                return None
+            out.append(q)
+        return out
 
     def transit(self) -> tuple[str, str] | None:
         self.robot.set_arm(self.q_pre)
@@ -103,20 +130,18 @@ class _Trial:
             previous = q
         return None
 
-    def close_and_lift(self, T_world_grasp: np.ndarray) -> str | None:
+    def close_and_lift(self) -> str | None:
         q_grasp = self.approach[-1]
-        T_lift = T_world_grasp.copy()
-        T_lift[2, 3] += LIFT
-        q_lift = self.robot.ik(T_lift @ T_GRASP_PANDA_HAND, [q_grasp])  # leaves the arm at q_grasp
-        if q_lift is None:
-            return "no IK solution for the lift"
         self.robot.hold_arm(q_grasp)
         self.robot.command_fingers(0.0, CLOSE_FORCE)
         self._step(CLOSE_STEPS)
         z0 = self.world.object_pose(self.target_name)[2, 3]
-        for k in range(1, LIFT_STEPS + 1):
-            self.robot.hold_arm(q_grasp + (q_lift - q_grasp) * (k / LIFT_STEPS))
-            pb.stepSimulation(physicsClientId=self.client)
+        waypoints = [q_grasp, *self.lift]
+        per_leg = LIFT_STEPS // LIFT_WAYPOINTS
+        for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
+            for k in range(1, per_leg + 1):
+                self.robot.hold_arm(a + (b - a) * (k / per_leg))
+                pb.stepSimulation(physicsClientId=self.client)
         self._step(HOLD_STEPS)
         return self._held(z0)
 
@@ -169,10 +194,9 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
     failure = trial.timed("approach", trial.approach_line)
     if failure:
         return TrialOutcome.failed(GRASP_FAILURE, failure, trial.timings)
-    failure = trial.timed("close_lift", trial.close_and_lift, T_world_grasp)
+    failure = trial.timed("close_lift", trial.close_and_lift)
     if failure:
-        category = ROBOT_ERROR if failure.startswith("no IK") else GRASP_FAILURE
-        return TrialOutcome.failed(category, failure, trial.timings)
+        return TrialOutcome.failed(GRASP_FAILURE, failure, trial.timings)
     return TrialOutcome(True, SUCCESS, "lifted and held", dict(trial.timings))
 
 

@@ -9,6 +9,8 @@ from __future__ import annotations
 import numpy as np
 import pybullet as pb
 
+from scipy.spatial.transform import Rotation
+
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
 from gracelang.sim.assets import PANDA_URDF
 from gracelang.sim.bodies import pose_to_pq, pq_to_pose
@@ -20,8 +22,8 @@ FINGER_LINKS = (9, 10)
 FINGER_FRICTION = 1.5
 FINGER_OPEN = 0.04  # [m] per finger, fully open
 ARM_FORCE = 240.0  # [N m] position-control effort while holding a pose
-IK_POSITION_TOLERANCE = 0.003  # [m]
-IK_ANGLE_TOLERANCE = 0.03  # [rad]
+IK_POSITION_TOLERANCE = 0.002  # [m]
+IK_ANGLE_TOLERANCE = 0.02  # [rad]
 
 
 def rotation_angle(R: np.ndarray) -> float:
@@ -44,6 +46,9 @@ class Panda:
         for link in FINGER_LINKS:
             pb.changeDynamics(self.body, link, lateralFriction=FINGER_FRICTION,
                               spinningFriction=0.05, physicsClientId=client)
+        # calculateJacobian takes points relative to the link's centre of mass, not its frame.
+        inertial = pb.getLinkState(self.body, HAND_LINK, physicsClientId=client)[2]
+        self._frame_in_com = [-x for x in inertial]
         self.reset_controls()
 
     # -- joint state ----------------------------------------------------------------------
@@ -108,28 +113,45 @@ class Panda:
             self.set_arm(saved)
 
     def _ik_from(self, seed, position, quaternion, T_target) -> np.ndarray | None:
+        """PyBullet's IK for a first guess, then damped least squares with joint limits."""
         self.set_arm(seed)
-        ranges = list(self.upper - self.lower) + [0.04, 0.04]
-        for _ in range(6):
-            solution = pb.calculateInverseKinematics(
-                self.body, HAND_LINK, position, quaternion,
-                lowerLimits=list(self.lower) + [0, 0], upperLimits=list(self.upper) + [0.04, 0.04],
-                jointRanges=ranges, restPoses=list(self.home) + [0.04, 0.04],
-                maxNumIterations=60, residualThreshold=1e-6, physicsClientId=self.client)
-            q = np.clip(np.array(solution[:7]), self.lower, self.upper)
+        solution = pb.calculateInverseKinematics(
+            self.body, HAND_LINK, position, quaternion,
+            lowerLimits=list(self.lower) + [0, 0], upperLimits=list(self.upper) + [0.04, 0.04],
+            jointRanges=list(self.upper - self.lower) + [0.04, 0.04],
+            restPoses=list(seed) + [0.04, 0.04], maxNumIterations=50, residualThreshold=1e-5,
+            physicsClientId=self.client)
+        q = np.clip(np.array(solution[:7]), self.lower, self.upper)
+        return self._dls(q, T_target)
+
+    def _dls(self, q: np.ndarray, T_target: np.ndarray, iterations: int = 60,
+             damping: float = 0.05) -> np.ndarray | None:
+        zeros = [0.0] * 9
+        for _ in range(iterations):
             self.set_arm(q)
             T = self.hand_pose()
-            dp = np.linalg.norm(T[:3, 3] - T_target[:3, 3])
-            da = rotation_angle(T[:3, :3].T @ T_target[:3, :3])
-            if dp < IK_POSITION_TOLERANCE and da < IK_ANGLE_TOLERANCE:
+            dp = T_target[:3, 3] - T[:3, 3]
+            dr = Rotation.from_matrix(T_target[:3, :3] @ T[:3, :3].T).as_rotvec()
+            if np.linalg.norm(dp) < IK_POSITION_TOLERANCE and np.linalg.norm(dr) < IK_ANGLE_TOLERANCE:
                 return q
+            q_all = [*q, FINGER_OPEN, FINGER_OPEN]
+            linear, angular = pb.calculateJacobian(self.body, HAND_LINK, self._frame_in_com,
+                                                   q_all, zeros, zeros, physicsClientId=self.client)
+            J = np.vstack([np.asarray(linear)[:, :7], np.asarray(angular)[:, :7]])  # (6, 7)
+            error = np.concatenate([dp, dr])
+            step = J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(6), error)
+            q = np.clip(q + np.clip(step, -0.3, 0.3), self.lower, self.upper)
         return None
 
     # -- collisions -----------------------------------------------------------------------
     def contacts(self, bodies: list[int], margin: float = 0.0) -> list[tuple[int, int, float]]:
-        """(body, robot link, distance) of every obstacle closer than `margin` at the current q."""
+        """(body, robot link, distance) of every obstacle closer than `margin` at the current q.
+
+        The fixed base link (-1) is left out: it stands on the floor and never moves.
+        """
         hits = []
         for body in bodies:
             for c in pb.getClosestPoints(self.body, body, margin, physicsClientId=self.client):
-                hits.append((body, c[3], c[8]))
+                if c[3] >= 0:
+                    hits.append((body, c[3], c[8]))
         return hits

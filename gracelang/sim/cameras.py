@@ -1,0 +1,87 @@
+"""Virtual depth cameras with segmentation, and back-projection of their pixels to the world.
+
+PyBullet's TinyRenderer (CPU) gives a non-linear depth buffer and a body-id mask; inverting
+projection · view turns every pixel into a world point. Depth noise is Gaussian along the ray.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pybullet as pb
+
+from gracelang.scenes.model import CameraSpec, Scene
+
+
+@dataclass(frozen=True)
+class CameraImage:
+    """One capture: world points of the hit pixels, their body ids, and the RGB image."""
+
+    camera: CameraSpec
+    points_world: np.ndarray  # (P, 3) [m]
+    body_ids: np.ndarray  # (P,) int
+    rgb: np.ndarray  # (H, W, 3) uint8
+    view: np.ndarray  # (4, 4) OpenGL view matrix (world → eye)
+    projection: np.ndarray  # (4, 4) OpenGL projection matrix
+
+
+def matrices(camera: CameraSpec) -> tuple[list[float], list[float]]:
+    """PyBullet's column-major view and projection lists for a camera."""
+    view = pb.computeViewMatrix(camera.position, camera.look_at, camera.up)
+    projection = pb.computeProjectionMatrixFOV(camera.fov_deg, camera.width / camera.height,
+                                               camera.near, camera.far)
+    return view, projection
+
+
+def capture(client: int, camera: CameraSpec, rng: np.random.Generator | None = None) -> CameraImage:
+    """Render one camera and back-project the pixels that hit something."""
+    view_list, proj_list = matrices(camera)
+    w, h, rgb, depth, seg = pb.getCameraImage(
+        camera.width, camera.height, view_list, proj_list, renderer=pb.ER_TINY_RENDERER,
+        physicsClientId=client)
+    rgb = np.reshape(np.asarray(rgb, dtype=np.uint8), (h, w, 4))[:, :, :3]
+    view = np.asarray(view_list).reshape(4, 4).T
+    projection = np.asarray(proj_list).reshape(4, 4).T
+    depth = np.reshape(np.asarray(depth), (h, w))
+    seg = np.reshape(np.asarray(seg), (h, w))
+    hit = (seg >= 0) & (depth < 1.0)
+    v, u = np.nonzero(hit)
+    ndc = np.stack([(2 * u + 1) / w - 1, 1 - (2 * v + 1) / h, 2 * depth[hit] - 1,
+                    np.ones(len(u))], axis=1)  # (P, 4)
+    world = ndc @ np.linalg.inv(projection @ view).T
+    points = world[:, :3] / world[:, 3:4]
+    if camera.noise > 0 and rng is not None:
+        origin = np.asarray(camera.position)
+        rays = points - origin
+        rays /= np.linalg.norm(rays, axis=1, keepdims=True)
+        points = points + rays * rng.normal(0.0, camera.noise, size=(len(points), 1))
+    return CameraImage(camera, points, seg[hit].astype(np.int64), rgb, view, projection)
+
+
+def look_from(target: np.ndarray, toward: np.ndarray, azimuth: float, elevation: float,
+              distance: float, **kwargs) -> CameraSpec:
+    """A camera on a sphere round `target`, azimuth measured from the horizontal `toward`."""
+    heading = np.arctan2(toward[1], toward[0]) + azimuth
+    offset = distance * np.array([np.cos(elevation) * np.cos(heading),
+                                  np.cos(elevation) * np.sin(heading), np.sin(elevation)])
+    position = tuple(float(x) for x in target + offset)
+    return CameraSpec(position, tuple(float(x) for x in target), **kwargs)
+
+
+def default_cameras(scene: Scene, target_position: np.ndarray, count: int = 4,
+                    noise: float = 0.0, distance: float = 0.7) -> tuple[CameraSpec, ...]:
+    """`count` cameras spread on the robot's side of the target, looking at it.
+
+    The robot side is the open side of shelves and boxes in every built-in scene, so looking from
+    there sees what the robot can reach. Elevations alternate so clutter is seen from two heights.
+    """
+    toward = scene.robot.T_world_base[:3, 3] - target_position
+    toward[2] = 0.0
+    if np.linalg.norm(toward) < 1e-6:
+        toward = np.array([-1.0, 0.0, 0.0])
+    azimuths = np.linspace(-1.0, 1.0, count) if count > 1 else np.zeros(1)
+    return tuple(
+        look_from(target_position, toward, float(a), 0.45 + 0.3 * (k % 2), distance, noise=noise)
+        for k, a in enumerate(azimuths)
+    )

@@ -1,0 +1,140 @@
+"""Floating-hand trials for fast stability labels (as ACRONYM's labeller does).
+
+The Panda hand alone, held by a constraint, is put at the pre-grasp, moved straight in, closed
+on the object floating in zero gravity, then gravity comes on and the hand shakes; the grasp is
+stable if the object is still between the fingers afterwards.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+
+from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from gracelang.scenes.objects import PartedObject, make_object
+from gracelang.sim import bodies
+from gracelang.sim.assets import write_hand_urdf
+from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE, PREGRASP, translate
+from gracelang.sim.outcome import GRASP_FAILURE, SIM_ERROR, SUCCESS, TrialOutcome
+from gracelang.sim.robot import FINGER_FRICTION, FINGER_OPEN
+from gracelang.sim.world import TIME_STEP
+
+FINGERS = (0, 1)  # joint and link indices in the hand-only URDF
+CLOSE_STEPS, SHAKE_STEPS = 50, 96  # at 240 Hz
+SHAKE_AMPLITUDE = 0.02  # [m] along the approach axis and world z
+SHAKE_ANGLE = 0.35  # [rad] about the closing axis
+SHAKE_FREQUENCY = 2.5  # [Hz]
+PENETRATION = 0.002  # [m] allowed while moving in
+
+
+class FloatingHand:
+    """One object and the Panda hand in their own DIRECT client, reset exactly per trial."""
+
+    def __init__(self, obj: PartedObject | str, **params: float):
+        self.model = make_object(obj, **params) if isinstance(obj, str) else obj
+        self.client = pb.connect(pb.DIRECT)
+        self._folder = Path(tempfile.mkdtemp(prefix="gracelang_hand_"))
+        c = self.client
+        pb.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, numSolverIterations=60,
+                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        self.object = bodies.add_object(c, self.model, np.eye(4), self._folder, "object")
+        pb.changeDynamics(self.object, -1, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING,
+                          physicsClientId=c)
+        self.hand = pb.loadURDF(write_hand_urdf(self._folder), [0, 0, 1], physicsClientId=c)
+        for link in FINGERS:
+            pb.changeDynamics(self.hand, link, lateralFriction=FINGER_FRICTION,
+                              spinningFriction=0.05, physicsClientId=c)
+        self.constraint = pb.createConstraint(self.hand, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0],
+                                              [0, 0, 0], [0, 0, 1], physicsClientId=c)
+        self._state = pb.saveState(physicsClientId=c)
+
+    def _place(self, T_object_hand: np.ndarray, teleport: bool) -> None:
+        # PyBullet places a base by its inertial frame; the hand URDF keeps it at the link origin.
+        position, quaternion = bodies.pose_to_pq(T_object_hand)
+        if teleport:
+            pb.resetBasePositionAndOrientation(self.hand, position, quaternion,
+                                               physicsClientId=self.client)
+        pb.changeConstraint(self.constraint, position, quaternion, maxForce=400,
+                            physicsClientId=self.client)
+
+    def _penetrating(self) -> bool:
+        points = pb.getClosestPoints(self.hand, self.object, 0.0, physicsClientId=self.client)
+        return any(p[8] < -PENETRATION for p in points)
+
+    def trial(self, T_object_grasp: np.ndarray) -> TrialOutcome:
+        """Label one grasp (4, 4), given in the object frame (bottom centre, as the library)."""
+        start = time.perf_counter()
+        try:
+            outcome = self._run(np.asarray(T_object_grasp, dtype=float))
+        except pb.error as e:
+            outcome = TrialOutcome.failed(SIM_ERROR, f"PyBullet failed: {e}", {})
+        outcome.timings["total"] = time.perf_counter() - start
+        return outcome
+
+    def _run(self, T_object_grasp: np.ndarray) -> TrialOutcome:
+        c = self.client
+        pb.restoreState(self._state, physicsClientId=c)
+        pb.setGravity(0, 0, 0, physicsClientId=c)
+        for j in FINGERS:
+            pb.resetJointState(self.hand, j, FINGER_OPEN, physicsClientId=c)
+        for s in np.linspace(0.0, 1.0, 6):  # straight in from the pre-grasp, checked kinematically
+            T = translate(T_object_grasp, (0, 0, -PREGRASP * (1 - s))) @ T_GRASP_PANDA_HAND
+            self._place(T, teleport=True)
+            if self._penetrating():
+                return TrialOutcome.failed(GRASP_FAILURE, "collision on the approach", {})
+        T_hand = T_object_grasp @ T_GRASP_PANDA_HAND
+        pb.setJointMotorControlArray(self.hand, FINGERS, pb.POSITION_CONTROL,
+                                     targetPositions=[0.0, 0.0], forces=[CLOSE_FORCE] * 2,
+                                     positionGains=[0.05] * 2, physicsClientId=c)
+        for _ in range(CLOSE_STEPS):
+            pb.stepSimulation(physicsClientId=c)
+        pb.setGravity(0, 0, -9.81, physicsClientId=c)
+        for k in range(SHAKE_STEPS):
+            self._place(self._shaken(T_hand, k * TIME_STEP), teleport=False)
+            pb.stepSimulation(physicsClientId=c)
+        return self._verdict()
+
+    def _shaken(self, T_hand: np.ndarray, t: float) -> np.ndarray:
+        phase = np.sin(2 * np.pi * SHAKE_FREQUENCY * t)
+        T = translate(T_hand, (0, 0, SHAKE_AMPLITUDE * phase))
+        T[2, 3] += SHAKE_AMPLITUDE * np.cos(2 * np.pi * SHAKE_FREQUENCY * t)
+        angle = SHAKE_ANGLE * phase
+        R = np.eye(4)  # rotate about the closing axis (hand y = grasp x)
+        R[:3, :3] = [[np.cos(angle), 0, np.sin(angle)], [0, 1, 0], [-np.sin(angle), 0, np.cos(angle)]]
+        return T @ R
+
+    def _verdict(self) -> TrialOutcome:
+        for link in FINGERS:
+            if not pb.getClosestPoints(self.hand, self.object, HELD_DISTANCE, link,
+                                       physicsClientId=self.client):
+                return TrialOutcome.failed(GRASP_FAILURE, "dropped during the shake", {})
+        return TrialOutcome(True, SUCCESS, "held through the shake", {})
+
+    def trials(self, T_object_grasps: np.ndarray) -> list[TrialOutcome]:
+        """Label a batch (B, 4, 4) of grasps, each from the same reset state."""
+        return [self.trial(T) for T in np.asarray(T_object_grasps, dtype=float).reshape(-1, 4, 4)]
+
+    def close(self) -> None:
+        if self.client >= 0:
+            if pb.isConnected(physicsClientId=self.client):
+                pb.disconnect(physicsClientId=self.client)
+            self.client = -1
+            shutil.rmtree(self._folder, ignore_errors=True)
+
+    def __enter__(self) -> FloatingHand:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def floating_hand_trial(obj: PartedObject | str, T_object_grasp: np.ndarray,
+                        **params: float) -> TrialOutcome:
+    """One floating-hand stability label for an object kind (or model) and a grasp on it."""
+    with FloatingHand(obj, **params) as lab:
+        return lab.trial(T_object_grasp)

@@ -1,0 +1,143 @@
+"""Perception: fuse several depth cameras into labelled clouds and a criteria `Context`.
+
+The target cloud is every pixel the segmentation assigns to the target body; its part labels come
+from the object's own convex pieces (nearest piece), so they are exact up to depth noise. The
+environment cloud is every other body but the robot, cropped to a box around the target.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from gracelang.context import Context, Mesh, ObjectCloud, SceneGeometry
+from gracelang.scenes.fixtures import scene_boxes
+from gracelang.scenes.model import CameraSpec
+from gracelang.sim.cameras import capture, default_cameras
+from gracelang.sim.world import World
+
+OBJECT_VOXEL = 0.002  # [m]
+ENVIRONMENT_VOXEL = 0.005  # [m]
+CROP_MARGIN = 0.25  # [m] around the target's cloud
+NORMAL_NEIGHBOURS = 12
+
+
+def voxel_keep(points: np.ndarray, voxel: float) -> np.ndarray:
+    """Indices of one point per occupied voxel (the first seen), in increasing order."""
+    if len(points) == 0 or voxel <= 0:
+        return np.arange(len(points))
+    keys = np.floor(points / voxel).astype(np.int64)
+    _, first = np.unique(keys, axis=0, return_index=True)
+    return np.sort(first)
+
+
+def estimate_normals(points: np.ndarray, viewpoints: np.ndarray,
+                     k: int = NORMAL_NEIGHBOURS) -> np.ndarray:
+    """(N, 3) unit normals by PCA over k neighbours, flipped to face the camera that saw them."""
+    n = len(points)
+    if n < 3:
+        return np.tile([0.0, 0.0, 1.0], (n, 1))
+    _, idx = cKDTree(points).query(points, k=min(k, n))
+    neighbours = points[idx]  # (N, k, 3)
+    centred = neighbours - neighbours.mean(axis=1, keepdims=True)
+    cov = np.einsum("nki,nkj->nij", centred, centred)
+    _, vectors = np.linalg.eigh(cov)  # ascending eigenvalues
+    normals = vectors[:, :, 0]
+    flip = np.einsum("ni,ni->n", normals, viewpoints - points) < 0
+    normals[flip] *= -1
+    return normals
+
+
+@dataclass(frozen=True)
+class Perception:
+    """Fused clouds of all cameras; `context(target)` turns them into what criteria see."""
+
+    world: World
+    points_world: np.ndarray  # (P, 3) [m]
+    body_ids: np.ndarray  # (P,)
+    viewpoints: np.ndarray  # (P, 3) [m] position of the camera that saw each point
+    cameras: tuple[CameraSpec, ...]
+
+    def object_cloud(self, name: str, voxel: float = OBJECT_VOXEL) -> ObjectCloud:
+        """The target's points with PCA normals, part labels, part names and kind."""
+        ob = self.world.objects[name]
+        mask = self.body_ids == ob.body
+        points, views = self.points_world[mask], self.viewpoints[mask]
+        if len(points) == 0:
+            from gracelang.sim.world import SimError
+
+            raise SimError(f"no camera sees object '{name}'; add or move cameras")
+        keep = voxel_keep(points, voxel)
+        points, views = points[keep], views[keep]
+        T_object_world = np.linalg.inv(self.world.object_pose(name))
+        points_object = points @ T_object_world[:3, :3].T + T_object_world[:3, 3]
+        return ObjectCloud(points, estimate_normals(points, views),
+                           ob.model.label_points(points_object), ob.model.part_names,
+                           ob.model.kind)
+
+    def environment_points(self, name: str, margin: float = CROP_MARGIN,
+                           voxel: float = ENVIRONMENT_VOXEL) -> np.ndarray:
+        """(M, 3) points of everything but the target and the robot, near the target."""
+        target = self.world.objects[name].body
+        robot = self.world.robot.body if self.world.robot is not None else -2
+        own = self.points_world[self.body_ids == target]
+        centre = own.mean(axis=0) if len(own) else self.world.object_pose(name)[:3, 3]
+        lo = (own.min(axis=0) if len(own) else centre) - margin
+        hi = (own.max(axis=0) if len(own) else centre) + margin
+        mask = (self.body_ids != target) & (self.body_ids != robot)
+        mask &= np.all((self.points_world >= lo) & (self.points_world <= hi), axis=1)
+        points = self.points_world[mask]
+        return points[voxel_keep(points, voxel)]
+
+    def scene_geometry(self, name: str) -> SceneGeometry:
+        """Exact geometry of the fixtures (boxes) and of every other object (meshes)."""
+        meshes = []
+        for other, ob in self.world.objects.items():
+            if other == name:
+                continue
+            T = self.world.object_pose(other)
+            vertices = ob.model.mesh.vertices @ T[:3, :3].T + T[:3, 3]
+            meshes.append(Mesh(vertices, np.asarray(ob.model.mesh.faces)))
+        return SceneGeometry(scene_boxes(self.world.scene), tuple(meshes))
+
+    def context(self, target: str | None = None, task: str | None = None,
+                margin: float = CROP_MARGIN) -> Context:
+        """The criteria Context for one target object (default: the scene's first target)."""
+        name = target or self.world.scene.target
+        return Context(
+            object=self.object_cloud(name),
+            environment_points=self.environment_points(name, margin),
+            T_world_base=self.world.scene.robot.T_world_base,
+            scene=self.scene_geometry(name),
+            task=task,
+        )
+
+
+def perceive(world: World, cameras: tuple[CameraSpec, ...] | None = None, noise: float = 0.0,
+             seed: int = 0, target: str | None = None) -> Perception:
+    """Render every camera of the world's current state and fuse the points.
+
+    Cameras: the given ones, else the scene file's, else four defaults round `target` (default:
+    the scene's first target). `noise` [m] applies only to cameras that do not set their own.
+    """
+    scene = world.scene
+    if cameras is None:
+        cameras = scene.cameras or default_cameras(
+            scene, world.object_pose(target or scene.target)[:3, 3], noise=noise)
+    rng = np.random.default_rng(seed)
+    images = [capture(world.client, _with_noise(c, noise), rng) for c in cameras]
+    points = np.concatenate([im.points_world for im in images])
+    bodies = np.concatenate([im.body_ids for im in images])
+    views = np.concatenate([np.tile(im.camera.position, (len(im.points_world), 1))
+                            for im in images])
+    return Perception(world, points, bodies, views, tuple(cameras))
+
+
+def _with_noise(camera: CameraSpec, noise: float) -> CameraSpec:
+    if camera.noise > 0 or noise <= 0:
+        return camera
+    from dataclasses import replace
+
+    return replace(camera, noise=noise)

@@ -66,8 +66,11 @@ def _read(name_or_path: str) -> tuple[str, str]:
         return path.read_text(), str(path)
     names = builtin_scenes()
     if name_or_path not in names:
-        raise SceneError(name_or_path, None,
-                         f"a built-in scene name ({', '.join(names)}) or a path to a .toml file")
+        raise SceneError(
+            name_or_path,
+            None,
+            f"a built-in scene name ({', '.join(names)}) or a path to a .toml file",
+        )
     ref = resources.files("gracelang.scenes").joinpath("data", name_or_path + ".toml")
     return ref.read_text(), f"builtin:{name_or_path}"
 
@@ -108,16 +111,18 @@ class _Reader:
             raise self.fail(name, "a positive number", value)
         return float(value)
 
-    def vector(self, name: str, n: int | None, default: Any = None,
-               positive: bool = False) -> tuple[float, ...]:
+    def vector(
+        self, name: str, n: int | None, default: Any = None, positive: bool = False
+    ) -> tuple[float, ...]:
         value = self.table.get(name, default)
         count = f"{n} numbers" if n else "numbers"
         ok = isinstance(value, list) and all(
             isinstance(v, int | float) and not isinstance(v, bool) for v in value
         )
         if not ok or (n is not None and len(value) != n) or not value:
-            raise self.fail(name, f"a list of {count}" + (" (required)" if value is None else ""),
-                            value)
+            raise self.fail(
+                name, f"a list of {count}" + (" (required)" if value is None else ""), value
+            )
         if positive and min(value) <= 0:
             raise self.fail(name, f"a list of {count}, all positive", value)
         return tuple(float(v) for v in value)
@@ -148,12 +153,12 @@ def parse_scene(data: dict[str, Any], source: str) -> Scene:
     names = [o.name for o in objects]
     for i, name in enumerate(names):
         if name in names[:i]:
-            raise SceneError(source, f"object[{i}].name", "a name not used by another object",
-                             name)
+            raise SceneError(source, f"object[{i}].name", "a name not used by another object", name)
     targets = head.table.get("targets")
     if not isinstance(targets, list) or not targets or not all(t in names for t in targets):
-        raise head.fail("targets", f"a non-empty list of object names ({', '.join(names)})",
-                        targets)
+        raise head.fail(
+            "targets", f"a non-empty list of object names ({', '.join(names)})", targets
+        )
     return Scene(
         name=head.string("name", Path(source.removeprefix("builtin:")).stem),
         source=source,
@@ -186,8 +191,15 @@ def _fixture(r: _Reader) -> FixtureSpec:
     if boards and kind != "shelf":
         raise r.fail("boards", "no 'boards' (only a shelf has boards)", list(boards))
     color = r.vector("color", 3) if r.has("color") else (0.72, 0.6, 0.45)
-    return FixtureSpec(r.string("name", kind), kind, T, size,
-                       r.number("thickness", 0.02, positive=True), boards, color)
+    return FixtureSpec(
+        r.string("name", kind),
+        kind,
+        T,
+        size,
+        r.number("thickness", 0.02, positive=True),
+        boards,
+        color,
+    )
 
 
 def _object(r: _Reader) -> ObjectSpec:
@@ -207,8 +219,9 @@ def _object(r: _Reader) -> ObjectSpec:
 
 
 def _camera(r: _Reader) -> CameraSpec:
-    r.check_keys({"position", "look_at", "up", "width", "height", "fov_deg", "near", "far",
-                  "noise"})
+    r.check_keys(
+        {"position", "look_at", "up", "width", "height", "fov_deg", "near", "far", "noise"}
+    )
     d = CameraSpec((0, 0, 0), (1, 0, 0))
     return CameraSpec(
         position=r.vector("position", 3),  # type: ignore[arg-type]

@@ -95,8 +95,10 @@ class Scene:
         for spec in self.objects:
             if spec.name == name:
                 return spec
-        raise KeyError(f"scene '{self.name}' has no object '{name}'; it has "
-                       + ", ".join(o.name for o in self.objects))
+        raise KeyError(
+            f"scene '{self.name}' has no object '{name}'; it has "
+            + ", ".join(o.name for o in self.objects)
+        )
 
     @property
     def target(self) -> str:

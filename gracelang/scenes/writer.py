@@ -22,19 +22,29 @@ def _yaw(T: np.ndarray) -> float:
 
 
 def _fixture(f: FixtureSpec) -> list[str]:
-    lines = ["[[fixture]]", f'name = "{f.name}"', f'type = "{f.type}"',
-             f"position = {_vec(f.T_world_fixture[:3, 3])}", f"yaw = {_num(_yaw(f.T_world_fixture))}",
-             f"size = {_vec(f.size)}", f"thickness = {_num(f.thickness)}",
-             f"color = {_vec(f.color)}"]
+    lines = [
+        "[[fixture]]",
+        f'name = "{f.name}"',
+        f'type = "{f.type}"',
+        f"position = {_vec(f.T_world_fixture[:3, 3])}",
+        f"yaw = {_num(_yaw(f.T_world_fixture))}",
+        f"size = {_vec(f.size)}",
+        f"thickness = {_num(f.thickness)}",
+        f"color = {_vec(f.color)}",
+    ]
     if f.boards:
         lines.append(f"boards = {_vec(f.boards)}")
     return lines
 
 
 def _object(o: ObjectSpec) -> list[str]:
-    lines = ["[[object]]", f'name = "{o.name}"', f'kind = "{o.kind}"',
-             f"position = {_vec(o.T_world_object[:3, 3])}",
-             f"rpy = {_vec(matrix_rpy(o.T_world_object))}"]
+    lines = [
+        "[[object]]",
+        f'name = "{o.name}"',
+        f'kind = "{o.kind}"',
+        f"position = {_vec(o.T_world_object[:3, 3])}",
+        f"rpy = {_vec(matrix_rpy(o.T_world_object))}",
+    ]
     if o.params:
         inner = ", ".join(f"{k} = {_num(v)}" for k, v in o.params.items())
         lines.append(f"params = {{ {inner} }}")
@@ -44,21 +54,37 @@ def _object(o: ObjectSpec) -> list[str]:
 
 
 def _camera(c: CameraSpec) -> list[str]:
-    return ["[[camera]]", f"position = {_vec(c.position)}", f"look_at = {_vec(c.look_at)}",
-            f"up = {_vec(c.up)}", f"width = {c.width}", f"height = {c.height}",
-            f"fov_deg = {_num(c.fov_deg)}", f"noise = {_num(c.noise)}"]
+    return [
+        "[[camera]]",
+        f"position = {_vec(c.position)}",
+        f"look_at = {_vec(c.look_at)}",
+        f"up = {_vec(c.up)}",
+        f"width = {c.width}",
+        f"height = {c.height}",
+        f"fov_deg = {_num(c.fov_deg)}",
+        f"noise = {_num(c.noise)}",
+    ]
 
 
 def scene_to_toml(scene: Scene, header: str = "") -> str:
     """The TOML text of a scene; `load_scene` of it gives back an equal scene."""
     lines = [f"# {line}" for line in header.splitlines()]
-    lines += ["[scene]", f'name = "{scene.name}"', f"description = {json.dumps(scene.description)}",
-              "targets = [" + ", ".join(f'"{t}"' for t in scene.targets) + "]",
-              f"floor_z = {_num(scene.floor_z)}", "", "[robot]",
-              f"position = {_vec(scene.robot.T_world_base[:3, 3])}",
-              f"yaw = {_num(_yaw(scene.robot.T_world_base))}",
-              f"home = {_vec(scene.robot.home)}"]
-    for block in ([_fixture(f) for f in scene.fixtures] + [_object(o) for o in scene.objects]
-                  + [_camera(c) for c in scene.cameras]):
+    lines += [
+        "[scene]",
+        f'name = "{scene.name}"',
+        f"description = {json.dumps(scene.description)}",
+        "targets = [" + ", ".join(f'"{t}"' for t in scene.targets) + "]",
+        f"floor_z = {_num(scene.floor_z)}",
+        "",
+        "[robot]",
+        f"position = {_vec(scene.robot.T_world_base[:3, 3])}",
+        f"yaw = {_num(_yaw(scene.robot.T_world_base))}",
+        f"home = {_vec(scene.robot.home)}",
+    ]
+    for block in (
+        [_fixture(f) for f in scene.fixtures]
+        + [_object(o) for o in scene.objects]
+        + [_camera(c) for c in scene.cameras]
+    ):
         lines += ["", *block]
     return "\n".join(lines) + "\n"

@@ -1,1 +1,49 @@
-"""sim stage of gracelang (see DESIGN.md §2)."""
+"""Simulation: PyBullet worlds from scenes, perception, Panda and floating-hand grasp trials.
+
+with build_world("shelf", seed=0) as world:
+    context = perceive(world).context()          # what criteria see
+    outcome = execute_grasp(world, T_world_grasp)  # TrialOutcome(success, category, ...)
+"""
+
+from gracelang.scenes import Scene, SceneError, builtin_scenes, load_scene
+from gracelang.sim.execute import execute_grasp, execute_grasps
+from gracelang.sim.floating import FloatingHand, floating_hand_trial
+from gracelang.sim.handgrasps import reference_grasps
+from gracelang.sim.outcome import (
+    CATEGORIES,
+    GRASP_FAILURE,
+    NO_GRASP,
+    ROBOT_ERROR,
+    SIM_ERROR,
+    SUCCESS,
+    TrialOutcome,
+)
+from gracelang.sim.perception import Perception, perceive
+from gracelang.sim.render import render_scene_png, render_world_png
+from gracelang.sim.world import SimError, World, build_world
+
+__all__ = [
+    "CATEGORIES",
+    "GRASP_FAILURE",
+    "NO_GRASP",
+    "ROBOT_ERROR",
+    "SIM_ERROR",
+    "SUCCESS",
+    "FloatingHand",
+    "Perception",
+    "Scene",
+    "SceneError",
+    "SimError",
+    "TrialOutcome",
+    "World",
+    "build_world",
+    "builtin_scenes",
+    "execute_grasp",
+    "execute_grasps",
+    "floating_hand_trial",
+    "load_scene",
+    "perceive",
+    "reference_grasps",
+    "render_scene_png",
+    "render_world_png",
+]

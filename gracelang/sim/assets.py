@@ -30,13 +30,14 @@ def _write_obj(path: Path, groups: list[tuple[str, np.ndarray, np.ndarray]]) -> 
 def write_object_assets(obj: PartedObject, folder: Path, stem: str) -> tuple[str, list[str]]:
     """Write `stem_collision.obj` (one group per convex piece) and one visual OBJ per part."""
     collision = folder / f"{stem}_collision.obj"
-    _write_obj(collision, [(f"piece{k}", p.hull.vertices, p.hull.faces)
-                           for k, p in enumerate(obj.pieces)])
-    visuals = []
-    for name, mesh in obj.part_meshes().items():
-        path = folder / f"{stem}_{name}.obj"
-        _write_obj(path, [(name, mesh.vertices, mesh.faces)])
-        visuals.append(str(path))
+    visuals = [str(folder / f"{stem}_{name}.obj") for name in obj.part_names]
+    if collision.exists():  # written by an earlier build of the same world
+        return str(collision), visuals
+    _write_obj(
+        collision, [(f"piece{k}", p.hull.vertices, p.hull.faces) for k, p in enumerate(obj.pieces)]
+    )
+    for path, (name, mesh) in zip(visuals, obj.part_meshes().items(), strict=True):
+        _write_obj(Path(path), [(name, mesh.vertices, mesh.faces)])
     return str(collision), visuals
 
 

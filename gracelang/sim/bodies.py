@@ -53,8 +53,12 @@ def object_pose(client: int, body: int, model: PartedObject) -> np.ndarray:
 def add_floor(client: int, z: float) -> int:
     """A static ground plane at height z."""
     shape = pb.createCollisionShape(pb.GEOM_PLANE, physicsClientId=client)
-    visual = pb.createVisualShape(pb.GEOM_BOX, halfExtents=[3, 3, 0.001],
-                                  rgbaColor=[0.93, 0.93, 0.93, 1], physicsClientId=client)
+    visual = pb.createVisualShape(
+        pb.GEOM_BOX,
+        halfExtents=[3, 3, 0.001],
+        rgbaColor=[0.93, 0.93, 0.93, 1],
+        physicsClientId=client,
+    )
     body = pb.createMultiBody(0, shape, visual, basePosition=[0, 0, z], physicsClientId=client)
     pb.changeDynamics(body, -1, lateralFriction=FIXTURE_FRICTION, physicsClientId=client)
     return body
@@ -66,40 +70,67 @@ def add_boxes(client: int, boxes: tuple[Box, ...], color) -> int:
     positions = [list(b.T_world_box[:3, 3]) for b in boxes]
     quats = [list(Rotation.from_matrix(b.T_world_box[:3, :3]).as_quat()) for b in boxes]
     halves = [list(b.half_extents) for b in boxes]
-    shape = pb.createCollisionShapeArray([pb.GEOM_BOX] * n, halfExtents=halves,
-                                         collisionFramePositions=positions,
-                                         collisionFrameOrientations=quats, physicsClientId=client)
-    visual = pb.createVisualShapeArray([pb.GEOM_BOX] * n, halfExtents=halves,
-                                       visualFramePositions=positions,
-                                       visualFrameOrientations=quats, physicsClientId=client)
+    shape = pb.createCollisionShapeArray(
+        [pb.GEOM_BOX] * n,
+        halfExtents=halves,
+        collisionFramePositions=positions,
+        collisionFrameOrientations=quats,
+        physicsClientId=client,
+    )
+    visual = pb.createVisualShapeArray(
+        [pb.GEOM_BOX] * n,
+        halfExtents=halves,
+        visualFramePositions=positions,
+        visualFrameOrientations=quats,
+        physicsClientId=client,
+    )
     body = pb.createMultiBody(0, shape, visual, physicsClientId=client)
     pb.changeVisualShape(body, -1, rgbaColor=[*color, 1], physicsClientId=client)
     pb.changeDynamics(body, -1, lateralFriction=FIXTURE_FRICTION, physicsClientId=client)
     return body
 
 
-def add_object(client: int, model: PartedObject, T_world_object: np.ndarray, folder: Path,
-               stem: str, fixed: bool = False, color=None) -> int:
+def add_object(
+    client: int,
+    model: PartedObject,
+    T_world_object: np.ndarray,
+    folder: Path,
+    stem: str,
+    fixed: bool = False,
+    color=None,
+) -> int:
     """A library object as a compound of convex hulls, each part coloured by its name."""
     collision_file, visual_files = write_object_assets(model, folder, stem)
-    shape = pb.createCollisionShape(pb.GEOM_MESH, fileName=collision_file,
-                                    physicsClientId=client)
-    visual = pb.createVisualShapeArray([pb.GEOM_MESH] * len(visual_files), fileNames=visual_files,
-                                       physicsClientId=client)
+    shape = pb.createCollisionShape(pb.GEOM_MESH, fileName=collision_file, physicsClientId=client)
+    visual = pb.createVisualShapeArray(
+        [pb.GEOM_MESH] * len(visual_files), fileNames=visual_files, physicsClientId=client
+    )
     # createMultiBody takes the link frame; getBasePositionAndOrientation reports the inertial
     # frame (centre of mass); `object_pose` converts back.
     position, quaternion = pose_to_pq(T_world_object)
     mass = 0.0 if fixed else model.mass
-    body = pb.createMultiBody(mass, shape, visual, basePosition=position,
-                              baseOrientation=quaternion,
-                              baseInertialFramePosition=list(model.center_of_mass),
-                              physicsClientId=client)
+    body = pb.createMultiBody(
+        mass,
+        shape,
+        visual,
+        basePosition=position,
+        baseOrientation=quaternion,
+        baseInertialFramePosition=list(model.center_of_mass),
+        physicsClientId=client,
+    )
     for k, name in enumerate(model.part_names):
         rgb = color if color is not None else PART_COLORS.get(name, (0.6, 0.6, 0.6))
         pb.changeVisualShape(body, -1, shapeIndex=k, rgbaColor=[*rgb, 1], physicsClientId=client)
-    pb.changeDynamics(body, -1, lateralFriction=OBJECT_FRICTION, spinningFriction=0.002,
-                      rollingFriction=0.0005, physicsClientId=client)
+    pb.changeDynamics(
+        body,
+        -1,
+        lateralFriction=OBJECT_FRICTION,
+        spinningFriction=0.002,
+        rollingFriction=0.0005,
+        physicsClientId=client,
+    )
     if not fixed:  # resting clutter sleeps and costs nothing until touched
-        pb.changeDynamics(body, -1, activationState=pb.ACTIVATION_STATE_ENABLE_SLEEPING,
-                          physicsClientId=client)
+        pb.changeDynamics(
+            body, -1, activationState=pb.ACTIVATION_STATE_ENABLE_SLEEPING, physicsClientId=client
+        )
     return body

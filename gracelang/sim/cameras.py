@@ -29,8 +29,9 @@ class CameraImage:
 def matrices(camera: CameraSpec) -> tuple[list[float], list[float]]:
     """PyBullet's column-major view and projection lists for a camera."""
     view = pb.computeViewMatrix(camera.position, camera.look_at, camera.up)
-    projection = pb.computeProjectionMatrixFOV(camera.fov_deg, camera.width / camera.height,
-                                               camera.near, camera.far)
+    projection = pb.computeProjectionMatrixFOV(
+        camera.fov_deg, camera.width / camera.height, camera.near, camera.far
+    )
     return view, projection
 
 
@@ -38,8 +39,13 @@ def capture(client: int, camera: CameraSpec, rng: np.random.Generator | None = N
     """Render one camera and back-project the pixels that hit something."""
     view_list, proj_list = matrices(camera)
     w, h, rgb, depth, seg = pb.getCameraImage(
-        camera.width, camera.height, view_list, proj_list, renderer=pb.ER_TINY_RENDERER,
-        physicsClientId=client)
+        camera.width,
+        camera.height,
+        view_list,
+        proj_list,
+        renderer=pb.ER_TINY_RENDERER,
+        physicsClientId=client,
+    )
     rgb = np.reshape(np.asarray(rgb, dtype=np.uint8), (h, w, 4))[:, :, :3]
     view = np.asarray(view_list).reshape(4, 4).T
     projection = np.asarray(proj_list).reshape(4, 4).T
@@ -47,8 +53,9 @@ def capture(client: int, camera: CameraSpec, rng: np.random.Generator | None = N
     seg = np.reshape(np.asarray(seg), (h, w))
     hit = (seg >= 0) & (depth < 1.0)
     v, u = np.nonzero(hit)
-    ndc = np.stack([(2 * u + 1) / w - 1, 1 - (2 * v + 1) / h, 2 * depth[hit] - 1,
-                    np.ones(len(u))], axis=1)  # (P, 4)
+    ndc = np.stack(
+        [(2 * u + 1) / w - 1, 1 - (2 * v + 1) / h, 2 * depth[hit] - 1, np.ones(len(u))], axis=1
+    )  # (P, 4)
     world = ndc @ np.linalg.inv(projection @ view).T
     points = world[:, :3] / world[:, 3:4]
     if camera.noise > 0 and rng is not None:
@@ -59,18 +66,34 @@ def capture(client: int, camera: CameraSpec, rng: np.random.Generator | None = N
     return CameraImage(camera, points, seg[hit].astype(np.int64), rgb, view, projection)
 
 
-def look_from(target: np.ndarray, toward: np.ndarray, azimuth: float, elevation: float,
-              distance: float, **kwargs) -> CameraSpec:
+def look_from(
+    target: np.ndarray,
+    toward: np.ndarray,
+    azimuth: float,
+    elevation: float,
+    distance: float,
+    **kwargs,
+) -> CameraSpec:
     """A camera on a sphere round `target`, azimuth measured from the horizontal `toward`."""
     heading = np.arctan2(toward[1], toward[0]) + azimuth
-    offset = distance * np.array([np.cos(elevation) * np.cos(heading),
-                                  np.cos(elevation) * np.sin(heading), np.sin(elevation)])
+    offset = distance * np.array(
+        [
+            np.cos(elevation) * np.cos(heading),
+            np.cos(elevation) * np.sin(heading),
+            np.sin(elevation),
+        ]
+    )
     position = tuple(float(x) for x in target + offset)
     return CameraSpec(position, tuple(float(x) for x in target), **kwargs)
 
 
-def default_cameras(scene: Scene, target_position: np.ndarray, count: int = 4,
-                    noise: float = 0.0, distance: float = 0.7) -> tuple[CameraSpec, ...]:
+def default_cameras(
+    scene: Scene,
+    target_position: np.ndarray,
+    count: int = 4,
+    noise: float = 0.0,
+    distance: float = 0.7,
+) -> tuple[CameraSpec, ...]:
     """`count` cameras spread on the robot's side of the target, looking at it.
 
     The robot side is the open side of shelves and boxes in every built-in scene, so looking from

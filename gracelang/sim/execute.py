@@ -7,6 +7,7 @@ world's saved state and cannot take a batch down: PyBullet errors become `sim_er
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Callable
 
@@ -16,7 +17,7 @@ import pybullet as pb
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
 from gracelang.sim import planner
 from gracelang.sim.outcome import GRASP_FAILURE, ROBOT_ERROR, SIM_ERROR, SUCCESS, TrialOutcome
-from gracelang.sim.robot import FINGER_LINKS, Panda
+from gracelang.sim.robot import FINGER_LINKS
 from gracelang.sim.world import World
 
 PREGRASP = 0.05  # [m] behind the grasp along its approach axis
@@ -83,9 +84,13 @@ class _Trial:
         self.q_pre = robot.ik(T_pre, seeds)
         if self.q_pre is None:
             return "no IK solution for the pre-grasp"
-        self.approach = self._line(self.q_pre, [
-            translate(T_world_grasp, (0, 0, -PREGRASP * (1 - s))) @ T_GRASP_PANDA_HAND
-            for s in np.linspace(0, 1, APPROACH_STEPS + 1)[1:]])
+        self.approach = self._line(
+            self.q_pre,
+            [
+                translate(T_world_grasp, (0, 0, -PREGRASP * (1 - s))) @ T_GRASP_PANDA_HAND
+                for s in np.linspace(0, 1, APPROACH_STEPS + 1)[1:]
+            ],
+        )
         if self.approach is None:
             return "no IK solution along the approach"
         lifts = []
@@ -113,8 +118,9 @@ class _Trial:
         hit = self._collision(allow_target=0.0)
         if hit:
             return GRASP_FAILURE, f"collision at the pre-grasp with {hit}"
-        path = planner.plan(self.robot.home, self.q_pre, self._is_free, self.robot.lower,
-                            self.robot.upper, self.rng)
+        path = planner.plan(
+            self.robot.home, self.q_pre, self._is_free, self.robot.lower, self.robot.upper, self.rng
+        )
         if path is None:
             return ROBOT_ERROR, "no collision-free motion to the pre-grasp"
         return None
@@ -138,7 +144,7 @@ class _Trial:
         z0 = self.world.object_pose(self.target_name)[2, 3]
         waypoints = [q_grasp, *self.lift]
         per_leg = LIFT_STEPS // LIFT_WAYPOINTS
-        for a, b in zip(waypoints[:-1], waypoints[1:], strict=True):
+        for a, b in itertools.pairwise(waypoints):
             for k in range(1, per_leg + 1):
                 self.robot.hold_arm(a + (b - a) * (k / per_leg))
                 pb.stepSimulation(physicsClientId=self.client)
@@ -147,8 +153,9 @@ class _Trial:
 
     def _held(self, z0: float) -> str | None:
         for link in FINGER_LINKS:
-            near = pb.getClosestPoints(self.robot.body, self.target, HELD_DISTANCE, link,
-                                       physicsClientId=self.client)
+            near = pb.getClosestPoints(
+                self.robot.body, self.target, HELD_DISTANCE, link, physicsClientId=self.client
+            )
             if not near:
                 return "dropped: the object is not between the fingers after the lift"
         rise = self.world.object_pose(self.target_name)[2, 3] - z0
@@ -168,9 +175,19 @@ class _Trial:
             self.timings[phase] = time.perf_counter() - start
 
 
-def execute_grasp(world: World, T_world_grasp: np.ndarray, target: str | None = None,
-                  seed: int = 0) -> TrialOutcome:
-    """Run one grasp (4, 4) in the grasp frame on `target` (default: the scene's first target)."""
+def execute_grasp(
+    world: World,
+    T_world_grasp: np.ndarray,
+    target: str | None = None,
+    seed: int = 0,
+    keep_final_state: bool = False,
+) -> TrialOutcome:
+    """Run one grasp (4, 4) in the grasp frame on `target` (default: the scene's first target).
+
+    The world is reset before the trial and, unless `keep_final_state`, again before anyone
+    next reads it, so object poses read between trials are always the settled ones. `seed`
+    drives IK restarts and the planner; the same world, grasp and seed give the same outcome.
+    """
     start = time.perf_counter()
     trial = None
     try:
@@ -180,6 +197,8 @@ def execute_grasp(world: World, T_world_grasp: np.ndarray, target: str | None = 
     except pb.error as e:
         timings = trial.timings if trial else {}
         outcome = TrialOutcome.failed(SIM_ERROR, f"PyBullet failed: {e}", timings)
+    if not keep_final_state:
+        world.mark_dirty()  # the next query resets it, so readers never see a trial's leftovers
     outcome.timings["total"] = time.perf_counter() - start
     return outcome
 
@@ -200,8 +219,9 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
     return TrialOutcome(True, SUCCESS, "lifted and held", dict(trial.timings))
 
 
-def execute_grasps(world: World, T_world_grasps: np.ndarray, target: str | None = None,
-                   seed: int = 0) -> list[TrialOutcome]:
+def execute_grasps(
+    world: World, T_world_grasps: np.ndarray, target: str | None = None, seed: int = 0
+) -> list[TrialOutcome]:
     """Run a batch (B, 4, 4) of grasps, each from the same reset state, seeded per index."""
     outcomes = []
     for b, T in enumerate(np.asarray(T_world_grasps, dtype=float).reshape(-1, 4, 4)):

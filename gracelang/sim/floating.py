@@ -33,34 +33,60 @@ PENETRATION = 0.002  # [m] allowed while moving in
 
 
 class FloatingHand:
-    """One object and the Panda hand in their own DIRECT client, reset exactly per trial."""
+    """One object and the Panda hand in their own DIRECT client, rebuilt exactly per trial."""
 
     def __init__(self, obj: PartedObject | str, **params: float):
         self.model = make_object(obj, **params) if isinstance(obj, str) else obj
         self.client = pb.connect(pb.DIRECT)
         self._folder = Path(tempfile.mkdtemp(prefix="gracelang_hand_"))
+        self._hand_urdf = write_hand_urdf(self._folder)
+        self._build()
+
+    def _build(self) -> None:
+        """A fresh client state per trial: no contact cache survives from the previous one."""
         c = self.client
-        pb.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, numSolverIterations=60,
-                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        pb.resetSimulation(physicsClientId=c)
+        pb.setPhysicsEngineParameter(
+            fixedTimeStep=TIME_STEP,
+            numSolverIterations=60,
+            deterministicOverlappingPairs=1,
+            physicsClientId=c,
+        )
         self.object = bodies.add_object(c, self.model, np.eye(4), self._folder, "object")
-        pb.changeDynamics(self.object, -1, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING,
-                          physicsClientId=c)
-        self.hand = pb.loadURDF(write_hand_urdf(self._folder), [0, 0, 1], physicsClientId=c)
+        pb.changeDynamics(
+            self.object, -1, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c
+        )
+        self.hand = pb.loadURDF(self._hand_urdf, [0, 0, 1], physicsClientId=c)
         for link in FINGERS:
-            pb.changeDynamics(self.hand, link, lateralFriction=FINGER_FRICTION,
-                              spinningFriction=0.05, physicsClientId=c)
-        self.constraint = pb.createConstraint(self.hand, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0],
-                                              [0, 0, 0], [0, 0, 1], physicsClientId=c)
-        self._state = pb.saveState(physicsClientId=c)
+            pb.changeDynamics(
+                self.hand,
+                link,
+                lateralFriction=FINGER_FRICTION,
+                spinningFriction=0.05,
+                physicsClientId=c,
+            )
+        self.constraint = pb.createConstraint(
+            self.hand,
+            -1,
+            -1,
+            -1,
+            pb.JOINT_FIXED,
+            [0, 0, 0],
+            [0, 0, 0],
+            [0, 0, 1],
+            physicsClientId=c,
+        )
 
     def _place(self, T_object_hand: np.ndarray, teleport: bool) -> None:
         # PyBullet places a base by its inertial frame; the hand URDF keeps it at the link origin.
         position, quaternion = bodies.pose_to_pq(T_object_hand)
         if teleport:
-            pb.resetBasePositionAndOrientation(self.hand, position, quaternion,
-                                               physicsClientId=self.client)
-        pb.changeConstraint(self.constraint, position, quaternion, maxForce=400,
-                            physicsClientId=self.client)
+            pb.resetBasePositionAndOrientation(
+                self.hand, position, quaternion, physicsClientId=self.client
+            )
+        pb.changeConstraint(
+            self.constraint, position, quaternion, maxForce=400, physicsClientId=self.client
+        )
 
     def _penetrating(self) -> bool:
         points = pb.getClosestPoints(self.hand, self.object, 0.0, physicsClientId=self.client)
@@ -78,7 +104,7 @@ class FloatingHand:
 
     def _run(self, T_object_grasp: np.ndarray) -> TrialOutcome:
         c = self.client
-        pb.restoreState(self._state, physicsClientId=c)
+        self._build()
         pb.setGravity(0, 0, 0, physicsClientId=c)
         for j in FINGERS:
             pb.resetJointState(self.hand, j, FINGER_OPEN, physicsClientId=c)
@@ -88,9 +114,15 @@ class FloatingHand:
             if self._penetrating():
                 return TrialOutcome.failed(GRASP_FAILURE, "collision on the approach", {})
         T_hand = T_object_grasp @ T_GRASP_PANDA_HAND
-        pb.setJointMotorControlArray(self.hand, FINGERS, pb.POSITION_CONTROL,
-                                     targetPositions=[0.0, 0.0], forces=[CLOSE_FORCE] * 2,
-                                     positionGains=[0.05] * 2, physicsClientId=c)
+        pb.setJointMotorControlArray(
+            self.hand,
+            FINGERS,
+            pb.POSITION_CONTROL,
+            targetPositions=[0.0, 0.0],
+            forces=[CLOSE_FORCE] * 2,
+            positionGains=[0.05] * 2,
+            physicsClientId=c,
+        )
         for _ in range(CLOSE_STEPS):
             pb.stepSimulation(physicsClientId=c)
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
@@ -105,13 +137,18 @@ class FloatingHand:
         T[2, 3] += SHAKE_AMPLITUDE * np.cos(2 * np.pi * SHAKE_FREQUENCY * t)
         angle = SHAKE_ANGLE * phase
         R = np.eye(4)  # rotate about the closing axis (hand y = grasp x)
-        R[:3, :3] = [[np.cos(angle), 0, np.sin(angle)], [0, 1, 0], [-np.sin(angle), 0, np.cos(angle)]]
+        R[:3, :3] = [
+            [np.cos(angle), 0, np.sin(angle)],
+            [0, 1, 0],
+            [-np.sin(angle), 0, np.cos(angle)],
+        ]
         return T @ R
 
     def _verdict(self) -> TrialOutcome:
         for link in FINGERS:
-            if not pb.getClosestPoints(self.hand, self.object, HELD_DISTANCE, link,
-                                       physicsClientId=self.client):
+            if not pb.getClosestPoints(
+                self.hand, self.object, HELD_DISTANCE, link, physicsClientId=self.client
+            ):
                 return TrialOutcome.failed(GRASP_FAILURE, "dropped during the shake", {})
         return TrialOutcome(True, SUCCESS, "held through the shake", {})
 
@@ -133,8 +170,9 @@ class FloatingHand:
         self.close()
 
 
-def floating_hand_trial(obj: PartedObject | str, T_object_grasp: np.ndarray,
-                        **params: float) -> TrialOutcome:
+def floating_hand_trial(
+    obj: PartedObject | str, T_object_grasp: np.ndarray, **params: float
+) -> TrialOutcome:
     """One floating-hand stability label for an object kind (or model) and a grasp on it."""
     with FloatingHand(obj, **params) as lab:
         return lab.trial(T_object_grasp)

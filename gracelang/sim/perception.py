@@ -33,8 +33,9 @@ def voxel_keep(points: np.ndarray, voxel: float) -> np.ndarray:
     return np.sort(first)
 
 
-def estimate_normals(points: np.ndarray, viewpoints: np.ndarray,
-                     k: int = NORMAL_NEIGHBOURS) -> np.ndarray:
+def estimate_normals(
+    points: np.ndarray, viewpoints: np.ndarray, k: int = NORMAL_NEIGHBOURS
+) -> np.ndarray:
     """(N, 3) unit normals by PCA over k neighbours, flipped to face the camera that saw them."""
     n = len(points)
     if n < 3:
@@ -73,12 +74,17 @@ class Perception:
         points, views = points[keep], views[keep]
         T_object_world = np.linalg.inv(self.world.object_pose(name))
         points_object = points @ T_object_world[:3, :3].T + T_object_world[:3, 3]
-        return ObjectCloud(points, estimate_normals(points, views),
-                           ob.model.label_points(points_object), ob.model.part_names,
-                           ob.model.kind)
+        return ObjectCloud(
+            points,
+            estimate_normals(points, views),
+            ob.model.label_points(points_object),
+            ob.model.part_names,
+            ob.model.kind,
+        )
 
-    def environment_points(self, name: str, margin: float = CROP_MARGIN,
-                           voxel: float = ENVIRONMENT_VOXEL) -> np.ndarray:
+    def environment_points(
+        self, name: str, margin: float = CROP_MARGIN, voxel: float = ENVIRONMENT_VOXEL
+    ) -> np.ndarray:
         """(M, 3) points of everything but the target and the robot, near the target."""
         target = self.world.objects[name].body
         robot = self.world.robot.body if self.world.robot is not None else -2
@@ -102,8 +108,9 @@ class Perception:
             meshes.append(Mesh(vertices, np.asarray(ob.model.mesh.faces)))
         return SceneGeometry(scene_boxes(self.world.scene), tuple(meshes))
 
-    def context(self, target: str | None = None, task: str | None = None,
-                margin: float = CROP_MARGIN) -> Context:
+    def context(
+        self, target: str | None = None, task: str | None = None, margin: float = CROP_MARGIN
+    ) -> Context:
         """The criteria Context for one target object (default: the scene's first target)."""
         name = target or self.world.scene.target
         return Context(
@@ -115,23 +122,31 @@ class Perception:
         )
 
 
-def perceive(world: World, cameras: tuple[CameraSpec, ...] | None = None, noise: float = 0.0,
-             seed: int = 0, target: str | None = None) -> Perception:
+def perceive(
+    world: World,
+    cameras: tuple[CameraSpec, ...] | None = None,
+    noise: float = 0.0,
+    seed: int = 0,
+    target: str | None = None,
+) -> Perception:
     """Render every camera of the world's current state and fuse the points.
 
     Cameras: the given ones, else the scene file's, else four defaults round `target` (default:
     the scene's first target). `noise` [m] applies only to cameras that do not set their own.
     """
+    world.ensure_settled()
     scene = world.scene
     if cameras is None:
         cameras = scene.cameras or default_cameras(
-            scene, world.object_pose(target or scene.target)[:3, 3], noise=noise)
+            scene, world.object_pose(target or scene.target)[:3, 3], noise=noise
+        )
     rng = np.random.default_rng(seed)
     images = [capture(world.client, _with_noise(c, noise), rng) for c in cameras]
     points = np.concatenate([im.points_world for im in images])
     bodies = np.concatenate([im.body_ids for im in images])
-    views = np.concatenate([np.tile(im.camera.position, (len(im.points_world), 1))
-                            for im in images])
+    views = np.concatenate(
+        [np.tile(im.camera.position, (len(im.points_world), 1)) for im in images]
+    )
     return Perception(world, points, bodies, views, tuple(cameras))
 
 

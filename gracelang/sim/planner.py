@@ -19,8 +19,9 @@ def segment_free(a: np.ndarray, b: np.ndarray, is_free: FreeFn, step: float = ST
     return all(is_free(a + (b - a) * (k / n)) for k in range(1, n + 1))
 
 
-def _extend(tree: list[np.ndarray], parents: list[int], target: np.ndarray, is_free: FreeFn,
-            reach: float) -> int | None:
+def _extend(
+    tree: list[np.ndarray], parents: list[int], target: np.ndarray, is_free: FreeFn, reach: float
+) -> int | None:
     """Grow `tree` from its nearest node towards `target` by at most `reach`; new index or None."""
     nodes = np.asarray(tree)
     i = int(np.linalg.norm(nodes - target, axis=1).argmin())
@@ -42,8 +43,9 @@ def _path(tree: list[np.ndarray], parents: list[int], i: int) -> list[np.ndarray
     return out
 
 
-def _shortcut(path: list[np.ndarray], is_free: FreeFn, rng: np.random.Generator,
-              tries: int = 30) -> list[np.ndarray]:
+def _shortcut(
+    path: list[np.ndarray], is_free: FreeFn, rng: np.random.Generator, tries: int = 30
+) -> list[np.ndarray]:
     for _ in range(tries):
         if len(path) < 3:
             break
@@ -53,9 +55,16 @@ def _shortcut(path: list[np.ndarray], is_free: FreeFn, rng: np.random.Generator,
     return path
 
 
-def plan(q_start: np.ndarray, q_goal: np.ndarray, is_free: FreeFn, lower: np.ndarray,
-         upper: np.ndarray, rng: np.random.Generator, iterations: int = 300,
-         reach: float = 0.4) -> list[np.ndarray] | None:
+def plan(
+    q_start: np.ndarray,
+    q_goal: np.ndarray,
+    is_free: FreeFn,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    rng: np.random.Generator,
+    iterations: int = 300,
+    reach: float = 0.4,
+) -> list[np.ndarray] | None:
     """Waypoints from start to goal with free straight segments between them, or None."""
     if segment_free(q_start, q_goal, is_free):
         return [q_start, q_goal]

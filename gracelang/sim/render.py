@@ -12,14 +12,14 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
+import matplotlib.pyplot as plt
+import numpy as np
 
-from gracelang.geometry.gripper import FINGER_LENGTH, FINGER_MOUNT, MAX_OPENING  # noqa: E402
-from gracelang.scenes import Scene  # noqa: E402
-from gracelang.scenes.model import CameraSpec  # noqa: E402
-from gracelang.sim.cameras import capture, look_from  # noqa: E402
-from gracelang.sim.world import World, build_world  # noqa: E402
+from gracelang.geometry.gripper import FINGER_LENGTH, FINGER_MOUNT, MAX_OPENING
+from gracelang.scenes import Scene
+from gracelang.scenes.model import CameraSpec
+from gracelang.sim.cameras import capture, look_from
+from gracelang.sim.world import World, build_world
 
 VIEW_SIZE = (1000, 750)  # pixels
 
@@ -27,12 +27,15 @@ VIEW_SIZE = (1000, 750)  # pixels
 def gripper_outline(opening: float = MAX_OPENING) -> np.ndarray:
     """(S, 2, 3) line segments of the hand in the grasp frame: stem, palm bar, two fingers."""
     x, z0, z1 = opening / 2, FINGER_MOUNT, FINGER_MOUNT + FINGER_LENGTH
-    return np.array([
-        [[0, 0, 0], [0, 0, z0]],
-        [[-x, 0, z0], [x, 0, z0]],
-        [[-x, 0, z0], [-x, 0, z1]],
-        [[x, 0, z0], [x, 0, z1]],
-    ], dtype=float)
+    return np.array(
+        [
+            [[0, 0, 0], [0, 0, z0]],
+            [[-x, 0, z0], [x, 0, z0]],
+            [[-x, 0, z0], [-x, 0, z1]],
+            [[x, 0, z0], [x, 0, z1]],
+        ],
+        dtype=float,
+    )
 
 
 def view_camera(world: World, target: str | None = None) -> CameraSpec:
@@ -41,12 +44,21 @@ def view_camera(world: World, target: str | None = None) -> CameraSpec:
     centre = world.object_pose(target or scene.target)[:3, 3]
     toward = scene.robot.T_world_base[:3, 3] - centre
     toward[2] = 0.0
-    return look_from(centre, toward, azimuth=0.6, elevation=0.62, distance=0.75,
-                     width=VIEW_SIZE[0], height=VIEW_SIZE[1], fov_deg=50.0)
+    return look_from(
+        centre,
+        toward,
+        azimuth=0.6,
+        elevation=0.62,
+        distance=0.75,
+        width=VIEW_SIZE[0],
+        height=VIEW_SIZE[1],
+        fov_deg=50.0,
+    )
 
 
-def _project(points_world: np.ndarray, view: np.ndarray, projection: np.ndarray,
-             size: tuple[int, int]) -> np.ndarray:
+def _project(
+    points_world: np.ndarray, view: np.ndarray, projection: np.ndarray, size: tuple[int, int]
+) -> np.ndarray:
     """(..., 2) pixel coordinates (u right, v down) of world points."""
     homogeneous = np.concatenate([points_world, np.ones((*points_world.shape[:-1], 1))], -1)
     clip = homogeneous @ (projection @ view).T
@@ -54,9 +66,14 @@ def _project(points_world: np.ndarray, view: np.ndarray, projection: np.ndarray,
     return np.stack([(ndc[..., 0] + 1) / 2 * size[0], (1 - ndc[..., 1]) / 2 * size[1]], -1)
 
 
-def render_world_png(world: World, png_path: str | Path, grasps: np.ndarray | None = None,
-                     scores: np.ndarray | None = None, camera: CameraSpec | None = None,
-                     title: str | None = None) -> Path:
+def render_world_png(
+    world: World,
+    png_path: str | Path,
+    grasps: np.ndarray | None = None,
+    scores: np.ndarray | None = None,
+    camera: CameraSpec | None = None,
+    title: str | None = None,
+) -> Path:
     """Render a built world, with grasps (R, 4, 4) coloured by scores (R,), to a PNG."""
     camera = camera or view_camera(world)
     image = capture(world.client, camera)
@@ -76,10 +93,12 @@ def render_world_png(world: World, png_path: str | Path, grasps: np.ndarray | No
 
 def _draw_grasps(fig, ax, grasps: np.ndarray, scores: np.ndarray | None, image) -> None:
     segments = gripper_outline()  # (S, 2, 3)
-    world_segments = np.einsum("rij,skj->rski", grasps[:, :3, :3], segments) \
-        + grasps[:, None, None, :3, 3]  # (R, S, 2, 3)
-    pixels = _project(world_segments, image.view, image.projection,
-                      (image.camera.width, image.camera.height))
+    world_segments = (
+        np.einsum("rij,skj->rski", grasps[:, :3, :3], segments) + grasps[:, None, None, :3, 3]
+    )  # (R, S, 2, 3)
+    pixels = _project(
+        world_segments, image.view, image.projection, (image.camera.width, image.camera.height)
+    )
     cmap = plt.get_cmap("RdYlBu")
     if scores is None:
         colors = [cmap(1.0)] * len(grasps)
@@ -98,12 +117,17 @@ def _draw_grasps(fig, ax, grasps: np.ndarray, scores: np.ndarray | None, image) 
         fig.colorbar(mappable, ax=ax, fraction=0.03, pad=0.01, label="score")
 
 
-def render_scene_png(scene_or_name: Scene | World | str | Path, png_path: str | Path,
-                     grasps: np.ndarray | None = None, scores: np.ndarray | None = None,
-                     target: str | None = None) -> Path:
+def render_scene_png(
+    scene_or_name: Scene | World | str | Path,
+    png_path: str | Path,
+    grasps: np.ndarray | None = None,
+    scores: np.ndarray | None = None,
+    target: str | None = None,
+) -> Path:
     """Validate and render a scene (name, path, Scene or World) with optional grasps to a PNG."""
     if isinstance(scene_or_name, World):
-        return render_world_png(scene_or_name, png_path, grasps, scores,
-                                view_camera(scene_or_name, target))
+        return render_world_png(
+            scene_or_name, png_path, grasps, scores, view_camera(scene_or_name, target)
+        )
     with build_world(scene_or_name, with_robot=False) as world:  # the arm would hide the scene
         return render_world_png(world, png_path, grasps, scores, view_camera(world, target))

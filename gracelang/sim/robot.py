@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import numpy as np
 import pybullet as pb
-
 from scipy.spatial.transform import Rotation
 
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
@@ -37,15 +36,25 @@ class Panda:
     def __init__(self, client: int, T_world_base: np.ndarray, home: tuple[float, ...]):
         self.client, self.home = client, np.asarray(home, dtype=float)
         position, quaternion = pose_to_pq(T_world_base)
-        self.body = pb.loadURDF(PANDA_URDF, position, quaternion, useFixedBase=True,
-                                flags=pb.URDF_ENABLE_CACHED_GRAPHICS_SHAPES,
-                                physicsClientId=client)
+        self.body = pb.loadURDF(
+            PANDA_URDF,
+            position,
+            quaternion,
+            useFixedBase=True,
+            flags=pb.URDF_ENABLE_CACHED_GRAPHICS_SHAPES,
+            physicsClientId=client,
+        )
         info = [pb.getJointInfo(self.body, j, physicsClientId=client) for j in ARM_JOINTS]
         self.lower = np.array([i[8] for i in info])
         self.upper = np.array([i[9] for i in info])
         for link in FINGER_LINKS:
-            pb.changeDynamics(self.body, link, lateralFriction=FINGER_FRICTION,
-                              spinningFriction=0.05, physicsClientId=client)
+            pb.changeDynamics(
+                self.body,
+                link,
+                lateralFriction=FINGER_FRICTION,
+                spinningFriction=0.05,
+                physicsClientId=client,
+            )
         # calculateJacobian takes points relative to the link's centre of mass, not its frame.
         inertial = pb.getLinkState(self.body, HAND_LINK, physicsClientId=client)[2]
         self._frame_in_com = [-x for x in inertial]
@@ -78,20 +87,32 @@ class Panda:
         self.command_fingers(FINGER_OPEN, 40.0)
 
     def hold_arm(self, q: np.ndarray) -> None:
-        pb.setJointMotorControlArray(self.body, ARM_JOINTS, pb.POSITION_CONTROL,
-                                     targetPositions=list(q), forces=[ARM_FORCE] * 7,
-                                     physicsClientId=self.client)
+        pb.setJointMotorControlArray(
+            self.body,
+            ARM_JOINTS,
+            pb.POSITION_CONTROL,
+            targetPositions=list(q),
+            forces=[ARM_FORCE] * 7,
+            physicsClientId=self.client,
+        )
 
     def command_fingers(self, per_finger: float, force: float) -> None:
-        pb.setJointMotorControlArray(self.body, FINGER_JOINTS, pb.POSITION_CONTROL,
-                                     targetPositions=[per_finger] * 2, forces=[force] * 2,
-                                     positionGains=[0.05] * 2, physicsClientId=self.client)
+        pb.setJointMotorControlArray(
+            self.body,
+            FINGER_JOINTS,
+            pb.POSITION_CONTROL,
+            targetPositions=[per_finger] * 2,
+            forces=[force] * 2,
+            positionGains=[0.05] * 2,
+            physicsClientId=self.client,
+        )
 
     # -- kinematics -----------------------------------------------------------------------
     def hand_pose(self) -> np.ndarray:
         """(4, 4) current pose of the `panda_hand` link."""
-        state = pb.getLinkState(self.body, HAND_LINK, computeForwardKinematics=True,
-                                physicsClientId=self.client)
+        state = pb.getLinkState(
+            self.body, HAND_LINK, computeForwardKinematics=True, physicsClientId=self.client
+        )
         return pq_to_pose(state[4], state[5])
 
     def grasp_pose(self) -> np.ndarray:
@@ -104,8 +125,9 @@ class Panda:
         saved = self.arm_q()
         try:
             for seed in seeds:
-                q = self._ik_from(np.clip(seed, self.lower, self.upper), position, quaternion,
-                                  T_world_hand)
+                q = self._ik_from(
+                    np.clip(seed, self.lower, self.upper), position, quaternion, T_world_hand
+                )
                 if q is not None:
                     return q
             return None
@@ -116,27 +138,45 @@ class Panda:
         """PyBullet's IK for a first guess, then damped least squares with joint limits."""
         self.set_arm(seed)
         solution = pb.calculateInverseKinematics(
-            self.body, HAND_LINK, position, quaternion,
-            lowerLimits=list(self.lower) + [0, 0], upperLimits=list(self.upper) + [0.04, 0.04],
-            jointRanges=list(self.upper - self.lower) + [0.04, 0.04],
-            restPoses=list(seed) + [0.04, 0.04], maxNumIterations=50, residualThreshold=1e-5,
-            physicsClientId=self.client)
+            self.body,
+            HAND_LINK,
+            position,
+            quaternion,
+            lowerLimits=[*self.lower, 0.0, 0.0],
+            upperLimits=[*self.upper, FINGER_OPEN, FINGER_OPEN],
+            jointRanges=[*(self.upper - self.lower), FINGER_OPEN, FINGER_OPEN],
+            restPoses=[*seed, FINGER_OPEN, FINGER_OPEN],
+            maxNumIterations=50,
+            residualThreshold=1e-5,
+            physicsClientId=self.client,
+        )
         q = np.clip(np.array(solution[:7]), self.lower, self.upper)
         return self._dls(q, T_target)
 
-    def _dls(self, q: np.ndarray, T_target: np.ndarray, iterations: int = 60,
-             damping: float = 0.05) -> np.ndarray | None:
+    def _dls(
+        self, q: np.ndarray, T_target: np.ndarray, iterations: int = 60, damping: float = 0.05
+    ) -> np.ndarray | None:
         zeros = [0.0] * 9
         for _ in range(iterations):
             self.set_arm(q)
             T = self.hand_pose()
             dp = T_target[:3, 3] - T[:3, 3]
             dr = Rotation.from_matrix(T_target[:3, :3] @ T[:3, :3].T).as_rotvec()
-            if np.linalg.norm(dp) < IK_POSITION_TOLERANCE and np.linalg.norm(dr) < IK_ANGLE_TOLERANCE:
+            if (
+                np.linalg.norm(dp) < IK_POSITION_TOLERANCE
+                and np.linalg.norm(dr) < IK_ANGLE_TOLERANCE
+            ):
                 return q
             q_all = [*q, FINGER_OPEN, FINGER_OPEN]
-            linear, angular = pb.calculateJacobian(self.body, HAND_LINK, self._frame_in_com,
-                                                   q_all, zeros, zeros, physicsClientId=self.client)
+            linear, angular = pb.calculateJacobian(
+                self.body,
+                HAND_LINK,
+                self._frame_in_com,
+                q_all,
+                zeros,
+                zeros,
+                physicsClientId=self.client,
+            )
             J = np.vstack([np.asarray(linear)[:, :7], np.asarray(angular)[:, :7]])  # (6, 7)
             error = np.concatenate([dp, dr])
             step = J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(6), error)

@@ -33,8 +33,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seconds", type=float, default=3.0)
     args = parser.parse_args(argv)
     scene = settle_scene(load_scene(args.draft), args.seconds)
-    header = (f"Built-in scene '{scene.name}', settled from {args.draft} by\n"
-              f"python -m gracelang.sim.settle (poses are resting poses; edit the draft instead).")
+    header = (
+        f"Built-in scene '{scene.name}', settled from {args.draft} by\n"
+        f"python -m gracelang.sim.settle (poses are resting poses; edit the draft instead)."
+    )
     with open(args.out, "w") as f:
         f.write(scene_to_toml(scene, header))
     return 0

@@ -6,6 +6,7 @@ the same physics state (`reset`). Close it (or use it as a context manager) to f
 
 from __future__ import annotations
 
+import contextlib
 import shutil
 import tempfile
 from dataclasses import dataclass
@@ -42,43 +43,52 @@ class World:
     """The simulated scene: fixtures, objects and (optionally) the Panda, in one DIRECT client."""
 
     def __init__(self, scene: Scene, seed: int = 0, with_robot: bool = True):
-        self.scene, self.seed = scene, seed
+        self.scene, self.seed, self.with_robot = scene, seed, with_robot
         self.client = pb.connect(pb.DIRECT)
         if self.client < 0:
             raise SimError("could not start a PyBullet DIRECT client")
         self._folder = Path(tempfile.mkdtemp(prefix="gracelang_world_"))
-        self.objects: dict[str, ObjectBody] = {}
-        self.fixture_bodies: list[int] = []
-        self.robot: Panda | None = None
         try:
-            self._build(with_robot)
+            self._build()
+            self.settle()
+            self._snapshot = self._take_snapshot()
+            self.reset()
         except pb.error as e:
             self.close()
             raise SimError(f"building scene '{scene.name}' failed: {e}") from e
 
-    def _build(self, with_robot: bool) -> None:
+    def _build(self) -> None:
+        """Create every body from scratch (same order, so the same body ids every time)."""
         c = self.client
-        pb.setPhysicsEngineParameter(fixedTimeStep=TIME_STEP, numSolverIterations=60,
-                                     deterministicOverlappingPairs=1, physicsClientId=c)
+        pb.resetSimulation(physicsClientId=c)
+        pb.setPhysicsEngineParameter(
+            fixedTimeStep=TIME_STEP,
+            numSolverIterations=60,
+            deterministicOverlappingPairs=1,
+            physicsClientId=c,
+        )
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
+        self.objects: dict[str, ObjectBody] = {}
+        self.fixture_bodies: list[int] = []
+        self.robot: Panda | None = None
         self.floor = bodies.add_floor(c, self.scene.floor_z)
         for f in self.scene.fixtures:
             if f.type == "bowl":
                 model = make_object("bowl", radius=f.size[0], height=f.size[1])
-                body = bodies.add_object(c, model, f.T_world_fixture, self._folder, f.name,
-                                         fixed=True, color=f.color)
+                body = bodies.add_object(
+                    c, model, f.T_world_fixture, self._folder, f.name, fixed=True, color=f.color
+                )
             else:
                 body = bodies.add_boxes(c, fixture_boxes(f, self.scene.floor_z), f.color)
             self.fixture_bodies.append(body)
         for spec in self.scene.objects:
             model = make_object(spec.kind, **spec.params)
-            body = bodies.add_object(c, model, spec.T_world_object, self._folder, spec.name,
-                                     fixed=spec.fixed)
+            body = bodies.add_object(
+                c, model, spec.T_world_object, self._folder, spec.name, fixed=spec.fixed
+            )
             self.objects[spec.name] = ObjectBody(spec.name, body, model)
-        if with_robot:
+        if self.with_robot:
             self.robot = Panda(c, self.scene.robot.T_world_base, self.scene.robot.home)
-        self.settle()
-        self._state = pb.saveState(physicsClientId=c)
 
     # -- state ----------------------------------------------------------------------------
     def settle(self, steps: int = SETTLE_STEPS) -> None:
@@ -86,12 +96,42 @@ class World:
         for _ in range(steps):
             pb.stepSimulation(physicsClientId=self.client)
 
+    def _take_snapshot(self) -> dict[int, tuple]:
+        c = self.client
+        return {
+            ob.body: (
+                *pb.getBasePositionAndOrientation(ob.body, physicsClientId=c),
+                *pb.getBaseVelocity(ob.body, physicsClientId=c),
+            )
+            for ob in self.objects.values()
+        }
+
     def reset(self) -> None:
-        """Restore the settled state exactly (positions, velocities, contacts, robot joints)."""
+        """Return to the settled state exactly: a fresh build with the settled poses.
+
+        PyBullet's restoreState keeps contact caches and sleep timers from the previous trial,
+        which makes outcomes drift by a fraction of a millimetre; rebuilding does not.
+        """
         self._check_open()
-        pb.restoreState(self._state, physicsClientId=self.client)
-        if self.robot is not None:
-            self.robot.reset_controls()
+        self._build()
+        self._dirty = False
+        c = self.client
+        for body, (position, quaternion, linear, angular) in self._snapshot.items():
+            pb.resetBasePositionAndOrientation(body, position, quaternion, physicsClientId=c)
+            pb.resetBaseVelocity(body, linear, angular, physicsClientId=c)
+            # resting clutter starts asleep, the same way every trial (touching wakes it)
+            pb.changeDynamics(
+                body, -1, activationState=pb.ACTIVATION_STATE_SLEEP, physicsClientId=c
+            )
+
+    def mark_dirty(self) -> None:
+        """Note that a trial moved things; the next query of the world resets it first."""
+        self._dirty = True
+
+    def ensure_settled(self) -> None:
+        """Reset if a trial left the world changed (cheap when it did not)."""
+        if self._dirty:
+            self.reset()
 
     @property
     def is_open(self) -> bool:
@@ -104,6 +144,7 @@ class World:
     # -- queries --------------------------------------------------------------------------
     def object_pose(self, name: str) -> np.ndarray:
         """(4, 4) current pose of object `name` in the world frame."""
+        self.ensure_settled()
         ob = self.objects[name]
         return bodies.object_pose(self.client, ob.body, ob.model)
 
@@ -114,8 +155,9 @@ class World:
     def body_names(self) -> dict[int, str]:
         """Body id to a readable name (objects, fixtures, floor, robot)."""
         names = {ob.body: ob.name for ob in self.objects.values()}
-        names.update({b: f.name for b, f in zip(self.fixture_bodies, self.scene.fixtures,
-                                                 strict=True)})
+        names.update(
+            {b: f.name for b, f in zip(self.fixture_bodies, self.scene.fixtures, strict=True)}
+        )
         names[self.floor] = "floor"
         if self.robot is not None:
             names[self.robot.body] = "robot"
@@ -144,10 +186,8 @@ class World:
         self.close()
 
     def __del__(self) -> None:  # a forgotten world must not leak a client
-        try:
+        with contextlib.suppress(Exception):
             self.close()
-        except Exception:
-            pass
 
 
 def build_world(scene: Scene | str | Path, seed: int = 0, with_robot: bool = True) -> World:

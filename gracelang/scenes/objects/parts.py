@@ -7,6 +7,7 @@ any surface point: the piece whose hull is nearest. No file is read; everything 
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass, field
 from functools import cached_property
 
@@ -127,26 +128,31 @@ def _circle(radius: float, sections: int, phase: float = 0.0) -> np.ndarray:
     return np.stack([radius * np.cos(angles), radius * np.sin(angles)], axis=1)  # (S, 2)
 
 
-def frustum(part: str, r0: float, r1: float, z0: float, z1: float, sections: int = 16,
-            center=(0.0, 0.0)) -> ConvexPiece:
+def frustum(
+    part: str, r0: float, r1: float, z0: float, z1: float, sections: int = 16, center=(0.0, 0.0)
+) -> ConvexPiece:
     """A truncated cone along z from radius r0 at z0 to r1 at z1 (r0 = r1: a cylinder)."""
     ring0 = np.column_stack([_circle(r0, sections), np.full(sections, z0)])
     ring1 = np.column_stack([_circle(r1, sections), np.full(sections, z1)])
-    return ConvexPiece(np.concatenate([ring0, ring1]) + [center[0], center[1], 0.0], part)
+    offset = np.array([center[0], center[1], 0.0])
+    return ConvexPiece(np.concatenate([ring0, ring1]) + offset, part)
 
 
-def rod(part: str, radius: float, x0: float, x1: float, z: float, sections: int = 6,
-        y: float = 0.0) -> ConvexPiece:
+def rod(
+    part: str, radius: float, x0: float, x1: float, z: float, sections: int = 6, y: float = 0.0
+) -> ConvexPiece:
     """A prism of `sections` sides along x (hexagonal by default, so it rests without rolling)."""
-    ring = _circle(radius, sections, phase=np.pi / sections)  # a flat side at the bottom
-    yz = ring + [y, z]
+    # Two vertices at 270° ± 180°/n make the bottom side flat.
+    phase = (1.5 * np.pi - np.pi / sections) % (2 * np.pi / sections)
+    yz = _circle(radius, sections, phase) + np.array([y, z])
     a = np.column_stack([np.full(sections, x0), yz])
     b = np.column_stack([np.full(sections, x1), yz])
     return ConvexPiece(np.concatenate([a, b]), part)
 
 
-def ellipsoid(part: str, radii: tuple[float, float, float], center=(0.0, 0.0, 0.0),
-              z_cut: float | None = None) -> ConvexPiece:
+def ellipsoid(
+    part: str, radii: tuple[float, float, float], center=(0.0, 0.0, 0.0), z_cut: float | None = None
+) -> ConvexPiece:
     """An ellipsoid (icosphere scaled), optionally cut flat below z = z_cut (object frame)."""
     sphere = trimesh.creation.icosphere(subdivisions=2).vertices * np.asarray(radii)
     points = sphere + np.asarray(center, dtype=float)
@@ -163,15 +169,24 @@ def plate(part: str, outline_xy: np.ndarray, z0: float, z1: float) -> ConvexPiec
     return ConvexPiece(np.concatenate([low, high]), part)
 
 
-def ring(part: str, r_in: float, r_out: float, z0: float, z1: float, segments: int = 12,
-         r_in_top: float | None = None, r_out_top: float | None = None,
-         arc: tuple[float, float] = (0.0, 2 * np.pi), center=(0.0, 0.0)) -> list[ConvexPiece]:
+def ring(
+    part: str,
+    r_in: float,
+    r_out: float,
+    z0: float,
+    z1: float,
+    segments: int = 12,
+    r_in_top: float | None = None,
+    r_out_top: float | None = None,
+    arc: tuple[float, float] = (0.0, 2 * np.pi),
+    center=(0.0, 0.0),
+) -> list[ConvexPiece]:
     """An annular wall around z split into convex sectors; radii may flare towards the top."""
     r_in_top = r_in if r_in_top is None else r_in_top
     r_out_top = r_out if r_out_top is None else r_out_top
     edges = np.linspace(arc[0], arc[1], segments + 1)
     pieces = []
-    for a0, a1 in zip(edges[:-1], edges[1:], strict=True):
+    for a0, a1 in itertools.pairwise(edges):
         corners = []
         for a in (a0, a1):
             c, s = np.cos(a), np.sin(a)
@@ -181,8 +196,15 @@ def ring(part: str, r_in: float, r_out: float, z0: float, z1: float, segments: i
     return pieces
 
 
-def loop_xz(part: str, r_in: float, r_out: float, width: float, segments: int,
-            arc: tuple[float, float], center_xz: tuple[float, float]) -> list[ConvexPiece]:
+def loop_xz(
+    part: str,
+    r_in: float,
+    r_out: float,
+    width: float,
+    segments: int,
+    arc: tuple[float, float],
+    center_xz: tuple[float, float],
+) -> list[ConvexPiece]:
     """A loop in the xz plane (a mug handle), width along y, split into convex sectors."""
     pieces = ring(part, r_in, r_out, -width / 2, width / 2, segments, arc=arc)
     # ring() builds in xy with thickness along z: swap y and z, then move.

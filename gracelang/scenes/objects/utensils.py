@@ -16,8 +16,12 @@ def knife(handle_length: float = 0.10, blade_length: float = 0.12) -> PartedObje
     hl, bl = handle_length, blade_length
     pieces = [
         box("handle", (hl, 0.022, 0.018), (-hl / 2, 0.0, 0.009)),
-        plate("blade", np.array([[0, -0.011], [bl * 0.8, -0.011], [bl, 0.0], [bl, 0.006],
-                                 [0, 0.011]]), 0.0, 0.003),
+        plate(
+            "blade",
+            np.array([[0, -0.011], [bl * 0.8, -0.011], [bl, 0.0], [bl, 0.006], [0, 0.011]]),
+            0.0,
+            0.003,
+        ),
     ]
     return build("knife", pieces, 900.0, handle_length=hl, blade_length=bl)
 
@@ -26,10 +30,13 @@ def fork(handle_length: float = 0.11) -> PartedObject:
     """A fork: handle, then a flat head (tines as one plate)."""
     hl = handle_length
     # The head is one plate (tines closed up): thin separate tines make contact slow and jittery.
-    outline = np.array([[0.0, -0.009], [0.02, -0.013], [0.06, -0.013], [0.06, 0.013],
-                        [0.02, 0.013], [0.0, 0.009]])
-    pieces = [box("handle", (hl, 0.018, 0.014), (-hl / 2, 0.0, 0.007)),
-              plate("head", outline, 0.0, 0.004)]
+    outline = np.array(
+        [[0.0, -0.009], [0.02, -0.013], [0.06, -0.013], [0.06, 0.013], [0.02, 0.013], [0.0, 0.009]]
+    )
+    pieces = [
+        box("handle", (hl, 0.018, 0.014), (-hl / 2, 0.0, 0.007)),
+        plate("head", outline, 0.0, 0.004),
+    ]
     return build("fork", pieces, 1500.0, handle_length=hl)
 
 
@@ -59,8 +66,12 @@ def spatula(handle_length: float = 0.14) -> PartedObject:
     pieces = [
         box("handle", (hl, 0.024, 0.02), (-hl / 2, 0.0, 0.01)),
         box("handle", (0.04, 0.014, 0.006), (0.02, 0.0, 0.003)),  # the neck, held with the handle
-        plate("head", np.array([[0.035, -0.03], [0.13, -0.035], [0.13, 0.035], [0.035, 0.03]]),
-              0.0, 0.004),
+        plate(
+            "head",
+            np.array([[0.035, -0.03], [0.13, -0.035], [0.13, 0.035], [0.035, 0.03]]),
+            0.0,
+            0.004,
+        ),
     ]
     return build("spatula", pieces, 900.0, handle_length=hl)
 
@@ -87,6 +98,12 @@ def scissors(blade_length: float = 0.09) -> PartedObject:
             box("handle", (0.008, 0.03, 0.010), (-0.064, y, 0.005)),
         ]
     pieces.append(box("handle", (0.02, 0.03, 0.008), (0.0, 0.0, 0.004)))  # the pivot
-    pieces.append(plate("blade", np.array([[0.01, -0.008], [bl, -0.002], [bl, 0.002],
-                                           [0.01, 0.008]]), 0.0, 0.006))
+    pieces.append(
+        plate(
+            "blade",
+            np.array([[0.01, -0.008], [bl, -0.002], [bl, 0.002], [0.01, 0.008]]),
+            0.0,
+            0.006,
+        )
+    )
     return build("scissors", pieces, 1200.0, blade_length=bl)

@@ -12,8 +12,9 @@ def mug(radius: float = 0.04, height: float = 0.095) -> PartedObject:
     wall = 0.006
     pieces = [frustum("body", radius, radius, 0.0, 0.008, sections=16)]
     pieces += ring("body", radius - wall, radius, 0.004, height, segments=14)  # on the foot
-    pieces += loop_xz("handle", 0.022, 0.032, 0.014, 5, (-np.pi / 2, np.pi / 2),
-                      (radius - 0.004, height / 2))
+    pieces += loop_xz(
+        "handle", 0.022, 0.032, 0.014, 5, (-np.pi / 2, np.pi / 2), (radius - 0.004, height / 2)
+    )
     return build("mug", pieces, 1200.0, radius=radius, height=height)
 
 
@@ -21,8 +22,16 @@ def pan(radius: float = 0.10, handle_length: float = 0.17) -> PartedObject:
     """A frying pan: a low walled body and a long handle rising slightly on -x."""
     wall, height = 0.006, 0.04
     pieces = [frustum("body", radius, radius, 0.0, 0.006, sections=20)]
-    pieces += ring("body", radius - wall, radius, 0.003, height, segments=16, r_in_top=radius + 0.004,
-                   r_out_top=radius + 0.01)
+    pieces += ring(
+        "body",
+        radius - wall,
+        radius,
+        0.003,
+        height,
+        segments=16,
+        r_in_top=radius + 0.004,
+        r_out_top=radius + 0.01,
+    )
     hl = handle_length
     x0 = -radius - 0.004
     pieces.append(box("handle", (hl, 0.028, 0.02), (x0 - hl / 2, 0.0, height - 0.01)))
@@ -35,10 +44,26 @@ def bowl(radius: float = 0.075, height: float = 0.065) -> PartedObject:
     rim_z = height - 0.012
     flare = (radius - r_foot) * (rim_z / height)
     pieces = [frustum("body", r_foot, r_foot, 0.0, 0.008, sections=16)]
-    pieces += ring("body", r_foot - wall, r_foot, 0.004, rim_z, segments=14,
-                   r_in_top=r_foot + flare - wall, r_out_top=r_foot + flare)
-    pieces += ring("rim", r_foot + flare - wall, r_foot + flare, rim_z, height, segments=14,
-                   r_in_top=radius - wall, r_out_top=radius)
+    pieces += ring(
+        "body",
+        r_foot - wall,
+        r_foot,
+        0.004,
+        rim_z,
+        segments=14,
+        r_in_top=r_foot + flare - wall,
+        r_out_top=r_foot + flare,
+    )
+    pieces += ring(
+        "rim",
+        r_foot + flare - wall,
+        r_foot + flare,
+        rim_z,
+        height,
+        segments=14,
+        r_in_top=radius - wall,
+        r_out_top=radius,
+    )
     return build("bowl", pieces, 1100.0, radius=radius, height=height)
 
 

@@ -1,0 +1,45 @@
+"""Rendering: a PNG of the scene, with grasp outlines coloured red (low) to blue (high)."""
+
+from __future__ import annotations
+
+import matplotlib.image as mpimg
+import numpy as np
+import pytest
+
+from gracelang.scenes import SceneError
+from gracelang.sim import reference_grasps, render_scene_png
+from gracelang.sim.render import gripper_outline
+
+
+def test_gripper_outline_matches_the_grasp_frame():
+    segments = gripper_outline()
+    fingers = segments[2:]
+    # the two fingers sit at ±x (closing axis) and extend along +z (approach) to the fingertips
+    assert sorted(fingers[:, 0, 0]) == pytest.approx([-0.04, 0.04])
+    assert fingers[:, 1, 2] == pytest.approx([0.1122, 0.1122], abs=2e-3)
+    assert np.all(segments[:, :, 1] == 0)
+
+
+def test_render_with_grasps_draws_them(tmp_path, worlds):
+    world = worlds("diner")
+    G = reference_grasps("diner", "spatula", world.object_pose("spatula"))[0]
+    grasps = np.stack([G, G.copy(), G.copy()])
+    grasps[1, :3, 3] += [0.0, 0.05, 0.0]
+    grasps[2, :3, 3] += [0.0, -0.05, 0.0]
+    plain = render_scene_png(world, tmp_path / "plain.png")
+    drawn = render_scene_png(world, tmp_path / "drawn.png", grasps, np.array([0.0, 0.5, 1.0]))
+    a, b = mpimg.imread(plain), mpimg.imread(drawn)
+    assert a.shape == b.shape and a.shape[0] > 500
+    # red (low score) and blue (high score) pixels appear only where grasps were drawn
+    red = (b[..., 0] > 0.6) & (b[..., 1] < 0.2) & (b[..., 2] < 0.25)
+    blue = (b[..., 2] > 0.45) & (b[..., 0] < 0.3) & (b[..., 1] < 0.4)
+    red_before = (a[..., 0] > 0.6) & (a[..., 1] < 0.2) & (a[..., 2] < 0.25)
+    assert red.sum() > 50 + red_before.sum()
+    assert blue.sum() > 50
+
+
+def test_render_by_name_validates_the_scene(tmp_path):
+    with pytest.raises(SceneError):
+        render_scene_png("no_such_scene", tmp_path / "x.png")
+    path = render_scene_png("bowl_knife", tmp_path / "bowl.png")
+    assert path.exists() and path.stat().st_size > 10_000

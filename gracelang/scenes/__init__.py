@@ -9,6 +9,7 @@ from gracelang.scenes.loader import (
 )
 from gracelang.scenes.model import CameraSpec, FixtureSpec, ObjectSpec, RobotSpec, Scene
 from gracelang.scenes.objects import KINDS, PartedObject, make_object
+from gracelang.scenes.summary import describe_scene
 
 __all__ = [
     "FIXTURE_TYPES",
@@ -21,6 +22,7 @@ __all__ = [
     "Scene",
     "SceneError",
     "builtin_scenes",
+    "describe_scene",
     "load_scene",
     "make_object",
     "parse_scene",

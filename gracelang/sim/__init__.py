@@ -5,7 +5,7 @@ with build_world("shelf", seed=0) as world:
     outcome = execute_grasp(world, T_world_grasp)  # TrialOutcome(success, category, ...)
 """
 
-from gracelang.scenes import Scene, SceneError, builtin_scenes, load_scene
+from gracelang.scenes import Scene, SceneError, builtin_scenes, describe_scene, load_scene
 from gracelang.sim.execute import execute_grasp, execute_grasps
 from gracelang.sim.floating import FloatingHand, floating_hand_trial
 from gracelang.sim.handgrasps import reference_grasps
@@ -19,7 +19,7 @@ from gracelang.sim.outcome import (
     TrialOutcome,
 )
 from gracelang.sim.perception import Perception, perceive
-from gracelang.sim.render import render_scene_png, render_world_png
+from gracelang.sim.render import load_grasps_npz, render_scene_png, render_world_png
 from gracelang.sim.world import SimError, World, build_world
 
 __all__ = [
@@ -38,9 +38,11 @@ __all__ = [
     "World",
     "build_world",
     "builtin_scenes",
+    "describe_scene",
     "execute_grasp",
     "execute_grasps",
     "floating_hand_trial",
+    "load_grasps_npz",
     "load_scene",
     "perceive",
     "reference_grasps",

@@ -49,7 +49,7 @@ class _Trial:
         self.target_name = target
         self.target = world.objects[target].body
         self.others = world.obstacle_bodies(exclude=(self.target,))
-        self.rng = np.random.default_rng(seed)
+        self.rng = np.random.default_rng([world.seed, seed])  # IK restarts and the planner
         self.timings: dict[str, float] = {}
 
     def _collision(self, allow_target: float | None) -> str | None:

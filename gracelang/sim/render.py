@@ -14,12 +14,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+import pybullet as pb
 
 from gracelang.geometry.gripper import FINGER_LENGTH, FINGER_MOUNT, MAX_OPENING
 from gracelang.scenes import Scene
 from gracelang.scenes.model import CameraSpec
 from gracelang.sim.cameras import capture, look_from
-from gracelang.sim.world import World, build_world
+from gracelang.sim.world import SimError, World, build_world
 
 VIEW_SIZE = (1000, 750)  # pixels
 
@@ -73,15 +74,17 @@ def render_world_png(
     scores: np.ndarray | None = None,
     camera: CameraSpec | None = None,
     title: str | None = None,
+    score_range: tuple[float, float] | None = None,
 ) -> Path:
     """Render a built world, with grasps (R, 4, 4) coloured by scores (R,), to a PNG."""
     camera = camera or view_camera(world)
-    image = capture(world.client, camera)
+    image = _capture_without_robot(world, camera)
     fig, ax = plt.subplots(figsize=(camera.width / 100, camera.height / 100), dpi=100)
     ax.imshow(image.rgb)
     ax.set_axis_off()
     if grasps is not None and len(grasps):
-        _draw_grasps(fig, ax, np.asarray(grasps, float).reshape(-1, 4, 4), scores, image)
+        grasps = np.asarray(grasps, float).reshape(-1, 4, 4)
+        _draw_grasps(fig, ax, grasps, scores, image, score_range)
     ax.set_title(title or f"{world.scene.name}: target '{world.scene.target}'", fontsize=13)
     fig.tight_layout()
     path = Path(png_path)
@@ -91,7 +94,22 @@ def render_world_png(
     return path
 
 
-def _draw_grasps(fig, ax, grasps: np.ndarray, scores: np.ndarray | None, image) -> None:
+def _capture_without_robot(world: World, camera: CameraSpec):
+    """Render with the arm moved out of sight (it would hide the scene); the world is then reset
+    before its next use."""
+    if world.robot is None:
+        return capture(world.client, camera)
+    world.ensure_settled()
+    pb.resetBasePositionAndOrientation(
+        world.robot.body, [0, 0, -50], [0, 0, 0, 1], physicsClientId=world.client
+    )
+    try:
+        return capture(world.client, camera)
+    finally:
+        world.mark_dirty()
+
+
+def _draw_grasps(fig, ax, grasps, scores, image, score_range=None) -> None:
     segments = gripper_outline()  # (S, 2, 3)
     world_segments = (
         np.einsum("rij,skj->rski", grasps[:, :3, :3], segments) + grasps[:, None, None, :3, 3]
@@ -105,7 +123,8 @@ def _draw_grasps(fig, ax, grasps: np.ndarray, scores: np.ndarray | None, image) 
         norm = None
     else:
         scores = np.asarray(scores, dtype=float).reshape(-1)
-        norm = plt.Normalize(scores.min(), max(scores.max(), scores.min() + 1e-9))
+        low, high = score_range or (scores.min(), max(scores.max(), scores.min() + 1e-9))
+        norm = plt.Normalize(low, high)
         colors = [cmap(norm(s)) for s in scores]
     order = np.argsort(scores) if scores is not None else np.arange(len(grasps))
     for r in order:  # best drawn last, on top
@@ -115,6 +134,21 @@ def _draw_grasps(fig, ax, grasps: np.ndarray, scores: np.ndarray | None, image) 
     if norm is not None:
         mappable = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
         fig.colorbar(mappable, ax=ax, fraction=0.03, pad=0.01, label="score")
+
+
+def load_grasps_npz(path: str | Path) -> tuple[np.ndarray, np.ndarray | None]:
+    """Grasps (R, 4, 4) and scores (R,) or None from a grasps.npz (`transforms`, `utility`)."""
+    with np.load(path) as data:
+        key = "transforms" if "transforms" in data else "grasps"
+        if key not in data:
+            raise SimError(
+                f"{path}: no 'transforms' array (R, 4, 4); it has " + ", ".join(data.files)
+            )
+        grasps = np.asarray(data[key], dtype=float).reshape(-1, 4, 4)
+        for name in ("utility", "scores"):
+            if name in data:
+                return grasps, np.asarray(data[name], dtype=float).reshape(-1)
+    return grasps, None
 
 
 def render_scene_png(

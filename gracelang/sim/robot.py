@@ -10,7 +10,7 @@ import numpy as np
 import pybullet as pb
 from scipy.spatial.transform import Rotation
 
-from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from gracelang.geometry.gripper import MAX_OPENING, T_GRASP_PANDA_HAND
 from gracelang.sim.assets import PANDA_URDF
 from gracelang.sim.bodies import pose_to_pq, pq_to_pose
 
@@ -19,7 +19,7 @@ FINGER_JOINTS = (9, 10)
 HAND_LINK = 8
 FINGER_LINKS = (9, 10)
 FINGER_FRICTION = 1.5
-FINGER_OPEN = 0.04  # [m] per finger, fully open
+FINGER_OPEN = MAX_OPENING / 2  # [m] per finger, fully open
 ARM_FORCE = 240.0  # [N m] position-control effort while holding a pose
 IK_POSITION_TOLERANCE = 0.002  # [m]
 IK_ANGLE_TOLERANCE = 0.02  # [rad]

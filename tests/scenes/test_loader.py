@@ -129,3 +129,12 @@ def test_round_trip_through_toml(tmp_path, name):
     for a, b in zip(again.objects, scene.objects, strict=True):
         assert a.T_world_object == pytest.approx(b.T_world_object, abs=1e-5)
     assert [f.boards for f in again.fixtures] == [f.boards for f in scene.fixtures]
+
+
+def test_describe_scene_lists_what_is_there():
+    from gracelang.scenes import describe_scene
+
+    text = describe_scene(load_scene("diner"))
+    assert "scene diner (builtin:diner)" in text
+    assert "2 bowl" in text and "2 fork" in text
+    assert "targets: spatula, pan, fork_1" in text

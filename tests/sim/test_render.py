@@ -43,3 +43,15 @@ def test_render_by_name_validates_the_scene(tmp_path):
         render_scene_png("no_such_scene", tmp_path / "x.png")
     path = render_scene_png("bowl_knife", tmp_path / "bowl.png")
     assert path.exists() and path.stat().st_size > 10_000
+
+
+def test_load_grasps_npz(tmp_path):
+    from gracelang.sim import SimError, load_grasps_npz
+
+    T = np.tile(np.eye(4), (3, 1, 1))
+    np.savez(tmp_path / "g.npz", transforms=T, utility=np.array([-3.0, -2.0, -1.0]))
+    grasps, scores = load_grasps_npz(tmp_path / "g.npz")
+    assert grasps.shape == (3, 4, 4) and scores.tolist() == [-3.0, -2.0, -1.0]
+    np.savez(tmp_path / "bad.npz", poses=T)
+    with pytest.raises(SimError, match="transforms"):
+        load_grasps_npz(tmp_path / "bad.npz")

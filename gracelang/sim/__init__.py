@@ -20,6 +20,7 @@ from gracelang.sim.outcome import (
 )
 from gracelang.sim.perception import Perception, perceive
 from gracelang.sim.render import load_grasps_npz, render_scene_png, render_world_png
+from gracelang.sim.validate import SceneCheck, check_scene
 from gracelang.sim.world import SimError, World, build_world
 
 __all__ = [
@@ -32,12 +33,14 @@ __all__ = [
     "FloatingHand",
     "Perception",
     "Scene",
+    "SceneCheck",
     "SceneError",
     "SimError",
     "TrialOutcome",
     "World",
     "build_world",
     "builtin_scenes",
+    "check_scene",
     "describe_scene",
     "execute_grasp",
     "execute_grasps",

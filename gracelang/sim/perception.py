@@ -133,6 +133,7 @@ def perceive(
 
     Cameras: the given ones, else the scene file's, else four defaults round `target` (default:
     the scene's first target). `noise` [m] applies only to cameras that do not set their own.
+    The arm is moved out of view while the cameras render, as a real one would step aside.
     """
     world.ensure_settled()
     scene = world.scene
@@ -141,7 +142,8 @@ def perceive(
             scene, world.object_pose(target or scene.target)[:3, 3], noise=noise
         )
     rng = np.random.default_rng(seed)
-    images = [capture(world.client, _with_noise(c, noise), rng) for c in cameras]
+    with world.robot_out_of_view():  # as a real arm moves aside before the cameras look
+        images = [capture(world.client, _with_noise(c, noise), rng) for c in cameras]
     points = np.concatenate([im.points_world for im in images])
     bodies = np.concatenate([im.body_ids for im in images])
     views = np.concatenate(

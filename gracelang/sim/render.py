@@ -14,7 +14,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-import pybullet as pb
 
 from gracelang.geometry.gripper import FINGER_LENGTH, FINGER_MOUNT, MAX_OPENING
 from gracelang.scenes import Scene
@@ -95,18 +94,9 @@ def render_world_png(
 
 
 def _capture_without_robot(world: World, camera: CameraSpec):
-    """Render with the arm moved out of sight (it would hide the scene); the world is then reset
-    before its next use."""
-    if world.robot is None:
+    """Render with the arm out of sight (it would hide the scene)."""
+    with world.robot_out_of_view():
         return capture(world.client, camera)
-    world.ensure_settled()
-    pb.resetBasePositionAndOrientation(
-        world.robot.body, [0, 0, -50], [0, 0, 0, 1], physicsClientId=world.client
-    )
-    try:
-        return capture(world.client, camera)
-    finally:
-        world.mark_dirty()
 
 
 def _draw_grasps(fig, ax, grasps, scores, image, score_range=None) -> None:

@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import shutil
 import tempfile
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -123,6 +124,21 @@ class World:
             pb.changeDynamics(
                 body, -1, activationState=pb.ACTIVATION_STATE_SLEEP, physicsClientId=c
             )
+
+    @contextlib.contextmanager
+    def robot_out_of_view(self) -> Iterator[None]:
+        """Move the arm far away for a while (cameras look as if it had stepped aside)."""
+        if self.robot is None:
+            yield
+            return
+        self.ensure_settled()
+        c, body = self.client, self.robot.body
+        position, quaternion = pb.getBasePositionAndOrientation(body, physicsClientId=c)
+        pb.resetBasePositionAndOrientation(body, [0, 0, -50], quaternion, physicsClientId=c)
+        try:
+            yield
+        finally:
+            pb.resetBasePositionAndOrientation(body, position, quaternion, physicsClientId=c)
 
     def mark_dirty(self) -> None:
         """Note that a trial moved things; the next query of the world resets it first."""

@@ -101,3 +101,11 @@ def test_unknown_kind_and_parameter_are_named():
         make_object("teapot")
     with pytest.raises(UnknownObjectError, match=r"no parameter colour.*radius, height"):
         make_object("can", colour=1.0)
+
+
+def test_vertex_and_face_labels_agree():
+    obj = make_object("wooden_spoon")
+    faces = obj.mesh.faces
+    assert len(obj.vertex_labels) == len(obj.mesh.vertices)
+    # every face's three vertices carry the face's label
+    assert np.all(obj.vertex_labels[faces] == obj.face_labels[:, None])

@@ -66,6 +66,12 @@ class PartedObject:
         counts = [len(p.hull.faces) for p in self.pieces]
         return np.repeat(self.piece_labels, counts)
 
+    @cached_property
+    def vertex_labels(self) -> np.ndarray:
+        """(V,) part label of every vertex of `mesh` (each vertex belongs to one piece)."""
+        counts = [len(p.hull.vertices) for p in self.pieces]
+        return np.repeat(self.piece_labels, counts)
+
     @property
     def mass(self) -> float:
         """[kg] density times the summed piece volumes, kept in a graspable range."""

@@ -101,7 +101,7 @@ BOX_ON_TABLE = {
             "name": "block",
             "kind": "box",
             "position": [0.5, 0.0, 0.0],
-            "params": {"size_x": 0.04, "size_y": 0.04, "size_z": 0.04},
+            "params": {"size_x": 0.04, "size_y": 0.1, "size_z": 0.04},
         }
     ],
 }
@@ -111,7 +111,10 @@ def test_fingers_close_along_grasp_x_on_a_box():
     """DESIGN.md §4: T_world_panda_hand = T_world_grasp · Rz(-π/2); fingers close along +x."""
     with World(parse_scene(BOX_ON_TABLE, "test:box_on_table")) as world:
         T_object = world.object_pose("block")
+        # Closing along the block's 4 cm side; along its 10 cm side the hand could not close.
         G = topdown_in_world(T_object, (0, 0, 0.02), (1, 0, 0))
+        wrong = topdown_in_world(T_object, (0, 0, 0.02), (0, 1, 0))
+        assert not execute_grasp(world, wrong, "block").success
         outcome = execute_grasp(world, G, "block", keep_final_state=True)
         assert outcome.success, outcome.detail
         robot = world.robot
@@ -121,7 +124,7 @@ def test_fingers_close_along_grasp_x_on_a_box():
             state = pb.getLinkState(robot.body, link, physicsClientId=world.client)
             tips.append(T_grasp_world[:3, :3] @ state[4] + T_grasp_world[:3, 3])
         separation = tips[0] - tips[1]
-        # The finger links sit either side of the grasp frame's x axis, ~4 cm apart (the block).
+        # The finger links sit on the grasp frame's x axis, ~4 cm apart (the block's width).
         assert abs(separation[0]) == pytest.approx(0.04, abs=0.006)
         assert abs(separation[1]) < 0.003 and abs(separation[2]) < 0.003
         assert robot.opening() == pytest.approx(0.04, abs=0.004)

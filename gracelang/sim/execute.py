@@ -18,7 +18,7 @@ from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
 from gracelang.sim import planner
 from gracelang.sim.outcome import GRASP_FAILURE, ROBOT_ERROR, SIM_ERROR, SUCCESS, TrialOutcome
 from gracelang.sim.robot import FINGER_LINKS
-from gracelang.sim.world import World
+from gracelang.sim.world import SimError, World
 
 PREGRASP = 0.05  # [m] behind the grasp along its approach axis
 LIFT = 0.15  # [m]
@@ -43,7 +43,13 @@ class _Trial:
     """One grasp trial's state; methods are its phases, each returning a failure or None."""
 
     def __init__(self, world: World, target: str, seed: int):
-        assert world.robot is not None, "execute_grasp needs a world built with the robot"
+        if world.robot is None:
+            raise SimError("execute_grasp needs a world built with the robot (with_robot=True)")
+        if target not in world.objects:
+            raise SimError(
+                f"no object '{target}' in scene '{world.scene.name}'; it has "
+                + ", ".join(world.objects)
+            )
         self.world, self.robot = world, world.robot
         self.client = world.client
         self.target_name = target

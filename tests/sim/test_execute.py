@@ -148,3 +148,13 @@ def test_blocked_head_cannot_be_grasped(worlds, target, point):
     G = topdown_in_world(world.object_pose(target), point, (0, 1, 0))
     outcome = execute_grasp(world, G, target)
     assert outcome.category == GRASP_FAILURE and "collision" in outcome.detail
+
+
+def test_unknown_target_and_robotless_world_are_clear_errors(worlds):
+    from gracelang.sim import SimError, build_world
+
+    world = worlds("diner")
+    with pytest.raises(SimError, match=r"no object 'teapot'.*spatula"):
+        execute_grasp(world, np.eye(4), "teapot")
+    with build_world("bowl_knife", with_robot=False) as bare, pytest.raises(SimError):
+        execute_grasp(bare, np.eye(4))

@@ -96,14 +96,33 @@ def cmd_intent(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 
 def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    """Compile the rules, then perceive, optimize and execute (once the runner has landed)."""
+    """Compile the rules, then perceive, optimize and execute; print the summary table."""
+    from pathlib import Path
+
+    from gracelang.runner import Display, RunRequest, run_job, summary_table
+
     analysis = analyze_file(args.rules)
     _report(analysis, err)
     if analysis.spec is None:
         return EXIT_DIAGNOSTICS
-    print(
-        f"gracec: error: {args.rules} compiles, but the scene runner (perception, GRaCE-OPT, "
-        f"execution) is not available in this version yet; try 'gracec explain {args.rules}'",
-        file=err,
+    overrides = {
+        "samples": args.samples,
+        "steps": args.steps,
+        "inner_steps": args.inner_steps,
+        "seed": args.seed,
+    }
+    request = RunRequest(
+        rules=Path(args.rules),
+        scene=args.scene,
+        target=args.object,
+        say=args.say,
+        method=args.method,
+        overrides={k: v for k, v in overrides.items() if v is not None},
+        top=args.top,
+        execute=not args.no_execute,
+        out=Path(args.out) if args.out else None,
     )
-    return EXIT_RUNTIME
+    outcome = run_job(request, Display(err))
+    print(summary_table(outcome.report, outcome.result), file=out)
+    print(f"run folder: {outcome.folder}", file=out)
+    return EXIT_OK

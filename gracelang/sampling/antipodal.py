@@ -32,20 +32,19 @@ class AntipodalSampler:
     approaches: int = 8  # approach directions per contact pair
     depth: tuple[float, float] = (0.092, 0.104)  # hand base to contact midpoint, along +z
     max_points: int = 2048  # object points used (a seeded subsample)
-    rounds: int = 4  # candidate rounds before giving up on reaching n
+    rounds: int = 6  # candidate rounds (doubling) before giving up on reaching n
 
     def sample(self, cloud: ObjectCloud, n: int, seed: int) -> torch.Tensor:
         """Up to `n` grasps (n', 4, 4) float64 in the world frame; raises SamplingError if none."""
         gen = torch.Generator().manual_seed(seed)
         points, normals = self._cloud(cloud, gen)
         found: list[torch.Tensor] = []
-        total = 0
-        for _ in range(self.rounds):
-            candidates = self._candidates(points, normals, max(4 * n // self.approaches, 16), gen)
-            found.append(candidates)
-            total = sum(len(f) for f in found)
-            if total >= n:
+        m = max(4 * n // self.approaches, 16)
+        for _ in range(self.rounds):  # wide or sparse objects: twice the candidates each round
+            found.append(self._candidates(points, normals, m, gen))
+            if sum(len(f) for f in found) >= n:
                 break
+            m *= 2
         grasps = torch.cat(found)
         if len(grasps) == 0:
             raise SamplingError(

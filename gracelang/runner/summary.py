@@ -1,0 +1,42 @@
+"""The short table printed at the end of a run."""
+
+from __future__ import annotations
+
+from gracelang.optim.result import OptimizationResult
+from gracelang.runner.report import RunReport
+
+
+def summary_table(report: RunReport, result: OptimizationResult | None, rows: int = 10) -> str:
+    """Best grasps (U, p per criterion, level, outcome), then times per stage and the folder."""
+    lines = [
+        f"{report.rules} on {report.scene} / {report.target}"
+        + (f" (task {report.task})" if report.task else "")
+        + f": {report.method}, seed {report.seed}"
+    ]
+    if result is not None and len(result):
+        names = list(result.evaluation.criteria)
+        header = ["rank", "U"] + [f"p({n})" for n in names] + ["levels", "outcome"]
+        table = [header]
+        outcomes = {g.rank: g.category for g in report.executed}
+        probs = result.probabilities
+        for i in range(min(rows, len(result))):
+            table.append(
+                [str(i + 1), f"{result.utility[i]:.4f}"]
+                + [f"{probs[n][i]:.3f}" for n in names]
+                + [str(int(result.level_satisfied[i])), outcomes.get(i + 1, "-")]
+            )
+        widths = [max(len(row[c]) for row in table) for c in range(len(header))]
+        lines += [
+            "  ".join(cell.rjust(w) for cell, w in zip(row, widths, strict=True)) for row in table
+        ]
+    if report.no_grasp_reason:
+        lines.append(f"no grasp: {report.no_grasp_reason}")
+    elif report.executed:
+        lines.append(
+            f"executed {len(report.executed)}: {report.successes} succeeded, top-1 "
+            f"{'succeeded' if report.executed[0].success else 'failed'}"
+        )
+    lines.append("time: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
+    if report.files:
+        lines.append("wrote: " + ", ".join(report.files.values()))
+    return "\n".join(lines)

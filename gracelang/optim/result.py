@@ -53,10 +53,10 @@ class OptimizationResult:
         return len(self.grasps)
 
     def save_npz(self, path: str | Path) -> Path:
-        """grasps (R,4,4), utility, expected_rank, level_satisfied, p_<criterion> per criterion."""
+        """transforms (R,4,4), utility, expected_rank, level_satisfied, p_<criterion> each."""
         path = Path(path)
         arrays = {
-            "grasps": self.grasps.detach().numpy(),
+            "transforms": self.grasps.detach().numpy(),
             "utility": self.utility,
             "expected_rank": -self.utility,
             "level_satisfied": self.level_satisfied,

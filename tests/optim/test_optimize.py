@@ -109,6 +109,6 @@ def test_save_npz_round_trips(hierarchy: gracelang.Hierarchy, tmp_path) -> None:
 
     result = optimize(hierarchy, Context(), initial=start_grasps())
     data = np.load(result.save_npz(tmp_path / "grasps.npz"))
-    assert data["grasps"].shape == (12, 4, 4)
+    assert data["transforms"].shape == (12, 4, 4)
     assert np.allclose(data["utility"], result.utility)
     assert set(data["criteria"]) == {"high", "down"} and "p_high" in data

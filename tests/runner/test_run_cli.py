@@ -47,7 +47,7 @@ def test_run_writes_grasps_report_and_picture(rules: str, tmp_path: Path) -> Non
         assert 1 <= summary["executed"] <= 2
         assert all(g["category"] for g in report["executed"])
     grasps = np.load(out_dir / "grasps.npz")
-    assert grasps["grasps"].shape[1:] == (4, 4) and "p_clear" in grasps
+    assert grasps["transforms"].shape[1:] == (4, 4) and "p_clear" in grasps
     assert (out_dir / "grasps.png").stat().st_size > 10_000
 
 

@@ -25,6 +25,7 @@ class IKOptions:
     tolerance: float = 1e-6  # ‖e‖ (m and rad mixed) at which a row stops
     damping: float = 1e-3  # λ
     max_step: float = 0.4  # [rad] largest joint step per iteration (∞-norm)
+    adaptive_damping: float = 0.01  # β in λ² = damping² + β‖e‖²
 
 
 @dataclass(frozen=True)
@@ -41,10 +42,18 @@ def pose_error(T_current: torch.Tensor, T_target: torch.Tensor) -> torch.Tensor:
     return se3.log(se3.inverse(T_current) @ T_target)
 
 
-def dls_step(J: torch.Tensor, e: torch.Tensor, damping: float) -> torch.Tensor:
-    """dq (B, n) = Jᵀ (J Jᵀ + λ² I)⁻¹ e for J (B, 6, n) and e (B, 6)."""
+def dls_step(
+    J: torch.Tensor, e: torch.Tensor, damping: float, adaptive: float = 0.0
+) -> torch.Tensor:
+    """dq (B, n) = Jᵀ (J Jᵀ + λ² I)⁻¹ e for J (B, 6, n) and e (B, 6).
+
+    λ² = damping² + adaptive·‖e‖²: far from the target (or when it is out of reach) the step is
+    damped more, which keeps the iteration from oscillating at the edge of the workspace; near
+    convergence it is plain DLS with a tiny λ, hence Newton-fast.
+    """
+    lam2 = damping**2 + adaptive * (e * e).sum(-1)  # (B,)
     A = J @ J.transpose(1, 2)
-    A = A + (damping**2) * torch.eye(6, dtype=J.dtype)
+    A = A + lam2[:, None, None] * torch.eye(6, dtype=J.dtype)
     return (J.transpose(1, 2) @ torch.linalg.solve(A, e[:, :, None]))[:, :, 0]
 
 
@@ -75,7 +84,7 @@ def solve(
         active, J, e = active[keep], J[keep], e[keep]
         if active.numel() == 0:
             break
-        dq = dls_step(J, e, options.damping)
+        dq = dls_step(J, e, options.damping, options.adaptive_damping)
         scale = (options.max_step / dq.abs().amax(-1, keepdim=True).clamp(min=1e-12)).clamp(max=1)
         q[active] = torch.minimum(torch.maximum(q[active] + scale * dq, lower), upper)
     return IKResult(q, error, iterations)

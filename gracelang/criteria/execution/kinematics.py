@@ -12,6 +12,8 @@ import torch
 
 from gracelang.criteria.execution.robot import SerialChain
 
+_EPS = 1e-12  # regularisation of J Jᵀ in `manipulability`
+
 
 def _rotate_about(R: torch.Tensor, axis: int, q: torch.Tensor) -> torch.Tensor:
     """R @ R_axis(q) for R (B, 3, 3) and angles q (B,), touching only two columns."""
@@ -80,12 +82,15 @@ def fk_and_local_jacobian(chain: SerialChain, q: torch.Tensor) -> tuple[torch.Te
 def manipulability(J: torch.Tensor) -> torch.Tensor:
     """Yoshikawa's ω = sqrt(det(J Jᵀ)) (B,), the same in local and base-aligned axes.
 
-    Computed from a Cholesky factor (ω = Π diag L) so that the gradient stays finite close to
-    singular configurations; exactly singular ones get ω = 0 with a zero gradient.
+    Computed as Π diag(L) of a Cholesky factor of J Jᵀ + εI (ε = 1e-12, a relative change of
+    under 1e-6 for any ω the thresholds care about), so that the value and its gradient stay
+    finite at and near singular configurations. Rows whose factorisation still fails are
+    replaced by the identity before differentiating and reported as ω = 0.
     """
-    JJt = J @ J.transpose(1, 2)
-    L, info = torch.linalg.cholesky_ex(JJt)
-    ok = info == 0
-    diag = torch.diagonal(L, dim1=1, dim2=2).clamp(min=0.0)
-    omega = diag.prod(-1)
+    JJt = J @ J.transpose(1, 2) + _EPS * torch.eye(J.shape[1], dtype=J.dtype)
+    with torch.no_grad():
+        ok = torch.linalg.cholesky_ex(JJt)[1] == 0
+    eye = torch.eye(J.shape[1], dtype=J.dtype).expand_as(JJt)
+    L = torch.linalg.cholesky(torch.where(ok[:, None, None], JJt, eye))
+    omega = torch.diagonal(L, dim1=1, dim2=2).prod(-1)
     return torch.where(ok, omega, torch.zeros_like(omega))

@@ -1,0 +1,67 @@
+"""The torch chain against Pinocchio, and the grasp-frame convention on the URDF."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import torch
+
+from gracelang.criteria.execution import kinematics
+from gracelang.criteria.execution.robot import find_panda_urdf, load_panda
+from gracelang.errors import BackendUnavailableError
+from gracelang.geometry.gripper import MAX_OPENING, T_GRASP_PANDA_HAND, TCP_OFFSET
+
+
+def test_fk_and_jacobian_match_pinocchio():
+    panda = load_panda()
+    rng = np.random.default_rng(0)
+    q = rng.uniform(panda.model.lowerPositionLimit, panda.model.upperPositionLimit, (20, 7))
+    T, J = kinematics.fk_and_local_jacobian(panda.chain, torch.from_numpy(q))
+    for i in range(len(q)):
+        pin.framesForwardKinematics(panda.model, panda.data, q[i])
+        ref_T = panda.data.oMf[panda.hand_frame_id].homogeneous
+        ref_J = pin.computeFrameJacobian(panda.model, panda.data, q[i], panda.hand_frame_id,
+                                         pin.LOCAL)
+        assert np.allclose(T[i].numpy(), ref_T, atol=1e-12)
+        assert np.allclose(J[i].numpy(), ref_J, atol=1e-12)
+
+
+def test_grasp_frame_convention_on_the_urdf():
+    """Rz(-π/2): grasp +x is the fingers' closing axis, +z the approach, TCP at 0.1034 m."""
+    urdf = find_panda_urdf()
+    model = pin.buildModelsFromUrdf(str(urdf), package_dirs=[str(urdf.parents[4])])[0]
+    data = model.createData()
+    q = pin.neutral(model)
+    q[:7] = load_panda().q_ready.numpy()
+
+    def frame(name: str, opening: float) -> np.ndarray:
+        q[7:9] = opening / 2
+        pin.framesForwardKinematics(model, data, q)
+        return data.oMf[model.getFrameId(name)].homogeneous.copy()
+
+    T_world_hand = frame("panda_hand", 0.0)
+    T_world_grasp = T_world_hand @ np.linalg.inv(T_GRASP_PANDA_HAND)
+    # a box between the fingers: the left finger moves away along +x of the grasp frame
+    left_open, left_closed = frame("panda_leftfinger", MAX_OPENING), frame("panda_leftfinger", 0.0)
+    travel = T_world_grasp[:3, :3].T @ (left_open[:3, 3] - left_closed[:3, 3])
+    assert np.allclose(travel, [MAX_OPENING / 2, 0.0, 0.0], atol=1e-12)
+    tcp = np.linalg.inv(T_world_grasp) @ frame("panda_hand_tcp", 0.0)
+    assert np.allclose(tcp[:3, 3], [0.0, 0.0, TCP_OFFSET], atol=1e-12)
+
+
+def test_missing_urdf_is_reported_with_a_hint(monkeypatch):
+    from gracelang.criteria.execution import robot
+
+    monkeypatch.setattr(robot, "_share_dirs", lambda: [])
+    with pytest.raises(BackendUnavailableError, match="example-robot-data"):
+        robot.find_panda_urdf()
+
+
+def test_manipulability_is_zero_at_a_rank_deficient_jacobian_with_finite_gradient():
+    J = torch.zeros(1, 6, 7, dtype=torch.float64)
+    J[0, :5, :5] = torch.eye(5)
+    J.requires_grad_(True)
+    omega = kinematics.manipulability(J)
+    omega.sum().backward()
+    assert omega.item() < 1e-5 and torch.isfinite(J.grad).all()

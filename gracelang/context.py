@@ -6,6 +6,7 @@ criterion ever needs the simulator.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -81,6 +82,13 @@ class Box:
     T_world_box: np.ndarray  # (4, 4)
     half_extents: np.ndarray  # (3,) [m]
 
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "T_world_box", _transform("box pose", self.T_world_box))
+        half = np.asarray(self.half_extents, dtype=np.float64).reshape(-1)
+        if half.shape != (3,) or not np.isfinite(half).all() or (half <= 0).any():
+            raise ContextError(f"box half extents must be 3 positive numbers, got {half}")
+        object.__setattr__(self, "half_extents", half)
+
 
 @dataclass(frozen=True)
 class Mesh:
@@ -88,6 +96,18 @@ class Mesh:
 
     vertices: np.ndarray  # (V, 3) [m]
     faces: np.ndarray  # (F, 3) int
+
+    def __post_init__(self) -> None:
+        vertices = _points("mesh vertices", self.vertices, allow_empty=False)
+        faces = np.asarray(self.faces)
+        if faces.ndim != 2 or faces.shape[1] != 3 or len(faces) == 0:
+            raise ContextError(f"mesh faces must have shape (F, 3), got {faces.shape}")
+        if not np.issubdtype(faces.dtype, np.integer):
+            raise ContextError(f"mesh faces must be integers, got {faces.dtype}")
+        if faces.min() < 0 or faces.max() >= len(vertices):
+            raise ContextError(f"mesh faces index {len(vertices)} vertices out of range")
+        object.__setattr__(self, "vertices", vertices)
+        object.__setattr__(self, "faces", faces.astype(np.int64))
 
 
 @dataclass(frozen=True)
@@ -112,11 +132,14 @@ class Context:
     scene: SceneGeometry = field(default_factory=SceneGeometry)
     task: str | None = None  # the user's intent, e.g. "handover"
     cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    robot: str = "panda"  # the arm whose kinematics `execution.*` criteria use
 
     def __post_init__(self) -> None:
         if self.environment_points is not None:
             self.environment_points = _points("environment points", self.environment_points)
         self.T_world_base = _transform("T_world_base", self.T_world_base)
+        if not isinstance(self.scene, SceneGeometry):
+            raise ContextError(f"scene must be a SceneGeometry, got {type(self.scene).__name__}")
 
     @classmethod
     def from_arrays(
@@ -130,14 +153,27 @@ class Context:
         environment_points: Any = None,
         T_world_base: Any = None,
         task: str | None = None,
+        scene_boxes: Sequence[tuple[Any, Any]] = (),
+        scene_meshes: Sequence[tuple[Any, Any]] = (),
+        robot: str = "panda",
     ) -> Context:
-        """Build a context from numpy arrays (any array-like), validating shapes and values."""
+        """Build a context from numpy arrays (any array-like), validating shapes and values.
+
+        `scene_boxes` are (T_world_box (4, 4), half_extents (3,)) pairs and `scene_meshes`
+        (vertices (V, 3), faces (F, 3)) pairs: exact scene geometry for `collision.coal`.
+        """
         obj = None
         if object_points is not None:
             obj = ObjectCloud(object_points, object_normals, part_labels, part_names, object_kind)
+        scene = SceneGeometry(
+            boxes=tuple(Box(T, half) for T, half in scene_boxes),
+            meshes=tuple(Mesh(v, f) for v, f in scene_meshes),
+        )
         return cls(
             object=obj,
             environment_points=environment_points,
             T_world_base=np.eye(4) if T_world_base is None else T_world_base,
+            scene=scene,
             task=task,
+            robot=robot,
         )

@@ -145,9 +145,7 @@ def rotation_angle(R: torch.Tensor) -> torch.Tensor:
     return so3_log(R).norm(dim=-1)
 
 
-def distance(
-    T_a: torch.Tensor, T_b: torch.Tensor, rotation_weight: float = 0.1
-) -> torch.Tensor:
+def distance(T_a: torch.Tensor, T_b: torch.Tensor, rotation_weight: float = 0.1) -> torch.Tensor:
     """The weighted SE(3) distance of the paper's ref. [32]: ‖t_a - t_b‖ + w · ∠(R_aᵀ R_b).
 
     `rotation_weight` w [m/rad] trades angle for length: with 0.1, 1 cm equals about 5.7°.
@@ -184,7 +182,7 @@ def from_position_quaternion(p: torch.Tensor, q_xyzw: torch.Tensor) -> torch.Ten
 
 
 def rigidity_error(T: torch.Tensor) -> torch.Tensor:
-    """How far (...,) each matrix is from a rigid transform: max |RᵀR - I|, |det R - 1|, last row."""
+    """How far (...,) each matrix is from rigid: max of |RᵀR - I|, |det R - 1|, the last row."""
     R = T[..., :3, :3]
     eye = torch.eye(3, dtype=T.dtype, device=T.device)
     orth = (R.transpose(-1, -2) @ R - eye).abs().amax(dim=(-1, -2))

@@ -19,7 +19,9 @@ def require_grasps(T_world_grasp: torch.Tensor, backend: str) -> None:
     if not isinstance(T_world_grasp, torch.Tensor):
         raise BackendError(backend, f"grasps must be a torch.Tensor, got {type(T_world_grasp)}")
     if T_world_grasp.ndim != 3 or T_world_grasp.shape[1:] != (4, 4):
-        raise BackendError(backend, f"grasps must have shape (B, 4, 4), got {tuple(T_world_grasp.shape)}")
+        raise BackendError(
+            backend, f"grasps must have shape (B, 4, 4), got {tuple(T_world_grasp.shape)}"
+        )
     if T_world_grasp.dtype != torch.float64:
         raise BackendError(backend, f"grasps must be float64, got {T_world_grasp.dtype}")
     if T_world_grasp.shape[0] == 0:

@@ -52,8 +52,15 @@ class BoxesCollision(Criterion):
     params = (
         Param("clearance", "length", 0.0025, "required distance d_th", 0.0, 0.1),
         Param("sharpness", "number", 1000.0, "slope C_c of the logit", 0.0, None, low_open=True),
-        Param("smoothing", "length", 0.0002, "temperature τ of the smooth minimum", 0.0, 0.01,
-              low_open=True),
+        Param(
+            "smoothing",
+            "length",
+            0.0002,
+            "temperature τ of the smooth minimum",
+            0.0,
+            0.01,
+            low_open=True,
+        ),
         Param("opening", "length", MAX_OPENING, "finger opening (pad to pad)", 0.0, MAX_OPENING),
         Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
     )

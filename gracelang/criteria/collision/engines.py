@@ -31,7 +31,8 @@ class DistanceEngine:
 
     def octree(self, points: np.ndarray, resolution: float) -> Any:
         raise BackendUnavailableError(
-            BACKEND, f"engine {self.name!r} cannot build an octree from a point cloud",
+            BACKEND,
+            f"engine {self.name!r} cannot build an octree from a point cloud",
             'use engine = "coal", or give the scene as boxes or meshes',
         )
 
@@ -47,7 +48,9 @@ class CoalEngine(DistanceEngine):
         try:
             import coal
         except ImportError as e:
-            raise BackendUnavailableError(BACKEND, f"coal is missing: {e}", "pip install coal") from e
+            raise BackendUnavailableError(
+                BACKEND, f"coal is missing: {e}", "pip install coal"
+            ) from e
         self._coal = coal
         self._request = coal.DistanceRequest()
         self._request.enable_signed_distance = True
@@ -119,5 +122,7 @@ ENGINES = {"coal": CoalEngine, "fcl": FclEngine}
 def make_engine(name: str) -> DistanceEngine:
     """An engine by name; BackendUnavailableError if its library is missing."""
     if name not in ENGINES:
-        raise BackendUnavailableError(BACKEND, f"unknown engine {name!r}", f"one of {list(ENGINES)}")
+        raise BackendUnavailableError(
+            BACKEND, f"unknown engine {name!r}", f"one of {list(ENGINES)}"
+        )
     return ENGINES[name]()

@@ -72,7 +72,9 @@ class ExactCollision(Criterion):
         d, local, normal = self._exact(T, scene)  # (B,), (B, 3) grasp frame, (B, 3) world
         witness = (T_world_grasp[:, :3, :3] @ torch.from_numpy(local)[:, :, None])[:, :, 0]
         witness = witness + T_world_grasp[:, :3, 3]  # p_g(T), equal to the witness in value
-        moved = witness - torch.from_numpy(np.einsum("bij,bj->bi", T[:, :3, :3], local) + T[:, :3, 3])
+        moved = witness - torch.from_numpy(
+            np.einsum("bij,bj->bi", T[:, :3, :3], local) + T[:, :3, 3]
+        )
         return torch.from_numpy(d) - (torch.from_numpy(normal) * moved).sum(-1)
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:

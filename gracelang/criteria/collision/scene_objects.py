@@ -69,10 +69,17 @@ def build_scene(context: Context, engine: DistanceEngine, resolution: float) -> 
         halves.append(half)
         kinds.append("octree")
     if not handles:
-        return SceneObjects((), np.zeros((0, 4, 4)), np.zeros((0, 3)), np.zeros((0, 3, 3)),
-                            np.zeros((0, 3)), ())
-    return SceneObjects(tuple(handles), np.stack(poses), np.stack(centers), np.stack(rotations),
-                        np.stack(halves), tuple(kinds))
+        return SceneObjects(
+            (), np.zeros((0, 4, 4)), np.zeros((0, 3)), np.zeros((0, 3, 3)), np.zeros((0, 3)), ()
+        )
+    return SceneObjects(
+        tuple(handles),
+        np.stack(poses),
+        np.stack(centers),
+        np.stack(rotations),
+        np.stack(halves),
+        tuple(kinds),
+    )
 
 
 def lower_bounds(

@@ -35,7 +35,9 @@ def _casadi() -> Any:
     try:
         import casadi
     except ImportError as e:
-        raise BackendUnavailableError(BACKEND, f"casadi is missing: {e}", "pip install casadi") from e
+        raise BackendUnavailableError(
+            BACKEND, f"casadi is missing: {e}", "pip install casadi"
+        ) from e
     return casadi
 
 

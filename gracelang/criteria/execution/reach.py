@@ -12,6 +12,7 @@ from gracelang.criteria.execution.ik_dls import dls_step
 from gracelang.criteria.execution.robot import PandaModel, load_panda
 from gracelang.criteria.execution.warm_start import store_for
 from gracelang.criteria.registry import register
+from gracelang.errors import BackendUnavailableError
 from gracelang.geometry import se3
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
 from gracelang.geometry.validate import require_grasps
@@ -52,20 +53,35 @@ class ReachCriterion(Criterion):
 
     params = (
         Param("omega_min", "number", 0.001, "manipulability threshold ω_th", 0.0, None),
-        Param("ik_tolerance", "length", 0.01, "SE(3) distance under which IK succeeded", 0.0,
-              None, low_open=True),
-        Param("pregrasp", "length", 0.05, "pre-grasp offset back along the approach axis", 0.0,
-              0.5),
-        Param("sharpness", "number", 1000.0, "slope C_m = C_w of the logits", 0.0, None,
-              low_open=True),
+        Param(
+            "ik_tolerance",
+            "length",
+            0.01,
+            "SE(3) distance under which IK succeeded",
+            0.0,
+            None,
+            low_open=True,
+        ),
+        Param(
+            "pregrasp", "length", 0.05, "pre-grasp offset back along the approach axis", 0.0, 0.5
+        ),
+        Param(
+            "sharpness", "number", 1000.0, "slope C_m = C_w of the logits", 0.0, None, low_open=True
+        ),
         Param("solver", "string", "dls", "IK solver", choices=("dls", "ipopt")),
-        Param("rotation_weight", "number", 0.1, "metres of SE(3) distance per radian [m/rad]",
-              0.0, None),
+        Param(
+            "rotation_weight",
+            "number",
+            0.1,
+            "metres of SE(3) distance per radian [m/rad]",
+            0.0,
+            None,
+        ),
     )
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         require_grasps(T_world_grasp, self.name)
-        panda = load_panda()
+        panda = self._robot(context)
         T_base_world = se3.inverse(torch.as_tensor(context.T_world_base, dtype=torch.float64))
         T_hand = torch.from_numpy(T_GRASP_PANDA_HAND)
         T_base_grasp = T_base_world @ T_world_grasp
@@ -84,6 +100,15 @@ class ReachCriterion(Criterion):
             logit = logit_and(logit, self._pose_logit(panda, pre.q, T_base_pre))
         return logit
 
+    def _robot(self, context: Context) -> PandaModel:
+        if context.robot != "panda":
+            raise BackendUnavailableError(
+                self.name,
+                f"no kinematic model for robot {context.robot!r}",
+                "the built-in model is 'panda' (example-robot-data)",
+            )
+        return load_panda()
+
     def _pose_logit(self, panda: PandaModel, q: torch.Tensor, T_base_target: torch.Tensor):
         """Logits (B,) of one pose from its IK solution q (B, n), differentiable in the target."""
         s = self.settings
@@ -100,7 +125,8 @@ class ReachCriterion(Criterion):
 
     def solve(self, T_world_grasp: torch.Tensor, context: Context) -> dict[str, torch.Tensor]:
         """Diagnostics without gradients: q, d, ω for the grasp (and the pre-grasp if any)."""
-        panda = load_panda()
+        require_grasps(T_world_grasp, self.name)
+        panda = self._robot(context)
         with torch.no_grad():
             T_base_world = se3.inverse(torch.as_tensor(context.T_world_base, dtype=torch.float64))
             T_base_grasp = T_base_world @ T_world_grasp

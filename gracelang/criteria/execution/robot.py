@@ -39,8 +39,12 @@ def _share_dirs() -> list[Path]:
     except ImportError:
         pass
     for base in (sys.prefix, *sys.path):
-        for sub in ("cmeel.prefix/share", "share", f"lib/python{sys.version_info[0]}."
-                    f"{sys.version_info[1]}/site-packages/cmeel.prefix/share"):
+        for sub in (
+            "cmeel.prefix/share",
+            "share",
+            f"lib/python{sys.version_info[0]}."
+            f"{sys.version_info[1]}/site-packages/cmeel.prefix/share",
+        ):
             dirs.append(Path(base) / sub)
     return dirs
 
@@ -52,7 +56,8 @@ def find_panda_urdf() -> Path:
         if candidate.is_file():
             return candidate
     raise BackendUnavailableError(
-        BACKEND, "the Panda URDF of example-robot-data was not found",
+        BACKEND,
+        "the Panda URDF of example-robot-data was not found",
         "pip install example-robot-data pin",
     )
 
@@ -61,7 +66,9 @@ def _import_pinocchio() -> Any:
     try:
         import pinocchio
     except ImportError as e:
-        raise BackendUnavailableError(BACKEND, f"pinocchio is missing: {e}", "pip install pin") from e
+        raise BackendUnavailableError(
+            BACKEND, f"pinocchio is missing: {e}", "pip install pin"
+        ) from e
     return pinocchio
 
 

@@ -33,7 +33,9 @@ def shelf_cloud(n: int = 20000, seed: int = 0) -> np.ndarray:
     boxes = shelf_boxes()
     area = np.array([h[0] * h[1] + h[1] * h[2] + h[0] * h[2] for _, h in boxes])
     counts = rng.multinomial(n, area / area.sum())
-    return np.concatenate([_box_surface(c, h, k, rng) for (c, h), k in zip(boxes, counts)])
+    return np.concatenate(
+        [_box_surface(c, h, k, rng) for (c, h), k in zip(boxes, counts, strict=True)]
+    )
 
 
 def grasps_near_object(

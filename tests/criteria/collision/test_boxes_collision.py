@@ -24,7 +24,9 @@ def _brute(criterion: BoxesCollision, T: torch.Tensor, context: Context) -> torc
     s = criterion.settings
     centers, halves = box_arrays(s["opening"], s["padding"])
     points = torch.from_numpy(context.environment_points)
-    return point_boxes.brute_force_min(T, points, centers, halves, s["smoothing"], criterion.horizon)
+    return point_boxes.brute_force_min(
+        T, points, centers, halves, s["smoothing"], criterion.horizon
+    )
 
 
 def test_culled_distance_equals_brute_force(shelf_context):

@@ -21,8 +21,9 @@ def test_fk_and_jacobian_match_pinocchio():
     for i in range(len(q)):
         pin.framesForwardKinematics(panda.model, panda.data, q[i])
         ref_T = panda.data.oMf[panda.hand_frame_id].homogeneous
-        ref_J = pin.computeFrameJacobian(panda.model, panda.data, q[i], panda.hand_frame_id,
-                                         pin.LOCAL)
+        ref_J = pin.computeFrameJacobian(
+            panda.model, panda.data, q[i], panda.hand_frame_id, pin.LOCAL
+        )
         assert np.allclose(T[i].numpy(), ref_T, atol=1e-12)
         assert np.allclose(J[i].numpy(), ref_J, atol=1e-12)
 

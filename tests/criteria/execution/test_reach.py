@@ -50,12 +50,14 @@ def test_unreachable_targets_are_reported_as_failures():
 
 def test_reached_well_conditioned_grasp_is_likely_and_singular_one_is_not():
     panda = load_panda()
-    q = torch.tensor([list(panda.q_ready), [0.0, 0.0, 0.0, -0.47, 0.0, 0.0, 0.0]],
-                     dtype=torch.float64)  # second: wrist centre on the joint-1 axis
+    q = torch.tensor(
+        [list(panda.q_ready), [0.0, 0.0, 0.0, -0.47, 0.0, 0.0, 0.0]], dtype=torch.float64
+    )  # second: wrist centre on the joint-1 axis
     T = kinematics.fk(panda.chain, q) @ T_HAND_GRASP
     context = Context()
-    store_for(context.cache, 7).add(T @ torch.from_numpy(T_GRASP_PANDA_HAND), q,
-                                    torch.tensor([True, True]))  # IK starts at these solutions
+    store_for(context.cache, 7).add(
+        T @ torch.from_numpy(T_GRASP_PANDA_HAND), q, torch.tensor([True, True])
+    )  # IK starts at these solutions
     criterion = ReachCriterion(pregrasp=0.0)
     p = torch.sigmoid(criterion.logits(T, context))
     omega = criterion.solve(T, context)["grasp_omega"]

@@ -102,19 +102,43 @@ def smooth_min_distance(
     return torch.cat(out) if out else T_world_grasp.new_zeros(0)
 
 
+def _screen(frames: torch.Tensor, points: torch.Tensor, center, half, g, m) -> torch.Tensor:
+    """Float32 signed distances (P,) of pairs (g, m) to one box: the cheap first pass.
+
+    frames (12, B) and points (3, M) float32, struct-of-arrays; center, half (3,) floats.
+    """
+    f = frames[:, g]
+    x = points[:, m]
+    d0, d1, d2 = x[0] - f[3], x[1] - f[7], x[2] - f[11]
+    q = [(d0 * f[j] + d1 * f[4 + j] + d2 * f[8 + j] - center[j]).abs_() - half[j] for j in range(3)]
+    sq = sum(qj.clamp(min=0.0).square() for qj in q)
+    return sq.sqrt_() + torch.maximum(torch.maximum(q[0], q[1]), q[2]).clamp_(max=0.0)
+
+
 def _chunk(T, tree, points, centers, halves, tau, horizon) -> torch.Tensor:
     radii = np.linalg.norm(halves, axis=1) + horizon
-    g, k, m = candidate_pairs(tree, T.detach().numpy(), centers, radii)
-    c_t, h_t = torch.from_numpy(centers), torch.from_numpy(halves)
-    pairs = (torch.from_numpy(g), torch.from_numpy(k), torch.from_numpy(m))
+    T_np = T.detach().numpy()
+    frames32 = torch.from_numpy(T_np[:, :3, :].reshape(-1, 12).T.astype(np.float32))
+    points32 = points.T.float().contiguous()
     B = T.shape[0]
+    grasps, boxes, pts, screened = [], [], [], []
     with torch.no_grad():
-        sd = pair_distances(T.detach(), points, c_t, h_t, pairs)
+        for k in range(len(centers)):
+            g, _, m = candidate_pairs(tree, T_np, centers[k : k + 1], radii[k : k + 1])
+            g, m = torch.from_numpy(g), torch.from_numpy(m)
+            screened.append(_screen(frames32, points32, centers[k], halves[k], g, m))
+            grasps.append(g)
+            pts.append(m)
+            boxes.append(torch.full_like(g, k))
+        g, k, m = torch.cat(grasps), torch.cat(boxes), torch.cat(pts)
+        sd = torch.cat(screened).double()
         hard = torch.full((B,), horizon, dtype=sd.dtype).scatter_reduce(
-            0, pairs[0], sd, reduce="amin", include_self=True
+            0, g, sd, reduce="amin", include_self=True
         )
-        keep = sd < torch.clamp(hard[pairs[0]] + KEEP * tau, max=horizon)
-    kept = tuple(p[keep] for p in pairs)
+        # 1e-5 m covers the float32 rounding of the screen (coordinates of a few metres)
+        keep = torch.nonzero(sd < torch.clamp(hard[g] + KEEP * tau, max=horizon) + 1e-5)[:, 0]
+    kept = (g[keep], k[keep], m[keep])
+    c_t, h_t = torch.from_numpy(centers), torch.from_numpy(halves)
     sd_kept = pair_distances(T, points, c_t, h_t, kept)
     return smooth_min(sd_kept, kept[0], B, tau, horizon)
 

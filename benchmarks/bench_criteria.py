@@ -1,0 +1,196 @@
+"""Grasps per second of the execution and collision criteria, each with gradients.
+
+    python -m benchmarks.bench_criteria [--threads 1] [--repeats 5] [--profile]
+
+Prints, for this machine: `execution.reach` warm-started (pre-grasp included) on ES-like batches
+(children next to their parents), `collision.boxes` against a 20,000-point shelf cloud,
+`collision.coal` (and python-fcl) against a shelf of six boxes, and Ipopt vs damped least
+squares on the same IK targets. Figures are medians of repeats; nothing here is asserted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import os
+import platform
+import pstats
+import statistics
+import time
+from collections.abc import Callable
+
+import numpy as np
+import torch
+
+from gracelang.context import Box, Context, SceneGeometry
+from gracelang.criteria.collision.boxes import BoxesCollision
+from gracelang.criteria.collision.exact import ExactCollision
+from gracelang.criteria.execution import ik_dls, ik_ipopt, kinematics
+from gracelang.criteria.execution.reach import ReachCriterion
+from gracelang.criteria.execution.robot import load_panda
+from gracelang.geometry import se3
+from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+
+SHELF = [  # (centre, half extents) [m]: three boards, back wall, two sides; open towards -x
+    ((0.7, 0.0, 0.2), (0.2, 0.5, 0.01)),
+    ((0.7, 0.0, 0.6), (0.2, 0.5, 0.01)),
+    ((0.7, 0.0, 1.0), (0.2, 0.5, 0.01)),
+    ((0.9, 0.0, 0.6), (0.01, 0.5, 0.4)),
+    ((0.7, -0.5, 0.6), (0.2, 0.01, 0.4)),
+    ((0.7, 0.5, 0.6), (0.2, 0.01, 0.4)),
+]
+
+
+def shelf_cloud(n: int, seed: int = 0) -> np.ndarray:
+    """n points on the shelf's box surfaces, proportional to area."""
+    rng = np.random.default_rng(seed)
+    halves = np.array([h for _, h in SHELF])
+    area = halves[:, 0] * halves[:, 1] + halves[:, 1] * halves[:, 2] + halves[:, 0] * halves[:, 2]
+    out = []
+    for (c, h), k in zip(SHELF, rng.multinomial(n, area / area.sum()), strict=True):
+        face = rng.integers(0, 6, k)
+        u = rng.uniform(-1, 1, (k, 3))
+        u[np.arange(k), face // 2] = np.where(face % 2, 1.0, -1.0)
+        out.append(np.asarray(c) + u * np.asarray(h))
+    return np.concatenate(out)
+
+
+def shelf_boxes() -> SceneGeometry:
+    boxes = []
+    for c, h in SHELF:
+        T = np.eye(4)
+        T[:3, 3] = c
+        boxes.append(Box(T, np.asarray(h)))
+    return SceneGeometry(boxes=tuple(boxes))
+
+
+def grasps_near_object(n: int, seed: int, center=(0.65, 0.0, 0.68)) -> torch.Tensor:
+    """Grasps approaching an object on the middle board from the front, as a sampler would."""
+    gen = torch.Generator().manual_seed(seed)
+    T = torch.eye(4, dtype=torch.float64).repeat(n, 1, 1)
+    T[:, :3, :3] = torch.tensor([[0.0, 0, 1], [1, 0, 0], [0, 1, 0]])
+    T[:, :3, 3] = torch.tensor(center) - torch.tensor([0.10, 0.0, 0.0])
+    scale = torch.tensor([0.03] * 3 + [0.3] * 3, dtype=torch.float64)
+    return se3.perturb(T, torch.randn(n, 6, generator=gen, dtype=torch.float64) * scale)
+
+
+def children(parents: torch.Tensor, seed: int) -> torch.Tensor:
+    """ES children: one perturbation per parent, σ = 5 mm and 0.03 rad in the tangent space."""
+    gen = torch.Generator().manual_seed(seed)
+    scale = torch.tensor([0.005] * 3 + [0.03] * 3, dtype=torch.float64)
+    noise = torch.randn(parents.shape[0], 6, generator=gen, dtype=torch.float64) * scale
+    return se3.perturb(parents, noise)
+
+
+def rate(fn: Callable[[torch.Tensor], torch.Tensor], batches: list[torch.Tensor]) -> float:
+    """Median grasps per second of logits + backward over the batches."""
+    rates = []
+    for T in batches:
+        T = T.clone().requires_grad_(True)
+        start = time.perf_counter()
+        fn(T).sum().backward()
+        rates.append(T.shape[0] / (time.perf_counter() - start))
+    return statistics.median(rates)
+
+
+def bench_reach(repeats: int, batch: int, profile: bool) -> None:
+    panda = load_panda()
+    gen = torch.Generator().manual_seed(0)
+    q = panda.q_ready + 0.5 * (2 * torch.rand(batch, 7, generator=gen, dtype=torch.float64) - 1)
+    q = torch.minimum(torch.maximum(q, panda.chain.lower), panda.chain.upper)
+    parents = kinematics.fk(panda.chain, q) @ torch.from_numpy(np.linalg.inv(T_GRASP_PANDA_HAND))
+    context = Context()
+    criterion = ReachCriterion()
+    start = time.perf_counter()
+    p = torch.sigmoid(criterion.logits(parents, context))
+    cold = batch / (time.perf_counter() - start)
+    batches = [children(parents, seed) for seed in range(1, repeats + 1)]
+    warm = rate(lambda T: criterion.logits(T, context), batches)
+    print(
+        f"execution.reach  cold (ready-pose seeds)        {cold:9.0f} grasps/s  "
+        f"(B={batch}, p>0.5: {float((p > 0.5).double().mean()):.2f})"
+    )
+    print(f"execution.reach  warm, pre-grasp, gradients     {warm:9.0f} grasps/s  (target 5000)")
+    if profile:
+        _profile(lambda: criterion.logits(children(parents, 99), context).sum().backward())
+
+
+def bench_boxes(repeats: int, batch: int, profile: bool) -> None:
+    context = Context(environment_points=shelf_cloud(20000))
+    criterion = BoxesCollision()
+    criterion.logits(grasps_near_object(10, 0), context)  # builds the cached KD-tree
+    batches = [grasps_near_object(batch, seed) for seed in range(1, repeats + 1)]
+    hit = float((criterion.logits(batches[0], context) < 0).double().mean())
+    speed = rate(lambda T: criterion.logits(T, context), batches)
+    print(
+        f"collision.boxes  20,000-point shelf, gradients  {speed:9.0f} grasps/s  "
+        f"(target 50000, B={batch}, in collision: {hit:.2f})"
+    )
+    if profile:
+        _profile(lambda: criterion.logits(batches[0], context).sum().backward())
+
+
+def bench_exact(repeats: int, batch: int, profile: bool) -> None:
+    context = Context(scene=shelf_boxes())
+    batches = [grasps_near_object(batch, seed) for seed in range(1, repeats + 1)]
+    for engine in ("coal", "fcl"):
+        criterion = ExactCollision(engine=engine)
+        criterion.logits(batches[0][:10], context)
+        speed = rate(lambda T, c=criterion: c.logits(T, context), batches)
+        target = "(target 20000)" if engine == "coal" else "(alternative engine)"
+        print(
+            f"collision.coal   engine={engine:4s} shelf boxes, grads  {speed:9.0f} grasps/s  "
+            f"{target}"
+        )
+    if profile:
+        criterion = ExactCollision()
+        _profile(lambda: criterion.logits(batches[0], context).sum().backward())
+
+
+def bench_ik_solvers(n: int) -> None:
+    panda = load_panda()
+    gen = torch.Generator().manual_seed(7)
+    q = panda.q_ready + 0.8 * (2 * torch.rand(n, 7, generator=gen, dtype=torch.float64) - 1)
+    q = torch.minimum(torch.maximum(q, panda.chain.lower), panda.chain.upper)
+    targets = kinematics.fk(panda.chain, q)
+    seeds = panda.q_ready.expand(n, -1)
+    for name, solve in (("dls", ik_dls.solve), ("ipopt", ik_ipopt.solve)):
+        start = time.perf_counter()
+        result = solve(panda.chain, targets, seeds)
+        elapsed = time.perf_counter() - start
+        d = se3.distance(kinematics.fk(panda.chain, result.q), targets)
+        print(
+            f"IK {name:5s} cold, {n} targets: {1e3 * elapsed / n:8.3f} ms/target, "
+            f"reached (d < 1e-5): {float((d < 1e-5).double().mean()):.2f}, "
+            f"median d {float(d.median()):.1e}, max d {float(d.max()):.1e}"
+        )
+
+
+def _profile(fn: Callable[[], object]) -> None:
+    profiler = cProfile.Profile()
+    profiler.enable()
+    fn()
+    profiler.disable()
+    pstats.Stats(profiler).sort_stats("tottime").print_stats(8)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--threads", type=int, default=1, help="torch intra-op threads")
+    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--profile", action="store_true", help="print where the time goes")
+    args = parser.parse_args()
+    torch.set_num_threads(args.threads)
+    print(
+        f"machine: {platform.machine()} {platform.processor() or ''}, {os.cpu_count()} cores, "
+        f"{platform.system()} {platform.release()}, python {platform.python_version()}, "
+        f"torch {torch.__version__} ({torch.get_num_threads()} threads)"
+    )
+    bench_reach(args.repeats, 2000, args.profile)
+    bench_boxes(args.repeats, 10000, args.profile)
+    bench_exact(args.repeats, 5000, args.profile)
+    bench_ik_solvers(40)
+
+
+if __name__ == "__main__":
+    main()

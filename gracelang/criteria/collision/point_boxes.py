@@ -6,11 +6,12 @@ sd = ‖max(|u| - h_k, 0)‖ + min(max_i(|u_i| - h_k,i), 0)   (negative inside).
 The smooth minimum over all (point, box) pairs of a grasp, with the horizon H as one more term, is
 d_min = -τ log(Σ exp(-sd/τ) + exp(-H/τ)).
 
-Exactness of the culling (checked against `brute_force_min` by the tests): pairs whose bounding
-sphere test puts them beyond H are skipped, and of the rest only pairs within `KEEP`·τ of the
-grasp's hard minimum enter the differentiable pass. Each skipped pair would have added at most
-e^-KEEP (relative) to the sum, so |d_min - brute force| ≤ τ·N·e^-KEEP wherever d_min < H - KEEP·τ;
-closer to H both are within (KEEP + ln N)·τ of H, where the criterion's logit is saturated.
+Exactness of the culling, against `brute_force_min` (all pairs, same formula; tested): pairs
+outside a box's bounding sphere grown by H have sd > H, and a float32 screening pass keeps only
+pairs with sd < min(m + KEEP·τ, H) + 1e-5 m for the differentiable float64 pass (m the grasp's
+hard minimum). Every skipped term is at most e^-KEEP times the largest one when m < H - KEEP·τ,
+so there |d_min - brute force| ≤ τ·N·e^-KEEP (N pairs; ~1e-13·N·τ). Otherwise both values lie in
+[H - (KEEP + ln N)·τ, H], where the criterion's logit is already saturated.
 """
 
 from __future__ import annotations

@@ -28,6 +28,9 @@ _IPOPT_OPTIONS = {
     "ipopt.sb": "yes",
     "ipopt.tol": 1e-10,
     "ipopt.max_iter": 200,
+    # L-BFGS: on this 7-DoF problem the exact Hessian (indefinite away from the optimum) needs
+    # ~120 iterations and stalls near 1e-6; limited memory takes ~40 and reaches ~1e-8
+    "ipopt.hessian_approximation": "limited-memory",
 }
 
 

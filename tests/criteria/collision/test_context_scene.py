@@ -7,6 +7,7 @@ import pytest
 import torch
 
 from gracelang.context import Context, ContextError
+from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.criteria.collision.exact import ExactCollision
 from gracelang.criteria.execution.reach import ReachCriterion
 from gracelang.errors import BackendUnavailableError
@@ -49,3 +50,10 @@ def test_unknown_robot_is_a_clear_error():
     T = torch.eye(4, dtype=torch.float64)[None]
     with pytest.raises(BackendUnavailableError, match="robot"):
         ReachCriterion().logits(T, Context.from_arrays(robot="ur5"))
+
+
+def test_an_empty_batch_gives_empty_logits():
+    context = Context.from_arrays(environment_points=np.random.default_rng(0).random((50, 3)))
+    T = torch.zeros(0, 4, 4, dtype=torch.float64)
+    for criterion in (ReachCriterion(), BoxesCollision(), ExactCollision()):
+        assert criterion.logits(T, context).shape == (0,)

@@ -13,22 +13,10 @@ class RegionIntention(NotAvailableYet):
 
     issue = "issue #7 (intention)"
     params = (
-        Param(
-            "task",
-            "string",
-            "auto",
-            'task name ("use", "handover", ...); "auto" takes the intent from the context',
-        ),
-        Param(
-            "radius",
-            "length",
-            0.03,
-            "beyond this distance from the cloud p = 0",
-            0.0,
-            0.5,
-            low_open=True,
-        ),
-        Param(
-            "sharpness", "number", 200.0, "slope of the logit per metre", 0.0, None, low_open=True
-        ),
+        Param("task", "string", "auto",
+              'task name ("use", "handover", ...); "auto" takes the intent from the context'),
+        Param("radius", "length", 0.03, "beyond this distance from the cloud p = 0", 0.0, 0.5,
+              low_open=True),
+        Param("sharpness", "number", 200.0, "slope of the logit per metre", 0.0, None,
+              low_open=True),
     )

@@ -13,9 +13,7 @@ class AntipodalStability(NotAvailableYet):
 
     issue = "issue #6 (stability criteria)"
     params = (
-        Param(
-            "friction", "number", 0.5, "friction coefficient of the friction-cone test", 0.0, 2.0
-        ),
+        Param("friction", "number", 0.5, "friction coefficient of the friction-cone test", 0.0, 2.0),
         Param("sharpness", "number", 10.0, "slope of the logit", 0.0, None, low_open=True),
         Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
     )

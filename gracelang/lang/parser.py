@@ -1,0 +1,156 @@
+"""Parsing: text → `Module` AST, with every syntax error in the file reported at once.
+
+Lark's LALR parser stops at the first error. To report the others, a file that fails is cut into
+statements (a keyword at the start of a line begins one) and each is parsed alone, with the rest
+of the text blanked so that lines and columns stay true.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from functools import cache
+from typing import Any
+
+from lark import Lark, Token, Tree, UnexpectedEOF, UnexpectedInput
+from lark.exceptions import UnexpectedToken
+
+from gracelang.lang import ast
+from gracelang.lang.diagnostics import Diagnostic, DiagnosticSink
+from gracelang.lang.grammar import grammar_text
+from gracelang.lang.syntax_messages import describe_error
+
+_STATEMENT_START = re.compile(r"^[ \t]*(hierarchy|use|criterion|priority|optimize)\b", re.M)
+_MAX_SYNTAX_ERRORS = 50
+
+
+@cache
+def _lark() -> Lark:
+    return Lark(grammar_text(), parser="lalr", propagate_positions=True, maybe_placeholders=True)
+
+
+def parse(text: str, path: str = "<string>") -> tuple[ast.Module | None, list[Diagnostic]]:
+    """Parse `text`; the module is None when there were syntax errors."""
+    try:
+        return _to_module(_lark().parse(text), path), []
+    except UnexpectedInput as whole_file_error:
+        first = whole_file_error
+    sink = DiagnosticSink()
+    chunks = _statement_chunks(text)
+    for begin, end in chunks[:_MAX_SYNTAX_ERRORS]:
+        isolated = _blank_outside(text, begin, end)
+        try:
+            _lark().parse(isolated)
+        except UnexpectedInput as e:
+            message, hint = describe_error(e, isolated, statement_follows=end < len(text))
+            sink.error(path, _error_span(e, isolated), "syntax", message, hint)
+    if not sink.items:  # every statement parses alone, but not together
+        sink.error(path, _error_span(first, text), "syntax", *describe_error(first, text))
+    return None, sink.items
+
+
+def _statement_chunks(text: str) -> list[tuple[int, int]]:
+    """(begin, end) offsets of each statement: a keyword at a line start begins one."""
+    starts = [m.start(1) for m in _STATEMENT_START.finditer(text)]
+    bounds = sorted({0, *starts, len(text)})
+    return [(b, e) for b, e in itertools.pairwise(bounds) if text[b:e].strip()]
+
+
+def _blank_outside(text: str, begin: int, end: int) -> str:
+    """`text` with everything outside [begin, end) made spaces; newlines kept for positions."""
+
+    def blank(part: str) -> str:
+        return "".join(c if c == "\n" else " " for c in part)
+
+    return blank(text[:begin]) + text[begin:end] + blank(text[end:])
+
+
+def _error_offset(e: UnexpectedInput, text: str) -> int:
+    token = getattr(e, "token", None)
+    if isinstance(e, UnexpectedEOF) or getattr(token, "type", "") == "$END":
+        return len(text)
+    pos = getattr(e, "pos_in_stream", None)
+    return len(text) if pos is None else pos
+
+
+def _error_span(e: UnexpectedInput, text: str) -> ast.Span:
+    offset = _error_offset(e, text)
+    if offset >= len(text):  # end of file: point just after the last non-space character
+        stripped = text.rstrip()
+        offset = max(len(stripped) - 1, 0) if stripped else 0
+        line, column = _line_column(text, offset)
+        return ast.Span.point(line, column + (1 if stripped else 0))
+    line, column = _line_column(text, offset)
+    width = 1
+    if isinstance(e, UnexpectedToken) and isinstance(e.token, Token) and e.token.type != "$END":
+        width = max(len(str(e.token).splitlines()[0] if str(e.token) else " "), 1)
+    return ast.Span(line, column, line, column + width)
+
+
+def _line_column(text: str, offset: int) -> tuple[int, int]:
+    line = text.count("\n", 0, offset) + 1
+    column = offset - (text.rfind("\n", 0, offset) + 1) + 1
+    return line, column
+
+
+def _span(meta_or_token: object) -> ast.Span:
+    m = meta_or_token
+    return ast.Span(m.line, m.column, m.end_line, m.end_column)  # type: ignore[attr-defined]
+
+
+def _name(token: Token) -> ast.Name:
+    return ast.Name(str(token), _span(token))
+
+
+def _value(tree: Tree) -> ast.Value:
+    span = _span(tree.meta)
+    kids: list[Any] = tree.children
+    if tree.data == "number":
+        number, unit = kids
+        return ast.Number(float(number), str(number), _name(unit) if unit else None, span)
+    if tree.data == "string":
+        return ast.String(_unquote(str(kids[0])), span)
+    return ast.Boolean(tree.data == "true", span)
+
+
+def _unquote(literal: str) -> str:
+    body = literal[1:-1]
+    return re.sub(r"\\(.)", lambda m: {"n": "\n", "t": "\t"}.get(m.group(1), m.group(1)), body)
+
+
+def _arguments(tree: Tree | None) -> tuple[ast.Argument, ...]:
+    if tree is None:
+        return ()
+    args = []
+    for arg in tree.children:
+        if isinstance(arg, Tree):
+            name, value = list[Any](arg.children)
+            args.append(ast.Argument(_name(name), _value(value), _span(arg.meta)))
+    return tuple(args)
+
+
+def _item(tree: Tree) -> ast.Item:
+    span, kids = _span(tree.meta), list[Any](tree.children)
+    if tree.data == "hierarchy_decl":
+        return ast.HierarchyDecl(_name(kids[0]), span)
+    if tree.data == "use_decl":
+        return ast.UseDecl(ast.String(_unquote(str(kids[0])), _span(kids[0])), span)
+    if tree.data == "criterion_decl":
+        name, backend, arguments = kids
+        parts = backend.children
+        backend_span = ast.Span(
+            parts[0].line, parts[0].column, parts[-1].end_line, parts[-1].end_column
+        )
+        dotted = ast.Name(".".join(str(p) for p in parts), backend_span)
+        return ast.CriterionDecl(_name(name), dotted, _arguments(arguments), span)
+    if tree.data == "priority_decl":
+        level, *names = kids
+        return ast.PriorityDecl(int(level), _span(level), tuple(_name(n) for n in names), span)
+    if tree.data == "optimize_decl":
+        method, arguments = kids
+        return ast.OptimizeDecl(_name(method), _arguments(arguments), span)
+    raise AssertionError(f"grammar rule without an AST node: {tree.data}")
+
+
+def _to_module(tree: Tree, path: str) -> ast.Module:
+    return ast.Module(path, tuple(_item(child) for child in tree.children))

@@ -65,8 +65,8 @@ def pair_distances(
     """Signed distances (P,) [m] of the given (grasp, box, point) pairs, differentiable in T."""
     g, k, m = pairs
     frames = T_world_grasp[:, :3, :].reshape(-1, 12).T  # (12, B): R row-major, then t
-    f = frames[:, g]  # (12, P)
-    x = points.T[:, m]  # (3, P)
+    f = torch.index_select(frames, 1, g)  # (12, P)
+    x = torch.index_select(points.T, 1, m)  # (3, P)
     d0, d1, d2 = x[0] - f[3], x[1] - f[7], x[2] - f[11]
     # u = Rᵀ (x - t) - c_k, one row per grasp-frame axis
     c, h = centers.T[:, k], halves.T[:, k]  # (3, P)
@@ -108,8 +108,8 @@ def _screen(frames: torch.Tensor, points: torch.Tensor, center, half, g, m) -> t
 
     frames (12, B) and points (3, M) float32, struct-of-arrays; center, half (3,) floats.
     """
-    f = frames[:, g]
-    x = points[:, m]
+    f = torch.index_select(frames, 1, g)  # 2-3x faster than frames[:, g] here
+    x = torch.index_select(points, 1, m)
     d0, d1, d2 = x[0] - f[3], x[1] - f[7], x[2] - f[11]
     q = [(d0 * f[j] + d1 * f[4 + j] + d2 * f[8 + j] - center[j]).abs_() - half[j] for j in range(3)]
     sq = sum(qj.clamp(min=0.0).square() for qj in q)

@@ -10,6 +10,7 @@ from collision_scenes import grasps_near_object, shelf_boxes, shelf_cloud
 from gracelang.context import Box, Context, Mesh, SceneGeometry
 from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.criteria.collision.exact import ExactCollision
+from gracelang.errors import BackendUnavailableError
 from gracelang.geometry import se3
 
 
@@ -109,3 +110,9 @@ def test_no_scene_geometry_means_clear():
     logit = ExactCollision().logits(T, Context())
     logit.sum().backward()
     assert logit.item() > 10 and torch.isfinite(T.grad).all()
+
+
+def test_fcl_cannot_use_a_cloud_and_says_what_to_do():
+    context = Context(environment_points=shelf_cloud(500, seed=1))
+    with pytest.raises(BackendUnavailableError, match="coal"):
+        ExactCollision(engine="fcl").logits(grasps_near_object(2, seed=0), context)

@@ -29,6 +29,16 @@ def logit_and(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     return -torch.logsumexp(torch.stack((-a, -b, -a - b)), 0)
 
 
+def _null_space_motion(J: torch.Tensor, dq: torch.Tensor) -> torch.Tensor:
+    """(I - J⁺J) dq (B, n) for J (B, 6, n), J⁺ the damped pseudo-inverse (held constant)."""
+    with torch.no_grad():
+        eye = torch.eye(6, dtype=J.dtype)
+        JJt = J @ J.transpose(1, 2) + PSEUDO_INVERSE_DAMPING**2 * eye
+        pinv = J.transpose(1, 2) @ torch.linalg.inv(JJt)  # (B, n, 6)
+        N = torch.eye(J.shape[2], dtype=J.dtype) - pinv @ J  # (B, n, n)
+    return (N @ dq[:, :, None])[:, :, 0]
+
+
 def _translation_z(offset: float) -> torch.Tensor:
     T = torch.eye(4, dtype=torch.float64)
     T[2, 3] = offset
@@ -91,13 +101,14 @@ class ReachCriterion(Criterion):
             seeds = store.seeds(T_base_hand, panda.q_ready)
             grasp = ik.solve(panda, T_base_hand.detach(), seeds, self.settings["solver"])
             store.add(T_base_hand, grasp.q, ik.converged(grasp))
-        logit = self._pose_logit(panda, grasp.q, T_base_hand)
+        logit, q_grasp = self._pose_logit(panda, grasp.q, T_base_hand)
         offset = float(self.settings["pregrasp"])
         if offset > 0:
             T_base_pre = T_base_grasp @ _translation_z(-offset) @ T_hand
             with torch.no_grad():
                 pre = ik.solve(panda, T_base_pre.detach(), grasp.q, self.settings["solver"])
-            logit = logit_and(logit, self._pose_logit(panda, pre.q, T_base_pre))
+            logit_pre, _ = self._pose_logit(panda, pre.q, T_base_pre, q_grasp)
+            logit = logit_and(logit, logit_pre)
         return logit
 
     def _robot(self, context: Context) -> PandaModel:
@@ -109,19 +120,32 @@ class ReachCriterion(Criterion):
             )
         return load_panda()
 
-    def _pose_logit(self, panda: PandaModel, q: torch.Tensor, T_base_target: torch.Tensor):
-        """Logits (B,) of one pose from its IK solution q (B, n), differentiable in the target."""
+    def _pose_logit(
+        self,
+        panda: PandaModel,
+        q: torch.Tensor,
+        T_base_target: torch.Tensor,
+        q_seed: torch.Tensor | None = None,
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """(logits (B,), differentiable q* (B, n)) of one pose from its IK solution q (B, n).
+
+        `q_seed` is the differentiable solution the IK started from (the grasp's, for the
+        pre-grasp): the solver ends near the solution closest to its seed, so q* also follows
+        the seed's motion within the self-motion null space N = I - J⁺J.
+        """
         s = self.settings
         with torch.no_grad():
             T_solution, J = kinematics.fk_and_local_jacobian(panda.chain, q)
         d = se3.distance(T_solution, T_base_target, s["rotation_weight"])  # (B,) [m]
         residual = se3.log(se3.inverse(T_solution) @ T_base_target)  # (B, 6), ≈ 0 when reached
         q_star = q + dls_step(J, residual, PSEUDO_INVERSE_DAMPING)
+        if q_seed is not None:
+            q_star = q_star + _null_space_motion(J, q_seed - q_seed.detach())
         _, J_star = kinematics.fk_and_local_jacobian(panda.chain, q_star)
         omega = kinematics.manipulability(J_star)
         reached = d.detach() < s["ik_tolerance"]
         C = s["sharpness"]
-        return torch.where(reached, C * (omega - s["omega_min"]), -C * d)
+        return torch.where(reached, C * (omega - s["omega_min"]), -C * d), q_star
 
     def solve(self, T_world_grasp: torch.Tensor, context: Context) -> dict[str, torch.Tensor]:
         """Diagnostics without gradients: q, d, ω for the grasp (and the pre-grasp if any)."""

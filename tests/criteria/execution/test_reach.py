@@ -86,11 +86,11 @@ def test_gradient_through_the_ik_solution_matches_finite_differences():
 
 
 def test_gradient_with_pregrasp_matches_finite_differences_loosely():
-    # the pre-grasp IK starts from the grasp solution; its drift along the self-motion is not
-    # part of the implicit-function gradient, which costs about 1e-3 relative accuracy
+    # the pre-grasp IK starts from the grasp solution; the gradient follows the seed within the
+    # self-motion null space, but DLS does not land exactly on the closest solution: ~1e-3
     _, T = _reachable(6, seed=2, spread=0.4)
     grad, fd = _fd_check(ReachCriterion(sharpness=10.0), T, Context())
-    assert torch.allclose(grad, fd, rtol=2e-2, atol=2e-2)
+    assert torch.allclose(grad, fd, rtol=5e-3, atol=5e-3)
 
 
 def test_gradient_on_the_failure_branch_points_back_to_reach():

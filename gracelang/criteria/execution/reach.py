@@ -57,8 +57,10 @@ class ReachCriterion(Criterion):
     Gradient: q*(g) is differentiated as an implicit function, dq* = J⁺ dξ with dξ the body-frame
     change of the target, implemented as one autograd-visible Newton step
     q* + J⁺ log(FK(q*)⁻¹ T*) whose value is q* (to the IK residual) and whose derivative is J⁺.
-    ω(q) is differentiated by autograd through the torch kinematics. On the IK-failure branch, d
-    is differentiated with q* held fixed (q* minimises the error locally, envelope theorem).
+    The pre-grasp solution, found from the grasp's, also follows the grasp solution's motion in
+    the self-motion null space (I - J⁺J). ω(q) is differentiated by autograd through the torch
+    kinematics. On the IK-failure branch, d is differentiated with q* held fixed (q* minimises
+    the error locally, envelope theorem), which points the grasp back towards the workspace.
     """
 
     params = (

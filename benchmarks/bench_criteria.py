@@ -25,7 +25,7 @@ import torch
 from gracelang.context import Box, Context, SceneGeometry
 from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.criteria.collision.exact import ExactCollision
-from gracelang.criteria.execution import ik_dls, ik_ipopt, kinematics
+from gracelang.criteria.execution import ik, ik_dls, ik_ipopt, kinematics
 from gracelang.criteria.execution.reach import ReachCriterion
 from gracelang.criteria.execution.robot import load_panda
 from gracelang.geometry import se3
@@ -147,21 +147,35 @@ def bench_exact(repeats: int, batch: int, profile: bool) -> None:
         _profile(lambda: criterion.logits(batches[0], context).sum().backward())
 
 
-def bench_ik_solvers(n: int) -> None:
+def _ik_targets(n: int) -> torch.Tensor:
+    """Reachable panda_hand targets (n, 4, 4): FK of configurations around the ready pose."""
     panda = load_panda()
     gen = torch.Generator().manual_seed(7)
     q = panda.q_ready + 0.8 * (2 * torch.rand(n, 7, generator=gen, dtype=torch.float64) - 1)
-    q = torch.minimum(torch.maximum(q, panda.chain.lower), panda.chain.upper)
-    targets = kinematics.fk(panda.chain, q)
-    seeds = panda.q_ready.expand(n, -1)
-    for name, solve in (("dls", ik_dls.solve), ("ipopt", ik_ipopt.solve)):
+    return kinematics.fk(
+        panda.chain, torch.minimum(torch.maximum(q, panda.chain.lower), panda.chain.upper)
+    )
+
+
+def bench_ik_solvers(n: int, n_batch: int) -> None:
+    """Ipopt vs DLS, cold from the ready pose, on the same targets (and DLS on a full batch)."""
+    panda = load_panda()
+    few, many = _ik_targets(n), _ik_targets(n_batch)
+    ready = panda.q_ready
+    runs = [
+        ("dls", few, lambda T: ik_dls.solve(panda.chain, T, ready.expand(len(T), -1))),
+        ("dls+restarts", few, lambda T: ik.solve(panda, T, ready.expand(len(T), -1))),
+        ("ipopt", few, lambda T: ik_ipopt.solve(panda.chain, T, ready.expand(len(T), -1))),
+        ("dls+restarts", many, lambda T: ik.solve(panda, T, ready.expand(len(T), -1))),
+    ]
+    for name, targets, solve in runs:
         start = time.perf_counter()
-        result = solve(panda.chain, targets, seeds)
+        result = solve(targets)
         elapsed = time.perf_counter() - start
         d = se3.distance(kinematics.fk(panda.chain, result.q), targets)
         print(
-            f"IK {name:5s} cold, {n} targets: {1e3 * elapsed / n:8.3f} ms/target, "
-            f"reached (d < 1e-5): {float((d < 1e-5).double().mean()):.2f}, "
+            f"IK {name:12s} cold, {len(targets):5d} targets: {1e3 * elapsed / len(targets):8.3f} "
+            f"ms/target, reached (d < 1e-5): {float((d < 1e-5).double().mean()):.3f}, "
             f"median d {float(d.median()):.1e}, max d {float(d.max()):.1e}"
         )
 
@@ -189,7 +203,7 @@ def main() -> None:
     bench_reach(args.repeats, 2000, args.profile)
     bench_boxes(args.repeats, 10000, args.profile)
     bench_exact(args.repeats, 5000, args.profile)
-    bench_ik_solvers(40)
+    bench_ik_solvers(40, 2000)
 
 
 if __name__ == "__main__":

@@ -15,29 +15,34 @@ from gracelang.criteria.execution.robot import PandaModel
 CONVERGED = 1e-5  # ‖body error‖ under which a solution is final and worth remembering
 SHOULDER = (0.0, 0.0, 0.333)  # [m] panda_joint2 in the base frame
 MAX_REACH = 0.9  # [m] shoulder to panda_hand, fully stretched (0.86) plus a margin
-RESTARTS = 3
+RESTARTS = 8  # seeds per failed target: the ready pose, then seeded random poses
+FIRST_OPTIONS = ik_dls.IKOptions()
+RESTART_OPTIONS = ik_dls.IKOptions(max_iterations=30)  # a retry that needs more rarely succeeds
 RESTART_SEED = 0
 
 
 def _solve_once(
-    panda: PandaModel, T_base_target: torch.Tensor, q0: torch.Tensor, solver: str
+    panda: PandaModel,
+    T_base_target: torch.Tensor,
+    q0: torch.Tensor,
+    solver: str,
+    options: ik_dls.IKOptions = FIRST_OPTIONS,
 ) -> ik_dls.IKResult:
     if solver == "ipopt":
         from gracelang.criteria.execution import ik_ipopt
 
         return ik_ipopt.solve(panda.chain, T_base_target, q0)
-    return ik_dls.solve(panda.chain, T_base_target, q0)
+    return ik_dls.solve(panda.chain, T_base_target, q0, options)
 
 
-def _restart_seeds(panda: PandaModel, n: int, attempt: int) -> torch.Tensor:
-    """Seeds (n, dof): the ready pose on the first retry, then seeded random poses."""
+def _restart_seeds(panda: PandaModel, n: int) -> torch.Tensor:
+    """Seeds (n · RESTARTS, dof), row-major by target: the ready pose, then seeded random poses."""
     chain = panda.chain
-    if attempt == 0:
-        return panda.q_ready.expand(n, -1).clone()
-    gen = torch.Generator().manual_seed(RESTART_SEED + attempt)
-    u = torch.rand(n, chain.dof, generator=gen, dtype=torch.float64)
+    gen = torch.Generator().manual_seed(RESTART_SEED)
+    u = torch.rand(RESTARTS - 1, chain.dof, generator=gen, dtype=torch.float64)
     mid, half = (chain.upper + chain.lower) / 2, (chain.upper - chain.lower) / 2
-    return mid + 0.8 * half * (2 * u - 1)
+    per_target = torch.cat((panda.q_ready[None], mid + 0.8 * half * (2 * u - 1)))  # (R, dof)
+    return per_target.repeat(n, 1)
 
 
 def in_reach(T_base_target: torch.Tensor) -> torch.Tensor:
@@ -54,16 +59,18 @@ def solve(
     result = _solve_once(panda, T_base_target, q0, solver)
     q, error, iterations = result.q.clone(), result.error.clone(), result.iterations.clone()
     reachable = in_reach(T_base_target)
-    for attempt in range(RESTARTS):
-        retry = torch.nonzero((error.norm(dim=-1) >= CONVERGED) & reachable)[:, 0]
-        if retry.numel() == 0:
-            break
-        seeds = _restart_seeds(panda, retry.numel(), attempt)
-        again = _solve_once(panda, T_base_target[retry], seeds, solver)
-        better = again.error.norm(dim=-1) < error[retry].norm(dim=-1)
+    retry = torch.nonzero((error.norm(dim=-1) >= CONVERGED) & reachable)[:, 0]
+    if retry.numel():
+        # all restarts of all failed rows in one batch: the cost is that of a single restart
+        targets = T_base_target[retry].repeat_interleave(RESTARTS, 0)
+        seeds = _restart_seeds(panda, retry.numel())
+        again = _solve_once(panda, targets, seeds, solver, RESTART_OPTIONS)
+        norms = again.error.norm(dim=-1).reshape(-1, RESTARTS)
+        best = norms.argmin(1) + RESTARTS * torch.arange(retry.numel())
+        better = norms.min(1).values < error[retry].norm(dim=-1)
         rows = retry[better]
-        q[rows], error[rows] = again.q[better], again.error[better]
-        iterations[retry] += again.iterations
+        q[rows], error[rows] = again.q[best[better]], again.error[best[better]]
+        iterations[retry] += again.iterations.reshape(-1, RESTARTS).amax(1)
     return ik_dls.IKResult(q, error, iterations)
 
 

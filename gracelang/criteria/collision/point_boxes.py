@@ -6,11 +6,12 @@ sd = ‖max(|u| - h_k, 0)‖ + min(max_i(|u_i| - h_k,i), 0)   (negative inside).
 The smooth minimum over all (point, box) pairs of a grasp, with the horizon H as one more term, is
 d_min = -τ log(Σ exp(-sd/τ) + exp(-H/τ)).
 
-Exactness of the culling (checked against `brute_force_min` by the tests): pairs whose bounding
-sphere test puts them beyond H are skipped, and of the rest only pairs within `KEEP`·τ of the
-grasp's hard minimum enter the differentiable pass. Each skipped pair would have added at most
-e^-KEEP (relative) to the sum, so |d_min - brute force| ≤ τ·N·e^-KEEP wherever d_min < H - KEEP·τ;
-closer to H both are within (KEEP + ln N)·τ of H, where the criterion's logit is saturated.
+Exactness of the culling, against `brute_force_min` (all pairs, same formula; tested): pairs
+outside a box's bounding sphere grown by H have sd > H, and a float32 screening pass keeps only
+pairs with sd < min(m + KEEP·τ, H) + 1e-5 m for the differentiable float64 pass (m the grasp's
+hard minimum). Every skipped term is at most e^-KEEP times the largest one when m < H - KEEP·τ,
+so there |d_min - brute force| ≤ τ·N·e^-KEEP (N pairs; ~1e-13·N·τ). Otherwise both values lie in
+[H - (KEEP + ln N)·τ, H], where the criterion's logit is already saturated.
 """
 
 from __future__ import annotations
@@ -64,8 +65,8 @@ def pair_distances(
     """Signed distances (P,) [m] of the given (grasp, box, point) pairs, differentiable in T."""
     g, k, m = pairs
     frames = T_world_grasp[:, :3, :].reshape(-1, 12).T  # (12, B): R row-major, then t
-    f = frames[:, g]  # (12, P)
-    x = points.T[:, m]  # (3, P)
+    f = torch.index_select(frames, 1, g)  # (12, P)
+    x = torch.index_select(points.T, 1, m)  # (3, P)
     d0, d1, d2 = x[0] - f[3], x[1] - f[7], x[2] - f[11]
     # u = Rᵀ (x - t) - c_k, one row per grasp-frame axis
     c, h = centers.T[:, k], halves.T[:, k]  # (3, P)
@@ -102,19 +103,43 @@ def smooth_min_distance(
     return torch.cat(out) if out else T_world_grasp.new_zeros(0)
 
 
+def _screen(frames: torch.Tensor, points: torch.Tensor, center, half, g, m) -> torch.Tensor:
+    """Float32 signed distances (P,) of pairs (g, m) to one box: the cheap first pass.
+
+    frames (12, B) and points (3, M) float32, struct-of-arrays; center, half (3,) floats.
+    """
+    f = torch.index_select(frames, 1, g)  # 2-3x faster than frames[:, g] here
+    x = torch.index_select(points, 1, m)
+    d0, d1, d2 = x[0] - f[3], x[1] - f[7], x[2] - f[11]
+    q = [(d0 * f[j] + d1 * f[4 + j] + d2 * f[8 + j] - center[j]).abs_() - half[j] for j in range(3)]
+    sq = sum(qj.clamp(min=0.0).square() for qj in q)
+    return sq.sqrt_() + torch.maximum(torch.maximum(q[0], q[1]), q[2]).clamp_(max=0.0)
+
+
 def _chunk(T, tree, points, centers, halves, tau, horizon) -> torch.Tensor:
     radii = np.linalg.norm(halves, axis=1) + horizon
-    g, k, m = candidate_pairs(tree, T.detach().numpy(), centers, radii)
-    c_t, h_t = torch.from_numpy(centers), torch.from_numpy(halves)
-    pairs = (torch.from_numpy(g), torch.from_numpy(k), torch.from_numpy(m))
+    T_np = T.detach().numpy()
+    frames32 = torch.from_numpy(T_np[:, :3, :].reshape(-1, 12).T.astype(np.float32))
+    points32 = points.T.float().contiguous()
     B = T.shape[0]
+    grasps, boxes, pts, screened = [], [], [], []
     with torch.no_grad():
-        sd = pair_distances(T.detach(), points, c_t, h_t, pairs)
+        for k in range(len(centers)):
+            g, _, m = candidate_pairs(tree, T_np, centers[k : k + 1], radii[k : k + 1])
+            g, m = torch.from_numpy(g), torch.from_numpy(m)
+            screened.append(_screen(frames32, points32, centers[k], halves[k], g, m))
+            grasps.append(g)
+            pts.append(m)
+            boxes.append(torch.full_like(g, k))
+        g, k, m = torch.cat(grasps), torch.cat(boxes), torch.cat(pts)
+        sd = torch.cat(screened).double()
         hard = torch.full((B,), horizon, dtype=sd.dtype).scatter_reduce(
-            0, pairs[0], sd, reduce="amin", include_self=True
+            0, g, sd, reduce="amin", include_self=True
         )
-        keep = sd < torch.clamp(hard[pairs[0]] + KEEP * tau, max=horizon)
-    kept = tuple(p[keep] for p in pairs)
+        # 1e-5 m covers the float32 rounding of the screen (coordinates of a few metres)
+        keep = torch.nonzero(sd < torch.clamp(hard[g] + KEEP * tau, max=horizon) + 1e-5)[:, 0]
+    kept = (g[keep], k[keep], m[keep])
+    c_t, h_t = torch.from_numpy(centers), torch.from_numpy(halves)
     sd_kept = pair_distances(T, points, c_t, h_t, kept)
     return smooth_min(sd_kept, kept[0], B, tau, horizon)
 

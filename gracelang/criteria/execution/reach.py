@@ -12,6 +12,7 @@ from gracelang.criteria.execution.ik_dls import dls_step
 from gracelang.criteria.execution.robot import PandaModel, load_panda
 from gracelang.criteria.execution.warm_start import store_for
 from gracelang.criteria.registry import register
+from gracelang.errors import BackendUnavailableError
 from gracelang.geometry import se3
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
 from gracelang.geometry.validate import require_grasps
@@ -26,6 +27,16 @@ PSEUDO_INVERSE_DAMPING = 1e-6  # λ of J⁺ in the implicit-function gradient
 def logit_and(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """logit(σ(a) σ(b)) = -logsumexp(-a, -b, -a-b), exact and stable for any a, b."""
     return -torch.logsumexp(torch.stack((-a, -b, -a - b)), 0)
+
+
+def _null_space_motion(J: torch.Tensor, dq: torch.Tensor) -> torch.Tensor:
+    """(I - J⁺J) dq (B, n) for J (B, 6, n), J⁺ the damped pseudo-inverse (held constant)."""
+    with torch.no_grad():
+        eye = torch.eye(6, dtype=J.dtype)
+        JJt = J @ J.transpose(1, 2) + PSEUDO_INVERSE_DAMPING**2 * eye
+        pinv = J.transpose(1, 2) @ torch.linalg.inv(JJt)  # (B, n, 6)
+        N = torch.eye(J.shape[2], dtype=J.dtype) - pinv @ J  # (B, n, n)
+    return (N @ dq[:, :, None])[:, :, 0]
 
 
 def _translation_z(offset: float) -> torch.Tensor:
@@ -46,8 +57,10 @@ class ReachCriterion(Criterion):
     Gradient: q*(g) is differentiated as an implicit function, dq* = J⁺ dξ with dξ the body-frame
     change of the target, implemented as one autograd-visible Newton step
     q* + J⁺ log(FK(q*)⁻¹ T*) whose value is q* (to the IK residual) and whose derivative is J⁺.
-    ω(q) is differentiated by autograd through the torch kinematics. On the IK-failure branch, d
-    is differentiated with q* held fixed (q* minimises the error locally, envelope theorem).
+    The pre-grasp solution, found from the grasp's, also follows the grasp solution's motion in
+    the self-motion null space (I - J⁺J). ω(q) is differentiated by autograd through the torch
+    kinematics. On the IK-failure branch, d is differentiated with q* held fixed (q* minimises
+    the error locally, envelope theorem), which points the grasp back towards the workspace.
     """
 
     params = (
@@ -80,7 +93,7 @@ class ReachCriterion(Criterion):
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         require_grasps(T_world_grasp, self.name)
-        panda = load_panda()
+        panda = self._robot(context)
         T_base_world = se3.inverse(torch.as_tensor(context.T_world_base, dtype=torch.float64))
         T_hand = torch.from_numpy(T_GRASP_PANDA_HAND)
         T_base_grasp = T_base_world @ T_world_grasp
@@ -90,32 +103,56 @@ class ReachCriterion(Criterion):
             seeds = store.seeds(T_base_hand, panda.q_ready)
             grasp = ik.solve(panda, T_base_hand.detach(), seeds, self.settings["solver"])
             store.add(T_base_hand, grasp.q, ik.converged(grasp))
-        logit = self._pose_logit(panda, grasp.q, T_base_hand)
+        logit, q_grasp = self._pose_logit(panda, grasp.q, T_base_hand)
         offset = float(self.settings["pregrasp"])
         if offset > 0:
             T_base_pre = T_base_grasp @ _translation_z(-offset) @ T_hand
             with torch.no_grad():
                 pre = ik.solve(panda, T_base_pre.detach(), grasp.q, self.settings["solver"])
-            logit = logit_and(logit, self._pose_logit(panda, pre.q, T_base_pre))
+            logit_pre, _ = self._pose_logit(panda, pre.q, T_base_pre, q_grasp)
+            logit = logit_and(logit, logit_pre)
         return logit
 
-    def _pose_logit(self, panda: PandaModel, q: torch.Tensor, T_base_target: torch.Tensor):
-        """Logits (B,) of one pose from its IK solution q (B, n), differentiable in the target."""
+    def _robot(self, context: Context) -> PandaModel:
+        if context.robot != "panda":
+            raise BackendUnavailableError(
+                self.name,
+                f"no kinematic model for robot {context.robot!r}",
+                "the built-in model is 'panda' (example-robot-data)",
+            )
+        return load_panda()
+
+    def _pose_logit(
+        self,
+        panda: PandaModel,
+        q: torch.Tensor,
+        T_base_target: torch.Tensor,
+        q_seed: torch.Tensor | None = None,
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """(logits (B,), differentiable q* (B, n)) of one pose from its IK solution q (B, n).
+
+        `q_seed` is the differentiable solution the IK started from (the grasp's, for the
+        pre-grasp): the solver ends near the solution closest to its seed, so q* also follows
+        the seed's motion within the self-motion null space N = I - J⁺J.
+        """
         s = self.settings
         with torch.no_grad():
             T_solution, J = kinematics.fk_and_local_jacobian(panda.chain, q)
         d = se3.distance(T_solution, T_base_target, s["rotation_weight"])  # (B,) [m]
         residual = se3.log(se3.inverse(T_solution) @ T_base_target)  # (B, 6), ≈ 0 when reached
         q_star = q + dls_step(J, residual, PSEUDO_INVERSE_DAMPING)
+        if q_seed is not None:
+            q_star = q_star + _null_space_motion(J, q_seed - q_seed.detach())
         _, J_star = kinematics.fk_and_local_jacobian(panda.chain, q_star)
         omega = kinematics.manipulability(J_star)
         reached = d.detach() < s["ik_tolerance"]
         C = s["sharpness"]
-        return torch.where(reached, C * (omega - s["omega_min"]), -C * d)
+        return torch.where(reached, C * (omega - s["omega_min"]), -C * d), q_star
 
     def solve(self, T_world_grasp: torch.Tensor, context: Context) -> dict[str, torch.Tensor]:
         """Diagnostics without gradients: q, d, ω for the grasp (and the pre-grasp if any)."""
-        panda = load_panda()
+        require_grasps(T_world_grasp, self.name)
+        panda = self._robot(context)
         with torch.no_grad():
             T_base_world = se3.inverse(torch.as_tensor(context.T_world_base, dtype=torch.float64))
             T_base_grasp = T_base_world @ T_world_grasp

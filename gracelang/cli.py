@@ -14,7 +14,7 @@ from typing import TextIO
 from gracelang.errors import GraceError
 
 EXIT_OK, EXIT_DIAGNOSTICS, EXIT_USAGE, EXIT_RUNTIME = 0, 1, 2, 3
-SUBCOMMANDS = ("check", "explain", "backends", "intent", "run")
+SUBCOMMANDS = ("check", "explain", "backends", "intent", "scene", "run")
 
 DESCRIPTION = """\
 Compile ranked grasp criteria written in the .grace language and find grasps that satisfy them.
@@ -25,6 +25,7 @@ Compile ranked grasp criteria written in the .grace language and find grasps tha
                                       parameters in SI units
   gracec backends [NAME]              list the criterion backends and their parameters
   gracec intent "SENTENCE"            read the task a sentence asks for, as JSON
+  gracec scene NAME|PATH [--png FILE] validate a scene file and render it, with grasps
 """
 
 EPILOG = """\
@@ -34,6 +35,7 @@ examples:
   gracec explain rules/handover.grace --emit ir
   gracec backends collision.boxes
   gracec intent "hand over the scissors"
+  gracec scene shelf --png shelf.png --grasps runs/LAST/grasps.npz
   gracec rules/handover.grace --scene shelf --samples 50 --seed 1
 
 exit codes: 0 ok, 1 problems in a .grace file, 2 bad command line, 3 runtime failure.
@@ -108,6 +110,18 @@ def build_parser() -> argparse.ArgumentParser:
         help="the transparent lexicon parser (default) or the optional "
         "sentence-embedding matcher (pip install 'gracelang[intent-embed]')",
     )
+
+    scene = commands.add_parser(
+        "scene",
+        help="validate and render a scene",
+        description="Validate a scene (built-in name or .toml path): its form, then in "
+        "simulation whether it settles, the robot is clear and the targets are seen. "
+        "Optionally render it to a PNG with grasps coloured by score (red low, blue high).",
+    )
+    scene.add_argument("scene", metavar="NAME|PATH")
+    scene.add_argument("--png", help="write a picture of the scene here")
+    scene.add_argument("--grasps", help="grasps.npz of a run (transforms, utility) to draw")
+    scene.add_argument("--quick", action="store_true", help="check the file's form only")
 
     _add_run_parser(commands)
     return parser

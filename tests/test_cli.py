@@ -105,3 +105,20 @@ def test_intent_prints_json_with_evidence_and_refuses_to_guess() -> None:
     code, out, _ = run("intent", "throw the ball")
     reading = json.loads(out)
     assert code == 0 and reading["task"] is None and reading["reason"]
+
+
+def test_scene_describes_checks_and_renders(tmp_path: Path) -> None:
+    png = tmp_path / "bowl.png"
+    code, out, err = run("scene", "bowl", "--png", str(png))
+    assert code == 0, err
+    assert "scene bowl" in out and "checked in simulation" in out
+    assert png.stat().st_size > 10_000
+
+
+def test_scene_errors_name_the_file_and_key(tmp_path: Path) -> None:
+    code, _, err = run("scene", "kitchen", "--quick")
+    assert code == 3 and "shelf" in err
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[robot]\nbase = 3\n")
+    code, _, err = run("scene", str(bad), "--quick")
+    assert code == 3 and str(bad) in err and "'scene'" in err

@@ -28,8 +28,11 @@ def voxel_keep(points: np.ndarray, voxel: float) -> np.ndarray:
     """Indices of one point per occupied voxel (the first seen), in increasing order."""
     if len(points) == 0 or voxel <= 0:
         return np.arange(len(points))
-    keys = np.floor(points / voxel).astype(np.int64)
-    _, first = np.unique(keys, axis=0, return_index=True)
+    cells = np.floor(points / voxel).astype(np.int64)
+    cells -= cells.min(axis=0)
+    span = cells.max(axis=0) + 1
+    keys = (cells[:, 0] * span[1] + cells[:, 1]) * span[2] + cells[:, 2]  # one int per voxel
+    _, first = np.unique(keys, return_index=True)
     return np.sort(first)
 
 

@@ -151,11 +151,17 @@ class World:
 
     @property
     def is_open(self) -> bool:
-        return self.client >= 0 and pb.isConnected(physicsClientId=self.client)
+        """False once closed; a client that died is restarted by the next reset."""
+        return self.client >= 0
 
     def _check_open(self) -> None:
-        if not self.is_open:
+        """Raise if closed by the user; reconnect if the PyBullet client died underneath us."""
+        if self.client < 0:
             raise SimError(f"the world of scene '{self.scene.name}' is closed")
+        if not pb.isConnected(physicsClientId=self.client):
+            self.client = pb.connect(pb.DIRECT)  # reset() rebuilds everything in it
+            if self.client < 0:
+                raise SimError("the PyBullet client died and could not be restarted")
 
     # -- queries --------------------------------------------------------------------------
     def object_pose(self, name: str) -> np.ndarray:

@@ -158,3 +158,13 @@ def test_unknown_target_and_robotless_world_are_clear_errors(worlds):
         execute_grasp(world, np.eye(4), "teapot")
     with build_world("bowl_knife", with_robot=False) as bare, pytest.raises(SimError):
         execute_grasp(bare, np.eye(4))
+
+
+def test_a_dead_client_is_restarted_for_the_next_trial():
+    from gracelang.sim import build_world
+
+    with build_world("bowl_knife") as world:
+        G = reference_grasps("bowl_knife", "knife", world.object_pose("knife"))[0]
+        pb.disconnect(physicsClientId=world.client)  # as if the physics server had crashed
+        outcomes = execute_grasps(world, np.stack([G, G]), "knife")
+        assert [o.success for o in outcomes] == [True, True], outcomes[0].detail

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from gracelang.scenes import parse_scene
+import pytest
+
+from gracelang.scenes import builtin_scenes, parse_scene
 from gracelang.sim.validate import check_scene
 
 
@@ -29,3 +31,9 @@ def test_floating_object_and_hidden_target_are_reported():
     assert len(warnings) == 2, warnings
     assert any("'mug' moved" in w for w in warnings)
     assert any("target 'can' is barely seen" in w for w in warnings)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", builtin_scenes())
+def test_every_builtin_scene_checks_clean(name):
+    assert check_scene(name).warnings == []

@@ -10,7 +10,7 @@ from collections.abc import Callable
 import numpy as np
 
 FreeFn = Callable[[np.ndarray], bool]
-STEP = 0.05  # [rad] largest joint change between two collision checks
+STEP = 0.025  # [rad] largest joint change between two collision checks
 
 
 def segment_free(a: np.ndarray, b: np.ndarray, is_free: FreeFn, step: float = STEP) -> bool:

@@ -21,7 +21,7 @@ def _box(T_world_fixture: np.ndarray, center, size) -> Box:
 def _table(f: FixtureSpec, floor_z: float) -> list[tuple]:
     sx, sy = f.size
     t = f.thickness
-    parts = [((0, 0, -t / 2), (sx, sy, t))]
+    parts: list[tuple] = [((0, 0, -t / 2), (sx, sy, t))]
     leg = f.T_world_fixture[2, 3] - t - floor_z
     if leg > 1e-3:
         for ix in (-1, 1):

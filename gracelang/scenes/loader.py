@@ -190,7 +190,7 @@ def _fixture(r: _Reader) -> FixtureSpec:
     boards = r.vector("boards", None) if r.has("boards") else ()
     if boards and kind != "shelf":
         raise r.fail("boards", "no 'boards' (only a shelf has boards)", list(boards))
-    color = r.vector("color", 3) if r.has("color") else (0.72, 0.6, 0.45)
+    red, green, blue = r.vector("color", 3) if r.has("color") else (0.72, 0.6, 0.45)
     return FixtureSpec(
         r.string("name", kind),
         kind,
@@ -198,7 +198,7 @@ def _fixture(r: _Reader) -> FixtureSpec:
         size,
         r.number("thickness", 0.02, positive=True),
         boards,
-        color,
+        (red, green, blue),
     )
 
 

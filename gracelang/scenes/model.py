@@ -18,7 +18,8 @@ def pose_matrix(position, rpy) -> np.ndarray:
 
 def matrix_rpy(T: np.ndarray) -> tuple[float, float, float]:
     """Fixed-axis roll, pitch, yaw [rad] of a pose (inverse of `pose_matrix`)."""
-    return tuple(float(a) for a in Rotation.from_matrix(T[:3, :3]).as_euler("xyz"))
+    roll, pitch, yaw = Rotation.from_matrix(T[:3, :3]).as_euler("xyz")
+    return float(roll), float(pitch), float(yaw)
 
 
 @dataclass(frozen=True)

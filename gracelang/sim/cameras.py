@@ -83,8 +83,10 @@ def look_from(
             np.sin(elevation),
         ]
     )
-    position = tuple(float(x) for x in target + offset)
-    return CameraSpec(position, tuple(float(x) for x in target), **kwargs)
+    p, t = target + offset, target
+    return CameraSpec(
+        (float(p[0]), float(p[1]), float(p[2])), (float(t[0]), float(t[1]), float(t[2])), **kwargs
+    )
 
 
 def default_cameras(

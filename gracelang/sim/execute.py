@@ -57,6 +57,9 @@ class _Trial:
         self.others = world.obstacle_bodies(exclude=(self.target,))
         self.rng = np.random.default_rng([world.seed, seed])  # IK restarts and the planner
         self.timings: dict[str, float] = {}
+        self.q_pre = self.robot.home  # filled in by kinematics()
+        self.approach: list[np.ndarray] = []
+        self.lift: list[np.ndarray] = []
 
     def _collision(self, allow_target: float | None) -> str | None:
         """Name of what the robot penetrates at its current q (target allowed that deep)."""
@@ -75,7 +78,7 @@ class _Trial:
 
     def kinematics(self, T_world_grasp: np.ndarray) -> str | None:
         """IK along pre-grasp → grasp → lift; the hand is symmetric, so G·Rz(π) is tried too."""
-        failure = "no IK solution for the pre-grasp"
+        failure: str | None = "no IK solution for the pre-grasp"
         for T_grasp in (T_world_grasp, T_world_grasp @ FLIP):
             failure = self._chain(T_grasp)
             if failure is None:
@@ -87,26 +90,29 @@ class _Trial:
         robot = self.robot
         seeds = [robot.home] + [self.rng.uniform(robot.lower, robot.upper) for _ in range(4)]
         T_pre = translate(T_world_grasp, (0, 0, -PREGRASP)) @ T_GRASP_PANDA_HAND
-        self.q_pre = robot.ik(T_pre, seeds)
-        if self.q_pre is None:
+        q_pre = robot.ik(T_pre, seeds)
+        if q_pre is None:
             return "no IK solution for the pre-grasp"
-        self.approach = self._line(
-            self.q_pre,
+        self.q_pre = q_pre
+        approach = self._line(
+            q_pre,
             [
                 translate(T_world_grasp, (0, 0, -PREGRASP * (1 - s))) @ T_GRASP_PANDA_HAND
                 for s in np.linspace(0, 1, APPROACH_STEPS + 1)[1:]
             ],
         )
-        if self.approach is None:
+        if approach is None:
             return "no IK solution along the approach"
+        self.approach = approach
         lifts = []
         for s in np.linspace(0, 1, LIFT_WAYPOINTS + 1)[1:]:
             T = T_world_grasp.copy()
             T[2, 3] += LIFT * s
             lifts.append(T @ T_GRASP_PANDA_HAND)
-        self.lift = self._line(self.approach[-1], lifts)
-        if self.lift is None:
+        lift = self._line(approach[-1], lifts)
+        if lift is None:
             return "no IK solution for the lift"
+        self.lift = lift
         return None
 
     def _line(self, q_start: np.ndarray, poses: list[np.ndarray]) -> list[np.ndarray] | None:
@@ -215,7 +221,7 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
         return TrialOutcome.failed(ROBOT_ERROR, failure, trial.timings)
     blocked = trial.timed("plan", trial.transit)
     if blocked:
-        return TrialOutcome.failed(*blocked, trial.timings)
+        return TrialOutcome.failed(blocked[0], blocked[1], trial.timings)
     failure = trial.timed("approach", trial.approach_line)
     if failure:
         return TrialOutcome.failed(GRASP_FAILURE, failure, trial.timings)

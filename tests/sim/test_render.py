@@ -55,3 +55,16 @@ def test_load_grasps_npz(tmp_path):
     np.savez(tmp_path / "bad.npz", poses=T)
     with pytest.raises(SimError, match="transforms"):
         load_grasps_npz(tmp_path / "bad.npz")
+
+
+def test_scene_command_validates_checks_and_renders(tmp_path):
+    from gracelang.sim import scene_command
+
+    np.savez(tmp_path / "g.npz", transforms=np.tile(np.eye(4), (2, 1, 1)), utility=[0.0, 1.0])
+    text = scene_command(
+        "bowl_knife", png=tmp_path / "s.png", grasps=tmp_path / "g.npz", check=True
+    )
+    assert "scene bowl_knife" in text and "simulation check: ok" in text
+    assert "with 2 grasps" in text and (tmp_path / "s.png").exists()
+    with pytest.raises(SceneError):
+        scene_command(tmp_path / "missing.toml")

@@ -10,6 +10,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import cast
 
 import numpy as np
 import trimesh
@@ -58,7 +59,7 @@ class PartedObject:
     @cached_property
     def mesh(self) -> trimesh.Trimesh:
         """All pieces concatenated (not a boolean union; faces inside other pieces remain)."""
-        return trimesh.util.concatenate([p.hull for p in self.pieces])
+        return cast(trimesh.Trimesh, trimesh.util.concatenate([p.hull for p in self.pieces]))
 
     @cached_property
     def face_labels(self) -> np.ndarray:
@@ -88,7 +89,10 @@ class PartedObject:
     def part_meshes(self) -> dict[str, trimesh.Trimesh]:
         """One concatenated mesh per part name (for colouring and docs)."""
         return {
-            name: trimesh.util.concatenate([p.hull for p in self.pieces if p.part == name])
+            name: cast(
+                trimesh.Trimesh,
+                trimesh.util.concatenate([p.hull for p in self.pieces if p.part == name]),
+            )
             for name in self.part_names
         }
 

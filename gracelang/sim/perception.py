@@ -15,6 +15,7 @@ from scipy.spatial import cKDTree
 from gracelang.context import Context, Mesh, ObjectCloud, SceneGeometry
 from gracelang.scenes.fixtures import scene_boxes
 from gracelang.scenes.model import CameraSpec
+from gracelang.scenes.objects import make_object
 from gracelang.sim.cameras import capture, default_cameras
 from gracelang.sim.world import World
 
@@ -101,15 +102,22 @@ class Perception:
         return points[voxel_keep(points, voxel)]
 
     def scene_geometry(self, name: str) -> SceneGeometry:
-        """Exact geometry of the fixtures (boxes) and of every other object (meshes)."""
-        meshes = []
-        for other, ob in self.world.objects.items():
-            if other == name:
-                continue
-            T = self.world.object_pose(other)
-            vertices = ob.model.mesh.vertices @ T[:3, :3].T + T[:3, 3]
-            meshes.append(Mesh(vertices, np.asarray(ob.model.mesh.faces)))
-        return SceneGeometry(scene_boxes(self.world.scene), tuple(meshes))
+        """Exact geometry of the fixtures (boxes; bowls as meshes) and of every other object."""
+        placed = [
+            (self.world.object_pose(o), ob.model)
+            for o, ob in self.world.objects.items()
+            if o != name
+        ]
+        placed += [
+            (f.T_world_fixture, make_object("bowl", radius=f.size[0], height=f.size[1]))
+            for f in self.world.scene.fixtures
+            if f.type == "bowl"
+        ]
+        meshes = tuple(
+            Mesh(model.mesh.vertices @ T[:3, :3].T + T[:3, 3], np.asarray(model.mesh.faces))
+            for T, model in placed
+        )
+        return SceneGeometry(scene_boxes(self.world.scene), meshes)
 
     def context(
         self, target: str | None = None, task: str | None = None, margin: float = CROP_MARGIN

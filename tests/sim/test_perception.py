@@ -116,3 +116,12 @@ def test_shelf_target_is_seen_inside_the_shelf(worlds):
     assert set(context.object.part_names) == {"body", "handle"}
     assert len(context.object.points) > 300
     assert len(context.environment_points) > 1000
+
+
+def test_a_bowl_fixture_is_scene_geometry(worlds):
+    world = worlds("bowl")
+    context = perceive(world).context()
+    assert context.object.kind == "wooden_spoon"
+    (bowl,) = context.scene.meshes  # the static bowl; the spoon itself is the target
+    centre = world.scene.fixtures[1].T_world_fixture[:3, 3]
+    assert np.abs(bowl.vertices[:, :2].mean(axis=0) - centre[:2]).max() < 0.01

@@ -139,19 +139,19 @@ def perceive(
     noise: float = 0.0,
     seed: int = 0,
     target: str | None = None,
+    camera_count: int = 4,
 ) -> Perception:
     """Render every camera of the world's current state and fuse the points.
 
-    Cameras: the given ones, else the scene file's, else four defaults round `target` (default:
-    the scene's first target). `noise` [m] applies only to cameras that do not set their own.
-    The arm is moved out of view while the cameras render, as a real one would step aside.
+    Cameras: the given ones, else the scene file's, else `camera_count` defaults round `target`
+    (default: the scene's first target). `noise` [m] applies only to cameras that do not set
+    their own. The arm is moved out of view while the cameras render, as a real one would.
     """
     world.ensure_settled()
     scene = world.scene
     if cameras is None:
-        cameras = scene.cameras or default_cameras(
-            scene, world.object_pose(target or scene.target)[:3, 3], noise=noise
-        )
+        centre = world.object_pose(target or scene.target)[:3, 3]
+        cameras = scene.cameras or default_cameras(scene, centre, camera_count, noise)
     rng = np.random.default_rng(seed)
     with world.robot_out_of_view():  # as a real arm moves aside before the cameras look
         images = [capture(world.client, _with_noise(c, noise), rng) for c in cameras]

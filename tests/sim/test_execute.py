@@ -74,6 +74,11 @@ def test_same_world_seed_and_grasp_give_the_same_outcome(worlds):
     assert results[0][:3] == results[1][:3]
     assert results[0][3] == pytest.approx(results[1][3], abs=1e-9)
     world.reset()
+    # a second world built from the same scene (as another process would) agrees exactly
+    with World(world.scene, seed=world.seed) as twin:
+        again = execute_grasp(twin, G, "spatula", seed=3, keep_final_state=True)
+        assert (again.success, again.category, again.detail) == results[0][:3]
+        assert twin.object_pose("spatula") == pytest.approx(results[0][3], abs=1e-9)
 
 
 def test_a_pybullet_failure_does_not_take_down_the_batch(worlds, monkeypatch):

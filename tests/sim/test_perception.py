@@ -100,6 +100,7 @@ def test_camera_count_and_pose_are_configurable(diner):
     target = world.object_pose("spatula")[:3, 3]
     two = default_cameras(world.scene, target, count=2)
     assert len(two) == 2
+    assert len(perceive(world, camera_count=2).cameras) == 2
     overhead = CameraSpec(
         tuple(target + np.array([0, 0, 0.6])), tuple(target), up=(1, 0, 0), width=160, height=120
     )

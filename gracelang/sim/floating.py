@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import shutil
 import tempfile
+import weakref
 import time
 from pathlib import Path
 
@@ -39,6 +40,8 @@ class FloatingHand:
         self.model = make_object(obj, **params) if isinstance(obj, str) else obj
         self.client = pb.connect(pb.DIRECT)
         self._folder = Path(tempfile.mkdtemp(prefix="gracelang_hand_"))
+        # the generated assets go even if the object is never closed (also at interpreter exit)
+        weakref.finalize(self, shutil.rmtree, self._folder, ignore_errors=True)
         self._hand_urdf = write_hand_urdf(self._folder)
         self._build()
 

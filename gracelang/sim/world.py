@@ -9,6 +9,7 @@ from __future__ import annotations
 import contextlib
 import shutil
 import tempfile
+import weakref
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -49,6 +50,8 @@ class World:
         if self.client < 0:
             raise SimError("could not start a PyBullet DIRECT client")
         self._folder = Path(tempfile.mkdtemp(prefix="gracelang_world_"))
+        # the generated assets go even if the object is never closed (also at interpreter exit)
+        weakref.finalize(self, shutil.rmtree, self._folder, ignore_errors=True)
         try:
             self._build()
             self.settle()

@@ -9,8 +9,8 @@ from __future__ import annotations
 
 import shutil
 import tempfile
-import weakref
 import time
+import weakref
 from pathlib import Path
 
 import numpy as np

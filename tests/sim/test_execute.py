@@ -74,6 +74,11 @@ def test_same_world_seed_and_grasp_give_the_same_outcome(worlds):
     assert results[0][:3] == results[1][:3]
     assert results[0][3] == pytest.approx(results[1][3], abs=1e-9)
     world.reset()
+    # a second world built from the same scene (as another process would) agrees exactly
+    with World(world.scene, seed=world.seed) as twin:
+        again = execute_grasp(twin, G, "spatula", seed=3, keep_final_state=True)
+        assert (again.success, again.category, again.detail) == results[0][:3]
+        assert twin.object_pose("spatula") == pytest.approx(results[0][3], abs=1e-9)
 
 
 def test_a_pybullet_failure_does_not_take_down_the_batch(worlds, monkeypatch):
@@ -158,3 +163,13 @@ def test_unknown_target_and_robotless_world_are_clear_errors(worlds):
         execute_grasp(world, np.eye(4), "teapot")
     with build_world("bowl_knife", with_robot=False) as bare, pytest.raises(SimError):
         execute_grasp(bare, np.eye(4))
+
+
+def test_a_dead_client_is_restarted_for_the_next_trial():
+    from gracelang.sim import build_world
+
+    with build_world("bowl_knife") as world:
+        G = reference_grasps("bowl_knife", "knife", world.object_pose("knife"))[0]
+        pb.disconnect(physicsClientId=world.client)  # as if the physics server had crashed
+        outcomes = execute_grasps(world, np.stack([G, G]), "knife")
+        assert [o.success for o in outcomes] == [True, True], outcomes[0].detail

@@ -100,6 +100,7 @@ def test_camera_count_and_pose_are_configurable(diner):
     target = world.object_pose("spatula")[:3, 3]
     two = default_cameras(world.scene, target, count=2)
     assert len(two) == 2
+    assert len(perceive(world, camera_count=2).cameras) == 2
     overhead = CameraSpec(
         tuple(target + np.array([0, 0, 0.6])), tuple(target), up=(1, 0, 0), width=160, height=120
     )
@@ -116,3 +117,12 @@ def test_shelf_target_is_seen_inside_the_shelf(worlds):
     assert set(context.object.part_names) == {"body", "handle"}
     assert len(context.object.points) > 300
     assert len(context.environment_points) > 1000
+
+
+def test_a_bowl_fixture_is_scene_geometry(worlds):
+    world = worlds("bowl")
+    context = perceive(world).context()
+    assert context.object.kind == "wooden_spoon"
+    (bowl,) = context.scene.meshes  # the static bowl; the spoon itself is the target
+    centre = world.scene.fixtures[1].T_world_fixture[:3, 3]
+    assert np.abs(bowl.vertices[:, :2].mean(axis=0) - centre[:2]).max() < 0.01

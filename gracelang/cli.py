@@ -35,7 +35,7 @@ examples:
   gracec explain rules/handover.grace --emit ir
   gracec backends collision.boxes
   gracec intent "hand over the scissors"
-  gracec scene shelf --png shelf.png --grasps runs/LAST/grasps.npz
+  gracec scene shelf --check --png shelf.png --grasps runs/LAST/grasps.npz
   gracec rules/handover.grace --scene shelf --samples 50 --seed 1
 
 exit codes: 0 ok, 1 problems in a .grace file, 2 bad command line, 3 runtime failure.
@@ -121,7 +121,11 @@ def build_parser() -> argparse.ArgumentParser:
     scene.add_argument("scene", metavar="NAME|PATH")
     scene.add_argument("--png", help="write a picture of the scene here")
     scene.add_argument("--grasps", help="grasps.npz of a run (transforms, utility) to draw")
-    scene.add_argument("--quick", action="store_true", help="check the file's form only")
+    scene.add_argument(
+        "--check",
+        action="store_true",
+        help="also build it: does it settle, is the robot clear, are the targets seen",
+    )
 
     _add_run_parser(commands)
     return parser

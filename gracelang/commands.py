@@ -96,19 +96,10 @@ def cmd_intent(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 
 def cmd_scene(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    """Describe, check in simulation, and optionally render a scene."""
-    from gracelang import sim
+    """Describe, optionally check in simulation, and render a scene."""
+    from gracelang.sim import scene_command
 
-    scene = sim.load_scene(args.scene)
-    print(sim.describe_scene(scene), file=out)
-    if not args.quick:
-        warnings = sim.check_scene(scene).warnings
-        for warning in warnings:
-            print(f"warning: {warning}", file=err)
-        print(f"checked in simulation: {len(warnings)} warning(s)", file=out)
-    if args.png:
-        grasps, scores = sim.load_grasps_npz(args.grasps) if args.grasps else (None, None)
-        print(f"wrote {sim.render_scene_png(scene, args.png, grasps, scores)}", file=out)
+    print(scene_command(args.scene, args.png, args.grasps, args.check), file=out)
     return EXIT_OK
 
 

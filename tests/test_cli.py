@@ -109,16 +109,16 @@ def test_intent_prints_json_with_evidence_and_refuses_to_guess() -> None:
 
 def test_scene_describes_checks_and_renders(tmp_path: Path) -> None:
     png = tmp_path / "bowl.png"
-    code, out, err = run("scene", "bowl", "--png", str(png))
+    code, out, err = run("scene", "bowl", "--check", "--png", str(png))
     assert code == 0, err
-    assert "scene bowl" in out and "checked in simulation" in out
+    assert "scene bowl" in out and "simulation check: ok" in out
     assert png.stat().st_size > 10_000
 
 
 def test_scene_errors_name_the_file_and_key(tmp_path: Path) -> None:
-    code, _, err = run("scene", "kitchen", "--quick")
+    code, _, err = run("scene", "kitchen")
     assert code == 3 and "shelf" in err
     bad = tmp_path / "bad.toml"
     bad.write_text("[robot]\nbase = 3\n")
-    code, _, err = run("scene", str(bad), "--quick")
+    code, _, err = run("scene", str(bad))
     assert code == 3 and str(bad) in err and "'scene'" in err

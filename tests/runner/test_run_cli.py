@@ -52,8 +52,20 @@ def test_run_writes_grasps_report_and_picture(rules: str, tmp_path: Path) -> Non
 
 
 def test_run_without_execution_and_with_overrides(rules: str, tmp_path: Path) -> None:
-    code, _, err = run(rules, "--scene", "bowl", "--no-execute", "--samples", "4",
-                       "--method", "filter", "--seed", "2", "--out", str(tmp_path / "r"))
+    code, _, err = run(
+        rules,
+        "--scene",
+        "bowl",
+        "--no-execute",
+        "--samples",
+        "4",
+        "--method",
+        "filter",
+        "--seed",
+        "2",
+        "--out",
+        str(tmp_path / "r"),
+    )
     assert code == 0, err
     report = json.loads((tmp_path / "r" / "report.json").read_text())
     assert report["method"] == "filter" and report["params"]["samples"] == 4

@@ -142,6 +142,11 @@ def bench_exact(repeats: int, batch: int, profile: bool) -> None:
             f"collision.coal   engine={engine:4s} shelf boxes, grads  {speed:9.0f} grasps/s  "
             f"{target}"
         )
+    cloud = Context(environment_points=shelf_cloud(20000))
+    criterion = ExactCollision(resolution=0.01)
+    criterion.logits(batches[0][:10], cloud)  # builds the octree once
+    speed = rate(lambda T: criterion.logits(T, cloud), batches)
+    print(f"collision.coal   octree of the 20,000-point cloud     {speed:9.0f} grasps/s")
     if profile:
         criterion = ExactCollision()
         _profile(lambda: criterion.logits(batches[0], context).sum().backward())

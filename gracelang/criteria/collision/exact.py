@@ -9,7 +9,12 @@ import torch
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.collision.engines import make_engine
-from gracelang.criteria.collision.scene_objects import SceneObjects, build_scene, lower_bounds
+from gracelang.criteria.collision.scene_objects import (
+    SceneObjects,
+    build_scene,
+    cloud_lower_bounds,
+    lower_bounds,
+)
 from gracelang.criteria.registry import register
 from gracelang.geometry.gripper import DEFAULT_PADDING, MAX_OPENING, box_arrays
 from gracelang.geometry.validate import require_grasps
@@ -95,7 +100,11 @@ class ExactCollision(Criterion):
         """Exact distances pair by pair (coal and fcl take one pair per call), best first."""
         piece_T = np.tile(T[:, None], (1, len(self._centers), 1, 1))  # (B, K, 4, 4)
         piece_T[:, :, :3, 3] += np.einsum("bij,kj->bki", T[:, :3, :3], self._centers)
-        bounds = lower_bounds(piece_T[:, :, :3, 3], np.linalg.norm(self._halves, axis=1), scene)
+        if scene.cloud_tree is not None:
+            bounds = cloud_lower_bounds(T, self._centers, self._halves, scene, self.horizon)
+        else:
+            radii = np.linalg.norm(self._halves, axis=1)
+            bounds = lower_bounds(piece_T[:, :, :3, 3], radii, scene)
         flat = bounds.reshape(len(T), -1)  # (B, K·O)
         order = np.argsort(flat, axis=1)
         n_obj = len(scene)

@@ -103,7 +103,7 @@ def smooth_min_distance(
     return torch.cat(out) if out else T_world_grasp.new_zeros(0)
 
 
-def _screen(frames: torch.Tensor, points: torch.Tensor, center, half, g, m) -> torch.Tensor:
+def screen(frames: torch.Tensor, points: torch.Tensor, center, half, g, m) -> torch.Tensor:
     """Float32 signed distances (P,) of pairs (g, m) to one box: the cheap first pass.
 
     frames (12, B) and points (3, M) float32, struct-of-arrays; center, half (3,) floats.
@@ -127,7 +127,7 @@ def _chunk(T, tree, points, centers, halves, tau, horizon) -> torch.Tensor:
         for k in range(len(centers)):
             g, _, m = candidate_pairs(tree, T_np, centers[k : k + 1], radii[k : k + 1])
             g, m = torch.from_numpy(g), torch.from_numpy(m)
-            screened.append(_screen(frames32, points32, centers[k], halves[k], g, m))
+            screened.append(screen(frames32, points32, centers[k], halves[k], g, m))
             grasps.append(g)
             pts.append(m)
             boxes.append(torch.full_like(g, k))

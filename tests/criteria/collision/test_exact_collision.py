@@ -116,3 +116,21 @@ def test_fcl_cannot_use_a_cloud_and_says_what_to_do():
     context = Context(environment_points=shelf_cloud(500, seed=1))
     with pytest.raises(BackendUnavailableError, match="coal"):
         ExactCollision(engine="fcl").logits(grasps_near_object(2, seed=0), context)
+
+
+def test_octree_tiles_pruned_by_point_bounds_equal_visiting_every_tile():
+    context = Context(environment_points=shelf_cloud(4000, seed=2))
+    criterion = ExactCollision(resolution=0.01, sharpness=100.0)
+    T = grasps_near_object(15, seed=7)
+    fast = criterion.distances(T, context).numpy()
+    scene = criterion._scene(context)
+    engine, centers = criterion._engine, criterion._centers
+    slow = np.full(len(T), criterion.horizon)
+    for b, T_b in enumerate(T.numpy()):
+        for k, piece in enumerate(criterion._pieces):
+            T_piece = T_b.copy()
+            T_piece[:3, 3] += T_b[:3, :3] @ centers[k]
+            for handle, T_obj in zip(scene.handles, scene.T_world_object, strict=True):
+                slow[b] = min(slow[b], engine.raw_distance(piece, T_piece, handle, T_obj)[0])
+    assert (fast < criterion.horizon).sum() > 5
+    assert np.allclose(fast, slow, atol=1e-9)

@@ -11,7 +11,14 @@ from scipy.spatial.transform import Rotation
 
 from gracelang.geometry import se3
 
-torch.set_default_dtype(torch.float64)
+
+@pytest.fixture(autouse=True)
+def _float64():
+    """float64 by default inside this module only (a module-level switch would leak)."""
+    previous = torch.get_default_dtype()
+    torch.set_default_dtype(torch.float64)
+    yield
+    torch.set_default_dtype(previous)
 
 
 def _random_tangents(n: int, seed: int, max_angle: float = 3.0) -> torch.Tensor:

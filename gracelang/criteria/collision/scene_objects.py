@@ -132,7 +132,7 @@ def cloud_lower_bounds(
             continue
         g, m = torch.from_numpy(g), torch.from_numpy(m)
         sd = point_boxes.screen(frames, points, centers[k], halves[k], g, m)
-        flat = torch.full((B * n_obj,), float("inf")).scatter_reduce(
+        flat = torch.full((B * n_obj,), float("inf"), dtype=sd.dtype).scatter_reduce(
             0, g * n_obj + tile[m], sd, reduce="amin", include_self=True
         )
         bounds[:, k, :] = flat.reshape(B, n_obj).double().numpy() - slack

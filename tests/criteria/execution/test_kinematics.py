@@ -10,7 +10,7 @@ import torch
 from gracelang.criteria.execution import kinematics
 from gracelang.criteria.execution.robot import find_panda_urdf, load_panda
 from gracelang.errors import BackendUnavailableError
-from gracelang.geometry.gripper import MAX_OPENING, T_GRASP_PANDA_HAND, TCP_OFFSET
+from gracelang.geometry.gripper import FINGER_MOUNT, MAX_OPENING, T_GRASP_PANDA_HAND, TCP_OFFSET
 
 
 def test_fk_and_jacobian_match_pinocchio():
@@ -66,3 +66,26 @@ def test_manipulability_is_zero_at_a_rank_deficient_jacobian_with_finite_gradien
     omega = kinematics.manipulability(J)
     omega.sum().backward()
     assert omega.item() < 1e-5 and torch.isfinite(J.grad).all()
+
+
+def test_a_grasp_closing_on_a_box_puts_the_pads_on_its_faces():
+    """A 4 cm box along world y, grasped from above: the URDF fingers at 4 cm touch its faces."""
+    urdf = find_panda_urdf()
+    model = pin.buildModelsFromUrdf(str(urdf), package_dirs=[str(urdf.parents[4])])[0]
+    data = model.createData()
+    box_center, half_width = np.array([0.5, 0.1, 0.2]), 0.02
+    T_world_grasp = np.eye(4)
+    T_world_grasp[:3, :3] = [[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]]  # x→y, z down
+    T_world_grasp[:3, 3] = box_center - T_world_grasp[:3, 2] * TCP_OFFSET  # TCP at the centre
+    T_world_hand = T_world_grasp @ T_GRASP_PANDA_HAND
+    # place the URDF so that its panda_hand frame lands on T_world_hand, fingers 2 cm out each
+    q = pin.neutral(model)
+    q[:7] = load_panda().q_ready.numpy()
+    q[7:9] = half_width
+    pin.framesForwardKinematics(model, data, q)
+    T_world_urdf_hand = data.oMf[model.getFrameId("panda_hand")].homogeneous
+    align = T_world_hand @ np.linalg.inv(T_world_urdf_hand)
+    for name, side in (("panda_leftfinger", 1.0), ("panda_rightfinger", -1.0)):
+        pad = (align @ data.oMf[model.getFrameId(name)].homogeneous)[:3, 3]
+        tip = pad + T_world_grasp[:3, 2] * (TCP_OFFSET - FINGER_MOUNT)  # mount -> TCP
+        assert np.allclose(tip, box_center + side * half_width * np.array([0, 1.0, 0]), atol=1e-9)

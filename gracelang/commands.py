@@ -16,6 +16,17 @@ def _report(analysis: Analysis, err: TextIO) -> None:
         print(render_all(analysis.diagnostics, analysis.sources), file=err)
 
 
+def _one_torch_thread() -> None:
+    """The criteria run many small tensor operations: on a shared 2-core machine one torch
+    thread is 3-4x faster than two (benchmarks/bench_criteria.py --threads). GRACE_THREADS
+    overrides."""
+    import os
+
+    import torch
+
+    torch.set_num_threads(int(os.environ.get("GRACE_THREADS", "1")))
+
+
 def cmd_check(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Check every file; all problems of all files are printed before the exit code is set."""
     failed = False
@@ -109,6 +120,7 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
     from gracelang.runner import Display, RunRequest, run_job, summary_table
 
+    _one_torch_thread()
     analysis = analyze_file(args.rules)
     _report(analysis, err)
     if analysis.spec is None:

@@ -53,12 +53,19 @@ def in_reach(T_base_target: torch.Tensor) -> torch.Tensor:
 
 @torch.no_grad()
 def solve(
-    panda: PandaModel, T_base_target: torch.Tensor, q0: torch.Tensor, solver: str = "dls"
+    panda: PandaModel,
+    T_base_target: torch.Tensor,
+    q0: torch.Tensor,
+    solver: str = "dls",
+    no_retry: torch.Tensor | None = None,
 ) -> ik_dls.IKResult:
-    """Solutions for targets (B, 4, 4) from seeds q0 (B, n), retrying unconverged rows."""
+    """Solutions for targets (B, 4, 4) from seeds q0 (B, n), retrying unconverged rows except
+    those in `no_retry` (B,) (known hard, see `warm_start`)."""
     result = _solve_once(panda, T_base_target, q0, solver)
     q, error, iterations = result.q.clone(), result.error.clone(), result.iterations.clone()
     reachable = in_reach(T_base_target)
+    if no_retry is not None:
+        reachable &= ~no_retry
     retry = torch.nonzero((error.norm(dim=-1) >= CONVERGED) & reachable)[:, 0]
     if retry.numel():
         # all restarts of all failed rows in one batch: the cost is that of a single restart

@@ -26,6 +26,8 @@ class IKOptions:
     damping: float = 1e-3  # λ
     max_step: float = 0.4  # [rad] largest joint step per iteration (∞-norm)
     adaptive_damping: float = 0.01  # β in λ² = damping² + β‖e‖²
+    patience: int = 4  # iterations a row may go without improving its error by `progress`
+    progress: float = 0.05  # relative decrease of ‖e‖ that counts as improving
 
 
 @dataclass(frozen=True)
@@ -71,11 +73,18 @@ def solve(
     error = torch.zeros(B, 6, dtype=q.dtype)
     iterations = torch.zeros(B, dtype=torch.int64)
     active = torch.arange(B)
+    best = torch.full((B,), float("inf"), dtype=q.dtype)  # best ‖e‖ of each row so far
+    stalled = torch.zeros(B, dtype=torch.int64)  # iterations since it last improved enough
     for it in range(options.max_iterations + 1):
         T, J = kinematics.fk_and_local_jacobian(chain, q[active])
         e = pose_error(T, T_base_target[active])
         error[active] = e
-        done = e.norm(dim=-1) < options.tolerance
+        norm = e.norm(dim=-1)
+        improved = norm < (1 - options.progress) * best[active]
+        best[active] = torch.minimum(best[active], norm)
+        stalled[active] = torch.where(improved, 0, stalled[active] + 1)
+        # rows that converged, or stopped improving (out of reach, at a joint limit), drop out
+        done = (norm < options.tolerance) | (stalled[active] > options.patience)
         iterations[active[done]] = it
         if it == options.max_iterations:
             iterations[active[~done]] = it

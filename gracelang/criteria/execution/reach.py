@@ -100,15 +100,18 @@ class ReachCriterion(Criterion):
         T_base_hand = T_base_grasp @ T_hand  # (B, 4, 4)
         store = store_for(context.cache, panda.chain.dof)
         with torch.no_grad():
-            seeds = store.seeds(T_base_hand, panda.q_ready)
-            grasp = ik.solve(panda, T_base_hand.detach(), seeds, self.settings["solver"])
+            seeds, hard = store.seeds(T_base_hand, panda.q_ready)
+            solver = self.settings["solver"]
+            grasp = ik.solve(panda, T_base_hand.detach(), seeds, solver, no_retry=hard)
             store.add(T_base_hand, grasp.q, ik.converged(grasp))
         logit, q_grasp = self._pose_logit(panda, grasp.q, T_base_hand)
         offset = float(self.settings["pregrasp"])
         if offset > 0:
             T_base_pre = T_base_grasp @ _translation_z(-offset) @ T_hand
-            with torch.no_grad():
-                pre = ik.solve(panda, T_base_pre.detach(), grasp.q, self.settings["solver"])
+            with torch.no_grad():  # a pre-grasp whose grasp failed is not worth restarts
+                pre = ik.solve(
+                    panda, T_base_pre.detach(), grasp.q, solver, no_retry=~ik.converged(grasp)
+                )
             logit_pre, _ = self._pose_logit(panda, pre.q, T_base_pre, q_grasp)
             logit = logit_and(logit, logit_pre)
         return logit
@@ -162,7 +165,7 @@ class ReachCriterion(Criterion):
             if self.settings["pregrasp"] > 0:
                 offset = _translation_z(-float(self.settings["pregrasp"]))
                 targets["pregrasp"] = T_base_grasp @ offset @ T_hand
-            q0 = store_for(context.cache, panda.chain.dof).seeds(targets["grasp"], panda.q_ready)
+            q0, _ = store_for(context.cache, panda.chain.dof).seeds(targets["grasp"], panda.q_ready)
             for name, T in targets.items():
                 result = ik.solve(panda, T, q0, self.settings["solver"])
                 T_sol, J = kinematics.fk_and_local_jacobian(panda.chain, result.q)

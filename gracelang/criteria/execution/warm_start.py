@@ -2,8 +2,14 @@
 
 GRaCE-OPT's children sit next to their parents, so the solution of the nearest previously solved
 target is an excellent initial guess: DLS then converges in two or three iterations. The store
-lives in `Context.cache`; it changes how fast a solution is found, not whether one exists (rows
-that fail from a warm start are retried from the ready pose and from seeded random poses).
+lives in `Context.cache`.
+
+Failures are remembered too, with the configuration that came closest. A target within
+`FAILURE_RADIUS` of a remembered failure (and nearer to it than to any success) starts from that
+configuration, is marked `hard`, and is not retried from other seeds: the optimizer's children
+of an unreachable parent would otherwise each pay for eight restarts that fail again. This is
+the one way the store can change a result (a reachable target right next to an unreachable one
+may be reported unreached); everything else about it changes only how fast a solution is found.
 """
 
 from __future__ import annotations
@@ -16,6 +22,7 @@ from scipy.spatial import cKDTree
 
 CACHE_KEY = "execution.reach/warm_start"
 ROTATION_WEIGHT = 0.1  # [m/rad] how much a rotation difference counts in the neighbour search
+FAILURE_RADIUS = 0.04  # [m ⊕ w·rad] a target this close to a remembered failure is `hard`
 
 
 def pose_features(T: torch.Tensor) -> np.ndarray:
@@ -27,34 +34,37 @@ def pose_features(T: torch.Tensor) -> np.ndarray:
 
 @dataclass
 class WarmStartStore:
-    """The most recent `capacity` converged solutions, searchable by target pose."""
+    """The most recent `capacity` IK outcomes (solved or not), searchable by target pose."""
 
     capacity: int = 4096
     features: np.ndarray = field(default_factory=lambda: np.zeros((0, 12)))
     q: np.ndarray = field(default_factory=lambda: np.zeros((0, 7)))
+    solved: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
     _tree: cKDTree | None = field(default=None, repr=False)
 
     def __len__(self) -> int:
         return len(self.q)
 
-    def seeds(self, T_base_target: torch.Tensor, fallback: torch.Tensor) -> torch.Tensor:
-        """Initial guesses (B, n): the nearest stored solution, or `fallback` (n,) when empty."""
+    def seeds(
+        self, T_base_target: torch.Tensor, fallback: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Initial guesses (B, n) and `hard` (B,): the nearest stored outcome's configuration
+        (`fallback` (n,) when the store is empty); hard where that is a nearby failure."""
         B = T_base_target.shape[0]
         if len(self) == 0:
-            return fallback.expand(B, -1).clone()
+            return fallback.expand(B, -1).clone(), torch.zeros(B, dtype=torch.bool)
         if self._tree is None:
             self._tree = cKDTree(self.features)
-        _, index = self._tree.query(pose_features(T_base_target), k=1, workers=-1)
-        return torch.from_numpy(self.q[index].copy())
+        distance, index = self._tree.query(pose_features(T_base_target), k=1, workers=-1)
+        hard = (~self.solved[index]) & (distance < FAILURE_RADIUS)
+        return torch.from_numpy(self.q[index].copy()), torch.from_numpy(hard)
 
     def add(self, T_base_target: torch.Tensor, q: torch.Tensor, converged: torch.Tensor) -> None:
-        """Remember the converged rows, dropping the oldest beyond `capacity`."""
-        keep = converged.numpy()
-        if not keep.any():
-            return
-        feats = pose_features(T_base_target)[keep]
+        """Remember every row and whether it converged, dropping the oldest beyond `capacity`."""
+        feats = pose_features(T_base_target)
         self.features = np.concatenate((self.features, feats))[-self.capacity :]
-        self.q = np.concatenate((self.q, q.detach().numpy()[keep]))[-self.capacity :]
+        self.q = np.concatenate((self.q, q.detach().numpy()))[-self.capacity :]
+        self.solved = np.concatenate((self.solved, converged.numpy()))[-self.capacity :]
         self._tree = None
 
 

@@ -118,9 +118,24 @@ def test_warm_start_reuses_solutions_and_converges_faster():
     assert len(store_for(context.cache, 7)) > 90
     child = se3.perturb(T, torch.full((100, 6), 1e-3, dtype=torch.float64))
     T_target = child @ torch.from_numpy(T_GRASP_PANDA_HAND)
-    warm = ik_dls.solve(panda.chain, T_target, store_for(context.cache, 7).seeds(T_target, None))
+    seeds, hard = store_for(context.cache, 7).seeds(T_target, None)
+    assert not hard.any()  # every parent was solved: no child is near a remembered failure
+    warm = ik_dls.solve(panda.chain, T_target, seeds)
     cold = ik_dls.solve(panda.chain, T_target, panda.q_ready.expand(100, -1))
     assert warm.iterations.float().mean() < cold.iterations.float().mean()
+
+
+def test_children_of_unreachable_targets_are_marked_hard_and_not_retried():
+    context = Context()
+    far = torch.eye(4, dtype=torch.float64).repeat(20, 1, 1)
+    far[:, :3, 3] = torch.tensor([0.0, 0.85, 0.9], dtype=torch.float64)  # above and beside
+    far[:, :3, :3] = torch.diag(torch.tensor([1.0, -1.0, -1.0], dtype=torch.float64))
+    ReachCriterion(pregrasp=0.0).logits(far, context)
+    store = store_for(context.cache, 7)
+    assert not store.solved.any()
+    child = se3.perturb(far, torch.full((20, 6), 2e-3, dtype=torch.float64))
+    _, hard = store.seeds(child @ torch.from_numpy(T_GRASP_PANDA_HAND), None)
+    assert hard.all()
 
 
 def test_ipopt_agrees_with_dls_on_reachable_targets():

@@ -2,20 +2,80 @@
 
 from __future__ import annotations
 
-from gracelang.criteria.base import NotAvailableYet
+from typing import TYPE_CHECKING
+
+import torch
+
+from gracelang.criteria.base import Criterion
 from gracelang.criteria.registry import register
+from gracelang.criteria.stability.features import object_pool, select_in_grasp_frame
+from gracelang.criteria.stability.terms import TermSettings, grasp_terms
+from gracelang.geometry.gripper import MAX_OPENING
+from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
+
+if TYPE_CHECKING:
+    from gracelang.context import Context
+
+CHUNK = 4096  # grasps per batch slice (bounds memory at B x points x 3 per term)
 
 
 @register("stability.antipodal")
-class AntipodalStability(NotAvailableYet):
-    """Analytic stability: object between the fingers, opposing normals inside the friction cone."""
+class AntipodalStability(Criterion):
+    """Analytic stability: object between the fingers, opposing normals inside the friction cone.
 
-    issue = "issue #6 (stability criteria)"
+    From the `points` cloud points nearest the closing region, in the grasp frame, five smooth
+    terms in [0, 1] (`terms.grasp_terms`): fill F, opposition O (friction-cone test with μ =
+    `friction` at both contacts), centring C, depth D and collision K. The score
+
+        s = F · O · (1 - K) · (1/2 + C/4 + D/4)
+
+    gates on the necessary conditions and lets centring and depth refine it; the logit is
+    `sharpness · (s - threshold)`. No training; every number is a parameter or a documented
+    constant (docs/stability.md). Gradients by autograd through the point coordinates.
+    """
+
     params = (
         Param(
             "friction", "number", 0.5, "friction coefficient of the friction-cone test", 0.0, 2.0
         ),
         Param("sharpness", "number", 10.0, "slope of the logit", 0.0, None, low_open=True),
         Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
+        Param("threshold", "number", 0.3, "score at which p = 1/2", 0.0, 1.0),
+        Param("opening", "length", MAX_OPENING, "finger opening before closing", 0.01, 0.08),
+        Param("softness", "length", 0.002, "width of the soft box edges", 0.0, 0.02, low_open=True),
+        Param("approach", "length", 0.05, "hand swept back this far for collision", 0.0, 0.2),
+        Param("seed", "integer", 0, "seed of the deterministic point pool", 0, None),
     )
+
+    def term_settings(self) -> TermSettings:
+        s = self.settings
+        return TermSettings(s["friction"], s["opening"], s["softness"], 0.05, s["approach"])
+
+    def terms(self, T_world_grasp: torch.Tensor, context: Context) -> dict[str, torch.Tensor]:
+        """The five terms, each (B,), for inspection (`explain`, docs) and for `logits`."""
+        require_grasps(T_world_grasp, self.name)
+        pool_p, pool_n = object_pool(
+            context, self.settings["points"], self.settings["seed"], self.name
+        )
+        cfg = self.term_settings()
+        parts = []
+        for T in T_world_grasp.split(CHUNK):
+            p, n = select_in_grasp_frame(T, pool_p, pool_n, self.settings["points"])
+            parts.append(grasp_terms(p, n, cfg))
+        if not parts:
+            return {
+                k: T_world_grasp.new_zeros(0)
+                for k in ("fill", "opposition", "centring", "depth", "collision")
+            }
+        return {k: torch.cat([d[k] for d in parts]) for k in parts[0]}
+
+    def score(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        """s (B,) in [0, 1]."""
+        t = self.terms(T_world_grasp, context)
+        refine = 0.5 + 0.25 * t["centring"] + 0.25 * t["depth"]
+        return t["fill"] * t["opposition"] * (1.0 - t["collision"]) * refine
+
+    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        s = self.score(T_world_grasp, context)
+        return self.settings["sharpness"] * (s - self.settings["threshold"])

@@ -2,18 +2,53 @@
 
 from __future__ import annotations
 
-from gracelang.criteria.base import NotAvailableYet
+from typing import TYPE_CHECKING, ClassVar
+
+import torch
+
+from gracelang.criteria.base import Criterion
 from gracelang.criteria.registry import register
+from gracelang.criteria.stability.features import object_pool, select_in_grasp_frame
+from gracelang.criteria.stability.weights import load_network
+from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
+
+if TYPE_CHECKING:
+    from gracelang.context import Context
+
+CHUNK = 512  # grasps per slice: keeps the (chunk, points, width) activations in cache
 
 
 @register("stability.net")
-class NetStability(NotAvailableYet):
-    """Learned stability: a PointNet-style network over object points in the grasp frame."""
+class NetStability(Criterion):
+    """Learned stability: a PointNet-style network over object points in the grasp frame.
 
-    issue = "issue #6 (stability criteria)"
+    The `points` cloud points nearest the closing region (a deterministic top-k from a seeded
+    pool, `features.py`), in the grasp frame, with their normals, go through a shared MLP and a
+    max-pool together with the gripper's control points (`model.py`); the logit is the network's
+    output divided by `temperature`. The shipped weights were trained on floating-hand
+    close-and-shake trials by `gracelang.criteria.stability.training` (docs/stability.md).
+    Gradients w.r.t. the grasp flow through the selected points' coordinates (float32 inside).
+    """
+
     params = (
         Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
         Param("temperature", "number", 1.0, "divides the logit", 0.0, None, low_open=True),
         Param("seed", "integer", 0, "seed of the deterministic point sampling", 0, None),
+        Param("weights", "string", "", "path of other weights (empty: the shipped ones)"),
     )
+
+    double: ClassVar[bool] = False  # float64 inside (for gradient checks); float32 is faster
+
+    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        require_grasps(T_world_grasp, self.name)
+        s = self.settings
+        model = load_network(s["weights"], self.double)
+        dtype = torch.float64 if self.double else torch.float32
+        pool_p, pool_n = object_pool(context, s["points"], s["seed"], self.name)
+        pool_p, pool_n = pool_p.to(dtype), pool_n.to(dtype)
+        out = [T_world_grasp.new_zeros(0)]
+        for T in T_world_grasp.split(CHUNK):
+            p, n = select_in_grasp_frame(T.to(dtype), pool_p, pool_n, s["points"])
+            out.append(model(p, n).double())
+        return torch.cat(out) / s["temperature"]

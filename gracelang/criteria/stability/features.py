@@ -1,0 +1,78 @@
+"""Object points in the grasp frame, selected deterministically: the input of both classifiers.
+
+The context's cloud is first reduced once to a *pool* (a seeded random subset, cached in the
+context), then for every grasp the `points` pool points nearest to the centre of the closing
+region are kept, expressed in the grasp frame. The selection is a top-k on distances, so the
+same grasps, cloud and seed always give the same points (the paper's evaluator resamples at
+every call, which makes its score noisy); the selected coordinates stay differentiable w.r.t.
+the grasp (the selection itself is piecewise constant).
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import torch
+
+from gracelang.errors import BackendError
+from gracelang.geometry.gripper import closing_region
+
+if TYPE_CHECKING:
+    from gracelang.context import Context
+
+POOL_FACTOR = 4  # the pool holds this many times `points` cloud points (if the cloud has them)
+REGION = closing_region()
+REGION_CENTER = torch.tensor(REGION.center, dtype=torch.float64)  # (3,) [m] grasp frame
+CACHE_KEY = "stability/pool"
+
+
+def object_pool(
+    context: Context, points: int, seed: int, backend: str
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """Pool points (M, 3) [m] and unit normals (M, 3) of the object, world frame, cached."""
+    cloud = context.object
+    if cloud is None:
+        raise BackendError(backend, "needs the object cloud (Context.object), got none")
+    if cloud.normals is None:
+        raise BackendError(backend, "needs object normals (ObjectCloud.normals), got none")
+    key = (CACHE_KEY, points, seed)
+    cached = context.cache.get(key)
+    if cached is not None and cached[0] is cloud:
+        return cached[1], cached[2]
+    size = min(len(cloud.points), POOL_FACTOR * points)
+    index = np.sort(np.random.default_rng(seed).permutation(len(cloud.points))[:size])
+    normals = cloud.normals[index]
+    normals = normals / np.maximum(np.linalg.norm(normals, axis=1, keepdims=True), 1e-12)
+    pool = (torch.from_numpy(cloud.points[index].copy()), torch.from_numpy(normals))
+    context.cache[key] = (cloud, *pool)
+    return pool
+
+
+def select_in_grasp_frame(
+    T_world_grasp: torch.Tensor, pool_points: torch.Tensor, pool_normals: torch.Tensor, k: int
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """The k pool points nearest the closing region, in each grasp's frame.
+
+    Args:
+        T_world_grasp: (B, 4, 4) grasps.
+        pool_points: (M, 3) [m] world frame.
+        pool_normals: (M, 3) unit, world frame.
+        k: points kept per grasp (all of the pool if it is smaller).
+
+    Returns:
+        points_grasp (B, k', 3) [m] and normals_grasp (B, k', 3), k' = min(k, M).
+    """
+    R = T_world_grasp[:, :3, :3]  # (B, 3, 3)
+    t = T_world_grasp[:, :3, 3]  # (B, 3)
+    with torch.no_grad():  # the selection: nearest to the region centre, written in world frame
+        centre_world = t + R @ REGION_CENTER.to(R.dtype)  # (B, 3)
+        pool = pool_points.to(R.dtype)
+        d2 = (pool * pool).sum(-1) - 2.0 * centre_world @ pool.T  # (B, M) minus |centre|²
+        kk = min(k, pool_points.shape[0])
+        index = torch.topk(d2, kk, dim=1, largest=False, sorted=False).indices  # (B, k)
+    picked = pool_points[index].to(R.dtype)  # (B, k, 3) world
+    normals = pool_normals[index].to(R.dtype)
+    points_grasp = (picked - t[:, None]) @ R  # Rᵀ (p - t), row vectors
+    normals_grasp = normals @ R
+    return points_grasp, normals_grasp

@@ -1,0 +1,68 @@
+"""The stability network: a small PointNet over object points and gripper control points.
+
+Every object point, in the grasp frame, becomes a 7-vector (position relative to the closing
+region scaled by `SCALE`, outward unit normal, indicator 0); a shared two-layer MLP lifts each
+to `features` features and a max-pool over the set gives the grasp's descriptor; a
+second MLP turns it into one logit. The gripper's control points (fingertips, pads, palm; as in
+6-DoF GraspNet's evaluator) join the set with indicator 1. In the grasp frame they never move, so
+their pooled features are computed once per call rather than once per grasp.
+"""
+
+from __future__ import annotations
+
+import torch
+from torch import nn
+
+from gracelang.criteria.stability.features import REGION_CENTER
+from gracelang.geometry.gripper import FINGER_MOUNT, MAX_OPENING, TCP_OFFSET
+
+SCALE = 0.04  # [m] positions are divided by this (about half the opening)
+IN_FEATURES = 7
+
+
+def control_points() -> torch.Tensor:
+    """(C, 3) [m] gripper control points in the grasp frame: pads, tips, finger roots, palm."""
+    half = MAX_OPENING / 2
+    rows = [
+        (x, 0.0, z)
+        for x in (-half, half)
+        for z in (FINGER_MOUNT, FINGER_MOUNT + 0.5 * (TCP_OFFSET - FINGER_MOUNT), TCP_OFFSET)
+    ]
+    rows += [(0.0, 0.0, FINGER_MOUNT), (0.0, 0.0, 0.0)]
+    return torch.tensor(rows, dtype=torch.float32)
+
+
+class StabilityNet(nn.Module):
+    """Logits (B,) from object points (B, K, 3) [m] and normals (B, K, 3), grasp frame."""
+
+    def __init__(self, width: int = 16, features: int = 32, hidden: int = 32):
+        super().__init__()
+        self.width, self.features, self.hidden = width, features, hidden
+        self.first = nn.Linear(IN_FEATURES, width)
+        self.second = nn.Linear(width, features)
+        self.head = nn.Sequential(nn.Linear(features, hidden), nn.ReLU(), nn.Linear(hidden, 1))
+        self.register_buffer("control", control_points(), persistent=False)
+
+    def point_features(self, points: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
+        """(..., features) per-point features of object points (..., 3) and normals (..., 3).
+
+        The first layer is applied as p·Wₚ/SCALE + n·Wₙ + b' (b' folds in the region centre and
+        the zero indicator) rather than on a concatenated input: the same maths, fewer copies.
+        """
+        W = self.first.weight  # (width, 7)
+        Wp, Wn = W[:, :3] / SCALE, W[:, 3:6]
+        bias = self.first.bias - Wp @ REGION_CENTER.to(W.dtype)
+        h = torch.relu(points @ Wp.T + normals @ Wn.T + bias)
+        return torch.relu(self.second(h))
+
+    def control_features(self) -> torch.Tensor:
+        """(features,) pooled features of the gripper's control points (indicator 1, normal 0)."""
+        rel = (self.control - REGION_CENTER.to(self.control.dtype)) / SCALE
+        x = torch.cat((rel, torch.zeros_like(rel), torch.ones_like(rel[:, :1])), -1)
+        return torch.relu(self.second(torch.relu(self.first(x)))).amax(0)
+
+    def forward(self, points: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
+        dtype = self.first.weight.dtype
+        pooled = self.point_features(points.to(dtype), normals.to(dtype)).amax(-2)  # (B, features)
+        pooled = torch.maximum(pooled, self.control_features())
+        return self.head(pooled)[:, 0]

@@ -1,0 +1,89 @@
+"""The stability dataset in memory: per-instance clouds and per-grasp poses and labels.
+
+`pack` turns a folder of chunks into one compact .npz (float16 clouds, float32 poses), which is
+what the benchmark reads (the held-out split ships as `weights/heldout.npz`).
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from gracelang.context import Context
+
+
+@dataclass(frozen=True)
+class StabilityData:
+    """I object instances and G labelled grasps (grasps in the instance's object frame)."""
+
+    kinds: np.ndarray  # (I,) str
+    points: np.ndarray  # (I, P, 3) [m] object frame
+    normals: np.ndarray  # (I, P, 3) unit
+    T_object_grasp: np.ndarray  # (G, 4, 4)
+    labels: np.ndarray  # (G,) 1 held, 0 failed
+    instance: np.ndarray  # (G,) index into the instances
+
+    def context(self, i: int) -> Context:
+        """The context a criterion sees for instance i: its cloud with normals, world = object."""
+        return Context.from_arrays(
+            self.points[i].astype(np.float64),
+            object_normals=self.normals[i].astype(np.float64),
+            object_kind=str(self.kinds[i]),
+        )
+
+    def grasps_of(self, i: int) -> np.ndarray:
+        """Indices (g,) of the grasps on instance i."""
+        return np.flatnonzero(self.instance == i)
+
+
+def load_chunks(folder: str | Path, split: str) -> StabilityData:
+    """Read every chunk of a split, dropping grasps whose trial failed in the simulator."""
+    files = sorted(Path(folder).glob(f"{split}_*.npz"))
+    kinds, points, normals, poses, labels, instance = [], [], [], [], [], []
+    for i, path in enumerate(files):
+        with np.load(path) as z:
+            keep = z["labels"] >= 0
+            kinds.append(str(z["kind"]))
+            points.append(z["points"])
+            normals.append(z["normals"])
+            poses.append(z["T_object_grasp"][keep])
+            labels.append(z["labels"][keep].astype(np.int8))
+            instance.append(np.full(int(keep.sum()), i))
+    return StabilityData(
+        np.array(kinds),
+        np.stack(points),
+        np.stack(normals),
+        np.concatenate(poses),
+        np.concatenate(labels),
+        np.concatenate(instance),
+    )
+
+
+def pack(data: StabilityData, path: str | Path, meta: dict) -> None:
+    """Write a compact .npz (no object arrays: safe to load) with a JSON metadata string."""
+    np.savez_compressed(
+        path,
+        kinds=data.kinds.astype("U32"),
+        points=data.points.astype(np.float16),
+        normals=data.normals.astype(np.float16),
+        T_object_grasp=data.T_object_grasp.astype(np.float32),
+        labels=data.labels.astype(np.int8),
+        instance=data.instance.astype(np.int32),
+        meta=np.array(json.dumps(meta, sort_keys=True)),
+    )
+
+
+def load_packed(path: str | Path) -> StabilityData:
+    """Read a file written by `pack` (allow_pickle stays off)."""
+    with np.load(path, allow_pickle=False) as z:
+        return StabilityData(
+            z["kinds"],
+            z["points"].astype(np.float32),
+            z["normals"].astype(np.float32),
+            z["T_object_grasp"].astype(np.float64),
+            z["labels"],
+            z["instance"],
+        )

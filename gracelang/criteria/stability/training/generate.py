@@ -1,0 +1,122 @@
+"""Generate (or resume) the stability dataset: one .npz chunk per object instance.
+
+    python -m gracelang.criteria.stability.training.generate data/stability --train 400 \
+        --heldout 60 --grasps 40 --workers 2 --seed 0
+
+A chunk is written atomically (temporary file, then rename) as soon as it is labelled, so an
+interrupted run loses at most the chunks in flight; rerunning the same command skips the chunks
+already on disk. `manifest.json` records the seed and every parameter, and a rerun with different
+parameters into the same folder is refused.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import multiprocessing
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from gracelang.criteria.stability.training import grasps as grasp_module
+from gracelang.criteria.stability.training import objects as object_module
+from gracelang.criteria.stability.training.label import ChunkSpec, make_chunk
+
+
+def chunk_path(folder: Path, spec: ChunkSpec) -> Path:
+    return folder / f"{spec.split}_{spec.index:05d}.npz"
+
+
+def write_chunk(folder: Path, spec: ChunkSpec) -> tuple[str, int, int]:
+    """Label one chunk and write it atomically; returns (split, grasps, successes)."""
+    arrays = make_chunk(spec)
+    final = chunk_path(folder, spec)
+    tmp = final.with_suffix(f".tmp{os.getpid()}.npz")
+    np.savez_compressed(tmp, **arrays)
+    os.replace(tmp, final)
+    return spec.split, len(arrays["labels"]), int((arrays["labels"] == 1).sum())
+
+
+def manifest(args: argparse.Namespace) -> dict:
+    """Everything that determines the dataset: the seed, the sizes and the generator constants."""
+    return {
+        "seed": args.seed,
+        "train": args.train,
+        "heldout": args.heldout,
+        "grasps": args.grasps,
+        "cloud_points": args.cloud_points,
+        "train_kinds": list(object_module.TRAIN_KINDS),
+        "heldout_kinds": list(object_module.HELDOUT_KINDS),
+        "scale_range": list(object_module.SCALE_RANGE),
+        "proportion_range": list(object_module.PROPORTION_RANGE),
+        "depth_range": list(grasp_module.DEPTH_RANGE),
+        "perturb_translation": grasp_module.PERTURB_TRANSLATION,
+        "perturb_rotation": grasp_module.PERTURB_ROTATION,
+        "labeller": "gracelang.sim.floating.FloatingHand (close, then shake)",
+    }
+
+
+def check_manifest(folder: Path, wanted: dict) -> None:
+    path = folder / "manifest.json"
+    if path.exists():
+        found = json.loads(path.read_text())
+        if found != wanted:
+            diff = sorted(k for k in set(found) | set(wanted) if found.get(k) != wanted.get(k))
+            sys.exit(f"{folder} holds a dataset made with other parameters ({', '.join(diff)})")
+    else:
+        path.write_text(json.dumps(wanted, indent=2) + "\n")
+
+
+def pending(folder: Path, args: argparse.Namespace) -> list[ChunkSpec]:
+    specs = [
+        ChunkSpec(args.seed, split, i, args.grasps, args.cloud_points)
+        for split, count in (("heldout", args.heldout), ("train", args.train))
+        for i in range(count)
+    ]
+    return [s for s in specs if not chunk_path(folder, s).exists()]
+
+
+def run(args: argparse.Namespace) -> None:
+    folder = Path(args.folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    for stale in folder.glob("*.tmp*.npz"):  # left by an interrupted run
+        stale.unlink()
+    check_manifest(folder, manifest(args))
+    todo = pending(folder, args)
+    total = args.train + args.heldout
+    print(f"{total - len(todo)} of {total} chunks already labelled; {len(todo)} to go", flush=True)
+    start, done, grasps, held = time.perf_counter(), 0, 0, 0
+    work = [(folder, spec) for spec in todo]
+    with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
+        for _, n, s in pool.imap_unordered(_star, work):
+            done, grasps, held = done + 1, grasps + n, held + s
+            rate = grasps / (time.perf_counter() - start)
+            eta = (len(todo) - done) * args.grasps / max(rate, 1e-9)
+            print(
+                f"[{done}/{len(todo)}] {grasps} grasps labelled, {held / max(grasps, 1):.0%} held, "
+                f"{rate:.1f} grasps/s, eta {eta / 60:.1f} min",
+                flush=True,
+            )
+
+
+def _star(item: tuple[Path, ChunkSpec]) -> tuple[str, int, int]:
+    return write_chunk(*item)
+
+
+def parse(argv: list[str] | None = None) -> argparse.Namespace:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawTextHelpFormatter)
+    p.add_argument("folder", help="output folder of chunks (created; resumed if it exists)")
+    p.add_argument("--train", type=int, default=400, help="training object instances")
+    p.add_argument("--heldout", type=int, default=60, help="held-out-kind object instances")
+    p.add_argument("--grasps", type=int, default=40, help="grasps labelled per instance")
+    p.add_argument("--cloud-points", type=int, default=2048, help="cloud points per instance")
+    p.add_argument("--workers", type=int, default=2, help="labelling processes")
+    p.add_argument("--seed", type=int, default=0, help="seed of every random choice")
+    return p.parse_args(argv)
+
+
+if __name__ == "__main__":
+    run(parse())

@@ -1,0 +1,100 @@
+"""stability.antipodal: behaviour on a box, friction, determinism, gradients, gradient ascent."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from gradients import ascend_log_p, tangent_gradients
+from stability_testkit import (
+    box_cloud,
+    box_context,
+    good_grasp,
+    grasp,
+    poor_grasps,
+    tensor,
+)
+
+from gracelang.context import Context
+from gracelang.criteria.registry import REGISTRY
+from gracelang.criteria.stability import AntipodalStability
+from gracelang.errors import BackendError
+
+
+def probabilities(criterion, T, context) -> np.ndarray:
+    with torch.no_grad():
+        return torch.sigmoid(criterion.logits(tensor(T), context)).numpy()
+
+
+def test_registered_with_the_original_schema_kept():
+    cls = REGISTRY.get("stability.antipodal")
+    names = [p.name for p in cls.params]
+    assert names[:3] == ["friction", "sharpness", "points"]
+    assert {"threshold", "seed"} <= set(names)
+
+
+def test_good_grasp_beats_every_poor_grasp():
+    ctx = box_context()
+    crit = AntipodalStability()
+    good = probabilities(crit, good_grasp(), ctx)
+    poor = probabilities(crit, poor_grasps(), ctx)
+    assert good[0] > 0.5
+    assert (poor < 0.5).all()
+
+
+def test_terms_name_what_is_wrong():
+    ctx = box_context()
+    terms = AntipodalStability().terms(tensor(poor_grasps()), ctx)
+    assert terms["fill"][0] < 0.1  # beside the box: nothing between the fingers
+    assert terms["fill"][1] > 0.9  # across the 8 cm depth: object there, but the fingers hit it
+    assert terms["collision"][1] > 0.5
+
+
+def test_friction_widens_the_cone():
+    ctx = box_context()
+    tilt = np.radians(30)  # closing 30° off the face normal, in the xz plane
+    closing = [np.cos(tilt), 0.0, np.sin(tilt)]
+    T = grasp([0.0, 0.0, 0.03], [np.sin(tilt), 0.0, -np.cos(tilt)], closing)
+    low = probabilities(AntipodalStability(friction=0.2), T, ctx)[0]  # cone 11°
+    high = probabilities(AntipodalStability(friction=1.0), T, ctx)[0]  # cone 45°
+    assert high > low
+
+
+def test_deterministic_and_batch_independent():
+    ctx = box_context()
+    crit = AntipodalStability()
+    T = np.concatenate([good_grasp()[None], poor_grasps()])
+    batched = probabilities(crit, T, ctx)
+    single = np.array([probabilities(crit, t, ctx)[0] for t in T])
+    np.testing.assert_allclose(batched, single, atol=1e-12)
+    np.testing.assert_array_equal(batched, probabilities(crit, T, box_context()))
+
+
+def test_needs_normals():
+    points, _ = box_cloud()
+    with pytest.raises(BackendError, match="normals"):
+        AntipodalStability().logits(tensor(good_grasp()), Context.from_arrays(points))
+
+
+def test_empty_batch():
+    out = AntipodalStability().logits(torch.zeros(0, 4, 4, dtype=torch.float64), box_context())
+    assert out.shape == (0,)
+
+
+def test_gradients_match_finite_differences():
+    ctx = box_context()
+    crit = AntipodalStability()
+    shifted = grasp([0.012, 0.004, 0.045], [0.1, 0, -1], [1, 0.2, 0])
+    T = tensor(np.stack([good_grasp(), shifted, poor_grasps()[2]]))
+    grad, fd = tangent_gradients(crit, T, ctx)
+    assert grad.abs().max() > 1e-3
+    torch.testing.assert_close(grad, fd, rtol=1e-4, atol=1e-4 * float(fd.abs().max()))
+
+
+def test_gradient_steps_on_log_p_raise_p():
+    ctx = box_context()
+    crit = AntipodalStability()
+    T0 = tensor(grasp([0.008, 0.012, 0.05], [0.25, 0, -1], [1, 0.3, 0]))
+    T = ascend_log_p(crit, T0, ctx, steps=10, lr=0.002, rot_lr=0.03)
+    before, after = probabilities(crit, T0.numpy(), ctx), probabilities(crit, T.numpy(), ctx)
+    assert after[0] > before[0] + 0.05

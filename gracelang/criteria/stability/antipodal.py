@@ -9,7 +9,7 @@ import torch
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.registry import register
 from gracelang.criteria.stability.features import object_pool, select_in_grasp_frame
-from gracelang.criteria.stability.terms import TermSettings, grasp_terms
+from gracelang.criteria.stability.terms import NAMES, TermSettings, grasp_terms
 from gracelang.geometry.gripper import MAX_OPENING
 from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
@@ -59,16 +59,12 @@ class AntipodalStability(Criterion):
             context, self.settings["points"], self.settings["seed"], self.name
         )
         cfg = self.term_settings()
-        parts = []
+        parts = {k: [T_world_grasp.new_zeros(0)] for k in NAMES}
         for T in T_world_grasp.split(CHUNK):
             p, n = select_in_grasp_frame(T, pool_p, pool_n, self.settings["points"])
-            parts.append(grasp_terms(p, n, cfg))
-        if not parts:
-            return {
-                k: T_world_grasp.new_zeros(0)
-                for k in ("fill", "opposition", "centring", "depth", "collision")
-            }
-        return {k: torch.cat([d[k] for d in parts]) for k in parts[0]}
+            for k, v in grasp_terms(p, n, cfg).items():
+                parts[k].append(v)
+        return {k: torch.cat(v) for k, v in parts.items()}
 
     def score(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """s (B,) in [0, 1]."""

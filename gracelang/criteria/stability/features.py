@@ -21,7 +21,7 @@ from gracelang.geometry.gripper import closing_region
 if TYPE_CHECKING:
     from gracelang.context import Context
 
-POOL_FACTOR = 4  # the pool holds this many times `points` cloud points (if the cloud has them)
+POOL_FACTOR = 2  # the pool holds this many times `points` cloud points (if the cloud has them)
 REGION = closing_region()
 REGION_CENTER = torch.tensor(REGION.center, dtype=torch.float64)  # (3,) [m] grasp frame
 CACHE_KEY = "stability/pool"

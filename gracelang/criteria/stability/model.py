@@ -35,7 +35,7 @@ def control_points() -> torch.Tensor:
 class StabilityNet(nn.Module):
     """Logits (B,) from object points (B, K, 3) [m] and normals (B, K, 3), grasp frame."""
 
-    def __init__(self, width: int = 16, features: int = 32, hidden: int = 32):
+    def __init__(self, width: int = 8, features: int = 32, hidden: int = 32):
         super().__init__()
         self.width, self.features, self.hidden = width, features, hidden
         self.first = nn.Linear(IN_FEATURES, width)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import TYPE_CHECKING, ClassVar
 
 import torch
@@ -16,7 +18,22 @@ from gracelang.lang.schema import Param
 if TYPE_CHECKING:
     from gracelang.context import Context
 
-CHUNK = 512  # grasps per slice: keeps the (chunk, points, width) activations in cache
+CHUNK = 32  # grasps per slice: keeps the (chunk, points, features) activations in cache
+
+
+@contextmanager
+def single_thread() -> Iterator[None]:
+    """Run the small per-chunk ops on one thread, restoring the caller's setting afterwards.
+
+    Each chunk's ops are too small to amortise waking a second thread; measured on the 2-core
+    machine, one thread on cache-sized chunks is about twice as fast as two on large ones.
+    """
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(threads)
 
 
 @register("stability.net")
@@ -48,7 +65,8 @@ class NetStability(Criterion):
         pool_p, pool_n = object_pool(context, s["points"], s["seed"], self.name)
         pool_p, pool_n = pool_p.to(dtype), pool_n.to(dtype)
         out = [T_world_grasp.new_zeros(0)]
-        for T in T_world_grasp.split(CHUNK):
-            p, n = select_in_grasp_frame(T.to(dtype), pool_p, pool_n, s["points"])
-            out.append(model(p, n).double())
+        with single_thread():
+            for T in T_world_grasp.split(CHUNK):
+                p, n = select_in_grasp_frame(T.to(dtype), pool_p, pool_n, s["points"])
+                out.append(model(p, n).double())
         return torch.cat(out) / s["temperature"]

@@ -1,7 +1,7 @@
 """The stability dataset in memory: per-instance clouds and per-grasp poses and labels.
 
-`pack` turns a folder of chunks into one compact .npz (float16 clouds, float32 poses), which is
-what the benchmark reads (the held-out split ships as `weights/heldout.npz`).
+`pack` turns a folder of chunks into one compact .npz (clouds as int16 with a 10 µm step, poses
+float32), which is what the benchmark reads (the held-out split ships as `weights/heldout.npz`).
 """
 
 from __future__ import annotations
@@ -13,6 +13,9 @@ from pathlib import Path
 import numpy as np
 
 from gracelang.context import Context
+
+POINT_STEP = 1e-5  # [m] quantisation of packed cloud points (int16: ±0.33 m)
+NORMAL_STEP = 1.0 / 32767  # quantisation of packed normal components
 
 
 @dataclass(frozen=True)
@@ -64,11 +67,13 @@ def load_chunks(folder: str | Path, split: str) -> StabilityData:
 
 def pack(data: StabilityData, path: str | Path, meta: dict) -> None:
     """Write a compact .npz (no object arrays: safe to load) with a JSON metadata string."""
+    if np.abs(data.points).max() >= 32767 * POINT_STEP:
+        raise ValueError("cloud points beyond ±0.33 m cannot be packed")
     np.savez_compressed(
         path,
         kinds=data.kinds.astype("U32"),
-        points=data.points.astype(np.float16),
-        normals=data.normals.astype(np.float16),
+        points=np.round(data.points / POINT_STEP).astype(np.int16),
+        normals=np.round(data.normals / NORMAL_STEP).astype(np.int16),
         T_object_grasp=data.T_object_grasp.astype(np.float32),
         labels=data.labels.astype(np.int8),
         instance=data.instance.astype(np.int32),
@@ -81,8 +86,8 @@ def load_packed(path: str | Path) -> StabilityData:
     with np.load(path, allow_pickle=False) as z:
         return StabilityData(
             z["kinds"],
-            z["points"].astype(np.float32),
-            z["normals"].astype(np.float32),
+            (z["points"] * POINT_STEP).astype(np.float32),
+            (z["normals"] * NORMAL_STEP).astype(np.float32),
             z["T_object_grasp"].astype(np.float64),
             z["labels"],
             z["instance"],

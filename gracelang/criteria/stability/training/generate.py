@@ -31,8 +31,18 @@ def chunk_path(folder: Path, spec: ChunkSpec) -> Path:
 
 
 def write_chunk(folder: Path, spec: ChunkSpec) -> tuple[str, int, int]:
-    """Label one chunk and write it atomically; returns (split, grasps, successes)."""
-    arrays = make_chunk(spec)
+    """Label one chunk and write it atomically; returns (split, grasps, successes).
+
+    A chunk whose simulation raises is tried once more, then left out (a rerun retries it).
+    """
+    try:
+        arrays = make_chunk(spec)
+    except Exception:  # e.g. the simulator's temporary folder vanished under it
+        try:
+            arrays = make_chunk(spec)
+        except Exception as e:
+            print(f"chunk {spec.split} {spec.index} failed twice ({e}); rerun to retry", flush=True)
+            return spec.split, 0, 0
     final = chunk_path(folder, spec)
     tmp = final.with_suffix(f".tmp{os.getpid()}.npz")
     np.savez_compressed(tmp, **arrays)
@@ -90,8 +100,10 @@ def run(args: argparse.Namespace) -> None:
     print(f"{total - len(todo)} of {total} chunks already labelled; {len(todo)} to go", flush=True)
     start, done, grasps, held = time.perf_counter(), 0, 0, 0
     work = [(folder, spec) for spec in todo]
-    with multiprocessing.get_context("spawn").Pool(args.workers) as pool:
-        for _, n, s in pool.imap_unordered(_star, work):
+    pool = multiprocessing.get_context("spawn").Pool(args.workers) if args.workers > 0 else None
+    results = pool.imap_unordered(_star, work) if pool else map(_star, work)
+    try:
+        for _, n, s in results:
             done, grasps, held = done + 1, grasps + n, held + s
             rate = grasps / (time.perf_counter() - start)
             eta = (len(todo) - done) * args.grasps / max(rate, 1e-9)
@@ -100,6 +112,9 @@ def run(args: argparse.Namespace) -> None:
                 f"{rate:.1f} grasps/s, eta {eta / 60:.1f} min",
                 flush=True,
             )
+    finally:
+        if pool is not None:
+            pool.terminate()
 
 
 def _star(item: tuple[Path, ChunkSpec]) -> tuple[str, int, int]:
@@ -113,7 +128,7 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--heldout", type=int, default=60, help="held-out-kind object instances")
     p.add_argument("--grasps", type=int, default=40, help="grasps labelled per instance")
     p.add_argument("--cloud-points", type=int, default=2048, help="cloud points per instance")
-    p.add_argument("--workers", type=int, default=2, help="labelling processes")
+    p.add_argument("--workers", type=int, default=2, help="labelling processes (0: in this one)")
     p.add_argument("--seed", type=int, default=0, help="seed of every random choice")
     return p.parse_args(argv)
 

@@ -1,9 +1,16 @@
-"""Accuracy and ROC AUC of a classifier's logits against 0/1 labels (numpy, no extra deps)."""
+"""Accuracy and ROC AUC of a classifier's logits against 0/1 labels, and logits on a dataset."""
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+import torch
 from scipy.stats import rankdata
+
+if TYPE_CHECKING:
+    from gracelang.criteria.base import Criterion
+    from gracelang.criteria.stability.training.dataset import StabilityData
 
 
 def roc_auc(scores: np.ndarray, labels: np.ndarray) -> float:
@@ -19,3 +26,15 @@ def roc_auc(scores: np.ndarray, labels: np.ndarray) -> float:
 def accuracy(logits: np.ndarray, labels: np.ndarray, threshold: float = 0.0) -> float:
     """Fraction of grasps whose predicted class (logit > threshold) matches the label."""
     return float(((np.asarray(logits) > threshold) == np.asarray(labels).astype(bool)).mean())
+
+
+def criterion_logits(criterion: Criterion, data: StabilityData) -> np.ndarray:
+    """Logits (G,) of a criterion on every grasp of a dataset, one batch per object instance."""
+    out = np.zeros(len(data.labels))
+    for i in range(len(data.kinds)):
+        g = data.grasps_of(i)
+        if len(g):
+            T = torch.from_numpy(np.asarray(data.T_object_grasp[g], dtype=np.float64))
+            with torch.no_grad():
+                out[g] = criterion.logits(T, data.context(i)).numpy()
+    return out

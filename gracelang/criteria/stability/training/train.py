@@ -31,14 +31,16 @@ CARD_FILE = "stability_net.json"
 def split_instances(data: StabilityData, seed: int, val_share: float = 0.1) -> np.ndarray:
     """(G,) True for grasps whose instance falls in the validation share."""
     rng = np.random.default_rng(seed)
-    val = rng.random(len(data.kinds)) < val_share
+    count = max(1, round(val_share * len(data.kinds)))
+    val = np.zeros(len(data.kinds), bool)
+    val[rng.permutation(len(data.kinds))[:count]] = True
     return val[data.instance]
 
 
 def build_inputs(data: StabilityData, points: int, seed: int) -> tuple[torch.Tensor, ...]:
     """Points, normals, labels for every grasp, plus a sparser-cloud copy (augmentation)."""
     p1, n1 = dataset_inputs(data, points, seed)
-    p2, n2 = dataset_inputs(data, points, seed + 1, pool_fraction=0.5)
+    p2, n2 = dataset_inputs(data, points, seed + 1, pool_fraction=0.4)
     y = torch.from_numpy(data.labels.astype(np.float32))
     return torch.cat([p1, p2]), torch.cat([n1, n2]), torch.cat([y, y])
 
@@ -95,8 +97,9 @@ def train(args: argparse.Namespace) -> dict:
             f"({time.perf_counter() - start:.0f} s)",
             flush=True,
         )
-        if figures["auc"] > best:
-            best = figures["auc"]
+        score = figures["auc"] if np.isfinite(figures["auc"]) else 0.0  # nan: one class only
+        if score > best:
+            best = score
             best_state = {k: v.detach().clone() for k, v in model.state_dict().items()}
     return {
         "state": best_state,
@@ -129,7 +132,7 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("data", help="folder written by the generator")
     p.add_argument("--out", default="gracelang/criteria/stability/weights")
     p.add_argument("--points", type=int, default=512)
-    p.add_argument("--width", type=int, default=16, help="first layer of the point MLP")
+    p.add_argument("--width", type=int, default=8, help="first layer of the point MLP")
     p.add_argument("--features", type=int, default=32, help="pooled features per point")
     p.add_argument("--hidden", type=int, default=32)
     p.add_argument("--epochs", type=int, default=30)

@@ -1,0 +1,96 @@
+"""Stability benchmark: accuracy and ROC AUC of both classifiers on held-out object kinds, and
+their speed.
+
+    python -m benchmarks.bench_stability                    # the shipped held-out set
+    python -m benchmarks.bench_stability --data FOLDER      # a generated dataset's held-out split
+
+The held-out set (`gracelang/criteria/stability/weights/heldout.npz`) holds object kinds never
+seen in training, labelled by the floating-hand trial; see docs/stability.md for how it and the
+shipped weights were made. Speed: the median of repeats for a batch of grasps with 512 object
+points, without gradients (scoring) and with them (optimisation steps).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from benchmarks._machine import machine
+from gracelang.criteria.stability import AntipodalStability, NetStability
+from gracelang.criteria.stability.training.dataset import load_chunks, load_packed
+from gracelang.criteria.stability.training.metrics import accuracy, criterion_logits, roc_auc
+from gracelang.geometry.se3 import perturb
+
+HELDOUT = Path(__file__).resolve().parents[1] / "gracelang/criteria/stability/weights/heldout.npz"
+
+
+def report_accuracy(data) -> None:
+    kinds = data.kinds[data.instance]
+    print(
+        f"held-out set: {len(data.labels)} grasps on {len(data.kinds)} objects "
+        f"({', '.join(sorted(set(data.kinds)))}), {data.labels.mean():.1%} held"
+    )
+    print(f"{'classifier':<22}{'subset':<12}{'grasps':>7}{'held':>7}{'accuracy':>10}{'ROC AUC':>9}")
+    for crit in (NetStability(), AntipodalStability()):
+        logits = criterion_logits(crit, data)
+        for subset in ("all", *sorted(set(data.kinds))):
+            m = np.ones(len(kinds), bool) if subset == "all" else kinds == subset
+            acc, auc = accuracy(logits[m], data.labels[m]), roc_auc(logits[m], data.labels[m])
+            print(
+                f"{crit.name:<22}{subset:<12}{m.sum():>7}{data.labels[m].mean():>7.0%}"
+                f"{acc:>10.3f}{auc:>9.3f}"
+            )
+
+
+def grasps_for_speed(data, count: int) -> tuple[torch.Tensor, object]:
+    """`count` grasps on the first held-out object: its grasps, perturbed copies to fill up."""
+    g = data.grasps_of(0)
+    base = torch.from_numpy(np.asarray(data.T_object_grasp[g], dtype=np.float64))
+    gen = torch.Generator().manual_seed(0)
+    delta = 0.01 * torch.randn(count, 6, generator=gen, dtype=torch.float64)
+    return perturb(base[torch.arange(count) % len(base)], delta), data.context(0)
+
+
+def median_time(fn, repeats: int) -> float:
+    fn()
+    times = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - start)
+    return statistics.median(times)
+
+
+def report_speed(data, batch: int, repeats: int) -> None:
+    T, ctx = grasps_for_speed(data, batch)
+    print(f"speed, {batch} grasps, 512 object points, median of {repeats}:")
+    for crit in (NetStability(points=512), AntipodalStability(points=512)):
+        with torch.no_grad():
+            t = median_time(lambda c=crit: c.logits(T, ctx), repeats)
+        small = T[: batch // 10].clone().requires_grad_(True)
+        tg = median_time(lambda c=crit, s=small: c.logits(s, ctx).sum().backward(), repeats)
+        print(
+            f"  {crit.name:<22}{batch / t:>10.0f} grasps/s scoring, "
+            f"{len(small) / tg:>8.0f} grasps/s with gradients"
+        )
+
+
+def main(argv: list[str] | None = None) -> None:
+    p = argparse.ArgumentParser(description=__doc__)
+    p.add_argument("--data", help="a generated dataset folder (default: the shipped held-out set)")
+    p.add_argument("--batch", type=int, default=20000)
+    p.add_argument("--repeats", type=int, default=5)
+    args = p.parse_args(argv)
+    print(machine())
+    data = load_chunks(args.data, "heldout") if args.data else load_packed(HELDOUT)
+    report_accuracy(data)
+    report_speed(data, args.batch, args.repeats)
+
+
+if __name__ == "__main__":
+    main()

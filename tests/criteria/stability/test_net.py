@@ -1,0 +1,92 @@
+"""stability.net: shipped weights load safely, deterministic sampling, behaviour, gradients."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+from gradients import ascend_log_p, tangent_gradients
+from stability_testkit import box_context, good_grasp, grasp, poor_grasps, tensor
+
+from gracelang.criteria.stability import NetStability
+from gracelang.criteria.stability.weights import SHIPPED, card_path, load_network
+from gracelang.errors import BackendError
+
+
+class DoubleNet(NetStability):
+    """The same criterion computed in float64, so that finite differences are meaningful."""
+
+    double = True
+
+
+def probabilities(criterion, T, context) -> np.ndarray:
+    with torch.no_grad():
+        return torch.sigmoid(criterion.logits(tensor(T), context)).numpy()
+
+
+def test_shipped_weights_are_small_plain_tensors():
+    assert SHIPPED.stat().st_size < 3_000_000
+    state = torch.load(SHIPPED, weights_only=True)  # refuses anything but tensors and containers
+    assert all(isinstance(v, torch.Tensor) for v in state.values())
+    assert card_path(SHIPPED).exists()
+    assert not any(p.requires_grad for p in load_network().parameters())
+
+
+def test_bad_weights_path_is_a_backend_error(tmp_path):
+    with pytest.raises(BackendError, match="cannot load weights"):
+        NetStability(weights=str(tmp_path / "none.pt")).logits(tensor(good_grasp()), box_context())
+
+
+def test_good_grasp_beats_poor_grasps():
+    ctx = box_context()
+    crit = NetStability()
+    good = probabilities(crit, good_grasp(), ctx)[0]
+    poor = probabilities(crit, poor_grasps(), ctx)
+    assert good > 0.5
+    assert (poor < good).all()
+
+
+def test_sampling_is_deterministic_for_a_seed():
+    T = np.concatenate([good_grasp()[None], poor_grasps()])
+    dense = box_context(n=5000)  # more points than the pool, so the seed matters
+    a = probabilities(NetStability(seed=3), T, dense)
+    b = probabilities(NetStability(seed=3), T, box_context(n=5000))
+    np.testing.assert_array_equal(a, b)
+    single = np.array([probabilities(NetStability(seed=3), t, dense)[0] for t in T])
+    np.testing.assert_allclose(a, single, rtol=1e-5, atol=1e-6)
+
+
+def test_temperature_divides_the_logit():
+    ctx = box_context()
+    T = tensor(np.concatenate([good_grasp()[None], poor_grasps()]))
+    with torch.no_grad():
+        base = NetStability().logits(T, ctx)
+        warm = NetStability(temperature=4.0).logits(T, ctx)
+    torch.testing.assert_close(warm, base / 4.0)
+
+
+def test_gradients_match_finite_differences():
+    ctx = box_context()
+    crit = DoubleNet()
+    shifted = grasp([0.012, 0.004, 0.045], [0.1, 0, -1], [1, 0.2, 0])
+    T = tensor(np.stack([good_grasp(), shifted, poor_grasps()[2]]))
+    grad, fd = tangent_gradients(crit, T, ctx, eps=1e-7)
+    assert grad.abs().max() > 1e-3
+    torch.testing.assert_close(grad, fd, rtol=1e-3, atol=1e-3 * float(fd.abs().max()))
+
+
+def test_float32_gradients_agree_with_float64():
+    ctx = box_context()
+    T = tensor(np.stack([good_grasp(), poor_grasps()[2]])).requires_grad_(True)
+    (g32,) = torch.autograd.grad(NetStability().logits(T, ctx).sum(), T)
+    (g64,) = torch.autograd.grad(DoubleNet().logits(T, ctx).sum(), T)
+    torch.testing.assert_close(g32, g64, rtol=1e-3, atol=1e-3 * float(g64.abs().max()))
+
+
+def test_gradient_steps_on_log_p_raise_p():
+    ctx = box_context()
+    crit = NetStability()
+    T0 = tensor(grasp([0.008, 0.012, 0.05], [0.25, 0, -1], [1, 0.3, 0]))
+    T = ascend_log_p(crit, T0, ctx, steps=10, lr=0.002, rot_lr=0.03)
+    before, after = probabilities(crit, T0.numpy(), ctx), probabilities(crit, T.numpy(), ctx)
+    assert after[0] > before[0] + 0.05

@@ -182,7 +182,7 @@ def from_position_quaternion(p: torch.Tensor, q_xyzw: torch.Tensor) -> torch.Ten
 
 
 def rigidity_error(T: torch.Tensor) -> torch.Tensor:
-    """How far (...,) each matrix is from a rigid transform: max |RᵀR - I|, |det R - 1|, last row."""
+    """How far (...,) each matrix is from rigid: max of |RᵀR - I|, |det R - 1|, the last row."""
     R = T[..., :3, :3]
     eye = torch.eye(3, dtype=T.dtype, device=T.device)
     orth = (R.transpose(-1, -2) @ R - eye).abs().amax(dim=(-1, -2))

@@ -15,6 +15,7 @@ from scipy.spatial import cKDTree
 from gracelang.context import Context, Mesh, ObjectCloud, SceneGeometry
 from gracelang.scenes.fixtures import scene_boxes
 from gracelang.scenes.model import CameraSpec
+from gracelang.scenes.objects import make_object
 from gracelang.sim.cameras import capture, default_cameras
 from gracelang.sim.world import World
 
@@ -28,8 +29,11 @@ def voxel_keep(points: np.ndarray, voxel: float) -> np.ndarray:
     """Indices of one point per occupied voxel (the first seen), in increasing order."""
     if len(points) == 0 or voxel <= 0:
         return np.arange(len(points))
-    keys = np.floor(points / voxel).astype(np.int64)
-    _, first = np.unique(keys, axis=0, return_index=True)
+    cells = np.floor(points / voxel).astype(np.int64)
+    cells -= cells.min(axis=0)
+    span = cells.max(axis=0) + 1
+    keys = (cells[:, 0] * span[1] + cells[:, 1]) * span[2] + cells[:, 2]  # one int per voxel
+    _, first = np.unique(keys, return_index=True)
     return np.sort(first)
 
 
@@ -98,15 +102,22 @@ class Perception:
         return points[voxel_keep(points, voxel)]
 
     def scene_geometry(self, name: str) -> SceneGeometry:
-        """Exact geometry of the fixtures (boxes) and of every other object (meshes)."""
-        meshes = []
-        for other, ob in self.world.objects.items():
-            if other == name:
-                continue
-            T = self.world.object_pose(other)
-            vertices = ob.model.mesh.vertices @ T[:3, :3].T + T[:3, 3]
-            meshes.append(Mesh(vertices, np.asarray(ob.model.mesh.faces)))
-        return SceneGeometry(scene_boxes(self.world.scene), tuple(meshes))
+        """Exact geometry of the fixtures (boxes; bowls as meshes) and of every other object."""
+        placed = [
+            (self.world.object_pose(o), ob.model)
+            for o, ob in self.world.objects.items()
+            if o != name
+        ]
+        placed += [
+            (f.T_world_fixture, make_object("bowl", radius=f.size[0], height=f.size[1]))
+            for f in self.world.scene.fixtures
+            if f.type == "bowl"
+        ]
+        meshes = tuple(
+            Mesh(model.mesh.vertices @ T[:3, :3].T + T[:3, 3], np.asarray(model.mesh.faces))
+            for T, model in placed
+        )
+        return SceneGeometry(scene_boxes(self.world.scene), meshes)
 
     def context(
         self, target: str | None = None, task: str | None = None, margin: float = CROP_MARGIN
@@ -128,20 +139,22 @@ def perceive(
     noise: float = 0.0,
     seed: int = 0,
     target: str | None = None,
+    camera_count: int = 4,
 ) -> Perception:
     """Render every camera of the world's current state and fuse the points.
 
-    Cameras: the given ones, else the scene file's, else four defaults round `target` (default:
-    the scene's first target). `noise` [m] applies only to cameras that do not set their own.
+    Cameras: the given ones, else the scene file's, else `camera_count` defaults round `target`
+    (default: the scene's first target). `noise` [m] applies only to cameras that do not set
+    their own. The arm is moved out of view while the cameras render, as a real one would.
     """
     world.ensure_settled()
     scene = world.scene
     if cameras is None:
-        cameras = scene.cameras or default_cameras(
-            scene, world.object_pose(target or scene.target)[:3, 3], noise=noise
-        )
+        centre = world.object_pose(target or scene.target)[:3, 3]
+        cameras = scene.cameras or default_cameras(scene, centre, camera_count, noise)
     rng = np.random.default_rng(seed)
-    images = [capture(world.client, _with_noise(c, noise), rng) for c in cameras]
+    with world.robot_out_of_view():  # as a real arm moves aside before the cameras look
+        images = [capture(world.client, _with_noise(c, noise), rng) for c in cameras]
     points = np.concatenate([im.points_world for im in images])
     bodies = np.concatenate([im.body_ids for im in images])
     views = np.concatenate(

@@ -9,6 +9,8 @@ from __future__ import annotations
 import contextlib
 import shutil
 import tempfile
+import weakref
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -48,6 +50,8 @@ class World:
         if self.client < 0:
             raise SimError("could not start a PyBullet DIRECT client")
         self._folder = Path(tempfile.mkdtemp(prefix="gracelang_world_"))
+        # the generated assets go even if the object is never closed (also at interpreter exit)
+        weakref.finalize(self, shutil.rmtree, self._folder, ignore_errors=True)
         try:
             self._build()
             self.settle()
@@ -124,6 +128,21 @@ class World:
                 body, -1, activationState=pb.ACTIVATION_STATE_SLEEP, physicsClientId=c
             )
 
+    @contextlib.contextmanager
+    def robot_out_of_view(self) -> Iterator[None]:
+        """Move the arm far away for a while (cameras look as if it had stepped aside)."""
+        if self.robot is None:
+            yield
+            return
+        self.ensure_settled()
+        c, body = self.client, self.robot.body
+        position, quaternion = pb.getBasePositionAndOrientation(body, physicsClientId=c)
+        pb.resetBasePositionAndOrientation(body, [0, 0, -50], quaternion, physicsClientId=c)
+        try:
+            yield
+        finally:
+            pb.resetBasePositionAndOrientation(body, position, quaternion, physicsClientId=c)
+
     def mark_dirty(self) -> None:
         """Note that a trial moved things; the next query of the world resets it first."""
         self._dirty = True
@@ -135,11 +154,17 @@ class World:
 
     @property
     def is_open(self) -> bool:
-        return self.client >= 0 and pb.isConnected(physicsClientId=self.client)
+        """False once closed; a client that died is restarted by the next reset."""
+        return self.client >= 0
 
     def _check_open(self) -> None:
-        if not self.is_open:
+        """Raise if closed by the user; reconnect if the PyBullet client died underneath us."""
+        if self.client < 0:
             raise SimError(f"the world of scene '{self.scene.name}' is closed")
+        if not pb.isConnected(physicsClientId=self.client):
+            self.client = pb.connect(pb.DIRECT)  # reset() rebuilds everything in it
+            if self.client < 0:
+                raise SimError("the PyBullet client died and could not be restarted")
 
     # -- queries --------------------------------------------------------------------------
     def object_pose(self, name: str) -> np.ndarray:

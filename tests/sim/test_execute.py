@@ -74,6 +74,11 @@ def test_same_world_seed_and_grasp_give_the_same_outcome(worlds):
     assert results[0][:3] == results[1][:3]
     assert results[0][3] == pytest.approx(results[1][3], abs=1e-9)
     world.reset()
+    # a second world built from the same scene (as another process would) agrees exactly
+    with World(world.scene, seed=world.seed) as twin:
+        again = execute_grasp(twin, G, "spatula", seed=3, keep_final_state=True)
+        assert (again.success, again.category, again.detail) == results[0][:3]
+        assert twin.object_pose("spatula") == pytest.approx(results[0][3], abs=1e-9)
 
 
 def test_a_pybullet_failure_does_not_take_down_the_batch(worlds, monkeypatch):
@@ -101,7 +106,7 @@ BOX_ON_TABLE = {
             "name": "block",
             "kind": "box",
             "position": [0.5, 0.0, 0.0],
-            "params": {"size_x": 0.04, "size_y": 0.04, "size_z": 0.04},
+            "params": {"size_x": 0.04, "size_y": 0.1, "size_z": 0.04},
         }
     ],
 }
@@ -111,7 +116,10 @@ def test_fingers_close_along_grasp_x_on_a_box():
     """DESIGN.md §4: T_world_panda_hand = T_world_grasp · Rz(-π/2); fingers close along +x."""
     with World(parse_scene(BOX_ON_TABLE, "test:box_on_table")) as world:
         T_object = world.object_pose("block")
+        # Closing along the block's 4 cm side; along its 10 cm side the hand could not close.
         G = topdown_in_world(T_object, (0, 0, 0.02), (1, 0, 0))
+        wrong = topdown_in_world(T_object, (0, 0, 0.02), (0, 1, 0))
+        assert not execute_grasp(world, wrong, "block").success
         outcome = execute_grasp(world, G, "block", keep_final_state=True)
         assert outcome.success, outcome.detail
         robot = world.robot
@@ -121,7 +129,7 @@ def test_fingers_close_along_grasp_x_on_a_box():
             state = pb.getLinkState(robot.body, link, physicsClientId=world.client)
             tips.append(T_grasp_world[:3, :3] @ state[4] + T_grasp_world[:3, 3])
         separation = tips[0] - tips[1]
-        # The finger links sit either side of the grasp frame's x axis, ~4 cm apart (the block).
+        # The finger links sit on the grasp frame's x axis, ~4 cm apart (the block's width).
         assert abs(separation[0]) == pytest.approx(0.04, abs=0.006)
         assert abs(separation[1]) < 0.003 and abs(separation[2]) < 0.003
         assert robot.opening() == pytest.approx(0.04, abs=0.004)
@@ -145,3 +153,23 @@ def test_blocked_head_cannot_be_grasped(worlds, target, point):
     G = topdown_in_world(world.object_pose(target), point, (0, 1, 0))
     outcome = execute_grasp(world, G, target)
     assert outcome.category == GRASP_FAILURE and "collision" in outcome.detail
+
+
+def test_unknown_target_and_robotless_world_are_clear_errors(worlds):
+    from gracelang.sim import SimError, build_world
+
+    world = worlds("diner")
+    with pytest.raises(SimError, match=r"no object 'teapot'.*spatula"):
+        execute_grasp(world, np.eye(4), "teapot")
+    with build_world("bowl_knife", with_robot=False) as bare, pytest.raises(SimError):
+        execute_grasp(bare, np.eye(4))
+
+
+def test_a_dead_client_is_restarted_for_the_next_trial():
+    from gracelang.sim import build_world
+
+    with build_world("bowl_knife") as world:
+        G = reference_grasps("bowl_knife", "knife", world.object_pose("knife"))[0]
+        pb.disconnect(physicsClientId=world.client)  # as if the physics server had crashed
+        outcomes = execute_grasps(world, np.stack([G, G]), "knife")
+        assert [o.success for o in outcomes] == [True, True], outcomes[0].detail

@@ -43,3 +43,28 @@ def test_render_by_name_validates_the_scene(tmp_path):
         render_scene_png("no_such_scene", tmp_path / "x.png")
     path = render_scene_png("bowl_knife", tmp_path / "bowl.png")
     assert path.exists() and path.stat().st_size > 10_000
+
+
+def test_load_grasps_npz(tmp_path):
+    from gracelang.sim import SimError, load_grasps_npz
+
+    T = np.tile(np.eye(4), (3, 1, 1))
+    np.savez(tmp_path / "g.npz", transforms=T, utility=np.array([-3.0, -2.0, -1.0]))
+    grasps, scores = load_grasps_npz(tmp_path / "g.npz")
+    assert grasps.shape == (3, 4, 4) and scores.tolist() == [-3.0, -2.0, -1.0]
+    np.savez(tmp_path / "bad.npz", poses=T)
+    with pytest.raises(SimError, match="transforms"):
+        load_grasps_npz(tmp_path / "bad.npz")
+
+
+def test_scene_command_validates_checks_and_renders(tmp_path):
+    from gracelang.sim import scene_command
+
+    np.savez(tmp_path / "g.npz", transforms=np.tile(np.eye(4), (2, 1, 1)), utility=[0.0, 1.0])
+    text = scene_command(
+        "bowl_knife", png=tmp_path / "s.png", grasps=tmp_path / "g.npz", check=True
+    )
+    assert "scene bowl_knife" in text and "simulation check: ok" in text
+    assert "with 2 grasps" in text and (tmp_path / "s.png").exists()
+    with pytest.raises(SceneError):
+        scene_command(tmp_path / "missing.toml")

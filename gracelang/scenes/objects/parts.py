@@ -10,6 +10,7 @@ from __future__ import annotations
 import itertools
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import cast
 
 import numpy as np
 import trimesh
@@ -58,12 +59,18 @@ class PartedObject:
     @cached_property
     def mesh(self) -> trimesh.Trimesh:
         """All pieces concatenated (not a boolean union; faces inside other pieces remain)."""
-        return trimesh.util.concatenate([p.hull for p in self.pieces])
+        return cast(trimesh.Trimesh, trimesh.util.concatenate([p.hull for p in self.pieces]))
 
     @cached_property
     def face_labels(self) -> np.ndarray:
         """(F,) part label of every face of `mesh`."""
         counts = [len(p.hull.faces) for p in self.pieces]
+        return np.repeat(self.piece_labels, counts)
+
+    @cached_property
+    def vertex_labels(self) -> np.ndarray:
+        """(V,) part label of every vertex of `mesh` (each vertex belongs to one piece)."""
+        counts = [len(p.hull.vertices) for p in self.pieces]
         return np.repeat(self.piece_labels, counts)
 
     @property
@@ -82,7 +89,10 @@ class PartedObject:
     def part_meshes(self) -> dict[str, trimesh.Trimesh]:
         """One concatenated mesh per part name (for colouring and docs)."""
         return {
-            name: trimesh.util.concatenate([p.hull for p in self.pieces if p.part == name])
+            name: cast(
+                trimesh.Trimesh,
+                trimesh.util.concatenate([p.hull for p in self.pieces if p.part == name]),
+            )
             for name in self.part_names
         }
 

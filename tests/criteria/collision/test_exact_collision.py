@@ -10,6 +10,7 @@ from collision_scenes import grasps_near_object, shelf_boxes, shelf_cloud
 from gracelang.context import Box, Context, Mesh, SceneGeometry
 from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.criteria.collision.exact import ExactCollision
+from gracelang.errors import BackendUnavailableError
 from gracelang.geometry import se3
 
 
@@ -24,8 +25,20 @@ def _shelf_context() -> Context:
 
 def _box_mesh(center: np.ndarray, half: np.ndarray) -> Mesh:
     signs = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
-    faces = [[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
-             [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]]
+    faces = [
+        [0, 1, 3],
+        [0, 3, 2],
+        [4, 6, 7],
+        [4, 7, 5],
+        [0, 4, 5],
+        [0, 5, 1],
+        [2, 3, 7],
+        [2, 7, 6],
+        [0, 2, 6],
+        [0, 6, 4],
+        [1, 5, 7],
+        [1, 7, 3],
+    ]
     return Mesh(center + signs * half, np.array(faces))
 
 
@@ -97,3 +110,27 @@ def test_no_scene_geometry_means_clear():
     logit = ExactCollision().logits(T, Context())
     logit.sum().backward()
     assert logit.item() > 10 and torch.isfinite(T.grad).all()
+
+
+def test_fcl_cannot_use_a_cloud_and_says_what_to_do():
+    context = Context(environment_points=shelf_cloud(500, seed=1))
+    with pytest.raises(BackendUnavailableError, match="coal"):
+        ExactCollision(engine="fcl").logits(grasps_near_object(2, seed=0), context)
+
+
+def test_octree_tiles_pruned_by_point_bounds_equal_visiting_every_tile():
+    context = Context(environment_points=shelf_cloud(4000, seed=2))
+    criterion = ExactCollision(resolution=0.01, sharpness=100.0)
+    T = grasps_near_object(15, seed=7)
+    fast = criterion.distances(T, context).numpy()
+    scene = criterion._scene(context)
+    engine, centers = criterion._engine, criterion._centers
+    slow = np.full(len(T), criterion.horizon)
+    for b, T_b in enumerate(T.numpy()):
+        for k, piece in enumerate(criterion._pieces):
+            T_piece = T_b.copy()
+            T_piece[:3, 3] += T_b[:3, :3] @ centers[k]
+            for handle, T_obj in zip(scene.handles, scene.T_world_object, strict=True):
+                slow[b] = min(slow[b], engine.raw_distance(piece, T_piece, handle, T_obj)[0])
+    assert (fast < criterion.horizon).sum() > 5
+    assert np.allclose(fast, slow, atol=1e-9)

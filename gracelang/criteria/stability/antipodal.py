@@ -32,16 +32,18 @@ class AntipodalStability(Criterion):
 
     gates on the necessary conditions and lets centring and depth refine it; the logit is
     `sharpness · (s - threshold)`. No training; every number is a parameter or a documented
-    constant (docs/stability.md). Gradients by autograd through the point coordinates.
+    constant (docs/stability.md). The default threshold and sharpness were read off the
+    training split's scores (best accuracy; p ≈ 0.05 at s = 0), never off the held-out kinds.
+    Gradients by autograd through the point coordinates.
     """
 
     params = (
         Param(
             "friction", "number", 0.5, "friction coefficient of the friction-cone test", 0.0, 2.0
         ),
-        Param("sharpness", "number", 10.0, "slope of the logit", 0.0, None, low_open=True),
+        Param("sharpness", "number", 100.0, "slope of the logit", 0.0, None, low_open=True),
         Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
-        Param("threshold", "number", 0.3, "score at which p = 1/2", 0.0, 1.0),
+        Param("threshold", "number", 0.03, "score at which p = 1/2", 0.0, 1.0),
         Param("opening", "length", MAX_OPENING, "finger opening before closing", 0.01, 0.08),
         Param("softness", "length", 0.002, "width of the soft box edges", 0.0, 0.02, low_open=True),
         Param("approach", "length", 0.05, "hand swept back this far for collision", 0.0, 0.2),

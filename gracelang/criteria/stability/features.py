@@ -49,6 +49,21 @@ def object_pool(
     return pool
 
 
+def nearest_indices(T_world_grasp: torch.Tensor, pool_points: torch.Tensor, k: int) -> torch.Tensor:
+    """(B, k') indices of the k pool points (M, 3) nearest each grasp's closing region, k' ≤ M.
+
+    Distances are taken in the world frame, |q|² - 2 c·q (the |c|² term does not change the
+    order), one matrix product for the whole batch; no gradient flows through the choice.
+    """
+    with torch.no_grad():
+        R, t = T_world_grasp[:, :3, :3], T_world_grasp[:, :3, 3]
+        centre_world = t + R @ REGION_CENTER.to(R.dtype)  # (B, 3)
+        pool = pool_points.to(R.dtype)
+        d2 = (pool * pool).sum(-1) - 2.0 * centre_world @ pool.T  # (B, M)
+        kk = min(k, pool_points.shape[0])
+        return torch.topk(d2, kk, dim=1, largest=False, sorted=False).indices
+
+
 def select_in_grasp_frame(
     T_world_grasp: torch.Tensor, pool_points: torch.Tensor, pool_normals: torch.Tensor, k: int
 ) -> tuple[torch.Tensor, torch.Tensor]:
@@ -63,14 +78,8 @@ def select_in_grasp_frame(
     Returns:
         points_grasp (B, k', 3) [m] and normals_grasp (B, k', 3), k' = min(k, M).
     """
-    R = T_world_grasp[:, :3, :3]  # (B, 3, 3)
-    t = T_world_grasp[:, :3, 3]  # (B, 3)
-    with torch.no_grad():  # the selection: nearest to the region centre, written in world frame
-        centre_world = t + R @ REGION_CENTER.to(R.dtype)  # (B, 3)
-        pool = pool_points.to(R.dtype)
-        d2 = (pool * pool).sum(-1) - 2.0 * centre_world @ pool.T  # (B, M) minus |centre|²
-        kk = min(k, pool_points.shape[0])
-        index = torch.topk(d2, kk, dim=1, largest=False, sorted=False).indices  # (B, k)
+    R, t = T_world_grasp[:, :3, :3], T_world_grasp[:, :3, 3]
+    index = nearest_indices(T_world_grasp, pool_points, k)  # (B, k')
     picked = pool_points[index].to(R.dtype)  # (B, k, 3) world
     normals = pool_normals[index].to(R.dtype)
     points_grasp = (picked - t[:, None]) @ R  # Rᵀ (p - t), row vectors

@@ -43,17 +43,36 @@ class StabilityNet(nn.Module):
         self.head = nn.Sequential(nn.Linear(features, hidden), nn.ReLU(), nn.Linear(hidden, 1))
         self.register_buffer("control", control_points(), persistent=False)
 
-    def point_features(self, points: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
-        """(..., features) per-point features of object points (..., 3) and normals (..., 3).
-
-        The first layer is applied as p·Wₚ/SCALE + n·Wₙ + b' (b' folds in the region centre and
-        the zero indicator) rather than on a concatenated input: the same maths, fewer copies.
-        """
+    def _first_affine(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """The first layer on object points as p·Wₚ + n·Wₙ + b (region centre, scale and the
+        zero indicator folded in): Wₚ (3, width), Wₙ (3, width), b (width,)."""
         W = self.first.weight  # (width, 7)
-        Wp, Wn = W[:, :3] / SCALE, W[:, 3:6]
-        bias = self.first.bias - Wp @ REGION_CENTER.to(W.dtype)
-        h = torch.relu(points @ Wp.T + normals @ Wn.T + bias)
-        return torch.relu(self.second(h))
+        Wp, Wn = (W[:, :3] / SCALE).T, W[:, 3:6].T
+        return Wp, Wn, self.first.bias - REGION_CENTER.to(W.dtype) @ Wp
+
+    def point_features(self, points: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
+        """(..., features) per-point features of object points (..., 3) and normals (..., 3)."""
+        Wp, Wn, b = self._first_affine()
+        return torch.relu(self.second(torch.relu(points @ Wp + normals @ Wn + b)))
+
+    def forward_world(self, T_world_grasp: torch.Tensor, pool: torch.Tensor) -> torch.Tensor:
+        """Logits (B,) from grasps (B, 4, 4) and their selected points (B, K, 6) in the *world*
+        frame (position, normal): the same maths as `forward`, with the grasp-frame transform
+        folded into a per-grasp first layer, q·(R Wₚ) + n·(R Wₙ) + (b − t·R Wₚ), so that the
+        points are never transformed one by one.
+        """
+        dtype = self.first.weight.dtype
+        R, t = T_world_grasp[:, :3, :3].to(dtype), T_world_grasp[:, :3, 3].to(dtype)
+        Wp, Wn, b = self._first_affine()
+        RWp = R @ Wp  # (B, 3, width)
+        A = torch.cat((RWp, R @ Wn), 1)  # (B, 6, width)
+        bias = b - (t[:, None] @ RWp)[:, 0]  # (B, width)
+        B, K, _ = pool.shape
+        # In-place activations and 2-D products: fresh large buffers cost more than the maths.
+        h = torch.baddbmm(bias[:, None], pool.to(dtype), A).relu_()  # (B, K, width)
+        h2 = torch.addmm(self.second.bias, h.view(B * K, -1), self.second.weight.T).relu_()
+        pooled = h2.view(B, K, -1).amax(1)  # (B, features)
+        return self.head(torch.maximum(pooled, self.control_features()))[:, 0]
 
     def control_features(self) -> torch.Tensor:
         """(features,) pooled features of the gripper's control points (indicator 1, normal 0)."""

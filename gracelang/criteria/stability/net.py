@@ -10,7 +10,7 @@ import torch
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.registry import register
-from gracelang.criteria.stability.features import object_pool, select_in_grasp_frame
+from gracelang.criteria.stability.features import nearest_indices, object_pool
 from gracelang.criteria.stability.weights import load_network
 from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
@@ -52,21 +52,21 @@ class NetStability(Criterion):
         Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
         Param("temperature", "number", 1.0, "divides the logit", 0.0, None, low_open=True),
         Param("seed", "integer", 0, "seed of the deterministic point sampling", 0, None),
-        Param("weights", "string", "", "path of other weights (empty: the shipped ones)"),
     )
 
     double: ClassVar[bool] = False  # float64 inside (for gradient checks); float32 is faster
+    weights: ClassVar[str] = ""  # path of other weights (a subclass sets it); "": the shipped ones
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         require_grasps(T_world_grasp, self.name)
         s = self.settings
-        model = load_network(s["weights"], self.double)
+        model = load_network(self.weights, self.double)
         dtype = torch.float64 if self.double else torch.float32
         pool_p, pool_n = object_pool(context, s["points"], s["seed"], self.name)
-        pool_p, pool_n = pool_p.to(dtype), pool_n.to(dtype)
+        pool = torch.cat((pool_p, pool_n), 1).to(dtype)  # (M, 6) position, normal
         out = [T_world_grasp.new_zeros(0)]
         with single_thread():
             for T in T_world_grasp.split(CHUNK):
-                p, n = select_in_grasp_frame(T.to(dtype), pool_p, pool_n, s["points"])
-                out.append(model(p, n).double())
+                index = nearest_indices(T, pool_p, s["points"])  # (chunk, k)
+                out.append(model.forward_world(T, pool[index]).double())
         return torch.cat(out) / s["temperature"]

@@ -63,3 +63,9 @@ def poor_grasps() -> np.ndarray:
 
 def tensor(T: np.ndarray) -> torch.Tensor:
     return torch.from_numpy(np.asarray(T, dtype=np.float64).reshape(-1, 4, 4).copy())
+
+
+def poor_start() -> np.ndarray:
+    """Off-centre, tilted and closing 40° off the face normals: low p, but a gradient to follow."""
+    closing = [np.cos(np.radians(40)), np.sin(np.radians(40)), 0.0]
+    return grasp([0.006, 0.01, 0.05], [0.2, 0, -1], closing)

@@ -12,6 +12,7 @@ from stability_testkit import (
     good_grasp,
     grasp,
     poor_grasps,
+    poor_start,
     tensor,
 )
 
@@ -94,7 +95,8 @@ def test_gradients_match_finite_differences():
 def test_gradient_steps_on_log_p_raise_p():
     ctx = box_context()
     crit = AntipodalStability()
-    T0 = tensor(grasp([0.008, 0.012, 0.05], [0.25, 0, -1], [1, 0.3, 0]))
+    T0 = tensor(poor_start())
     T = ascend_log_p(crit, T0, ctx, steps=10, lr=0.002, rot_lr=0.03)
     before, after = probabilities(crit, T0.numpy(), ctx), probabilities(crit, T.numpy(), ctx)
-    assert after[0] > before[0] + 0.05
+    assert before[0] < 0.5
+    assert after[0] > before[0] + 0.3

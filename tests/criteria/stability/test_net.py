@@ -6,9 +6,14 @@ import numpy as np
 import pytest
 import torch
 from gradients import ascend_log_p, tangent_gradients
-from stability_testkit import box_context, good_grasp, grasp, poor_grasps, tensor
+from stability_testkit import box_context, good_grasp, grasp, poor_grasps, poor_start, tensor
 
 from gracelang.criteria.stability import NetStability
+from gracelang.criteria.stability.features import (
+    nearest_indices,
+    object_pool,
+    select_in_grasp_frame,
+)
 from gracelang.criteria.stability.weights import SHIPPED, card_path, load_network
 from gracelang.errors import BackendError
 
@@ -33,8 +38,22 @@ def test_shipped_weights_are_small_plain_tensors():
 
 
 def test_bad_weights_path_is_a_backend_error(tmp_path):
+    class Missing(NetStability):
+        weights = str(tmp_path / "none.pt")
+
     with pytest.raises(BackendError, match="cannot load weights"):
-        NetStability(weights=str(tmp_path / "none.pt")).logits(tensor(good_grasp()), box_context())
+        Missing().logits(tensor(good_grasp()), box_context())
+
+
+def test_world_frame_path_equals_the_grasp_frame_forward():
+    ctx = box_context()
+    T = tensor(np.concatenate([good_grasp()[None], poor_grasps()]))
+    model = load_network(double=True)
+    pool_p, pool_n = object_pool(ctx, 512, 0, "test")
+    index = nearest_indices(T, pool_p, 512)
+    p, n = select_in_grasp_frame(T, pool_p, pool_n, 512)
+    world = model.forward_world(T, torch.cat((pool_p, pool_n), 1)[index])
+    torch.testing.assert_close(world, model(p, n))
 
 
 def test_good_grasp_beats_poor_grasps():
@@ -86,7 +105,8 @@ def test_float32_gradients_agree_with_float64():
 def test_gradient_steps_on_log_p_raise_p():
     ctx = box_context()
     crit = NetStability()
-    T0 = tensor(grasp([0.008, 0.012, 0.05], [0.25, 0, -1], [1, 0.3, 0]))
+    T0 = tensor(poor_start())
     T = ascend_log_p(crit, T0, ctx, steps=10, lr=0.002, rot_lr=0.03)
     before, after = probabilities(crit, T0.numpy(), ctx), probabilities(crit, T.numpy(), ctx)
-    assert after[0] > before[0] + 0.05
+    assert before[0] < 0.5
+    assert after[0] > before[0] + 0.3

@@ -66,7 +66,11 @@ def test_training_writes_loadable_weights(tiny_dataset, tmp_path):
         [str(tiny_dataset), "--out", str(tmp_path), "--epochs", "1", "--points", "64"]
     )
     train.save(train.train(args), args)
-    crit = NetStability(points=64, weights=str(tmp_path / train.WEIGHTS_FILE))
+
+    class Retrained(NetStability):
+        weights = str(tmp_path / train.WEIGHTS_FILE)
+
+    crit = Retrained(points=64)
     with torch.no_grad():
         assert torch.isfinite(crit.logits(tensor(good_grasp()), box_context())).all()
 

@@ -2,18 +2,71 @@
 
 from __future__ import annotations
 
-from gracelang.criteria.base import NotAvailableYet
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import TYPE_CHECKING, ClassVar
+
+import torch
+
+from gracelang.criteria.base import Criterion
 from gracelang.criteria.registry import register
+from gracelang.criteria.stability.features import nearest_indices, object_pool
+from gracelang.criteria.stability.weights import load_network
+from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
+
+if TYPE_CHECKING:
+    from gracelang.context import Context
+
+CHUNK = 32  # grasps per slice: keeps the (chunk, points, features) activations in cache
+
+
+@contextmanager
+def single_thread() -> Iterator[None]:
+    """Run the small per-chunk ops on one thread, restoring the caller's setting afterwards.
+
+    Each chunk's ops are too small to amortise waking a second thread; measured on the 2-core
+    machine, one thread on cache-sized chunks is about twice as fast as two on large ones.
+    """
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        yield
+    finally:
+        torch.set_num_threads(threads)
 
 
 @register("stability.net")
-class NetStability(NotAvailableYet):
-    """Learned stability: a PointNet-style network over object points in the grasp frame."""
+class NetStability(Criterion):
+    """Learned stability: a PointNet-style network over object points in the grasp frame.
 
-    issue = "issue #6 (stability criteria)"
+    The `points` cloud points nearest the closing region (a deterministic top-k from a seeded
+    pool, `features.py`), in the grasp frame, with their normals, go through a shared MLP and a
+    max-pool together with the gripper's control points (`model.py`); the logit is the network's
+    output divided by `temperature`. The shipped weights were trained on floating-hand
+    close-and-shake trials by `gracelang.criteria.stability.training` (docs/stability.md).
+    Gradients w.r.t. the grasp flow through the selected points' coordinates (float32 inside).
+    """
+
     params = (
         Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
         Param("temperature", "number", 1.0, "divides the logit", 0.0, None, low_open=True),
         Param("seed", "integer", 0, "seed of the deterministic point sampling", 0, None),
     )
+
+    double: ClassVar[bool] = False  # float64 inside (for gradient checks); float32 is faster
+    weights: ClassVar[str] = ""  # path of other weights (a subclass sets it); "": the shipped ones
+
+    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        require_grasps(T_world_grasp, self.name)
+        s = self.settings
+        model = load_network(self.weights, self.double)
+        dtype = torch.float64 if self.double else torch.float32
+        pool_p, pool_n = object_pool(context, s["points"], s["seed"], self.name)
+        pool = torch.cat((pool_p, pool_n), 1).to(dtype)  # (M, 6) position, normal
+        out = [T_world_grasp.new_zeros(0)]
+        with single_thread():
+            for T in T_world_grasp.split(CHUNK):
+                index = nearest_indices(T, pool_p, s["points"])  # (chunk, k)
+                out.append(model.forward_world(T, pool[index]).double())
+        return torch.cat(out) / s["temperature"]

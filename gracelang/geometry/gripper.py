@@ -27,6 +27,11 @@ MAX_OPENING = 0.08  # [m] distance between the finger pads, fully open
 PALM_CENTER = np.array([-0.0018, 0.0, 0.0200])  # [m] grasp frame
 PALM_HALF_EXTENTS = np.array([0.1022, 0.0317, 0.0460])  # [m] grasp frame
 DEFAULT_PADDING = 0.002  # [m] added on every side by `collision_boxes`
+# The wrist flange (panda_link7's collision mesh) right behind the hand, in the grasp frame:
+# x ∈ [-0.054, 0.088], y ∈ [-0.044, 0.044], z ∈ [-0.055, 0]. In a shelf it is what hits the
+# board above when the hand reaches in (seen in simulation), so collision checks include it.
+WRIST_CENTER = np.array([0.0170, 0.0, -0.0275])  # [m] grasp frame
+WRIST_HALF_EXTENTS = np.array([0.0710, 0.0440, 0.0275])  # [m]
 
 # Rotation that takes the grasp frame to the URDF panda_hand frame: R_world_hand = R_world_grasp @ R
 R_GRASP_PANDA_HAND = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # Rz(-π/2)
@@ -72,11 +77,17 @@ def closing_region(opening: float = MAX_OPENING) -> HandBox:
     )
 
 
+def wrist_box(padding: float = 0.0) -> HandBox:
+    """The wrist flange behind the hand (see WRIST_CENTER), grown by `padding`."""
+    return HandBox("wrist", WRIST_CENTER.copy(), WRIST_HALF_EXTENTS + padding)
+
+
 def box_arrays(
-    opening: float = MAX_OPENING, padding: float = DEFAULT_PADDING
+    opening: float = MAX_OPENING, padding: float = DEFAULT_PADDING, wrist: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Centres (K, 3) and half extents (K, 3) [m] of `hand_boxes`, for batched distance code."""
-    boxes = hand_boxes(opening, padding)
+    """Centres (K, 3) and half extents (K, 3) [m] of `hand_boxes` (and the wrist), for batched
+    distance code."""
+    boxes = hand_boxes(opening, padding) + ((wrist_box(padding),) if wrist else ())
     return np.stack([b.center for b in boxes]), np.stack([b.half_extents for b in boxes])
 
 

@@ -117,7 +117,7 @@ class AntipodalSampler:
 
     def _hand_clear(self, grasps: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
         """(K,) True where no object point lies inside the palm or an open finger."""
-        centers, halves = gripper.box_arrays(gripper.MAX_OPENING, padding=0.0)
+        centers, halves = gripper.box_arrays(gripper.MAX_OPENING, padding=0.0, wrist=True)
         centers, halves = torch.as_tensor(centers), torch.as_tensor(halves)
         clear = []
         for chunk in grasps.split(1024):  # bounds memory at (1024, N, boxes)

@@ -36,17 +36,29 @@ def cloud_index(context: Context) -> tuple[cKDTree, torch.Tensor] | None:
     return tree, tensor
 
 
+def swept_boxes(
+    centers: np.ndarray, halves: np.ndarray, back: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Boxes (K, 3), (K, 3) grown by `back` [m] towards -z: the volume a pure approach sweeps."""
+    centers, halves = centers.copy(), halves.copy()
+    centers[:, 2] -= back / 2
+    halves[:, 2] += back / 2
+    return centers, halves
+
+
 @register("collision.boxes")
 class BoxesCollision(Criterion):
     """Clearance: p = σ(C_c (d_min - clearance)), d_min over points and gripper boxes.
 
-    The paper's formulation: the hand as three boxes in the grasp frame (palm and two fingers at
-    `opening`, grown by `padding`), the signed distance of every environment point to every box,
-    and a smooth minimum d_min = -τ log Σ exp(-sd/τ) with τ = `smoothing` (a lower bound of the
+    The paper's formulation: the hand as boxes in the grasp frame (palm and two fingers at
+    `opening`, and the wrist flange behind the palm, grown by `padding`), the signed distance of
+    every environment point to every box, and a smooth minimum d_min = -τ log Σ exp(-sd/τ) with τ = `smoothing` (a lower bound of the
     hard minimum by at most τ ln n, so it errs towards "in collision"). The sum also holds one
     term at the horizon H = clearance + SATURATION/C + SATURATION·τ, so points beyond H are not
     needed and the logit saturates smoothly near +SATURATION. Gradients by autograd.
     An empty environment cloud means nothing to hit: d_min = H.
+    With `approach` > 0 each box is swept back along -z by that length: the hand's straight path
+    in from the pre-grasp must be clear as well as its final pose (the executor moves that way).
     """
 
     params = (
@@ -63,12 +75,25 @@ class BoxesCollision(Criterion):
         ),
         Param("opening", "length", MAX_OPENING, "finger opening (pad to pad)", 0.0, MAX_OPENING),
         Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
+        Param(
+            "approach",
+            "length",
+            0.05,
+            "the straight path in from the pre-grasp this far back must be clear too",
+            0.0,
+            0.3,
+        ),
     )
 
     @property
     def horizon(self) -> float:
         s = self.settings
         return float(s["clearance"] + SATURATION / s["sharpness"] + SATURATION * s["smoothing"])
+
+    def boxes(self) -> tuple[np.ndarray, np.ndarray]:
+        """Centres and half extents (K, 3) [m] in the grasp frame: hand, wrist, swept back."""
+        s = self.settings
+        return swept_boxes(*box_arrays(s["opening"], s["padding"], wrist=True), s["approach"])
 
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], differentiable w.r.t. the grasps."""
@@ -77,7 +102,7 @@ class BoxesCollision(Criterion):
         B = T_world_grasp.shape[0]
         if index is None or B == 0:
             return torch.full((B,), self.horizon, dtype=torch.float64) + 0 * T_world_grasp.sum()
-        centers, halves = box_arrays(self.settings["opening"], self.settings["padding"])
+        centers, halves = self.boxes()
         tree, points = index
         return point_boxes.smooth_min_distance(
             T_world_grasp, tree, points, centers, halves, self.settings["smoothing"], self.horizon

@@ -53,7 +53,9 @@ class ExactCollision(Criterion):
     def __init__(self, **values: object) -> None:
         super().__init__(**values)
         self._engine = make_engine(self.settings["engine"])
-        self._centers, self._halves = box_arrays(self.settings["opening"], self.settings["padding"])
+        self._centers, self._halves = box_arrays(
+            self.settings["opening"], self.settings["padding"], wrist=True
+        )
         self._pieces = tuple(self._engine.box(h) for h in self._halves)
 
     @property

@@ -12,7 +12,6 @@ from gracelang.criteria.collision import point_boxes
 from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.errors import BackendError
 from gracelang.geometry import se3
-from gracelang.geometry.gripper import box_arrays
 
 
 @pytest.fixture(scope="module")
@@ -22,7 +21,7 @@ def shelf_context() -> Context:
 
 def _brute(criterion: BoxesCollision, T: torch.Tensor, context: Context) -> torch.Tensor:
     s = criterion.settings
-    centers, halves = box_arrays(s["opening"], s["padding"])
+    centers, halves = criterion.boxes()
     points = torch.from_numpy(context.environment_points)
     return point_boxes.brute_force_min(
         T, points, centers, halves, s["smoothing"], criterion.horizon
@@ -30,7 +29,7 @@ def _brute(criterion: BoxesCollision, T: torch.Tensor, context: Context) -> torc
 
 
 def test_culled_distance_equals_brute_force(shelf_context):
-    criterion = BoxesCollision()
+    criterion = BoxesCollision(approach=0.0)  # the brute force below uses the static boxes
     T = grasps_near_object(60, seed=1)
     fast = criterion.distances(T, shelf_context)
     brute = _brute(criterion, T, shelf_context)
@@ -50,6 +49,14 @@ def test_logits_sign_matches_geometry():
     ctx = Context(environment_points=np.array([[0.0, 0.0, 0.09]]))
     logits = BoxesCollision().logits(T, ctx)
     assert logits[0] > 0 > logits[1]
+
+
+def test_approach_sweeps_the_boxes_back_along_the_approach_axis():
+    # a point 4 cm behind the palm: hit on the way in from a 5 cm pre-grasp, clear of the grasp
+    T = torch.eye(4, dtype=torch.float64)[None]
+    ctx = Context(environment_points=np.array([[0.0, 0.0, -0.04 - 0.026]]))
+    assert BoxesCollision(approach=0.0).logits(T, ctx) > 0
+    assert BoxesCollision(approach=0.05).logits(T, ctx) < 0
 
 
 def test_gradient_matches_finite_differences(shelf_context):

@@ -96,7 +96,7 @@ def test_cloud_octree_agrees_with_the_point_boxes_within_a_voxel():
     T = grasps_near_object(200, seed=6)
     exact = ExactCollision(resolution=0.005)
     d_octree = exact.distances(T, context)
-    d_points = BoxesCollision().distances(T, context)
+    d_points = BoxesCollision(approach=0.0).distances(T, context)
     # the octree's voxels reach up to one voxel diagonal beyond the points
     near = (d_points < exact.horizon - 0.01) & (d_octree < exact.horizon - 0.01)
     both = near & (d_points > 0.002)  # penetration depths mean different things for the two

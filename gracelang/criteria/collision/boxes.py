@@ -22,17 +22,28 @@ SATURATION = 20.0  # logit at which the horizon sits: beyond it p > 1 - 2e-9 and
 CACHE_KEY = "collision.boxes/cloud"
 
 
-def cloud_index(context: Context) -> tuple[cKDTree, torch.Tensor] | None:
-    """KD-tree and tensor of the environment cloud, built once per context (None if empty)."""
-    points = context.environment_points
-    if points is None or len(points) == 0:
-        return None
+def obstacle_points(context: Context, with_object: bool) -> np.ndarray | None:
+    """The environment cloud, and the target's own points when the hand must not hit it either
+    (they never lie inside a finger or the palm of a good grasp: they sit between the pads)."""
+    parts = [context.environment_points]
+    if with_object and context.object is not None:
+        parts.append(context.object.points)
+    parts = [p for p in parts if p is not None and len(p)]
+    return np.concatenate(parts) if parts else None
+
+
+def cloud_index(context: Context, with_object: bool = False) -> tuple[cKDTree, torch.Tensor] | None:
+    """KD-tree and tensor of the obstacle cloud, built once per context (None if empty)."""
+    key = (context.environment_points, context.object, with_object)  # held: ids stay valid
     cached = context.cache.get(CACHE_KEY)
-    if cached is not None and cached[0] is points:
+    if cached is not None and all(a is b for a, b in zip(cached[0], key, strict=True)):
         return cached[1], cached[2]
+    points = obstacle_points(context, with_object)
+    if points is None:
+        return None
     tree = cKDTree(points)
     tensor = torch.from_numpy(np.ascontiguousarray(points, dtype=np.float64))
-    context.cache[CACHE_KEY] = (points, tree, tensor)
+    context.cache[CACHE_KEY] = (key, tree, tensor)
     return tree, tensor
 
 
@@ -52,9 +63,9 @@ class BoxesCollision(Criterion):
 
     The paper's formulation: the hand as boxes in the grasp frame (palm and two fingers at
     `opening`, and the wrist flange behind the palm, grown by `padding`), the signed distance of
-    every environment point to every box, and a smooth minimum d_min = -τ log Σ exp(-sd/τ) with τ = `smoothing` (a lower bound of the
-    hard minimum by at most τ ln n, so it errs towards "in collision"). The sum also holds one
-    term at the horizon H = clearance + SATURATION/C + SATURATION·τ, so points beyond H are not
+    every environment point to every box, and a smooth minimum d_min = -τ log Σ exp(-sd/τ) with
+    τ = `smoothing` (a lower bound of the hard minimum by at most τ ln n, so it errs towards
+    "in collision"). The sum also holds one term at the horizon H = clearance + SATURATION/C + SATURATION·τ, so points beyond H are not
     needed and the logit saturates smoothly near +SATURATION. Gradients by autograd.
     An empty environment cloud means nothing to hit: d_min = H.
     With `approach` > 0 each box is swept back along -z by that length: the hand's straight path
@@ -75,6 +86,7 @@ class BoxesCollision(Criterion):
         ),
         Param("opening", "length", MAX_OPENING, "finger opening (pad to pad)", 0.0, MAX_OPENING),
         Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
+        Param("object", "boolean", True, "the hand must not hit the target object either"),
         Param(
             "approach",
             "length",
@@ -98,7 +110,7 @@ class BoxesCollision(Criterion):
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], differentiable w.r.t. the grasps."""
         require_grasps(T_world_grasp, self.name)
-        index = cloud_index(context)
+        index = cloud_index(context, self.settings["object"])
         B = T_world_grasp.shape[0]
         if index is None or B == 0:
             return torch.full((B,), self.horizon, dtype=torch.float64) + 0 * T_world_grasp.sum()

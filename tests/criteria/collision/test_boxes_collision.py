@@ -59,6 +59,15 @@ def test_approach_sweeps_the_boxes_back_along_the_approach_axis():
     assert BoxesCollision(approach=0.05).logits(T, ctx) < 0
 
 
+def test_the_target_object_counts_as_an_obstacle_unless_between_the_pads():
+    T = torch.eye(4, dtype=torch.float64)[None].repeat(2, 1, 1)
+    T[1, :3, 3] = torch.tensor([0.0, 0.0, 0.07])  # the object point now sits in the palm
+    ctx = Context.from_arrays(np.array([[0.0, 0.0, 0.09]]))  # object only, no environment
+    hits = BoxesCollision().logits(T, ctx)
+    assert hits[0] > 0 > hits[1]  # between the finger pads is free; in the palm is a hit
+    assert (BoxesCollision(object=False).logits(T, ctx) > 0).all()
+
+
 def test_gradient_matches_finite_differences(shelf_context):
     criterion = BoxesCollision(sharpness=50.0, smoothing=0.002)
     T0 = grasps_near_object(8, seed=2)

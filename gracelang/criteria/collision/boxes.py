@@ -63,11 +63,13 @@ class BoxesCollision(Criterion):
 
     The paper's formulation: the hand as boxes in the grasp frame (palm and two fingers at
     `opening`, and the wrist flange behind the palm, grown by `padding`), the signed distance of
-    every environment point to every box, and a smooth minimum d_min = -τ log Σ exp(-sd/τ) with
+    every obstacle point to every box, and a smooth minimum d_min = -τ log Σ exp(-sd/τ) with
     τ = `smoothing` (a lower bound of the hard minimum by at most τ ln n, so it errs towards
-    "in collision"). The sum also holds one term at the horizon H = clearance + SATURATION/C + SATURATION·τ, so points beyond H are not
-    needed and the logit saturates smoothly near +SATURATION. Gradients by autograd.
-    An empty environment cloud means nothing to hit: d_min = H.
+    "in collision"). The sum also holds one term at the horizon
+    H = clearance + SATURATION/C + SATURATION·τ, so points beyond H are not needed and the logit
+    saturates smoothly near +SATURATION. Gradients by autograd.
+    Obstacles: the environment cloud and, with `object`, the target's own points. An empty
+    cloud means nothing to hit: d_min = H.
     With `approach` > 0 each box is swept back along -z by that length: the hand's straight path
     in from the pre-grasp must be clear as well as its final pose (the executor moves that way).
     """

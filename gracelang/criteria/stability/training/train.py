@@ -1,7 +1,7 @@
 """Train the stability network on a generated dataset and write the shipped weights.
 
     python -m gracelang.criteria.stability.training.train data/stability \
-        --out gracelang/criteria/stability/weights --epochs 30 --seed 0
+        --out gracelang/criteria/stability/weights --epochs 8 --seed 0
 
 Training instances are split by instance into fit (90 %) and validation (10 %); the epoch with
 the best validation ROC AUC is kept. The held-out kinds are never looked at here; the benchmark
@@ -135,7 +135,7 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--width", type=int, default=8, help="first layer of the point MLP")
     p.add_argument("--features", type=int, default=32, help="pooled features per point")
     p.add_argument("--hidden", type=int, default=32)
-    p.add_argument("--epochs", type=int, default=30)
+    p.add_argument("--epochs", type=int, default=8)
     p.add_argument("--batch", type=int, default=128)
     p.add_argument("--lr", type=float, default=3e-3)
     p.add_argument("--seed", type=int, default=0)

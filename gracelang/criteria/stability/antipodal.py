@@ -10,6 +10,7 @@ from gracelang.criteria.base import Criterion
 from gracelang.criteria.registry import register
 from gracelang.criteria.stability.features import object_pool, select_in_grasp_frame
 from gracelang.criteria.stability.terms import NAMES, TermSettings, grasp_terms
+from gracelang.criteria.stability.threads import one_thread
 from gracelang.geometry.gripper import MAX_OPENING
 from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
@@ -69,10 +70,14 @@ class AntipodalStability(Criterion):
         return {k: torch.cat(v) for k, v in parts.items()}
 
     def score(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
-        """s (B,) in [0, 1]."""
-        t = self.terms(T_world_grasp, context)
-        refine = 0.5 + 0.25 * t["centring"] + 0.25 * t["depth"]
-        return t["fill"] * t["opposition"] * (1.0 - t["collision"]) * refine
+        """s (B,) in [0, 1], computed on one thread (`threads.py`)."""
+
+        def combine(T: torch.Tensor) -> torch.Tensor:
+            t = self.terms(T, context)
+            refine = 0.5 + 0.25 * t["centring"] + 0.25 * t["depth"]
+            return t["fill"] * t["opposition"] * (1.0 - t["collision"]) * refine
+
+        return one_thread(combine, T_world_grasp)
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         s = self.score(T_world_grasp, context)

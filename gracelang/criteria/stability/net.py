@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from contextlib import contextmanager
 from typing import TYPE_CHECKING, ClassVar
 
 import torch
@@ -11,6 +9,7 @@ import torch
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.registry import register
 from gracelang.criteria.stability.features import nearest_indices, object_pool
+from gracelang.criteria.stability.threads import one_thread
 from gracelang.criteria.stability.weights import load_network
 from gracelang.geometry.validate import require_grasps
 from gracelang.lang.schema import Param
@@ -19,21 +18,6 @@ if TYPE_CHECKING:
     from gracelang.context import Context
 
 CHUNK = 32  # grasps per slice: keeps the (chunk, points, features) activations in cache
-
-
-@contextmanager
-def single_thread() -> Iterator[None]:
-    """Run the small per-chunk ops on one thread, restoring the caller's setting afterwards.
-
-    Each chunk's ops are too small to amortise waking a second thread; measured on the 2-core
-    machine, one thread on cache-sized chunks is about twice as fast as two on large ones.
-    """
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(threads)
 
 
 @register("stability.net")
@@ -64,9 +48,12 @@ class NetStability(Criterion):
         dtype = torch.float64 if self.double else torch.float32
         pool_p, pool_n = object_pool(context, s["points"], s["seed"], self.name)
         pool = torch.cat((pool_p, pool_n), 1).to(dtype)  # (M, 6) position, normal
-        out = [T_world_grasp.new_zeros(0)]
-        with single_thread():
-            for T in T_world_grasp.split(CHUNK):
+
+        def evaluate(T_all: torch.Tensor) -> torch.Tensor:
+            out = [T_all.new_zeros(0)]
+            for T in T_all.split(CHUNK):
                 index = nearest_indices(T, pool_p, s["points"])  # (chunk, k)
                 out.append(model.forward_world(T, pool[index]).double())
-        return torch.cat(out) / s["temperature"]
+            return torch.cat(out)
+
+        return one_thread(evaluate, T_world_grasp) / s["temperature"]

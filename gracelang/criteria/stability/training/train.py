@@ -47,8 +47,8 @@ def build_inputs(data: StabilityData, points: int, seed: int) -> tuple[torch.Ten
 
 def rotate_half_turn(p: torch.Tensor, n: torch.Tensor, flip: torch.Tensor) -> tuple:
     """Rz(π) on the rows where `flip`: the hand is symmetric under it, so the label is too."""
-    sign = torch.where(flip[:, None, None], -1.0, 1.0) * p.new_tensor([1.0, 1.0, 1.0])
-    sign = torch.cat((sign[..., :2], torch.ones_like(sign[..., 2:])), -1)
+    s = torch.where(flip, -1.0, 1.0)[:, None, None]  # (B, 1, 1)
+    sign = torch.cat((s, s, torch.ones_like(s)), -1)  # (B, 1, 3): x, y flip, z stays
     return p * sign, n * sign
 
 

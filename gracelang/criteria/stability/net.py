@@ -52,7 +52,7 @@ class NetStability(Criterion):
         def evaluate(T_all: torch.Tensor) -> torch.Tensor:
             out = [T_all.new_zeros(0)]
             for T in T_all.split(CHUNK):
-                index = nearest_indices(T, pool_p, s["points"])  # (chunk, k)
+                index = nearest_indices(T.detach().to(dtype), pool[:, :3], s["points"])
                 out.append(model.forward_world(T, pool[index]).double())
             return torch.cat(out)
 

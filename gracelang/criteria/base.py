@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, ClassVar
 
-from gracelang.errors import BackendError, BackendUnavailableError
+from gracelang.errors import BackendError
 from gracelang.lang.schema import Param
 
 if TYPE_CHECKING:
@@ -45,17 +45,3 @@ class Criterion(ABC):
     def __repr__(self) -> str:
         args = ", ".join(f"{k}={v!r}" for k, v in self.settings.items())
         return f"{type(self).__name__}({args})"
-
-
-class NotAvailableYet(Criterion):
-    """Base of a registered name whose computation has not landed: evaluating it is an error.
-
-    It exists so that `.grace` files check against the real schema; it never returns a number.
-    """
-
-    issue: ClassVar[str] = ""
-
-    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
-        raise BackendUnavailableError(
-            self.name, "not available yet", f"its computation lands with {self.issue}"
-        )

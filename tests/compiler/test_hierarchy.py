@@ -9,7 +9,7 @@ import torch
 import gracelang
 from gracelang.context import Context
 from gracelang.criteria.registry import Registry
-from gracelang.errors import BackendUnavailableError, GraceSemanticError, GraceSyntaxError
+from gracelang.errors import BackendError, GraceSemanticError, GraceSyntaxError
 
 SOURCE = """
 hierarchy demo
@@ -103,10 +103,11 @@ def test_errors_raise_with_all_diagnostics(test_registry: Registry) -> None:
     assert "<string>:1:13: error: criterion 'a' is not declared" in semantic.value.render()
 
 
-def test_placeholder_backends_refuse_to_evaluate() -> None:
-    h = gracelang.compile_source("criterion s = stability.net()\npriority 1: s\n")
-    with pytest.raises(BackendUnavailableError, match="not available yet"):
-        h.utility(grasps([0.0], [True]), Context())
+def test_backend_returning_nan_is_named_in_the_error(test_registry: Registry) -> None:
+    h = gracelang.compile_source(SOURCE, registry=test_registry)
+    T = grasps([float("nan")], [True])
+    with pytest.raises(BackendError, match="NaN logits for 'high'"):
+        h.utility(T, Context())
 
 
 def test_compile_file_resolves_use_relative_to_the_file(tmp_path) -> None:

@@ -24,6 +24,7 @@ from gracelang.optim.methods import METHODS
 from gracelang.optim.result import IterationStats, OptimizationResult
 from gracelang.optim.tangent import ascend
 from gracelang.sampling import AntipodalSampler, Sampler
+from gracelang.threads import single_thread
 
 
 def resolve_params(
@@ -60,8 +61,21 @@ def optimize(
     """Find grasps for `hierarchy` in `context`; see the module doc for methods and parameters.
 
     `initial` (n, 4, 4) replaces sampling; otherwise `sampler` (default: antipodal) draws
-    `samples` grasps on `context.object`.
+    `samples` grasps on `context.object`. Runs on one torch thread (see `gracelang.threads`).
     """
+    with single_thread():
+        return _optimize(hierarchy, context, method, sampler, initial, progress, overrides)
+
+
+def _optimize(
+    hierarchy: Hierarchy,
+    context: Context,
+    method: str | None,
+    sampler: Sampler | None,
+    initial: Any,
+    progress: ProgressFn | None,
+    overrides: Mapping[str, Any],
+) -> OptimizationResult:
     method, params = resolve_params(hierarchy, method, overrides)
     seed = int(params["seed"])  # type: ignore[arg-type]
     generator = torch.Generator().manual_seed(seed)

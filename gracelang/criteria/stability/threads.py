@@ -11,22 +11,12 @@ available: GRaCE-OPT's gradient steps need no more.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator
-from contextlib import contextmanager
+from collections.abc import Callable
 from typing import Any
 
 import torch
 
-
-@contextmanager
-def single_thread() -> Iterator[None]:
-    """Set torch to one intra-op thread inside the block, restoring the caller's setting after."""
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    try:
-        yield
-    finally:
-        torch.set_num_threads(threads)
+from gracelang.threads import single_thread
 
 
 class _OneThread(torch.autograd.Function):

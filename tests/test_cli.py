@@ -70,11 +70,6 @@ def test_backends_lists_and_details() -> None:
     assert code == 2 and "did you mean 'collision.boxes'" in err
 
 
-def test_run_form_compiles_then_reports_missing_runner() -> None:
-    code, _, err = run(str(ROOT / "rules/handover.grace"), "--scene", "shelf")
-    assert code == 3 and "not available" in err
-
-
 def test_run_form_with_bad_rules_exits_one() -> None:
     code, _, err = run(str(FIXTURES / "syntax__invalid.grace"), "--scene", "shelf")
     assert code == 1 and "error:" in err

@@ -2,9 +2,15 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
+import numpy as np
 import torch
 
 from gracelang.geometry.gripper import FINGER_LENGTH, FINGER_MOUNT, FINGER_WIDTH, MAX_OPENING
+
+if TYPE_CHECKING:
+    from gracelang.context import ObjectCloud
 
 # The box swept by the finger pads when they close from fully open, in the grasp frame:
 # +x closing, +z approach; it spans the finger length and contains the TCP.
@@ -37,3 +43,40 @@ def region_signed_distances(
     outside = torch.sqrt(torch.relu(q).square().sum(dim=-1) + _EPS**2) - _EPS  # (B, N)
     inside = torch.clamp(q.amax(dim=-1), max=0.0)  # (B, N)
     return outside + inside
+
+
+def grasped_part_counts(
+    T_world_grasp: torch.Tensor | np.ndarray, cloud: ObjectCloud, margin: float = 0.0
+) -> np.ndarray:
+    """How many points of each part (B, K) lie inside each grasp's contact region.
+
+    A point counts when its signed distance to the region is at most `margin` [m] (0: inside
+    the box between the finger pads). Columns follow `cloud.part_names`.
+
+    Args:
+        T_world_grasp: (B, 4, 4) grasp poses in the world frame.
+        cloud: the object cloud, with part labels.
+        margin: [m] grow the region by this much (negative: shrink it).
+    """
+    if cloud.part_labels is None or not cloud.part_names:
+        raise ValueError("the cloud has no part labels (part_labels and part_names)")
+    T = torch.as_tensor(np.asarray(T_world_grasp, dtype=np.float64)).reshape(-1, 4, 4)
+    points = torch.as_tensor(np.asarray(cloud.points, dtype=np.float64))  # (N, 3) [m]
+    with torch.no_grad():
+        inside = (region_signed_distances(T, points) <= margin).numpy()  # (B, N)
+    one_hot = np.eye(len(cloud.part_names), dtype=np.int64)[np.asarray(cloud.part_labels)]
+    return inside.astype(np.int64) @ one_hot  # (B, K)
+
+
+def grasped_part(
+    T_world_grasp: torch.Tensor | np.ndarray, cloud: ObjectCloud, margin: float = 0.0
+) -> list[str | None]:
+    """The part each grasp holds: the most frequent label between its finger pads, or None.
+
+    This measures where a grasp lies (for tests, benchmarks and reports); it is not a criterion.
+    A grasp whose region encloses no object point (it hovers beside the object) gets None.
+    Ties go to the part listed first in `cloud.part_names`.
+    """
+    counts = grasped_part_counts(T_world_grasp, cloud, margin)  # (B, K)
+    best = counts.argmax(axis=1)
+    return [cloud.part_names[k] if counts[i, k] > 0 else None for i, k in enumerate(best.tolist())]

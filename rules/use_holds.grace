@@ -1,0 +1,22 @@
+# rules/use_holds.grace — grasp a tool so that it can be used: by the handle; the variant WITHOUT a stability criterion.
+#
+# Same ranking as rules/use.grace (the paper's S; E and C; N), with `stability.net` replaced
+# by `holds`: the contact region between the finger pads must close on object points
+# (intention.region with the "hold" task: any part, within 1 mm). Without some such criterion at
+# the top, grasps that hover a centimetre beside the object satisfy reach, clearance and even the
+# task region (its 3 cm gate), and the fingers close on air. `holds` says nothing about friction
+# or balance; swap it for `stability.net` or `stability.antipodal` once they are available.
+# The optimizer settings are small so that one case takes well under a minute on 2 cores.
+hierarchy use_holds
+
+criterion holds     = intention.region(task = "hold", radius = 1 mm, sharpness = 1000)
+criterion reachable = execution.reach(omega_min = 0.001, ik_tolerance = 1 cm, pregrasp = 5 cm,
+                                      sharpness = 1000)
+criterion clear     = collision.boxes(clearance = 2.5 mm, sharpness = 1000)
+criterion by_handle = intention.region(task = "use", radius = 3 cm)
+
+priority 1: holds
+priority 2: reachable and clear
+priority 3: by_handle
+
+optimize grace(samples = 30, steps = 4, perturbations = 4, inner_steps = 1)

@@ -1,0 +1,138 @@
+"""Issue 7: GRaCE's best grasps lie on the part the task asks for, unless a higher rule forbids it.
+
+On `diner`, `use` puts the spatula and the pan in the hand by the handle, and `handover` holds
+the pan by its body. On `diner_blocked` the fork's head is hemmed in by cans and a carton:
+intention is the lowest priority, so the best grasps give up the head and hold the handle, still
+reachable and clear (the paper's Fig. 8). Two known gaps are strict xfails: the free fork's head
+(a 4 mm plate on the table) and the blocked scissors' handle.
+
+Two variants of the rules: `holds` (rules/*_holds.grace, no stability criterion; `holds`
+requires the fingers to close on the object) and `stable` (rules/use.grace, handover.grace with
+`stability.net`), skipped while the stability backend is unavailable. One case runs by default;
+the rest are `slow`.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+import torch
+
+import gracelang
+from gracelang.criteria.base import NotAvailableYet
+from gracelang.criteria.intention import grasped_part
+from gracelang.errors import BackendUnavailableError
+
+RULES = Path(__file__).resolve().parents[3] / "rules"
+VARIANTS = {"holds": "{task}_holds.grace", "stable": "{task}.grace"}
+TOP = 5
+SMALL = {"samples": 30, "steps": 4, "perturbations": 4, "inner_steps": 1}
+FAST = {"samples": 20, "steps": 3, "perturbations": 3, "inner_steps": 1}
+
+
+@pytest.fixture(autouse=True)
+def one_torch_thread():
+    """Batched IK is many times faster on one thread when the machine is shared."""
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(threads)
+
+
+def best_grasps(scene: str, target: str, task: str, variant: str, settings: dict, top: int = TOP):
+    """(parts, levels, probabilities) of the `top` best grasps, seed 0; skips without stability."""
+    from gracelang import sim
+
+    hierarchy = gracelang.compile_file(RULES / VARIANTS[variant].format(task=task))
+    missing = [n for n, b in hierarchy.backends().items() if isinstance(b, NotAvailableYet)]
+    if missing:
+        pytest.skip(f"{variant}: criteria {missing} are placeholders (BackendUnavailableError)")
+    with sim.build_world(scene, seed=0) as world:
+        context = sim.perceive(world, seed=0, target=target).context(target, task=task)
+        try:
+            result = gracelang.optimize(hierarchy, context, seed=0, **settings)
+        except BackendUnavailableError as e:
+            pytest.skip(f"{variant}: {e}")
+    probabilities = {k: v[:top] for k, v in result.probabilities.items()}
+    parts = grasped_part(result.grasps[:top], context.object)
+    return parts, result.level_satisfied[:top], probabilities
+
+
+def assert_feasible(levels, probabilities) -> None:
+    """Every rule above intention holds: `holds` (or `stable`), then reachable and clear."""
+    assert (levels >= 2).all(), levels
+    assert (probabilities["reachable"] > 0.5).all()
+    assert (probabilities["clear"] > 0.5).all()
+
+
+@pytest.mark.parametrize("variant", list(VARIANTS))
+def test_blocked_fork_handover_falls_back_to_the_handle(variant: str) -> None:
+    """The fast default case: the head is hemmed in, so the best grasp holds the handle (Fig. 8).
+
+    The sampler does propose grasps on the head, and they score well on `handover`, but every
+    one of them collides or cannot be reached, so it ranks below the feasible handle grasp.
+    """
+    parts, levels, p = best_grasps("diner_blocked", "fork", "handover", variant, FAST, top=20)
+    assert parts[0] == "handle"
+    assert_feasible(levels[:1], {k: v[:1] for k, v in p.items()})
+    assert p["handover"][0] < 0.5  # the function is given up, not the feasibility
+    on_head = torch.tensor([part == "head" for part in parts])
+    assert on_head.any()  # the head was tried...
+    assert (levels[on_head] < 2).all()  # ...and each such grasp breaks a higher rule
+    assert (p["handover"][on_head] > 0.5).all()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", list(VARIANTS))
+def test_blocked_fork_handover_top_grasps_on_the_handle(variant: str) -> None:
+    parts, levels, p = best_grasps("diner_blocked", "fork", "handover", variant, SMALL)
+    assert parts == ["handle"] * TOP
+    assert_feasible(levels, p)
+    assert (p["handover"] < 0.5).all()
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("variant", list(VARIANTS))
+@pytest.mark.parametrize(
+    ("scene", "target", "task", "expect"),
+    [
+        ("diner", "spatula", "use", "handle"),
+        ("diner", "pan", "use", "handle"),
+        ("diner", "pan", "handover", "body"),
+    ],
+)
+def test_best_grasps_lie_on_the_part(
+    scene: str, target: str, task: str, expect: str, variant: str
+) -> None:
+    parts, levels, p = best_grasps(scene, target, task, variant, SMALL)
+    assert parts == [expect] * TOP
+    assert_feasible(levels, p)
+    free = scene == "diner"
+    task_p = p["by_handle" if task == "use" else "handover"]
+    assert bool((task_p > 0.5).all()) is free
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="the fork head is a 4 mm plate on the table: fingertips kept 4.5 mm clear of the table "
+    "(2 mm padding + 2.5 mm clearance) cannot close on it, and the antipodal sampler proposes no "
+    "grasp on it, so even on the free diner table the handle is chosen",
+)
+def test_free_fork_handover_holds_the_head() -> None:
+    parts, _, _ = best_grasps("diner", "fork_1", "handover", "holds", SMALL)
+    assert parts == ["head"] * TOP
+
+
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="the scissors' loops are 1 cm high: with the fingertips kept 4.5 mm off the table "
+    "the optimizer (30 samples, 4 steps; also 60 and 6) finds no clear grasp on them, so the "
+    "best grasps stay on the blocked blades at level 1 (hold, but collide)",
+)
+def test_blocked_scissors_handover_falls_back_to_the_handle() -> None:
+    parts, levels, p = best_grasps("diner_blocked", "scissors", "handover", "holds", SMALL)
+    assert parts == ["handle"] * TOP
+    assert_feasible(levels, p)

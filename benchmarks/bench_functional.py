@@ -25,7 +25,8 @@ import torch
 import gracelang
 from gracelang import sim
 from gracelang.criteria.intention import grasped_part
-from gracelang.sim.render import render_world_png, view_camera
+from gracelang.sim.cameras import look_from
+from gracelang.sim.render import VIEW_SIZE, render_world_png
 
 RULES = Path(__file__).resolve().parent.parent / "rules"
 
@@ -78,6 +79,23 @@ def utility_range(n_levels: int) -> tuple[float, float]:
     return (-(2.0 ** (n_levels - 1)), -1.0)
 
 
+def close_camera(world: sim.World, target: str):  # type: ignore[no-untyped-def]
+    """Like the scene pictures' camera (over the robot's shoulder), closer and steeper."""
+    centre = world.object_pose(target)[:3, 3]
+    toward = world.scene.robot.T_world_base[:3, 3] - centre
+    toward[2] = 0.0
+    return look_from(
+        centre,
+        toward,
+        azimuth=0.6,
+        elevation=0.9,
+        distance=0.42,
+        width=VIEW_SIZE[0],
+        height=VIEW_SIZE[1],
+        fov_deg=50.0,
+    )
+
+
 def run_case(
     case: Case,
     rules: Path | None = None,
@@ -107,7 +125,7 @@ def run_case(
                 png,
                 best,
                 np.asarray(result.utility[:10]),
-                view_camera(world, case.target),
+                close_camera(world, case.target),
                 title=f"{case.scene} / {case.target} / {case.task}: "
                 f"{sum(p == case.expect for p in parts)} of {len(parts)} best on the {case.expect}",
                 score_range=utility_range(len(hierarchy.levels)),

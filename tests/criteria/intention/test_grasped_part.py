@@ -61,3 +61,24 @@ def test_unlabelled_cloud_is_an_error() -> None:
     cloud = ObjectCloud(np.zeros((3, 3)), None, None, (), None)
     with pytest.raises(ValueError, match="part labels"):
         grasped_part(np.eye(4)[None], cloud)
+
+
+def test_hold_task_asks_only_that_the_fingers_close_on_the_object() -> None:
+    """`intention.region(task = "hold")`, the stand-in for stability in rules/*_holds.grace."""
+    from gracelang.context import Context
+    from gracelang.criteria.intention import RegionIntention
+
+    cloud = _rod_cloud()
+    context = Context.from_arrays(
+        cloud.points,
+        part_labels=cloud.part_labels,
+        part_names=cloud.part_names,
+        object_kind="knife",
+    )
+    holds = RegionIntention(task="hold", radius=0.001, sharpness=1000.0)
+    T = torch.as_tensor(
+        np.stack([_top_down(-0.05), _top_down(0.05), _top_down(-0.05, z_tcp=0.02)])
+    )  # on the handle, on the blade, fingertips 1 cm above the rod
+    p = torch.sigmoid(holds.logits(T, context))
+    assert p[0] > 0.99 and p[1] > 0.99
+    assert p[2] < 0.01

@@ -123,7 +123,7 @@ def test_auto_task_from_context_and_clear_error_without_one() -> None:
 
 
 def test_unknown_task_lists_the_known_ones() -> None:
-    with pytest.raises(BackendError, match=r"unknown task 'place'.*handover, use"):
+    with pytest.raises(BackendError, match=r"unknown task 'place'.*handover, hold, use"):
         RegionIntention(task="place").logits(top_down_grasps(np.zeros(1)), stick_context())
 
 

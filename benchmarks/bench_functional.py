@@ -18,6 +18,7 @@ import argparse
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
@@ -25,6 +26,7 @@ import torch
 import gracelang
 from gracelang import sim
 from gracelang.criteria.intention import grasped_part
+from gracelang.scenes.model import CameraSpec
 from gracelang.sim.cameras import look_from
 from gracelang.sim.render import VIEW_SIZE, render_world_png
 
@@ -79,7 +81,7 @@ def utility_range(n_levels: int) -> tuple[float, float]:
     return (-(2.0 ** (n_levels - 1)), -1.0)
 
 
-def close_camera(world: sim.World, target: str):  # type: ignore[no-untyped-def]
+def close_camera(world: sim.World, target: str) -> CameraSpec:
     """Like the scene pictures' camera (over the robot's shoulder), closer and steeper."""
     centre = world.object_pose(target)[:3, 3]
     toward = world.scene.robot.T_world_base[:3, 3] - centre
@@ -103,7 +105,7 @@ def run_case(
     seed: int = 0,
     png: Path | None = None,
     execute: bool = True,
-    **overrides: object,
+    **overrides: Any,
 ) -> CaseResult:
     """Perceive, optimize (seeded), measure the parts, execute the best grasp, render."""
     start = time.perf_counter()
@@ -113,6 +115,7 @@ def run_case(
             case.target, task=case.task
         )
         result = gracelang.optimize(hierarchy, context, seed=seed, **overrides)
+        assert context.object is not None  # perception always gives the target's cloud
         parts = grasped_part(result.grasps[:top], context.object)
         levels = [int(v) for v in result.level_satisfied[:top]]
         outcome = None

@@ -6,13 +6,16 @@
 # the top, grasps that hover a centimetre beside the object satisfy reach, clearance and even the
 # task region (its 3 cm gate), and the fingers close on air. `holds` says nothing about friction
 # or balance; swap it for `stability.net` or `stability.antipodal` once they are available.
+# Clearance 4 mm instead of the paper's 2.5 mm: collision.boxes models the hand, not the arm, and
+# on diner_blocked a steep grasp on the fork head that passed at 2.5 mm (p = 0.76) hit the table
+# with the arm at the pre-grasp in simulation.
 # The optimizer settings are small so that one case takes well under a minute on 2 cores.
 hierarchy use_holds
 
 criterion holds     = intention.region(task = "hold", radius = 1 mm, sharpness = 1000)
 criterion reachable = execution.reach(omega_min = 0.001, ik_tolerance = 1 cm, pregrasp = 5 cm,
                                       sharpness = 1000)
-criterion clear     = collision.boxes(clearance = 2.5 mm, sharpness = 1000)
+criterion clear     = collision.boxes(clearance = 4 mm, sharpness = 1000)
 criterion by_handle = intention.region(task = "use", radius = 3 cm)
 
 priority 1: holds

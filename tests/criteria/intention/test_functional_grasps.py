@@ -8,7 +8,7 @@ reachable and clear (the paper's Fig. 8). Two known gaps are strict xfails: the 
 
 Two variants of the rules: `holds` (rules/*_holds.grace, no stability criterion; `holds`
 requires the fingers to close on the object) and `stable` (rules/use.grace, handover.grace with
-`stability.net`), skipped while the stability backend is unavailable. One case runs by default;
+`stability.net`), skipped if the stability backend is unavailable. One case runs by default;
 the rest are `slow`.
 """
 
@@ -20,7 +20,6 @@ import pytest
 import torch
 
 import gracelang
-from gracelang.criteria.base import NotAvailableYet
 from gracelang.criteria.intention import grasped_part
 from gracelang.errors import BackendUnavailableError
 
@@ -50,9 +49,6 @@ def best_grasps(scene: str, target: str, task: str, variant: str, settings: dict
     from gracelang import sim
 
     hierarchy = gracelang.compile_file(RULES / VARIANTS[variant].format(task=task))
-    missing = [n for n, b in hierarchy.backends().items() if isinstance(b, NotAvailableYet)]
-    if missing:
-        pytest.skip(f"{variant}: criteria {missing} are placeholders (BackendUnavailableError)")
     with sim.build_world(scene, seed=0) as world:
         context = sim.perceive(world, seed=0, target=target).context(target, task=task)
         try:

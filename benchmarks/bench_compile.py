@@ -7,28 +7,17 @@ Run: python benchmarks/bench_compile.py [--repeats 20] [--batch 10000]
 from __future__ import annotations
 
 import argparse
-import statistics
 import sys
-import time
 from pathlib import Path
 
 import torch
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _machine import machine
+from _machine import machine, median_seconds
 
 import gracelang
 
 ROOT = Path(__file__).parents[1]
-
-
-def median_seconds(fn, repeats: int) -> float:  # type: ignore[no-untyped-def]
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
 
 
 def bench_compile(repeats: int) -> None:

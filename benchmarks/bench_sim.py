@@ -11,8 +11,9 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import statistics
+import sys
 import time
+from pathlib import Path
 
 from gracelang.sim import (
     FloatingHand,
@@ -23,14 +24,8 @@ from gracelang.sim import (
 )
 from gracelang.sim.handgrasps import grasp_in_object
 
-
-def median_seconds(fn, repeats: int) -> float:
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
+sys.path.insert(0, str(Path(__file__).parent))
+from _machine import median_seconds
 
 
 def main() -> None:

@@ -13,14 +13,12 @@ points, without gradients (scoring) and with them (optimisation steps).
 from __future__ import annotations
 
 import argparse
-import statistics
-import time
 from pathlib import Path
 
 import numpy as np
 import torch
 
-from benchmarks._machine import machine
+from benchmarks._machine import machine, median_seconds
 from gracelang.criteria.stability import AntipodalStability, NetStability
 from gracelang.criteria.stability.training.dataset import load_chunks, load_packed
 from gracelang.criteria.stability.training.metrics import accuracy, criterion_logits, roc_auc
@@ -56,24 +54,16 @@ def grasps_for_speed(data, count: int) -> tuple[torch.Tensor, object]:
     return perturb(base[torch.arange(count) % len(base)], delta), data.context(0)
 
 
-def median_time(fn, repeats: int) -> float:
-    fn()
-    times = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - start)
-    return statistics.median(times)
-
-
 def report_speed(data, batch: int, repeats: int) -> None:
     T, ctx = grasps_for_speed(data, batch)
     print(f"speed, {batch} grasps, 512 object points, median of {repeats}:")
     for crit in (NetStability(points=512), AntipodalStability(points=512)):
         with torch.no_grad():
-            t = median_time(lambda c=crit: c.logits(T, ctx), repeats)
+            t = median_seconds(lambda c=crit: c.logits(T, ctx), repeats, warmup=True)
         small = T[: batch // 10].clone().requires_grad_(True)
-        tg = median_time(lambda c=crit, s=small: c.logits(s, ctx).sum().backward(), repeats)
+        tg = median_seconds(
+            lambda c=crit, s=small: c.logits(s, ctx).sum().backward(), repeats, warmup=True
+        )
         print(
             f"  {crit.name:<22}{batch / t:>10.0f} grasps/s scoring, "
             f"{len(small) / tg:>8.0f} grasps/s with gradients"

@@ -27,12 +27,18 @@ class RunOutcome:
     folder: Path
 
 
-def run_job(request: RunRequest, display: Display | None = None) -> RunOutcome:
-    """Run the whole job and write its folder; problems of the world end in `no grasp`."""
+def run_job(
+    request: RunRequest, display: Display | None = None, hierarchy: Hierarchy | None = None
+) -> RunOutcome:
+    """Run the whole job and write its folder; problems of the world end in `no grasp`.
+
+    `hierarchy` replaces compiling `request.rules` (the benchmarks derive ablated hierarchies
+    from a rules file); `request.rules` is then only recorded in the report.
+    """
     from gracelang import sim
 
     display = display or Display()
-    hierarchy = compile_file(request.rules)
+    hierarchy = hierarchy or compile_file(request.rules)
     intent = _read_intent(request.say)
     scene = sim.load_scene(request.scene)
     target = _target(scene, request.target, intent.object if intent else None)

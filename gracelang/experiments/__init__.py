@@ -1,0 +1,39 @@
+"""The paper's experiments as reproducible benchmarks (`gracec bench EXPERIMENT`).
+
+    run = run_experiment("samples", seeds=3, workers=2, out="bench/samples")
+    print(run.files["table"].read_text())
+
+Experiments (`EXPERIMENTS`): samples (Fig. 4), ablation, optimizer (Fig. 11), priorities
+(Table V), steps (Fig. 12). Trials run serially, in local processes (`workers`) or on Ray
+(`ray="local"` or an address; `pip install 'gracelang[ray]'`); results are appended as trials
+finish, so an interrupted sweep resumes where it stopped.
+"""
+
+from gracelang.experiments.grid import (
+    EXPERIMENTS,
+    Curve,
+    Experiment,
+    Method,
+    TrialSpec,
+    get_experiment,
+)
+from gracelang.experiments.store import ResultStore
+from gracelang.experiments.sweep import ExperimentRun, ProgressPrinter, plan, run_experiment
+from gracelang.experiments.trial import GraspRecord, TrialRow, run_trial
+
+__all__ = [
+    "EXPERIMENTS",
+    "Curve",
+    "Experiment",
+    "ExperimentRun",
+    "GraspRecord",
+    "Method",
+    "ProgressPrinter",
+    "ResultStore",
+    "TrialRow",
+    "TrialSpec",
+    "get_experiment",
+    "plan",
+    "run_experiment",
+    "run_trial",
+]

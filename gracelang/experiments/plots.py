@@ -1,0 +1,144 @@
+"""PNG plots of an experiment: bars with error bars (paper Fig. 4), curves (paper Fig. 12).
+
+`successes.png`: per scene, the mean successes among the executed grasps per object, one bar per
+method, standard deviation as error bars; below, each method's optimization time.
+`curves.png` (experiments with curves): success and time along the swept parameter.
+`priorities.png`: mean criterion probabilities, initial vs optimized, per ordering.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")  # files only; never a window (workers and CI have no display)
+import matplotlib.pyplot as plt
+import numpy as np
+
+from gracelang.experiments.grid import Experiment, curve_points
+from gracelang.experiments.tables import by, ok_rows, scene_objects, stat
+from gracelang.experiments.trial import TrialRow
+
+
+def success_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -> Path:
+    good = ok_rows(rows)
+    scenes = list(dict.fromkeys(r.scene for r in good))
+    methods = [m.label for m in experiment.methods]
+    groups = by(good, lambda r: (r.method, r.scene, r.target))
+    fig, axes = plt.subplots(2, max(1, len(scenes)), figsize=(5 * max(1, len(scenes)), 7))
+    axes = np.asarray(axes).reshape(2, -1)
+    width = 0.8 / max(1, len(methods))
+    for j, scene in enumerate(scenes):
+        targets = [t for s, t in scene_objects(good) if s == scene]
+        ax = axes[0, j]
+        for i, m in enumerate(methods):
+            stats = [stat(r.successes for r in groups.get((m, scene, t), [])) for t in targets]
+            xs = np.arange(len(targets)) + (i - (len(methods) - 1) / 2) * width
+            ax.bar(
+                xs, [s.mean for s in stats], width, yerr=[s.std for s in stats], label=m, capsize=2
+            )
+        ax.set_xticks(np.arange(len(targets)), targets)
+        ax.set_ylim(0, experiment.top)
+        ax.set_ylabel(f"successes / {experiment.top}")
+        ax.set_title(scene)
+        times = [
+            stat(r.optimize_seconds or 0.0 for r in good if r.method == m and r.scene == scene)
+            for m in methods
+        ]
+        axes[1, j].bar(
+            methods,
+            [t.mean for t in times],
+            yerr=[t.std for t in times],
+            capsize=2,
+            color=[f"C{i}" for i in range(len(methods))],
+        )
+        axes[1, j].set_ylabel("optimization time [s]")
+        axes[1, j].tick_params(axis="x", labelrotation=45)
+    axes[0, 0].legend(fontsize="small")
+    fig.suptitle(experiment.title, fontsize="medium")
+    return _save(fig, path)
+
+
+def curves(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -> Path:
+    good = by(ok_rows(rows), lambda r: r.method)
+    n = max(1, len(experiment.curves))
+    fig, axes = plt.subplots(2, n, figsize=(5 * n, 7), squeeze=False)
+    for j, curve in enumerate(experiment.curves):
+        points = curve_points(experiment, curve)
+        xs = [x for _, x in points]
+        success = [stat(r.successes for r in good.get(m.label, [])) for m, _ in points]
+        time = [stat(r.optimize_seconds or 0.0 for r in good.get(m.label, [])) for m, _ in points]
+        for ax, values, label in (
+            (axes[0, j], success, f"successes / {experiment.top}"),
+            (axes[1, j], time, "optimization time [s]"),
+        ):
+            ax.errorbar(
+                xs,
+                [v.mean for v in values],
+                [v.std for v in values],
+                marker="o",
+                capsize=3,
+                label=curve.series,
+            )
+            ax.set_ylabel(label)
+            ax.set_xlabel(curve.axis)
+            if experiment.log_x:
+                ax.set_xscale("log")
+        axes[0, j].set_ylim(0, experiment.top)
+        axes[0, j].set_title(curve.series)
+    fig.suptitle(experiment.title, fontsize="medium")
+    return _save(fig, path)
+
+
+def priority_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -> Path:
+    good = by(ok_rows(rows), lambda r: r.method)
+    criteria = list(dict.fromkeys(c for r in ok_rows(rows) for c in r.mean_probabilities))
+    methods = [m.label for m in experiment.methods]
+    fig, axes = plt.subplots(
+        1, max(1, len(criteria)), figsize=(4 * max(1, len(criteria)), 4), squeeze=False
+    )
+    for j, c in enumerate(criteria):
+        ax = axes[0, j]
+        xs = np.arange(len(methods))
+        for k, (attr, label) in enumerate(
+            (("initial_mean_probabilities", "initial"), ("mean_probabilities", "optimized"))
+        ):
+            values = [
+                stat(getattr(r, attr).get(c, np.nan) for r in good.get(m, [])) for m in methods
+            ]
+            ax.bar(
+                xs + (k - 0.5) * 0.4,
+                [v.mean for v in values],
+                0.4,
+                yerr=[v.std for v in values],
+                capsize=2,
+                label=label,
+            )
+        ax.set_xticks(xs, methods)
+        ax.set_ylim(0, 1.05)
+        ax.set_title(f"P({c})")
+    axes[0, 0].legend(fontsize="small")
+    fig.suptitle(experiment.title, fontsize="medium")
+    return _save(fig, path)
+
+
+def plot_all(experiment: Experiment, rows: Sequence[TrialRow], folder: Path) -> list[Path]:
+    """Every plot that applies to the experiment, written into `folder`."""
+    if not ok_rows(rows):
+        return []
+    paths = [success_bars(experiment, rows, folder / "successes.png")]
+    if experiment.curves:
+        paths.append(curves(experiment, rows, folder / "curves.png"))
+    if experiment.table == "priorities":
+        paths.append(priority_bars(experiment, rows, folder / "priorities.png"))
+    return paths
+
+
+def _save(fig: plt.Figure, path: Path) -> Path:
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,245 @@
+"""`run_experiment`: plan an experiment's trials, run those not yet recorded, write the outputs.
+
+The output folder holds `results.jsonl` (one row per trial, appended as trials finish),
+`grasps.csv` (one line per ranked grasp), `table.md` and the PNG plots, all rewritten from the
+whole results file at the end, so a resumed sweep reports on every trial it has.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import sys
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TextIO
+
+from gracelang.experiments.executors import execute
+from gracelang.experiments.grid import Experiment, Method, TrialSpec, get_experiment
+from gracelang.experiments.hierarchies import load_spec, resolve_rules
+from gracelang.experiments.plots import plot_all
+from gracelang.experiments.store import ResultStore, write_grasps_csv
+from gracelang.experiments.tables import markdown
+from gracelang.experiments.trial import FAILED, TrialRow
+
+ProgressFn = Callable[[int, int, TrialRow], None]  # (finished, total, row)
+
+
+@dataclass
+class ExperimentRun:
+    """What a call of `run_experiment` did and where its outputs are."""
+
+    experiment: Experiment
+    folder: Path
+    rows: list[TrialRow]  # every trial of the grid that has a row, in grid order
+    ran: int  # trials run by this call
+    resumed: int  # trials found already recorded
+    seconds: float  # [s] wall time of this call's trials
+    trial_seconds: float = 0.0  # [s] summed wall time of this call's trials, each alone
+    files: dict[str, Path] = field(default_factory=dict)
+    skipped_methods: list[str] = field(default_factory=list)
+
+    @property
+    def failed(self) -> int:
+        return sum(r.status == FAILED for r in self.rows)
+
+    @property
+    def speedup(self) -> float | None:
+        """Summed trial time / wall time of this call: the parallelism the workers achieved."""
+        return self.trial_seconds / self.seconds if self.ran and self.seconds > 0 else None
+
+
+def plan(
+    experiment: Experiment,
+    scenes: Sequence[str] | None = None,
+    seeds: int | Sequence[int] | None = None,
+    targets: Sequence[str] | None = None,
+    rules: str | Path | None = None,
+    rules_dir: str | Path | None = None,
+    without: Sequence[str] = (),
+    top: int | None = None,
+) -> tuple[list[TrialSpec], list[str]]:
+    """The trial specs of `experiment` and the methods that `without` left with no criterion.
+
+    `targets` restricts each scene's target objects (default: all of `scene.targets`); `rules`
+    replaces every method's rules file; `without` removes criteria from every hierarchy that has
+    them (e.g. `("stable",)` while stability is unavailable).
+    """
+    from gracelang.scenes import load_scene
+
+    seed_list = list(range(seeds)) if isinstance(seeds, int) else list(seeds or [])
+    seed_list = seed_list or list(range(experiment.seeds))
+    specs: list[TrialSpec] = []
+    skipped: list[str] = []
+    for method in experiment.methods:
+        resolved = _resolve_method(method, rules, rules_dir, tuple(without))
+        if resolved is None:
+            skipped.append(method.label)
+            continue
+        path, drop, spec_hash = resolved
+        for scene_name in scenes or experiment.scenes:
+            scene = load_scene(scene_name)
+            for target in [t for t in scene.targets if not targets or t in targets]:
+                for seed in seed_list:
+                    specs.append(
+                        TrialSpec(
+                            experiment.name,
+                            method,
+                            path,
+                            drop,
+                            spec_hash,
+                            scene_name,
+                            target,
+                            seed,
+                            top or experiment.top,
+                        )
+                    )
+    return specs, skipped
+
+
+def _resolve_method(
+    method: Method, rules: str | Path | None, rules_dir: str | Path | None, without: tuple
+) -> tuple[str, tuple[str, ...], str] | None:
+    path = str(resolve_rules(str(rules or method.rules), rules_dir))
+    names = load_spec(path, ()).criterion_names
+    drop = tuple(dict.fromkeys((*method.drop, *(w for w in without if w in names))))
+    if set(names) <= set(drop):
+        return None
+    return path, drop, load_spec(path, drop).spec_hash
+
+
+def run_experiment(
+    experiment: str | Experiment,
+    *,
+    scenes: Sequence[str] | None = None,
+    seeds: int | Sequence[int] | None = None,
+    targets: Sequence[str] | None = None,
+    workers: int = 1,
+    ray: str | None = None,
+    out: str | Path | None = None,
+    progress: bool | ProgressFn = True,
+    rules: str | Path | None = None,
+    rules_dir: str | Path | None = None,
+    without: Sequence[str] = (),
+    methods: Sequence[str] | None = None,
+    top: int | None = None,
+    retry_failed: bool = False,
+    command: str | None = None,
+) -> ExperimentRun:
+    """Run (or resume) an experiment and write its results, table and plots into `out`.
+
+    Args:
+        experiment: a name in `EXPERIMENTS` (samples, ablation, optimizer, priorities, steps)
+            or an `Experiment`.
+        scenes, targets: restrict the scenes and their target objects.
+        seeds: N for seeds 0..N-1, or the seeds themselves; default the experiment's.
+        workers: local processes (1 = in this process); with `ray`, CPUs of a local instance.
+        ray: "local" to start a Ray instance here, or a cluster address ("auto", "ray://h:10001").
+        out: the experiment folder (default `bench/<name>`); trials already in its
+            results file are not run again (`retry_failed` reruns the failed ones).
+        progress: True prints a line per finished trial on stderr; or a callback.
+        rules, rules_dir, without: see `plan`. methods: run only these method labels.
+        command: the command line, recorded in `table.md`.
+    """
+    exp = get_experiment(experiment) if isinstance(experiment, str) else experiment
+    if methods:
+        exp = exp.with_methods(methods)
+    specs, skipped = plan(exp, scenes, seeds, targets, rules, rules_dir, without, top)
+    folder = Path(out) if out is not None else Path("bench") / exp.name
+    store = ResultStore(folder)
+    todo = set(store.pending([s.key for s in specs], retry_failed))
+    pending = [s for s in specs if s.key in todo]
+    report = _progress_fn(progress, len(pending))
+    finished: list[TrialRow] = []
+
+    def on_row(row: TrialRow) -> None:
+        store.append(row)
+        finished.append(row)
+        report(len(finished), len(pending), row)
+
+    start = time.perf_counter()
+    execute(pending, on_row, str(folder), workers, ray)
+    seconds = time.perf_counter() - start
+    recorded = store.rows()
+    rows = [recorded[s.key] for s in specs if s.key in recorded]
+    trial_seconds = sum(r.timings.get("trial", 0.0) for r in finished)
+    run = ExperimentRun(
+        exp,
+        folder,
+        rows,
+        len(finished),
+        len(specs) - len(pending),
+        seconds,
+        trial_seconds,
+        skipped_methods=skipped,
+    )
+    run.files = _write_outputs(run, without, workers, ray, command)
+    return run
+
+
+def _write_outputs(
+    run: ExperimentRun, without: Sequence[str], workers: int, ray: str | None, command: str | None
+) -> dict[str, Path]:
+    folder = run.folder
+    folder.mkdir(parents=True, exist_ok=True)
+    files = {"results": folder / "results.jsonl"}
+    files["grasps"] = write_grasps_csv(run.rows, folder / "grasps.csv")
+    table = folder / "table.md"
+    preamble = _preamble(run, without, workers, ray, command)
+    table.write_text(markdown(run.experiment, run.rows, preamble), encoding="utf-8")
+    files["table"] = table
+    for path in plot_all(run.experiment, run.rows, folder):
+        files[path.stem] = path
+    return files
+
+
+def _preamble(
+    run: ExperimentRun, without: Sequence[str], workers: int, ray: str | None, command: str | None
+) -> str:
+    where = f"Ray ({ray})" if ray else f"{workers} local worker(s)"
+    lines = [
+        f"Command: `{command}`" if command else "",
+        f"Machine: {platform.machine()}, {os.cpu_count()} cores, Python "
+        f"{platform.python_version()}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}.",
+        f"Trials: {len(run.rows)} ({run.failed} failed); this call ran {run.ran} on {where} "
+        f"in {run.seconds:.0f} s, {run.resumed} were already recorded.",
+        f"Criteria removed from every hierarchy: {', '.join(without)}." if without else "",
+        f"Methods left out (no criterion left): {', '.join(run.skipped_methods)}."
+        if run.skipped_methods
+        else "",
+    ]
+    return "\n".join(f"{line}  " for line in lines if line)
+
+
+def _progress_fn(progress: bool | ProgressFn, total: int) -> ProgressFn:
+    if callable(progress):
+        return progress
+    if not progress:
+        return lambda done, total, row: None
+    return ProgressPrinter(total)
+
+
+class ProgressPrinter:
+    """One line per finished trial: what it found, how long it took, the time left."""
+
+    def __init__(self, total: int, stream: TextIO | None = None) -> None:
+        self.stream = stream or sys.stderr
+        self.start = time.perf_counter()
+        self.stream.write(f"{total} trials to run\n")
+
+    def __call__(self, done: int, total: int, row: TrialRow) -> None:
+        elapsed = time.perf_counter() - self.start
+        eta = elapsed / done * (total - done)
+        what = (
+            f"FAILED after {row.attempts} attempts: {(row.error or '').splitlines()[0]}"
+            if row.status == FAILED
+            else f"{row.successes}/{row.top} succeeded, optimize {row.optimize_seconds or 0:.1f} s"
+        )
+        self.stream.write(
+            f"[{done}/{total}] {row.method} {row.scene}/{row.target} seed {row.seed}: {what}; "
+            f"trial {row.timings.get('trial', 0):.1f} s on {row.worker} "
+            f"(elapsed {elapsed:.0f} s, left ~{eta:.0f} s)\n"
+        )
+        self.stream.flush()

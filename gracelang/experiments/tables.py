@@ -1,0 +1,155 @@
+"""Markdown tables of an experiment's rows, laid out as the paper's figures and tables.
+
+Success tables give, per method, the successes among the `top` executed grasps (mean ± standard
+deviation over the runs: objects × seeds), the top-1 success rate and the optimization wall time
+(sampling + optimizing); a per-object table and a failure-category table (paper Table IV) follow.
+The priorities table gives mean criterion probabilities of the initial samples and of the
+returned grasps (paper Table V). Failed trials (crashed twice) are counted, not averaged in.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+
+from gracelang.experiments.grid import Experiment
+from gracelang.experiments.trial import FAILED, NOT_EXECUTED, TrialRow
+
+CATEGORIES = ("success", "robot_error", "grasp_failure", NOT_EXECUTED, "sim_error")
+
+
+@dataclass(frozen=True)
+class Stat:
+    mean: float
+    std: float  # sample standard deviation (0 for one value)
+    n: int
+
+    def __str__(self) -> str:
+        if self.n == 0:
+            return "–"
+        return f"{self.mean:.2f} ± {self.std:.2f}"
+
+
+def stat(values: Iterable[float]) -> Stat:
+    xs = [float(v) for v in values]
+    if not xs:
+        return Stat(math.nan, math.nan, 0)
+    mean = sum(xs) / len(xs)
+    var = sum((x - mean) ** 2 for x in xs) / (len(xs) - 1) if len(xs) > 1 else 0.0
+    return Stat(mean, math.sqrt(var), len(xs))
+
+
+def ok_rows(rows: Iterable[TrialRow]) -> list[TrialRow]:
+    return [r for r in rows if r.status != FAILED]
+
+
+def by(rows: Iterable[TrialRow], key: Callable[[TrialRow], object]) -> dict[object, list[TrialRow]]:
+    groups: dict[object, list[TrialRow]] = defaultdict(list)
+    for r in rows:
+        groups[key(r)].append(r)
+    return groups
+
+
+def _table(header: Sequence[str], body: Iterable[Sequence[object]]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
+    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in body]
+    return "\n".join(lines)
+
+
+def scene_objects(rows: Iterable[TrialRow]) -> list[tuple[str, str]]:
+    """(scene, target) pairs in order of first appearance."""
+    return list(dict.fromkeys((r.scene, r.target) for r in rows))
+
+
+def success_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
+    scenes = list(dict.fromkeys(r.scene for r in rows))
+    header = ["method", "hierarchy"]
+    for s in scenes:
+        header += [f"{s}: successes / {experiment.top}", f"{s}: top-1", f"{s}: time [s]"]
+    header.append("runs (failed)")
+    groups = by(rows, lambda r: r.method)
+    body = []
+    for m in experiment.methods:
+        mine = groups.get(m.label, [])
+        good = ok_rows(mine)
+        line: list[object] = [m.label, good[0].hierarchy if good else ""]
+        for s in scenes:
+            runs = [r for r in good if r.scene == s]
+            top1 = stat(r.top1 for r in runs)
+            line += [
+                stat(r.successes for r in runs),
+                f"{100 * top1.mean:.0f} %" if top1.n else "–",
+                stat(r.optimize_seconds or 0.0 for r in runs),
+            ]
+        line.append(f"{len(mine)} ({len(mine) - len(good)})")
+        body.append(line)
+    return _table(header, body)
+
+
+def object_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
+    pairs = scene_objects(rows)
+    header = ["method", *(f"{s}/{t}" for s, t in pairs)]
+    groups = by(ok_rows(rows), lambda r: (r.method, r.scene, r.target))
+    body = [
+        [m.label, *(stat(r.successes for r in groups.get((m.label, s, t), [])) for s, t in pairs)]
+        for m in experiment.methods
+    ]
+    return _table(header, body)
+
+
+def outcome_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
+    """Counts of each outcome among the executed top-k grasps (paper Table IV)."""
+    groups = by(ok_rows(rows), lambda r: r.method)
+    body = []
+    for m in experiment.methods:
+        counts = dict.fromkeys(CATEGORIES, 0)
+        for r in groups.get(m.label, []):
+            for g in r.grasps:
+                counts[g.category] = counts.get(g.category, 0) + 1
+        body.append([m.label, *counts.values()])
+    return _table(["method", *CATEGORIES], body)
+
+
+def priorities_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
+    good = ok_rows(rows)
+    criteria = list(dict.fromkeys(c for r in good for c in r.mean_probabilities))
+    header = ["ordering", "hierarchy"]
+    for c in criteria:
+        header += [f"{c}: initial", f"{c}: optimized"]
+    header.append(f"successes / {experiment.top}")
+    groups = by(good, lambda r: r.method)
+    body = []
+    for m in experiment.methods:
+        mine = groups.get(m.label, [])
+        line: list[object] = [m.label, mine[0].hierarchy if mine else ""]
+        for c in criteria:
+            line += [
+                _mean(r.initial_mean_probabilities.get(c) for r in mine),
+                _mean(r.mean_probabilities.get(c) for r in mine),
+            ]
+        line.append(stat(r.successes for r in mine))
+        body.append(line)
+    return _table(header, body)
+
+
+def _mean(values: Iterable[float | None]) -> str:
+    s = stat(v for v in values if v is not None)
+    return f"{s.mean:.3f}" if s.n else "–"
+
+
+def markdown(experiment: Experiment, rows: Sequence[TrialRow], preamble: str = "") -> str:
+    """The whole `table.md` of an experiment."""
+    parts = [f"# {experiment.title}", preamble.strip()] if preamble else [f"# {experiment.title}"]
+    if experiment.table == "priorities":
+        parts += ["## Mean criterion probabilities", priorities_table(experiment, rows)]
+    else:
+        parts += [
+            "## Successes, top-1 and optimization time",
+            success_table(experiment, rows),
+            f"## Successes / {experiment.top} per object (mean ± std over seeds)",
+            object_table(experiment, rows),
+        ]
+    parts += ["## Outcomes of the executed grasps", outcome_table(experiment, rows)]
+    return "\n\n".join(p for p in parts if p) + "\n"

@@ -1,0 +1,214 @@
+"""One trial: build the world, perceive the target, optimize, execute the best grasps; one row.
+
+A trial is the runner's main job (`gracelang.runner.run_job`) with a hierarchy derived for the
+experiment, quiet, and its report turned into a `TrialRow`. `run_trial` never raises: whatever
+goes wrong becomes a row with `status = "failed"` and the error, so a sweep never loses a trial.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import socket
+import time
+import traceback
+from dataclasses import asdict, dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from gracelang.experiments.grid import TrialSpec
+
+OK, FAILED = "ok", "failed"
+NOT_EXECUTED = "no_grasp"  # ranked in the top k, but its first priority does not hold
+
+
+@dataclass(frozen=True)
+class GraspRecord:
+    """One of the top-k grasps of a trial: what the hierarchy said and what the simulator did."""
+
+    rank: int  # 1 = highest utility
+    utility: float
+    probabilities: dict[str, float]
+    level_satisfied: int
+    executed: bool
+    success: bool
+    category: str  # gracelang.sim.CATEGORIES
+    detail: str
+    seconds: float  # [s] simulated trial wall time
+    T_world_grasp: list[list[float]]  # (4, 4)
+
+
+@dataclass(frozen=True)
+class TrialRow:
+    """The results-file row of one trial (one run: optimize once, execute the top `top`)."""
+
+    key: str
+    experiment: str
+    method: str  # the method's label, e.g. "GRaCE-50"
+    optimizer: str
+    scene: str
+    target: str
+    seed: int
+    top: int
+    status: str = OK  # ok | failed (the trial itself crashed)
+    error: str | None = None
+    rules: str = ""
+    hierarchy: str = ""  # e.g. "S > E & C" as level names
+    params: dict[str, Any] = field(default_factory=dict)  # resolved optimizer parameters
+    no_grasp_reason: str | None = None
+    grasps: tuple[GraspRecord, ...] = ()
+    mean_probabilities: dict[str, float] = field(default_factory=dict)  # over returned grasps
+    initial_mean_probabilities: dict[str, float] = field(default_factory=dict)  # over q0 samples
+    best_utility: float | None = None
+    timings: dict[str, float] = field(default_factory=dict)  # [s] world, perception, optimize..
+    attempts: int = 1
+    worker: str = ""
+    folder: str | None = None
+
+    @property
+    def successes(self) -> int:
+        return sum(g.success for g in self.grasps)
+
+    @property
+    def top1(self) -> bool:
+        return bool(self.grasps) and self.grasps[0].success
+
+    @property
+    def optimize_seconds(self) -> float | None:
+        """[s] sampling plus optimization: the cost a method pays to return its grasps."""
+        return self.timings.get("optimize")
+
+    def to_json(self) -> str:
+        return json.dumps(asdict(self), default=float, separators=(",", ":"))
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> TrialRow:
+        grasps = tuple(GraspRecord(**g) for g in data.get("grasps", ()))
+        return cls(**{**data, "grasps": grasps})
+
+
+def prepare_worker() -> None:
+    """One torch thread per worker process, so that N workers use N cores and not N²."""
+    import torch
+
+    torch.set_num_threads(1)
+
+
+def worker_name() -> str:
+    return f"{socket.gethostname()}:{os.getpid()}"
+
+
+def failed_row(spec: TrialSpec, error: str, attempts: int = 1) -> TrialRow:
+    """The row of a trial that could not run (its task raised or its worker died)."""
+    return replace(_blank(spec), status=FAILED, error=error, attempts=attempts)
+
+
+def _blank(spec: TrialSpec) -> TrialRow:
+    m = spec.method
+    return TrialRow(
+        spec.key,
+        spec.experiment,
+        m.label,
+        m.optimizer,
+        spec.scene,
+        spec.target,
+        spec.seed,
+        spec.top,
+        rules=spec.rules_path,
+        worker=worker_name(),
+    )
+
+
+def run_trial(spec: TrialSpec, out: str | None = None) -> TrialRow:
+    """Run `spec`; its run folder (grasps.npz, report.json) goes under `out/runs/` if given."""
+    start = time.perf_counter()
+    try:
+        row = _run(spec, out)
+    except Exception as e:  # a trial must never take the sweep down
+        tail = "".join(traceback.format_exception(e)[-3:]).strip()
+        row = failed_row(spec, f"{type(e).__name__}: {e}\n{tail}")
+    timings = {**row.timings, "trial": time.perf_counter() - start}
+    return replace(row, timings=timings)
+
+
+def _run(spec: TrialSpec, out: str | None) -> TrialRow:
+    from gracelang.experiments.hierarchies import load_hierarchy
+    from gracelang.runner import Display, RunRequest, run_job
+
+    hierarchy = load_hierarchy(spec.rules_path, spec.drop)
+    folder = Path(out) / "runs" / safe_name(spec.key) if out else None
+    request = RunRequest(
+        rules=Path(spec.rules_path),
+        scene=spec.scene,
+        target=spec.target,
+        method=spec.method.optimizer,
+        overrides={**spec.method.params, "seed": spec.seed},
+        top=spec.top,
+        out=folder,
+        render=False,
+    )
+    if folder is None:  # run_job needs a folder; a temporary one when the caller keeps none
+        import tempfile
+
+        with tempfile.TemporaryDirectory(prefix="gracelang_trial_") as tmp:
+            outcome = run_job(replace(request, out=Path(tmp)), Display(quiet=True), hierarchy)
+    else:
+        outcome = run_job(request, Display(quiet=True), hierarchy)
+    return _row(spec, hierarchy, outcome, str(folder) if folder else None)
+
+
+def _row(spec: TrialSpec, hierarchy: Any, outcome: Any, folder: str | None) -> TrialRow:
+    report, result = outcome.report, outcome.result
+    levels = " > ".join(" & ".join(level.names) for level in hierarchy.spec.levels)
+    row = replace(
+        _blank(spec),
+        hierarchy=levels,
+        params={k: v for k, v in report.params.items()},
+        no_grasp_reason=report.no_grasp_reason,
+        best_utility=report.best_utility,
+        timings=dict(report.timings),
+        folder=folder,
+    )
+    if result is None:
+        return row
+    timings = {**row.timings, "optimize": sum(result.timings.values())}
+    return replace(
+        row,
+        grasps=_grasps(result, report, spec.top),
+        mean_probabilities=_means(result.evaluation.probabilities),
+        initial_mean_probabilities=_means(result.initial.probabilities),
+        timings=timings,
+    )
+
+
+def _grasps(result: Any, report: Any, top: int) -> tuple[GraspRecord, ...]:
+    executed = {g.rank: g for g in report.executed}
+    probabilities = result.probabilities  # name -> (R,)
+    records = []
+    for i in range(min(top, len(result))):
+        g = executed.get(i + 1)
+        records.append(
+            GraspRecord(
+                rank=i + 1,
+                utility=float(result.utility[i]),
+                probabilities={k: float(v[i]) for k, v in probabilities.items()},
+                level_satisfied=int(result.level_satisfied[i]),
+                executed=g is not None,
+                success=bool(g and g.success),
+                category=g.category if g else NOT_EXECUTED,
+                detail=g.detail if g else "its first priority does not hold",
+                seconds=float(g.seconds) if g else 0.0,
+                T_world_grasp=result.grasps[i].tolist(),
+            )
+        )
+    return tuple(records)
+
+
+def _means(probabilities: Any) -> dict[str, float]:
+    return {k: float(v.detach().double().mean()) for k, v in probabilities.items()}
+
+
+def safe_name(key: str) -> str:
+    """A file-system-safe folder name for a trial key."""
+    keep = "".join(c if c.isalnum() or c in "-_.=" else "_" for c in key)
+    return keep.strip("_")

@@ -119,7 +119,7 @@ def priority_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) 
         ax.set_xticks(xs, methods)
         ax.set_ylim(0, 1.05)
         ax.set_title(f"P({c})")
-    axes[0, 0].legend(fontsize="small")
+        ax.legend(fontsize="small")
     fig.suptitle(experiment.title, fontsize="medium")
     return _save(fig, path)
 

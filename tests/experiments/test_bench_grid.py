@@ -1,0 +1,64 @@
+"""Experiment grids: the paper's methods, every target of every scene, stable unique keys."""
+
+from __future__ import annotations
+
+import pytest
+
+from gracelang.errors import GraceRuntimeError
+from gracelang.experiments import EXPERIMENTS, get_experiment, plan
+from gracelang.experiments.grid import curve_points
+from gracelang.experiments.hierarchies import derive_spec, load_spec, resolve_rules
+from gracelang.scenes import load_scene
+
+
+def test_samples_crosses_methods_objects_and_seeds() -> None:
+    exp = get_experiment("samples")
+    specs, skipped = plan(exp, seeds=3)
+    targets = sum(len(load_scene(s).targets) for s in exp.scenes)
+    assert not skipped and len(specs) == len(exp.methods) * targets * 3
+    assert len({s.key for s in specs}) == len(specs)
+    assert [s.key for s in plan(exp, seeds=3)[0]] == [s.key for s in specs]  # stable
+    labels = {m.label for m in exp.methods}
+    assert {"GRaCE-50", "filter-5000"} <= labels and all(s.top == 10 for s in specs)
+
+
+def test_every_experiment_plans_on_the_shipped_rules() -> None:
+    for exp in EXPERIMENTS.values():
+        specs, _ = plan(exp, scenes=["shelf"], seeds=1, targets=["mug"])
+        assert len(specs) == len(exp.methods)
+
+
+def test_without_removes_criteria_and_changes_keys() -> None:
+    exp = get_experiment("ablation")
+    full, _ = plan(exp, scenes=["shelf"], seeds=1, targets=["mug"])
+    reduced, skipped = plan(exp, scenes=["shelf"], seeds=1, targets=["mug"], without=["stable"])
+    assert skipped == ["S"]  # S alone minus S is nothing
+    assert all("stable" in s.drop for s in reduced)
+    assert not {s.key for s in full} & {s.key for s in reduced}
+
+
+def test_derived_spec_keeps_order_and_drops_empty_levels() -> None:
+    spec = load_spec(str(resolve_rules("sec_ordered.grace")), ())
+    derived = derive_spec(spec, ("stable",))
+    assert [level.names for level in derived.levels] == [("reachable",), ("clear",)]
+    assert [level.index for level in derived.levels] == [1, 2]
+    with pytest.raises(GraceRuntimeError, match="no criterion"):
+        derive_spec(spec, ("stabel",))
+    with pytest.raises(GraceRuntimeError, match="empty"):
+        derive_spec(spec, ("stable", "reachable", "clear"))
+
+
+def test_unknown_names_are_errors_that_list_the_choices() -> None:
+    with pytest.raises(GraceRuntimeError, match="samples, ablation"):
+        get_experiment("sample")
+    with pytest.raises(GraceRuntimeError, match="GRaCE-OPT"):
+        get_experiment("optimizer").with_methods(["GRACE"])
+    with pytest.raises(GraceRuntimeError, match="not found"):
+        resolve_rules("nope.grace")
+
+
+def test_steps_curves_share_the_default_point() -> None:
+    exp = get_experiment("steps")
+    outer, inner = (curve_points(exp, c) for c in exp.curves)
+    assert [x for _, x in outer] == [1, 5, 10, 20] and [x for _, x in inner] == [1, 2, 5]
+    assert {m.label for m, _ in outer} & {m.label for m, _ in inner} == {"T=10, K=2"}

@@ -5,8 +5,9 @@ finished row to `on_row` at once (the caller appends it to the results file), an
 that failed — its row says so, its task raised, or its worker died — one more attempt before it
 is recorded as a failed row. No trial is ever dropped.
 
-When a local worker process dies, the pool cannot say which trial killed it, so every trial
-that was in flight is charged one attempt and runs again in a fresh pool.
+When a local worker process dies, the pool cannot say which trial killed it: the trials that
+were in flight are "lost", not charged, and run again one at a time in a fresh pool, where a
+death can only be the running trial's own (and then counts as its attempt).
 """
 
 from __future__ import annotations
@@ -28,6 +29,7 @@ from gracelang.experiments.trial import FAILED, TrialRow, failed_row, prepare_wo
 MAX_ATTEMPTS = 2  # the first run and one retry
 TaskFn = Callable[[TrialSpec, "str | None"], TrialRow]
 OnRow = Callable[[TrialRow], None]
+LOST = "lost with its worker process"  # the error of a trial whose pool died around it
 Finished = tuple[Any, "TrialRow | None", "str | None"]  # (handle, row, error)
 
 
@@ -43,20 +45,27 @@ class _Backend(Protocol):
 
 def _drive(specs: Sequence[TrialSpec], backend: _Backend, on_row: OnRow) -> None:
     queue = deque((spec, 1) for spec in specs)
+    alone: deque[tuple[TrialSpec, int]] = deque()  # lost trials, to rerun one at a time
     in_flight: dict[Any, tuple[TrialSpec, int]] = {}
     try:
-        while queue or in_flight:
-            while queue and len(in_flight) < backend.capacity:
+        while queue or alone or in_flight:
+            if alone and not in_flight:
+                spec, attempt = alone.popleft()
+                in_flight[backend.submit(spec)] = (spec, attempt)
+            while queue and not alone and len(in_flight) < backend.capacity:
                 spec, attempt = queue.popleft()
                 in_flight[backend.submit(spec)] = (spec, attempt)
+            isolated = len(in_flight) == 1
             for handle, row, error in backend.wait(list(in_flight)):
                 spec, attempt = in_flight.pop(handle)
                 if row is not None and row.status == FAILED:
                     error = row.error
-                if error is None and row is not None:
+                if error == LOST and not isolated:
+                    alone.append((spec, attempt))  # not its fault, as far as we know
+                elif error is None and row is not None:
                     on_row(replace(row, attempts=attempt))
                 elif attempt < MAX_ATTEMPTS:
-                    queue.appendleft((spec, attempt + 1))
+                    (alone if error == LOST else queue).appendleft((spec, attempt + 1))
                 else:
                     last = row or failed_row(spec, error or "unknown failure")
                     on_row(replace(last, status=FAILED, error=error, attempts=attempt))
@@ -107,7 +116,7 @@ class _Processes:
         done, _ = wait(handles, return_when=FIRST_COMPLETED)
         finished = [self._result(f) for f in done]
         if any(isinstance(f.exception(), BrokenProcessPool) for f in done):
-            # every trial in flight is lost with the pool: charge each and start a new pool
+            # every trial in flight is lost with the pool; they rerun in a new one
             wait(handles)
             finished = [self._result(f) for f in handles]
             self._pool.shutdown(wait=True, cancel_futures=True)
@@ -120,7 +129,7 @@ class _Processes:
         if error is None:
             return future, future.result(), None
         if isinstance(error, BrokenProcessPool):
-            return future, None, f"worker process died ({error})"
+            return future, None, LOST
         return future, None, f"{type(error).__name__}: {error}"
 
     def close(self) -> None:

@@ -43,10 +43,10 @@ def test_processes_survive_a_dying_worker(tmp_path: Path) -> None:
     by_key = {r.key: r for r in rows}
     crash = by_key[spec("crash").key]
     assert crash.status == FAILED and crash.attempts == MAX_ATTEMPTS
-    assert "died" in (crash.error or "")
-    # trials in flight beside the crash may be charged an attempt, but they end well
-    for s in (spec("ok", 0), spec("ok", 1), spec("flaky")):
-        assert by_key[s.key].status == OK
+    assert "worker process" in (crash.error or "")
+    # trials in flight beside the crash are rerun alone and never charged for it
+    for s, attempts in ((spec("ok", 0), 1), (spec("ok", 1), 1), (spec("flaky"), 2)):
+        assert (by_key[s.key].status, by_key[s.key].attempts) == (OK, attempts)
     assert {r.worker.split(":")[-1] for r in rows if r.status == OK} - {""}
 
 

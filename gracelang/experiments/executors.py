@@ -147,6 +147,9 @@ class _Ray:
     def __init__(self, task: TaskFn, out: str | None, address: str, workers: int | None) -> None:
         self.ray = import_ray()
         self._started = not self.ray.is_initialized()
+        if self._started and address == "local":
+            # Ray nices its workers to 15; on a shared machine they would then barely run
+            os.environ.setdefault("RAY_worker_niceness", "0")
         if self._started:
             self.ray.init(**ray_init_args(address, workers))
         cpus = int(self.ray.cluster_resources().get("CPU", 1))

@@ -121,13 +121,18 @@ def _blank(spec: TrialSpec) -> TrialRow:
 
 def run_trial(spec: TrialSpec, out: str | None = None) -> TrialRow:
     """Run `spec`; its run folder (grasps.npz, report.json) goes under `out/runs/` if given."""
-    start = time.perf_counter()
+    start, cpu = time.perf_counter(), time.process_time()
     try:
         row = _run(spec, out)
     except Exception as e:  # a trial must never take the sweep down
         tail = "".join(traceback.format_exception(e)[-3:]).strip()
         row = failed_row(spec, f"{type(e).__name__}: {e}\n{tail}")
-    timings = {**row.timings, "trial": time.perf_counter() - start}
+    # the CPU time beside the wall time tells a loaded machine from a slow trial
+    timings = {
+        **row.timings,
+        "trial": time.perf_counter() - start,
+        "trial_cpu": time.process_time() - cpu,
+    }
     return replace(row, timings=timings)
 
 

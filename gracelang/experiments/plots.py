@@ -62,32 +62,29 @@ def success_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -
 
 
 def curves(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -> Path:
+    """Success (top) and time (bottom) along x; curves sharing an x axis share a panel."""
     good = by(ok_rows(rows), lambda r: r.method)
-    n = max(1, len(experiment.curves))
+    axes_names = list(dict.fromkeys(c.axis for c in experiment.curves))
+    n = max(1, len(axes_names))
     fig, axes = plt.subplots(2, n, figsize=(5 * n, 7), squeeze=False)
-    for j, curve in enumerate(experiment.curves):
+    for curve in experiment.curves:
+        j = axes_names.index(curve.axis)
         points = curve_points(experiment, curve)
         xs = [x for _, x in points]
         success = [stat(r.successes for r in good.get(m.label, [])) for m, _ in points]
         time = [stat(r.optimize_seconds or 0.0 for r in good.get(m.label, [])) for m, _ in points]
-        for ax, values, label in (
-            (axes[0, j], success, f"successes / {experiment.top}"),
-            (axes[1, j], time, "optimization time [s]"),
-        ):
-            ax.errorbar(
-                xs,
-                [v.mean for v in values],
-                [v.std for v in values],
-                marker="o",
-                capsize=3,
-                label=curve.series,
-            )
-            ax.set_ylabel(label)
-            ax.set_xlabel(curve.axis)
+        for ax, values in ((axes[0, j], success), (axes[1, j], time)):
+            means, stds = [v.mean for v in values], [v.std for v in values]
+            ax.errorbar(xs, means, stds, marker="o", capsize=3, label=curve.series)
+    for j, name in enumerate(axes_names):
+        axes[0, j].set_ylim(0, experiment.top)
+        axes[0, j].set_ylabel(f"successes / {experiment.top}")
+        axes[1, j].set_ylabel("optimization time [s]")
+        for ax in axes[:, j]:
+            ax.set_xlabel(name)
+            ax.legend(fontsize="small")
             if experiment.log_x:
                 ax.set_xscale("log")
-        axes[0, j].set_ylim(0, experiment.top)
-        axes[0, j].set_title(curve.series)
     fig.suptitle(experiment.title, fontsize="medium")
     return _save(fig, path)
 

@@ -7,7 +7,7 @@ from pathlib import Path
 
 from bench_tasks import ok_row, spec
 
-from gracelang.experiments.grid import Experiment, Method
+from gracelang.experiments.grid import Curve, Experiment, Method
 from gracelang.experiments.plots import plot_all
 from gracelang.experiments.tables import markdown, stat
 from gracelang.experiments.trial import FAILED
@@ -49,3 +49,10 @@ def test_priorities_table_and_plots(tmp_path: Path) -> None:
     paths = plot_all(exp, rows(), tmp_path)
     assert {p.name for p in paths} == {"successes.png", "priorities.png"}
     assert all(p.stat().st_size > 5_000 for p in paths)
+
+
+def test_curves_plot_for_experiments_with_curves(tmp_path: Path) -> None:
+    methods = (Method("m", "filter", points=(("a", 10),)), Method("n", "grace", points=(("b", 5),)))
+    exp = replace(EXP, methods=methods, curves=(Curve("a", "samples"), Curve("b", "samples")))
+    paths = plot_all(exp, rows(), tmp_path)
+    assert {p.name for p in paths} == {"successes.png", "curves.png"}

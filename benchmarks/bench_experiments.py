@@ -3,7 +3,7 @@
 Runs a small grid (GRaCE with few samples and filter-100 on shelf's targets, a few seeds, the top
 4 executed) into fresh folders, once per executor, and prints each wall time, the speedup over
 one worker and whether every trial gave the same result (grasps, probabilities, outcomes).
-Stability is removed while `stability.net` is a placeholder (`--without stable`, the default).
+`--without stable` removes stability for shorter trials (the executors do not care).
 
 Run: python benchmarks/bench_experiments.py [--workers 2] [--seeds 2] [--ray] [--without stable]
 """
@@ -44,7 +44,7 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--seeds", type=int, default=2)
     parser.add_argument("--ray", action="store_true", help="also run on a local Ray instance")
-    parser.add_argument("--without", nargs="*", default=["stable"])
+    parser.add_argument("--without", nargs="*", default=[])
     args = parser.parse_args()
     print(f"machine: {machine()}")
     runs = {}

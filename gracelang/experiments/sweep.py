@@ -205,6 +205,9 @@ def _preamble(
         f"{platform.python_version()}; {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}.",
         f"Trials: {len(run.rows)} ({run.failed} failed); this call ran {run.ran} on {where} "
         f"in {run.seconds:.0f} s, {run.resumed} were already recorded.",
+        f"All rows together: {sum(r.timings.get('trial', 0.0) for r in run.rows):.0f} s of "
+        f"trials run alone, {sum(r.timings.get('optimize', 0.0) for r in run.rows):.0f} s of it "
+        "optimizing.",
         f"Criteria removed from every hierarchy: {', '.join(without)}." if without else "",
         f"Methods left out (no criterion left): {', '.join(run.skipped_methods)}."
         if run.skipped_methods

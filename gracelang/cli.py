@@ -14,7 +14,7 @@ from typing import TextIO
 from gracelang.errors import GraceError
 
 EXIT_OK, EXIT_DIAGNOSTICS, EXIT_USAGE, EXIT_RUNTIME = 0, 1, 2, 3
-SUBCOMMANDS = ("check", "explain", "backends", "intent", "scene", "run")
+SUBCOMMANDS = ("check", "explain", "backends", "intent", "scene", "bench", "run")
 
 DESCRIPTION = """\
 Compile ranked grasp criteria written in the .grace language and find grasps that satisfy them.
@@ -26,6 +26,8 @@ Compile ranked grasp criteria written in the .grace language and find grasps tha
   gracec backends [NAME]              list the criterion backends and their parameters
   gracec intent "SENTENCE"            read the task a sentence asks for, as JSON
   gracec scene NAME|PATH [--png FILE] validate a scene file and render it, with grasps
+  gracec bench EXPERIMENT             rerun the paper's experiments (samples, ablation,
+                                      optimizer, priorities, steps) in parallel, resumably
 """
 
 EPILOG = """\
@@ -36,6 +38,7 @@ examples:
   gracec backends collision.boxes
   gracec intent "hand over the scissors"
   gracec scene shelf --check --png shelf.png --grasps runs/LAST/grasps.npz
+  gracec bench samples --seeds 3 --workers 2
   gracec rules/handover.grace --scene shelf --samples 50 --seed 1
 
 exit codes: 0 ok, 1 problems in a .grace file, 2 bad command line, 3 runtime failure.
@@ -127,8 +130,43 @@ def build_parser() -> argparse.ArgumentParser:
         help="also build it: does it settle, is the robot clear, are the targets seen",
     )
 
+    _add_bench_parser(commands)
     _add_run_parser(commands)
     return parser
+
+
+def _add_bench_parser(commands: argparse._SubParsersAction) -> None:
+    bench = commands.add_parser(
+        "bench",
+        help="rerun the paper's experiments",
+        description="Run (or resume) one of the paper's experiments: trials are appended to a "
+        "results file as they finish, then a markdown table and PNG plots are written. See "
+        "docs/experiments.md.",
+    )
+    bench.add_argument(
+        "experiment", choices=("samples", "ablation", "optimizer", "priorities", "steps")
+    )
+    bench.add_argument("--scenes", nargs="+", help="default: the experiment's (shelf, diner)")
+    bench.add_argument("--targets", nargs="+", help="target objects (default: every target)")
+    bench.add_argument("--seeds", type=int, help="seeds 0..N-1 (default: the experiment's)")
+    bench.add_argument("--workers", type=int, default=1, help="local worker processes")
+    bench.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        help="run on Ray: 'local' or a cluster address (pip install 'gracelang[ray]')",
+    )
+    bench.add_argument("--out", help="results folder (default: bench/EXPERIMENT)")
+    bench.add_argument("--rules", help="one rules file instead of the experiment's")
+    bench.add_argument(
+        "--without",
+        nargs="+",
+        default=(),
+        metavar="CRITERION",
+        help="drop these criteria from every hierarchy",
+    )
+    bench.add_argument("--methods", nargs="+", metavar="LABEL", help="only these methods")
+    bench.add_argument("--top", type=int, help="grasps executed per trial (default: 10)")
+    bench.add_argument("--retry-failed", action="store_true", help="rerun failed trials")
 
 
 def _add_run_parser(commands: argparse._SubParsersAction) -> None:

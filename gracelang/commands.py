@@ -114,6 +114,38 @@ def cmd_scene(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return EXIT_OK
 
 
+def cmd_bench(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """Run or resume an experiment; print where its table and plots went."""
+    import sys
+
+    from gracelang.experiments import run_experiment
+
+    _one_torch_thread()
+    run = run_experiment(
+        args.experiment,
+        scenes=args.scenes,
+        seeds=args.seeds,
+        targets=args.targets,
+        workers=args.workers,
+        ray=args.ray,
+        out=args.out,
+        rules=args.rules,
+        without=tuple(args.without),
+        methods=args.methods,
+        top=args.top,
+        retry_failed=args.retry_failed,
+        command=" ".join(["gracec", *sys.argv[1:]]),
+    )
+    for name, path in run.files.items():
+        print(f"{name}: {path}", file=out)
+    print(
+        f"{run.ran} trials in {run.seconds:.1f} s (trials summed {run.trial_seconds:.1f} s), "
+        f"{run.resumed} resumed, {run.failed} failed",
+        file=out,
+    )
+    return EXIT_OK
+
+
 def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Compile the rules, then perceive, optimize and execute; print the summary table."""
     from pathlib import Path

@@ -117,3 +117,9 @@ def test_scene_errors_name_the_file_and_key(tmp_path: Path) -> None:
     bad.write_text("[robot]\nbase = 3\n")
     code, _, err = run("scene", str(bad))
     assert code == 3 and str(bad) in err and "'scene'" in err
+
+
+def test_bench_refuses_unknown_experiments_and_scenes(tmp_path: Path) -> None:
+    assert run("bench", "speed")[0] == 2
+    code, _, err = run("bench", "samples", "--scenes", "kitchen", "--out", str(tmp_path / "b"))
+    assert code == 3 and "kitchen" in err

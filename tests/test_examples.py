@@ -9,35 +9,25 @@ from pathlib import Path
 ROOT = Path(__file__).parents[1]
 
 
-def test_embed_compiler_example_ranks_by_its_file() -> None:
+def run_example(name: str) -> str:
+    """stdout of `python examples/NAME` from the repository root; fails on a non-zero exit."""
     done = subprocess.run(
-        [sys.executable, str(ROOT / "examples/embed_compiler.py")],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
+        [sys.executable, str(ROOT / "examples" / name)], capture_output=True, text=True, cwd=ROOT
     )
     assert done.returncode == 0, done.stderr
-    assert "Hierarchy('height_first': high > down)" in done.stdout
-    assert "levels satisfied from the top: 2" in done.stdout
+    return done.stdout
+
+
+def test_embed_compiler_example_ranks_by_its_file() -> None:
+    out = run_example("embed_compiler.py")
+    assert "Hierarchy('height_first': high > down)" in out
+    assert "levels satisfied from the top: 2" in out
 
 
 def test_criteria_on_arrays_example_scores_and_compiles() -> None:
-    done = subprocess.run(
-        [sys.executable, str(ROOT / "examples/criteria_on_arrays.py")],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
-    assert done.returncode == 0, done.stderr
-    assert "reachable" in done.stdout and "utility U" in done.stdout
+    out = run_example("criteria_on_arrays.py")
+    assert "reachable" in out and "utility U" in out
 
 
 def test_optimize_on_arrays_example_improves_the_samples() -> None:
-    done = subprocess.run(
-        [sys.executable, str(ROOT / "examples/optimize_on_arrays.py")],
-        capture_output=True,
-        text=True,
-        cwd=ROOT,
-    )
-    assert done.returncode == 0, done.stderr
-    assert "U after GRaCE-OPT: best -1.000" in done.stdout
+    assert "U after GRaCE-OPT: best -1.000" in run_example("optimize_on_arrays.py")

@@ -27,8 +27,7 @@ import gracelang
 from gracelang import sim
 from gracelang.criteria.intention import grasped_part
 from gracelang.scenes.model import CameraSpec
-from gracelang.sim.cameras import look_from
-from gracelang.sim.render import VIEW_SIZE, render_world_png
+from gracelang.sim.render import render_world_png, view_camera
 
 RULES = Path(__file__).resolve().parent.parent / "rules"
 
@@ -83,19 +82,7 @@ def utility_range(n_levels: int) -> tuple[float, float]:
 
 def close_camera(world: sim.World, target: str) -> CameraSpec:
     """Like the scene pictures' camera (over the robot's shoulder), closer and steeper."""
-    centre = world.object_pose(target)[:3, 3]
-    toward = world.scene.robot.T_world_base[:3, 3] - centre
-    toward[2] = 0.0
-    return look_from(
-        centre,
-        toward,
-        azimuth=0.6,
-        elevation=0.9,
-        distance=0.42,
-        width=VIEW_SIZE[0],
-        height=VIEW_SIZE[1],
-        fov_deg=50.0,
-    )
+    return view_camera(world, target, elevation=0.9, distance=0.42)
 
 
 def run_case(

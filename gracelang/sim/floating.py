@@ -23,7 +23,7 @@ from gracelang.sim.assets import write_hand_urdf
 from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE, PREGRASP, translate
 from gracelang.sim.outcome import GRASP_FAILURE, SIM_ERROR, SUCCESS, TrialOutcome
 from gracelang.sim.robot import FINGER_FRICTION, FINGER_OPEN
-from gracelang.sim.world import TIME_STEP
+from gracelang.sim.world import TIME_STEP, reset_physics
 
 FINGERS = (0, 1)  # joint and link indices in the hand-only URDF
 CLOSE_STEPS, SHAKE_STEPS = 50, 96  # at 240 Hz
@@ -48,13 +48,7 @@ class FloatingHand:
     def _build(self) -> None:
         """A fresh client state per trial: no contact cache survives from the previous one."""
         c = self.client
-        pb.resetSimulation(physicsClientId=c)
-        pb.setPhysicsEngineParameter(
-            fixedTimeStep=TIME_STEP,
-            numSolverIterations=60,
-            deterministicOverlappingPairs=1,
-            physicsClientId=c,
-        )
+        reset_physics(c)
         self.object = bodies.add_object(c, self.model, np.eye(4), self._folder, "object")
         pb.changeDynamics(
             self.object, -1, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c

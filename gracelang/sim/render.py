@@ -38,7 +38,9 @@ def gripper_outline(opening: float = MAX_OPENING) -> np.ndarray:
     )
 
 
-def view_camera(world: World, target: str | None = None) -> CameraSpec:
+def view_camera(
+    world: World, target: str | None = None, elevation: float = 0.62, distance: float = 0.75
+) -> CameraSpec:
     """A camera over the robot's shoulder, looking at the target from above and to the side."""
     scene = world.scene
     centre = world.object_pose(target or scene.target)[:3, 3]
@@ -48,8 +50,8 @@ def view_camera(world: World, target: str | None = None) -> CameraSpec:
         centre,
         toward,
         azimuth=0.6,
-        elevation=0.62,
-        distance=0.75,
+        elevation=elevation,
+        distance=distance,
         width=VIEW_SIZE[0],
         height=VIEW_SIZE[1],
         fov_deg=50.0,

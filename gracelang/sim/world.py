@@ -64,13 +64,7 @@ class World:
     def _build(self) -> None:
         """Create every body from scratch (same order, so the same body ids every time)."""
         c = self.client
-        pb.resetSimulation(physicsClientId=c)
-        pb.setPhysicsEngineParameter(
-            fixedTimeStep=TIME_STEP,
-            numSolverIterations=60,
-            deterministicOverlappingPairs=1,
-            physicsClientId=c,
-        )
+        reset_physics(c)
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
         self.objects: dict[str, ObjectBody] = {}
         self.fixture_bodies: list[int] = []
@@ -213,6 +207,17 @@ class World:
     def __del__(self) -> None:  # a forgotten world must not leak a client
         with contextlib.suppress(Exception):
             self.close()
+
+
+def reset_physics(client: int) -> None:
+    """Empty the client and set the solver as every world and hand lab uses it (deterministic)."""
+    pb.resetSimulation(physicsClientId=client)
+    pb.setPhysicsEngineParameter(
+        fixedTimeStep=TIME_STEP,
+        numSolverIterations=60,
+        deterministicOverlappingPairs=1,
+        physicsClientId=client,
+    )
 
 
 def build_world(scene: Scene | str | Path, seed: int = 0, with_robot: bool = True) -> World:

@@ -1,20 +1,26 @@
-"""Batched damped-least-squares IK with joint limits, vectorised over the batch in torch.
+"""Damped-least-squares IK with joint limits for a batch of targets.
 
-Each iteration solves, for every still-unconverged configuration at once,
-`dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e` with e = log(T(q)⁻¹ T*) the body-frame pose error and J the LOCAL
-frame Jacobian, then clamps q to the joint limits (projected DLS). Converged rows drop out of the
-working set, so a warm-started batch costs only the few iterations its slowest rows need.
+Each iteration solves `dq = Jᵀ (J Jᵀ + λ² I)⁻¹ e` with e = log(T(q)⁻¹ T*) the body-frame pose
+error and J the LOCAL frame Jacobian; joints that sit on a limit and would push past it are held
+and the step is solved again without them (projected, active-set DLS), then q is clamped to the
+limits. A row stops when it converges or stops improving; rows iterate independently in the
+compiled `ik_kernel`, so a warm-started batch costs a few iterations per row, and a slow row
+costs only its own iterations. `dls_step` is the same step in torch, for the criterion's gradient.
 """
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
+import numpy as np
 import torch
 
-from gracelang.criteria.execution import kinematics
+from gracelang.criteria.execution import ik_kernel
 from gracelang.criteria.execution.robot import SerialChain
 from gracelang.geometry import se3
+
+LIMIT_MARGIN = 1e-9  # [rad] a joint this close to a limit counts as sitting on it
 
 
 @dataclass(frozen=True)
@@ -59,41 +65,47 @@ def dls_step(
     return (J.transpose(1, 2) @ torch.linalg.solve(A, e[:, :, None]))[:, :, 0]
 
 
-@torch.no_grad()
 def solve(
     chain: SerialChain,
     T_base_target: torch.Tensor,
     q0: torch.Tensor,
     options: IKOptions = IKOptions(),
 ) -> IKResult:
-    """IK for targets (B, 4, 4) in the base frame from initial guesses q0 (B, n)."""
-    lower, upper = chain.lower.to(q0.dtype), chain.upper.to(q0.dtype)
-    q = torch.minimum(torch.maximum(q0.clone(), lower), upper)
-    B = q.shape[0]
-    error = torch.zeros(B, 6, dtype=q.dtype)
-    iterations = torch.zeros(B, dtype=torch.int64)
-    active = torch.arange(B)
-    best = torch.full((B,), float("inf"), dtype=q.dtype)  # best ‖e‖ of each row so far
-    stalled = torch.zeros(B, dtype=torch.int64)  # iterations since it last improved enough
-    for it in range(options.max_iterations + 1):
-        T, J = kinematics.fk_and_local_jacobian(chain, q[active])
-        e = pose_error(T, T_base_target[active])
-        error[active] = e
-        norm = e.norm(dim=-1)
-        improved = norm < (1 - options.progress) * best[active]
-        best[active] = torch.minimum(best[active], norm)
-        stalled[active] = torch.where(improved, 0, stalled[active] + 1)
-        # rows that converged, or stopped improving (out of reach, at a joint limit), drop out
-        done = (norm < options.tolerance) | (stalled[active] > options.patience)
-        iterations[active[done]] = it
-        if it == options.max_iterations:
-            iterations[active[~done]] = it
-            break
-        keep = ~done
-        active, J, e = active[keep], J[keep], e[keep]
-        if active.numel() == 0:
-            break
-        dq = dls_step(J, e, options.damping, options.adaptive_damping)
-        scale = (options.max_step / dq.abs().amax(-1, keepdim=True).clamp(min=1e-12)).clamp(max=1)
-        q[active] = torch.minimum(torch.maximum(q[active] + scale * dq, lower), upper)
-    return IKResult(q, error, iterations)
+    """IK for targets (B, 4, 4) in the base frame from initial guesses q0 (B, n).
+
+    Each row iterates on its own in the compiled `ik_kernel`; inputs and results are torch.
+    """
+    T = np.ascontiguousarray(T_base_target.detach().numpy())
+    lower, upper = chain.lower.numpy(), chain.upper.numpy()
+    q = np.clip(q0.detach().numpy().astype(np.float64), lower, upper)
+    error = np.zeros((len(q), 6))
+    iterations = np.zeros(len(q), dtype=np.int64)
+    settings = (
+        float(options.max_iterations),
+        options.tolerance,
+        options.damping,
+        options.max_step,
+        options.adaptive_damping,
+        float(options.patience),
+        options.progress,
+        LIMIT_MARGIN,
+    )
+    R_target = np.ascontiguousarray(T[:, :3, :3])
+    t_target = np.ascontiguousarray(T[:, :3, 3])
+    ik_kernel.solve_rows(
+        _kernel_chain(chain), lower, upper, R_target, t_target, q, settings, error, iterations
+    )
+    return IKResult(torch.from_numpy(q), torch.from_numpy(error), torch.from_numpy(iterations))
+
+
+@functools.lru_cache(maxsize=4)
+def _kernel_chain(chain: SerialChain) -> tuple[np.ndarray, ...]:
+    """(offsets, rotations, axes, frame offset, frame rotation) of `chain` for `ik_kernel`."""
+    P, F = chain.placements.numpy(), chain.T_last_frame.numpy()
+    return (
+        np.ascontiguousarray(P[:, :3, 3]),
+        np.ascontiguousarray(P[:, :3, :3]),
+        np.array(chain.axes, dtype=np.int64),
+        np.ascontiguousarray(F[:3, 3]),
+        np.ascontiguousarray(F[:3, :3]),
+    )

@@ -1,0 +1,194 @@
+"""The DLS iteration of `ik_dls` for one row at a time, compiled by numba.
+
+The same mathematics as the torch `kinematics` and `se3.log`, written out on scalars. A row
+costs a few microseconds per iteration here, where a batched torch iteration costs milliseconds
+of per-operation overhead whatever its size; and the slowest rows, not the batch, set the cost of
+the optimizer's IK calls (benchmarks/bench_optimize.py). Compiled on first use and cached beside
+this file (`cache=True`), so only a fresh install pays the few seconds of compilation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+_SMALL_ANGLE = 1e-4  # [rad] below this angle the series expansions of log are used
+_NEAR_PI = -0.99  # cos θ below which the rotation axis is read from the symmetric part
+
+
+@njit(cache=True)
+def forward(chain, q, R, t, J):  # type: ignore[no-untyped-def]
+    """Fill R (3, 3), t (3,) with the frame pose and J (6, n) with its LOCAL Jacobian at q (n,).
+
+    `chain` = (offsets (n, 3), rotations (n, 3, 3), axes (n,), frame offset (3,), frame
+    rotation (3, 3)), as in `SerialChain`.
+    """
+    offsets, rotations, axes, frame_offset, frame_rotation = chain
+    n = q.shape[0]
+    axis_w = np.empty((n, 3))
+    origin_w = np.empty((n, 3))
+    R[:, :] = np.eye(3)
+    t[:] = 0.0
+    tmp = np.empty((3, 3))
+    for k in range(n):
+        _add_rotated(R, offsets[k], t)
+        _matmul(R, rotations[k], tmp)
+        R[:, :] = tmp
+        a = axes[k]
+        i, j = (a + 1) % 3, (a + 2) % 3
+        c, s = np.cos(q[k]), np.sin(q[k])
+        for r in range(3):
+            ri, rj = R[r, i], R[r, j]
+            R[r, i] = c * ri + s * rj
+            R[r, j] = c * rj - s * ri
+            axis_w[k, r] = R[r, a]
+            origin_w[k, r] = t[r]
+    _add_rotated(R, frame_offset, t)
+    _matmul(R, frame_rotation, tmp)
+    R[:, :] = tmp
+    for k in range(n):
+        lever = t - origin_w[k]
+        linear = np.cross(axis_w[k], lever)
+        for r in range(3):
+            J[r, k] = R[0, r] * linear[0] + R[1, r] * linear[1] + R[2, r] * linear[2]
+            J[3 + r, k] = R[0, r] * axis_w[k, 0] + R[1, r] * axis_w[k, 1] + R[2, r] * axis_w[k, 2]
+
+
+@njit(cache=True)
+def _add_rotated(R, v, t):  # type: ignore[no-untyped-def]
+    """t += R v, on 3-vectors (the small products are written out: no BLAS call)."""
+    for r in range(3):
+        t[r] += R[r, 0] * v[0] + R[r, 1] * v[1] + R[r, 2] * v[2]
+
+
+@njit(cache=True)
+def _matmul(A, B, out):  # type: ignore[no-untyped-def]
+    for r in range(3):
+        for c in range(3):
+            out[r, c] = A[r, 0] * B[0, c] + A[r, 1] * B[1, c] + A[r, 2] * B[2, c]
+
+
+@njit(cache=True)
+def body_error(R, t, R_target, t_target, e):  # type: ignore[no-untyped-def]
+    """Fill e (6,) with log(T⁻¹ T*) = (v, ω), as `se3.log(se3.inverse(T) @ T_target)`."""
+    Rt = R.T
+    R_err = np.empty((3, 3))
+    _matmul(Rt, R_target, R_err)
+    t_err = np.zeros(3)
+    _add_rotated(Rt, t_target - t, t_err)
+    w = _so3_log(R_err)
+    theta2 = np.sum(w * w)
+    if theta2 < _SMALL_ANGLE**2 * 100:  # θ < 1e-3, as se3.log
+        d = 1.0 / 12 + theta2 / 720 + theta2 * theta2 / 30240
+    else:
+        theta = np.sqrt(theta2)
+        a = np.sin(theta) / theta
+        b = (1 - np.cos(theta)) / theta2
+        d = (1 - a / (2 * b)) / theta2
+    wt = np.cross(w, t_err)
+    v = t_err - 0.5 * wt + d * np.cross(w, wt)  # V⁻¹ t = t - ½ w×t + d w×(w×t)
+    e[:3] = v
+    e[3:] = w
+
+
+@njit(cache=True)
+def _so3_log(R):  # type: ignore[no-untyped-def]
+    cos = min(max((R[0, 0] + R[1, 1] + R[2, 2] - 1) / 2, -1.0), 1.0)
+    vee = np.array((R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]))
+    sin = 0.5 * np.sqrt(np.sum(vee * vee))
+    theta = np.arctan2(sin, cos)
+    if cos < _NEAR_PI:  # the antisymmetric part vanishes: read the axis from the symmetric part
+        k = 0
+        best = -1.0
+        for i in range(3):
+            aa = (R[i, i] - cos) / (1 - cos)
+            if aa > best:
+                best, k = aa, i
+        col = R[:, k] + R[k, :]
+        col[k] -= 2 * cos
+        axis = col / max(np.sqrt(np.sum(col * col)), 1e-12)
+        return (-1.0 if np.sum(axis * vee) < 0 else 1.0) * theta * axis
+    if theta < _SMALL_ANGLE:
+        return (0.5 + theta * theta / 12) * vee
+    return theta / (2 * sin) * vee
+
+
+@njit(cache=True)
+def dls_step(J, e, lam2, free, dq):  # type: ignore[no-untyped-def]
+    """Fill dq (n,) with Jᵀ (J Jᵀ + λ² I)⁻¹ e over the joints where `free` (n,) is True.
+
+    J Jᵀ + λ² I is symmetric positive definite: solved by a Cholesky factorisation, 6 × 6.
+    """
+    n = J.shape[1]
+    A = np.empty((6, 6))
+    for r in range(6):
+        for c in range(r + 1):
+            acc = 0.0
+            for k in range(n):
+                acc += J[r, k] * J[c, k] * free[k]
+            A[r, c] = acc
+        A[r, r] += lam2
+    L = np.zeros((6, 6))
+    for r in range(6):  # Cholesky–Banachiewicz, lower triangle of A
+        for c in range(r + 1):
+            acc = A[r, c]
+            for k in range(c):
+                acc -= L[r, k] * L[c, k]
+            L[r, c] = np.sqrt(acc) if r == c else acc / L[c, c]
+    y = np.empty(6)
+    for r in range(6):
+        acc = e[r]
+        for k in range(r):
+            acc -= L[r, k] * y[k]
+        y[r] = acc / L[r, r]
+    x = np.empty(6)
+    for r in range(5, -1, -1):
+        acc = y[r]
+        for k in range(r + 1, 6):
+            acc -= L[k, r] * x[k]
+        x[r] = acc / L[r, r]
+    for k in range(n):
+        acc = 0.0
+        for r in range(6):
+            acc += J[r, k] * x[r]
+        dq[k] = acc * free[k]
+
+
+@njit(cache=True)
+def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iterations):  # type: ignore[no-untyped-def]
+    """Run the projected DLS iteration on each row of q (B, n) in place (see `ik_dls.solve`).
+
+    settings = (max_iterations, tolerance, damping, max_step, adaptive, patience, progress,
+    limit_margin); fills error (B, 6) and iterations (B,).
+    """
+    max_iterations, tolerance, damping, max_step, adaptive, patience, progress, margin = settings
+    n = q.shape[1]
+    R, t, J = np.empty((3, 3)), np.empty(3), np.empty((6, n))
+    e, dq, free = np.empty(6), np.empty(n), np.ones(n)
+    for b in range(q.shape[0]):
+        best, stalled = np.inf, 0
+        for it in range(int(max_iterations) + 1):
+            forward(chain, q[b], R, t, J)
+            body_error(R, t, R_target[b], t_target[b], e)
+            norm = np.sqrt(np.sum(e * e))
+            stalled = 0 if norm < (1 - progress) * best else stalled + 1
+            best = min(best, norm)
+            iterations[b] = it
+            if norm < tolerance or stalled > patience or it == max_iterations:
+                break
+            lam2 = damping * damping + adaptive * norm * norm
+            free[:] = 1.0
+            dls_step(J, e, lam2, free, dq)
+            # a joint on a limit that would push past it is held, and the rest make up for it
+            held = False
+            for k in range(n):
+                if (q[b, k] <= lower[k] + margin and dq[k] < 0) or (
+                    q[b, k] >= upper[k] - margin and dq[k] > 0
+                ):
+                    free[k], held = 0.0, True
+            if held:
+                dls_step(J, e, lam2, free, dq)
+            scale = min(max_step / max(np.max(np.abs(dq)), 1e-12), 1.0)
+            for k in range(n):
+                q[b, k] = min(max(q[b, k] + scale * dq[k], lower[k]), upper[k])
+        error[b] = e

@@ -21,6 +21,8 @@ from gracelang.criteria.execution.robot import SerialChain
 from gracelang.geometry import se3
 
 LIMIT_MARGIN = 1e-9  # [rad] a joint this close to a limit counts as sitting on it
+MANIPULABILITY_EPS = 1e-12  # ε of J Jᵀ + εI, as `kinematics.manipulability`
+OMEGA_STEP = 1e-6  # [rad] central-difference step of dω/dq (error ~1e-11 at ω ~ 0.1)
 
 
 @dataclass(frozen=True)
@@ -109,3 +111,35 @@ def _kernel_chain(chain: SerialChain) -> tuple[np.ndarray, ...]:
         np.ascontiguousarray(F[:3, 3]),
         np.ascontiguousarray(F[:3, :3]),
     )
+
+
+@dataclass(frozen=True)
+class PoseTerms:
+    """At IK solutions: the frame pose, the LOCAL Jacobian and its damped pseudo-inverse, the
+    manipulability and its gradient, all without autograd (the criterion's gradient uses them
+    as constants: see `execution.reach`)."""
+
+    T_base_frame: torch.Tensor  # (B, 4, 4)
+    jacobian: torch.Tensor  # (B, 6, n)
+    pinv: torch.Tensor  # (B, n, 6) Jᵀ (J Jᵀ + λ² I)⁻¹
+    omega: torch.Tensor  # (B,) sqrt(det(J Jᵀ)), 0 where J Jᵀ is singular
+    grad_omega: torch.Tensor  # (B, n) dω/dq
+
+    def null_space(self) -> torch.Tensor:
+        """(B, n, n) projector I - J⁺J onto the self-motions."""
+        return torch.eye(self.pinv.shape[1], dtype=self.pinv.dtype) - self.pinv @ self.jacobian
+
+
+def pose_terms(chain: SerialChain, q: torch.Tensor, damping: float) -> PoseTerms:
+    """`PoseTerms` at configurations q (B, n), computed per row in `ik_kernel`."""
+    qn = np.ascontiguousarray(q.detach().numpy(), dtype=np.float64)
+    B, n = qn.shape
+    T = np.zeros((B, 4, 4))
+    T[:, 3, 3] = 1.0
+    R, t, J = np.empty((B, 3, 3)), np.empty((B, 3)), np.empty((B, 6, n))
+    pinv, omega, grad = np.empty((B, n, 6)), np.empty(B), np.empty((B, n))
+    chain_arrays = _kernel_chain(chain)
+    eps, step = MANIPULABILITY_EPS, OMEGA_STEP
+    ik_kernel.pose_terms(chain_arrays, qn, damping, eps, step, R, t, J, pinv, omega, grad)
+    T[:, :3, :3], T[:, :3, 3] = R, t
+    return PoseTerms(*(torch.from_numpy(a) for a in (T, J, pinv, omega, grad)))

@@ -134,7 +134,8 @@ def dls_step(J, e, lam2, free, dq):  # type: ignore[no-untyped-def]
             acc = A[r, c]
             for k in range(c):
                 acc -= L[r, k] * L[c, k]
-            L[r, c] = np.sqrt(acc) if r == c else acc / L[c, c]
+            # a pivot lost to rounding (J singular, λ tiny) is kept positive: huge, never NaN
+            L[r, c] = np.sqrt(max(acc, 1e-300)) if r == c else acc / L[c, c]
     y = np.empty(6)
     for r in range(6):
         acc = e[r]
@@ -192,3 +193,62 @@ def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iter
             for k in range(n):
                 q[b, k] = min(max(q[b, k] + scale * dq[k], lower[k]), upper[k])
         error[b] = e
+
+
+@njit(cache=True)
+def manipulability(J, regularisation):  # type: ignore[no-untyped-def]
+    """ω = sqrt(det(J Jᵀ + εI)) as Π diag(L) of its Cholesky factor; 0 where that fails."""
+    n = J.shape[1]
+    A = np.empty((6, 6))
+    for r in range(6):
+        for c in range(r + 1):
+            acc = 0.0
+            for k in range(n):
+                acc += J[r, k] * J[c, k]
+            A[r, c] = acc
+        A[r, r] += regularisation
+    L = np.zeros((6, 6))
+    omega = 1.0
+    for r in range(6):
+        for c in range(r + 1):
+            acc = A[r, c]
+            for k in range(c):
+                acc -= L[r, k] * L[c, k]
+            if r == c:
+                if acc <= 0.0:
+                    return 0.0
+                L[r, r] = np.sqrt(acc)
+                omega *= L[r, r]
+            else:
+                L[r, c] = acc / L[c, c]
+    return omega
+
+
+@njit(cache=True)
+def pose_terms(chain, q, damping, regularisation, step, R, t, J, pinv, omega, grad_omega):  # type: ignore[no-untyped-def]
+    """What the criterion needs at IK solutions q (B, n), filled in place: the frame pose R (B,
+    3, 3), t (B, 3), the LOCAL Jacobian J (B, 6, n) and its damped pseudo-inverse J⁺ (B, n, 6),
+    the manipulability ω (B,) and its gradient dω/dq (B, n) by central differences of `step`.
+    """
+    B, n = q.shape
+    Jh = np.empty((6, n))
+    Rh, th = np.empty((3, 3)), np.empty(3)
+    dq, free = np.empty(n), np.ones(n)
+    e = np.zeros(6)
+    for b in range(B):
+        forward(chain, q[b], R[b], t[b], J[b])
+        for i in range(6):  # column i of J⁺ = J⁺ e_i
+            e[:] = 0.0
+            e[i] = 1.0
+            dls_step(J[b], e, damping * damping, free, dq)
+            pinv[b, :, i] = dq
+        omega[b] = manipulability(J[b], regularisation)
+        qh = q[b].copy()
+        for k in range(n):
+            qh[k] = q[b, k] + step
+            forward(chain, qh, Rh, th, Jh)
+            up = manipulability(Jh, regularisation)
+            qh[k] = q[b, k] - step
+            forward(chain, qh, Rh, th, Jh)
+            grad_omega[b, k] = (up - manipulability(Jh, regularisation)) / (2 * step)
+            qh[k] = q[b, k]

@@ -7,8 +7,7 @@ from typing import TYPE_CHECKING
 import torch
 
 from gracelang.criteria.base import Criterion
-from gracelang.criteria.execution import ik, kinematics
-from gracelang.criteria.execution.ik_dls import dls_step
+from gracelang.criteria.execution import ik, ik_dls, kinematics
 from gracelang.criteria.execution.robot import PandaModel, load_panda
 from gracelang.criteria.execution.warm_start import store_for
 from gracelang.criteria.registry import register
@@ -27,16 +26,6 @@ PSEUDO_INVERSE_DAMPING = 1e-6  # λ of J⁺ in the implicit-function gradient
 def logit_and(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """logit(σ(a) σ(b)) = -logsumexp(-a, -b, -a-b), exact and stable for any a, b."""
     return -torch.logsumexp(torch.stack((-a, -b, -a - b)), 0)
-
-
-def _null_space_motion(J: torch.Tensor, dq: torch.Tensor) -> torch.Tensor:
-    """(I - J⁺J) dq (B, n) for J (B, 6, n), J⁺ the damped pseudo-inverse (held constant)."""
-    with torch.no_grad():
-        eye = torch.eye(6, dtype=J.dtype)
-        JJt = J @ J.transpose(1, 2) + PSEUDO_INVERSE_DAMPING**2 * eye
-        pinv = J.transpose(1, 2) @ torch.linalg.inv(JJt)  # (B, n, 6)
-        N = torch.eye(J.shape[2], dtype=J.dtype) - pinv @ J  # (B, n, n)
-    return (N @ dq[:, :, None])[:, :, 0]
 
 
 def _translation_z(offset: float) -> torch.Tensor:
@@ -136,18 +125,19 @@ class ReachCriterion(Criterion):
 
         `q_seed` is the differentiable solution the IK started from (the grasp's, for the
         pre-grasp): the solver ends near the solution closest to its seed, so q* also follows
-        the seed's motion within the self-motion null space N = I - J⁺J.
+        the seed's motion within the self-motion null space N = I - J⁺J. ω(q*) is taken to first
+        order about q, ω(q) + ∇ω(q)·(q* - q), with ∇ω from the compiled kernel.
         """
         s = self.settings
-        with torch.no_grad():
-            T_solution, J = kinematics.fk_and_local_jacobian(panda.chain, q)
+        terms = ik_dls.pose_terms(panda.chain, q, PSEUDO_INVERSE_DAMPING)
+        T_solution = terms.T_base_frame
         d = se3.distance(T_solution, T_base_target, s["rotation_weight"])  # (B,) [m]
         residual = se3.log(se3.inverse(T_solution) @ T_base_target)  # (B, 6), ≈ 0 when reached
-        q_star = q + dls_step(J, residual, PSEUDO_INVERSE_DAMPING)
+        q_star = q + (terms.pinv @ residual[:, :, None])[:, :, 0]
         if q_seed is not None:
-            q_star = q_star + _null_space_motion(J, q_seed - q_seed.detach())
-        _, J_star = kinematics.fk_and_local_jacobian(panda.chain, q_star)
-        omega = kinematics.manipulability(J_star)
+            motion = (q_seed - q_seed.detach())[:, :, None]
+            q_star = q_star + (terms.null_space() @ motion)[:, :, 0]
+        omega = terms.omega + (terms.grad_omega * (q_star - q)).sum(-1)
         reached = d.detach() < s["ik_tolerance"]
         C = s["sharpness"]
         return torch.where(reached, C * (omega - s["omega_min"]), -C * d), q_star

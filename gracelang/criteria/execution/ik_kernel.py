@@ -17,41 +17,49 @@ _NEAR_PI = -0.99  # cos θ below which the rotation axis is read from the symmet
 
 
 @njit(cache=True)
-def forward(chain, q, R, t, J):  # type: ignore[no-untyped-def]
+def workspace(n):  # type: ignore[no-untyped-def]
+    """Scratch arrays for `forward`: joint axes (n, 3) and origins (n, 3), one 3 × 3 product."""
+    return np.empty((n, 3)), np.empty((n, 3)), np.empty((3, 3))
+
+
+@njit(cache=True)
+def forward(chain, q, R, t, J, work):  # type: ignore[no-untyped-def]
     """Fill R (3, 3), t (3,) with the frame pose and J (6, n) with its LOCAL Jacobian at q (n,).
 
     `chain` = (offsets (n, 3), rotations (n, 3, 3), axes (n,), frame offset (3,), frame
-    rotation (3, 3)), as in `SerialChain`.
+    rotation (3, 3)), as in `SerialChain`; `work` from `workspace(n)` (nothing is allocated
+    here: this runs a dozen times per row).
     """
     offsets, rotations, axes, frame_offset, frame_rotation = chain
+    axis_w, origin_w, tmp = work
     n = q.shape[0]
-    axis_w = np.empty((n, 3))
-    origin_w = np.empty((n, 3))
-    R[:, :] = np.eye(3)
-    t[:] = 0.0
-    tmp = np.empty((3, 3))
+    for r in range(3):
+        t[r] = 0.0
+        for c in range(3):
+            R[r, c] = 1.0 if r == c else 0.0
     for k in range(n):
         _add_rotated(R, offsets[k], t)
         _matmul(R, rotations[k], tmp)
-        R[:, :] = tmp
         a = axes[k]
         i, j = (a + 1) % 3, (a + 2) % 3
         c, s = np.cos(q[k]), np.sin(q[k])
         for r in range(3):
-            ri, rj = R[r, i], R[r, j]
-            R[r, i] = c * ri + s * rj
-            R[r, j] = c * rj - s * ri
+            ti, tj = tmp[r, i], tmp[r, j]
+            R[r, a] = tmp[r, a]
+            R[r, i] = c * ti + s * tj
+            R[r, j] = c * tj - s * ti
             axis_w[k, r] = R[r, a]
             origin_w[k, r] = t[r]
     _add_rotated(R, frame_offset, t)
     _matmul(R, frame_rotation, tmp)
     R[:, :] = tmp
     for k in range(n):
-        lever = t - origin_w[k]
-        linear = np.cross(axis_w[k], lever)
+        ax, ay, az = axis_w[k, 0], axis_w[k, 1], axis_w[k, 2]
+        lx, ly, lz = t[0] - origin_w[k, 0], t[1] - origin_w[k, 1], t[2] - origin_w[k, 2]
+        cx, cy, cz = ay * lz - az * ly, az * lx - ax * lz, ax * ly - ay * lx  # axis × lever
         for r in range(3):
-            J[r, k] = R[0, r] * linear[0] + R[1, r] * linear[1] + R[2, r] * linear[2]
-            J[3 + r, k] = R[0, r] * axis_w[k, 0] + R[1, r] * axis_w[k, 1] + R[2, r] * axis_w[k, 2]
+            J[r, k] = R[0, r] * cx + R[1, r] * cy + R[2, r] * cz
+            J[3 + r, k] = R[0, r] * ax + R[1, r] * ay + R[2, r] * az
 
 
 @njit(cache=True)
@@ -114,45 +122,65 @@ def _so3_log(R):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def dls_step(J, e, lam2, free, dq):  # type: ignore[no-untyped-def]
-    """Fill dq (n,) with Jᵀ (J Jᵀ + λ² I)⁻¹ e over the joints where `free` (n,) is True.
-
-    J Jᵀ + λ² I is symmetric positive definite: solved by a Cholesky factorisation, 6 × 6.
+def _factor(J, lam2, free, L):  # type: ignore[no-untyped-def]
+    """Fill L (6, 6) with the Cholesky factor of J F Jᵀ + λ² I (F = diag(free)); False if a
+    pivot was lost to rounding (J singular, λ tiny), which is then kept positive: huge, not NaN.
     """
     n = J.shape[1]
-    A = np.empty((6, 6))
-    for r in range(6):
+    ok = True
+    for r in range(6):  # Cholesky–Banachiewicz on the lower triangle
         for c in range(r + 1):
-            acc = 0.0
+            acc = lam2 if r == c else 0.0
             for k in range(n):
                 acc += J[r, k] * J[c, k] * free[k]
-            A[r, c] = acc
-        A[r, r] += lam2
-    L = np.zeros((6, 6))
-    for r in range(6):  # Cholesky–Banachiewicz, lower triangle of A
-        for c in range(r + 1):
-            acc = A[r, c]
             for k in range(c):
                 acc -= L[r, k] * L[c, k]
-            # a pivot lost to rounding (J singular, λ tiny) is kept positive: huge, never NaN
-            L[r, c] = np.sqrt(max(acc, 1e-300)) if r == c else acc / L[c, c]
-    y = np.empty(6)
+            if r == c:
+                if acc <= 0.0:
+                    ok, acc = False, 1e-300
+                L[r, r] = np.sqrt(acc)
+            else:
+                L[r, c] = acc / L[c, c]
+    return ok
+
+
+@njit(cache=True)
+def _solve_factored(L, e, x):  # type: ignore[no-untyped-def]
+    """Fill x (6,) with (L Lᵀ)⁻¹ e."""
     for r in range(6):
         acc = e[r]
         for k in range(r):
-            acc -= L[r, k] * y[k]
-        y[r] = acc / L[r, r]
-    x = np.empty(6)
+            acc -= L[r, k] * x[k]
+        x[r] = acc / L[r, r]
     for r in range(5, -1, -1):
-        acc = y[r]
+        acc = x[r]
         for k in range(r + 1, 6):
             acc -= L[k, r] * x[k]
         x[r] = acc / L[r, r]
-    for k in range(n):
+
+
+@njit(cache=True)
+def dls_step(J, e, lam2, free, dq):  # type: ignore[no-untyped-def]
+    """Fill dq (n,) with Jᵀ (J Jᵀ + λ² I)⁻¹ e over the joints where `free` (n,) is True."""
+    L, x = np.empty((6, 6)), np.empty(6)
+    _factor(J, lam2, free, L)
+    _solve_factored(L, e, x)
+    for k in range(J.shape[1]):
         acc = 0.0
         for r in range(6):
             acc += J[r, k] * x[r]
         dq[k] = acc * free[k]
+
+
+@njit(cache=True)
+def manipulability(J, regularisation, L):  # type: ignore[no-untyped-def]
+    """ω = sqrt(det(J Jᵀ + εI)) = Π diag(L) of its Cholesky factor; 0 where that fails."""
+    if not _factor(J, regularisation, np.ones(J.shape[1]), L):
+        return 0.0
+    omega = 1.0
+    for r in range(6):
+        omega *= L[r, r]
+    return omega
 
 
 @njit(cache=True)
@@ -166,10 +194,11 @@ def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iter
     n = q.shape[1]
     R, t, J = np.empty((3, 3)), np.empty(3), np.empty((6, n))
     e, dq, free = np.empty(6), np.empty(n), np.ones(n)
+    work = workspace(n)
     for b in range(q.shape[0]):
         best, stalled = np.inf, 0
         for it in range(int(max_iterations) + 1):
-            forward(chain, q[b], R, t, J)
+            forward(chain, q[b], R, t, J, work)
             body_error(R, t, R_target[b], t_target[b], e)
             norm = np.sqrt(np.sum(e * e))
             stalled = 0 if norm < (1 - progress) * best else stalled + 1
@@ -196,59 +225,32 @@ def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iter
 
 
 @njit(cache=True)
-def manipulability(J, regularisation):  # type: ignore[no-untyped-def]
-    """ω = sqrt(det(J Jᵀ + εI)) as Π diag(L) of its Cholesky factor; 0 where that fails."""
-    n = J.shape[1]
-    A = np.empty((6, 6))
-    for r in range(6):
-        for c in range(r + 1):
-            acc = 0.0
-            for k in range(n):
-                acc += J[r, k] * J[c, k]
-            A[r, c] = acc
-        A[r, r] += regularisation
-    L = np.zeros((6, 6))
-    omega = 1.0
-    for r in range(6):
-        for c in range(r + 1):
-            acc = A[r, c]
-            for k in range(c):
-                acc -= L[r, k] * L[c, k]
-            if r == c:
-                if acc <= 0.0:
-                    return 0.0
-                L[r, r] = np.sqrt(acc)
-                omega *= L[r, r]
-            else:
-                L[r, c] = acc / L[c, c]
-    return omega
-
-
-@njit(cache=True)
 def pose_terms(chain, q, damping, regularisation, step, R, t, J, pinv, omega, grad_omega):  # type: ignore[no-untyped-def]
     """What the criterion needs at IK solutions q (B, n), filled in place: the frame pose R (B,
     3, 3), t (B, 3), the LOCAL Jacobian J (B, 6, n) and its damped pseudo-inverse J⁺ (B, n, 6),
     the manipulability ω (B,) and its gradient dω/dq (B, n) by central differences of `step`.
     """
     B, n = q.shape
-    Jh = np.empty((6, n))
-    Rh, th = np.empty((3, 3)), np.empty(3)
-    dq, free = np.empty(n), np.ones(n)
-    e = np.zeros(6)
+    Jh, Rh, th = np.empty((6, n)), np.empty((3, 3)), np.empty(3)
+    L, x, e = np.empty((6, 6)), np.empty(6), np.empty(6)
+    free = np.ones(n)
+    work = workspace(n)
     for b in range(B):
-        forward(chain, q[b], R[b], t[b], J[b])
-        for i in range(6):  # column i of J⁺ = J⁺ e_i
+        forward(chain, q[b], R[b], t[b], J[b], work)
+        _factor(J[b], damping * damping, free, L)
+        for i in range(6):  # column i of J⁺ = Jᵀ (J Jᵀ + λ² I)⁻¹ e_i
             e[:] = 0.0
             e[i] = 1.0
-            dls_step(J[b], e, damping * damping, free, dq)
-            pinv[b, :, i] = dq
-        omega[b] = manipulability(J[b], regularisation)
+            _solve_factored(L, e, x)
+            for k in range(n):
+                pinv[b, k, i] = np.sum(J[b, :, k] * x)
+        omega[b] = manipulability(J[b], regularisation, L)
         qh = q[b].copy()
         for k in range(n):
             qh[k] = q[b, k] + step
-            forward(chain, qh, Rh, th, Jh)
-            up = manipulability(Jh, regularisation)
+            forward(chain, qh, Rh, th, Jh, work)
+            up = manipulability(Jh, regularisation, L)
             qh[k] = q[b, k] - step
-            forward(chain, qh, Rh, th, Jh)
-            grad_omega[b, k] = (up - manipulability(Jh, regularisation)) / (2 * step)
+            forward(chain, qh, Rh, th, Jh, work)
+            grad_omega[b, k] = (up - manipulability(Jh, regularisation, L)) / (2 * step)
             qh[k] = q[b, k]

@@ -26,8 +26,9 @@ def test_forward_matches_the_torch_chain(panda):
     q = random_q(panda, 30, 0)
     T, J = kinematics.fk_and_local_jacobian(panda.chain, torch.from_numpy(q))
     R, t, Jk = np.empty((3, 3)), np.empty(3), np.empty((6, 7))
+    work = ik_kernel.workspace(7)
     for i in range(len(q)):
-        ik_kernel.forward(_kernel_chain(panda.chain), q[i], R, t, Jk)
+        ik_kernel.forward(_kernel_chain(panda.chain), q[i], R, t, Jk, work)
         assert np.allclose(R, T[i, :3, :3].numpy(), atol=1e-13)
         assert np.allclose(t, T[i, :3, 3].numpy(), atol=1e-13)
         assert np.allclose(Jk, J[i].numpy(), atol=1e-13)
@@ -75,3 +76,28 @@ def test_a_target_on_a_joint_limit_converges_in_few_iterations(panda):
     result = ik_dls.solve(panda.chain, T, start[None])
     assert result.error.norm() < 1e-6
     assert int(result.iterations[0]) <= 10
+
+
+def test_pose_terms_match_autograd_through_the_torch_chain(panda):
+    """ω and dω/dq (central differences in the kernel) against torch autograd; J⁺ J ≈ I."""
+    q = torch.from_numpy(random_q(panda, 12, 4)).requires_grad_(True)
+    _, J = kinematics.fk_and_local_jacobian(panda.chain, q)
+    omega = kinematics.manipulability(J)
+    (grad,) = torch.autograd.grad(omega.sum(), q)
+    terms = ik_dls.pose_terms(panda.chain, q.detach(), 1e-6)
+    assert torch.allclose(terms.omega, omega.detach(), rtol=1e-10)
+    assert torch.allclose(terms.grad_omega, grad, atol=1e-7)
+    assert torch.allclose(terms.jacobian, J.detach(), atol=1e-13)
+    assert torch.allclose(terms.jacobian @ terms.pinv, torch.eye(6, dtype=q.dtype), atol=1e-6)
+
+
+def test_a_singular_configuration_has_zero_manipulability(panda):
+    """Arm stretched straight up (all zeros but joint 4, which has q = 0 outside its limits)."""
+    q = torch.zeros(1, 7, dtype=torch.float64)
+    q[0, 3] = -1e-9
+    q[0, 5] = 0.0
+    _, J = kinematics.fk_and_local_jacobian(panda.chain, q)
+    terms = ik_dls.pose_terms(panda.chain, q, 1e-6)
+    assert float(terms.omega[0]) == pytest.approx(float(kinematics.manipulability(J)[0]), abs=1e-9)
+    assert float(terms.omega[0]) < 1e-6
+    assert torch.isfinite(terms.pinv).all() and torch.isfinite(terms.grad_omega).all()

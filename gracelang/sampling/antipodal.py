@@ -20,6 +20,8 @@ from gracelang.geometry import gripper
 from gracelang.sampling.base import SamplingError
 from gracelang.sampling.normals import estimate_normals
 
+SCREEN_STRIDE = 8  # the coarse collision pass of `_hand_clear` uses every 8th object point
+
 
 @dataclass(frozen=True)
 class AntipodalSampler:
@@ -80,11 +82,17 @@ class AntipodalSampler:
     def _opposite(
         self, points: torch.Tensor, normals: torch.Tensor, p1: torch.Tensor, axis: torch.Tensor
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        """The nearest point along each ray whose normal points along it, and which rays had one."""
-        diff = points[None] - p1[:, None]  # (m, N, 3)
-        along = (diff * axis[:, None]).sum(-1)  # (m, N) [m]
-        radial2 = (diff * diff).sum(-1) - along**2
-        facing = (normals[None] * axis[:, None]).sum(-1) > math.cos(self.cone)
+        """The nearest point along each ray whose normal points along it, and which rays had one.
+
+        Distances along and across each ray come from (m, 3) × (3, N) products rather than an
+        (m, N, 3) difference, four times less work on the (m, N) pairs.
+        """
+        center = points.mean(0)  # products about the cloud's centre keep the rounding small
+        pts, p1 = points - center, p1 - center
+        along = axis @ pts.T - (axis * p1).sum(-1, keepdim=True)  # (m, N) [m]
+        dist2 = (pts * pts).sum(-1)[None] - 2 * p1 @ pts.T + (p1 * p1).sum(-1, keepdim=True)
+        radial2 = dist2 - along**2
+        facing = axis @ normals.T > math.cos(self.cone)
         hit = (along > self.min_width) & (along < self.max_width)
         hit &= (radial2 < self.ray_radius**2) & facing
         along = torch.where(hit, along, torch.full_like(along, math.inf))
@@ -116,13 +124,29 @@ class AntipodalSampler:
         return T.reshape(m * k, 4, 4)
 
     def _hand_clear(self, grasps: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
-        """(K,) True where no object point lies inside the palm or an open finger."""
+        """(K,) True where no object point lies inside the palm or an open finger.
+
+        Most candidates collide, so a coarse pass over every `SCREEN_STRIDE`-th point rejects
+        them cheaply first; the survivors are checked against all points (the same answer as a
+        single full pass).
+        """
         centers, halves = gripper.box_arrays(gripper.MAX_OPENING, padding=0.0, wrist=True)
         centers, halves = torch.as_tensor(centers), torch.as_tensor(halves)
-        clear = []
-        for chunk in grasps.split(1024):  # bounds memory at (1024, N, boxes)
-            R, t = chunk[:, :3, :3], chunk[:, :3, 3]
-            local = torch.einsum("kji,kpj->kpi", R, points[None] - t[:, None])  # grasp frame
-            inside = ((local[:, :, None] - centers).abs() < halves).all(-1)  # (k, N, boxes)
-            clear.append(~inside.any(dim=(1, 2)))
-        return torch.cat(clear) if clear else torch.zeros(0, dtype=torch.bool)
+        clear = _no_point_inside(grasps, points[::SCREEN_STRIDE], centers, halves)
+        survivors = torch.nonzero(clear)[:, 0]
+        clear[survivors] = _no_point_inside(grasps[survivors], points, centers, halves)
+        return clear
+
+
+def _no_point_inside(
+    grasps: torch.Tensor, points: torch.Tensor, centers: torch.Tensor, halves: torch.Tensor
+) -> torch.Tensor:
+    """(K,) True where none of `points` (N, 3) lies in a box (centers, half extents in the grasp
+    frame) of grasp k."""
+    clear = []
+    for chunk in grasps.split(1024):  # bounds memory at (1024, N, boxes)
+        R, t = chunk[:, :3, :3], chunk[:, :3, 3]
+        local = torch.einsum("kji,kpj->kpi", R, points[None] - t[:, None])  # grasp frame
+        inside = ((local[:, :, None] - centers).abs() < halves).all(-1)  # (k, N, boxes)
+        clear.append(~inside.any(dim=(1, 2)))
+    return torch.cat(clear) if clear else torch.zeros(0, dtype=torch.bool)

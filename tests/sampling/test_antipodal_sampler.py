@@ -75,3 +75,25 @@ def test_clouds_without_normals_still_sample() -> None:
     bare = ObjectCloud(cloud.points)
     T = AntipodalSampler().sample(bare, 16, seed=0)
     assert len(T) == 16
+
+
+def test_the_coarse_collision_pass_changes_no_answer() -> None:
+    """The two-pass hand check agrees with one pass over every point, on colliding and clear
+    candidates alike."""
+    from gracelang.sampling.antipodal import _no_point_inside
+
+    cloud = box_cloud((0.02, 0.03, 0.05))
+    points = torch.as_tensor(cloud.points)
+    gen = torch.Generator().manual_seed(0)
+    centre = torch.tensor([0.5, 0.0, 0.3], dtype=torch.float64)
+    noise = torch.randn(400, 6, dtype=torch.float64, generator=gen) * torch.tensor(
+        [0.05] * 3 + [2.0] * 3
+    )
+    grasps = se3.perturb(se3.exp(torch.zeros(400, 6, dtype=torch.float64)), noise)
+    grasps[:, :3, 3] += centre - 0.1 * grasps[:, :3, 2]
+    centers, halves = (
+        torch.as_tensor(a) for a in gripper.box_arrays(gripper.MAX_OPENING, 0.0, wrist=True)
+    )
+    full = _no_point_inside(grasps, points, centers, halves)
+    assert 0 < int(full.sum()) < len(full)  # both outcomes occur
+    assert torch.equal(AntipodalSampler()._hand_clear(grasps, points), full)

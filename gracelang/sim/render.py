@@ -152,8 +152,19 @@ def render_scene_png(
 ) -> Path:
     """Validate and render a scene (name, path, Scene or World) with optional grasps to a PNG."""
     if isinstance(scene_or_name, World):
-        return render_world_png(
-            scene_or_name, png_path, grasps, scores, view_camera(scene_or_name, target)
-        )
+        return _render_target(scene_or_name, png_path, grasps, scores, target)
     with build_world(scene_or_name, with_robot=False) as world:  # the arm would hide the scene
-        return render_world_png(world, png_path, grasps, scores, view_camera(world, target))
+        return _render_target(world, png_path, grasps, scores, target)
+
+
+def _render_target(
+    world: World,
+    png_path: str | Path,
+    grasps: np.ndarray | None,
+    scores: np.ndarray | None,
+    target: str | None,
+) -> Path:
+    """The world framed on `target` (default: the scene's), named in the title."""
+    title = f"{world.scene.name}: target '{target or world.scene.target}'"
+    camera = view_camera(world, target)
+    return render_world_png(world, png_path, grasps, scores, camera, title)

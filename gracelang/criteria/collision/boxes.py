@@ -6,10 +6,10 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import torch
-from scipy.spatial import cKDTree
 
 from gracelang.criteria.base import Criterion
-from gracelang.criteria.collision import point_boxes
+from gracelang.criteria.collision import point_boxes, sphere_tree
+from gracelang.criteria.collision.sphere_tree import SphereTree
 from gracelang.criteria.registry import register
 from gracelang.geometry.gripper import DEFAULT_PADDING, MAX_OPENING, box_arrays
 from gracelang.geometry.validate import require_grasps
@@ -32,19 +32,18 @@ def obstacle_points(context: Context, with_object: bool) -> np.ndarray | None:
     return np.concatenate(parts) if parts else None
 
 
-def cloud_index(context: Context, with_object: bool = False) -> tuple[cKDTree, torch.Tensor] | None:
-    """KD-tree and tensor of the obstacle cloud, built once per context (None if empty)."""
+def cloud_index(context: Context, with_object: bool = False) -> SphereTree | None:
+    """Sphere tree of the obstacle cloud, built once per context (None if empty)."""
     key = (context.environment_points, context.object, with_object)  # held: ids stay valid
     cached = context.cache.get(CACHE_KEY)
     if cached is not None and all(a is b for a, b in zip(cached[0], key, strict=True)):
-        return cached[1], cached[2]
+        return cached[1]
     points = obstacle_points(context, with_object)
     if points is None:
         return None
-    tree = cKDTree(points)
-    tensor = torch.from_numpy(np.ascontiguousarray(points, dtype=np.float64))
-    context.cache[CACHE_KEY] = (key, tree, tensor)
-    return tree, tensor
+    tree = sphere_tree.build(points)
+    context.cache[CACHE_KEY] = (key, tree)
+    return tree
 
 
 def swept_boxes(
@@ -112,14 +111,13 @@ class BoxesCollision(Criterion):
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], differentiable w.r.t. the grasps."""
         require_grasps(T_world_grasp, self.name)
-        index = cloud_index(context, self.settings["object"])
+        tree = cloud_index(context, self.settings["object"])
         B = T_world_grasp.shape[0]
-        if index is None or B == 0:
+        if tree is None or B == 0:
             return torch.full((B,), self.horizon, dtype=torch.float64) + 0 * T_world_grasp.sum()
         centers, halves = self.boxes()
-        tree, points = index
         return point_boxes.smooth_min_distance(
-            T_world_grasp, tree, points, centers, halves, self.settings["smoothing"], self.horizon
+            T_world_grasp, tree, centers, halves, self.settings["smoothing"], self.horizon
         )
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:

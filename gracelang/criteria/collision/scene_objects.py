@@ -3,7 +3,7 @@
 Built once per (context, engine, resolution) and kept in `Context.cache`. Boxes and meshes carry
 an enclosing OBB: a lower bound on every (grasp, gripper piece, object) distance is then one
 numpy expression for the whole batch. An environment cloud is cut into tiles with one octree
-each; their lower bounds come from the float32 point-to-box distances of `culling` (a voxel
+each; their lower bounds come from the float32 point-to-box distances of `box_screen` (a voxel
 lies within one voxel diagonal of a point it holds), which are tight enough that coal is called
 about once per grasp instead of once per nearby tile.
 """
@@ -17,7 +17,7 @@ import numpy as np
 import torch
 from scipy.spatial import cKDTree
 
-from gracelang.criteria.collision import culling
+from gracelang.criteria.collision import box_screen
 from gracelang.criteria.collision.engines import DistanceEngine
 
 if TYPE_CHECKING:
@@ -119,19 +119,19 @@ def cloud_lower_bounds(
     assert scene.cloud_tree is not None and scene.cloud_tile is not None
     B, K, n_obj = len(T_world_grasp), len(centers), len(scene)
     slack = np.sqrt(3.0) * scene.resolution + 1e-5  # + float32 rounding of the screen
-    frames = culling.box_frames(T_world_grasp, centers, halves)  # (15, B·K)
+    frames = box_screen.box_frames(T_world_grasp, centers, halves)  # (15, B·K)
     points = torch.from_numpy(scene.cloud_tree.data.T.astype(np.float32))
     tile = torch.from_numpy(scene.cloud_tile)
     bounds = np.full((B, K, n_obj), np.inf)
     radii = np.linalg.norm(halves, axis=1) + horizon + slack
     for k in range(K):
-        g, _, m = culling.candidate_pairs(
+        g, _, m = box_screen.candidate_pairs(
             scene.cloud_tree, T_world_grasp, centers[k : k + 1], radii[k : k + 1]
         )
         if len(g) == 0:
             continue
         g, m = torch.from_numpy(g), torch.from_numpy(m)
-        sd = culling.screen(frames, g * K + k, torch.index_select(points, 1, m))
+        sd = box_screen.screen(frames, g * K + k, torch.index_select(points, 1, m))
         flat = torch.full((B * n_obj,), float("inf"), dtype=sd.dtype).scatter_reduce(
             0, g * n_obj + tile[m], sd, reduce="amin", include_self=True
         )

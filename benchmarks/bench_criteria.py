@@ -1,11 +1,11 @@
 """Grasps per second of the execution and collision criteria, each with gradients.
 
-    python -m benchmarks.bench_criteria [--threads 1] [--repeats 5] [--profile]
+    python -m benchmarks.bench_criteria [--threads 1] [--repeats 5] [--profile] [--only boxes]
 
 Prints, for this machine: `execution.reach` warm-started (pre-grasp included) on ES-like batches
-(children next to their parents), `collision.boxes` against a 20,000-point shelf cloud,
-`collision.coal` (and python-fcl) against a shelf of six boxes, and Ipopt vs damped least
-squares on the same IK targets. Figures are medians of repeats; nothing here is asserted.
+(children next to their parents), `collision.boxes` against a 20,000-point shelf cloud (in
+large batches, and in the optimizer's calls of 100), `collision.coal` (and python-fcl) against
+a shelf of six boxes, and Ipopt vs damped least squares on the same IK targets. Figures are medians of repeats; nothing here is asserted.
 """
 
 from __future__ import annotations
@@ -118,14 +118,19 @@ def bench_reach(repeats: int, batch: int, profile: bool) -> None:
 def bench_boxes(repeats: int, batch: int, profile: bool) -> None:
     context = Context(environment_points=shelf_cloud(20000))
     criterion = BoxesCollision()
-    criterion.logits(grasps_near_object(10, 0), context)  # builds the cached KD-tree
+    start = time.perf_counter()
+    criterion.logits(grasps_near_object(10, 0), context)  # builds the cached sphere tree
+    build = time.perf_counter() - start
     batches = [grasps_near_object(batch, seed) for seed in range(1, repeats + 1)]
     hit = float((criterion.logits(batches[0], context) < 0).double().mean())
     speed = rate(lambda T: criterion.logits(T, context), batches)
     print(
         f"collision.boxes  20,000-point shelf, gradients  {speed:9.0f} grasps/s  "
-        f"(target 50000, B={batch}, in collision: {hit:.2f})"
+        f"(target 50000, B={batch}, in collision: {hit:.2f}; first call {1e3 * build:.0f} ms)"
     )
+    calls = [T for seed in range(repeats) for T in grasps_near_object(2000, seed).split(100)]
+    speed = rate(lambda T: criterion.logits(T, context), calls)
+    print(f"collision.boxes  the same in calls of 100 grasps  {speed:9.0f} grasps/s  (optimizer)")
     if profile:
         _profile(lambda: criterion.logits(batches[0], context).sum().backward())
 
@@ -193,11 +198,20 @@ def _profile(fn: Callable[[], object]) -> None:
     pstats.Stats(profiler).sort_stats("tottime").print_stats(8)
 
 
+BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
+    "reach": lambda args: bench_reach(args.repeats, 2000, args.profile),
+    "boxes": lambda args: bench_boxes(args.repeats, 10000, args.profile),
+    "exact": lambda args: bench_exact(args.repeats, 5000, args.profile),
+    "ik": lambda args: bench_ik_solvers(40, 2000),
+}
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--threads", type=int, default=1, help="torch intra-op threads")
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--profile", action="store_true", help="print where the time goes")
+    parser.add_argument("--only", choices=sorted(BENCHES), help="run one benchmark")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     print(
@@ -205,10 +219,9 @@ def main() -> None:
         f"{platform.system()} {platform.release()}, python {platform.python_version()}, "
         f"torch {torch.__version__} ({torch.get_num_threads()} threads)"
     )
-    bench_reach(args.repeats, 2000, args.profile)
-    bench_boxes(args.repeats, 10000, args.profile)
-    bench_exact(args.repeats, 5000, args.profile)
-    bench_ik_solvers(40, 2000)
+    for name, run in BENCHES.items():
+        if args.only in (None, name):
+            run(args)
 
 
 if __name__ == "__main__":

@@ -48,8 +48,8 @@ def build(points: np.ndarray) -> SphereTree:
     """Sort the cloud (M, 3) [m] into nested cells and bound each cell by a sphere."""
     points = np.ascontiguousarray(points, dtype=np.float64)
     edges = _cell_edges(points)
-    cells = [np.floor(points / edge).astype(np.int64) for edge in edges]  # nested: edges halve
-    order = np.lexsort([c[:, j] for c in reversed(cells) for j in (2, 1, 0)])
+    cells = [_cell_keys(points, edge) for edge in edges]  # nested: the edges halve
+    order = np.lexsort(cells[::-1])  # by root cell, then by the next level's, ...
     points = points[order]
     starts = _run_starts([c[order] for c in cells])
     levels = []
@@ -75,12 +75,19 @@ def _cell_edges(points: np.ndarray) -> list[float]:
     """Edges [m] of the levels: halve while the cells stay populated (MIN_POINTS on average)."""
     edges = [ROOT_CELL]
     while len(edges) < MAX_LEVELS:
-        finer = edges[-1] / 2
-        n_cells = len(np.unique(np.floor(points / finer).astype(np.int64), axis=0))
+        n_cells = len(np.unique(_cell_keys(points, edges[-1] / 2)))
         if len(points) / n_cells < MIN_POINTS:
             break
-        edges.append(finer)
+        edges.append(edges[-1] / 2)
     return edges
+
+
+def _cell_keys(points: np.ndarray, edge: float) -> np.ndarray:
+    """One int64 key (M,) per point naming its cube of the given edge [m] (1-D keys sort fast)."""
+    cell = np.floor(points / edge).astype(np.int64)
+    cell -= cell.min(axis=0)
+    span = cell.max(axis=0) + 1
+    return cell[:, 0] + span[0] * (cell[:, 1] + span[1] * cell[:, 2])
 
 
 def _run_starts(cells: list[np.ndarray]) -> list[np.ndarray]:
@@ -89,7 +96,7 @@ def _run_starts(cells: list[np.ndarray]) -> list[np.ndarray]:
     new[0] = True
     starts = []
     for c in cells:  # a new cell at level l starts a new cell at every finer level
-        new[1:] |= (c[1:] != c[:-1]).any(axis=1)
+        new[1:] |= c[1:] != c[:-1]
         starts.append(np.flatnonzero(new))
     return starts
 

@@ -22,7 +22,6 @@ from gracelang.geometry import se3
 
 LIMIT_MARGIN = 1e-9  # [rad] a joint this close to a limit counts as sitting on it
 MANIPULABILITY_EPS = 1e-12  # ε of J Jᵀ + εI, as `kinematics.manipulability`
-OMEGA_STEP = 1e-6  # [rad] central-difference step of dω/dq (error ~1e-11 at ω ~ 0.1)
 
 
 @dataclass(frozen=True)
@@ -139,7 +138,7 @@ def pose_terms(chain: SerialChain, q: torch.Tensor, damping: float) -> PoseTerms
     R, t, J = np.empty((B, 3, 3)), np.empty((B, 3)), np.empty((B, 6, n))
     pinv, omega, grad = np.empty((B, n, 6)), np.empty(B), np.empty((B, n))
     chain_arrays = _kernel_chain(chain)
-    eps, step = MANIPULABILITY_EPS, OMEGA_STEP
-    ik_kernel.pose_terms(chain_arrays, qn, damping, eps, step, R, t, J, pinv, omega, grad)
+    eps = MANIPULABILITY_EPS
+    ik_kernel.pose_terms(chain_arrays, qn, damping, eps, R, t, J, pinv, omega, grad)
     T[:, :3, :3], T[:, :3, 3] = R, t
     return PoseTerms(*(torch.from_numpy(a) for a in (T, J, pinv, omega, grad)))

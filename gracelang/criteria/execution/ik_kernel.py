@@ -225,13 +225,67 @@ def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iter
 
 
 @njit(cache=True)
-def pose_terms(chain, q, damping, regularisation, step, R, t, J, pinv, omega, grad_omega):  # type: ignore[no-untyped-def]
+def _cross(a, b, out):  # type: ignore[no-untyped-def]
+    out[0] = a[1] * b[2] - a[2] * b[1]
+    out[1] = a[2] * b[0] - a[0] * b[2]
+    out[2] = a[0] * b[1] - a[1] * b[0]
+
+
+@njit(cache=True)
+def omega_gradient(work, p, regularisation, grad):  # type: ignore[no-untyped-def]
+    """Fill grad (n,) with dω/dq after `forward` filled `work`; returns ω.
+
+    With the base-aligned Jacobian J (columns [z_i × (p - o_i); z_i]) and A = J Jᵀ + εI,
+    dω/dq_k = ω · Σ (A⁻¹ J) ∘ ∂J/∂q_k, and for revolute joints ∂z_i/∂q_k = z_k × z_i,
+    ∂o_i/∂q_k = z_k × (o_i - o_k) (k < i, else 0), ∂p/∂q_k = z_k × (p - o_k). ω is the same in
+    every frame, so this is the gradient of `manipulability` of the LOCAL Jacobian too.
+    """
+    axis_w, origin_w, _ = work
+    n = axis_w.shape[0]
+    J = np.empty((6, n))
+    lever, v = np.empty(3), np.empty(3)
+    for i in range(n):
+        lever[:] = p - origin_w[i]
+        _cross(axis_w[i], lever, v)
+        J[:3, i], J[3:, i] = v, axis_w[i]
+    L = np.empty((6, 6))
+    omega = manipulability(J, regularisation, L)
+    if omega == 0.0:
+        grad[:] = 0.0
+        return 0.0
+    M = np.empty((6, n))  # A⁻¹ J
+    col = np.empty(6)
+    for i in range(n):
+        _solve_factored(L, J[:, i].copy(), col)
+        M[:, i] = col
+    dz, dv, w1, w2 = np.empty(3), np.empty(3), np.empty(3), np.empty(3)
+    for k in range(n):
+        acc = 0.0
+        zk = axis_w[k]
+        for i in range(n):
+            lever[:] = p - origin_w[i]
+            if k < i:  # joint k moves axis i and the lever arm p - o_i rigidly: ∂v = z_k × v
+                _cross(zk, axis_w[i], dz)
+                _cross(axis_w[i], lever, w1)
+                _cross(zk, w1, dv)
+            else:  # only p moves: ∂v = z_i × (z_k × (p - o_k))
+                dz[:] = 0.0
+                w1[:] = p - origin_w[k]
+                _cross(zk, w1, w2)
+                _cross(axis_w[i], w2, dv)
+            for r in range(3):
+                acc += M[r, i] * dv[r] + M[3 + r, i] * dz[r]
+        grad[k] = omega * acc
+    return omega
+
+
+@njit(cache=True)
+def pose_terms(chain, q, damping, regularisation, R, t, J, pinv, omega, grad_omega):  # type: ignore[no-untyped-def]
     """What the criterion needs at IK solutions q (B, n), filled in place: the frame pose R (B,
     3, 3), t (B, 3), the LOCAL Jacobian J (B, 6, n) and its damped pseudo-inverse J⁺ (B, n, 6),
-    the manipulability ω (B,) and its gradient dω/dq (B, n) by central differences of `step`.
+    the manipulability ω (B,) and its gradient dω/dq (B, n).
     """
     B, n = q.shape
-    Jh, Rh, th = np.empty((6, n)), np.empty((3, 3)), np.empty(3)
     L, x, e = np.empty((6, 6)), np.empty(6), np.empty(6)
     free = np.ones(n)
     work = workspace(n)
@@ -244,13 +298,4 @@ def pose_terms(chain, q, damping, regularisation, step, R, t, J, pinv, omega, gr
             _solve_factored(L, e, x)
             for k in range(n):
                 pinv[b, k, i] = np.sum(J[b, :, k] * x)
-        omega[b] = manipulability(J[b], regularisation, L)
-        qh = q[b].copy()
-        for k in range(n):
-            qh[k] = q[b, k] + step
-            forward(chain, qh, Rh, th, Jh, work)
-            up = manipulability(Jh, regularisation, L)
-            qh[k] = q[b, k] - step
-            forward(chain, qh, Rh, th, Jh, work)
-            grad_omega[b, k] = (up - manipulability(Jh, regularisation, L)) / (2 * step)
-            qh[k] = q[b, k]
+        omega[b] = omega_gradient(work, t[b], regularisation, grad_omega[b])

@@ -79,14 +79,14 @@ def test_a_target_on_a_joint_limit_converges_in_few_iterations(panda):
 
 
 def test_pose_terms_match_autograd_through_the_torch_chain(panda):
-    """ω and dω/dq (central differences in the kernel) against torch autograd; J⁺ J ≈ I."""
+    """ω and its analytic gradient in the kernel against torch autograd; J J⁺ ≈ I."""
     q = torch.from_numpy(random_q(panda, 12, 4)).requires_grad_(True)
     _, J = kinematics.fk_and_local_jacobian(panda.chain, q)
     omega = kinematics.manipulability(J)
     (grad,) = torch.autograd.grad(omega.sum(), q)
     terms = ik_dls.pose_terms(panda.chain, q.detach(), 1e-6)
     assert torch.allclose(terms.omega, omega.detach(), rtol=1e-10)
-    assert torch.allclose(terms.grad_omega, grad, atol=1e-7)
+    assert torch.allclose(terms.grad_omega, grad, rtol=1e-9, atol=1e-12)
     assert torch.allclose(terms.jacobian, J.detach(), atol=1e-13)
     assert torch.allclose(terms.jacobian @ terms.pinv, torch.eye(6, dtype=q.dtype), atol=1e-6)
 

@@ -131,8 +131,10 @@ class ReachCriterion(Criterion):
         s = self.settings
         terms = ik_dls.pose_terms(panda.chain, q, PSEUDO_INVERSE_DAMPING)
         T_solution = terms.T_base_frame
-        d = se3.distance(T_solution, T_base_target, s["rotation_weight"])  # (B,) [m]
-        residual = se3.log(se3.inverse(T_solution) @ T_base_target)  # (B, 6), ≈ 0 when reached
+        T_error = se3.inverse(T_solution) @ T_base_target
+        residual = se3.log(T_error)  # (B, 6), ≈ 0 when reached
+        # = se3.distance(T_solution, T_base_target): ‖Δt‖ + w ∠ΔR, ∠ΔR = ‖ω‖ of the residual
+        d = T_error[:, :3, 3].norm(dim=-1) + s["rotation_weight"] * residual[:, 3:].norm(dim=-1)
         q_star = q + (terms.pinv @ residual[:, :, None])[:, :, 0]
         if q_seed is not None:
             motion = (q_seed - q_seed.detach())[:, :, None]

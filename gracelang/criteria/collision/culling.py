@@ -41,10 +41,8 @@ def hand_distances(
     (3, K, P) block are as fast as row operations.
     """
     f = torch.index_select(frames, 1, grasp)  # (12, P)
-    d0, d1, d2 = x[0] - f[9], x[1] - f[10], x[2] - f[11]  # world offset from the grasp origin
-    u = torch.stack(  # grasp-frame coordinates Rᵀ d, one row per axis
-        [torch.addcmul(torch.addcmul(d0 * f[j], d1, f[3 + j]), d2, f[6 + j]) for j in range(3)]
-    )
+    d = x[:3] - f[9:]  # (3, P) world offset from the grasp origin
+    u = (f[:9].view(3, 3, -1) * d[:, None]).sum(0)  # (3, P) grasp-frame coordinates Rᵀ d
     q = (u[:, None] - boxes[0]).abs_().sub_(boxes[1])  # (3, K, P)
     inside = q.amax(0).clamp_(max=0.0)
     return q.clamp_(min=0.0).square_().sum(0).sqrt_().add_(inside)

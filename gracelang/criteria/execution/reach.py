@@ -8,6 +8,7 @@ import torch
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.execution import ik, ik_dls, kinematics
+from gracelang.criteria.execution.ik_dls import IKResult
 from gracelang.criteria.execution.robot import PandaModel, load_panda
 from gracelang.criteria.execution.warm_start import store_for
 from gracelang.criteria.registry import register
@@ -26,6 +27,16 @@ PSEUDO_INVERSE_DAMPING = 1e-6  # λ of J⁺ in the implicit-function gradient
 def logit_and(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
     """logit(σ(a) σ(b)) = -logsumexp(-a, -b, -a-b), exact and stable for any a, b."""
     return -torch.logsumexp(torch.stack((-a, -b, -a - b)), 0)
+
+
+def _body_motion(T: torch.Tensor) -> torch.Tensor:
+    """(B, 6) twist δ = (v, ω) of T (B, 4, 4) in its own frame, zero-valued: T⁻¹ dT = [δ]^."""
+    M = se3.inverse(T.detach()) @ T
+    omega = 0.5 * torch.stack(
+        (M[:, 2, 1] - M[:, 1, 2], M[:, 0, 2] - M[:, 2, 0], M[:, 1, 0] - M[:, 0, 1]), -1
+    )
+    twist = torch.cat((M[:, :3, 3], omega), -1)
+    return twist - twist.detach()
 
 
 def _translation_z(offset: float) -> torch.Tensor:
@@ -93,7 +104,7 @@ class ReachCriterion(Criterion):
             solver = self.settings["solver"]
             grasp = ik.solve(panda, T_base_hand.detach(), seeds, solver, no_retry=hard)
             store.add(T_base_hand, grasp.q, ik.converged(grasp))
-        logit, q_grasp = self._pose_logit(panda, grasp.q, T_base_hand)
+        logit, q_grasp = self._pose_logit(panda, grasp, T_base_hand)
         offset = float(self.settings["pregrasp"])
         if offset > 0:
             T_base_pre = T_base_grasp @ _translation_z(-offset) @ T_hand
@@ -101,7 +112,7 @@ class ReachCriterion(Criterion):
                 pre = ik.solve(
                     panda, T_base_pre.detach(), grasp.q, solver, no_retry=~ik.converged(grasp)
                 )
-            logit_pre, _ = self._pose_logit(panda, pre.q, T_base_pre, q_grasp)
+            logit_pre, _ = self._pose_logit(panda, pre, T_base_pre, q_grasp)
             logit = logit_and(logit, logit_pre)
         return logit
 
@@ -117,24 +128,28 @@ class ReachCriterion(Criterion):
     def _pose_logit(
         self,
         panda: PandaModel,
-        q: torch.Tensor,
+        solution: IKResult,
         T_base_target: torch.Tensor,
         q_seed: torch.Tensor | None = None,
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        """(logits (B,), differentiable q* (B, n)) of one pose from its IK solution q (B, n).
+        """(logits (B,), differentiable q* (B, n)) of one pose from its IK solution.
 
-        `q_seed` is the differentiable solution the IK started from (the grasp's, for the
-        pre-grasp): the solver ends near the solution closest to its seed, so q* also follows
-        the seed's motion within the self-motion null space N = I - J⁺J. ω(q*) is taken to first
-        order about q, ω(q) + ∇ω(q)·(q* - q), with ∇ω from the compiled kernel.
+        The residual ξ = log(FK(q)⁻¹ T*) is the solver's final error plus the target's body-frame
+        motion δ: log(Exp(ξ) Exp(δ)) = ξ + Jr⁻¹(ξ) δ with Jr⁻¹ ≈ I, exact at a converged
+        solution, and exact for the angle ‖ω‖ at any ξ (ωᵀ Jr⁻¹(ω) = ωᵀ). `q_seed` is the
+        differentiable solution the IK started from (the grasp's, for the pre-grasp): the solver
+        ends near the solution closest to its seed, so q* also follows the seed's motion within
+        the self-motion null space N = I - J⁺J. ω(q*) is taken to first order about q,
+        ω(q) + ∇ω(q)·(q* - q), with ∇ω from the compiled kernel.
         """
         s = self.settings
+        q = solution.q
         terms = ik_dls.pose_terms(panda.chain, q, PSEUDO_INVERSE_DAMPING)
-        T_solution = terms.T_base_frame
-        T_error = se3.inverse(T_solution) @ T_base_target
-        residual = se3.log(T_error)  # (B, 6), ≈ 0 when reached
-        # = se3.distance(T_solution, T_base_target): ‖Δt‖ + w ∠ΔR, ∠ΔR = ‖ω‖ of the residual
-        d = T_error[:, :3, 3].norm(dim=-1) + s["rotation_weight"] * residual[:, 3:].norm(dim=-1)
+        residual = solution.error + _body_motion(T_base_target)  # (B, 6), ≈ 0 when reached
+        t_solution = terms.T_base_frame[:, :3, 3]
+        offset = T_base_target[:, :3, 3] - t_solution  # (B, 3) [m]
+        # the SE(3) distance ‖Δt‖ + w ∠ΔR of se3.distance, ∠ΔR = ‖ω‖ of the residual
+        d = offset.norm(dim=-1) + s["rotation_weight"] * residual[:, 3:].norm(dim=-1)
         q_star = q + (terms.pinv @ residual[:, :, None])[:, :, 0]
         if q_seed is not None:
             motion = (q_seed - q_seed.detach())[:, :, None]

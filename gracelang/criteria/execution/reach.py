@@ -104,15 +104,20 @@ class ReachCriterion(Criterion):
             solver = self.settings["solver"]
             grasp = ik.solve(panda, T_base_hand.detach(), seeds, solver, no_retry=hard)
             store.add(T_base_hand, grasp.q, ik.converged(grasp))
-        logit, q_grasp = self._pose_logit(panda, grasp, T_base_hand)
+        terms = ik_dls.pose_terms(panda.chain, grasp.q, PSEUDO_INVERSE_DAMPING)
+        logit, q_grasp = self._pose_logit(grasp, terms, T_base_hand)
         offset = float(self.settings["pregrasp"])
         if offset > 0:
             T_base_pre = T_base_grasp @ _translation_z(-offset) @ T_hand
+            # seeded one Newton step from the grasp: the pre-grasp is a pure -z motion of the hand
+            back = torch.tensor([0.0, 0.0, -offset, 0.0, 0.0, 0.0], dtype=torch.float64)
+            seeds = grasp.q + terms.pinv @ back
             with torch.no_grad():  # a pre-grasp whose grasp failed is not worth restarts
                 pre = ik.solve(
-                    panda, T_base_pre.detach(), grasp.q, solver, no_retry=~ik.converged(grasp)
+                    panda, T_base_pre.detach(), seeds, solver, no_retry=~ik.converged(grasp)
                 )
-            logit_pre, _ = self._pose_logit(panda, pre, T_base_pre, q_grasp)
+            pre_terms = ik_dls.pose_terms(panda.chain, pre.q, PSEUDO_INVERSE_DAMPING)
+            logit_pre, _ = self._pose_logit(pre, pre_terms, T_base_pre, q_grasp)
             logit = logit_and(logit, logit_pre)
         return logit
 
@@ -127,12 +132,13 @@ class ReachCriterion(Criterion):
 
     def _pose_logit(
         self,
-        panda: PandaModel,
         solution: IKResult,
+        terms: ik_dls.PoseTerms,
         T_base_target: torch.Tensor,
         q_seed: torch.Tensor | None = None,
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        """(logits (B,), differentiable q* (B, n)) of one pose from its IK solution.
+        """(logits (B,), differentiable q* (B, n)) of one pose from its IK solution and the
+        kernel's `terms` there.
 
         The residual ξ = log(FK(q)⁻¹ T*) is the solver's final error plus the target's body-frame
         motion δ: log(Exp(ξ) Exp(δ)) = ξ + Jr⁻¹(ξ) δ with Jr⁻¹ ≈ I, exact at a converged
@@ -144,7 +150,6 @@ class ReachCriterion(Criterion):
         """
         s = self.settings
         q = solution.q
-        terms = ik_dls.pose_terms(panda.chain, q, PSEUDO_INVERSE_DAMPING)
         residual = solution.error + _body_motion(T_base_target)  # (B, 6), ≈ 0 when reached
         t_solution = terms.T_base_frame[:, :3, 3]
         offset = T_base_target[:, :3, 3] - t_solution  # (B, 3) [m]

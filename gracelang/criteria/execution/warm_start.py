@@ -55,7 +55,7 @@ class WarmStartStore:
             return fallback.expand(B, -1).clone(), torch.zeros(B, dtype=torch.bool)
         if self._tree is None:
             self._tree = cKDTree(self.features)
-        distance, index = self._tree.query(pose_features(T_base_target), k=1, workers=-1)
+        distance, index = self._tree.query(pose_features(T_base_target), k=1)
         hard = (~self.solved[index]) & (distance < FAILURE_RADIUS)
         return torch.from_numpy(self.q[index].copy()), torch.from_numpy(hard)
 

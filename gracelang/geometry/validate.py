@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import weakref
+
 import torch
 
 from gracelang.errors import BackendError
@@ -24,7 +26,7 @@ def require_grasps(T_world_grasp: torch.Tensor, backend: str) -> None:
         )
     if T_world_grasp.dtype != torch.float64:
         raise BackendError(backend, f"grasps must be float64, got {T_world_grasp.dtype}")
-    if T_world_grasp.shape[0] == 0:
+    if T_world_grasp.shape[0] == 0 or _checked_before(T_world_grasp):
         return
     err = rigidity_error(T_world_grasp.detach())
     bad = torch.nonzero(~(err <= RIGID_TOLERANCE))[:, 0]
@@ -34,3 +36,14 @@ def require_grasps(T_world_grasp: torch.Tensor, backend: str) -> None:
             f"{bad.numel()} of {len(err)} grasps are not rigid transforms (first: index "
             f"{int(bad[0])}, error {float(err[bad[0]]):.3g}); re-orthonormalise or drop them",
         )
+    _last_checked[:] = [weakref.ref(T_world_grasp), T_world_grasp._version]
+
+
+_last_checked: list = [None, -1]  # the batch that passed last, and its version counter
+
+
+def _checked_before(T: torch.Tensor) -> bool:
+    """True if T is the very batch (same object, not modified since) that passed last: a
+    hierarchy hands one batch to each of its criteria, which need not check it again."""
+    ref, version = _last_checked
+    return ref is not None and ref() is T and T._version == version

@@ -1,4 +1,4 @@
-"""`require_grasps`: what a criterion accepts, and that a batch changed in place is checked again."""
+"""`require_grasps`: what a criterion accepts; a batch changed in place is checked again."""
 
 from __future__ import annotations
 
@@ -14,7 +14,7 @@ def test_rigid_batches_pass_and_others_name_the_first_bad_row() -> None:
     require_grasps(T, "test")
     bad = T.clone()
     bad[1, :3, :3] *= 2.0
-    with pytest.raises(BackendError, match="1 of 3 grasps .* index 1"):
+    with pytest.raises(BackendError, match=r"1 of 3 grasps .* index 1"):
         require_grasps(bad, "test")
     with pytest.raises(BackendError, match="float64"):
         require_grasps(T.float(), "test")

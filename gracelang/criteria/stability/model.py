@@ -18,6 +18,7 @@ from gracelang.geometry.gripper import FINGER_MOUNT, MAX_OPENING, TCP_OFFSET
 
 SCALE = 0.04  # [m] positions are divided by this (about half the opening)
 IN_FEATURES = 7
+CHUNK = 32  # grasps per slice: keeps the (chunk, points, features) activations in cache
 
 
 def control_points() -> torch.Tensor:
@@ -55,24 +56,49 @@ class StabilityNet(nn.Module):
         Wp, Wn, b = self._first_affine()
         return torch.relu(self.second(torch.relu(points @ Wp + normals @ Wn + b)))
 
-    def forward_world(self, T_world_grasp: torch.Tensor, pool: torch.Tensor) -> torch.Tensor:
-        """Logits (B,) from grasps (B, 4, 4) and their selected points (B, K, 6) in the *world*
-        frame (position, normal): the same maths as `forward`, with the grasp-frame transform
-        folded into a per-grasp first layer, q·(R Wₚ) + n·(R Wₙ) + (b − t·R Wₚ), so that the
-        points are never transformed one by one.
+    def forward_world(
+        self, T_world_grasp: torch.Tensor, pool: torch.Tensor, index: torch.Tensor
+    ) -> torch.Tensor:
+        """Logits (B,) from grasps (B, 4, 4), the *world-frame* pool (M, 6) (position, normal)
+        and each grasp's selected pool rows `index` (B, K): the same maths as `forward`.
+
+        The grasp-frame transform is folded into a per-grasp first layer,
+        q·(R Wₚ) + n·(R Wₙ) + (b − t·R Wₚ), so points are never transformed one by one. The
+        second layer's bias and ReLU commute with the max-pool, so they run on the pooled
+        (B, features) only. Slices of `CHUNK` grasps keep the activations in cache.
         """
         dtype = self.first.weight.dtype
         R, t = T_world_grasp[:, :3, :3].to(dtype), T_world_grasp[:, :3, 3].to(dtype)
         Wp, Wn, b = self._first_affine()
         RWp = R @ Wp  # (B, 3, width)
-        A = torch.cat((RWp, R @ Wn), 1)  # (B, 6, width)
-        bias = b - (t[:, None] @ RWp)[:, 0]  # (B, width)
-        B, K, _ = pool.shape
-        # In-place activations and 2-D products: fresh large buffers cost more than the maths.
-        h = torch.baddbmm(bias[:, None], pool.to(dtype), A).relu_()  # (B, K, width)
-        h2 = torch.addmm(self.second.bias, h.view(B * K, -1), self.second.weight.T).relu_()
-        pooled = h2.view(B, K, -1).amax(1)  # (B, features)
+        bias = (b - (t[:, None] @ RWp)[:, 0]).reshape(-1)  # (B·width,)
+        A = torch.cat((RWp, R @ Wn), 1).transpose(0, 1).reshape(6, -1)  # (6, B·width)
+        pool, width = pool.to(dtype), self.width
+        pooled = torch.cat(
+            [
+                self._max_second(
+                    pool, A[:, s * width : e * width], bias[s * width : e * width], index[s:e]
+                )
+                for s, e in _slices(len(index), CHUNK)
+            ]
+        )  # (B, features)
+        pooled = (pooled + self.second.bias).relu_()
         return self.head(torch.maximum(pooled, self.control_features()))[:, 0]
+
+    def _max_second(
+        self, pool: torch.Tensor, A: torch.Tensor, bias: torch.Tensor, index: torch.Tensor
+    ) -> torch.Tensor:
+        """(b, features) max over each grasp's selected points of the second layer, before its
+        bias. The first layer runs on the whole pool (M, 6) as one product with every grasp's
+        weights A (6, b·width): a single large product beats b small ones on selected points."""
+        b, K = index.shape
+        M = pool.shape[0]
+        h_all = torch.addmm(bias, pool, A)  # (M, b·width): every pool point in every frame
+        rows = (index * b + torch.arange(b)[:, None]).view(-1)  # (b·K,) rows of (M·b, width)
+        h = h_all.view(M * b, self.width).index_select(0, rows).relu_()  # (b·K, width)
+        z = torch.mm(h, self.second.weight.T).view(b, K, -1)  # (b, K, features)
+        # amax is the faster forward; max's backward reaches one point, not a mask of all ties
+        return z.max(1).values if z.requires_grad else z.amax(1)
 
     def control_features(self) -> torch.Tensor:
         """(features,) pooled features of the gripper's control points (indicator 1, normal 0)."""
@@ -85,3 +111,8 @@ class StabilityNet(nn.Module):
         pooled = self.point_features(points.to(dtype), normals.to(dtype)).amax(-2)  # (B, features)
         pooled = torch.maximum(pooled, self.control_features())
         return self.head(pooled)[:, 0]
+
+
+def _slices(n: int, size: int) -> list[tuple[int, int]]:
+    """(start, end) of consecutive slices of at most `size` out of `n`."""
+    return [(s, min(s + size, n)) for s in range(0, n, size)]

@@ -17,7 +17,7 @@ from gracelang.lang.schema import Param
 if TYPE_CHECKING:
     from gracelang.context import Context
 
-CHUNK = 32  # grasps per slice: keeps the (chunk, points, features) activations in cache
+SELECT_CHUNK = 512  # grasps per selection: (chunk, pool) distances and indices fit in cache
 
 
 @register("stability.net")
@@ -51,9 +51,9 @@ class NetStability(Criterion):
 
         def evaluate(T_all: torch.Tensor) -> torch.Tensor:
             out = [T_all.new_zeros(0)]
-            for T in T_all.split(CHUNK):
+            for T in T_all.split(SELECT_CHUNK):
                 index = nearest_indices(T.detach().to(dtype), pool[:, :3], s["points"])
-                out.append(model.forward_world(T, pool[index]).double())
+                out.append(model.forward_world(T, pool, index).double())
             return torch.cat(out)
 
         return one_thread(evaluate, T_world_grasp) / s["temperature"]

@@ -10,12 +10,15 @@ from stability_testkit import box_context, good_grasp, grasp, poor_grasps, poor_
 
 from gracelang.criteria.stability import NetStability
 from gracelang.criteria.stability.features import (
+    REGION_CENTER,
     nearest_indices,
     object_pool,
     select_in_grasp_frame,
 )
+from gracelang.criteria.stability.model import CHUNK
 from gracelang.criteria.stability.weights import SHIPPED, card_path, load_network
 from gracelang.errors import BackendError
+from gracelang.geometry.se3 import perturb
 
 
 class DoubleNet(NetStability):
@@ -52,8 +55,33 @@ def test_world_frame_path_equals_the_grasp_frame_forward():
     pool_p, pool_n = object_pool(ctx, 512, 0, "test")
     index = nearest_indices(T, pool_p, 512)
     p, n = select_in_grasp_frame(T, pool_p, pool_n, 512)
-    world = model.forward_world(T, torch.cat((pool_p, pool_n), 1)[index])
+    world = model.forward_world(T, torch.cat((pool_p, pool_n), 1), index)
     torch.testing.assert_close(world, model(p, n))
+
+
+def test_world_frame_slices_equal_the_grasp_frame_forward():
+    """More grasps than one slice (`CHUNK`), with a shorter last slice."""
+    ctx = box_context()
+    delta = 0.01 * torch.randn(CHUNK + 9, 6, generator=torch.Generator().manual_seed(0))
+    T = perturb(tensor(good_grasp()).expand(CHUNK + 9, 4, 4), delta.double())
+    model = load_network(double=True)
+    pool_p, pool_n = object_pool(ctx, 256, 0, "test")
+    index = nearest_indices(T, pool_p, 256)
+    p, n = select_in_grasp_frame(T, pool_p, pool_n, 256)
+    world = model.forward_world(T, torch.cat((pool_p, pool_n), 1), index)
+    torch.testing.assert_close(world, model(p, n))
+
+
+def test_nearest_indices_are_the_k_nearest_to_the_closing_region():
+    ctx = box_context()
+    T = tensor(np.concatenate([good_grasp()[None], poor_grasps()]))
+    pool_p, _ = object_pool(ctx, 300, 0, "test")
+    index = nearest_indices(T, pool_p, 300)
+    centre = T[:, :3, 3] + T[:, :3, :3] @ REGION_CENTER  # (B, 3) world
+    order = torch.cdist(centre, pool_p).argsort(1)[:, :300]
+    assert index.shape == (len(T), 300)
+    for row, expected in zip(index, order, strict=True):
+        assert set(row.tolist()) == set(expected.tolist())
 
 
 def test_good_grasp_beats_poor_grasps():

@@ -78,32 +78,42 @@ def _matmul(A, B, out):  # type: ignore[no-untyped-def]
 
 @njit(cache=True)
 def body_error(R, t, R_target, t_target, e):  # type: ignore[no-untyped-def]
-    """Fill e (6,) with log(T⁻¹ T*) = (v, ω), as `se3.log(se3.inverse(T) @ T_target)`."""
-    Rt = R.T
-    R_err = np.empty((3, 3))
-    _matmul(Rt, R_target, R_err)
-    t_err = np.zeros(3)
-    _add_rotated(Rt, t_target - t, t_err)
-    w = _so3_log(R_err)
-    theta2 = np.sum(w * w)
-    if theta2 < _SMALL_ANGLE**2 * 100:  # θ < 1e-3, as se3.log
+    """Fill e (6,) with log(T⁻¹ T*) = (v, ω), as `se3.log(se3.inverse(T) @ T_target)`.
+
+    Written on scalars (no temporary arrays): it runs once per row and iteration.
+    """
+    E = np.empty((3, 3))  # Rᵀ R*
+    for r in range(3):
+        for c in range(3):
+            E[r, c] = R[0, r] * R_target[0, c] + R[1, r] * R_target[1, c] + R[2, r] * R_target[2, c]
+    dx, dy, dz = t_target[0] - t[0], t_target[1] - t[1], t_target[2] - t[2]
+    tx = R[0, 0] * dx + R[1, 0] * dy + R[2, 0] * dz  # Rᵀ (t* - t)
+    ty = R[0, 1] * dx + R[1, 1] * dy + R[2, 1] * dz
+    tz = R[0, 2] * dx + R[1, 2] * dy + R[2, 2] * dz
+    _so3_log(E, e)
+    wx, wy, wz = e[3], e[4], e[5]
+    theta2 = wx * wx + wy * wy + wz * wz
+    if theta2 < 1e-6:  # θ < 1e-3, as se3.log
         d = 1.0 / 12 + theta2 / 720 + theta2 * theta2 / 30240
     else:
         theta = np.sqrt(theta2)
         a = np.sin(theta) / theta
         b = (1 - np.cos(theta)) / theta2
         d = (1 - a / (2 * b)) / theta2
-    wt = np.cross(w, t_err)
-    v = t_err - 0.5 * wt + d * np.cross(w, wt)  # V⁻¹ t = t - ½ w×t + d w×(w×t)
-    e[:3] = v
-    e[3:] = w
+    # V⁻¹ t = t - ½ w×t + d w×(w×t)
+    cx, cy, cz = wy * tz - wz * ty, wz * tx - wx * tz, wx * ty - wy * tx
+    ex, ey, ez = wy * cz - wz * cy, wz * cx - wx * cz, wx * cy - wy * cx
+    e[0] = tx - 0.5 * cx + d * ex
+    e[1] = ty - 0.5 * cy + d * ey
+    e[2] = tz - 0.5 * cz + d * ez
 
 
 @njit(cache=True)
-def _so3_log(R):  # type: ignore[no-untyped-def]
+def _so3_log(R, e):  # type: ignore[no-untyped-def]
+    """Fill e[3:6] with the rotation vector of R (3, 3), angle in [0, π]."""
     cos = min(max((R[0, 0] + R[1, 1] + R[2, 2] - 1) / 2, -1.0), 1.0)
-    vee = np.array((R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]))
-    sin = 0.5 * np.sqrt(np.sum(vee * vee))
+    vx, vy, vz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
+    sin = 0.5 * np.sqrt(vx * vx + vy * vy + vz * vz)
     theta = np.arctan2(sin, cos)
     if cos < _NEAR_PI:  # the antisymmetric part vanishes: read the axis from the symmetric part
         k = 0
@@ -112,13 +122,19 @@ def _so3_log(R):  # type: ignore[no-untyped-def]
             aa = (R[i, i] - cos) / (1 - cos)
             if aa > best:
                 best, k = aa, i
-        col = R[:, k] + R[k, :]
-        col[k] -= 2 * cos
-        axis = col / max(np.sqrt(np.sum(col * col)), 1e-12)
-        return (-1.0 if np.sum(axis * vee) < 0 else 1.0) * theta * axis
-    if theta < _SMALL_ANGLE:
-        return (0.5 + theta * theta / 12) * vee
-    return theta / (2 * sin) * vee
+        norm2 = 0.0
+        for i in range(3):
+            col = R[i, k] + R[k, i] - (2 * cos if i == k else 0.0)
+            e[3 + i] = col
+            norm2 += col * col
+        scale = theta / max(np.sqrt(norm2), 1e-12)
+        if e[3] * vx + e[4] * vy + e[5] * vz < 0:
+            scale = -scale
+        for i in range(3):
+            e[3 + i] *= scale
+        return
+    factor = 0.5 + theta * theta / 12 if theta < _SMALL_ANGLE else theta / (2 * sin)
+    e[3], e[4], e[5] = factor * vx, factor * vy, factor * vz
 
 
 @njit(cache=True)
@@ -245,7 +261,8 @@ def omega_gradient(work, p, regularisation, grad):  # type: ignore[no-untyped-de
     J = np.empty((6, n))
     lever, v = np.empty(3), np.empty(3)
     for i in range(n):
-        lever[:] = p - origin_w[i]
+        for r in range(3):
+            lever[r] = p[r] - origin_w[i, r]
         _cross(axis_w[i], lever, v)
         J[:3, i], J[3:, i] = v, axis_w[i]
     L = np.empty((6, 6))
@@ -262,16 +279,15 @@ def omega_gradient(work, p, regularisation, grad):  # type: ignore[no-untyped-de
     for k in range(n):
         acc = 0.0
         zk = axis_w[k]
+        for r in range(3):
+            w1[r] = p[r] - origin_w[k, r]
+        _cross(zk, w1, w2)  # ∂p/∂q_k = z_k × (p - o_k)
         for i in range(n):
-            lever[:] = p - origin_w[i]
             if k < i:  # joint k moves axis i and the lever arm p - o_i rigidly: ∂v = z_k × v
                 _cross(zk, axis_w[i], dz)
-                _cross(axis_w[i], lever, w1)
-                _cross(zk, w1, dv)
-            else:  # only p moves: ∂v = z_i × (z_k × (p - o_k))
+                _cross(zk, J[:3, i], dv)
+            else:  # only p moves: ∂v = z_i × ∂p
                 dz[:] = 0.0
-                w1[:] = p - origin_w[k]
-                _cross(zk, w1, w2)
                 _cross(axis_w[i], w2, dv)
             for r in range(3):
                 acc += M[r, i] * dv[r] + M[3 + r, i] * dz[r]

@@ -40,6 +40,8 @@ class _OneThread(torch.autograd.Function):
 
 def one_thread(fn: Callable[[torch.Tensor], torch.Tensor], x: torch.Tensor) -> torch.Tensor:
     """fn(x) computed on one thread; differentiable (first order) when x requires grad."""
+    if torch.get_num_threads() == 1:  # already (e.g. inside `optimize`): nothing to switch
+        return fn(x)
     if torch.is_grad_enabled() and x.requires_grad:
         return _OneThread.apply(x, fn)
     with single_thread():

@@ -195,3 +195,14 @@ def rigidity_error(T: torch.Tensor) -> torch.Tensor:
 def perturb(T: torch.Tensor, delta: torch.Tensor) -> torch.Tensor:
     """g' = g · Exp(δ): the optimisation step of DESIGN.md §4."""
     return T @ exp(delta)
+
+
+def perturb_at_zero(T: torch.Tensor, delta: torch.Tensor) -> torch.Tensor:
+    """g · (I + [δ]^) for δ = 0: the value g and the first derivative of g · Exp(δ) at δ = 0.
+
+    For gradients w.r.t. the tangent at the current grasps (the optimizer's inner steps) this
+    is exact and a few operations, where `perturb` builds Exp(δ) with its series branches.
+    """
+    top = torch.cat((hat(delta[..., 3:]), delta[..., :3, None]), -1)  # (..., 3, 4)
+    bottom = torch.zeros(*top.shape[:-2], 1, 4, dtype=top.dtype, device=top.device)
+    return T + T @ torch.cat((top, bottom), -2)

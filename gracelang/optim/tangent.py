@@ -35,7 +35,7 @@ def ascend(
     grasps = T_world_grasp.detach()
     for _ in range(steps):
         delta = torch.zeros(len(grasps), 6, dtype=torch.float64, requires_grad=True)
-        bound = evaluate(se3.perturb(grasps, delta)).lower_bound
+        bound = evaluate(se3.perturb_at_zero(grasps, delta)).lower_bound
         (grad,) = torch.autograd.grad(bound.sum(), delta)
         grasps = se3.perturb(grasps, clip_norm(grad, grad_clip) * scale).detach()
     return grasps, steps * len(grasps)

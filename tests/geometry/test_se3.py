@@ -90,3 +90,21 @@ def test_rigidity_error_flags_bad_matrices():
     T[3, :3, :3] = -T[3, :3, :3]  # a reflection
     err = se3.rigidity_error(T)
     assert err[0] < 1e-12 and (err[1:] > 0.1).all()
+
+
+def test_perturb_at_zero_has_the_value_and_first_derivative_of_perturb() -> None:
+    gen = torch.Generator().manual_seed(5)
+    T = se3.exp(torch.randn(6, 6, dtype=torch.float64, generator=gen))
+    points = torch.randn(6, 4, 3, dtype=torch.float64, generator=gen)
+
+    def gradient(perturb):  # of a nonlinear function of the perturbed poses, at δ = 0
+        delta = torch.zeros(6, 6, dtype=torch.float64, requires_grad=True)
+        moved = se3.transform_points(perturb(T, delta)[:, None], points)
+        value = (moved.sin() * moved).sum()
+        return torch.autograd.grad(value, delta)[0], perturb(T, delta.detach())
+
+    exact, value = gradient(se3.perturb)
+    fast, fast_value = gradient(se3.perturb_at_zero)
+    assert torch.equal(fast_value, T)
+    assert torch.allclose(value, T, atol=1e-15)
+    assert torch.allclose(fast, exact, atol=1e-12)

@@ -23,6 +23,7 @@ from scipy.spatial import cKDTree
 CACHE_KEY = "execution.reach/warm_start"
 ROTATION_WEIGHT = 0.1  # [m/rad] how much a rotation difference counts in the neighbour search
 FAILURE_RADIUS = 0.04  # [m ⊕ w·rad] a target this close to a remembered failure is `hard`
+UNINDEXED = 1024  # entries searched by brute force before the KD-tree is rebuilt
 
 
 def pose_features(T: torch.Tensor) -> np.ndarray:
@@ -40,7 +41,8 @@ class WarmStartStore:
     features: np.ndarray = field(default_factory=lambda: np.zeros((0, 12)))
     q: np.ndarray = field(default_factory=lambda: np.zeros((0, 7)))
     solved: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=bool))
-    _tree: cKDTree | None = field(default=None, repr=False)
+    _tree: cKDTree | None = field(default=None, repr=False)  # over features[:_indexed]
+    _indexed: int = field(default=0, repr=False)
 
     def __len__(self) -> int:
         return len(self.q)
@@ -53,19 +55,40 @@ class WarmStartStore:
         B = T_base_target.shape[0]
         if len(self) == 0:
             return fallback.expand(B, -1).clone(), torch.zeros(B, dtype=torch.bool)
-        if self._tree is None:
-            self._tree = cKDTree(self.features)
-        distance, index = self._tree.query(pose_features(T_base_target), k=1)
+        distance, index = self._nearest(pose_features(T_base_target))
         hard = (~self.solved[index]) & (distance < FAILURE_RADIUS)
         return torch.from_numpy(self.q[index].copy()), torch.from_numpy(hard)
+
+    def _nearest(self, features: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Exact nearest stored entry: a KD-tree over most entries, brute force over the newest.
+
+        Rebuilding the tree after every batch cost more than the search; the newest entries
+        (at most `UNINDEXED`) are compared directly instead.
+        """
+        if self._tree is None or len(self) - self._indexed > UNINDEXED:
+            self._tree, self._indexed = cKDTree(self.features), len(self)
+        distance, index = self._tree.query(features, k=1)
+        recent = self.features[self._indexed :]
+        if len(recent):  # torch: numpy's threaded BLAS took 40 times longer on this product
+            d2 = torch.cdist(torch.from_numpy(features), torch.from_numpy(recent)).square_()
+            d2_min, j_torch = d2.min(1)
+            d, j = d2_min.sqrt_().numpy(), j_torch.numpy()
+            closer = d < distance
+            index = np.where(closer, self._indexed + j, index)
+            distance = np.where(closer, d, distance)
+        return distance, index
 
     def add(self, T_base_target: torch.Tensor, q: torch.Tensor, converged: torch.Tensor) -> None:
         """Remember every row and whether it converged, dropping the oldest beyond `capacity`."""
         feats = pose_features(T_base_target)
-        self.features = np.concatenate((self.features, feats))[-self.capacity :]
-        self.q = np.concatenate((self.q, q.detach().numpy()))[-self.capacity :]
-        self.solved = np.concatenate((self.solved, converged.numpy()))[-self.capacity :]
-        self._tree = None
+        self.features = np.concatenate((self.features, feats))
+        self.q = np.concatenate((self.q, q.detach().numpy()))
+        self.solved = np.concatenate((self.solved, converged.numpy()))
+        if len(self) > self.capacity:  # dropping entries renumbers them: index afresh
+            self.features, self.q, self.solved = (
+                a[-self.capacity :] for a in (self.features, self.q, self.solved)
+            )
+            self._tree = None
 
 
 def store_for(cache: dict, dof: int) -> WarmStartStore:

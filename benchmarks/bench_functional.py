@@ -51,7 +51,10 @@ CASES = (
     Case("diner", "spatula", "use", "handle", "use: by the handle"),
     Case("diner", "pan", "use", "handle", "use: by the handle"),
     Case("diner", "pan", "handover", "body", "handover: the body, the handle free"),
-    Case("diner", "fork_1", "handover", "head", "handover: the head (4 mm plate on the table)"),
+    Case("diner", "fork_2", "handover", "head", "handover: the head, free"),
+    Case("diner", "fork_1", "handover", "head", "handover: the head, bowl_1 beside it"),
+    Case("diner_free", "fork", "handover", "head", "handover: the head, free"),
+    Case("diner_free", "scissors", "handover", "blade", "handover: the blades, free"),
     Case("diner_blocked", "fork", "handover", "handle", "head hemmed in: falls back to handle"),
     Case("diner_blocked", "scissors", "handover", "handle", "blades hemmed in: falls back"),
 )

@@ -5,6 +5,13 @@ For a random surface point p1 with outward normal n1, the closing axis points in
 axis is the opposite contact. Grasps close on the midpoint of p1, p2 with approach directions
 spun around the closing axis, at a depth that puts the contacts between the finger pads; those
 whose palm or fingers would sit inside the object are dropped. Everything is batched in torch.
+
+A point whose ray finds no opposite contact lies on a thin part seen from one side (a 4 mm
+plate: its underside and its edges are hidden from the cameras or too thin for a normal).
+There the sampler pinches across the part instead: it draws a closing axis in the tangent plane
+of p1, spans the cloud's extent along that line (within the ray radius) and, if the span fits
+the hand, closes on its midpoint with the surface just behind the fingertips, so the finger
+pads take the part's edges and the tips do not reach far past it (into the table it lies on).
 """
 
 from __future__ import annotations
@@ -33,15 +40,23 @@ class AntipodalSampler:
     cone: float = math.radians(25.0)  # how far n2 may deviate from the closing axis
     approaches: int = 8  # approach directions per contact pair
     depth: tuple[float, float] = (0.092, 0.104)  # hand base to contact midpoint, along +z
+    # hand base to a pinched surface: the fingertips (0.1129) end 2-5 mm past it
+    pinch_depth: tuple[float, float] = (0.108, 0.111)
+    pinch_thickness: float = 0.015  # thickest part pinched across (thicker: sides are seen)
+    pinch_tilt: float = math.radians(10.0)  # largest tilt of a pinch's approach off the face
+    pinch_approaches: int = 2  # tilts per pinch: it has one way in, onto its face
+    face_radius: float = 0.015  # the face a pinch spans, for its normal
+    pinch_lines: int = 4  # closing lines tried per pinch point; the narrowest that fits wins
     max_points: int = 2048  # object points used (a seeded subsample)
     rounds: int = 6  # candidate rounds (doubling) before giving up on reaching n
+    chunk: int = 128  # pinch points handled at once
 
     def sample(self, cloud: ObjectCloud, n: int, seed: int) -> torch.Tensor:
         """Up to `n` grasps (n', 4, 4) float64 in the world frame; raises SamplingError if none."""
         gen = torch.Generator().manual_seed(seed)
         points, normals = self._cloud(cloud, gen)
         found: list[torch.Tensor] = []
-        m = max(4 * n // self.approaches, 16)
+        m = max(n, 16)  # contact points: about one per grasp kept, so the grasps spread out
         for _ in range(self.rounds):  # wide or sparse objects: twice the candidates each round
             found.append(self._candidates(points, normals, m, gen))
             if sum(len(f) for f in found) >= n:
@@ -70,13 +85,19 @@ class AntipodalSampler:
         self, points: torch.Tensor, normals: torch.Tensor, m: int, gen: torch.Generator
     ) -> torch.Tensor:
         first = torch.randint(len(points), (m,), generator=gen)
-        p1, axis = points[first], -normals[first]  # (m, 3), closing axis into the object
-        p2, ok = self._opposite(points, normals, p1, axis)
-        p1, p2 = p1[ok], p2[ok]
-        if len(p1) == 0:
-            return torch.empty(0, 4, 4, dtype=torch.float64)
-        x = torch.nn.functional.normalize(p2 - p1, dim=-1)  # (m', 3)
-        grasps = self._frames((p1 + p2) / 2, x, gen)
+        p1, n1 = points[first], normals[first]  # (m, 3); the closing axis points into: -n1
+        p2, ok = self._opposite(points, normals, p1, -n1)
+        pinches = [
+            self._across(points, normals, p, n, gen)
+            for p, n in zip(p1[~ok].split(self.chunk), n1[~ok].split(self.chunk), strict=True)
+        ]  # chunks bound memory at (chunk · pinch_lines, N, 3)
+        center, x, face, pinched = (torch.cat(t) for t in zip(*pinches, strict=True))
+        grasps = torch.cat(
+            [
+                self._spun((p1[ok] + p2[ok]) / 2, _unit(p2[ok] - p1[ok]), gen),
+                self._face_on(center[pinched], x[pinched], face[pinched], gen),
+            ]
+        )
         return grasps[self._hand_clear(grasps, points)]
 
     def _opposite(
@@ -99,29 +120,111 @@ class AntipodalSampler:
         nearest = along.argmin(dim=1)
         return points[nearest], hit.any(dim=1)
 
-    def _frames(self, center: torch.Tensor, x: torch.Tensor, gen: torch.Generator) -> torch.Tensor:
-        """Grasp frames (m'·A, 4, 4): closing axis x, approaches spun around it."""
+    def _spun(self, center: torch.Tensor, x: torch.Tensor, gen: torch.Generator) -> torch.Tensor:
+        """Antipodal grasps (m·A, 4, 4): closing axis x, approaches spun evenly around it."""
         m, k = len(center), self.approaches
-        helper = torch.where(
-            (x[:, :1].abs() < 0.9),
-            torch.tensor([1.0, 0, 0], dtype=x.dtype),
-            torch.tensor([0, 1.0, 0], dtype=x.dtype),
-        )
-        a = torch.nn.functional.normalize(torch.linalg.cross(x, helper, dim=-1), dim=-1)
-        b = torch.linalg.cross(x, a, dim=-1)
         theta = (torch.arange(k, dtype=x.dtype) * 2 * math.pi / k)[None] + (
             torch.rand(m, 1, generator=gen, dtype=x.dtype) * 2 * math.pi / k
         )  # (m, k)
+        return self._frames(center, x, *_tangents(x), theta, self.depth, gen)
+
+    def _face_on(
+        self, center: torch.Tensor, x: torch.Tensor, n1: torch.Tensor, gen: torch.Generator
+    ) -> torch.Tensor:
+        """Pinches (m·A, 4, 4): onto the pinched face (along -n1), tilted about x at random.
+
+        Coming at a thin part edge-on or from under it only pushes it or meets its support.
+        """
+        theta = (
+            2 * torch.rand(len(center), self.pinch_approaches, generator=gen) - 1
+        ) * self.pinch_tilt
+        down = -n1  # (m, 3), perpendicular to x
+        side = torch.linalg.cross(x, down, dim=-1)
+        return self._frames(center, x, down, side, theta.to(x.dtype), self.pinch_depth, gen)
+
+    def _frames(
+        self,
+        center: torch.Tensor,
+        x: torch.Tensor,
+        a: torch.Tensor,
+        b: torch.Tensor,
+        theta: torch.Tensor,
+        depths: tuple[float, float],
+        gen: torch.Generator,
+    ) -> torch.Tensor:
+        """Grasp frames (m·k, 4, 4): closing axis x (m, 3), approach cos θ a + sin θ b (m, k)."""
+        m, k = theta.shape
         z = torch.cos(theta)[..., None] * a[:, None] + torch.sin(theta)[..., None] * b[:, None]
         x = x[:, None].expand(m, k, 3)
         y = torch.linalg.cross(z, x, dim=-1)
-        low, high = self.depth
+        low, high = depths
         depth = low + (high - low) * torch.rand(m, k, 1, generator=gen, dtype=x.dtype)
         T = torch.zeros(m, k, 4, 4, dtype=x.dtype)
         T[..., :3, 0], T[..., :3, 1], T[..., :3, 2] = x, y, z
         T[..., :3, 3] = center[:, None] - depth * z
         T[..., 3, 3] = 1.0
         return T.reshape(m * k, 4, 4)
+
+    def _across(
+        self,
+        points: torch.Tensor,
+        normals: torch.Tensor,
+        p1: torch.Tensor,
+        n1: torch.Tensor,
+        gen: torch.Generator,
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Pinches across thin parts: centres, closing axes, face normals (m, 3), which fit (m,).
+
+        Of `pinch_lines` lines through p1 in the face, the pinch takes the narrowest that fits:
+        the span along it fits the hand and nothing under it lies deeper than
+        `pinch_thickness` below p1 (else it is the corner of a big body).
+        """
+        m, k = len(p1), self.pinch_lines
+        n1 = self._face_normal(points, normals, p1, n1).repeat_interleave(k, dim=0)  # (m·k, 3)
+        a, b = _tangents(n1)
+        theta = torch.arange(k, dtype=p1.dtype) + torch.rand(m, 1, generator=gen, dtype=p1.dtype)
+        theta = (theta * math.pi / k).reshape(-1, 1)  # (m·k, 1) evenly round the half turn
+        x = torch.cos(theta) * a + torch.sin(theta) * b  # (m·k, 3) in the face
+        center, width, fits = self._span(points, p1.repeat_interleave(k, dim=0), n1, x)
+        best = torch.where(fits, width, math.inf).reshape(m, k).argmin(dim=1) + k * torch.arange(m)
+        return center[best], x[best], n1[best], fits[best]
+
+    def _span(
+        self, points: torch.Tensor, p1: torch.Tensor, n1: torch.Tensor, x: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """Midpoint (m, 3), width (m,) [m] of the cloud along each line, and whether it fits."""
+        diff = points[None] - p1[:, None]  # (m, N, 3)
+        along = (diff * x[:, None]).sum(-1)  # (m, N) [m]
+        height = (diff * n1[:, None]).sum(-1)  # (m, N) [m] above the tangent plane
+        beside = (diff * torch.linalg.cross(n1, x, dim=-1)[:, None]).sum(-1).abs()  # (m, N) [m]
+        r = self.ray_radius
+        near = (beside < r) & (height.abs() < r)
+        low = torch.where(near, along, torch.full_like(along, math.inf)).amin(dim=1)  # (m,)
+        high = torch.where(near, along, torch.full_like(along, -math.inf)).amax(dim=1)
+        # under the span, as wide as a finger: a big body's sides go deeper than a thin part
+        under = (beside < gripper.FINGER_WIDTH / 2) & (along > low[:, None] - r)
+        under &= along < high[:, None] + r
+        deep = (under & (height < -self.pinch_thickness)).any(dim=1)
+        width = high - low
+        fits = (width > self.min_width) & (width < self.max_width) & ~deep
+        return p1 + (low + high)[:, None] / 2 * x, width, fits
+
+    def _face_normal(
+        self, points: torch.Tensor, normals: torch.Tensor, p1: torch.Tensor, n1: torch.Tensor
+    ) -> torch.Tensor:
+        """(m, 3) normal of the face round each p1: the plane of the points within
+        `face_radius` whose normals lie within `cone` of n1 (the same face, not its edges).
+
+        Point normals on a thin part are tilted by its edges; a pinch tilted with them would
+        drive one fingertip down into whatever the part lies on.
+        """
+        diff = points[None] - p1[:, None]  # (m, N, 3)
+        w = (diff * diff).sum(-1) < self.face_radius**2  # (m, N)
+        w = (w & (n1 @ normals.T > math.cos(self.cone))).to(p1.dtype)
+        mean = (w[..., None] * diff).sum(1) / w.sum(1, keepdim=True)  # (m, 3), p1 counts: w > 0
+        local = (diff - mean[:, None]) * w[..., None].sqrt()
+        normal = torch.linalg.eigh(local.transpose(1, 2) @ local)[1][..., 0]  # least spread
+        return normal * torch.where((normal * n1).sum(-1, keepdim=True) < 0, -1.0, 1.0)
 
     def _hand_clear(self, grasps: torch.Tensor, points: torch.Tensor) -> torch.Tensor:
         """(K,) True where no object point lies inside the palm or an open finger.
@@ -150,3 +253,18 @@ def _no_point_inside(
         inside = ((local[:, :, None] - centers).abs() < halves).all(-1)  # (k, N, boxes)
         clear.append(~inside.any(dim=(1, 2)))
     return torch.cat(clear) if clear else torch.zeros(0, dtype=torch.bool)
+
+
+def _unit(v: torch.Tensor) -> torch.Tensor:
+    return torch.nn.functional.normalize(v, dim=-1)
+
+
+def _tangents(axis: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Two unit vectors (m, 3) that make a right-handed orthonormal frame with each unit axis."""
+    helper = torch.where(
+        (axis[:, :1].abs() < 0.9),
+        torch.tensor([1.0, 0, 0], dtype=axis.dtype),
+        torch.tensor([0, 1.0, 0], dtype=axis.dtype),
+    )
+    a = _unit(torch.linalg.cross(axis, helper, dim=-1))
+    return a, torch.linalg.cross(axis, a, dim=-1)

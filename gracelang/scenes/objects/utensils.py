@@ -26,8 +26,14 @@ def knife(handle_length: float = 0.10, blade_length: float = 0.12) -> PartedObje
     return build("knife", pieces, 900.0, handle_length=hl, blade_length=bl)
 
 
-def fork(handle_length: float = 0.11) -> PartedObject:
-    """A fork: handle, then a flat head (tines as one plate)."""
+def fork(handle_length: float = 0.11, head_lift: float = 0.010) -> PartedObject:
+    """A fork: handle, then a flat head (tines as one plate) held off the table by the handle.
+
+    The head leaves the handle's front face above its middle, `head_lift` [m] over the table, as
+    the steel of a thick-handled fork leaves its handle and the neck of a real fork bends its
+    head up: a real fork lying on a table does not press its head flat onto it. The handle
+    carries most of the mass, so the fork rests on the handle with the head overhanging.
+    """
     hl = handle_length
     # The head is one plate (tines closed up): thin separate tines make contact slow and jittery.
     outline = np.array(
@@ -35,9 +41,9 @@ def fork(handle_length: float = 0.11) -> PartedObject:
     )
     pieces = [
         box("handle", (hl, 0.018, 0.014), (-hl / 2, 0.0, 0.007)),
-        plate("head", outline, 0.0, 0.004),
+        plate("head", outline, head_lift, head_lift + 0.004),
     ]
-    return build("fork", pieces, 1500.0, handle_length=hl)
+    return build("fork", pieces, 1500.0, handle_length=hl, head_lift=head_lift)
 
 
 def spoon(handle_length: float = 0.11) -> PartedObject:
@@ -87,23 +93,30 @@ def screwdriver(handle_length: float = 0.10, shaft_length: float = 0.10) -> Part
     return build("screwdriver", pieces, 1000.0, handle_length=hl, shaft_length=sl)
 
 
-def scissors(blade_length: float = 0.09) -> PartedObject:
-    """Scissors lying flat: two finger loops (handle) and two closed blades."""
-    bl = blade_length
+def scissors(blade_length: float = 0.09, loop_height: float = 0.014) -> PartedObject:
+    """Scissors lying flat: two finger loops (handle) and two closed blades.
+
+    The loops are moulded plastic, `loop_height` [m] thick like the other handles here, and,
+    the pair being closed, lie side by side 2 mm apart (5.6 cm across both), so the hand can
+    take both together. The steel of the blades runs through the upper half of the mouldings,
+    so the closed blades (6 mm together) stand out from the pivot above the table, 1 mm under
+    the loops' top, as the blades of plastic-handled scissors do.
+    """
+    bl, lh = blade_length, loop_height
     pieces = []
-    for y in (-0.02, 0.02):  # two loops, each four bars round a hole
+    for y in (-0.0145, 0.0145):  # two loops, each three bars round a hole
         pieces += [
-            box("handle", (0.05, 0.008, 0.010), (-0.035, y - 0.011 * np.sign(y), 0.005)),
-            box("handle", (0.05, 0.008, 0.010), (-0.035, y + 0.011 * np.sign(y), 0.005)),
-            box("handle", (0.008, 0.03, 0.010), (-0.064, y, 0.005)),
+            box("handle", (0.05, 0.007, lh), (-0.035, y - 0.01 * np.sign(y), lh / 2)),
+            box("handle", (0.05, 0.007, lh), (-0.035, y + 0.01 * np.sign(y), lh / 2)),
+            box("handle", (0.007, 0.027, lh), (-0.064, y, lh / 2)),
         ]
-    pieces.append(box("handle", (0.02, 0.03, 0.008), (0.0, 0.0, 0.004)))  # the pivot
+    pieces.append(box("handle", (0.02, 0.03, lh), (0.0, 0.0, lh / 2)))  # the pivot
     pieces.append(
         plate(
             "blade",
             np.array([[0.01, -0.008], [bl, -0.002], [bl, 0.002], [0.01, 0.008]]),
-            0.0,
-            0.006,
+            lh - 0.007,
+            lh - 0.001,
         )
     )
-    return build("scissors", pieces, 1200.0, blade_length=bl)
+    return build("scissors", pieces, 1200.0, blade_length=bl, loop_height=lh)

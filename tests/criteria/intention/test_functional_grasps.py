@@ -1,10 +1,12 @@
 """Issue 7: GRaCE's best grasps lie on the part the task asks for, unless a higher rule forbids it.
 
 On `diner`, `use` puts the spatula and the pan in the hand by the handle, and `handover` holds
-the pan by its body. On `diner_blocked` the fork's head is hemmed in by cans and a carton:
-intention is the lowest priority, so the best grasps give up the head and hold the handle, still
-reachable and clear (the paper's Fig. 8). Two known gaps are strict xfails: the free fork's head
-(a 4 mm plate on the table) and the blocked scissors' handle.
+the pan by its body, the fork by its head (fork_2: fork_1's head has bowl_1 within the
+Panda hand's 20 cm width). On `diner_free` (`diner_blocked` without its cans and cartons) the
+fork is held by the head and the scissors by the blades. On `diner_blocked` the fork's head and
+the scissors' blades are hemmed in by cans and cartons: intention is the lowest priority, so
+the best grasps give up the head or blades and hold the handle, still reachable and clear (the
+paper's Fig. 8).
 
 Two variants of the rules: `holds` (rules/*_holds.grace, no stability criterion; `holds`
 requires the fingers to close on the object) and `stable` (rules/use.grace, handover.grace with
@@ -107,25 +109,25 @@ def test_best_grasps_lie_on_the_part(
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="the fork head is a 4 mm plate on the table: fingertips kept 6 mm clear of the table "
-    "(2 mm padding + 4 mm clearance) cannot close on it, and the antipodal sampler proposes no "
-    "grasp on it, so even on the free diner table the best grasps hold the handle",
+@pytest.mark.parametrize(
+    ("scene", "target", "expect"),
+    [
+        ("diner", "fork_2", "head"),
+        ("diner_free", "fork", "head"),
+        ("diner_free", "scissors", "blade"),
+    ],
 )
-def test_free_fork_handover_holds_the_head() -> None:
-    parts, _, _ = best_grasps("diner", "fork_1", "handover", "holds", SMALL)
-    assert parts == ["head"] * TOP
+def test_free_handover_holds_the_head_or_blades(scene: str, target: str, expect: str) -> None:
+    """Free of obstacles, the head or blades are reachable and clear: all top grasps hold them."""
+    parts, levels, p = best_grasps(scene, target, "handover", "holds", SMALL)
+    assert parts == [expect] * TOP
+    assert (levels == 3).all(), levels
+    assert_feasible(levels, p)
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="the scissors' loops are 1 cm high: with the fingertips kept 6 mm off the table "
-    "the optimizer (30 samples, 4 steps; also 60 and 6) finds no clear grasp on them, so the "
-    "best grasps stay on the blocked blades at level 1 (hold, but collide)",
-)
 def test_blocked_scissors_handover_falls_back_to_the_handle() -> None:
     parts, levels, p = best_grasps("diner_blocked", "scissors", "handover", "holds", SMALL)
     assert parts == ["handle"] * TOP
     assert_feasible(levels, p)
+    assert (p["handover"] < 0.5).all()  # the function is given up, not the feasibility

@@ -97,3 +97,23 @@ def test_the_coarse_collision_pass_changes_no_answer() -> None:
     full = _no_point_inside(grasps, points, centers, halves)
     assert 0 < int(full.sum()) < len(full)  # both outcomes occur
     assert torch.equal(AntipodalSampler()._hand_clear(grasps, points), full)
+
+
+def test_a_plate_seen_from_above_is_pinched_across_its_width() -> None:
+    """Only the top face of a 6 × 2.6 cm plate is seen: no ray finds an opposite contact, so
+    the sampler pinches across the narrow width, onto the face, fingertips just past it."""
+    rng = np.random.default_rng(0)
+    points = np.column_stack(
+        [rng.uniform(0.47, 0.53, 1500), rng.uniform(-0.013, 0.013, 1500), np.full(1500, 0.3)]
+    )
+    cloud = ObjectCloud(points, np.tile([0.0, 0.0, 1.0], (1500, 1)))
+    T = AntipodalSampler().sample(cloud, 32, seed=0)
+    assert len(T) == 32 and (se3.rigidity_error(T) < 1e-9).all()
+    x, z = T[:, :3, 0], T[:, :3, 2]
+    assert (x[:, 2].abs() < 0.05).all()  # closing in the face
+    # the narrowest line: mostly across the 2.6 cm width (near the ends, across a corner)
+    assert (x[:, 1].abs() > 0.9).double().mean() > 0.6
+    assert (z[:, 2] < -0.98).all()  # onto the face (tilted by at most 10°)
+    tips = T[:, :3, 3] + (gripper.FINGER_MOUNT + gripper.FINGER_LENGTH) * z
+    assert ((tips[:, 2] < 0.3 - 0.0015) & (tips[:, 2] > 0.3 - 0.0055)).all()
+    assert ((tips[:, :2] - torch.tensor([0.5, 0.0])).abs() < 0.03).all()  # over the plate

@@ -1,12 +1,12 @@
 """Issue 7: GRaCE's best grasps lie on the part the task asks for, unless a higher rule forbids it.
 
 On `diner`, `use` puts the spatula and the pan in the hand by the handle, and `handover` holds
-the pan by its body, the fork by its head (fork_2: fork_1's head has bowl_1 within the
-Panda hand's 20 cm width). On `diner_free` (`diner_blocked` without its cans and cartons) the
-fork is held by the head and the scissors by the blades. On `diner_blocked` the fork's head and
-the scissors' blades are hemmed in by cans and cartons: intention is the lowest priority, so
-the best grasps give up the head or blades and hold the handle, still reachable and clear (the
-paper's Fig. 8).
+the pan by its body and both forks by the head (held off the table by the handle, so the
+sampler's pinch can close across it). On `diner_free` (`diner_blocked` without its cans and
+cartons) the fork is held by the head and the scissors by the blades. On `diner_blocked` the
+fork's head and the scissors' blades are hemmed in by cans and cartons: intention is the lowest
+priority, so the best grasps give up the head or blades and hold the handle, still reachable
+and clear (the paper's Fig. 8).
 
 Two variants of the rules: `holds` (rules/*_holds.grace, no stability criterion; `holds`
 requires the fingers to close on the object) and `stable` (rules/use.grace, handover.grace with
@@ -112,6 +112,7 @@ def test_best_grasps_lie_on_the_part(
 @pytest.mark.parametrize(
     ("scene", "target", "expect"),
     [
+        ("diner", "fork_1", "head"),
         ("diner", "fork_2", "head"),
         ("diner_free", "fork", "head"),
         ("diner_free", "scissors", "blade"),

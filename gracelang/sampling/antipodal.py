@@ -192,11 +192,19 @@ class AntipodalSampler:
     def _span(
         self, points: torch.Tensor, p1: torch.Tensor, n1: torch.Tensor, x: torch.Tensor
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Midpoint (m, 3), width (m,) [m] of the cloud along each line, and whether it fits."""
-        diff = points[None] - p1[:, None]  # (m, N, 3)
-        along = (diff * x[:, None]).sum(-1)  # (m, N) [m]
-        height = (diff * n1[:, None]).sum(-1)  # (m, N) [m] above the tangent plane
-        beside = (diff * torch.linalg.cross(n1, x, dim=-1)[:, None]).sum(-1).abs()  # (m, N) [m]
+        """Midpoint (m, 3), width (m,) [m] of the cloud along each line, and whether it fits.
+
+        Offsets along x, n1 and their cross product come from (m, 3) × (3, N) products, points
+        and p1 centred on the cloud (as in `_opposite`).
+        """
+        center = points.mean(0)
+        pts, p1c = points - center, p1 - center
+
+        def offset(u: torch.Tensor) -> torch.Tensor:  # (m, N) [m] of every point from p1 along u
+            return u @ pts.T - (u * p1c).sum(-1, keepdim=True)
+
+        along, height = offset(x), offset(n1)  # height: above the tangent plane
+        beside = offset(torch.linalg.cross(n1, x, dim=-1)).abs()
         r = self.ray_radius
         near = (beside < r) & (height.abs() < r)
         low = torch.where(near, along, torch.full_like(along, math.inf)).amin(dim=1)  # (m,)
@@ -216,14 +224,20 @@ class AntipodalSampler:
         `face_radius` whose normals lie within `cone` of n1 (the same face, not its edges).
 
         Point normals on a thin part are tilted by its edges; a pinch tilted with them would
-        drive one fingertip down into whatever the part lies on.
+        drive one fingertip down into whatever the part lies on. The weighted covariance comes
+        from products with the (N, 3) and (N, 9) moments, not an (m, N, 3) difference.
         """
-        diff = points[None] - p1[:, None]  # (m, N, 3)
-        w = (diff * diff).sum(-1) < self.face_radius**2  # (m, N)
-        w = (w & (n1 @ normals.T > math.cos(self.cone))).to(p1.dtype)
-        mean = (w[..., None] * diff).sum(1) / w.sum(1, keepdim=True)  # (m, 3), p1 counts: w > 0
-        local = (diff - mean[:, None]) * w[..., None].sqrt()
-        normal = torch.linalg.eigh(local.transpose(1, 2) @ local)[1][..., 0]  # least spread
+        center = points.mean(0)
+        pts, p1c = points - center, p1 - center
+        dist2 = (pts * pts).sum(-1)[None] - 2 * p1c @ pts.T + (p1c * p1c).sum(-1, keepdim=True)
+        w = (dist2 < self.face_radius**2) & (n1 @ normals.T > math.cos(self.cone))  # (m, N)
+        w = w.to(p1.dtype) / w.sum(1, keepdim=True)  # p1 itself counts: never empty
+        mean = w @ pts  # (m, 3)
+        second = (w @ (pts[:, :, None] * pts[:, None, :]).reshape(-1, 9)).reshape(-1, 3, 3)
+        cov = second - mean[:, :, None] * mean[:, None, :]
+        spread, axes = torch.linalg.eigh(cov)  # ascending variances (m, 3) [m²]
+        # a face needs a second direction of spread (2 mm rms); too few points: keep n1
+        normal = torch.where(spread[:, 1:2] > 0.002**2, axes[..., 0], n1)  # least spread
         return normal * torch.where((normal * n1).sum(-1, keepdim=True) < 0, -1.0, 1.0)
 
     def _hand_clear(self, grasps: torch.Tensor, points: torch.Tensor) -> torch.Tensor:

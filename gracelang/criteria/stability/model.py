@@ -90,15 +90,26 @@ class StabilityNet(nn.Module):
     ) -> torch.Tensor:
         """(b, features) max over each grasp's selected points of the second layer, before its
         bias. The first layer runs on the whole pool (M, 6) as one product with every grasp's
-        weights A (6, b·width): a single large product beats b small ones on selected points."""
+        weights A (6, b·width): a single large product beats b small ones on selected points.
+
+        With gradients, the max-pool is found without them and only its winners, one point per
+        grasp and feature, are recomputed differentiably: the same value and gradient (a max
+        passes its gradient to the winner alone) from a graph a sixteenth the size.
+        """
         b, K = index.shape
         M = pool.shape[0]
-        h_all = torch.addmm(bias, pool, A)  # (M, b·width): every pool point in every frame
-        rows = (index * b + torch.arange(b)[:, None]).view(-1)  # (b·K,) rows of (M·b, width)
-        h = h_all.view(M * b, self.width).index_select(0, rows).relu_()  # (b·K, width)
-        z = torch.mm(h, self.second.weight.T).view(b, K, -1)  # (b, K, features)
-        # amax is the faster forward; max's backward reaches one point, not a mask of all ties
-        return z.max(1).values if z.requires_grad else z.amax(1)
+        grad = torch.is_grad_enabled() and A.requires_grad
+        with torch.no_grad():
+            h_all = torch.addmm(bias, pool, A)  # (M, b·width): every pool point in every frame
+            rows = (index * b + torch.arange(b)[:, None]).view(-1)  # (b·K,) rows of (M·b, width)
+            h = h_all.view(M * b, self.width).index_select(0, rows).relu_()  # (b·K, width)
+            z = torch.mm(h, self.second.weight.T).view(b, K, -1)  # (b, K, features)
+            if not grad:
+                return z.amax(1)
+            winners = index.gather(1, z.argmax(1))  # (b, features) pool rows
+        weights = A.reshape(6, b, self.width).permute(1, 0, 2)  # (b, 6, width)
+        h_win = torch.baddbmm(bias.view(b, 1, self.width), pool[winners], weights).relu()
+        return (h_win * self.second.weight).sum(-1)  # (b, features)
 
     def control_features(self) -> torch.Tensor:
         """(features,) pooled features of the gripper's control points (indicator 1, normal 0)."""

@@ -199,7 +199,7 @@ def manipulability(J, regularisation, L):  # type: ignore[no-untyped-def]
     return omega
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iterations):  # type: ignore[no-untyped-def]
     """Run the projected DLS iteration on each row of q (B, n) in place (see `ik_dls.solve`).
 
@@ -295,7 +295,7 @@ def omega_gradient(work, p, regularisation, grad):  # type: ignore[no-untyped-de
     return omega
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def pose_terms(chain, q, damping, regularisation, R, t, J, pinv, omega, grad_omega):  # type: ignore[no-untyped-def]
     """What the criterion needs at IK solutions q (B, n), filled in place: the frame pose R (B,
     3, 3), t (B, 3), the LOCAL Jacobian J (B, 6, n) and its damped pseudo-inverse J⁺ (B, n, 6),

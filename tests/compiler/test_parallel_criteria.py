@@ -1,0 +1,47 @@
+"""`criteria_in_parallel`: order, grad mode, errors, and no deadlock when nested."""
+
+from __future__ import annotations
+
+import threading
+
+import pytest
+import torch
+
+from gracelang.compiler.parallel import criteria_in_parallel
+
+
+def test_results_come_back_in_order_with_the_callers_grad_mode() -> None:
+    x = torch.ones(3, requires_grad=True)
+    calls = [lambda k=k: x * k for k in range(4)]
+    out = criteria_in_parallel(calls)
+    assert [float(o[0].detach()) for o in out] == [0.0, 1.0, 2.0, 3.0]
+    assert all(o.requires_grad for o in out)
+    with torch.no_grad():
+        assert not any(o.requires_grad for o in criteria_in_parallel(calls))
+
+
+def test_the_others_run_on_another_thread_and_their_errors_reach_the_caller() -> None:
+    threads = []
+
+    def record() -> torch.Tensor:
+        threads.append(threading.current_thread().name)
+        return torch.zeros(1)
+
+    criteria_in_parallel([record, record])
+    assert threads[0] != threads[1]
+
+    def fail() -> torch.Tensor:
+        raise ValueError("backend broke")
+
+    with pytest.raises(ValueError, match="backend broke"):
+        criteria_in_parallel([record, fail])
+
+
+def test_a_call_from_the_helper_thread_runs_inline() -> None:
+    """A criterion that itself evaluates a hierarchy must not wait on its own thread."""
+
+    def nested() -> torch.Tensor:
+        return torch.stack(criteria_in_parallel([lambda: torch.ones(()), lambda: torch.ones(())]))
+
+    out = criteria_in_parallel([lambda: torch.zeros(2), nested])
+    assert torch.equal(out[1], torch.ones(2))

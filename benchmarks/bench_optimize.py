@@ -1,8 +1,9 @@
 """Wall time of the optimization stage alone: sampling plus GRaCE-OPT on one shelf object.
 
 R = 50, T = 10, K = 2 (the paper's defaults) with the S, E + C hierarchy (rules/sec.grace);
-perception runs once, untimed. Prints the median over seeds, where the time goes (forward time
-per criterion; the rest is backward passes and the optimizer), and U before and after.
+perception runs once, untimed. Prints the median over seeds, where the time goes (the criteria's
+forward pass, and each criterion's share of it, which overlap since the hierarchy runs them on
+two threads; the rest is backward passes and the optimizer), and U before and after.
 Target (issue 5): under 1 s median. The paper: ~14 s per grasp, sample-and-filter 12 s.
 
 Run: python benchmarks/bench_optimize.py [--rules rules/sec.grace] [--scene shelf] [--repeats 3]
@@ -27,8 +28,18 @@ ROOT = Path(__file__).parents[1]
 
 
 def timed_backends(hierarchy: gracelang.Hierarchy) -> dict[str, float]:
-    """Wrap each backend's `logits` to add its forward time [s] into the returned dict."""
+    """Wrap each backend's `logits`, and the hierarchy's, to add their forward times [s] into
+    the returned dict (the hierarchy's under "criteria": they overlap on two threads)."""
     spent: dict[str, float] = defaultdict(float)
+    all_logits = hierarchy.logits
+
+    def timed_all(T, context):  # type: ignore[no-untyped-def]
+        start = time.perf_counter()
+        out = all_logits(T, context)
+        spent["criteria"] += time.perf_counter() - start
+        return out
+
+    hierarchy.logits = timed_all  # type: ignore[method-assign]
     for name, backend in hierarchy.backends().items():
         forward = backend.logits
 
@@ -76,9 +87,11 @@ def main() -> None:
     total = sum(walls)
     sampling = sum(r.timings["sampling"] for r in results)
     print(f"  sampling            {sampling / total:6.1%}")
+    criteria = spent.pop("criteria")
+    print(f"  criteria forward    {criteria / total:6.1%}, of which, overlapping on two threads:")
     for name, seconds in spent.items():
-        print(f"  forward {name:<12}{seconds / total:6.1%}")
-    rest = total - sampling - sum(spent.values())
+        print(f"    {name:<18}{seconds / total:6.1%}")
+    rest = total - sampling - criteria
     print(f"  backward + optimizer {rest / total:6.1%}")
     for r in results:
         print(

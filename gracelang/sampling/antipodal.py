@@ -57,11 +57,13 @@ class AntipodalSampler:
         points, normals = self._cloud(cloud, gen)
         found: list[torch.Tensor] = []
         m = max(n, 16)  # contact points: about one per grasp kept, so the grasps spread out
-        for _ in range(self.rounds):  # wide or sparse objects: twice the candidates each round
+        tried = 0
+        for _ in range(self.rounds):  # wide or sparse objects: more candidates each round
             found.append(self._candidates(points, normals, m, gen))
-            if sum(len(f) for f in found) >= n:
+            tried, have = tried + m, sum(len(f) for f in found)
+            if have >= n:
                 break
-            m *= 2
+            m = _next_round(m, n - have, have / tried)
         grasps = torch.cat(found)
         if len(grasps) == 0:
             raise SamplingError(
@@ -253,6 +255,14 @@ class AntipodalSampler:
         survivors = torch.nonzero(clear)[:, 0]
         clear[survivors] = _no_point_inside(grasps[survivors], points, centers, halves)
         return clear
+
+
+def _next_round(m: int, missing: int, per_point: float) -> int:
+    """Contact points for the next round: twice what the yield so far says the missing grasps
+    need (yields vary by round), at least 32 and at most twice the last round (a doubling)."""
+    if per_point <= 0:
+        return 2 * m
+    return min(2 * m, max(32, math.ceil(2 * missing / per_point)))
 
 
 def _no_point_inside(

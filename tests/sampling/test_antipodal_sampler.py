@@ -117,3 +117,12 @@ def test_a_plate_seen_from_above_is_pinched_across_its_width() -> None:
     tips = T[:, :3, 3] + (gripper.FINGER_MOUNT + gripper.FINGER_LENGTH) * z
     assert ((tips[:, 2] < 0.3 - 0.0015) & (tips[:, 2] > 0.3 - 0.0055)).all()
     assert ((tips[:, :2] - torch.tensor([0.5, 0.0])).abs() < 0.03).all()  # over the plate
+
+
+def test_rounds_grow_by_the_yield_so_far_within_a_doubling() -> None:
+    from gracelang.sampling.antipodal import _next_round
+
+    assert _next_round(50, 10, 0.0) == 100  # nothing found yet: double
+    assert _next_round(50, 10, 0.5) == 40  # 10 missing at 0.5 a point: 20, twice for safety
+    assert _next_round(50, 1, 0.9) == 32  # never a tiny round
+    assert _next_round(50, 500, 0.1) == 100  # never more than a doubling

@@ -11,6 +11,7 @@ from gracelang.criteria.execution import ik, ik_dls, kinematics
 from gracelang.criteria.execution.ik_dls import IKResult
 from gracelang.criteria.execution.robot import PandaModel, load_panda
 from gracelang.criteria.execution.warm_start import store_for
+from gracelang.criteria.logit_ops import logit_and
 from gracelang.criteria.registry import register
 from gracelang.errors import BackendUnavailableError
 from gracelang.geometry import se3
@@ -22,11 +23,6 @@ if TYPE_CHECKING:
     from gracelang.context import Context
 
 PSEUDO_INVERSE_DAMPING = 1e-6  # λ of J⁺ in the implicit-function gradient
-
-
-def logit_and(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:
-    """logit(σ(a) σ(b)) = -logsumexp(-a, -b, -a-b), exact and stable for any a, b."""
-    return -torch.logsumexp(torch.stack((-a, -b, -a - b)), 0)
 
 
 def _body_motion(T: torch.Tensor) -> torch.Tensor:

@@ -25,6 +25,8 @@ POOL_FACTOR = 2  # the pool holds this many times `points` cloud points (if the 
 REGION = closing_region()
 REGION_CENTER = torch.tensor(REGION.center, dtype=torch.float64)  # (3,) [m] grasp frame
 CACHE_KEY = "stability/pool"
+GATE_RADIUS = 0.04  # [m] `contact_gate`: no object point within half the opening, no contact
+GATE_SOFTNESS = 0.004  # [m]
 
 
 def object_pool(
@@ -50,7 +52,15 @@ def object_pool(
 
 
 def nearest_indices(T_world_grasp: torch.Tensor, pool_points: torch.Tensor, k: int) -> torch.Tensor:
-    """(B, k') indices of the k pool points (M, 3) nearest each grasp's closing region, k' ≤ M.
+    """(B, k') indices of the k pool points (M, 3) nearest each grasp's closing region, k' ≤ M."""
+    return nearest_and_indices(T_world_grasp, pool_points, k)[0]
+
+
+def nearest_and_indices(
+    T_world_grasp: torch.Tensor, pool_points: torch.Tensor, k: int
+) -> tuple[torch.Tensor, torch.Tensor]:
+    """(indices (B, k') of the k pool points nearest each closing region's centre, the nearest
+    one of all (B,)).
 
     Distances are taken in the world frame, |q|² - 2 c·q (the |c|² term does not change the
     order), one matrix product for the whole batch; no gradient flows through the choice. The
@@ -64,7 +74,25 @@ def nearest_indices(T_world_grasp: torch.Tensor, pool_points: torch.Tensor, k: i
         d2 = (pool * pool).sum(-1) - 2.0 * centre_world @ pool.T  # (B, M)
         kk = min(k, pool_points.shape[0])
         index = np.argpartition(d2.numpy(), kk - 1, axis=1)[:, :kk]
-        return torch.from_numpy(np.ascontiguousarray(index))
+        return torch.from_numpy(np.ascontiguousarray(index)), d2.argmin(1)
+
+
+def contact_gate(
+    T_world_grasp: torch.Tensor, pool_points: torch.Tensor, nearest: torch.Tensor
+) -> torch.Tensor:
+    """(B,) logit that some object point is near the closing region: (r - d) / s, with d the
+    distance [m] from the region's centre to its nearest pool point `nearest` (B,) (from
+    `nearest_and_indices`), r = `GATE_RADIUS` (half the opening), s = `GATE_SOFTNESS`.
+
+    A learned classifier only ever saw grasps on objects; far from every point its output is
+    an extrapolation (measured: p near 1 a metre away), which the optimizer would climb. No
+    contact, no stable grasp: the gate is about +10 on the object and falls 2.5 per cm beyond.
+    d is differentiable in the grasp.
+    """
+    R, t = T_world_grasp[:, :3, :3], T_world_grasp[:, :3, 3]
+    centre_world = t + R @ REGION_CENTER.to(R.dtype)  # (B, 3)
+    d = (centre_world - pool_points[nearest].to(R.dtype)).norm(dim=-1)
+    return (GATE_RADIUS - d) / GATE_SOFTNESS
 
 
 def select_in_grasp_frame(

@@ -7,8 +7,9 @@ from typing import TYPE_CHECKING, ClassVar
 import torch
 
 from gracelang.criteria.base import Criterion
+from gracelang.criteria.logit_ops import logit_and
 from gracelang.criteria.registry import register
-from gracelang.criteria.stability.features import nearest_indices, object_pool
+from gracelang.criteria.stability.features import contact_gate, nearest_and_indices, object_pool
 from gracelang.criteria.stability.threads import one_thread
 from gracelang.criteria.stability.weights import load_network
 from gracelang.geometry.validate import require_grasps
@@ -27,8 +28,10 @@ class NetStability(Criterion):
     The `points` cloud points nearest the closing region (a deterministic top-k from a seeded
     pool, `features.py`), in the grasp frame, with their normals, go through a shared MLP and a
     max-pool together with the gripper's control points (`model.py`); the logit is the network's
-    output divided by `temperature`. The shipped weights were trained on floating-hand
-    close-and-shake trials by `gracelang.criteria.stability.training` (docs/stability.md).
+    output divided by `temperature`, and-ed with `features.contact_gate` (no object point near
+    the closing region, no stable grasp: the network never saw such grasps). The shipped
+    weights were trained on floating-hand close-and-shake trials by
+    `gracelang.criteria.stability.training` (docs/stability.md).
     Gradients w.r.t. the grasp flow through the selected points' coordinates (float32 inside).
     """
 
@@ -52,8 +55,9 @@ class NetStability(Criterion):
         def evaluate(T_all: torch.Tensor) -> torch.Tensor:
             out = [T_all.new_zeros(0)]
             for T in T_all.split(SELECT_CHUNK):
-                index = nearest_indices(T.detach().to(dtype), pool[:, :3], s["points"])
-                out.append(model.forward_world(T, pool, index).double())
+                index, nearest = nearest_and_indices(T.detach().to(dtype), pool[:, :3], s["points"])
+                net = model.forward_world(T, pool, index).double() / s["temperature"]
+                out.append(logit_and(net, contact_gate(T, pool_p, nearest)))
             return torch.cat(out)
 
-        return one_thread(evaluate, T_world_grasp) / s["temperature"]
+        return one_thread(evaluate, T_world_grasp)

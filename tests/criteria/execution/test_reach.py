@@ -8,9 +8,10 @@ import torch
 
 from gracelang.context import Context
 from gracelang.criteria.execution import ik, ik_dls, ik_ipopt, kinematics
-from gracelang.criteria.execution.reach import ReachCriterion, logit_and
+from gracelang.criteria.execution.reach import ReachCriterion
 from gracelang.criteria.execution.robot import load_panda
 from gracelang.criteria.execution.warm_start import store_for
+from gracelang.criteria.logit_ops import logit_and
 from gracelang.errors import BackendError
 from gracelang.geometry import se3
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND

@@ -11,6 +11,8 @@ from stability_testkit import box_context, good_grasp, grasp, poor_grasps, poor_
 from gracelang.criteria.stability import NetStability
 from gracelang.criteria.stability.features import (
     REGION_CENTER,
+    contact_gate,
+    nearest_and_indices,
     nearest_indices,
     object_pool,
     select_in_grasp_frame,
@@ -103,13 +105,31 @@ def test_sampling_is_deterministic_for_a_seed():
     np.testing.assert_allclose(a, single, rtol=1e-5, atol=1e-6)
 
 
-def test_temperature_divides_the_logit():
+def test_temperature_divides_the_networks_logit_and_the_contact_gate_stays():
+    """logit = logit_and(net / temperature, gate): recovering net from the logit and the gate
+    gives net / 4 at temperature 4."""
     ctx = box_context()
     T = tensor(np.concatenate([good_grasp()[None], poor_grasps()]))
+    pool_p, _ = object_pool(ctx, 512, 0, "test")
+    _, nearest = nearest_and_indices(T, pool_p, 512)
+    gate = torch.sigmoid(contact_gate(T, pool_p, nearest))
     with torch.no_grad():
-        base = NetStability().logits(T, ctx)
-        warm = NetStability(temperature=4.0).logits(T, ctx)
-    torch.testing.assert_close(warm, base / 4.0)
+        base, warm = (torch.sigmoid(DoubleNet(temperature=t).logits(T, ctx)) for t in (1.0, 4.0))
+    near = gate > 0.5
+    assert near.any()
+    net_base, net_warm = (torch.logit(p[near] / gate[near]) for p in (base, warm))
+    torch.testing.assert_close(net_warm, net_base / 4.0, rtol=1e-6, atol=1e-6)
+
+
+def test_a_grasp_far_from_the_object_is_not_stable():
+    """The network alone extrapolates off the object; the contact gate closes it."""
+    ctx = box_context()
+    far = tensor(good_grasp()[None]).clone()
+    far[:, :3, 3] += torch.tensor([0.5, 0.3, 0.2], dtype=torch.float64)
+    with torch.no_grad():
+        p_far = torch.sigmoid(NetStability().logits(far, ctx))
+        p_good = torch.sigmoid(NetStability().logits(tensor(good_grasp()[None]), ctx))
+    assert float(p_far) < 1e-6 < 0.5 < float(p_good)
 
 
 def test_gradients_match_finite_differences():

@@ -8,6 +8,7 @@ method, standard deviation as error bars; below, each method's optimization time
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -57,7 +58,7 @@ def success_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -
         axes[1, j].set_ylabel("optimization time [s]")
         axes[1, j].tick_params(axis="x", labelrotation=45)
     axes[0, 0].legend(fontsize="small")
-    fig.suptitle(experiment.title, fontsize="medium")
+    _suptitle(fig, experiment.title)
     return _save(fig, path)
 
 
@@ -85,7 +86,7 @@ def curves(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -> Path
             ax.legend(fontsize="small")
             if experiment.log_x:
                 ax.set_xscale("log")
-    fig.suptitle(experiment.title, fontsize="medium")
+    _suptitle(fig, experiment.title)
     return _save(fig, path)
 
 
@@ -117,7 +118,7 @@ def priority_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) 
         ax.set_ylim(0, 1.05)
         ax.set_title(f"P({c})")
         ax.legend(fontsize="small")
-    fig.suptitle(experiment.title, fontsize="medium")
+    _suptitle(fig, experiment.title)
     return _save(fig, path)
 
 
@@ -131,6 +132,11 @@ def plot_all(experiment: Experiment, rows: Sequence[TrialRow], folder: Path) -> 
     if experiment.table == "priorities":
         paths.append(priority_bars(experiment, rows, folder / "priorities.png"))
     return paths
+
+
+def _suptitle(fig: plt.Figure, title: str) -> None:
+    """The figure's title, wrapped to its width (a one-panel figure cut a long title off)."""
+    fig.suptitle(textwrap.fill(title, int(fig.get_figwidth() * 11)), fontsize="medium")
 
 
 def _save(fig: plt.Figure, path: Path) -> Path:

@@ -26,12 +26,6 @@ from gracelang.criteria.intention import grasped_part
 from gracelang.errors import BackendUnavailableError
 
 RULES = Path(__file__).resolve().parents[3] / "rules"
-STABLE_PAN_HANDOVER = pytest.mark.xfail(
-    strict=True,
-    reason="with stability.net (rules/handover.grace) the 10 best pan grasps all hold the handle "
-    "at level 2 (stable, reachable, clear; handover p = 0): no body grasp that is stable, "
-    "reachable and clear was found with 30 samples and 4 steps",
-)
 VARIANTS = {"holds": "{task}_holds.grace", "stable": "{task}.grace"}
 TOP = 5
 SMALL = {"samples": 30, "steps": 4, "perturbations": 4, "inner_steps": 1}
@@ -97,11 +91,9 @@ def test_blocked_fork_handover_falls_back_to_the_handle(variant: str) -> None:
     ],
 )
 def test_best_grasps_lie_on_the_part(
-    scene: str, target: str, task: str, expect: str, variant: str, request: pytest.FixtureRequest
+    scene: str, target: str, task: str, expect: str, variant: str
 ) -> None:
     """The best grasp satisfies every rule on the part; so does each top grasp that does."""
-    if (target, task, variant) == ("pan", "handover", "stable"):
-        request.applymarker(STABLE_PAN_HANDOVER)
     parts, levels, p = best_grasps(scene, target, task, variant, SMALL)
     assert parts[0] == expect and levels[0] == 3
     assert all(part == expect for part, level in zip(parts, levels, strict=True) if level == 3)

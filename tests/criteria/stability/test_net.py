@@ -50,28 +50,27 @@ def test_bad_weights_path_is_a_backend_error(tmp_path):
         Missing().logits(tensor(good_grasp()), box_context())
 
 
-def test_world_frame_path_equals_the_grasp_frame_forward():
-    ctx = box_context()
-    T = tensor(np.concatenate([good_grasp()[None], poor_grasps()]))
+def assert_world_path_matches(T: torch.Tensor, points: int) -> None:
+    """`forward_world` (world-frame pool, folded first layer) equals `forward` on the selected
+    points in the grasp frame."""
     model = load_network(double=True)
-    pool_p, pool_n = object_pool(ctx, 512, 0, "test")
-    index = nearest_indices(T, pool_p, 512)
-    p, n = select_in_grasp_frame(T, pool_p, pool_n, 512)
+    pool_p, pool_n = object_pool(box_context(), points, 0, "test")
+    index = nearest_indices(T, pool_p, points)
+    p, n = select_in_grasp_frame(T, pool_p, pool_n, points)
     world = model.forward_world(T, torch.cat((pool_p, pool_n), 1), index)
     torch.testing.assert_close(world, model(p, n))
+
+
+def test_world_frame_path_equals_the_grasp_frame_forward():
+    assert_world_path_matches(tensor(np.concatenate([good_grasp()[None], poor_grasps()])), 512)
 
 
 def test_world_frame_slices_equal_the_grasp_frame_forward():
     """More grasps than one slice (`CHUNK`), with a shorter last slice."""
-    ctx = box_context()
     delta = 0.01 * torch.randn(CHUNK + 9, 6, generator=torch.Generator().manual_seed(0))
-    T = perturb(tensor(good_grasp()).expand(CHUNK + 9, 4, 4), delta.double())
-    model = load_network(double=True)
-    pool_p, pool_n = object_pool(ctx, 256, 0, "test")
-    index = nearest_indices(T, pool_p, 256)
-    p, n = select_in_grasp_frame(T, pool_p, pool_n, 256)
-    world = model.forward_world(T, torch.cat((pool_p, pool_n), 1), index)
-    torch.testing.assert_close(world, model(p, n))
+    assert_world_path_matches(
+        perturb(tensor(good_grasp()).expand(CHUNK + 9, 4, 4), delta.double()), 256
+    )
 
 
 def test_nearest_indices_are_the_k_nearest_to_the_closing_region():

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from gracelang.criteria.requires import require_module
 from gracelang.errors import BackendUnavailableError
 
 BACKEND = "collision.coal"
@@ -45,12 +46,7 @@ class CoalEngine(DistanceEngine):
     name = "coal"
 
     def __init__(self) -> None:
-        try:
-            import coal
-        except ImportError as e:
-            raise BackendUnavailableError(
-                BACKEND, f"coal is missing: {e}", "pip install coal"
-            ) from e
+        coal = require_module("coal", BACKEND, "coal")
         self._coal = coal
         self._request = coal.DistanceRequest()
         self._request.enable_signed_distance = True
@@ -88,12 +84,7 @@ class FclEngine(DistanceEngine):
     name = "fcl"
 
     def __init__(self) -> None:
-        try:
-            import fcl
-        except ImportError as e:
-            raise BackendUnavailableError(
-                BACKEND, f"python-fcl is missing: {e}", "pip install python-fcl"
-            ) from e
+        fcl = require_module("fcl", BACKEND, "python-fcl")
         self._fcl = fcl
         self._request = fcl.DistanceRequest(enable_nearest_points=True, enable_signed_distance=True)
 

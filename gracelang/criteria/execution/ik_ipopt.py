@@ -19,7 +19,7 @@ import torch
 from gracelang.criteria.execution.ik_dls import IKResult, pose_error
 from gracelang.criteria.execution.kinematics import fk
 from gracelang.criteria.execution.robot import BACKEND, SerialChain
-from gracelang.errors import BackendUnavailableError
+from gracelang.criteria.requires import require_module
 
 REGULARISATION = 1e-9  # μ: picks one solution of the redundant arm without moving the optimum
 _IPOPT_OPTIONS = {
@@ -32,16 +32,6 @@ _IPOPT_OPTIONS = {
     # ~120 iterations and stalls near 1e-6; limited memory takes ~40 and reaches ~1e-8
     "ipopt.hessian_approximation": "limited-memory",
 }
-
-
-def _casadi() -> Any:
-    try:
-        import casadi
-    except ImportError as e:
-        raise BackendUnavailableError(
-            BACKEND, f"casadi is missing: {e}", "pip install casadi"
-        ) from e
-    return casadi
 
 
 def _rotation(ca: Any, axis: int, angle: Any) -> Any:
@@ -66,7 +56,7 @@ def symbolic_fk(ca: Any, chain: SerialChain, q: Any) -> tuple[Any, Any]:
 
 @functools.lru_cache(maxsize=4)
 def _solver(chain: SerialChain) -> Any:
-    ca = _casadi()
+    ca = require_module("casadi", BACKEND, "casadi")
     n = chain.dof
     q = ca.SX.sym("q", n)
     p = ca.SX.sym("p", 12 + n)  # target translation (3), rotation row-major (9), seed (n)

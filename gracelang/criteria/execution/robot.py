@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import torch
 
+from gracelang.criteria.requires import require_module
 from gracelang.errors import BackendUnavailableError
 
 BACKEND = "execution.reach"
@@ -62,16 +63,6 @@ def find_panda_urdf() -> Path:
     )
 
 
-def _import_pinocchio() -> Any:
-    try:
-        import pinocchio
-    except ImportError as e:
-        raise BackendUnavailableError(
-            BACKEND, f"pinocchio is missing: {e}", "pip install pin"
-        ) from e
-    return pinocchio
-
-
 @dataclass(frozen=True)
 class SerialChain:
     """A chain of revolute joints: placements (n, 4, 4) relative to the parent joint, axes (n,)."""
@@ -110,7 +101,7 @@ def _se3_matrix(placement: Any) -> np.ndarray:
 @functools.lru_cache(maxsize=1)
 def load_panda() -> PandaModel:
     """Load the Panda once per process with `pinocchio.buildModelsFromUrdf`."""
-    pin = _import_pinocchio()
+    pin = require_module("pinocchio", BACKEND, "pin")
     urdf = find_panda_urdf()
     package_dir = str(urdf.parents[4])  # the `share` folder that holds example-robot-data/
     try:

@@ -5,7 +5,7 @@ error and J the LOCAL frame Jacobian; joints that sit on a limit and would push 
 and the step is solved again without them (projected, active-set DLS), then q is clamped to the
 limits. A row stops when it converges or stops improving; rows iterate independently in the
 compiled `ik_kernel`, so a warm-started batch costs a few iterations per row, and a slow row
-costs only its own iterations. `dls_step` is the same step in torch, for the criterion's gradient.
+costs only its own iterations.
 """
 
 from __future__ import annotations
@@ -49,21 +49,6 @@ class IKResult:
 def pose_error(T_current: torch.Tensor, T_target: torch.Tensor) -> torch.Tensor:
     """Body-frame error (B, 6) = log(T_current⁻¹ T_target)."""
     return se3.log(se3.inverse(T_current) @ T_target)
-
-
-def dls_step(
-    J: torch.Tensor, e: torch.Tensor, damping: float, adaptive: float = 0.0
-) -> torch.Tensor:
-    """dq (B, n) = Jᵀ (J Jᵀ + λ² I)⁻¹ e for J (B, 6, n) and e (B, 6).
-
-    λ² = damping² + adaptive·‖e‖²: far from the target (or when it is out of reach) the step is
-    damped more, which keeps the iteration from oscillating at the edge of the workspace; near
-    convergence it is plain DLS with a tiny λ, hence Newton-fast.
-    """
-    lam2 = damping**2 + adaptive * (e * e).sum(-1)  # (B,)
-    A = J @ J.transpose(1, 2)
-    A = A + lam2[:, None, None] * torch.eye(6, dtype=J.dtype)
-    return (J.transpose(1, 2) @ torch.linalg.solve(A, e[:, :, None]))[:, :, 0]
 
 
 def solve(

@@ -222,6 +222,8 @@ def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iter
             iterations[b] = it
             if norm < tolerance or stalled > patience or it == max_iterations:
                 break
+            # damped more far from the target (or out of reach), which keeps the iteration from
+            # oscillating at the edge of the workspace; near convergence plain, Newton-fast DLS
             lam2 = damping * damping + adaptive * norm * norm
             free[:] = 1.0
             dls_step(J, e, lam2, free, dq)

@@ -68,9 +68,8 @@ def nearest_and_indices(
     of `torch.topk`.
     """
     with torch.no_grad():
-        R, t = T_world_grasp[:, :3, :3], T_world_grasp[:, :3, 3]
-        centre_world = t + R @ REGION_CENTER.to(R.dtype)  # (B, 3)
-        pool = pool_points.to(R.dtype)
+        centre_world = region_centre(T_world_grasp)
+        pool = pool_points.to(centre_world.dtype)
         d2 = (pool * pool).sum(-1) - 2.0 * centre_world @ pool.T  # (B, M)
         kk = min(k, pool_points.shape[0])
         index = np.argpartition(d2.numpy(), kk - 1, axis=1)[:, :kk]
@@ -89,10 +88,15 @@ def contact_gate(
     contact, no stable grasp: the gate is about +10 on the object and falls 2.5 per cm beyond.
     d is differentiable in the grasp.
     """
-    R, t = T_world_grasp[:, :3, :3], T_world_grasp[:, :3, 3]
-    centre_world = t + R @ REGION_CENTER.to(R.dtype)  # (B, 3)
-    d = (centre_world - pool_points[nearest].to(R.dtype)).norm(dim=-1)
+    centre_world = region_centre(T_world_grasp)
+    d = (centre_world - pool_points[nearest].to(centre_world.dtype)).norm(dim=-1)
     return (GATE_RADIUS - d) / GATE_SOFTNESS
+
+
+def region_centre(T_world_grasp: torch.Tensor) -> torch.Tensor:
+    """(B, 3) [m] the closing region's centre in the world frame, for grasps (B, 4, 4)."""
+    R, t = T_world_grasp[:, :3, :3], T_world_grasp[:, :3, 3]
+    return t + R @ REGION_CENTER.to(R.dtype)
 
 
 def select_in_grasp_frame(

@@ -53,11 +53,13 @@ def test_body_error_matches_se3_log(angle: float):
         assert np.allclose(e, expected[i], atol=1e-9), (e, expected[i])
 
 
-def test_dls_step_matches_torch_and_holds_masked_joints(panda):
+def test_dls_step_matches_the_formula_and_holds_masked_joints(panda):
     q = random_q(panda, 5, 2)
     _, J = kinematics.fk_and_local_jacobian(panda.chain, torch.from_numpy(q))
     e = np.random.default_rng(3).normal(size=(5, 6)) * 0.1
-    expected = ik_dls.dls_step(J, torch.from_numpy(e), 1e-3).numpy()
+    A = J @ J.transpose(1, 2) + 1e-6 * torch.eye(6, dtype=J.dtype)  # λ = 1e-3
+    step = J.transpose(1, 2) @ torch.linalg.solve(A, torch.from_numpy(e)[:, :, None])
+    expected = step[..., 0].numpy()  # Jᵀ (J Jᵀ + λ² I)⁻¹ e
     dq, free = np.empty(7), np.ones(7)
     for i in range(5):
         ik_kernel.dls_step(J[i].numpy().copy(), e[i], 1e-6, free, dq)

@@ -110,10 +110,9 @@ class AntipodalSampler:
         Distances along and across each ray come from (m, 3) × (3, N) products rather than an
         (m, N, 3) difference, four times less work on the (m, N) pairs.
         """
-        center = points.mean(0)  # products about the cloud's centre keep the rounding small
-        pts, p1 = points - center, p1 - center
+        pts, p1 = _about_centre(points, p1)
         along = axis @ pts.T - (axis * p1).sum(-1, keepdim=True)  # (m, N) [m]
-        dist2 = (pts * pts).sum(-1)[None] - 2 * p1 @ pts.T + (p1 * p1).sum(-1, keepdim=True)
+        dist2 = _squared_distances(pts, p1)
         radial2 = dist2 - along**2
         facing = axis @ normals.T > math.cos(self.cone)
         hit = (along > self.min_width) & (along < self.max_width)
@@ -199,8 +198,7 @@ class AntipodalSampler:
         Offsets along x, n1 and their cross product come from (m, 3) × (3, N) products, points
         and p1 centred on the cloud (as in `_opposite`).
         """
-        center = points.mean(0)
-        pts, p1c = points - center, p1 - center
+        pts, p1c = _about_centre(points, p1)
 
         def offset(u: torch.Tensor) -> torch.Tensor:  # (m, N) [m] of every point from p1 along u
             return u @ pts.T - (u * p1c).sum(-1, keepdim=True)
@@ -229,9 +227,8 @@ class AntipodalSampler:
         drive one fingertip down into whatever the part lies on. The weighted covariance comes
         from products with the (N, 3) and (N, 9) moments, not an (m, N, 3) difference.
         """
-        center = points.mean(0)
-        pts, p1c = points - center, p1 - center
-        dist2 = (pts * pts).sum(-1)[None] - 2 * p1c @ pts.T + (p1c * p1c).sum(-1, keepdim=True)
+        pts, p1c = _about_centre(points, p1)
+        dist2 = _squared_distances(pts, p1c)
         w = (dist2 < self.face_radius**2) & (n1 @ normals.T > math.cos(self.cone))  # (m, N)
         w = w.to(p1.dtype) / w.sum(1, keepdim=True)  # p1 itself counts: never empty
         mean = w @ pts  # (m, 3)
@@ -255,6 +252,18 @@ class AntipodalSampler:
         survivors = torch.nonzero(clear)[:, 0]
         clear[survivors] = _no_point_inside(grasps[survivors], points, centers, halves)
         return clear
+
+
+def _about_centre(points: torch.Tensor, p: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """points (N, 3) and p (m, 3) relative to the cloud's centre: the (m, 3) × (3, N) products
+    that replace (m, N, 3) differences then keep their rounding small."""
+    centre = points.mean(0)
+    return points - centre, p - centre
+
+
+def _squared_distances(pts: torch.Tensor, p: torch.Tensor) -> torch.Tensor:
+    """(m, N) [m²] |pts_n - p_m|² from one product."""
+    return (pts * pts).sum(-1)[None] - 2 * p @ pts.T + (p * p).sum(-1, keepdim=True)
 
 
 def _next_round(m: int, missing: int, per_point: float) -> int:

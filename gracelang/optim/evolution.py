@@ -4,6 +4,8 @@ For t = 1..T: each of the R kept grasps spawns Θ children g · Exp(δ), δ ~ N(
 each child climbs L for K gradient steps; parents and children are pooled and the R with the
 highest U are kept. With K = 0 this is the plain evolution strategy (`es`). `adaptive` applies
 the 1/5 success rule to Σ: widen when more than a fifth of the kept grasps are new children.
+`anneal` < 1 shrinks Σ geometrically over the iterations, from Σ at t = 1 to anneal · Σ at t = T:
+coarse steps find the good region, fine ones settle in it (the paper keeps Σ constant).
 """
 
 from __future__ import annotations
@@ -32,6 +34,13 @@ class EvolutionSettings:
     step_rotation: float = 0.0
     grad_clip: float = 0.0
     adaptive: bool = False
+    anneal: float = 1.0  # Σ_T / Σ_1
+
+    def schedule(self, t: int) -> float:
+        """The factor on Σ at outer iteration t (1-based): anneal^((t - 1) / (T - 1))."""
+        if self.steps <= 1:
+            return 1.0
+        return self.anneal ** ((t - 1) / (self.steps - 1))
 
 
 @dataclass(frozen=True)
@@ -58,12 +67,13 @@ def evolve(
     history = [_stats(0, population, sigma)]
     count = len(initial)
     for t in range(1, settings.steps + 1):
-        children, evaluated = _children(evaluate, population, settings, sigma, generator)
+        sigma_t = sigma * settings.schedule(t)
+        children, evaluated = _children(evaluate, population, settings, sigma_t, generator)
         count += evaluated
         population, from_children = _select(population, children, len(initial))
+        history.append(_stats(t, population, sigma_t))
         if settings.adaptive:
             sigma = sigma * (1.22 if from_children > 0.2 else 0.82)
-        history.append(_stats(t, population, sigma))
         if progress is not None:
             progress(t, settings.steps, history[-1].best_utility)
     return population, history, count

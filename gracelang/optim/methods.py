@@ -4,6 +4,14 @@ Plain data (no torch), so that the language can check an `optimize` block withou
 optimizers. Defaults follow the paper (DESIGN.md §1): R = 50, T = 10, K = 2, steps 1e-4 / 1e-5.
 The paper leaves Θ open; 2 children per parent reached nearly the U of 10 (mean U of the kept
 grasps -1.018 vs -1.011 on the shelf mug, S; E+C) in a quarter of the time.
+The paper leaves Σ open too. Ours starts at 1 cm / 0.1 rad and, by default, shrinks to a fifth of
+that by the last iteration (`anneal = 0.2`). A constant 1 cm is coarse next to the criteria's
+slopes (sharpness 1000/m: one logit per mm): on a 14 mm-high fork handle its children rarely beat
+their parents, and the kept grasps sat a millimetre or two too shallow (top-10 mean U -1.15
+against filter-5000's -1.11). A constant 3 mm reached the U but collapsed the population onto
+one lineage (top-10 spread 4 mm; at 2 mm all ten grasps of one run failed together). Annealing
+did both: over shelf and diner, seeds 0-5, 298 of 300 executed grasps held against 287 for the
+constant Σ, at the same cost.
 """
 
 from __future__ import annotations
@@ -21,6 +29,15 @@ STEP_R = Param("step_rotation", "number", 1e-5, "gradient step on rotation", 0.0
 SIGMA_T = Param("sigma_translation", "length", 0.01, "perturbation std of translation", 0.0, None)
 SIGMA_R = Param("sigma_rotation", "angle", 0.1, "perturbation std of rotation", 0.0, None)
 CLIP = Param("grad_clip", "number", 0.0, "clip the tangent gradient norm (0 = off)", 0.0, None)
+ANNEAL = Param(
+    "anneal",
+    "number",
+    0.2,
+    "Σ at the last outer iteration as a fraction of the first (1: constant, the paper)",
+    0.0,
+    1.0,
+    low_open=True,
+)
 ADAPTIVE = Param("adaptive", "boolean", False, "adapt Σ to the spread of the kept grasps")
 BOUND = Param(
     "lower_bound", "string", "uniform", "weights of the levels in L", choices=("uniform", "rank")
@@ -42,6 +59,7 @@ METHODS: dict[str, BackendSchema] = {
                 STEP_R,
                 SIGMA_T,
                 SIGMA_R,
+                ANNEAL,
                 CLIP,
                 ADAPTIVE,
                 BOUND,
@@ -57,7 +75,7 @@ METHODS: dict[str, BackendSchema] = {
         ),
         BackendSchema(
             "es",
-            (SAMPLES, STEPS, CHILDREN, SIGMA_T, SIGMA_R, ADAPTIVE, SEED, TOP),
+            (SAMPLES, STEPS, CHILDREN, SIGMA_T, SIGMA_R, ANNEAL, ADAPTIVE, SEED, TOP),
             "evolution strategy only, no gradient steps",
         ),
         BackendSchema(

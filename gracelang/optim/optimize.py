@@ -123,6 +123,7 @@ def _evolution(evaluate, grasps, params, generator, progress):  # type: ignore[n
         step_rotation=float(params.get("step_rotation", 0.0)),
         grad_clip=float(params.get("grad_clip", 0.0)),
         adaptive=bool(params["adaptive"]),
+        anneal=float(params["anneal"]),
     )
     population, history, count = evolve(evaluate, grasps, settings, generator, progress)
     with torch.no_grad():

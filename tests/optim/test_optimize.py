@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import pytest
@@ -102,6 +103,25 @@ def test_adaptive_sigma_changes_with_success(hierarchy: gracelang.Hierarchy) -> 
     result = optimize(hierarchy, Context(), initial=start_grasps(), adaptive=True)
     sigmas = {round(s.sigma_translation, 6) for s in result.history}
     assert len(sigmas) > 1 and all(math.isfinite(s) for s in sigmas)
+
+
+def test_anneal_shrinks_sigma_geometrically_to_its_fraction(
+    hierarchy: gracelang.Hierarchy,
+) -> None:
+    result = optimize(hierarchy, Context(), initial=start_grasps(), anneal=0.25, steps=5)
+    sigmas = [s.sigma_translation for s in result.history[1:]]  # [0] is the initial samples
+    assert sigmas[0] == pytest.approx(0.02) and sigmas[-1] == pytest.approx(0.005)
+    ratios = [b / a for a, b in itertools.pairwise(sigmas)]
+    assert ratios == pytest.approx([0.25**0.25] * 4)
+    constant = optimize(hierarchy, Context(), initial=start_grasps(), anneal=1.0, steps=5)
+    assert [s.sigma_rotation for s in constant.history[1:]] == pytest.approx([0.3] * 5)
+
+
+def test_anneal_must_be_a_fraction_in_0_1(test_registry: Registry) -> None:
+    for bad in (0.0, 1.5):
+        with pytest.raises(gracelang.GraceError, match="anneal"):
+            source = SOURCE.replace("seed = 3", f"seed = 3, anneal = {bad}")
+            gracelang.compile_source(source, registry=test_registry)
 
 
 def test_save_npz_round_trips(hierarchy: gracelang.Hierarchy, tmp_path) -> None:

@@ -24,6 +24,7 @@ import torch
 import gracelang
 from gracelang.criteria.intention import grasped_part
 from gracelang.errors import BackendUnavailableError
+from gracelang.sampling import AntipodalSampler
 
 RULES = Path(__file__).resolve().parents[3] / "rules"
 VARIANTS = {"holds": "{task}_holds.grace", "stable": "{task}.grace"}
@@ -40,17 +41,22 @@ def one_torch_thread():
     torch.set_num_threads(threads)
 
 
-def best_grasps(scene: str, target: str, task: str, variant: str, settings: dict, top: int = TOP):
-    """(parts, levels, probabilities) of the `top` best grasps, seed 0; skips without stability."""
+def optimized(scene: str, target: str, task: str, variant: str, settings: dict):
+    """(context, result) of GRaCE-OPT with seed 0; skips without the stability backend."""
     from gracelang import sim
 
     hierarchy = gracelang.compile_file(RULES / VARIANTS[variant].format(task=task))
     with sim.build_world(scene, seed=0) as world:
         context = sim.perceive(world, seed=0, target=target).context(target, task=task)
         try:
-            result = gracelang.optimize(hierarchy, context, seed=0, **settings)
+            return context, gracelang.optimize(hierarchy, context, seed=0, **settings)
         except BackendUnavailableError as e:
             pytest.skip(f"{variant}: {e}")
+
+
+def best_grasps(scene: str, target: str, task: str, variant: str, settings: dict, top: int = TOP):
+    """(parts, levels, probabilities) of the `top` best grasps, seed 0."""
+    context, result = optimized(scene, target, task, variant, settings)
     probabilities = {k: v[:top] for k, v in result.probabilities.items()}
     parts = grasped_part(result.grasps[:top], context.object)
     return parts, result.level_satisfied[:top], probabilities
@@ -68,16 +74,25 @@ def test_blocked_fork_handover_falls_back_to_the_handle(variant: str) -> None:
     """The fast default case: the head is hemmed in, so the best grasp holds the handle (Fig. 8).
 
     The sampler does propose grasps on the head, and they score well on `handover`, but every
-    one of them collides or cannot be reached, so it ranks below the feasible handle grasp.
+    one of them collides or cannot be reached, so it ranks below the feasible handle grasp; no
+    grasp the optimizer returns on the head keeps the higher rules either.
     """
-    parts, levels, p = best_grasps("diner_blocked", "fork", "handover", variant, SMALL, top=20)
-    assert parts[0] == "handle"
+    context, result = optimized("diner_blocked", "fork", "handover", variant, SMALL)
+    p, levels = result.probabilities, result.level_satisfied
+    assert grasped_part(result.grasps[:1], context.object)[0] == "handle"
     assert_feasible(levels[:1], {k: v[:1] for k, v in p.items()})
     assert p["handover"][0] < 0.5  # the function is given up, not the feasibility
-    on_head = torch.tensor([part == "head" for part in parts])
+    # the same samples GRaCE-OPT started from (the sampler is deterministic for a seed)
+    samples = AntipodalSampler().sample(context.object, SMALL["samples"], 0)
+    on_head = torch.tensor([part == "head" for part in grasped_part(samples, context.object)])
+    initial = result.initial
     assert on_head.any()  # the head was tried...
-    assert (levels[on_head] < 2).all()  # ...and each such grasp breaks a higher rule
-    assert (p["handover"][on_head] > 0.5).all()
+    assert (initial.level_satisfied[on_head] < 2).all()  # ...and each such grasp breaks a rule
+    assert (initial.probabilities["handover"][on_head] > 0.5).all()
+    final_on_head = torch.tensor(
+        [part == "head" for part in grasped_part(result.grasps, context.object)]
+    )
+    assert (torch.as_tensor(levels)[final_on_head] < 2).all()
 
 
 @pytest.mark.slow

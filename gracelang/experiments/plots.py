@@ -57,7 +57,8 @@ def success_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -
         )
         axes[1, j].set_ylabel("optimization time [s]")
         axes[1, j].tick_params(axis="x", labelrotation=45)
-    axes[0, 0].legend(fontsize="small")
+    # beside the last panel: inside one, it hid the bars that reach the top
+    axes[0, -1].legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.02, 1.0))
     _suptitle(fig, experiment.title)
     return _save(fig, path)
 

@@ -7,6 +7,7 @@ two threads; the rest is backward passes and the optimizer), and U before and af
 Target (issue 5): under 1 s median. The paper: ~14 s per grasp, sample-and-filter 12 s.
 
 Run: python benchmarks/bench_optimize.py [--rules rules/sec.grace] [--scene shelf] [--repeats 3]
+     [--param anneal=1 ...]
 """
 
 from __future__ import annotations
@@ -59,7 +60,11 @@ def main() -> None:
     parser.add_argument("--scene", default="shelf")
     parser.add_argument("--object", default=None)
     parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument(
+        "--param", action="append", default=[], help="optimizer override KEY=VALUE, e.g. anneal=1"
+    )
     args = parser.parse_args()
+    overrides = {k: float(v) for k, _, v in (p.partition("=") for p in args.param)}
     print(f"machine: {machine()}")
     hierarchy = gracelang.compile_file(args.rules)
     with sim.build_world(args.scene) as world:
@@ -75,7 +80,7 @@ def main() -> None:
     walls, results = [], []
     for seed in range(args.repeats):
         start = time.perf_counter()
-        results.append(gracelang.optimize(hierarchy, context, seed=seed))
+        results.append(gracelang.optimize(hierarchy, context, seed=seed, **overrides))
         walls.append(time.perf_counter() - start)
     median = statistics.median(walls)
     last = results[-1]

@@ -11,7 +11,8 @@ their parents, and the kept grasps sat a millimetre or two too shallow (top-10 m
 against filter-5000's -1.11). A constant 3 mm reached the U but collapsed the population onto
 one lineage (top-10 spread 4 mm; at 2 mm all ten grasps of one run failed together). Annealing
 did both: over shelf and diner, seeds 0-5, 298 of 300 executed grasps held against 287 for the
-constant Σ, at the same cost.
+constant Σ (benchmarks/bench_sigma.py), for 7 % more optimization time on the shelf mug (the
+finer children stay near the shelf, where collision checks cost more).
 """
 
 from __future__ import annotations

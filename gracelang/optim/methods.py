@@ -10,9 +10,10 @@ slopes (sharpness 1000/m: one logit per mm): on a 14 mm-high fork handle its chi
 their parents, and the kept grasps sat a millimetre or two too shallow (top-10 mean U -1.15
 against filter-5000's -1.11). A constant 3 mm reached the U but collapsed the population onto
 one lineage (top-10 spread 4 mm; at 2 mm all ten grasps of one run failed together). Annealing
-did both: over shelf and diner, seeds 0-5, 298 of 300 executed grasps held against 287 for the
-constant Σ (benchmarks/bench_sigma.py), for 7 % more optimization time on the shelf mug (the
-finer children stay near the shelf, where collision checks cost more).
+did both: over shelf and diner, seeds 0-5, the sweep's own trials held 296 of 300 executed
+grasps against 290 for the constant Σ, fork_1 60 of 60 against 54 (benchmarks/bench_sigma.py),
+for 7 % more optimization time on the shelf mug (the finer children stay near the shelf, where
+collision checks cost more).
 """
 
 from __future__ import annotations

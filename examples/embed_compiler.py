@@ -10,7 +10,7 @@ from pathlib import Path
 import torch
 
 import gracelang
-from gracelang.lang.schema import Param
+from gracelang.schema.params import Param
 
 
 @gracelang.register("example.height")

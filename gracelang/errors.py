@@ -72,5 +72,16 @@ class UnknownBackendError(BackendError):
         )
 
 
+class ParameterError(GraceError):
+    """A parameter value from outside a `.grace` source (a flag, a keyword, a request) is wrong."""
+
+    def __init__(self, param: str, owner: str, message: str, hint: str = ""):
+        self.param = param
+        self.owner = owner
+        self.message = message
+        self.hint = hint
+        super().__init__(message + (f"; {hint}" if hint else ""))
+
+
 class GraceRuntimeError(GraceError):
     """Running a job failed for a reason outside the `.grace` source (scene, simulator, I/O)."""

@@ -7,13 +7,13 @@ import torch
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.registry import Registry
-from gracelang.lang.schema import Param
+from gracelang.schema.params import Param
 
 
 def make_test_registry() -> Registry:
     """`test.height`: logit = sharpness * (z - height); `test.upright`: approach axis vs -z."""
-    registry = Registry()
-    registry._loaded = True  # no built-in families, no entry points
+    registry = Registry(builtins={})
+    registry._loaded = True  # no built-in backends, no entry points
 
     @registry.register("test.height")
     class Height(Criterion):

@@ -7,7 +7,7 @@ import math
 from collections.abc import Mapping
 
 from gracelang.compiler.ir import CriterionNode, HierarchySpec
-from gracelang.lang.values import ParamValue
+from gracelang.schema.params import ParamValue
 
 
 def format_value(value: ParamValue, unit: str | None = None) -> str:

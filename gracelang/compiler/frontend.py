@@ -2,7 +2,9 @@
 
 `analyze_*` never raises for problems in the source: it returns every diagnostic. `compile_*`
 raises `GraceSyntaxError` / `GraceSemanticError` carrying all of them, and warnings ride along on
-the result.
+the result. The checker is given its schemas as lookups: `registry` for criterion backends
+(default: the criteria registry, whose built-in schemas are data) and `methods` for `optimize`
+(default: `gracelang.schema.methods`); neither imports a backend's libraries.
 """
 
 from __future__ import annotations
@@ -17,8 +19,8 @@ from gracelang.errors import GraceSemanticError, GraceSyntaxError
 from gracelang.lang.checks import CHECKS, CheckState
 from gracelang.lang.diagnostics import Diagnostic, DiagnosticSink
 from gracelang.lang.loader import Program, load_file, load_source
-from gracelang.lang.schema import SchemaLookup
-from gracelang.optim.methods import MethodLookup
+from gracelang.schema.methods import METHOD_LOOKUP
+from gracelang.schema.params import SchemaLookup
 
 if TYPE_CHECKING:
     from gracelang.compiler.hierarchy import Hierarchy
@@ -45,7 +47,8 @@ class Analysis:
         raise error(self.diagnostics, self.sources)
 
 
-def _backends(registry: SchemaLookup | None) -> SchemaLookup:
+def default_backends(registry: SchemaLookup | None = None) -> SchemaLookup:
+    """`registry`, or the global criteria registry (loaded lazily, schemas without torch)."""
     if registry is not None:
         return registry
     from gracelang.criteria.registry import REGISTRY
@@ -58,12 +61,13 @@ def _analyze(
     sink: DiagnosticSink,
     sources: dict[str, str],
     registry: SchemaLookup | None,
+    methods: SchemaLookup | None,
 ) -> Analysis:
     if program is None or (sink.has_errors and not program.main.items):
         return Analysis(None, tuple(sink.sorted()), sources, syntax_failed=True)
     if sink.has_errors:  # a used file failed to load or parse: report that alone
         return Analysis(None, tuple(sink.sorted()), sources, syntax_failed=True)
-    state = CheckState(program, _backends(registry), MethodLookup(), sink)
+    state = CheckState(program, default_backends(registry), methods or METHOD_LOOKUP, sink)
     for check in CHECKS:
         check(state)
     diagnostics = tuple(sink.sorted())
@@ -77,18 +81,21 @@ def analyze_source(
     path: str = "<string>",
     base_dir: str | Path | None = None,
     registry: SchemaLookup | None = None,
+    methods: SchemaLookup | None = None,
 ) -> Analysis:
     """Check `text`; `use` paths resolve against `base_dir` (default: the current folder)."""
     sink = DiagnosticSink()
     program = load_source(text, path, sink, Path(base_dir or "."))
     sources = program.sources if program else {path: text}
-    return _analyze(program, sink, sources, registry)
+    return _analyze(program, sink, sources, registry, methods)
 
 
-def analyze_file(path: str | Path, registry: SchemaLookup | None = None) -> Analysis:
+def analyze_file(
+    path: str | Path, registry: SchemaLookup | None = None, methods: SchemaLookup | None = None
+) -> Analysis:
     sink = DiagnosticSink()
     program, sources = load_file(path, sink)
-    return _analyze(program, sink, sources, registry)
+    return _analyze(program, sink, sources, registry, methods)
 
 
 def compile_source(

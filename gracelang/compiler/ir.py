@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 from gracelang.lang.ast import Span
 from gracelang.lang.diagnostics import Diagnostic
-from gracelang.lang.values import ParamValue
+from gracelang.schema.params import ParamValue
 
 
 @dataclass(frozen=True)

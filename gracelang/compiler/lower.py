@@ -7,7 +7,7 @@ from pathlib import Path
 from gracelang.compiler.ir import CriterionNode, HierarchySpec, Level, OptimizeSpec
 from gracelang.lang import ast
 from gracelang.lang.checks import CheckState
-from gracelang.optim.methods import DEFAULT_METHOD, METHODS
+from gracelang.schema.methods import DEFAULT_METHOD
 
 
 def default_name(path: str) -> str:
@@ -44,8 +44,9 @@ def _level(state: CheckState, decl: ast.PriorityDecl) -> Level:
 
 def _optimize(state: CheckState) -> OptimizeSpec:
     if state.optimize is None:
-        schema = METHODS[DEFAULT_METHOD]
-        defaults = {p.name: p.default for p in schema.params}
-        return OptimizeSpec(DEFAULT_METHOD, defaults, frozenset())  # type: ignore[arg-type]
+        schema = state.optimizers.schema(DEFAULT_METHOD)
+        params = schema.params if schema is not None else ()
+        defaults = {p.name: p.default for p in params if p.default is not None}
+        return OptimizeSpec(DEFAULT_METHOD, defaults, frozenset())
     decl, resolved = state.optimize
     return OptimizeSpec(decl.method.text, resolved.values, resolved.explicit)

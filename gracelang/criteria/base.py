@@ -8,7 +8,7 @@ from types import MappingProxyType
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from gracelang.errors import BackendError
-from gracelang.lang.schema import Param
+from gracelang.schema.params import Param
 
 if TYPE_CHECKING:
     import torch

@@ -13,8 +13,9 @@ from typing import TypeAlias
 from gracelang.lang import ast
 from gracelang.lang.diagnostics import DiagnosticSink
 from gracelang.lang.loader import Program
-from gracelang.lang.schema import SchemaLookup
 from gracelang.lang.values import ResolvedArguments, resolve_arguments, suggest
+from gracelang.schema.methods import method_owner
+from gracelang.schema.params import SchemaLookup
 
 # The deepest hierarchy whose utility stays rank preserving in float64: the sum of N weights up
 # to 2^(N-1) must keep a difference of 1 exact, i.e. N * 2^N * 2^-52 < 1/2.
@@ -84,12 +85,14 @@ def check_duplicate_criteria(state: CheckState) -> None:
 
 
 def check_backends(state: CheckState) -> None:
-    """Every backend is registered (and loadable), else suggest a near name."""
+    """Every backend is registered and can run here (its libraries are installed), else say
+    why or suggest a near name."""
     for declared in state.criteria.values():
         backend = declared.decl.backend
-        if state.backends.schema(backend.text) is not None:
-            continue
+        known = state.backends.schema(backend.text) is not None
         reason = state.backends.unavailable_reason(backend.text)
+        if known and not reason:
+            continue
         if reason:
             state.sink.error(
                 declared.path,
@@ -268,7 +271,7 @@ def check_optimize(state: CheckState) -> None:
         )
         return
     resolved = resolve_arguments(
-        decl.arguments, schema, state.path, state.sink, f"optimizer '{decl.method.text}'"
+        decl.arguments, schema, state.path, state.sink, method_owner(decl.method.text)
     )
     state.optimize = (decl, resolved)
 

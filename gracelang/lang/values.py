@@ -8,10 +8,10 @@ from dataclasses import dataclass
 
 from gracelang.lang import ast
 from gracelang.lang.diagnostics import DiagnosticSink
-from gracelang.lang.schema import BackendSchema, Param
-from gracelang.lang.units import SI_SYMBOL, UNITS, format_si, units_of
-
-ParamValue = float | int | str | bool
+from gracelang.schema.check import range_message, range_text_si
+from gracelang.schema.check import where as param_where
+from gracelang.schema.params import BackendSchema, Param, ParamValue
+from gracelang.schema.units import SI_SYMBOL, UNITS, units_of
 
 
 @dataclass(frozen=True)
@@ -96,7 +96,7 @@ def convert_value(
     value: ast.Value, param: Param, path: str, sink: DiagnosticSink, owner: str
 ) -> ParamValue | None:
     """The SI value of `value` for `param`, or None after reporting why it does not fit."""
-    where = f"parameter '{param.name}' of {owner}"
+    where = param_where(param, owner)
     if param.kind == "string":
         return _string(value, param, path, sink, where)
     if param.kind == "boolean":
@@ -113,7 +113,7 @@ def convert_value(
     if not isinstance(value, ast.Number):
         sink.error(path, value.span, "wrong-type", f"{where} takes a number", _number_hint(param))
         return None
-    return _number(value, param, path, sink, where)
+    return _number(value, param, path, sink, where, owner)
 
 
 def _string(
@@ -143,7 +143,7 @@ def _string(
 
 
 def _number(
-    value: ast.Number, param: Param, path: str, sink: DiagnosticSink, where: str
+    value: ast.Number, param: Param, path: str, sink: DiagnosticSink, where: str, owner: str
 ) -> float | int | None:
     si = _to_si(value, param, path, sink, where)
     if si is None:
@@ -162,12 +162,12 @@ def _number(
             )
             return None
         si = int(value.text)
-    if not _in_range(si, param):
+    if not param.accepts(si):
         sink.error(
             path,
             value.span,
             "out-of-range",
-            f"{where} is {format_si(si, param.dimension)}, outside its range",
+            range_message(si, param, owner),
             _range_hint(value, param),
         )
         return None
@@ -223,22 +223,11 @@ def _to_si(
     return value.value * unit.to_si
 
 
-def _in_range(si: float, param: Param) -> bool:
-    if param.low is not None and (si < param.low or (param.low_open and si == param.low)):
-        return False
-    return param.high is None or si <= param.high
-
-
 def _range_hint(value: ast.Number, param: Param) -> str:
-    hint = f"{param.name} must be {_range_si(param)}"
+    hint = f"{param.name} must be {range_text_si(param)}"
     if param.dimension and value.unit is None:
         hint += f"; did you forget a unit, e.g. {value.text} {units_of(param.dimension)[-1]}?"
     return hint
-
-
-def _range_si(param: Param) -> str:
-    symbol = f" {SI_SYMBOL[param.dimension]}" if param.dimension else ""
-    return param.describe_range().replace(" .. ", f"{symbol} .. ") + symbol
 
 
 def _number_hint(param: Param) -> str:

@@ -1,7 +1,15 @@
 """optim stage: GRaCE-OPT and the baselines (filter, es, gradient) behind `optimize`."""
 
-from gracelang.optim.methods import METHODS
+from gracelang.optim.methods import METHODS, Method, get_method
 from gracelang.optim.optimize import optimize, resolve_params
 from gracelang.optim.result import IterationStats, OptimizationResult
 
-__all__ = ["METHODS", "IterationStats", "OptimizationResult", "optimize", "resolve_params"]
+__all__ = [
+    "METHODS",
+    "IterationStats",
+    "Method",
+    "OptimizationResult",
+    "get_method",
+    "optimize",
+    "resolve_params",
+]

@@ -1,103 +1,141 @@
-"""The optimizer methods a `.grace` file may name in `optimize METHOD(...)`, as schemas.
+"""The optimizer methods as a registry: each name of `gracelang.schema.methods` bound to the
+function that runs it. The schemas (what a method accepts) are data in `schema`, so that the
+language checks `optimize` blocks without torch; `METHODS` here is what `optimize` dispatches on.
 
-Plain data (no torch), so that the language can check an `optimize` block without loading the
-optimizers. Defaults follow the paper (DESIGN.md §1): R = 50, T = 10, K = 2, steps 1e-4 / 1e-5.
-The paper leaves Θ open; 2 children per parent reached nearly the U of 10 (mean U of the kept
-grasps -1.018 vs -1.011 on the shelf mug, S; E+C) in a quarter of the time.
-The paper leaves Σ open too. Ours starts at 1 cm / 0.1 rad and, by default, shrinks to a fifth of
-that by the last iteration (`anneal = 0.2`). A constant 1 cm is coarse next to the criteria's
-slopes (sharpness 1000/m: one logit per mm): on a 14 mm-high fork handle its children rarely beat
-their parents, and the kept grasps sat a millimetre or two too shallow (top-10 mean U -1.15
-against filter-5000's -1.11). A constant 3 mm reached the U but collapsed the population onto
-one lineage (top-10 spread 4 mm; at 2 mm all ten grasps of one run failed together). Annealing
-did both: over shelf and diner, seeds 0-5, the sweep's own trials held 296 of 300 executed
-grasps against 290 for the constant Σ, fork_1 60 of 60 against 54 (benchmarks/bench_sigma.py),
-for 7 % more optimization time on the shelf mug (the finer children stay near the shelf, where
-collision checks cost more).
+Methods (DESIGN.md §1): `grace` (GRaCE-OPT), `filter` (sample n, keep the best by U), `es`
+(evolution only, no gradient steps), `gradient` (gradient ascent on L only, no selection).
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
 
-from gracelang.lang.schema import BackendSchema, Param
+import torch
 
-SAMPLES = Param("samples", "integer", 50, "grasps drawn from the sampler q0 (R)", 1, 100_000)
-STEPS = Param("steps", "integer", 10, "outer iterations (T)", 0, 10_000)
-INNER = Param("inner_steps", "integer", 2, "gradient steps on L per child (K)", 0, 1_000)
-CHILDREN = Param("perturbations", "integer", 2, "children drawn per parent (Θ)", 1, 10_000)
-STEP_T = Param("step_translation", "number", 1e-4, "gradient step on translation", 0.0, None)
-STEP_R = Param("step_rotation", "number", 1e-5, "gradient step on rotation", 0.0, None)
-SIGMA_T = Param("sigma_translation", "length", 0.01, "perturbation std of translation", 0.0, None)
-SIGMA_R = Param("sigma_rotation", "angle", 0.1, "perturbation std of rotation", 0.0, None)
-CLIP = Param("grad_clip", "number", 0.0, "clip the tangent gradient norm (0 = off)", 0.0, None)
-ANNEAL = Param(
-    "anneal",
-    "number",
-    0.2,
-    "Σ at the last outer iteration as a fraction of the first (1: constant, the paper)",
-    0.0,
-    1.0,
-    low_open=True,
-)
-ADAPTIVE = Param("adaptive", "boolean", False, "adapt Σ to the spread of the kept grasps")
-BOUND = Param(
-    "lower_bound", "string", "uniform", "weights of the levels in L", choices=("uniform", "rank")
-)
-SEED = Param("seed", "integer", 0, "random seed", 0, None)
-TOP = Param("top", "integer", 10, "best grasps kept for execution", 1, 100_000)
+from gracelang.compiler.evaluation import Evaluation
+from gracelang.errors import GraceRuntimeError
+from gracelang.optim.evolution import EvolutionSettings, Population, ProgressFn, evolve
+from gracelang.optim.result import IterationStats
+from gracelang.optim.tangent import Evaluate, ascend
+from gracelang.schema.methods import METHODS as SCHEMAS
+from gracelang.schema.params import BackendSchema, ParamValue
 
-METHODS: dict[str, BackendSchema] = {
-    s.name: s
-    for s in (
-        BackendSchema(
-            "grace",
-            (
-                SAMPLES,
-                STEPS,
-                INNER,
-                CHILDREN,
-                STEP_T,
-                STEP_R,
-                SIGMA_T,
-                SIGMA_R,
-                ANNEAL,
-                CLIP,
-                ADAPTIVE,
-                BOUND,
-                SEED,
-                TOP,
-            ),
-            "GRaCE-OPT: evolution strategy outside, gradient ascent on L inside",
-        ),
-        BackendSchema(
-            "filter",
-            (Param("samples", "integer", 1000, SAMPLES.doc, 1, 1_000_000), SEED, TOP),
-            "sample-and-filter: draw n grasps, keep the best by U",
-        ),
-        BackendSchema(
-            "es",
-            (SAMPLES, STEPS, CHILDREN, SIGMA_T, SIGMA_R, ANNEAL, ADAPTIVE, SEED, TOP),
-            "evolution strategy only, no gradient steps",
-        ),
-        BackendSchema(
-            "gradient",
-            (SAMPLES, STEPS, STEP_T, STEP_R, CLIP, BOUND, SEED, TOP),
-            "gradient ascent on L only, no selection",
-        ),
+Params = Mapping[str, ParamValue]
+
+
+@dataclass(frozen=True)
+class MethodRun:
+    """What a method returns: the final population, the initial evaluation, stats, count."""
+
+    final: Population
+    first: Evaluation
+    history: list[IterationStats]
+    evaluations: int
+
+
+RunFn = Callable[[Evaluate, torch.Tensor, Params, torch.Generator, ProgressFn | None], MethodRun]
+
+
+@dataclass(frozen=True)
+class Method:
+    name: str
+    schema: BackendSchema
+    run: RunFn
+
+
+METHODS: dict[str, Method] = {}
+
+
+def method(*names: str) -> Callable[[RunFn], RunFn]:
+    """Register `run` under `names`; each must have a schema in `gracelang.schema.methods`."""
+
+    def decorate(run: RunFn) -> RunFn:
+        for name in names:
+            if name not in SCHEMAS:
+                raise ValueError(f"method {name!r} has no schema in gracelang.schema.methods")
+            METHODS[name] = Method(name, SCHEMAS[name], run)
+        return run
+
+    return decorate
+
+
+def get_method(name: str) -> Method:
+    if name not in METHODS:
+        raise GraceRuntimeError(f"unknown method {name!r}; methods: {', '.join(METHODS)}")
+    return METHODS[name]
+
+
+def _scored(grasps: torch.Tensor, evaluation: Evaluation) -> Population:
+    return Population(grasps, evaluation.logits, evaluation.utility)
+
+
+@method("grace", "es")
+def _evolution(
+    evaluate: Evaluate,
+    grasps: torch.Tensor,
+    params: Params,
+    generator: torch.Generator,
+    progress: ProgressFn | None,
+) -> MethodRun:
+    settings = EvolutionSettings(
+        steps=int(params["steps"]),
+        perturbations=int(params["perturbations"]),
+        inner_steps=int(params.get("inner_steps", 0)),
+        sigma_translation=float(params["sigma_translation"]),
+        sigma_rotation=float(params["sigma_rotation"]),
+        step_translation=float(params.get("step_translation", 0.0)),
+        step_rotation=float(params.get("step_rotation", 0.0)),
+        grad_clip=float(params.get("grad_clip", 0.0)),
+        adaptive=bool(params["adaptive"]),
+        anneal=float(params["anneal"]),
     )
-}
-DEFAULT_METHOD = "grace"
+    population, history, count = evolve(evaluate, grasps, settings, generator, progress)
+    with torch.no_grad():
+        first = evaluate(grasps)
+    return MethodRun(population, first, history, count + len(grasps))
 
 
-class MethodLookup:
-    """`SchemaLookup` over the optimizer methods."""
+@method("filter")
+def _filter(
+    evaluate: Evaluate,
+    grasps: torch.Tensor,
+    params: Params,
+    generator: torch.Generator,
+    progress: ProgressFn | None,
+) -> MethodRun:
+    with torch.no_grad():
+        ev = evaluate(grasps)
+    stats = IterationStats(0, float(ev.utility.max()), float(ev.utility.mean()))
+    return MethodRun(_scored(grasps, ev), ev, [stats], len(grasps))
 
-    def schema(self, name: str) -> BackendSchema | None:
-        return METHODS.get(name)
 
-    def names(self) -> Sequence[str]:
-        return list(METHODS)
-
-    def unavailable_reason(self, name: str) -> str | None:
-        return None
+@method("gradient")
+def _gradient(
+    evaluate: Evaluate,
+    grasps: torch.Tensor,
+    params: Params,
+    generator: torch.Generator,
+    progress: ProgressFn | None,
+) -> MethodRun:
+    with torch.no_grad():
+        first = evaluate(grasps)
+    history = [IterationStats(0, float(first.utility.max()), float(first.utility.mean()))]
+    current, count, ev = grasps, len(grasps), first
+    steps = int(params["steps"])
+    for t in range(1, steps + 1):
+        current, n = ascend(
+            evaluate,
+            current,
+            1,
+            float(params["step_translation"]),
+            float(params["step_rotation"]),
+            float(params["grad_clip"]),
+        )
+        count += n
+        with torch.no_grad():
+            ev = evaluate(current)
+        history.append(IterationStats(t, float(ev.utility.max()), float(ev.utility.mean())))
+        if progress is not None:
+            progress(t, steps, history[-1].best_utility)
+    return MethodRun(_scored(current, ev), first, history, count)

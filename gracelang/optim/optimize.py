@@ -1,9 +1,9 @@
 """`optimize`: sample grasps with q0 and improve them against a compiled hierarchy.
 
-Methods (DESIGN.md §1): `grace` (GRaCE-OPT), `filter` (sample n, keep the best by U), `es`
-(evolution only, no gradient steps), `gradient` (gradient ascent on L only, no selection).
-Parameters come from the method's schema defaults, then the file's `optimize` block (when it
-names the same method), then the caller's overrides.
+The methods are the registry in `gracelang.optim.methods`. Parameters come from the method's
+schema defaults, then the file's `optimize` block (when it names the same method), then the
+caller's overrides, which are checked against the same schema as the block
+(`gracelang.schema.check`).
 """
 
 from __future__ import annotations
@@ -18,33 +18,29 @@ from gracelang.compiler.evaluation import Evaluation
 from gracelang.compiler.hierarchy import Hierarchy, as_grasps
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
-from gracelang.lang.values import ParamValue
-from gracelang.optim.evolution import EvolutionSettings, Population, ProgressFn, evolve
-from gracelang.optim.methods import METHODS
-from gracelang.optim.result import IterationStats, OptimizationResult
-from gracelang.optim.tangent import ascend
+from gracelang.optim.evolution import ProgressFn
+from gracelang.optim.methods import get_method
+from gracelang.optim.result import OptimizationResult
 from gracelang.sampling import AntipodalSampler, Sampler
+from gracelang.schema.check import check_values
+from gracelang.schema.methods import method_owner
+from gracelang.schema.params import ParamValue
 from gracelang.threads import single_thread
 
 
 def resolve_params(
     hierarchy: Hierarchy, method: str | None, overrides: Mapping[str, Any]
 ) -> tuple[str, dict[str, ParamValue]]:
-    """The method and its full parameter set; unknown names are an error that lists valid ones."""
+    """The method and its full parameter set; a bad override raises `ParameterError` with the
+    message an `optimize` block would get."""
     spec = hierarchy.spec.optimize
     method = method or spec.method
-    if method not in METHODS:
-        raise GraceRuntimeError(f"unknown method {method!r}; methods: {', '.join(METHODS)}")
-    schema = METHODS[method]
-    params: dict[str, ParamValue] = {p.name: p.default for p in schema.params}  # type: ignore
+    schema = get_method(method).schema
+    params: dict[str, ParamValue] = {p.name: p.default for p in schema.params if not p.required}
     if spec.method == method:
         params.update({k: v for k, v in spec.params.items() if k in spec.explicit})
-    unknown = sorted(set(overrides) - set(params))
-    if unknown:
-        raise GraceRuntimeError(
-            f"method {method!r} takes no parameter {unknown}; valid: {', '.join(params)}"
-        )
-    params.update({k: v for k, v in overrides.items() if v is not None})
+    given = {k: v for k, v in overrides.items() if v is not None}
+    params.update(check_values(schema, given, method_owner(method)))
     return method, params
 
 
@@ -77,18 +73,18 @@ def _optimize(
     overrides: Mapping[str, Any],
 ) -> OptimizationResult:
     method, params = resolve_params(hierarchy, method, overrides)
-    seed = int(params["seed"])  # type: ignore[arg-type]
+    seed = int(params["seed"])
     generator = torch.Generator().manual_seed(seed)
     start = time.perf_counter()
-    grasps = _initial(context, initial, sampler, int(params["samples"]), seed)  # type: ignore
+    grasps = _initial(context, initial, sampler, int(params["samples"]), seed)
     sampled = time.perf_counter()
     weighting = str(params.get("lower_bound", "uniform"))
 
     def evaluate(T: torch.Tensor) -> Evaluation:
         return hierarchy.evaluate(T, context, weighting)
 
-    run = {"grace": _evolution, "es": _evolution, "filter": _filter, "gradient": _gradient}
-    final, first, history, count = run[method](evaluate, grasps, params, generator, progress)
+    run = get_method(method).run(evaluate, grasps, params, generator, progress)
+    final, first, history, count = run.final, run.first, run.history, run.evaluations
     done = time.perf_counter()
     order = torch.sort(final.utility, descending=True, stable=True).indices
     final_grasps = final.grasps[order].detach()
@@ -110,56 +106,3 @@ def _initial(
             "`initial` grasps or build the context with object points"
         )
     return (sampler or AntipodalSampler()).sample(context.object, n, seed)
-
-
-def _evolution(evaluate, grasps, params, generator, progress):  # type: ignore[no-untyped-def]
-    settings = EvolutionSettings(
-        steps=int(params["steps"]),
-        perturbations=int(params["perturbations"]),
-        inner_steps=int(params.get("inner_steps", 0)),
-        sigma_translation=float(params["sigma_translation"]),
-        sigma_rotation=float(params["sigma_rotation"]),
-        step_translation=float(params.get("step_translation", 0.0)),
-        step_rotation=float(params.get("step_rotation", 0.0)),
-        grad_clip=float(params.get("grad_clip", 0.0)),
-        adaptive=bool(params["adaptive"]),
-        anneal=float(params["anneal"]),
-    )
-    population, history, count = evolve(evaluate, grasps, settings, generator, progress)
-    with torch.no_grad():
-        first = evaluate(grasps)
-    return population, first, history, count + len(grasps)
-
-
-def _scored(grasps: torch.Tensor, evaluation: Evaluation) -> Population:
-    return Population(grasps, evaluation.logits, evaluation.utility)
-
-
-def _filter(evaluate, grasps, params, generator, progress):  # type: ignore[no-untyped-def]
-    with torch.no_grad():
-        ev = evaluate(grasps)
-    stats = IterationStats(0, float(ev.utility.max()), float(ev.utility.mean()))
-    return _scored(grasps, ev), ev, [stats], len(grasps)
-
-
-def _gradient(evaluate, grasps, params, generator, progress):  # type: ignore[no-untyped-def]
-    with torch.no_grad():
-        first = evaluate(grasps)
-    history = [IterationStats(0, float(first.utility.max()), float(first.utility.mean()))]
-    current, count, ev = grasps, len(grasps), first
-    for t in range(1, int(params["steps"]) + 1):
-        current, n = ascend(
-            evaluate,
-            current,
-            1,
-            float(params["step_translation"]),
-            float(params["step_rotation"]),
-            float(params["grad_clip"]),
-        )
-        count += n
-        with torch.no_grad():
-            ev = evaluate(current)
-        history.append(IterationStats(t, float(ev.utility.max()), float(ev.utility.mean())))
-        if progress is not None:
-            progress(t, int(params["steps"]), history[-1].best_utility)
-    return _scored(current, ev), first, history, count

@@ -10,7 +10,7 @@ import numpy as np
 import torch
 
 from gracelang.compiler.evaluation import Evaluation
-from gracelang.lang.values import ParamValue
+from gracelang.schema.params import ParamValue
 
 
 @dataclass(frozen=True)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 
 import pytest
 import torch
@@ -11,7 +12,7 @@ import torch
 import gracelang
 from gracelang.context import Context
 from gracelang.criteria.registry import Registry
-from gracelang.errors import GraceRuntimeError
+from gracelang.errors import GraceRuntimeError, ParameterError
 from gracelang.geometry import se3
 from gracelang.optim import optimize
 
@@ -90,8 +91,33 @@ def test_overrides_beat_the_file_and_unknown_names_are_refused(
     result = optimize(hierarchy, Context(), initial=start_grasps(), steps=2)
     assert result.params["steps"] == 2 and result.params["perturbations"] == 6
     assert len(result.history) == 3
-    with pytest.raises(GraceRuntimeError, match="no parameter"):
+    with pytest.raises(ParameterError, match="unknown parameter 'temperature'"):
         optimize(hierarchy, Context(), initial=start_grasps(), temperature=3)
+
+
+@pytest.mark.parametrize(
+    ("name", "value", "written", "message"),
+    [
+        ("samples", -5, "-5", "parameter 'samples' of optimizer 'grace' is -5, outside its range"),
+        ("steps", 2.5, "2.5", "parameter 'steps' of optimizer 'grace' takes a whole number"),
+        ("anneal", 0.0, "0", "parameter 'anneal' of optimizer 'grace' is 0, outside its range"),
+        ("lower_bound", "max", '"max"', "parameter 'lower_bound' of optimizer 'grace' cannot be"),
+    ],
+)
+def test_overrides_are_checked_like_an_optimize_block(
+    hierarchy: gracelang.Hierarchy,
+    test_registry: Registry,
+    name: str,
+    value: object,
+    written: str,
+    message: str,
+) -> None:
+    """A keyword override gets the message the same value gets in the file's optimize block."""
+    with pytest.raises(ParameterError, match=re.escape(message)):
+        optimize(hierarchy, Context(), initial=start_grasps(), **{name: value})
+    text = f"criterion h = test.height()\npriority 1: h\noptimize grace({name} = {written})\n"
+    analysis = gracelang.analyze_source(text, registry=test_registry)
+    assert any(d.message.startswith(message) for d in analysis.diagnostics), analysis.diagnostics
 
 
 def test_no_object_and_no_initial_grasps_is_a_clear_error(hierarchy: gracelang.Hierarchy) -> None:

@@ -1,7 +1,7 @@
-"""Parameter schemas: what a backend (or optimizer) accepts, as plain data.
+"""Parameter schemas: what a backend (or optimizer method) accepts, as plain data.
 
 The language checks `.grace` files against these schemas without importing any backend code;
-backends declare them next to their implementation (see `gracelang.criteria.registry`).
+the criteria, the optimizer methods and the checks all declare themselves in this vocabulary.
 """
 
 from __future__ import annotations
@@ -11,6 +11,8 @@ from dataclasses import dataclass, field
 from typing import Protocol
 
 KINDS = ("length", "angle", "number", "integer", "string", "boolean")
+
+ParamValue = float | int | str | bool  # a parameter's value, in SI
 
 
 @dataclass(frozen=True)
@@ -37,6 +39,12 @@ class Param:
     @property
     def required(self) -> bool:
         return self.default is None
+
+    def accepts(self, si: float) -> bool:
+        """Whether the SI value `si` lies in the declared range."""
+        if self.low is not None and (si < self.low or (self.low_open and si == self.low)):
+            return False
+        return self.high is None or si <= self.high
 
     def describe_range(self) -> str:
         """A human range such as `> 0`, `0 .. 1`, or one of the choices."""

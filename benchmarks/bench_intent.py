@@ -26,9 +26,9 @@ import torch
 
 from gracelang.context import Context
 from gracelang.criteria.intention import RegionIntention
-from gracelang.criteria.intention.sentence import Intent, read_intent
+from gracelang.intent import Intent, read_intent
 
-SETS = Path(__file__).resolve().parents[1] / "tests" / "criteria" / "intention"
+SETS = Path(__file__).resolve().parents[1] / "tests" / "intent"
 LABELS = ("use", "handover", "unsupported", "unclear")
 
 
@@ -159,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     readers: list[tuple[str, Callable[[str], Intent]]] = [("parser", read_intent)]
     if args.embedding:
-        from gracelang.criteria.intention.embedding import EmbeddingIntentReader
+        from gracelang.intent.embedding import EmbeddingIntentReader
 
         readers.append(("embedding", EmbeddingIntentReader().read))
     for name, reader in readers:

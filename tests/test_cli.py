@@ -123,3 +123,38 @@ def test_bench_refuses_unknown_experiments_and_scenes(tmp_path: Path) -> None:
     assert run("bench", "speed")[0] == 2
     code, _, err = run("bench", "samples", "--scenes", "kitchen", "--out", str(tmp_path / "b"))
     assert code == 3 and "kitchen" in err
+
+
+@pytest.mark.parametrize(
+    ("flags", "message"),
+    [
+        (("--samples", "-5"), "parameter 'samples' of optimizer 'grace' is -5, outside its range"),
+        (
+            ("--method", "filter", "--steps", "3"),
+            "unknown parameter 'steps' for optimizer 'filter'",
+        ),
+        (("--top", "0"), "parameter 'top' of optimizer 'grace' is 0, outside its range"),
+    ],
+)
+def test_run_flags_are_checked_by_the_method_schema_before_any_work(
+    flags: tuple[str, ...], message: str, tmp_path: Path
+) -> None:
+    """A bad flag is a usage error (exit 2) with the optimize block's message; nothing is run."""
+    out_dir = tmp_path / "run"
+    code, _, err = run(
+        str(ROOT / "rules/sec.grace"), "--scene", "shelf", *flags, "--out", str(out_dir)
+    )
+    assert code == 2 and message in err, err
+    assert not out_dir.exists()
+
+
+def test_every_registered_command_has_help_that_teaches(capsys: pytest.CaptureFixture[str]) -> None:
+    from gracelang.cli.registry import COMMANDS
+
+    assert main(["--help"]) == 0
+    listing = capsys.readouterr().out
+    for name, command in COMMANDS.items():
+        assert f"gracec {name}" in listing
+        assert main([name, "--help"]) == 0
+        text = " ".join(capsys.readouterr().out.split())
+        assert " ".join(command.description.split()[:6]) in text

@@ -9,18 +9,22 @@ Experiments (`EXPERIMENTS`): samples (Fig. 4), ablation, optimizer (Fig. 11), pr
 finish, so an interrupted sweep resumes where it stopped.
 """
 
-from gracelang.experiments.grid import (
-    EXPERIMENTS,
-    Curve,
-    Experiment,
-    Method,
-    TrialSpec,
-    get_experiment,
-)
-from gracelang.experiments.store import ResultStore
-from gracelang.experiments.sweep import ExperimentRun, ProgressPrinter, plan, run_experiment
-from gracelang.experiments.trial import GraspRecord, TrialRow, run_trial
+from typing import TYPE_CHECKING
 
+from gracelang.lazy import lazy_exports
+
+_SOURCES = {
+    **dict.fromkeys(
+        ("EXPERIMENTS", "Curve", "Experiment", "Method", "TrialSpec", "get_experiment"),
+        "gracelang.experiments.grid",
+    ),
+    "ResultStore": "gracelang.experiments.store",
+    **dict.fromkeys(
+        ("ExperimentRun", "ProgressPrinter", "plan", "run_experiment"),
+        "gracelang.experiments.sweep",
+    ),
+    **dict.fromkeys(("GraspRecord", "TrialRow", "run_trial"), "gracelang.experiments.trial"),
+}
 __all__ = [
     "EXPERIMENTS",
     "Curve",
@@ -37,3 +41,18 @@ __all__ = [
     "run_experiment",
     "run_trial",
 ]
+
+if TYPE_CHECKING:
+    from gracelang.experiments.grid import (
+        EXPERIMENTS,
+        Curve,
+        Experiment,
+        Method,
+        TrialSpec,
+        get_experiment,
+    )
+    from gracelang.experiments.store import ResultStore
+    from gracelang.experiments.sweep import ExperimentRun, ProgressPrinter, plan, run_experiment
+    from gracelang.experiments.trial import GraspRecord, TrialRow, run_trial
+
+__getattr__ = lazy_exports(__name__, _SOURCES, globals())

@@ -1,8 +1,12 @@
-"""Batched SE(3) in torch and the Panda hand model in the grasp frame."""
+"""Batched SE(3) in torch and the one Panda hand model in the grasp frame.
 
-from gracelang.geometry import se3
+`gripper` is plain numpy (the language's schemas read its dimensions without torch); `se3` and
+`validate` load torch, so they are imported on first use.
+"""
+
 from gracelang.geometry.gripper import (
     MAX_OPENING,
+    PREGRASP_DISTANCE,
     T_GRASP_PANDA_HAND,
     T_GRASP_TCP,
     TCP_OFFSET,
@@ -11,10 +15,13 @@ from gracelang.geometry.gripper import (
     closing_region,
     hand_boxes,
 )
-from gracelang.geometry.validate import require_grasps
+from gracelang.lazy import lazy_exports
+
+_LAZY = {"se3": "gracelang.geometry.se3", "require_grasps": "gracelang.geometry.validate"}
 
 __all__ = [
     "MAX_OPENING",
+    "PREGRASP_DISTANCE",
     "TCP_OFFSET",
     "T_GRASP_PANDA_HAND",
     "T_GRASP_TCP",
@@ -25,3 +32,6 @@ __all__ = [
     "require_grasps",
     "se3",
 ]
+
+
+__getattr__ = lazy_exports(__name__, _LAZY, globals())

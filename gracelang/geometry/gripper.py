@@ -24,6 +24,10 @@ FINGER_WIDTH = 0.022  # [m] along y
 PAD_WIDTH = 0.0175  # [m] along y, the rubber tip
 PAD_LENGTH = 0.0185  # [m] along z, the rubber tip
 MAX_OPENING = 0.08  # [m] distance between the finger pads, fully open
+# The pre-grasp: this far back along -z from the grasp. The executor moves there first and then
+# straight in, so the reach criterion, the swept collision boxes, the sampler and the stability
+# terms all take this one number (DESIGN.md §1: "a pre-grasp pose 5 cm behind the grasp").
+PREGRASP_DISTANCE = 0.05  # [m]
 PALM_CENTER = np.array([-0.0018, 0.0, 0.0200])  # [m] grasp frame
 PALM_HALF_EXTENTS = np.array([0.1022, 0.0317, 0.0460])  # [m] grasp frame
 DEFAULT_PADDING = 0.002  # [m] added on every side by `collision_boxes`

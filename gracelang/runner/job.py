@@ -74,7 +74,7 @@ def run_job(
 def _read_intent(say: str | None):  # type: ignore[no-untyped-def]
     if not say:
         return None
-    from gracelang.criteria.intention import read_intent
+    from gracelang.intent import read_intent
 
     intent = read_intent(say)
     if intent.task is None:

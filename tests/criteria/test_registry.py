@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import types
-
 import pytest
 
 import gracelang.criteria.registry as registry_module
@@ -32,16 +30,13 @@ def test_unknown_name_lists_what_exists_and_suggests() -> None:
 
 
 def test_missing_dependency_is_reported_not_raised(monkeypatch: pytest.MonkeyPatch) -> None:
-    real_import = registry_module.importlib.import_module
+    real_find_spec = registry_module.importlib.util.find_spec
 
-    def fake_import(name: str) -> types.ModuleType:
-        if name == "gracelang.criteria.execution":
-            raise ImportError("No module named 'pinocchio'")
-        return real_import(name)
+    def fake_find_spec(name: str) -> object:
+        return None if name == "pinocchio" else real_find_spec(name)
 
-    monkeypatch.setattr(registry_module.importlib, "import_module", fake_import)
+    monkeypatch.setattr(registry_module.importlib.util, "find_spec", fake_find_spec)
     registry = Registry()
-    registry.load()
     reason = registry.unavailable_reason("execution.reach")
     assert reason is not None and "pinocchio" in reason and "pip install pin" in reason
     with pytest.raises(BackendUnavailableError):

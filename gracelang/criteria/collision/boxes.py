@@ -8,12 +8,12 @@ import numpy as np
 import torch
 
 from gracelang.criteria.base import Criterion
+from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.collision import point_boxes, sphere_tree
 from gracelang.criteria.collision.sphere_tree import SphereTree
 from gracelang.criteria.registry import register
-from gracelang.geometry.gripper import DEFAULT_PADDING, MAX_OPENING, box_arrays
+from gracelang.geometry.gripper import box_arrays
 from gracelang.geometry.validate import require_grasps
-from gracelang.lang.schema import Param
 
 if TYPE_CHECKING:
     from gracelang.context import Context
@@ -73,30 +73,7 @@ class BoxesCollision(Criterion):
     in from the pre-grasp must be clear as well as its final pose (the executor moves that way).
     """
 
-    params = (
-        Param("clearance", "length", 0.0025, "required distance d_th", 0.0, 0.1),
-        Param("sharpness", "number", 1000.0, "slope C_c of the logit", 0.0, None, low_open=True),
-        Param(
-            "smoothing",
-            "length",
-            0.0002,
-            "temperature τ of the smooth minimum",
-            0.0,
-            0.01,
-            low_open=True,
-        ),
-        Param("opening", "length", MAX_OPENING, "finger opening (pad to pad)", 0.0, MAX_OPENING),
-        Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
-        Param("object", "boolean", True, "the hand must not hit the target object either"),
-        Param(
-            "approach",
-            "length",
-            0.05,
-            "the straight path in from the pre-grasp this far back must be clear too",
-            0.0,
-            0.3,
-        ),
-    )
+    params = builtin_params("collision.boxes")
 
     @property
     def horizon(self) -> float:

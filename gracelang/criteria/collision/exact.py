@@ -8,6 +8,7 @@ import numpy as np
 import torch
 
 from gracelang.criteria.base import Criterion
+from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.collision.engines import make_engine
 from gracelang.criteria.collision.scene_objects import (
     SceneObjects,
@@ -16,9 +17,8 @@ from gracelang.criteria.collision.scene_objects import (
     lower_bounds,
 )
 from gracelang.criteria.registry import register
-from gracelang.geometry.gripper import DEFAULT_PADDING, MAX_OPENING, box_arrays
+from gracelang.geometry.gripper import box_arrays
 from gracelang.geometry.validate import require_grasps
-from gracelang.lang.schema import Param
 
 if TYPE_CHECKING:
     from gracelang.context import Context
@@ -41,14 +41,7 @@ class ExactCollision(Criterion):
     scene's, dd = -n · dp_g, and p_g moves with the grasp as T · u (u fixed in the grasp frame).
     """
 
-    params = (
-        Param("clearance", "length", 0.0025, "required distance", 0.0, 0.1),
-        Param("sharpness", "number", 1000.0, "slope of the logit", 0.0, None, low_open=True),
-        Param("engine", "string", "coal", "distance engine", choices=("coal", "fcl")),
-        Param("resolution", "length", 0.01, "octree voxel size for a cloud scene", 0.001, 0.1),
-        Param("opening", "length", MAX_OPENING, "finger opening (pad to pad)", 0.0, MAX_OPENING),
-        Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
-    )
+    params = builtin_params("collision.coal")
 
     def __init__(self, **values: object) -> None:
         super().__init__(**values)

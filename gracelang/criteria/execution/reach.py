@@ -7,6 +7,7 @@ from typing import TYPE_CHECKING
 import torch
 
 from gracelang.criteria.base import Criterion
+from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.execution import ik, ik_dls, kinematics
 from gracelang.criteria.execution.ik_dls import IKResult
 from gracelang.criteria.execution.robot import PandaModel, load_panda
@@ -17,7 +18,6 @@ from gracelang.errors import BackendUnavailableError
 from gracelang.geometry import se3
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
 from gracelang.geometry.validate import require_grasps
-from gracelang.lang.schema import Param
 
 if TYPE_CHECKING:
     from gracelang.context import Context
@@ -59,33 +59,7 @@ class ReachCriterion(Criterion):
     the error locally, envelope theorem), which points the grasp back towards the workspace.
     """
 
-    params = (
-        Param("omega_min", "number", 0.001, "manipulability threshold ω_th", 0.0, None),
-        Param(
-            "ik_tolerance",
-            "length",
-            0.01,
-            "SE(3) distance under which IK succeeded",
-            0.0,
-            None,
-            low_open=True,
-        ),
-        Param(
-            "pregrasp", "length", 0.05, "pre-grasp offset back along the approach axis", 0.0, 0.5
-        ),
-        Param(
-            "sharpness", "number", 1000.0, "slope C_m = C_w of the logits", 0.0, None, low_open=True
-        ),
-        Param("solver", "string", "dls", "IK solver", choices=("dls", "ipopt")),
-        Param(
-            "rotation_weight",
-            "number",
-            0.1,
-            "metres of SE(3) distance per radian [m/rad]",
-            0.0,
-            None,
-        ),
-    )
+    params = builtin_params("execution.reach")
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         require_grasps(T_world_grasp, self.name)

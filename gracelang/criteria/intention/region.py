@@ -9,11 +9,11 @@ import numpy as np
 import torch
 
 from gracelang.criteria.base import Criterion
+from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.intention.contact import region_signed_distances
 from gracelang.criteria.intention.table import TaskRow, TaskTable, task_table
 from gracelang.criteria.registry import register
 from gracelang.errors import BackendError
-from gracelang.lang.schema import Param
 
 if TYPE_CHECKING:
     from gracelang.context import Context, ObjectCloud
@@ -67,50 +67,7 @@ class RegionIntention(Criterion):
     gradient.
     """
 
-    params = (
-        Param(
-            "task",
-            "string",
-            AUTO,
-            'task name ("use", "handover", ...); "auto" takes the intent from the context',
-        ),
-        Param(
-            "radius",
-            "length",
-            0.03,
-            "beyond this distance from the cloud p = 0",
-            0.0,
-            0.5,
-            low_open=True,
-        ),
-        Param(
-            "sharpness", "number", 200.0, "slope of the logit per metre", 0.0, None, low_open=True
-        ),
-        Param(
-            "gate_sharpness",
-            "number",
-            1000.0,
-            "slope per metre of the gate that zeroes p beyond `radius`",
-            0.0,
-            None,
-            low_open=True,
-        ),
-        Param(
-            "smoothing",
-            "length",
-            0.002,
-            "temperature τ of the soft minimum over the part points",
-            0.0,
-            0.05,
-            low_open=True,
-        ),
-        Param(
-            "table",
-            "string",
-            "",
-            "path of a TOML task table merged over the built-in one (empty: built-in only)",
-        ),
-    )
+    params = builtin_params("intention.region")
 
     def __init__(self, **values: Any) -> None:
         super().__init__(**values)

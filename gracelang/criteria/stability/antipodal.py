@@ -7,13 +7,12 @@ from typing import TYPE_CHECKING
 import torch
 
 from gracelang.criteria.base import Criterion
+from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.registry import register
 from gracelang.criteria.stability.features import object_pool, select_in_grasp_frame
 from gracelang.criteria.stability.terms import NAMES, TermSettings, grasp_terms
 from gracelang.criteria.stability.threads import one_thread
-from gracelang.geometry.gripper import MAX_OPENING
 from gracelang.geometry.validate import require_grasps
-from gracelang.lang.schema import Param
 
 if TYPE_CHECKING:
     from gracelang.context import Context
@@ -38,18 +37,7 @@ class AntipodalStability(Criterion):
     Gradients by autograd through the point coordinates.
     """
 
-    params = (
-        Param(
-            "friction", "number", 0.5, "friction coefficient of the friction-cone test", 0.0, 2.0
-        ),
-        Param("sharpness", "number", 100.0, "slope of the logit", 0.0, None, low_open=True),
-        Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
-        Param("threshold", "number", 0.03, "score at which p = 1/2", 0.0, 1.0),
-        Param("opening", "length", MAX_OPENING, "finger opening before closing", 0.01, 0.08),
-        Param("softness", "length", 0.002, "width of the soft box edges", 0.0, 0.02, low_open=True),
-        Param("approach", "length", 0.05, "hand swept back this far for collision", 0.0, 0.2),
-        Param("seed", "integer", 0, "seed of the deterministic point pool", 0, None),
-    )
+    params = builtin_params("stability.antipodal")
 
     def term_settings(self) -> TermSettings:
         s = self.settings

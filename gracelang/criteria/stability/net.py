@@ -7,13 +7,13 @@ from typing import TYPE_CHECKING, ClassVar
 import torch
 
 from gracelang.criteria.base import Criterion
+from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.logit_ops import logit_and
 from gracelang.criteria.registry import register
 from gracelang.criteria.stability.features import contact_gate, nearest_and_indices, object_pool
 from gracelang.criteria.stability.threads import one_thread
 from gracelang.criteria.stability.weights import load_network
 from gracelang.geometry.validate import require_grasps
-from gracelang.lang.schema import Param
 
 if TYPE_CHECKING:
     from gracelang.context import Context
@@ -35,11 +35,7 @@ class NetStability(Criterion):
     Gradients w.r.t. the grasp flow through the selected points' coordinates (float32 inside).
     """
 
-    params = (
-        Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
-        Param("temperature", "number", 1.0, "divides the logit", 0.0, None, low_open=True),
-        Param("seed", "integer", 0, "seed of the deterministic point sampling", 0, None),
-    )
+    params = builtin_params("stability.net")
 
     double: ClassVar[bool] = False  # float64 inside (for gradient checks); float32 is faster
     weights: ClassVar[str] = ""  # path of other weights (a subclass sets it); "": the shipped ones

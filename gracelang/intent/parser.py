@@ -1,6 +1,6 @@
-"""Read the user's intent from a sentence: a transparent parser over a lexicon of patterns.
+"""The transparent intent parser: patterns of a lexicon found in the sentence.
 
-`read_intent("hand over the scissors")` finds the cue patterns of `lexicon.toml` in the sentence,
+`read_parsed("hand over the scissors")` finds the cue patterns of `lexicon.toml` in the sentence,
 discounts the negated ones and those in a clause about what the person will do, and keeps the
 task of the strongest cue if no other task comes close. It reports the words that decided, and
 reads nothing (task None, with the reason) rather than guess: no task word, only a bare grasp
@@ -9,16 +9,11 @@ verb, conflicting tasks, or a task the grasp criteria do not support (placing, m
 
 from __future__ import annotations
 
-import json
 import re
-from dataclasses import asdict, dataclass
-from functools import cache
-from typing import TYPE_CHECKING
+from dataclasses import dataclass
 
-from gracelang.criteria.intention.lexicon import CueMatch, Lexicon, lexicon
-
-if TYPE_CHECKING:
-    from gracelang.criteria.intention.embedding import EmbeddingIntentReader
+from gracelang.intent.intent import Intent
+from gracelang.intent.lexicon import CueMatch, Lexicon, lexicon
 
 MIN_CONFIDENCE = 0.5  # below this the reading is reported as unclear
 CONFLICT_MARGIN = 0.15  # two tasks whose best cues are closer than this: unclear
@@ -26,30 +21,6 @@ SUBORDINATE_FACTOR = 0.5  # weight of a cue about what the person will do
 NO_OBJECT_FACTOR = 0.9  # confidence factor when the sentence names no object
 NEGATION_REACH = 3  # a negation word affects cues starting up to this many words after it
 _TOKEN = re.compile(r"[a-z]+(?:'[a-z]+)?|[,;.!?]")
-
-
-@dataclass(frozen=True)
-class Intent:
-    """What a sentence asks for.
-
-    `task` is a task the criteria support ("use", "handover") or None; `status` says why:
-    "ok", "unsupported" (it asks for another task, named in `asks`) or "unclear". `confidence`
-    is how sure the reader is of that reading (0 when it read nothing); `evidence` lists the
-    words that decided; `reason` says it in a sentence.
-    """
-
-    task: str | None
-    object: str | None
-    confidence: float
-    evidence: tuple[str, ...]
-    reason: str
-    status: str = "ok"
-    asks: str | None = None
-
-    def to_json(self) -> str:
-        data = asdict(self)
-        data["evidence"] = list(self.evidence)
-        return json.dumps(data, indent=2)
 
 
 @dataclass(frozen=True)
@@ -104,18 +75,8 @@ def find_cues(tokens: list[str], lex: Lexicon) -> list[CueMatch]:
     return found
 
 
-def read_intent(sentence: str, method: str = "parser") -> Intent:
-    """Read the task, the object named and a confidence from a sentence (see module doc).
-
-    Args:
-        sentence: what the user said, e.g. "hand over the scissors".
-        method: "parser" (default, the lexicon patterns) or "embedding" (the optional learned
-            matcher; needs `pip install gracelang[intent-embed]`).
-    """
-    if method == "embedding":
-        return _embedding_reader().read(sentence)
-    if method != "parser":
-        raise ValueError(f"unknown intent method {method!r}; valid: parser, embedding")
+def read_parsed(sentence: str) -> Intent:
+    """Read the task, the object named and a confidence from a sentence (see module doc)."""
     lex = lexicon()
     tokens = tokenize(sentence, lex)
     if not tokens:
@@ -154,13 +115,6 @@ def _decide(
         )
         return Intent(None, obj, confidence, evidence, reason, "unsupported", top.task)
     return Intent(top.task, obj, confidence, evidence, f"read as {top.task}")
-
-
-@cache
-def _embedding_reader() -> EmbeddingIntentReader:
-    from gracelang.criteria.intention.embedding import EmbeddingIntentReader
-
-    return EmbeddingIntentReader()
 
 
 def _unclear(obj: str | None, evidence: tuple[str, ...], reason: str) -> Intent:

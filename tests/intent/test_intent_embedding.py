@@ -6,8 +6,8 @@ import sys
 
 import pytest
 
-from gracelang.criteria.intention.embedding import EmbeddingIntentReader, masked
 from gracelang.errors import BackendUnavailableError
+from gracelang.intent.embedding import EmbeddingIntentReader, masked
 
 
 def test_objects_are_masked_before_embedding() -> None:

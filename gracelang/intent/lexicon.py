@@ -12,6 +12,8 @@ from dataclasses import dataclass
 from functools import cache
 from importlib import resources
 
+from gracelang.criteria.intention.table import builtin_table
+
 GAP = "*"
 MAX_GAP = 4
 DETERMINERS = frozenset(
@@ -65,7 +67,7 @@ class Lexicon:
     """Everything the reader knows about words; see `lexicon.toml` for the meaning of each."""
 
     cues: tuple[Cue, ...]
-    supported: tuple[str, ...]
+    supported: tuple[str, ...]  # the tasks the grasp criteria score: the task table's
     objects: dict[str, tuple[tuple[str, ...], ...]]  # kind -> phrases (as token tuples)
     words: dict[str, frozenset[str]]  # person, place, negations, clause_breaks, ...
     phrases: dict[str, tuple[tuple[str, ...], ...]]  # subordinate markers (token tuples)
@@ -168,14 +170,15 @@ def _forms(data: dict, cues: tuple[Cue, ...]) -> dict[str, frozenset[str]]:
 
 @cache
 def lexicon() -> Lexicon:
-    """The lexicon shipped in the package, parsed once."""
+    """The lexicon shipped in the package, parsed once; its supported tasks are those of the
+    task table (`criteria/intention/tasks.toml`), the one list of what the criteria score."""
     text = resources.files(__package__).joinpath("lexicon.toml").read_text(encoding="utf-8")
     data = tomllib.loads(text)
     cues = _cues(data)
     words = data["words"]
     return Lexicon(
         cues=cues,
-        supported=tuple(data["supported"]["tasks"]),
+        supported=builtin_table().tasks,
         objects={k: tuple(tuple(p.split()) for p in v) for k, v in data["objects"].items()},
         words={k: frozenset(v) for k, v in words.items() if k != "subordinate"},
         phrases={"subordinate": tuple(tuple(p.split()) for p in words["subordinate"])},

@@ -1,0 +1,127 @@
+"""`gracec`: check, explain and run `.grace` rule hierarchies.
+
+Exit codes (DESIGN.md §7): 0 ok; 1 diagnostics in a `.grace` source; 2 command-line usage or a
+bad parameter value; 3 runtime failure. The commands are the registry in `cli/registry.py`;
+`COMMAND_MODULES` lists the modules that register them, in the order `--help` shows them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+from typing import TextIO
+
+from gracelang.cli.registry import (
+    COMMANDS,
+    EXIT_DIAGNOSTICS,
+    EXIT_OK,
+    EXIT_RUNTIME,
+    EXIT_USAGE,
+)
+from gracelang.errors import GraceError, ParameterError
+
+COMMAND_MODULES = ("run", "check", "explain", "backends", "intent", "scene", "bench")
+DEFAULT_COMMAND = "run"  # `gracec RULES.grace --scene shelf`
+
+__all__ = ["EXIT_DIAGNOSTICS", "EXIT_OK", "EXIT_RUNTIME", "EXIT_USAGE", "build_parser", "main"]
+
+DESCRIPTION = """\
+Compile ranked grasp criteria written in the .grace language and find grasps that satisfy them.
+
+  gracec RULES.grace --scene NAME     perceive a scene, optimize grasps, execute them (= run)
+"""
+
+EPILOG = """\
+examples:
+  gracec check rules/*.grace
+  gracec explain rules/handover.grace
+  gracec explain rules/handover.grace --emit ir
+  gracec backends collision.boxes
+  gracec intent "hand over the scissors"
+  gracec scene shelf --check --png shelf.png
+  gracec bench samples --seeds 3 --workers 2
+  gracec rules/handover.grace --scene shelf --samples 50 --seed 1
+
+Each command has its own --help.
+exit codes: 0 ok, 1 problems in a .grace file, 2 bad command line or parameter value,
+3 runtime failure. The language reference is docs/language.md.
+"""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that raises instead of exiting, so `main` can return exit codes."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        raise _UsageError(f"{self.prog}: error: {message}")
+
+
+class _UsageError(Exception):
+    pass
+
+
+def _load_commands() -> None:
+    for name in COMMAND_MODULES:
+        importlib.import_module(f"gracelang.cli.{name}")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    _load_commands()
+    listing = "\n".join(f"  gracec {c.name:<28} {c.help}" for c in COMMANDS.values())
+    parser = _Parser(
+        prog="gracec",
+        description=DESCRIPTION + "\ncommands:\n" + listing,
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="store_true", help="print the version and exit")
+    subparsers = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    for c in COMMANDS.values():
+        sub = subparsers.add_parser(
+            c.name,
+            help=c.help,
+            description=c.description,
+            epilog=c.epilog or None,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+        )
+        c.add_arguments(sub)
+    return parser
+
+
+def main(
+    argv: Sequence[str] | None = None, stdout: TextIO | None = None, stderr: TextIO | None = None
+) -> int:
+    """Entry point; returns the exit code (tests call it directly)."""
+    out, err = stdout or sys.stdout, stderr or sys.stderr
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    if args_list and args_list[0] not in COMMANDS and not args_list[0].startswith("-"):
+        args_list.insert(0, DEFAULT_COMMAND)
+    try:
+        args = parser.parse_args(args_list)
+    except _UsageError as e:
+        print(e, file=err)
+        return EXIT_USAGE
+    except SystemExit as e:  # --help
+        return int(e.code or 0)
+    if args.version:
+        from gracelang import __version__
+
+        print(f"gracec {__version__}", file=out)
+        return EXIT_OK
+    if args.command is None:
+        parser.print_help(out)
+        return EXIT_USAGE
+    try:
+        return int(COMMANDS[args.command].run(args, out, err))
+    except ParameterError as e:
+        print(f"gracec: error: {e}", file=err)
+        return EXIT_USAGE
+    except GraceError as e:
+        print(f"gracec: error: {e}", file=err)
+        return EXIT_RUNTIME
+    except KeyboardInterrupt:
+        print("gracec: interrupted", file=err)
+        return 130

@@ -1,0 +1,74 @@
+"""`gracec bench EXPERIMENT`: rerun one of the paper's experiments, resumably."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import TextIO
+
+from gracelang.cli.common import one_torch_thread
+from gracelang.cli.registry import EXIT_OK, command
+from gracelang.experiments.grid import EXPERIMENTS
+
+
+def _arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("experiment", choices=tuple(EXPERIMENTS))
+    parser.add_argument("--scenes", nargs="+", help="default: the experiment's (shelf, diner)")
+    parser.add_argument("--targets", nargs="+", help="target objects (default: every target)")
+    parser.add_argument("--seeds", type=int, help="seeds 0..N-1 (default: the experiment's)")
+    parser.add_argument("--workers", type=int, default=1, help="local worker processes")
+    parser.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        help="run on Ray: 'local' or a cluster address (pip install 'gracelang[ray]')",
+    )
+    parser.add_argument("--out", help="results folder (default: bench/EXPERIMENT)")
+    parser.add_argument("--rules", help="one rules file instead of the experiment's")
+    parser.add_argument(
+        "--without",
+        nargs="+",
+        default=(),
+        metavar="CRITERION",
+        help="drop these criteria from every hierarchy",
+    )
+    parser.add_argument("--methods", nargs="+", metavar="LABEL", help="only these methods")
+    parser.add_argument("--top", type=int, help="grasps executed per trial (default: 10)")
+    parser.add_argument("--retry-failed", action="store_true", help="rerun failed trials")
+
+
+@command(
+    "bench",
+    "rerun the paper's experiments",
+    "Run (or resume) one of the paper's experiments: trials are appended to a results file as "
+    "they finish, then a markdown table and PNG plots are written. See docs/experiments.md.",
+    _arguments,
+    epilog="example: gracec bench samples --seeds 3 --workers 2",
+)
+def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """Run or resume an experiment; print where its table and plots went."""
+    from gracelang.experiments.sweep import run_experiment
+
+    one_torch_thread()
+    result = run_experiment(
+        args.experiment,
+        scenes=args.scenes,
+        seeds=args.seeds,
+        targets=args.targets,
+        workers=args.workers,
+        ray=args.ray,
+        out=args.out,
+        rules=args.rules,
+        without=tuple(args.without),
+        methods=args.methods,
+        top=args.top,
+        retry_failed=args.retry_failed,
+        command=" ".join(["gracec", *sys.argv[1:]]),
+    )
+    for name, path in result.files.items():
+        print(f"{name}: {path}", file=out)
+    print(
+        f"{result.ran} trials in {result.seconds:.1f} s (trials summed "
+        f"{result.trial_seconds:.1f} s), {result.resumed} resumed, {result.failed} failed",
+        file=out,
+    )
+    return EXIT_OK

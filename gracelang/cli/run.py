@@ -1,0 +1,85 @@
+"""`gracec RULES.grace --scene NAME` (= `gracec run ...`): perceive, optimize, execute, report."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import TextIO
+
+from gracelang.cli.common import one_torch_thread, report_diagnostics
+from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, command
+from gracelang.compiler.frontend import analyze_file
+from gracelang.schema.check import check_values
+from gracelang.schema.methods import METHODS, method_owner
+
+# flag -> the method parameter it sets; checked against the method's schema like the file's
+# `optimize` block (gracelang.schema.check)
+OPTIMIZER_FLAGS = {
+    "samples": "grasps drawn from the sampler (R)",
+    "steps": "outer iterations (T)",
+    "inner_steps": "gradient steps per child (K)",
+    "seed": "random seed (default: 0)",
+}
+
+
+def _arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("rules", metavar="RULES.grace")
+    parser.add_argument(
+        "--scene",
+        required=True,
+        help="built-in scene (shelf, diner, box, bowl) or a path to a scene .toml file",
+    )
+    parser.add_argument("--object", help="target object in the scene (default: the scene's)")
+    parser.add_argument("--say", help='what the user wants, e.g. "hand over the scissors"')
+    parser.add_argument(
+        "--method",
+        choices=tuple(METHODS),
+        help="optimizer (default: the file's optimize block, else grace)",
+    )
+    for name, help_text in OPTIMIZER_FLAGS.items():
+        parser.add_argument(f"--{name.replace('_', '-')}", type=int, help=help_text)
+    parser.add_argument("--top", type=int, help="best grasps to execute (default: 10)")
+    parser.add_argument("--no-execute", action="store_true", help="optimize only")
+    parser.add_argument("--out", help="run folder (default: a new folder under runs/)")
+
+
+@command(
+    "run",
+    "perceive, optimize and execute (the default command)",
+    "Perceive a scene, optimize grasps against RULES.grace, execute the best with the Panda "
+    "in simulation, and write a run folder (grasps.npz, report.json, pictures).",
+    _arguments,
+    epilog="example: gracec rules/handover.grace --scene shelf --say 'hand over the scissors'",
+)
+def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """Compile the rules, check the flags, then perceive, optimize and execute."""
+    analysis = analyze_file(args.rules)
+    report_diagnostics(analysis, err)
+    if analysis.spec is None:
+        return EXIT_DIAGNOSTICS
+    method = args.method or analysis.spec.optimize.method
+    given = {name: getattr(args, name) for name in OPTIMIZER_FLAGS}
+    given = {k: v for k, v in given.items() if v is not None}
+    if args.top is not None:
+        given["top"] = args.top
+    overrides = check_values(METHODS[method], given, method_owner(method))  # ParameterError: 2
+    overrides.pop("top", None)
+
+    from gracelang.runner import Display, RunRequest, run_job, summary_table
+
+    one_torch_thread()
+    request = RunRequest(
+        rules=Path(args.rules),
+        scene=args.scene,
+        target=args.object,
+        say=args.say,
+        method=args.method,
+        overrides=overrides,
+        top=args.top,
+        execute=not args.no_execute,
+        out=Path(args.out) if args.out else None,
+    )
+    outcome = run_job(request, Display(err))
+    print(summary_table(outcome.report, outcome.result), file=out)
+    print(f"run folder: {outcome.folder}", file=out)
+    return EXIT_OK

@@ -5,12 +5,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
-import numpy as np
 import torch
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
-from gracelang.criteria.intention.contact import region_signed_distances
+from gracelang.criteria.intention.distance import region_distances
+from gracelang.criteria.intention.parts import PartPoints, group_points
 from gracelang.criteria.intention.table import TaskRow, TaskTable, task_table
 from gracelang.criteria.registry import register
 from gracelang.errors import BackendError
@@ -19,7 +19,6 @@ if TYPE_CHECKING:
     from gracelang.context import Context, ObjectCloud
 
 AUTO = "auto"
-CHUNK_ELEMENTS = 2_000_000  # grasp-point pairs per chunk: ~50 MB of float64 (B, N, 3)
 
 
 @dataclass(frozen=True)
@@ -33,12 +32,10 @@ class RegionDistances:
 
 @dataclass(frozen=True)
 class _Parts:
-    """The object's points as a tensor and which of them are preferred / avoided for the task."""
+    """The object's points grouped for the task, with the cloud they came from (cache check)."""
 
-    cloud: ObjectCloud  # identity check for the cache
-    points: torch.Tensor  # (N, 3) [m] world
-    preferred: torch.Tensor  # (P,) point indices
-    avoided: torch.Tensor  # (A,) point indices
+    cloud: ObjectCloud
+    grouped: PartPoints
 
 
 @register("intention.region")
@@ -109,40 +106,23 @@ class RegionIntention(Criterion):
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> RegionDistances:
         """The three region distances for grasps (B, 4, 4); `explain` reports these.
 
-        Grasps go through in chunks of about `CHUNK_ELEMENTS` grasp-point pairs, so memory
-        stays bounded for large batches on dense clouds.
+        Only the points near each grasp's contact region are visited (`region_kernel`), so
+        the cost grows with the points near the grasps, not with the whole cloud.
         """
-        parts = self._parts(context, T_world_grasp)
-        chunk = max(1, CHUNK_ELEMENTS // max(1, len(parts.points)))
-        pieces = [self._chunk_distances(T, parts) for T in T_world_grasp.split(chunk)]
-        return RegionDistances(*(torch.cat(d) for d in zip(*pieces, strict=True)))
+        parts = self._parts(context)
+        s = self.settings
+        d = region_distances(T_world_grasp, parts.grouped, float(s["smoothing"]), s["radius"])
+        return RegionDistances(d[:, 0], d[:, 1], d[:, 2])
 
-    def _chunk_distances(
-        self, T_world_grasp: torch.Tensor, parts: _Parts
-    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        sdf = region_signed_distances(T_world_grasp, parts.points)  # (b, N) [m]
-        absent = torch.full_like(sdf[:, 0], float(self.settings["radius"]))
-        tau = float(self.settings["smoothing"])
-        return (
-            _soft_nearest(sdf, parts.preferred, tau, absent),
-            _soft_nearest(sdf, parts.avoided, tau, absent),
-            sdf.amin(dim=1),
-        )
-
-    def _parts(self, context: Context, like: torch.Tensor) -> _Parts:
+    def _parts(self, context: Context) -> _Parts:
         cloud = _labelled_cloud(self.name, context)
         key = f"{self.name}:{id(self)}:{self.settings['table']}:{self.task(context)}"
         cached = context.cache.get(key)
-        if cached is not None and cached.cloud is cloud and cached.points.device == like.device:
+        if cached is not None and cached.cloud is cloud:
             return cached
         prefer_part, avoid_part = self.row(context).masks(cloud.part_names)  # (K,), (K,)
         labels = cloud.part_labels  # (N,) int
-        parts = _Parts(
-            cloud=cloud,
-            points=torch.as_tensor(cloud.points, dtype=like.dtype, device=like.device),
-            preferred=torch.as_tensor(np.flatnonzero(prefer_part[labels]), device=like.device),
-            avoided=torch.as_tensor(np.flatnonzero(avoid_part[labels]), device=like.device),
-        )
+        parts = _Parts(cloud, group_points(cloud.points, prefer_part[labels], avoid_part[labels]))
         context.cache[key] = parts
         return parts
 
@@ -159,19 +139,6 @@ def _labelled_cloud(name: str, context: Context) -> ObjectCloud:
             'part_names=("handle", "blade"), object_kind="knife")',
         )
     return cloud
-
-
-def _soft_nearest(
-    sdf: torch.Tensor, index: torch.Tensor, tau: float, absent: torch.Tensor
-) -> torch.Tensor:
-    """Soft minimum (B,) [m] of the signed distances over the points `index` (`absent` if none).
-
-    -τ log Σ exp(-s/τ): the nearest distance when the points are apart, and more negative the
-    more of them the region encloses.
-    """
-    if index.numel() == 0:
-        return absent
-    return -tau * torch.logsumexp(-sdf.index_select(1, index) / tau, dim=1)
 
 
 def _logit_of_product(a: torch.Tensor, b: torch.Tensor) -> torch.Tensor:

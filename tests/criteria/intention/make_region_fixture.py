@@ -50,9 +50,16 @@ def perceived(scene: str, every: int = 2) -> Context:
 
 
 def grasps(context: Context, seed: int) -> torch.Tensor:
-    """Sampler grasps, their jittered children, and grasps 2-30 cm away (the gate, the cull)."""
+    """Sampler grasps, their jittered children, and grasps 2-30 cm away (the gate, the cull).
+
+    The sampler centres a grasp on a cloud point, where |u_y| = 0 is a kink of the distance
+    (its gradient there is any subgradient, and rounding picks one): a 1 mm, 0.01 rad jitter
+    moves every grasp off it.
+    """
     T = AntipodalSampler().sample(context.object, 24, seed=seed)
     gen = torch.Generator().manual_seed(seed)
+    kink = torch.tensor([0.001] * 3 + [0.01] * 3, dtype=torch.float64)
+    T = se3.perturb(T, torch.randn(24, 6, generator=gen, dtype=torch.float64) * kink)
     near = torch.tensor([0.01] * 3 + [0.1] * 3, dtype=torch.float64)
     far = torch.tensor([0.1] * 3 + [1.0] * 3, dtype=torch.float64)
     jitter = torch.randn(24, 6, generator=gen, dtype=torch.float64)

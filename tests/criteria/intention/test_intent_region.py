@@ -165,17 +165,19 @@ def test_cache_follows_a_new_object() -> None:
     assert prob(crit, T, ctx)[0] < 0.01  # mirrored stick: handle now at y > 0
 
 
-def test_chunked_batches_match(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_cell_cull_matches_visiting_every_point(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Skipping far cells changes nothing: the same values and gradients as one cell per group
+    (whose bound never excludes it), near and 5-20 cm off the object."""
     crit = RegionIntention(task="use")
-    ctx = stick_context("knife")
-    T = top_down_grasps(np.linspace(-0.08, 0.08, 9), height=0.003).requires_grad_(True)
-    whole = crit.logits(T, ctx)
-    (grad_whole,) = torch.autograd.grad(whole.sum(), T)
-    monkeypatch.setattr("gracelang.criteria.intention.region.CHUNK_ELEMENTS", 1000)
-    chunked = crit.logits(T, ctx)  # 600 points: one grasp per chunk
-    (grad_chunked,) = torch.autograd.grad(chunked.sum(), T)
-    torch.testing.assert_close(whole, chunked)
-    torch.testing.assert_close(grad_whole, grad_chunked)
+    T = top_down_grasps(np.linspace(-0.08, 0.08, 9), height=0.003)
+    T = torch.cat([T, se3_exp(torch.full((9, 6), 0.1, dtype=torch.float64)) @ T])
+    results = []
+    for cell in (0.01, 100.0):
+        monkeypatch.setattr("gracelang.criteria.intention.parts.CELL", cell)
+        T_var = T.clone().requires_grad_(True)
+        logits = crit.logits(T_var, stick_context("knife"))  # a fresh context: no cached cells
+        results.append((logits, *torch.autograd.grad(logits.sum(), T_var)))
+    torch.testing.assert_close(results[0], results[1], rtol=1e-12, atol=1e-12)
 
 
 def random_poses(rng: np.random.Generator, n: int, spread: float) -> torch.Tensor:

@@ -1,13 +1,15 @@
-"""Wall time of the optimization stage alone: sampling plus GRaCE-OPT on one shelf object.
+"""Wall time of the optimization stage alone: sampling plus GRaCE-OPT, for every rules file.
 
-R = 50, T = 10, K = 2 (the paper's defaults) with the S, E + C hierarchy (rules/sec.grace);
-perception runs once, untimed. Prints the median over seeds, where the time goes (the criteria's
-forward pass, and each criterion's share of it, which overlap since the hierarchy runs them on
-two threads; the rest is backward passes and the optimizer), and U before and after.
-Target (issue 5): under 1 s median. The paper: ~14 s per grasp, sample-and-filter 12 s.
+R = 50, T = 10, K = 2 (the paper's defaults, whatever the file's `optimize` block says) on the
+target each file is meant for: the `use` files on the diner's spatula, every other file on the
+shelf's mug (`--scene` puts them all on one scene). Perception runs once per scene, untimed.
+Prints, per file, the median over seeds and where the time goes: sampling, the criteria's
+forward pass and each criterion's share of it (they overlap, since the hierarchy runs them on
+two threads), and the rest (backward passes and the optimizer); then U before and after.
+Target (issue 19): at most 1.2 s median for every shipped file. The paper: ~14 s per grasp.
 
-Run: python benchmarks/bench_optimize.py [--rules rules/sec.grace] [--scene shelf] [--repeats 3]
-     [--param anneal=1 ...]
+Run: python benchmarks/bench_optimize.py [--rules rules/sec.grace ...] [--scene shelf]
+     [--repeats 3] [--param anneal=1 ...]
 """
 
 from __future__ import annotations
@@ -26,6 +28,7 @@ import gracelang
 from gracelang import sim
 
 ROOT = Path(__file__).parents[1]
+PAPER = {"samples": 50, "steps": 10, "inner_steps": 2}
 
 
 def timed_backends(hierarchy: gracelang.Hierarchy) -> dict[str, float]:
@@ -54,55 +57,70 @@ def timed_backends(hierarchy: gracelang.Hierarchy) -> dict[str, float]:
     return spent
 
 
+def scene_for(rules: Path) -> str:
+    """The built-in scene a shipped file is meant for: tool use on the diner, else the shelf."""
+    return "diner" if rules.stem.startswith("use") else "shelf"
+
+
+def perceived(scene: str, cache: dict[str, tuple[str, gracelang.Context]]):  # type: ignore
+    if scene not in cache:
+        with sim.build_world(scene) as world:
+            target = world.scene.target
+            cache[scene] = (target, sim.perceive(world, target=target).context(target))
+    return cache[scene]
+
+
+def measure(rules: Path, target: str, context, repeats: int, overrides: dict) -> float:  # type: ignore
+    """Print one file's figures; return its median wall time [s]."""
+    hierarchy = gracelang.compile_file(rules)
+    spent = timed_backends(hierarchy)
+    gracelang.optimize(hierarchy, context, seed=99, samples=8, steps=1)  # warm up (imports)
+    spent.clear()
+    walls, results = [], []
+    for seed in range(repeats):
+        start = time.perf_counter()
+        results.append(gracelang.optimize(hierarchy, context, seed=seed, **overrides))
+        walls.append(time.perf_counter() - start)
+    median, total = statistics.median(walls), sum(walls)
+    sampling = sum(r.timings["sampling"] for r in results)
+    criteria = spent.pop("criteria")
+    shares = ", ".join(f"{name} {seconds / total:.0%}" for name, seconds in spent.items())
+    print(
+        f"{rules.name:<22}{target:<9}{median:7.3f} s   sampling {sampling / total:4.0%}, "
+        f"criteria {criteria / total:4.0%} ({shares}), "
+        f"backward + optimizer {(total - sampling - criteria) / total:4.0%}"
+    )
+    for r in results:
+        print(
+            f"{'':<31}U best {r.initial.utility.max():8.3f} -> {r.utility[0]:8.3f}, "
+            f"mean {r.initial.utility.mean():8.3f} -> {r.utility.mean():8.3f}"
+        )
+    return median
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rules", default=str(ROOT / "rules/sec.grace"))
-    parser.add_argument("--scene", default="shelf")
-    parser.add_argument("--object", default=None)
+    parser.add_argument("--rules", action="append", help="a rules file (default: all shipped)")
+    parser.add_argument("--scene", help="run every file on this scene (default: per file)")
     parser.add_argument("--repeats", type=int, default=3)
     parser.add_argument(
         "--param", action="append", default=[], help="optimizer override KEY=VALUE, e.g. anneal=1"
     )
     args = parser.parse_args()
-    overrides = {k: float(v) for k, _, v in (p.partition("=") for p in args.param)}
+    overrides = {**PAPER, **{k: float(v) for k, _, v in (p.partition("=") for p in args.param)}}
+    files = (
+        [Path(r) for r in args.rules] if args.rules else sorted((ROOT / "rules").glob("*.grace"))
+    )
     print(f"machine: {machine()}")
-    hierarchy = gracelang.compile_file(args.rules)
-    with sim.build_world(args.scene) as world:
-        target = args.object or world.scene.target
-        context = sim.perceive(world, target=target).context(target)
-    print(
-        f"{hierarchy} on {args.scene}/{target}: {len(context.object.points)} object points, "
-        f"{len(context.environment_points)} environment points"
-    )
-    spent = timed_backends(hierarchy)
-    gracelang.optimize(hierarchy, context, seed=99, samples=8, steps=1)  # warm up (imports)
-    spent.clear()
-    walls, results = [], []
-    for seed in range(args.repeats):
-        start = time.perf_counter()
-        results.append(gracelang.optimize(hierarchy, context, seed=seed, **overrides))
-        walls.append(time.perf_counter() - start)
-    median = statistics.median(walls)
-    last = results[-1]
-    print(
-        f"sampling + GRaCE-OPT (R={last.params['samples']}, T={last.params['steps']}, "
-        f"K={last.params['inner_steps']}, Θ={last.params['perturbations']}): median "
-        f"{median:.3f} s over {args.repeats} seeds; {last.evaluations} grasp evaluations"
-    )
-    total = sum(walls)
-    sampling = sum(r.timings["sampling"] for r in results)
-    print(f"  sampling            {sampling / total:6.1%}")
-    criteria = spent.pop("criteria")
-    print(f"  criteria forward    {criteria / total:6.1%}, of which, overlapping on two threads:")
-    for name, seconds in spent.items():
-        print(f"    {name:<18}{seconds / total:6.1%}")
-    rest = total - sampling - criteria
-    print(f"  backward + optimizer {rest / total:6.1%}")
-    for r in results:
-        print(
-            f"  seed: U best {r.initial.utility.max():.3f} -> {r.utility[0]:.3f}, "
-            f"mean {r.initial.utility.mean():.3f} -> {r.utility.mean():.3f}"
-        )
+    print(f"sampling + GRaCE-OPT, {overrides}, median over {args.repeats} seeds:")
+    print(f"{'rules':<22}{'target':<9}{'median':>9}   shares of the total time")
+    cache: dict = {}
+    medians = {}
+    for rules in files:
+        target, context = perceived(args.scene or scene_for(rules), cache)
+        medians[rules.name] = measure(rules, target, context, args.repeats, overrides)
+    worst = max(medians, key=medians.get)  # type: ignore[arg-type]
+    print(f"slowest: {worst} {medians[worst]:.3f} s (target 1.2 s)")
 
 
 if __name__ == "__main__":

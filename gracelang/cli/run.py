@@ -66,6 +66,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     overrides.pop("top", None)
 
     from gracelang.runner import Display, RunRequest, run_job, summary_table
+    from gracelang.runner.executing import default_workers
 
     one_torch_thread()
     request = RunRequest(
@@ -78,6 +79,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         top=args.top,
         execute=not args.no_execute,
         out=Path(args.out) if args.out else None,
+        workers=default_workers(args.top or 10),  # the default `top` is 10
     )
     outcome = run_job(request, Display(err))
     print(summary_table(outcome.report, outcome.result), file=out)

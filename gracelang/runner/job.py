@@ -15,6 +15,7 @@ from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
 from gracelang.runner.display import Display
+from gracelang.runner.executing import Executor
 from gracelang.runner.report import ExecutedGrasp, RunReport
 from gracelang.runner.request import RunRequest
 from gracelang.sampling import SamplingError
@@ -56,16 +57,20 @@ def run_job(
         _intent_json(intent),
         list(hierarchy.criterion_names),
     )
+    executor = Executor.start(scene, request.seed, request.workers if request.execute else 1)
     with display.stage("world", f"building {scene.name}"):
         world = sim.build_world(scene, seed=request.seed)
     with world:
-        result = _perceive_and_optimize(world, hierarchy, request, report, target, display)
-        if result is not None:
-            _save_grasps(result, folder, report)
-            if request.execute:
-                _execute(world, result, request, report, target, display)
-            if request.render:
-                _render(world, result, folder, report, target, display)
+        try:
+            result = _perceive_and_optimize(world, hierarchy, request, report, target, display)
+            if result is not None:
+                _save_grasps(result, folder, report)
+                if request.execute:
+                    _execute(world, executor, result, request, report, target, display)
+                if request.render:
+                    _render(world, result, folder, report, target, display)
+        finally:
+            executor.close()
     report.timings.update(display.timings)
     report.write(folder)
     return RunOutcome(report, result, folder)
@@ -161,6 +166,7 @@ def _save_grasps(result: OptimizationResult, folder: Path, report: RunReport) ->
 
 def _execute(
     world,
+    executor: Executor,
     result: OptimizationResult,
     request: RunRequest,  # type: ignore
     report: RunReport,
@@ -168,8 +174,6 @@ def _execute(
     display: Display,
 ) -> None:
     """Execute the best grasps whose first priority holds; none such is `no grasp`."""
-    from gracelang import sim
-
     top = request.top or int(result.params.get("top", 10))  # type: ignore[arg-type]
     eligible = [i for i in range(min(top, len(result))) if result.level_satisfied[i] >= 1]
     if not eligible:
@@ -180,10 +184,11 @@ def _execute(
         )
         return
     with display.stage("execution", f"executing {len(eligible)} grasps"):
-        for n, i in enumerate(eligible, start=1):
-            outcome = sim.execute_grasp(
-                world, result.grasps[i].numpy(), target, seed=request.seed + i
-            )
+        grasps = [result.grasps[i].numpy() for i in eligible]
+        seeds = [request.seed + i for i in eligible]
+
+        def done(n: int, outcome) -> None:  # type: ignore[no-untyped-def]
+            i = eligible[n - 1]
             report.executed.append(
                 ExecutedGrasp(
                     i + 1,
@@ -195,6 +200,8 @@ def _execute(
                 )
             )
             display.trial(n, len(eligible), outcome.category)
+
+        executor.run(world, grasps, target, seeds, done)
 
 
 def _render(

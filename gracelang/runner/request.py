@@ -19,6 +19,7 @@ class RunRequest:
     execute: bool = True
     out: Path | None = None  # default: a new folder under runs/
     render: bool = True
+    workers: int = 1  # processes that execute the grasps (1: in this one; same outcomes)
 
     @property
     def seed(self) -> int:

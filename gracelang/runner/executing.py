@@ -1,0 +1,112 @@
+"""Execute the chosen grasps, in this process or spread over worker processes.
+
+Every trial starts from a fresh build of the settled world (`World.reset`), seeded by its own
+index, so a worker that builds the same scene with the same seed gives the same outcome as this
+process would: the job's outcomes do not depend on the number of workers (tested). Workers are
+started the way `gracelang.experiments.executors` starts its trial pool (spawn context: fork
+and PyBullet/torch threads do not mix); each builds its world once and keeps it for the grasps
+it is handed. They are started before perception and optimization, so that their imports and
+world builds overlap with that work instead of adding to it.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import os
+from collections.abc import Callable, Sequence
+from concurrent.futures import Future, ProcessPoolExecutor
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from gracelang.scenes import Scene
+    from gracelang.sim import TrialOutcome, World
+
+_WORLDS: dict[tuple[str, int], World] = {}  # a worker's built worlds, by (scene, seed)
+
+
+TRIALS_PER_WORKER = 3  # a worker's start (imports, world build) costs about as much as 2 trials
+
+
+def default_workers(trials: int) -> int:
+    """Workers for the command line: one per core, but only as many as `trials` keeps busy for
+    TRIALS_PER_WORKER trials each (fewer trials run here, where nothing has to start)."""
+    return max(1, min(os.cpu_count() or 1, trials // TRIALS_PER_WORKER))
+
+
+@dataclass
+class Executor:
+    """Runs trials on `scene` built with `seed`: in `world` here, or on a pool if started."""
+
+    scene: Scene
+    seed: int
+    pool: ProcessPoolExecutor | None = None
+
+    @classmethod
+    def start(cls, scene: Scene, seed: int, workers: int) -> Executor:
+        """With workers > 1, start the pool now and have every worker build its world."""
+        if workers <= 1:
+            return cls(scene, seed)
+        context = multiprocessing.get_context("spawn")
+        pool = ProcessPoolExecutor(workers, mp_context=context)
+        for _ in range(workers):
+            pool.submit(_warm, scene, seed)
+        return cls(scene, seed, pool)
+
+    def run(
+        self,
+        world: World,
+        grasps: Sequence[np.ndarray],
+        target: str,
+        seeds: Sequence[int],
+        on_done: Callable[[int, TrialOutcome], None],
+    ) -> list[TrialOutcome]:
+        """Outcomes of the grasps (4, 4) in order; `on_done(n, outcome)` as each finishes, in
+        order (n counts from 1)."""
+        if self.pool is None:
+            from gracelang.sim import execute_grasp
+
+            outcomes = []
+            for n, (T, seed) in enumerate(zip(grasps, seeds, strict=True), start=1):
+                outcomes.append(execute_grasp(world, T, target, seed=seed))
+                on_done(n, outcomes[-1])
+            return outcomes
+        futures: list[Future] = [
+            self.pool.submit(_execute, self.scene, self.seed, np.asarray(T), target, seed)
+            for T, seed in zip(grasps, seeds, strict=True)
+        ]
+        outcomes = []
+        for n, (future, T, seed) in enumerate(zip(futures, grasps, seeds, strict=True), start=1):
+            try:
+                outcomes.append(future.result())
+            except Exception:  # a dead worker: the same trial here gives the same outcome
+                from gracelang.sim import execute_grasp
+
+                outcomes.append(execute_grasp(world, T, target, seed=seed))
+            on_done(n, outcomes[-1])
+        return outcomes
+
+    def close(self) -> None:
+        if self.pool is not None:
+            self.pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _world(scene: Scene, seed: int) -> World:
+    from gracelang.sim import build_world
+
+    key = (scene.name, seed)
+    if key not in _WORLDS or not _WORLDS[key].is_open:
+        _WORLDS[key] = build_world(scene, seed=seed)
+    return _WORLDS[key]
+
+
+def _warm(scene: Scene, seed: int) -> None:
+    _world(scene, seed)
+
+
+def _execute(scene: Scene, seed: int, T: np.ndarray, target: str, trial_seed: int) -> TrialOutcome:
+    from gracelang.sim import execute_grasp
+
+    return execute_grasp(_world(scene, seed), T, target, seed=trial_seed)

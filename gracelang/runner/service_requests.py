@@ -1,0 +1,211 @@
+"""The grasp service's requests: JSON checked into typed parts, paths kept inside the rules folder.
+
+A request may name files (a rules file, a scene file) and its rules text may `use` others; all
+of them must lie under the service's rules folder once resolved (symbolic links and `..`
+included). `confined_uses` follows every `use` of the text before the compiler sees it,
+reading only files it has already found inside the folder, so no diagnostic can ever quote a
+line of a file outside it. Format: docs/service.md.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gracelang.errors import GraceError
+from gracelang.lang import ast
+from gracelang.lang.parser import parse
+
+BUILTIN_SCENES = ("shelf", "diner", "box", "bowl")
+
+
+class RequestError(GraceError):
+    """A request the service cannot take: malformed, or naming what it may not read."""
+
+
+@dataclass(frozen=True)
+class RulesSource:
+    """The rules text, the name diagnostics show it under and the folder its `use`s start in."""
+
+    text: str
+    shown: str
+    base_dir: Path
+
+    @property
+    def key(self) -> str:
+        """Cache key: the text's hash and where its `use`s resolve."""
+        return hashlib.sha256(f"{self.base_dir}\0{self.text}".encode()).hexdigest()
+
+
+@dataclass(frozen=True)
+class CloudSpec:
+    """A context from arrays: the cloud (N, 3) [m], which points are the target, the base."""
+
+    points: np.ndarray  # (N, 3) [m] world
+    target_mask: np.ndarray  # (N,) bool
+    T_world_base: np.ndarray  # (4, 4)
+    part_labels: np.ndarray | None = None  # (N,) int; entries off the target are ignored
+    part_names: tuple[str, ...] = ()
+    object_kind: str | None = None
+    task: str | None = None
+
+    @property
+    def key(self) -> str:
+        h = hashlib.sha256()
+        for a in (self.points, self.target_mask, self.T_world_base, self.part_labels):
+            h.update(b"-" if a is None else np.ascontiguousarray(a).tobytes())
+        h.update(repr((self.part_names, self.object_kind, self.task)).encode())
+        return h.hexdigest()
+
+
+@dataclass(frozen=True)
+class SceneSpec:
+    scene: str  # built-in name, or a resolved path inside the rules folder
+    target: str | None = None
+
+
+@dataclass(frozen=True)
+class GraspRequest:
+    rules: RulesSource
+    context: CloudSpec | SceneSpec
+    method: str | None = None
+    overrides: dict[str, Any] = field(default_factory=dict)  # seed included, unchecked
+
+
+def parse_request(body: Any, root: Path) -> GraspRequest:
+    """Check the decoded JSON `body` of a request against the format; files under `root`."""
+    if not isinstance(body, dict):
+        raise RequestError("the request must be a JSON object")
+    unknown = set(body) - {"rules", "context", "method", "overrides", "seed"}
+    if unknown:
+        raise RequestError(f"unknown request keys {sorted(unknown)}; see docs/service.md")
+    overrides = body.get("overrides", {})
+    if not isinstance(overrides, dict):
+        raise RequestError("'overrides' must be an object of method parameters")
+    if "seed" in body:
+        overrides = {**overrides, "seed": body["seed"]}
+    method = body.get("method")
+    if method is not None and not isinstance(method, str):
+        raise RequestError("'method' must be a string, e.g. \"grace\"")
+    return GraspRequest(
+        _rules(body.get("rules"), root), _context(body.get("context"), root), method, overrides
+    )
+
+
+def confine(root: Path, name: str, what: str) -> Path:
+    """`root / name` resolved; a RequestError unless it lies inside `root`."""
+    if not isinstance(name, str) or not name or "\x00" in name:
+        raise RequestError(f"{what} must be a non-empty path string")
+    path = (root / name).resolve()
+    if not path.is_relative_to(root):
+        raise RequestError(f"{what} {name!r} is outside the service's rules folder")
+    return path
+
+
+def confined_uses(text: str, shown: str, base_dir: Path, root: Path) -> None:
+    """Raise unless every file `text` uses, directly or through others, lies under `root`."""
+    stack = [(text, shown, base_dir)]
+    seen: set[Path] = set()
+    while stack:
+        text, shown, base = stack.pop()
+        module, _ = parse(text, shown)
+        if module is None:  # the compiler reports the syntax errors, from this text alone
+            continue
+        for use in module.of_type(ast.UseDecl):
+            value = use.path.value
+            if not value.strip() or "\x00" in value:
+                continue  # the compiler reports it without reading anything
+            path = (base / value).resolve()
+            if not path.is_relative_to(root):
+                raise RequestError(
+                    f"{shown}:{use.path.span.line}: 'use \"{value}\"' reaches outside the "
+                    "service's rules folder; a request may only use files inside it"
+                )
+            if path in seen or not path.is_file():
+                continue  # a missing file: the compiler reports it (a path inside the folder)
+            seen.add(path)
+            used = path.read_text(encoding="utf-8", errors="replace")
+            stack.append((used, os.path.relpath(path, root), path.parent))
+
+
+def _rules(value: Any, root: Path) -> RulesSource:
+    if isinstance(value, str):
+        value = {"path": value}
+    if not isinstance(value, dict) or len(set(value) & {"path", "text"}) != 1:
+        raise RequestError('\'rules\' must be {"path": ...} or {"text": ...}')
+    if "path" in value:
+        path = confine(root, value["path"], "rules path")
+        if not path.is_file():
+            raise RequestError(f"no rules file {value['path']!r} in the service's rules folder")
+        text = path.read_text(encoding="utf-8", errors="replace")
+        source = RulesSource(text, os.path.relpath(path, root), path.parent)
+    else:
+        if not isinstance(value["text"], str):
+            raise RequestError("'rules.text' must be a string")
+        source = RulesSource(value["text"], "<request>", root)
+    confined_uses(source.text, source.shown, source.base_dir, root)
+    return source
+
+
+def _context(value: Any, root: Path) -> CloudSpec | SceneSpec:
+    if not isinstance(value, dict) or len(set(value) & {"scene", "cloud"}) != 1:
+        raise RequestError('\'context\' must be {"scene": ...} or {"cloud": {...}}')
+    if "scene" in value:
+        scene, target = value["scene"], value.get("target")
+        if target is not None and not isinstance(target, str):
+            raise RequestError("'context.target' must be an object name")
+        if scene not in BUILTIN_SCENES:
+            scene = str(confine(root, scene, "scene file"))
+        return SceneSpec(scene, target)
+    return _cloud(value["cloud"])
+
+
+def _cloud(cloud: Any) -> CloudSpec:
+    if not isinstance(cloud, dict):
+        raise RequestError("'context.cloud' must be an object")
+    points = _array(cloud, "points", np.float64, (-1, 3))
+    mask = _array(cloud, "target_mask", bool, (len(points),))
+    labels = _array(cloud, "part_labels", np.int64, (len(points),), required=False)
+    T = _array(cloud, "T_world_base", np.float64, (4, 4), required=False)
+    names = cloud.get("part_names", [])
+    if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
+        raise RequestError("'cloud.part_names' must be a list of strings")
+    for key in ("object_kind", "task"):
+        if cloud.get(key) is not None and not isinstance(cloud[key], str):
+            raise RequestError(f"'cloud.{key}' must be a string")
+    if not mask.any():
+        raise RequestError("'cloud.target_mask' marks no point as the target")
+    return CloudSpec(
+        points,
+        mask,
+        np.eye(4) if T is None else T,
+        labels,
+        tuple(names),
+        cloud.get("object_kind"),
+        cloud.get("task"),
+    )
+
+
+def _array(
+    cloud: dict, key: str, dtype: Any, shape: tuple[int, ...], required: bool = True
+) -> np.ndarray:
+    if key not in cloud or cloud[key] is None:
+        if required:
+            raise RequestError(f"'cloud.{key}' is missing")
+        return None  # type: ignore[return-value]
+    try:
+        array = np.asarray(cloud[key], dtype=dtype)
+    except (TypeError, ValueError) as e:
+        raise RequestError(f"'cloud.{key}' is not an array of numbers: {e}") from e
+    fits = array.ndim == len(shape) and all(
+        s in (-1, n) for s, n in zip(shape, array.shape, strict=False)
+    )
+    if not fits:
+        want = " x ".join("N" if s == -1 else str(s) for s in shape)
+        raise RequestError(f"'cloud.{key}' must have shape ({want}), got {array.shape}")
+    return array

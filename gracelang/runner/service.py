@@ -121,6 +121,7 @@ class GraspService:
             labels = None if spec.part_labels is None else spec.part_labels[mask]
             return Context.from_arrays(
                 spec.points[mask],
+                object_normals=None if spec.normals is None else spec.normals[mask],
                 part_labels=labels,
                 part_names=spec.part_names,
                 object_kind=spec.object_kind,

@@ -49,6 +49,7 @@ class CloudSpec:
     points: np.ndarray  # (N, 3) [m] world
     target_mask: np.ndarray  # (N,) bool
     T_world_base: np.ndarray  # (4, 4)
+    normals: np.ndarray | None = None  # (N, 3) unit; entries off the target are ignored
     part_labels: np.ndarray | None = None  # (N,) int; entries off the target are ignored
     part_names: tuple[str, ...] = ()
     object_kind: str | None = None
@@ -57,7 +58,7 @@ class CloudSpec:
     @property
     def key(self) -> str:
         h = hashlib.sha256()
-        for a in (self.points, self.target_mask, self.T_world_base, self.part_labels):
+        for a in (self.points, self.target_mask, self.T_world_base, self.normals, self.part_labels):
             h.update(b"-" if a is None else np.ascontiguousarray(a).tobytes())
         h.update(repr((self.part_names, self.object_kind, self.task)).encode())
         return h.hexdigest()
@@ -170,6 +171,7 @@ def _cloud(cloud: Any) -> CloudSpec:
         raise RequestError("'context.cloud' must be an object")
     points = _array(cloud, "points", np.float64, (-1, 3))
     mask = _array(cloud, "target_mask", bool, (len(points),))
+    normals = _array(cloud, "normals", np.float64, (len(points), 3), required=False)
     labels = _array(cloud, "part_labels", np.int64, (len(points),), required=False)
     T = _array(cloud, "T_world_base", np.float64, (4, 4), required=False)
     names = cloud.get("part_names", [])
@@ -184,6 +186,7 @@ def _cloud(cloud: Any) -> CloudSpec:
         points,
         mask,
         np.eye(4) if T is None else T,
+        normals,
         labels,
         tuple(names),
         cloud.get("object_kind"),

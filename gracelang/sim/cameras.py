@@ -66,6 +66,29 @@ def capture(client: int, camera: CameraSpec, rng: np.random.Generator | None = N
     return CameraImage(camera, points, seg[hit].astype(np.int64), rgb, view, projection)
 
 
+def picture(client: int, camera: CameraSpec) -> CameraImage:
+    """Render one camera for looking at: the RGB image and matrices, no points (the
+    back-projection of every pixel and the segmentation mask cost more than the picture)."""
+    view_list, proj_list = matrices(camera)
+    w, h, rgb, _, _ = pb.getCameraImage(
+        camera.width,
+        camera.height,
+        view_list,
+        proj_list,
+        renderer=pb.ER_TINY_RENDERER,
+        flags=pb.ER_NO_SEGMENTATION_MASK,
+        physicsClientId=client,
+    )
+    return CameraImage(
+        camera,
+        np.zeros((0, 3)),
+        np.zeros(0, dtype=np.int64),
+        np.reshape(np.asarray(rgb, dtype=np.uint8), (h, w, 4))[:, :, :3],
+        np.asarray(view_list).reshape(4, 4).T,
+        np.asarray(proj_list).reshape(4, 4).T,
+    )
+
+
 def look_from(
     target: np.ndarray,
     toward: np.ndarray,

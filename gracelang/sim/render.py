@@ -19,7 +19,7 @@ from matplotlib.collections import LineCollection
 from gracelang.geometry.gripper import FINGER_LENGTH, FINGER_MOUNT, MAX_OPENING
 from gracelang.scenes import Scene
 from gracelang.scenes.model import CameraSpec
-from gracelang.sim.cameras import capture, look_from
+from gracelang.sim.cameras import look_from, picture
 from gracelang.sim.world import SimError, World, build_world
 
 VIEW_SIZE = (1000, 750)  # pixels
@@ -99,7 +99,7 @@ def render_world_png(
 def _capture_without_robot(world: World, camera: CameraSpec):
     """Render with the arm out of sight (it would hide the scene)."""
     with world.robot_out_of_view():
-        return capture(world.client, camera)
+        return picture(world.client, camera)
 
 
 def _draw_grasps(fig, ax, grasps, scores, image, score_range=None) -> None:

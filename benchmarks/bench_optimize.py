@@ -6,7 +6,9 @@ shelf's mug (`--scene` puts them all on one scene). Perception runs once per sce
 Prints, per file, the median over seeds and where the time goes: sampling, the criteria's
 forward pass and each criterion's share of it (they overlap, since the hierarchy runs them on
 two threads), and the rest (backward passes and the optimizer); then U before and after.
-Target (issue 19): at most 1.2 s median for every shipped file. The paper: ~14 s per grasp.
+The CPU column is the process's CPU time (both threads): on a shared machine it shows what the
+run costs when the wall clock is inflated by other load. Target (issue 19): at most 1.2 s
+median wall time for every shipped file. The paper: ~14 s per grasp.
 
 Run: python benchmarks/bench_optimize.py [--rules rules/sec.grace ...] [--scene shelf]
      [--repeats 3] [--param anneal=1 ...]
@@ -76,17 +78,19 @@ def measure(rules: Path, target: str, context, repeats: int, overrides: dict) ->
     spent = timed_backends(hierarchy)
     gracelang.optimize(hierarchy, context, seed=99, samples=8, steps=1)  # warm up (imports)
     spent.clear()
-    walls, results = [], []
+    walls, cpus, results = [], [], []
     for seed in range(repeats):
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.process_time()
         results.append(gracelang.optimize(hierarchy, context, seed=seed, **overrides))
         walls.append(time.perf_counter() - start)
+        cpus.append(time.process_time() - cpu)
     median, total = statistics.median(walls), sum(walls)
     sampling = sum(r.timings["sampling"] for r in results)
     criteria = spent.pop("criteria")
     shares = ", ".join(f"{name} {seconds / total:.0%}" for name, seconds in spent.items())
     print(
-        f"{rules.name:<22}{target:<9}{median:7.3f} s   sampling {sampling / total:4.0%}, "
+        f"{rules.name:<22}{target:<9}{median:7.3f} s (CPU {statistics.median(cpus):5.2f} s)   "
+        f"sampling {sampling / total:4.0%}, "
         f"criteria {criteria / total:4.0%} ({shares}), "
         f"backward + optimizer {(total - sampling - criteria) / total:4.0%}"
     )

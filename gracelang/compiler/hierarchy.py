@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-import functools
+import time
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -29,6 +30,7 @@ class Hierarchy:
         self.spec = spec
         self._registry = registry
         self._instances: dict[str, Criterion] | None = None
+        self._costs: dict[str, float] = {}  # [s] per criterion call, a running average
 
     def __getattr__(self, name: str) -> Any:  # name, levels, criteria, spec_hash, ...
         if name.startswith("_"):
@@ -53,14 +55,16 @@ class Hierarchy:
     def logits(self, T_world_grasp: Any, context: Context) -> torch.Tensor:
         """(B, C) logits of every criterion, in `criteria` order.
 
-        The first criterion runs on this thread while the others run, in order, on one helper
-        thread (`criteria_in_parallel`): their torch operations and the compiled IK release the
-        GIL, which on this project's 2-core machine cut GRaCE-OPT's wall time by about 15 %.
+        The criteria run on this thread and one helper thread (`criteria_in_parallel`): their
+        torch operations and the compiled kernels release the GIL, which on this project's
+        2-core machine cut GRaCE-OPT's wall time by about 15 %. The lanes are balanced by each
+        criterion's measured CPU time per call (a running average), so that they end together.
         """
         grasps = as_grasps(T_world_grasp)
         backends = self.backends()
         outputs = criteria_in_parallel(
-            [functools.partial(b.logits, grasps, context) for b in backends.values()]
+            [self._timed(name, b, grasps, context) for name, b in backends.items()],
+            [self._costs.get(name, 0.0) for name in backends],
         )
         columns = []
         for (name, backend), out in zip(backends.items(), outputs, strict=True):
@@ -74,6 +78,20 @@ class Hierarchy:
                 raise BackendError(backend.name, f"returned NaN logits for '{name}'")
             columns.append(out.to(torch.float64))
         return torch.stack(columns, dim=-1)
+
+    def _timed(
+        self, name: str, backend: Criterion, grasps: torch.Tensor, context: Context
+    ) -> Callable[[], torch.Tensor]:
+        """`backend.logits(grasps, context)`, recording its thread's CPU time in `_costs`."""
+
+        def call() -> torch.Tensor:
+            start = time.thread_time()
+            out = backend.logits(grasps, context)
+            spent = time.thread_time() - start
+            self._costs[name] = 0.7 * self._costs.get(name, spent) + 0.3 * spent
+            return out
+
+        return call
 
     def evaluate(
         self, T_world_grasp: Any, context: Context, weighting: str | None = None

@@ -45,3 +45,15 @@ def test_a_call_from_the_helper_thread_runs_inline() -> None:
 
     out = criteria_in_parallel([lambda: torch.zeros(2), nested])
     assert torch.equal(out[1], torch.ones(2))
+
+
+def test_lanes_balance_the_measured_costs_and_results_keep_their_order() -> None:
+    from gracelang.compiler.parallel import split_lanes
+
+    here, helper = split_lanes([0.4, 0.3, 0.2, 0.2])  # as clear, stable, region, reach
+    assert sorted(here + helper) == [0, 1, 2, 3]
+    loads = [sum([0.4, 0.3, 0.2, 0.2][i] for i in lane) for lane in (here, helper)]
+    assert max(loads) == pytest.approx(0.6)  # not 0.7 (first call alone vs the rest)
+    calls = [lambda k=k: torch.full((2,), float(k)) for k in range(4)]
+    out = criteria_in_parallel(calls, [0.4, 0.3, 0.2, 0.2])
+    assert [float(o[0]) for o in out] == [0.0, 1.0, 2.0, 3.0]

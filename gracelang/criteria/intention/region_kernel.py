@@ -72,7 +72,7 @@ def _normal(u, box):  # type: ignore[no-untyped-def]
     )
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # the hierarchy runs criteria on two threads
 def distances(T, parts, box, tau, want_grad, out, jac):  # type: ignore[no-untyped-def]
     """Fill out (B, 3) with (soft min over group 0, over group 1, hard min over all) and, if
     want_grad, jac (B, 3, 12) (zeros on entry) with their derivatives.

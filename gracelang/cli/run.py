@@ -40,6 +40,12 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(f"--{name.replace('_', '-')}", type=int, help=help_text)
     parser.add_argument("--top", type=int, help="best grasps to execute (default: 10)")
     parser.add_argument("--no-execute", action="store_true", help="optimize only")
+    parser.add_argument(
+        "--workers",
+        type=int,
+        help="processes that execute the grasps (default: one per core for 6+ grasps); "
+        "the outcomes do not depend on it",
+    )
     parser.add_argument("--out", help="run folder (default: a new folder under runs/)")
 
 
@@ -79,7 +85,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         top=args.top,
         execute=not args.no_execute,
         out=Path(args.out) if args.out else None,
-        workers=default_workers(args.top or 10),  # the default `top` is 10
+        workers=args.workers or default_workers(args.top or 10),  # the default `top` is 10
     )
     outcome = run_job(request, Display(err))
     print(summary_table(outcome.report, outcome.result), file=out)

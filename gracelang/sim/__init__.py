@@ -5,9 +5,11 @@ with build_world("shelf", seed=0) as world:
     outcome = execute_grasp(world, T_world_grasp)  # TrialOutcome(success, category, ...)
 """
 
+from typing import TYPE_CHECKING
+
+from gracelang.lazy import lazy_exports
 from gracelang.scenes import Scene, SceneError, builtin_scenes, describe_scene, load_scene
 from gracelang.sim import _quiet  # noqa: F401  (first: silences the pybullet banner)
-from gracelang.sim.command import scene_command
 from gracelang.sim.execute import execute_grasp, execute_grasps
 from gracelang.sim.floating import FloatingHand, floating_hand_trial
 from gracelang.sim.handgrasps import reference_grasps
@@ -21,9 +23,21 @@ from gracelang.sim.outcome import (
     TrialOutcome,
 )
 from gracelang.sim.perception import Perception, perceive
-from gracelang.sim.render import load_grasps_npz, render_scene_png, render_world_png
 from gracelang.sim.validate import SceneCheck, check_scene
 from gracelang.sim.world import SimError, World, build_world
+
+# the pictures need matplotlib (~0.5 s to import): loaded when first asked for, so that a trial
+# worker or a run without a picture never pays for it
+_PICTURES = {
+    "load_grasps_npz": "gracelang.sim.render",
+    "render_scene_png": "gracelang.sim.render",
+    "render_world_png": "gracelang.sim.render",
+    "scene_command": "gracelang.sim.command",
+}
+__getattr__ = lazy_exports(__name__, _PICTURES, globals())
+if TYPE_CHECKING:
+    from gracelang.sim.command import scene_command
+    from gracelang.sim.render import load_grasps_npz, render_scene_png, render_world_png
 
 __all__ = [
     "CATEGORIES",

@@ -100,12 +100,15 @@ def _se3_matrix(placement: Any) -> np.ndarray:
 
 @functools.lru_cache(maxsize=1)
 def load_panda() -> PandaModel:
-    """Load the Panda once per process with `pinocchio.buildModelsFromUrdf`."""
+    """Load the Panda once per process with `pinocchio.buildModelFromUrdf`.
+
+    The kinematic model alone: `buildModelsFromUrdf` also reads every collision and visual
+    mesh (0.5 s of CPU) into geometry models that nothing here uses; the model is the same.
+    """
     pin = require_module("pinocchio", BACKEND, "pin")
     urdf = find_panda_urdf()
-    package_dir = str(urdf.parents[4])  # the `share` folder that holds example-robot-data/
     try:
-        full, _, _ = pin.buildModelsFromUrdf(str(urdf), package_dirs=[package_dir])
+        full = pin.buildModelFromUrdf(str(urdf))
     except Exception as e:  # pinocchio raises plain RuntimeError/ValueError
         raise BackendUnavailableError(BACKEND, f"pinocchio could not load {urdf}: {e}") from e
     locked = [full.getJointId(name) for name in FINGER_JOINTS if full.existJointName(name)]

@@ -27,13 +27,21 @@ if TYPE_CHECKING:
 _WORLDS: dict[tuple[str, int], World] = {}  # a worker's built worlds, by (scene, seed)
 
 
-TRIALS_PER_WORKER = 3  # a worker's start (imports, world build) costs about as much as 2 trials
+TRIALS_PER_WORKER = 3  # a worker's start (imports, world build: ~1.2 s CPU) ≈ 3 trials
 
 
 def default_workers(trials: int) -> int:
-    """Workers for the command line: one per core, but only as many as `trials` keeps busy for
-    TRIALS_PER_WORKER trials each (fewer trials run here, where nothing has to start)."""
-    return max(1, min(os.cpu_count() or 1, trials // TRIALS_PER_WORKER))
+    """Workers for the command line: one per free core, and only as many as `trials` keeps
+    busy for TRIALS_PER_WORKER trials each; 1 (this process) otherwise.
+
+    A core counts as free when the 1-minute load average leaves it idle: on a shared machine
+    whose cores are taken, worker processes only add their start-up to the job's CPU time
+    (measured: 18 s serial vs 23-28 s with two workers at load 6 on 2 cores).
+    """
+    cores = os.cpu_count() or 1
+    free = cores - os.getloadavg()[0]
+    workers = min(cores, trials // TRIALS_PER_WORKER, int(free + 0.5))
+    return workers if workers >= 2 else 1
 
 
 @dataclass

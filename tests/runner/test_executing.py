@@ -16,10 +16,13 @@ ROOT = Path(__file__).parents[2]
 REFERENCE = Path(__file__).parent / "fixtures" / "handover_shelf_seed0.json"
 
 
-def test_workers_only_for_enough_trials() -> None:
-    assert default_workers(2) == 1
-    assert default_workers(1) == 1
-    assert default_workers(10) >= 1
+def test_workers_only_for_enough_trials_and_free_cores(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr("os.cpu_count", lambda: 2)
+    monkeypatch.setattr("os.getloadavg", lambda: (0.1, 0.1, 0.1))
+    assert default_workers(10) == 2
+    assert default_workers(2) == 1  # too few trials to pay for starting a worker
+    monkeypatch.setattr("os.getloadavg", lambda: (6.0, 6.0, 6.0))
+    assert default_workers(10) == 1  # every core is taken
 
 
 @pytest.mark.slow

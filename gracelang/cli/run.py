@@ -43,7 +43,8 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--workers",
         type=int,
-        help="processes that execute the grasps (default: one per free core, for 6+ grasps); "
+        help="processes that execute the grasps (default: one per core for 6+ grasps, unless the "
+        "machine is oversubscribed); "
         "the outcomes do not depend on it",
     )
     parser.add_argument("--out", help="run folder (default: a new folder under runs/)")

@@ -31,16 +31,17 @@ TRIALS_PER_WORKER = 3  # a worker's start (imports, world build: ~1.2 s CPU) ≈
 
 
 def default_workers(trials: int) -> int:
-    """Workers for the command line: one per free core, and only as many as `trials` keeps
-    busy for TRIALS_PER_WORKER trials each; 1 (this process) otherwise.
+    """Workers for the command line: one per core while the machine is not oversubscribed, and
+    only as many as `trials` keeps busy for TRIALS_PER_WORKER trials each; else 1 (here).
 
-    A core counts as free when the 1-minute load average leaves it idle: on a shared machine
-    whose cores are taken, worker processes only add their start-up to the job's CPU time
-    (measured: 18 s serial vs 23-28 s with two workers at load 6 on 2 cores).
+    Oversubscribed: a 1-minute load average of cores + 0.5 or more. Measured on 2 cores with
+    rules/handover.grace on the shelf: at load 1.7, 8.5-8.8 s wall with two workers against
+    10.2-12.0 s serial; at load 5-6, 23-28 s against 18 s (the workers' start only adds CPU).
     """
     cores = os.cpu_count() or 1
-    free = cores - os.getloadavg()[0]
-    workers = min(cores, trials // TRIALS_PER_WORKER, int(free + 0.5))
+    if os.getloadavg()[0] >= cores + 0.5:
+        return 1
+    workers = min(cores, trials // TRIALS_PER_WORKER)
     return workers if workers >= 2 else 1
 
 

@@ -18,11 +18,11 @@ REFERENCE = Path(__file__).parent / "fixtures" / "handover_shelf_seed0.json"
 
 def test_workers_only_for_enough_trials_and_free_cores(monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr("os.cpu_count", lambda: 2)
-    monkeypatch.setattr("os.getloadavg", lambda: (0.1, 0.1, 0.1))
+    monkeypatch.setattr("os.getloadavg", lambda: (1.8, 1.8, 1.8))
     assert default_workers(10) == 2
     assert default_workers(2) == 1  # too few trials to pay for starting a worker
     monkeypatch.setattr("os.getloadavg", lambda: (6.0, 6.0, 6.0))
-    assert default_workers(10) == 1  # every core is taken
+    assert default_workers(10) == 1  # oversubscribed: workers would only add their start
 
 
 @pytest.mark.slow

@@ -110,7 +110,7 @@ def main() -> None:
             start = time.perf_counter()
             answer = client.grasps("handover.grace", cloud=cloud, seed=n)
             print(
-                f"request {n}: {time.perf_counter() - start:6.2f} s (client), optimization "
+                f"request {n}: {time.perf_counter() - start:6.2f} s (client), "
                 f"{answer['timings']['request']:.2f} s in the service, cached {answer['cached']}, "
                 f"best U {answer['utility'][0]:.3f}"
             )

@@ -27,8 +27,12 @@ class ServiceError(GraceError):
     """The grasp service could not be reached, timed out, or refused the request."""
 
     def __init__(
-        self, message: str, kind: str = "transport", status: int | None = None, diagnostics=""
-    ) -> None:  # type: ignore[no-untyped-def]
+        self,
+        message: str,
+        kind: str = "transport",
+        status: int | None = None,
+        diagnostics: str = "",
+    ) -> None:
         self.kind, self.status, self.diagnostics = kind, status, diagnostics
         super().__init__(message)
 

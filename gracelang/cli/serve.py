@@ -46,8 +46,10 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         return EXIT_USAGE
     one_torch_thread()
     server.verbose = args.verbose  # type: ignore[attr-defined]
-    host, port = server.server_address[:2]
-    print(f"serving {service.root} on http://{host}:{port} (POST /grasps, GET /health)", file=out)
+    port = server.server_address[1]
+    print(
+        f"serving {service.root} on http://{args.host}:{port} (POST /grasps, GET /health)", file=out
+    )
     out.flush()
     try:
         server.serve_forever()

@@ -22,7 +22,7 @@ from collections.abc import Callable
 from http import HTTPStatus
 from http.server import BaseHTTPRequestHandler, HTTPServer
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 from gracelang.errors import GraceError, GraceSourceError, ParameterError
 from gracelang.runner.service_requests import (
@@ -32,6 +32,10 @@ from gracelang.runner.service_requests import (
     SceneSpec,
     parse_request,
 )
+
+if TYPE_CHECKING:
+    from gracelang.compiler.hierarchy import Hierarchy
+    from gracelang.context import Context
 
 MAX_BODY = 32 * 1024 * 1024  # [bytes] a 100,000-point cloud as JSON is about 7 MB
 QUEUE = 8  # connections waiting while one request is served
@@ -98,13 +102,13 @@ class GraspService:
             "timings": {**result.timings, "request": time.perf_counter() - start},
         }
 
-    def _compile(self, request: GraspRequest):  # type: ignore[no-untyped-def]
+    def _compile(self, request: GraspRequest) -> Hierarchy:
         from gracelang.compiler import compile_source
 
         rules = request.rules
         return compile_source(rules.text, rules.shown, rules.base_dir)
 
-    def _overrides(self, hierarchy, request: GraspRequest) -> tuple[str, dict[str, Any]]:  # type: ignore[no-untyped-def]
+    def _overrides(self, hierarchy: Hierarchy, request: GraspRequest) -> tuple[str, dict[str, Any]]:
         from gracelang.schema.check import check_values
         from gracelang.schema.methods import METHODS, method_owner
 
@@ -113,7 +117,7 @@ class GraspService:
             raise RequestError(f"unknown method {method!r}; methods: {', '.join(METHODS)}")
         return method, check_values(METHODS[method], request.overrides, method_owner(method))
 
-    def _context(self, spec: CloudSpec | SceneSpec):  # type: ignore[no-untyped-def]
+    def _context(self, spec: CloudSpec | SceneSpec) -> Context:
         from gracelang.context import Context
 
         if isinstance(spec, CloudSpec):

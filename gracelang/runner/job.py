@@ -12,10 +12,13 @@ from pathlib import Path
 
 from gracelang.compiler import compile_file
 from gracelang.compiler.hierarchy import Hierarchy
+from gracelang.context import Context
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
 from gracelang.runner.display import Display
+from gracelang.report import SceneCloud
 from gracelang.runner.report import ExecutedGrasp, RunReport
+from gracelang.runner.report_html import scene_cloud, write_run_html
 from gracelang.runner.request import RunRequest
 from gracelang.sampling import SamplingError
 
@@ -59,13 +62,16 @@ def run_job(
     with display.stage("world", f"building {scene.name}"):
         world = sim.build_world(scene, seed=request.seed)
     with world:
-        result = _perceive_and_optimize(world, hierarchy, request, report, target, display)
+        seen = _perceive(world, request, report, target, display)
+        result = _optimize(hierarchy, seen[0], request, report, display) if seen else None
         if result is not None:
             _save_grasps(result, folder, report)
             if request.execute:
                 _execute(world, result, request, report, target, display)
             if request.render:
                 _render(world, result, folder, report, target, display)
+        if result is not None and seen is not None:
+            _write_html(seen, result, folder, report, display)
     report.timings.update(display.timings)
     report.write(folder)
     return RunOutcome(report, result, folder)
@@ -123,24 +129,34 @@ def _folder(request: RunRequest) -> Path:
     return folder
 
 
-def _perceive_and_optimize(
+def _perceive(
     world,
-    hierarchy: Hierarchy,
     request: RunRequest,  # type: ignore
     report: RunReport,
     target: str,
     display: Display,
-) -> OptimizationResult | None:
+) -> tuple[Context, SceneCloud] | None:
+    """The criteria's context and the labelled cloud for report.html; None if nothing is seen."""
     from gracelang import sim
 
     try:
         with display.stage("perception", f"perceiving {target}"):
-            context = sim.perceive(world, seed=request.seed, target=target).context(
-                target, task=report.task
-            )
+            perception = sim.perceive(world, seed=request.seed, target=target)
+            context = perception.context(target, task=report.task)
+            cloud = scene_cloud(perception, context, target)
     except GraceError as e:
         report.no_grasp_reason = f"perception of '{target}' failed: {e}"
         return None
+    return context, cloud
+
+
+def _optimize(
+    hierarchy: Hierarchy,
+    context: Context,
+    request: RunRequest,
+    report: RunReport,
+    display: Display,
+) -> OptimizationResult | None:
     try:
         with display.stage("optimization", f"optimizing ({report.method})"):
             result = optimize(
@@ -195,6 +211,19 @@ def _execute(
                 )
             )
             display.trial(n, len(eligible), outcome.category)
+
+
+def _write_html(
+    seen: tuple[Context, SceneCloud],
+    result: OptimizationResult,
+    folder: Path,
+    report: RunReport,
+    display: Display,
+) -> None:
+    context, cloud = seen
+    toward = context.T_world_base[:3, 3] - context.object.points.mean(axis=0)
+    with display.stage("report", "writing report.html"):
+        report.files["html"] = str(write_run_html(folder, report, result, cloud, toward))
 
 
 def _render(

@@ -1,0 +1,16 @@
+"""Interactive 3D reports of grasps: one self-contained HTML page per run or comparison."""
+
+from __future__ import annotations
+
+from gracelang.report.data import GraspSet, Outcome, ReportError, SceneCloud
+from gracelang.report.page import render_html, report_payload, write_report_html
+
+__all__ = [
+    "GraspSet",
+    "Outcome",
+    "ReportError",
+    "SceneCloud",
+    "render_html",
+    "report_payload",
+    "write_report_html",
+]

@@ -1,0 +1,83 @@
+"""A run's `report.html`: what the cameras saw, and the grasps with what the criteria said.
+
+The cloud is the perceived one (all cameras fused, cropped round the target): the target's
+points with their part labels, as the criteria see them, and every other body by name. The
+grasps, probabilities and levels are the optimizer's result; outcomes are the executed ones.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from gracelang.context import Context
+from gracelang.optim import OptimizationResult
+from gracelang.report import GraspSet, Outcome, SceneCloud, write_report_html
+from gracelang.runner.report import ExecutedGrasp, RunReport
+
+VIEW_MARGIN = 0.25  # [m] scene points kept round the target's cloud
+
+
+def scene_cloud(perception, context: Context, target: str) -> SceneCloud:  # type: ignore[no-untyped-def]
+    """The target by part (from the criteria's context) and the other bodies by name, nearby."""
+    world = perception.world
+    names = world.body_names()
+    skip = {world.objects[target].body, world.robot.body if world.robot is not None else -2}
+    own = context.object.points  # (N, 3) [m]
+    lo, hi = own.min(axis=0) - VIEW_MARGIN, own.max(axis=0) + VIEW_MARGIN
+    near = np.all((perception.points_world >= lo) & (perception.points_world <= hi), axis=1)
+    near &= ~np.isin(perception.body_ids, list(skip))
+    bodies, body_labels = np.unique(perception.body_ids[near], return_inverse=True)
+    parts = context.object.part_names or ("object",)
+    part_labels = context.object.part_labels
+    part_labels = np.zeros(len(own), int) if part_labels is None else part_labels
+    label_names = [names.get(int(b), f"body {b}") for b in bodies]
+    label_names += [f"{target}: {p}" for p in parts]
+    return SceneCloud(
+        np.concatenate([perception.points_world[near], own]),
+        np.concatenate([body_labels, len(bodies) + part_labels]),
+        tuple(label_names),
+        (False,) * len(bodies) + (True,) * len(parts),
+    )
+
+
+def grasp_set(name: str, result: OptimizationResult, executed: list[ExecutedGrasp]) -> GraspSet:
+    """The result as one side of a report, with the outcomes of the grasps that were executed."""
+    evaluation = result.evaluation
+    return GraspSet(
+        name,
+        result.grasps.detach().numpy(),
+        result.utility,
+        tuple(evaluation.criteria),
+        tuple(evaluation.level_of),
+        evaluation.probability_matrix.detach().numpy(),
+        result.level_satisfied,
+        {g.rank - 1: Outcome(g.success, g.category, g.detail) for g in executed},
+    )
+
+
+def write_run_html(
+    folder: Path,
+    report: RunReport,
+    result: OptimizationResult,
+    cloud: SceneCloud,
+    toward: np.ndarray | None = None,
+) -> Path:
+    """`folder/report.html`; `toward` (from the target to the robot) places the camera on the
+    robot's side, as the PNG's is."""
+    meta = {
+        "rules": Path(report.rules).name,
+        "scene": report.scene,
+        "target": report.target,
+        "task": report.task or "–",
+        "method": report.method,
+        "seed": report.seed,
+        "spec": report.spec_hash[:12],
+        "outcome": f"{report.successes}/{len(report.executed)} executed succeeded"
+        if report.executed
+        else report.no_grasp_reason or "not executed",
+    }
+    title = f"{Path(report.rules).stem} on {report.scene} / {report.target}"
+    grasps = grasp_set(report.method, result, report.executed)
+    return write_report_html(folder / "report.html", cloud, grasps, title, meta, toward)

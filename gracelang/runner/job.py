@@ -15,8 +15,8 @@ from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
-from gracelang.runner.display import Display
 from gracelang.report import SceneCloud
+from gracelang.runner.display import Display
 from gracelang.runner.report import ExecutedGrasp, RunReport
 from gracelang.runner.report_html import scene_cloud, write_run_html
 from gracelang.runner.request import RunRequest

@@ -73,8 +73,8 @@ def check_page(
     """Load the page, return the body's data attributes and the console messages."""
     url = Path(html_path).resolve().as_uri()
     dom, log, seconds = _run(url, ["--dump-dom", f"--window-size={size[0]},{size[1]}"], timeout)
-    match = re.search(r"<body([^>]*)>", dom)
-    attributes = dict(re.findall(r'data-([\w-]+)="([^"]*)"', match.group(1) if match else ""))
+    tags = [t for t in re.findall(r"<body(\s[^>]*)?>", dom) if "data-status" in t]
+    attributes = dict(re.findall(r'data-([\w-]+)="([^"]*)"', tags[-1] if tags else ""))
     console = [f"{m[0]}: {m[1]} ({m[2]})" for m in CONSOLE.findall(log)]
     return PageCheck(attributes, console, seconds)
 

@@ -31,6 +31,7 @@ from gracelang.report.data import (
 )
 
 CSP = "default-src 'none'; script-src 'unsafe-inline'; style-src 'unsafe-inline'; img-src data:"
+DATA_OPEN = '<script type="application/json" id="grace-data">'
 TEMPLATE = """<!DOCTYPE html>
 <html lang="en">
 <head>
@@ -38,13 +39,14 @@ TEMPLATE = """<!DOCTYPE html>
 <meta http-equiv="Content-Security-Policy" content="{csp}">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <title>{title}</title>
+<script>{errors}</script>
 <style>{css}</style>
 </head>
 <body data-status="loading">
 <div id="view"></div>
 <aside id="panel"></aside>
 <div id="tip" hidden></div>
-<script type="application/json" id="grace-data">{data}</script>
+{data_open}{data}</script>
 <script>{three}</script>
 <script>{viewer}</script>
 </body>
@@ -85,12 +87,23 @@ def render_html(payload: Mapping[str, Any]) -> str:
     data = json.dumps(payload, separators=(",", ":"), allow_nan=False).replace("</", "<\\/")
     return TEMPLATE.format(
         csp=CSP,
+        data_open=DATA_OPEN,
         title=html.escape(str(payload.get("title", "gracelang report"))),
+        errors=asset("errors.js"),
         css=asset("viewer.css"),
         data=data,
         three=asset("three.min.js"),
         viewer=asset("viewer.js"),
     )
+
+
+def read_payload(page: str) -> dict[str, Any]:
+    """The payload embedded in a page of `render_html` (tests, tools that reread a report)."""
+    start = page.find(DATA_OPEN)
+    end = page.find("</script>", start)
+    if start < 0 or end < 0:
+        raise ReportError("no gracelang report data in this page")
+    return json.loads(page[start + len(DATA_OPEN) : end])
 
 
 def write_report_html(

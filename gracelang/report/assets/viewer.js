@@ -5,13 +5,11 @@
 (function () {
   "use strict";
   const body = document.body;
-  const errors = [];
-  const fail = (message) => {
-    errors.push(String(message));
+  const errors = window.graceErrors || [];  // filled by errors.js
+  if (errors.length) {
     body.dataset.errors = String(errors.length);
-    body.dataset.lastError = String(message);
-  };
-  window.addEventListener("error", (e) => fail(e.message));
+    body.dataset.lastError = errors[errors.length - 1];
+  }
 
   const data = JSON.parse(document.getElementById("grace-data").textContent);
   const view = document.getElementById("view");

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from gracelang.cli import main
+from gracelang.report.page import read_payload
 
 RULES = """
 criterion clear = collision.boxes(clearance = 2.5 mm)
@@ -49,6 +50,16 @@ def test_run_writes_grasps_report_and_picture(rules: str, tmp_path: Path) -> Non
     grasps = np.load(out_dir / "grasps.npz")
     assert grasps["transforms"].shape[1:] == (4, 4) and "p_clear" in grasps
     assert (out_dir / "grasps.png").stat().st_size > 10_000
+    page = read_payload((out_dir / "report.html").read_text())
+    assert report["files"]["html"].endswith("report.html")
+    drawn = page["sets"][0]["grasps"]
+    assert len(drawn) == min(50, len(grasps["transforms"]))
+    assert np.allclose(np.reshape(drawn[0]["T"], (4, 4)), grasps["transforms"][0], atol=1e-6)
+    assert [g["outcome"]["category"] for g in drawn if g["outcome"]] == [
+        g["category"] for g in report["executed"]
+    ]
+    names = [e["name"] for e in page["cloud"]["legend"]]
+    assert any(n.startswith(report["target"] + ":") for n in names)  # the target by part
 
 
 def test_run_without_execution_and_with_overrides(rules: str, tmp_path: Path) -> None:

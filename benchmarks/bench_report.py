@@ -56,7 +56,8 @@ def main() -> None:
     wall = [c.seconds for c in checks]
     status = {c.attributes.get("status", "?") for c in checks}
     print(
-        f"headless Chromium, median of {args.repeats}: first frame {statistics.median(ready):.2f} s "
+        f"headless Chromium, median of {args.repeats}: "
+        f"first frame {statistics.median(ready):.2f} s "
         f"after navigation (min {min(ready):.2f}, max {max(ready):.2f}); whole browser process "
         f"{statistics.median(wall):.2f} s; status {', '.join(sorted(status))}; "
         f"{checks[0].attributes.get('points')} points and "

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import os
 import platform
-import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -23,6 +22,7 @@ from gracelang.experiments.plots import plot_all
 from gracelang.experiments.store import ResultStore, write_grasps_csv
 from gracelang.experiments.tables import markdown
 from gracelang.experiments.trial import FAILED, TrialRow
+from gracelang.runner.display import Display
 
 ProgressFn = Callable[[int, int, TrialRow], None]  # (finished, total, row)
 
@@ -225,24 +225,22 @@ def _progress_fn(progress: bool | ProgressFn, total: int) -> ProgressFn:
 
 
 class ProgressPrinter:
-    """One line per finished trial: what it found, how long it took, the time left."""
+    """A line per finished trial (what it found, how long it took) and the sweep's progress bar
+    with the time left, drawn by the run's `Display` (live on a terminal, tenths otherwise)."""
 
     def __init__(self, total: int, stream: TextIO | None = None) -> None:
-        self.stream = stream or sys.stderr
-        self.start = time.perf_counter()
-        self.stream.write(f"{total} trials to run\n")
+        self.display = Display(stream)
+        self.display.note(f"{total} trials to run")
+        self.display.progress("trials", 0, total)
 
     def __call__(self, done: int, total: int, row: TrialRow) -> None:
-        elapsed = time.perf_counter() - self.start
-        eta = elapsed / done * (total - done)
         what = (
             f"FAILED after {row.attempts} attempts: {(row.error or '').splitlines()[0]}"
             if row.status == FAILED
             else f"{row.successes}/{row.top} succeeded, optimize {row.optimize_seconds or 0:.1f} s"
         )
-        self.stream.write(
+        self.display.note(
             f"[{done}/{total}] {row.method} {row.scene}/{row.target} seed {row.seed}: {what}; "
-            f"trial {row.timings.get('trial', 0):.1f} s on {row.worker} "
-            f"(elapsed {elapsed:.0f} s, left ~{eta:.0f} s)\n"
+            f"trial {row.timings.get('trial', 0):.1f} s on {row.worker}"
         )
-        self.stream.flush()
+        self.display.progress("trials", done, total)

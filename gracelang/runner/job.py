@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 from gracelang.compiler import compile_file
@@ -141,7 +142,8 @@ def _perceive(
 
     try:
         with display.stage("perception", f"perceiving {target}"):
-            perception = sim.perceive(world, seed=request.seed, target=target)
+            cameras = partial(display.progress, "  cameras")
+            perception = sim.perceive(world, seed=request.seed, target=target, progress=cameras)
             context = perception.context(target, task=report.task)
             cloud = scene_cloud(perception, context, target)
     except GraceError as e:

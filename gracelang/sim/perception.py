@@ -7,6 +7,7 @@ environment cloud is every other body but the robot, cropped to a box around the
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -140,12 +141,14 @@ def perceive(
     seed: int = 0,
     target: str | None = None,
     camera_count: int = 4,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Perception:
     """Render every camera of the world's current state and fuse the points.
 
     Cameras: the given ones, else the scene file's, else `camera_count` defaults round `target`
     (default: the scene's first target). `noise` [m] applies only to cameras that do not set
     their own. The arm is moved out of view while the cameras render, as a real one would.
+    `progress(k, n)`, if given, is called after each of the n cameras.
     """
     world.ensure_settled()
     scene = world.scene
@@ -154,7 +157,11 @@ def perceive(
         cameras = scene.cameras or default_cameras(scene, centre, camera_count, noise)
     rng = np.random.default_rng(seed)
     with world.robot_out_of_view():  # as a real arm moves aside before the cameras look
-        images = [capture(world.client, _with_noise(c, noise), rng) for c in cameras]
+        images = []
+        for k, camera in enumerate(cameras, start=1):
+            images.append(capture(world.client, _with_noise(camera, noise), rng))
+            if progress is not None:
+                progress(k, len(cameras))
     points = np.concatenate([im.points_world for im in images])
     bodies = np.concatenate([im.body_ids for im in images])
     views = np.concatenate(

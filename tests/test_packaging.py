@@ -31,6 +31,8 @@ def test_wheel_ships_grammar_and_parses_without_the_checkout(tmp_path: Path) -> 
     site = tmp_path / "site"
     with zipfile.ZipFile(wheel) as archive:
         assert "gracelang/grammar/grace.lark" in archive.namelist()
+        for asset in ("three.min.js", "LICENSE-three.txt", "viewer.js", "viewer.css", "errors.js"):
+            assert f"gracelang/report/assets/{asset}" in archive.namelist()  # report.html's
         archive.extractall(site)
     script = (
         "import sys; sys.path.insert(0, sys.argv[1]);"

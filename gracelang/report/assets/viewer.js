@@ -17,6 +17,13 @@
   const tip = document.getElementById("tip");
   const sets = data.sets;
   const state = { colour: "U", level: "all", top: 0, selected: null, hover: null };
+  // the initial view from the URL, e.g. report.html#colour=p:clear&level=2&top=10&select=3
+  // (select=RANK in the first set, or SET:RANK)
+  const hash = new URLSearchParams(location.hash.slice(1));
+  for (const [key, value] of hash) {
+    if (key === "colour" || key === "level") state[key] = value;
+    if (key === "top") state.top = Number(value) || 0;
+  }
 
   // ---- data decoding ------------------------------------------------------------------
   function decode(text, Type) {
@@ -35,10 +42,12 @@
   const RDYLBU = ["#d73027", "#fc8d59", "#fee090", "#e0f3f8", "#91bfdb", "#4575b4"];
   const LEVELS = ["#d73027", "#fee08b", "#1a9850"];
   const PASS = "#1a9850", FAIL = "#d73027";
+  const HINT = '<p class="hint">hover a grasp; click it (or a row) for its criteria</p>';
   const STRONG = 5;  // the best grasps drawn opaque; the rest faint, so the best stay visible
   const allU = sets.flatMap((s) => s.grasps.map((g) => g.U));
-  const uLow = Math.min(...allU), uHigh = Math.max(...allU, uLow + 1e-9);
-  const nLevels = Math.max(...sets.map((s) => s.levels.length));
+  const uLow = allU.length ? Math.min(...allU) : -1;
+  const uHigh = Math.max(...allU, uLow + 1e-9);
+  const nLevels = Math.max(1, ...sets.map((s) => s.levels.length));
   function ramp(t) {
     const x = Math.min(Math.max(t, 0), 1) * (RDYLBU.length - 1);
     const k = Math.min(Math.floor(x), RDYLBU.length - 2);
@@ -120,10 +129,12 @@
 
   function restyle() {
     for (const v of views) {
+      let visible = 0;  // the best STRONG of the grasps shown are drawn opaque
       v.grasps.forEach((item, i) => {
         item.group.visible = shown(item.data, i);
         const active = [state.selected, state.hover].some((x) => x && x.set === v && x.index === i);
-        const strong = active || i < STRONG || (state.top && state.top <= STRONG);
+        // with a grasp selected, the others fade; else the best STRONG shown are opaque
+        const strong = active || (!state.selected && item.group.visible && visible++ < STRONG);
         const [palm, finger] = item.materials;
         palm.opacity = active ? 0.8 : strong ? 0.4 : 0.12;  // the palm would hide the object
         finger.opacity = active ? 1.0 : strong ? 0.92 : 0.2;
@@ -133,6 +144,9 @@
           m.emissive.setHex(active ? 0x333333 : 0x000000);
         }
         item.edgeMaterial.visible = strong;
+        const row = panel.querySelector(`tr[data-set="${views.indexOf(v)}"][data-index="${i}"]`);
+        if (row) row.classList.toggle("hidden", !item.group.visible);
+        if (row) row.classList.toggle("selected", active && state.selected !== null);
       });
     }
     drawLegend();
@@ -190,6 +204,11 @@
   renderer.domElement.addEventListener("click", (event) => {
     const hit = pick(event);
     if (hit) select(hit.set, hit.index);
+    else if (state.selected) {  // a click on nothing clears the selection
+      state.selected = null;
+      document.getElementById("detail").innerHTML = HINT;
+      restyle();
+    }
   });
 
   function select(v, index) {
@@ -259,7 +278,13 @@
       `<label>colour by <select id="colour">${options}</select></label>` +
       `<label>show <select id="level">${levelOptions}</select></label>` +
       `<label>best <input id="top" type="range" min="1" max="${most}" value="${most}"> <span id="topn">${most}</span></label>` +
-      `<div id="legend"></div><p class="hint">drag: rotate · right-drag: pan · wheel: zoom</p><div id="detail"><p class="hint">hover a grasp; click it (or a row) for its criteria</p></div>${tables}`;
+      `<div id="legend"></div><p class="hint">drag: rotate · right-drag: pan · wheel: zoom</p><div id="detail">${HINT}</div>${tables}`;
+    document.getElementById("colour").value = state.colour;
+    document.getElementById("level").value = state.level;
+    if (state.top) {
+      document.getElementById("top").value = String(state.top);
+      document.getElementById("topn").textContent = String(state.top);
+    }
     document.getElementById("colour").onchange = (e) => { state.colour = e.target.value; restyle(); };
     document.getElementById("level").onchange = (e) => { state.level = e.target.value; restyle(); };
     document.getElementById("top").oninput = (e) => {
@@ -278,6 +303,11 @@
 
   buildPanel();
   restyle();
+  if (hash.has("select")) {
+    const [s, rank] = hash.get("select").includes(":") ? hash.get("select").split(":") : [0, hash.get("select")];
+    const v = views[Number(s)];
+    if (v && v.grasps[Number(rank) - 1]) select(v, Number(rank) - 1);
+  }
   window.graceReport = { data, views, grasps: views.flatMap((v) => v.grasps), errors };
   body.dataset.grasps = String(window.graceReport.grasps.length);
   body.dataset.graspsPerSet = views.map((v) => v.grasps.length).join(",");

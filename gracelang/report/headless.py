@@ -45,6 +45,7 @@ class PageCheck:
     """What the page reported about itself after loading."""
 
     attributes: dict[str, str]  # body data-* attributes (without the `data-` prefix)
+    dom: str  # the serialized DOM after the load
     console: list[str]  # console messages of the page, as logged by Chromium
     seconds: float  # [s] wall time of the whole browser process
 
@@ -68,15 +69,19 @@ def _run(url: str, extra: list[str], timeout: float) -> tuple[str, str, float]:
 
 
 def check_page(
-    html_path: str | Path, size: tuple[int, int] = (1400, 900), timeout: float = 60
+    html_path: str | Path,
+    size: tuple[int, int] = (1400, 900),
+    timeout: float = 60,
+    fragment: str = "",
 ) -> PageCheck:
-    """Load the page, return the body's data attributes and the console messages."""
-    url = Path(html_path).resolve().as_uri()
+    """Load the page (with `#fragment`, the viewer's initial state), return the body's data
+    attributes, the DOM and the console messages."""
+    url = Path(html_path).resolve().as_uri() + (f"#{fragment}" if fragment else "")
     dom, log, seconds = _run(url, ["--dump-dom", f"--window-size={size[0]},{size[1]}"], timeout)
     tags = [t for t in re.findall(r"<body(\s[^>]*)?>", dom) if "data-status" in t]
     attributes = dict(re.findall(r'data-([\w-]+)="([^"]*)"', tags[-1] if tags else ""))
     console = [f"{m[0]}: {m[1]} ({m[2]})" for m in CONSOLE.findall(log)]
-    return PageCheck(attributes, console, seconds)
+    return PageCheck(attributes, dom, console, seconds)
 
 
 def screenshot(

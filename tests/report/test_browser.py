@@ -81,3 +81,34 @@ def test_a_page_that_reaches_for_the_network_is_caught(chromium: str, tmp_path: 
     page.write_text(text)
     attrs = check_page(page, SIZE).attributes
     assert attrs["status"] == "error" and "example.com" in attrs["last-error"]
+
+
+# Appended to a page by the test: hover, then click, the centre of grasp #1's first finger.
+PROBE = """<script>
+(function () {
+  const r = window.graceReport, mesh = r.views[0].grasps[0].group.children.filter((c) => c.isMesh)[1];
+  const p = new THREE.Vector3();
+  mesh.getWorldPosition(p);
+  p.project(r.camera);
+  const rect = r.canvas.getBoundingClientRect();
+  const at = { clientX: rect.left + ((p.x + 1) / 2) * rect.width, clientY: rect.top + ((1 - p.y) / 2) * rect.height, bubbles: true };
+  r.canvas.dispatchEvent(new PointerEvent("pointermove", at));
+  const tip = document.getElementById("tip");
+  document.body.dataset.tip = tip.hidden ? "" : tip.textContent;
+  r.canvas.dispatchEvent(new MouseEvent("click", at));
+  document.body.dataset.detail = document.getElementById("detail").textContent;
+})();
+</script></body>"""
+
+
+def test_hover_and_click_show_the_grasps_criteria(chromium: str, tmp_path: Path) -> None:
+    grasps = demo_grasps(6, seed=3)
+    page = write_report_html(tmp_path / "report.html", demo_cloud(5_000), grasps)
+    page.write_text(page.read_text().replace("</body>", PROBE))
+    attrs = check_page(page, SIZE, fragment="top=1").attributes  # only grasp #1 shown
+    assert "errors" not in attrs, attrs.get("last-error")
+    assert attrs["tip"].startswith("grace #1 U ")
+    detail = attrs["detail"]
+    assert "grace grasp #1" in detail and "executed: " in detail
+    for name, p in zip(grasps.criteria, grasps.probabilities[0], strict=True):
+        assert f"{name}{p:.3f}" in detail  # each criterion with its probability

@@ -308,7 +308,9 @@
     const v = views[Number(s)];
     if (v && v.grasps[Number(rank) - 1]) select(v, Number(rank) - 1);
   }
-  window.graceReport = { data, views, grasps: views.flatMap((v) => v.grasps), errors };
+  window.graceReport = {
+    data, views, camera, canvas: renderer.domElement, grasps: views.flatMap((v) => v.grasps), errors,
+  };
   body.dataset.grasps = String(window.graceReport.grasps.length);
   body.dataset.graspsPerSet = views.map((v) => v.grasps.length).join(",");
   body.dataset.points = String(labels.length);

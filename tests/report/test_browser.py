@@ -86,12 +86,17 @@ def test_a_page_that_reaches_for_the_network_is_caught(chromium: str, tmp_path: 
 # Appended to a page by the test: hover, then click, the centre of grasp #1's first finger.
 PROBE = """<script>
 (function () {
-  const r = window.graceReport, mesh = r.views[0].grasps[0].group.children.filter((c) => c.isMesh)[1];
+  const r = window.graceReport;
+  const mesh = r.views[0].grasps[0].group.children.filter((c) => c.isMesh)[1];
   const p = new THREE.Vector3();
   mesh.getWorldPosition(p);
   p.project(r.camera);
   const rect = r.canvas.getBoundingClientRect();
-  const at = { clientX: rect.left + ((p.x + 1) / 2) * rect.width, clientY: rect.top + ((1 - p.y) / 2) * rect.height, bubbles: true };
+  const at = {
+    clientX: rect.left + ((p.x + 1) / 2) * rect.width,
+    clientY: rect.top + ((1 - p.y) / 2) * rect.height,
+    bubbles: true,
+  };
   r.canvas.dispatchEvent(new PointerEvent("pointermove", at));
   const tip = document.getElementById("tip");
   document.body.dataset.tip = tip.hidden ? "" : tip.textContent;

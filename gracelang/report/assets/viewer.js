@@ -157,7 +157,7 @@
     const w = view.clientWidth, h = view.clientHeight, n = views.length;
     renderer.setSize(w, h, false);
     camera.aspect = w / n / h;
-    const across = (55 * Math.PI) / 360;  // keep at least 55° across a narrow (side-by-side) view
+    const across = (40 * Math.PI) / 360;  // keep at least 40° across a narrow (side-by-side) view
     camera.fov = Math.max(45, (360 / Math.PI) * Math.atan(Math.tan(across) / camera.aspect));
     camera.updateProjectionMatrix();
     views.forEach((v, k) => {
@@ -297,7 +297,8 @@
     });
     if (views.length > 1) {
       view.insertAdjacentHTML("beforeend", views.map((v, k) =>
-        `<div class="setname" style="left:${(100 * k) / views.length}%">${esc(v.set.name)}</div>`).join(""));
+        `<div class="setname" style="left:${(100 * k) / views.length}%">${esc(v.set.name)}</div>` +
+        (k ? `<div class="divider" style="left:${(100 * k) / views.length}%"></div>` : "")).join(""));
     }
   }
 

@@ -20,9 +20,9 @@ import torch
 
 from benchmarks._machine import machine, median_seconds
 from gracelang.criteria.stability import AntipodalStability, NetStability
-from gracelang.criteria.stability.training.dataset import load_chunks, load_packed
-from gracelang.criteria.stability.training.metrics import accuracy, criterion_logits, roc_auc
 from gracelang.geometry.se3 import perturb
+from gracelang.training.dataset import load_chunks, load_packed
+from gracelang.training.metrics import accuracy, criterion_logits, roc_auc
 
 HELDOUT = Path(__file__).resolve().parents[1] / "gracelang/criteria/stability/weights/heldout.npz"
 

@@ -41,7 +41,12 @@ class AntipodalStability(Criterion):
 
     def term_settings(self) -> TermSettings:
         s = self.settings
-        return TermSettings(s["friction"], s["opening"], s["softness"], 0.05, s["approach"])
+        return TermSettings(
+            friction=s["friction"],
+            opening=s["opening"],
+            softness=s["softness"],
+            approach=s["approach"],
+        )
 
     def terms(self, T_world_grasp: torch.Tensor, context: Context) -> dict[str, torch.Tensor]:
         """The five terms, each (B,), for inspection (`explain`, docs) and for `logits`."""

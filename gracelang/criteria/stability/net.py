@@ -31,7 +31,7 @@ class NetStability(Criterion):
     output divided by `temperature`, and-ed with `features.contact_gate` (no object point near
     the closing region, no stable grasp: the network never saw such grasps). The shipped
     weights were trained on floating-hand close-and-shake trials by
-    `gracelang.criteria.stability.training` (docs/stability.md).
+    `gracelang.training` (docs/stability.md).
     Gradients w.r.t. the grasp flow through the selected points' coordinates (float32 inside).
     """
 

@@ -14,8 +14,10 @@ import torch
 from gracelang.geometry.gripper import (
     FINGER_LENGTH,
     FINGER_MOUNT,
-    FINGER_WIDTH,
+    MAX_OPENING,
     PAD_LENGTH,
+    PREGRASP_DISTANCE,
+    finger_region,
     hand_boxes,
 )
 
@@ -31,10 +33,10 @@ class TermSettings:
     """Parameters of the terms (the criterion's schema values, SI)."""
 
     friction: float = 0.5  # Coulomb μ of the friction-cone test
-    opening: float = 0.08  # [m] pad-to-pad opening before closing
+    opening: float = MAX_OPENING  # [m] pad-to-pad opening before closing
     softness: float = 0.002  # [m] width of the soft box boundaries
     cone_softness: float = 0.05  # width of the soft friction-cone test, in cosine units
-    approach: float = 0.05  # [m] the hand's boxes are swept back this far (0: hand only)
+    approach: float = PREGRASP_DISTANCE  # [m] the hand's boxes are swept back (0: hand only)
 
 
 def soft_inside(
@@ -48,8 +50,8 @@ def soft_inside(
 
 def region_weights(p: torch.Tensor, cfg: TermSettings) -> torch.Tensor:
     """(B, K) membership of the closing region: between the finger pads' inner faces."""
-    center = p.new_tensor([0.0, 0.0, FINGER_MOUNT + FINGER_LENGTH / 2])
-    half = p.new_tensor([cfg.opening / 2, FINGER_WIDTH / 2, FINGER_LENGTH / 2])
+    region = finger_region(cfg.opening)
+    center, half = p.new_tensor(region.center), p.new_tensor(region.half_extents)
     return soft_inside(p, center, half, cfg.softness)
 
 

@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 
 from gracelang.criteria.stability import AntipodalStability, NetStability
-from gracelang.criteria.stability.training.dataset import StabilityData, load_packed
-from gracelang.criteria.stability.training.metrics import criterion_logits, roc_auc
 from gracelang.criteria.stability.weights import SHIPPED
+from gracelang.training.dataset import StabilityData, load_packed
+from gracelang.training.metrics import criterion_logits, roc_auc
 
 
 def every_third_object() -> StabilityData:

@@ -10,9 +10,9 @@ import torch
 from stability_testkit import box_context, good_grasp, tensor
 
 from gracelang.criteria.stability import NetStability
-from gracelang.criteria.stability.training import generate, train
-from gracelang.criteria.stability.training.dataset import load_chunks, load_packed, pack
-from gracelang.criteria.stability.training.metrics import accuracy, roc_auc
+from gracelang.training import generate, train
+from gracelang.training.dataset import load_chunks, load_packed, pack
+from gracelang.training.metrics import accuracy, roc_auc
 
 TINY = ["--train", "2", "--heldout", "1", "--grasps", "3", "--cloud-points", "256"]
 

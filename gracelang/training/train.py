@@ -1,6 +1,6 @@
 """Train the stability network on a generated dataset and write the shipped weights.
 
-    python -m gracelang.criteria.stability.training.train data/stability \
+    python -m gracelang.training.train data/stability \
         --out gracelang/criteria/stability/weights --epochs 8 --seed 0
 
 Training instances are split by instance into fit (90 %) and validation (10 %); the epoch with
@@ -20,9 +20,9 @@ import numpy as np
 import torch
 
 from gracelang.criteria.stability.model import StabilityNet
-from gracelang.criteria.stability.training.dataset import StabilityData, load_chunks
-from gracelang.criteria.stability.training.inputs import dataset_inputs
-from gracelang.criteria.stability.training.metrics import accuracy, roc_auc
+from gracelang.training.dataset import StabilityData, load_chunks
+from gracelang.training.inputs import dataset_inputs
+from gracelang.training.metrics import accuracy, roc_auc
 
 WEIGHTS_FILE = "stability_net.pt"
 CARD_FILE = "stability_net.json"

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from gracelang.geometry.gripper import MAX_OPENING, TCP_OFFSET, hand_boxes
+from gracelang.geometry.gripper import MAX_OPENING, PREGRASP_DISTANCE, TCP_OFFSET, hand_boxes
 
 PAIR_COSINE = np.cos(np.radians(25.0))  # the pair's normals oppose within 25°
 LINE_TOLERANCE = 0.004  # [m] the partner lies this close to the line along -n_i
@@ -17,7 +17,6 @@ DEPTH_RANGE = (-0.025, 0.012)  # [m] pair centre along z relative to the TCP (ne
 PERTURB_TRANSLATION = 0.012  # [m] std of the tangent translation of a perturbed grasp
 PERTURB_ROTATION = 0.3  # [rad] std of the tangent rotation of a perturbed grasp
 APPROACH_CANDIDATES = 12  # approach angles tried about each closing axis
-SWEEP = 0.05  # [m] the hand comes in from this far back along -z (the labeller's pre-grasp)
 
 
 def antipodal_pairs(
@@ -79,7 +78,7 @@ def sweep_hits(T_object_grasp: np.ndarray, points: np.ndarray) -> np.ndarray:
     p = np.einsum("bji,bnj->bni", R, points[None] - t[:, None])  # (B, N, 3) grasp frame
     count = np.zeros(len(T_object_grasp), np.int64)
     for box in hand_boxes(MAX_OPENING, padding=0.001):
-        lo = box.center - box.half_extents - np.array([0, 0, SWEEP])
+        lo = box.center - box.half_extents - np.array([0, 0, PREGRASP_DISTANCE])
         hi = box.center + box.half_extents
         count += ((p > lo) & (p < hi)).all(axis=-1).sum(axis=-1)
     return count

@@ -10,7 +10,7 @@ from scipy.stats import rankdata
 
 if TYPE_CHECKING:
     from gracelang.criteria.base import Criterion
-    from gracelang.criteria.stability.training.dataset import StabilityData
+    from gracelang.training.dataset import StabilityData
 
 
 def roc_auc(scores: np.ndarray, labels: np.ndarray) -> float:

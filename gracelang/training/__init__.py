@@ -1,5 +1,6 @@
 """Rebuilding the shipped stability network: dataset generator, dataset reader, training script.
 
-Nothing in the criteria imports this package; only `label.py` touches the simulator (PyBullet),
+A stage of its own (DESIGN.md §2: training → sim, criteria): nothing in the criteria imports it;
+only `label.py` touches the simulator (PyBullet),
 and only inside the generator's worker processes. See docs/stability.md for the commands.
 """

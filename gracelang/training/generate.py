@@ -1,6 +1,6 @@
 """Generate (or resume) the stability dataset: one .npz chunk per object instance.
 
-    python -m gracelang.criteria.stability.training.generate data/stability --train 400 \
+    python -m gracelang.training.generate data/stability --train 400 \
         --heldout 60 --grasps 40 --workers 2 --seed 0
 
 A chunk is written atomically (temporary file, then rename) as soon as it is labelled, so an
@@ -21,9 +21,9 @@ from pathlib import Path
 
 import numpy as np
 
-from gracelang.criteria.stability.training import grasps as grasp_module
-from gracelang.criteria.stability.training import objects as object_module
-from gracelang.criteria.stability.training.label import ChunkSpec, make_chunk
+from gracelang.training import grasps as grasp_module
+from gracelang.training import objects as object_module
+from gracelang.training.label import ChunkSpec, make_chunk
 
 
 def chunk_path(folder: Path, spec: ChunkSpec) -> Path:

@@ -10,8 +10,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from gracelang.criteria.stability.training.grasps import sample_grasps
-from gracelang.criteria.stability.training.objects import (
+from gracelang.training.grasps import sample_grasps
+from gracelang.training.objects import (
     HELDOUT_KINDS,
     TRAIN_KINDS,
     random_instance,

@@ -14,7 +14,7 @@ from gracelang.criteria.stability.features import (
     object_pool,
     select_in_grasp_frame,
 )
-from gracelang.criteria.stability.training.dataset import StabilityData
+from gracelang.training.dataset import StabilityData
 
 
 def dataset_inputs(

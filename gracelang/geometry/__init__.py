@@ -13,6 +13,7 @@ from gracelang.geometry.gripper import (
     HandBox,
     box_arrays,
     closing_region,
+    finger_region,
     hand_boxes,
 )
 from gracelang.lazy import lazy_exports
@@ -28,6 +29,7 @@ __all__ = [
     "HandBox",
     "box_arrays",
     "closing_region",
+    "finger_region",
     "hand_boxes",
     "require_grasps",
     "se3",

@@ -72,12 +72,24 @@ def hand_boxes(opening: float = MAX_OPENING, padding: float = 0.0) -> tuple[Hand
 
 
 def closing_region(opening: float = MAX_OPENING) -> HandBox:
-    """The free space between the finger pads, where the object must be for the grasp to hold."""
+    """The space between the rubber pads (pad length and width): the object points the stability
+    network looks at (it was trained with this box; `finger_region` is the whole fingers')."""
     z_mid = FINGER_MOUNT + FINGER_LENGTH - PAD_LENGTH / 2
     return HandBox(
         "closing_region",
         np.array([0.0, 0.0, z_mid]),
         np.array([opening / 2, PAD_WIDTH / 2, PAD_LENGTH / 2]),
+    )
+
+
+def finger_region(opening: float = MAX_OPENING) -> HandBox:
+    """The box the fingers sweep when they close from `opening`, over their whole length and
+    width: where a grasp holds the object (the intention criterion's contact region, the
+    analytic stability terms' fill and opposition)."""
+    return HandBox(
+        "finger_region",
+        np.array([0.0, 0.0, FINGER_MOUNT + FINGER_LENGTH / 2]),
+        np.array([opening / 2, FINGER_WIDTH / 2, FINGER_LENGTH / 2]),
     )
 
 

@@ -7,7 +7,6 @@ with build_world("shelf", seed=0) as world:
 
 from gracelang.scenes import Scene, SceneError, builtin_scenes, describe_scene, load_scene
 from gracelang.sim import _quiet  # noqa: F401  (first: silences the pybullet banner)
-from gracelang.sim.command import scene_command
 from gracelang.sim.execute import execute_grasp, execute_grasps
 from gracelang.sim.floating import FloatingHand, floating_hand_trial
 from gracelang.sim.handgrasps import reference_grasps
@@ -53,5 +52,4 @@ __all__ = [
     "reference_grasps",
     "render_scene_png",
     "render_world_png",
-    "scene_command",
 ]

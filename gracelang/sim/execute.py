@@ -14,13 +14,12 @@ from collections.abc import Callable
 import numpy as np
 import pybullet as pb
 
-from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_PANDA_HAND
 from gracelang.sim import planner
 from gracelang.sim.outcome import GRASP_FAILURE, ROBOT_ERROR, SIM_ERROR, SUCCESS, TrialOutcome
 from gracelang.sim.robot import FINGER_LINKS
 from gracelang.sim.world import SimError, World
 
-PREGRASP = 0.05  # [m] behind the grasp along its approach axis
 LIFT = 0.15  # [m]
 CLOSE_FORCE = 40.0  # [N] per finger
 APPROACH_STEPS = 10
@@ -89,7 +88,7 @@ class _Trial:
     def _chain(self, T_world_grasp: np.ndarray) -> str | None:
         robot = self.robot
         seeds = [robot.home] + [self.rng.uniform(robot.lower, robot.upper) for _ in range(4)]
-        T_pre = translate(T_world_grasp, (0, 0, -PREGRASP)) @ T_GRASP_PANDA_HAND
+        T_pre = translate(T_world_grasp, (0, 0, -PREGRASP_DISTANCE)) @ T_GRASP_PANDA_HAND
         q_pre = robot.ik(T_pre, seeds)
         if q_pre is None:
             return "no IK solution for the pre-grasp"
@@ -97,7 +96,7 @@ class _Trial:
         approach = self._line(
             q_pre,
             [
-                translate(T_world_grasp, (0, 0, -PREGRASP * (1 - s))) @ T_GRASP_PANDA_HAND
+                translate(T_world_grasp, (0, 0, -PREGRASP_DISTANCE * (1 - s))) @ T_GRASP_PANDA_HAND
                 for s in np.linspace(0, 1, APPROACH_STEPS + 1)[1:]
             ],
         )

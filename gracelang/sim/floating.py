@@ -16,11 +16,11 @@ from pathlib import Path
 import numpy as np
 import pybullet as pb
 
-from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_PANDA_HAND
 from gracelang.scenes.objects import PartedObject, make_object
 from gracelang.sim import bodies
 from gracelang.sim.assets import write_hand_urdf
-from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE, PREGRASP, translate
+from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE, translate
 from gracelang.sim.outcome import GRASP_FAILURE, SIM_ERROR, SUCCESS, TrialOutcome
 from gracelang.sim.robot import FINGER_FRICTION, FINGER_OPEN
 from gracelang.sim.world import TIME_STEP, reset_physics
@@ -106,7 +106,7 @@ class FloatingHand:
         for j in FINGERS:
             pb.resetJointState(self.hand, j, FINGER_OPEN, physicsClientId=c)
         for s in np.linspace(0.0, 1.0, 6):  # straight in from the pre-grasp, checked kinematically
-            T = translate(T_object_grasp, (0, 0, -PREGRASP * (1 - s))) @ T_GRASP_PANDA_HAND
+            T = translate(T_object_grasp, (0, 0, -PREGRASP_DISTANCE * (1 - s))) @ T_GRASP_PANDA_HAND
             self._place(T, teleport=True)
             if self._penetrating():
                 return TrialOutcome.failed(GRASP_FAILURE, "collision on the approach", {})

@@ -16,14 +16,13 @@ values lie in [H - (KEEP + ln N)·τ, H], where the criterion's logit is already
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
 import torch
 
 from gracelang.criteria.collision import culling
 from gracelang.criteria.collision.culling import KEEP
 from gracelang.criteria.collision.sphere_tree import SphereTree
+from gracelang.geometry.box_distance import box_signed_distance
 
 __all__ = [
     "KEEP",
@@ -34,21 +33,6 @@ __all__ = [
     "smooth_min_distance",
 ]
 CHUNK = 2048  # grasps per chunk: bounds the memory of the pair arrays, fastest near 2048
-
-
-def box_signed_distance(u: Sequence[torch.Tensor], half: Sequence[torch.Tensor]) -> torch.Tensor:
-    """Signed distance (P,) of local points, rows u_0, u_1, u_2 (P,), to boxes of half extents
-    h_0, h_1, h_2 (P,).
-
-    Struct-of-arrays layout (one contiguous row per coordinate): reductions over a trailing
-    axis of size 3 are an order of magnitude slower in torch than three row operations.
-    """
-    q0, q1, q2 = (u[j].abs() - half[j] for j in range(3))
-    o0, o1, o2 = q0.clamp(min=0.0), q1.clamp(min=0.0), q2.clamp(min=0.0)
-    sq = o0 * o0 + o1 * o1 + o2 * o2
-    # ‖outside‖ with a safe gradient at 0 (points inside the box or on a face plane)
-    out_norm = torch.where(sq > 0, sq.clamp(min=1e-300).sqrt(), torch.zeros_like(sq))
-    return out_norm + torch.maximum(torch.maximum(q0, q1), q2).clamp(max=0.0)
 
 
 def pair_distances(

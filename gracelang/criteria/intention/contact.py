@@ -7,16 +7,15 @@ from typing import TYPE_CHECKING
 import numpy as np
 import torch
 
-from gracelang.geometry.gripper import FINGER_LENGTH, FINGER_MOUNT, FINGER_WIDTH, MAX_OPENING
+from gracelang.geometry.box_distance import box_signed_distance
+from gracelang.geometry.gripper import finger_region
 
 if TYPE_CHECKING:
     from gracelang.context import ObjectCloud
 
-# The box swept by the finger pads when they close from fully open, in the grasp frame:
-# +x closing, +z approach; it spans the finger length and contains the TCP.
-REGION_CENTER = (0.0, 0.0, FINGER_MOUNT + FINGER_LENGTH / 2)  # (3,) [m]
-REGION_HALF_EXTENTS = (MAX_OPENING / 2, FINGER_WIDTH / 2, FINGER_LENGTH / 2)  # (3,) [m]
-_EPS = 1e-9  # [m] keeps the gradient of the outside distance finite on the box surface
+# The box swept by the fingers when they close from fully open, in the grasp frame (+x closing,
+# +z approach); it spans the finger length and contains the TCP.
+REGION = finger_region()
 
 
 def region_signed_distances(
@@ -37,12 +36,8 @@ def region_signed_distances(
     points_grasp = torch.einsum(
         "bnj,bjk->bnk", points_world[None] - t_world_grasp[:, None], R_world_grasp
     )
-    center = points_grasp.new_tensor(REGION_CENTER)
-    half = points_grasp.new_tensor(REGION_HALF_EXTENTS)
-    q = (points_grasp - center).abs() - half  # (B, N, 3) [m]
-    outside = torch.sqrt(torch.relu(q).square().sum(dim=-1) + _EPS**2) - _EPS  # (B, N)
-    inside = torch.clamp(q.amax(dim=-1), max=0.0)  # (B, N)
-    return outside + inside
+    u = (points_grasp - points_grasp.new_tensor(REGION.center)).unbind(-1)  # 3 × (B, N) [m]
+    return box_signed_distance(u, REGION.half_extents.tolist())
 
 
 def grasped_part_counts(

@@ -18,7 +18,11 @@ class GraceError(Exception):
 
 
 class GraceSourceError(GraceError):
-    """A `.grace` source has problems; `diagnostics` lists all of them (errors and warnings)."""
+    """A `.grace` source has problems; `diagnostics` lists all of them (errors and warnings).
+
+    `gracelang.lang.diagnostics.render_all(e.diagnostics, e.sources)` renders them with their
+    source lines and carets.
+    """
 
     def __init__(self, diagnostics: Sequence[Diagnostic], sources: dict[str, str] | None = None):
         self.diagnostics = tuple(diagnostics)
@@ -27,12 +31,6 @@ class GraceSourceError(GraceError):
         first = errors[0].headline() if errors else "no errors"
         more = f" (and {len(errors) - 1} more)" if len(errors) > 1 else ""
         super().__init__(first + more)
-
-    def render(self) -> str:
-        """All diagnostics rendered with their source lines and carets."""
-        from gracelang.lang.diagnostics import render_all
-
-        return render_all(self.diagnostics, self.sources)
 
 
 class GraceSyntaxError(GraceSourceError):

@@ -21,13 +21,15 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     epilog="example: gracec backends collision.boxes",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    from gracelang.criteria.registry import REGISTRY
+    from gracelang.compiler.frontend import default_backends
+    from gracelang.lang.values import suggest
 
-    names = REGISTRY.names()
+    backends = default_backends()
+    names = list(backends.names())
     if args.name:
-        schema = REGISTRY.schema(args.name)
+        schema = backends.schema(args.name)
         if schema is None:
-            guess = REGISTRY.suggest(args.name)
+            guess = suggest(args.name, names)
             tip = f"; did you mean '{guess}'?" if guess else ""
             print(
                 f"gracec: error: no criterion backend '{args.name}'{tip} "
@@ -44,8 +46,10 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             )
         return EXIT_OK
     for name in names:
-        schema = REGISTRY.schema(name)
+        schema = backends.schema(name)
         print(f"{name:<22} {schema.doc if schema else ''}", file=out)
-    for family, reason in REGISTRY.unavailable().items():
-        print(f"{family:<22} unavailable: {reason}", file=err)
+    for name in names:
+        reason = backends.unavailable_reason(name)
+        if reason:
+            print(f"{name:<22} unavailable: {reason}", file=err)
     return EXIT_OK

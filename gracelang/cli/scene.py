@@ -30,7 +30,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Describe, optionally check in simulation, and render a scene."""
-    from gracelang.sim import scene_command
+    from gracelang.runner.scene import scene_command
 
     print(scene_command(args.scene, args.png, args.grasps, args.check), file=out)
     return EXIT_OK

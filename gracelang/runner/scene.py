@@ -1,6 +1,7 @@
 """What `gracec scene NAME|PATH [--png FILE] [--grasps grasps.npz] [--check]` does, as a function.
 
-The CLI (the lead's) parses arguments and prints the returned text; errors are GraceRuntimeError
+A job of the runner (it joins scene files, the simulator and the renderer); the CLI parses the
+arguments and prints the returned text; errors are GraceRuntimeError
 subclasses (SceneError for a bad scene file, SimError for a bad grasps file), exit code 3.
 """
 

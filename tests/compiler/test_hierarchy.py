@@ -10,6 +10,7 @@ import gracelang
 from gracelang.context import Context
 from gracelang.criteria.registry import Registry
 from gracelang.errors import BackendError, GraceSemanticError, GraceSyntaxError
+from gracelang.lang.diagnostics import render_all
 
 SOURCE = """
 hierarchy demo
@@ -100,7 +101,8 @@ def test_errors_raise_with_all_diagnostics(test_registry: Registry) -> None:
     with pytest.raises(GraceSemanticError) as semantic:
         gracelang.compile_source("priority 1: a and b\n", registry=test_registry)
     assert [d.code for d in semantic.value.diagnostics] == ["undeclared-criterion"] * 2
-    assert "<string>:1:13: error: criterion 'a' is not declared" in semantic.value.render()
+    rendered = render_all(semantic.value.diagnostics, semantic.value.sources)
+    assert "<string>:1:13: error: criterion 'a' is not declared" in rendered
 
 
 def test_backend_returning_nan_is_named_in_the_error(test_registry: Registry) -> None:

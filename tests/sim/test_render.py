@@ -58,7 +58,7 @@ def test_load_grasps_npz(tmp_path):
 
 
 def test_scene_command_validates_checks_and_renders(tmp_path):
-    from gracelang.sim import scene_command
+    from gracelang.runner.scene import scene_command
 
     np.savez(tmp_path / "g.npz", transforms=np.tile(np.eye(4), (2, 1, 1)), utility=[0.0, 1.0])
     text = scene_command(

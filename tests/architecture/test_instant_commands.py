@@ -1,0 +1,47 @@
+"""The commands that only read text start without the numerical stack (DESIGN.md §2).
+
+Each runs in a fresh interpreter, as `gracec` does, and must not have imported torch, numba,
+pinocchio or pybullet by the time it returns.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+HEAVY = ("torch", "numba", "pinocchio", "pybullet", "coal", "casadi")
+PROBE = """
+import contextlib, io, json, sys
+from gracelang.cli import main
+with contextlib.redirect_stdout(io.StringIO()), contextlib.redirect_stderr(io.StringIO()):
+    code = main(sys.argv[1:])
+print(json.dumps({"code": code, "loaded": [m for m in HEAVY if m in sys.modules]}))
+"""
+
+COMMANDS = [
+    ["--help"],
+    ["check", "rules/handover.grace", "rules/sec.grace", "rules/use.grace"],
+    ["check", "tests/lang/fixtures/unknown_parameter__invalid.grace"],
+    ["explain", "rules/handover.grace"],
+    ["explain", "rules/handover.grace", "--emit", "ir"],
+    ["explain", "rules/handover.grace", "--emit", "json"],
+    ["backends"],
+    ["backends", "execution.reach"],
+    ["run", "--help"],
+]
+
+
+@pytest.mark.parametrize("argv", COMMANDS, ids=" ".join)
+def test_command_imports_no_numerical_stack(argv: list[str]) -> None:
+    probe = f"HEAVY = {HEAVY!r}\n{PROBE}"
+    done = subprocess.run(
+        [sys.executable, "-c", probe, *argv], cwd=ROOT, capture_output=True, text=True, check=True
+    )
+    result = json.loads(done.stdout.strip().splitlines()[-1])
+    assert result["code"] in (0, 1)
+    assert result["loaded"] == []

@@ -1,0 +1,132 @@
+"""The layering of DESIGN.md §2 as a table of allowed arrows, checked on the real import graph.
+
+A stage may import itself, the stages its row names and the shared leaf modules; nothing else.
+Adding a stage means adding its row here (and to docs/architecture.md); an arrow against the
+table, or an import cycle between modules, fails with the file and line of the import.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Iterable
+
+import pytest
+from import_graph import PACKAGE, Import, imports, stage_of
+
+# Leaf modules every stage may use: the error hierarchy, the Context data type, the lazy-export
+# helper and the torch thread setting. They import nothing of ours but `errors`.
+SHARED = {"errors", "context", "lazy", "threads"}
+
+ALLOWED: dict[str, set[str]] = {
+    "gracelang": set(),  # the public API: names resolved lazily (gracelang/lazy.py)
+    # cli's check/fmt/explain/backends/lsp use lang, compiler, schema and lsp only
+    "cli": {"gracelang", "runner", "experiments", "intent", "lang", "compiler", "schema", "lsp"},
+    "runner": {"optim", "sim", "scenes", "io", "intent", "compiler", "sampling", "report"},
+    "experiments": {"runner", "compiler", "scenes"},
+    "training": {"sim", "scenes", "criteria", "geometry"},
+    "lsp": {"lang", "compiler", "schema"},
+    "optim": {"compiler", "sampling", "geometry", "schema"},
+    "compiler": {"lang", "schema", "criteria"},  # criteria: the registry, when evaluating
+    "criteria": {"geometry", "schema"},
+    "intent": {"criteria"},  # the task table: the tasks the criteria support
+    "sampling": {"geometry"},
+    "sim": {"scenes", "geometry"},
+    "scenes": {"geometry"},
+    "io": {"geometry"},
+    "report": {"geometry"},
+    "lang": {"schema"},
+    "schema": set(),
+    "geometry": set(),
+    **{leaf: set() for leaf in SHARED - {"errors"}},
+    "errors": set(),
+}
+
+
+def violations(found: Iterable[Import]) -> list[str]:
+    """Each import of a stage its row does not allow, as `where: source -> target`."""
+    bad = []
+    for imp in found:
+        source, target = stage_of(imp.source), stage_of(imp.target)
+        if source == target or target in SHARED - {source}:
+            continue
+        if target not in ALLOWED.get(source, set()):
+            bad.append(f"{imp.where}: {source} -> {target} ({imp.source} imports {imp.target})")
+    return bad
+
+
+def cycles(found: Iterable[Import]) -> list[list[str]]:
+    """The import cycles between modules: strongly connected components of size > 1."""
+    graph: dict[str, set[str]] = defaultdict(set)
+    for imp in found:
+        if imp.source != imp.target and not imp.source.startswith(imp.target + "."):
+            graph[imp.source].add(imp.target)  # a module importing its own package is no cycle
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    on_stack: set[str] = set()
+    found_cycles: list[list[str]] = []
+
+    def visit(node: str) -> None:  # Tarjan's algorithm
+        index[node] = low[node] = len(index)
+        stack.append(node)
+        on_stack.add(node)
+        for nxt in graph.get(node, ()):
+            if nxt not in index:
+                visit(nxt)
+                low[node] = min(low[node], low[nxt])
+            elif nxt in on_stack:
+                low[node] = min(low[node], index[nxt])
+        if low[node] == index[node]:
+            component = []
+            while True:
+                top = stack.pop()
+                on_stack.discard(top)
+                component.append(top)
+                if top == node:
+                    break
+            if len(component) > 1:
+                found_cycles.append(sorted(component))
+
+    for node in sorted(graph):
+        if node not in index:
+            visit(node)
+    return found_cycles
+
+
+def test_every_stage_folder_has_a_row() -> None:
+    stages = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").is_file()}
+    stages |= {p.stem for p in PACKAGE.glob("*.py") if p.stem not in ("__init__", "__main__")}
+    assert stages - set(ALLOWED) == set(), "add the new stage to ALLOWED and docs/architecture.md"
+
+
+def test_imports_follow_the_layering() -> None:
+    assert violations(imports()) == []
+
+
+def test_no_import_cycles() -> None:
+    assert cycles(imports()) == []
+
+
+# The arrows a review found against DESIGN.md §2 (issue 16): each must be caught.
+@pytest.mark.parametrize(
+    ("source", "target"),
+    [
+        ("gracelang.compiler.lower", "gracelang.optim.methods"),  # the compiler loading torch
+        ("gracelang.optim.optimize", "gracelang.lang.values"),  # optim reaching into the language
+        ("gracelang.criteria.stability.training", "gracelang.sim.floating"),  # training in criteria
+        ("gracelang.criteria.stability.training", "gracelang.scenes.objects"),
+        ("gracelang.sim.execute", "gracelang.optim.optimize"),  # sim never imports the optimizer
+        ("gracelang.criteria.collision.boxes", "gracelang.sim.world"),  # criteria never PyBullet
+        ("gracelang.lang.checks", "gracelang.criteria.registry"),  # lang sees lookups only
+    ],
+)
+def test_each_reviewed_arrow_would_fail(source: str, target: str) -> None:
+    assert violations([Import(source, target, "x.py:1")]) != []
+
+
+def test_a_cycle_such_as_the_sentence_reader_s_would_fail() -> None:
+    found = [
+        Import("gracelang.intent.embedding", "gracelang.intent.parser", "a.py:1"),
+        Import("gracelang.intent.parser", "gracelang.intent.embedding", "b.py:1"),
+    ]
+    assert cycles(found) == [["gracelang.intent.embedding", "gracelang.intent.parser"]]

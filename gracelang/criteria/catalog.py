@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from gracelang.geometry.gripper import DEFAULT_PADDING, MAX_OPENING, PREGRASP_DISTANCE
+from gracelang.geometry.dimensions import DEFAULT_PADDING, MAX_OPENING, PREGRASP_DISTANCE
 from gracelang.schema.params import BackendSchema, Param
 
 AUTO_TASK = "auto"  # intention.region: take the task from the context's intent

@@ -14,8 +14,7 @@ import difflib
 import importlib
 import importlib.util
 from collections.abc import Callable, Sequence
-from importlib.metadata import entry_points
-from typing import TypeVar
+from typing import Any, TypeVar
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import BUILTINS, Builtin
@@ -32,6 +31,13 @@ INSTALL_HINTS: dict[str, str] = {
     "numba": "pip install numba",
     "coal": "pip install coal",
 }
+
+
+def entry_points(group: str) -> Sequence[Any]:
+    """The installed plugins of `group`; importlib.metadata costs 30-50 ms, so only on demand."""
+    from importlib.metadata import entry_points as installed
+
+    return list(installed(group=group))
 
 
 class Registry:
@@ -66,7 +72,7 @@ class Registry:
         if self._loaded:
             return
         self._loaded = True
-        for ep in entry_points(group=ENTRY_POINT_GROUP):
+        for ep in entry_points(ENTRY_POINT_GROUP):
             try:
                 ep.load()
             except Exception as e:  # a broken plugin must not break gracelang

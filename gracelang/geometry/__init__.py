@@ -1,25 +1,33 @@
 """Batched SE(3) in torch and the one Panda hand model in the grasp frame.
 
-`gripper` is plain numpy (the language's schemas read its dimensions without torch); `se3` and
-`validate` load torch, so they are imported on first use.
+`dimensions` holds the hand's numbers (plain floats: the language's schemas read them without
+numpy), `gripper` its boxes and regions (numpy), `se3`, `validate` and `box_distance` are torch.
+Every name loads on first use, so importing one module of this package loads no other.
 """
 
-from gracelang.geometry.gripper import (
-    MAX_OPENING,
-    PREGRASP_DISTANCE,
-    T_GRASP_PANDA_HAND,
-    T_GRASP_TCP,
-    TCP_OFFSET,
-    HandBox,
-    box_arrays,
-    closing_region,
-    finger_region,
-    hand_boxes,
-)
+from typing import TYPE_CHECKING
+
 from gracelang.lazy import lazy_exports
 
-_LAZY = {"se3": "gracelang.geometry.se3", "require_grasps": "gracelang.geometry.validate"}
-
+_SOURCES = {
+    "se3": "gracelang.geometry.se3",
+    "require_grasps": "gracelang.geometry.validate",
+    **dict.fromkeys(
+        ("MAX_OPENING", "PREGRASP_DISTANCE", "TCP_OFFSET"), "gracelang.geometry.dimensions"
+    ),
+    **dict.fromkeys(
+        (
+            "T_GRASP_PANDA_HAND",
+            "T_GRASP_TCP",
+            "HandBox",
+            "box_arrays",
+            "closing_region",
+            "finger_region",
+            "hand_boxes",
+        ),
+        "gracelang.geometry.gripper",
+    ),
+}
 __all__ = [
     "MAX_OPENING",
     "PREGRASP_DISTANCE",
@@ -35,5 +43,18 @@ __all__ = [
     "se3",
 ]
 
+if TYPE_CHECKING:
+    from gracelang.geometry import se3
+    from gracelang.geometry.dimensions import MAX_OPENING, PREGRASP_DISTANCE, TCP_OFFSET
+    from gracelang.geometry.gripper import (
+        T_GRASP_PANDA_HAND,
+        T_GRASP_TCP,
+        HandBox,
+        box_arrays,
+        closing_region,
+        finger_region,
+        hand_boxes,
+    )
+    from gracelang.geometry.validate import require_grasps
 
-__getattr__ = lazy_exports(__name__, _LAZY, globals())
+__getattr__ = lazy_exports(__name__, _SOURCES, globals())

@@ -16,21 +16,48 @@ from dataclasses import dataclass
 
 import numpy as np
 
-TCP_OFFSET = 0.1034  # [m] hand base to the TCP, along +z
-FINGER_MOUNT = 0.0584  # [m] hand base to the finger joint, along +z
-FINGER_LENGTH = 0.0545  # [m] along +z, finger joint to fingertip
-FINGER_THICKNESS = 0.0264  # [m] along x, from the inner pad outwards
-FINGER_WIDTH = 0.022  # [m] along y
-PAD_WIDTH = 0.0175  # [m] along y, the rubber tip
-PAD_LENGTH = 0.0185  # [m] along z, the rubber tip
-MAX_OPENING = 0.08  # [m] distance between the finger pads, fully open
-# The pre-grasp: this far back along -z from the grasp. The executor moves there first and then
-# straight in, so the reach criterion, the swept collision boxes, the sampler and the stability
-# terms all take this one number (DESIGN.md §1: "a pre-grasp pose 5 cm behind the grasp").
-PREGRASP_DISTANCE = 0.05  # [m]
+from gracelang.geometry.dimensions import (
+    DEFAULT_PADDING,
+    FINGER_LENGTH,
+    FINGER_MOUNT,
+    FINGER_THICKNESS,
+    FINGER_WIDTH,
+    MAX_OPENING,
+    PAD_LENGTH,
+    PAD_WIDTH,
+    PREGRASP_DISTANCE,
+    TCP_OFFSET,
+)
+
+__all__ = [
+    "DEFAULT_PADDING",
+    "FINGER_LENGTH",
+    "FINGER_MOUNT",
+    "FINGER_THICKNESS",
+    "FINGER_WIDTH",
+    "MAX_OPENING",
+    "PAD_LENGTH",
+    "PAD_WIDTH",
+    "PALM_CENTER",
+    "PALM_HALF_EXTENTS",
+    "PREGRASP_DISTANCE",
+    "R_GRASP_PANDA_HAND",
+    "TCP_OFFSET",
+    "T_GRASP_PANDA_HAND",
+    "T_GRASP_TCP",
+    "WRIST_CENTER",
+    "WRIST_HALF_EXTENTS",
+    "HandBox",
+    "box_arrays",
+    "closing_region",
+    "finger_joint_positions",
+    "finger_region",
+    "hand_boxes",
+    "wrist_box",
+]
+
 PALM_CENTER = np.array([-0.0018, 0.0, 0.0200])  # [m] grasp frame
 PALM_HALF_EXTENTS = np.array([0.1022, 0.0317, 0.0460])  # [m] grasp frame
-DEFAULT_PADDING = 0.002  # [m] added on every side by `collision_boxes`
 # The wrist flange (panda_link7's collision mesh) right behind the hand, in the grasp frame:
 # x ∈ [-0.054, 0.088], y ∈ [-0.044, 0.044], z ∈ [-0.055, 0]. In a shelf it is what hits the
 # board above when the hand reaches in (seen in simulation), so collision checks include it.

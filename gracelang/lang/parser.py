@@ -26,7 +26,15 @@ _MAX_SYNTAX_ERRORS = 50
 
 @cache
 def _lark() -> Lark:
-    return Lark(grammar_text(), parser="lalr", propagate_positions=True, maybe_placeholders=True)
+    # cache: lark keeps the built LALR tables in the temp folder, keyed by grammar and options
+    # (building them costs ~0.1 s at every start of `gracec check` and the language server)
+    return Lark(
+        grammar_text(),
+        parser="lalr",
+        propagate_positions=True,
+        maybe_placeholders=True,
+        cache=True,
+    )
 
 
 def parse(text: str, path: str = "<string>") -> tuple[ast.Module | None, list[Diagnostic]]:

@@ -67,7 +67,7 @@ def test_entry_point_plugins_register_and_broken_ones_are_recorded(
         def load(self) -> None:
             raise ModuleNotFoundError("No module named 'plugin'")
 
-    monkeypatch.setattr(registry_module, "entry_points", lambda group: [Good(), Broken()])
+    monkeypatch.setattr(registry_module, "entry_points", lambda _group: [Good(), Broken()])
     assert "plugin.good" in registry.names()
     assert "failed to load" in (registry.unavailable_reason("broken") or "")
 

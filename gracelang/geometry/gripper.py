@@ -16,17 +16,48 @@ from dataclasses import dataclass
 
 import numpy as np
 
-TCP_OFFSET = 0.1034  # [m] hand base to the TCP, along +z
-FINGER_MOUNT = 0.0584  # [m] hand base to the finger joint, along +z
-FINGER_LENGTH = 0.0545  # [m] along +z, finger joint to fingertip
-FINGER_THICKNESS = 0.0264  # [m] along x, from the inner pad outwards
-FINGER_WIDTH = 0.022  # [m] along y
-PAD_WIDTH = 0.0175  # [m] along y, the rubber tip
-PAD_LENGTH = 0.0185  # [m] along z, the rubber tip
-MAX_OPENING = 0.08  # [m] distance between the finger pads, fully open
+from gracelang.geometry.dimensions import (
+    DEFAULT_PADDING,
+    FINGER_LENGTH,
+    FINGER_MOUNT,
+    FINGER_THICKNESS,
+    FINGER_WIDTH,
+    MAX_OPENING,
+    PAD_LENGTH,
+    PAD_WIDTH,
+    PREGRASP_DISTANCE,
+    TCP_OFFSET,
+)
+
+__all__ = [
+    "DEFAULT_PADDING",
+    "FINGER_LENGTH",
+    "FINGER_MOUNT",
+    "FINGER_THICKNESS",
+    "FINGER_WIDTH",
+    "MAX_OPENING",
+    "PAD_LENGTH",
+    "PAD_WIDTH",
+    "PALM_CENTER",
+    "PALM_HALF_EXTENTS",
+    "PREGRASP_DISTANCE",
+    "R_GRASP_PANDA_HAND",
+    "TCP_OFFSET",
+    "T_GRASP_PANDA_HAND",
+    "T_GRASP_TCP",
+    "WRIST_CENTER",
+    "WRIST_HALF_EXTENTS",
+    "HandBox",
+    "box_arrays",
+    "closing_region",
+    "finger_joint_positions",
+    "finger_region",
+    "hand_boxes",
+    "wrist_box",
+]
+
 PALM_CENTER = np.array([-0.0018, 0.0, 0.0200])  # [m] grasp frame
 PALM_HALF_EXTENTS = np.array([0.1022, 0.0317, 0.0460])  # [m] grasp frame
-DEFAULT_PADDING = 0.002  # [m] added on every side by `collision_boxes`
 # The wrist flange (panda_link7's collision mesh) right behind the hand, in the grasp frame:
 # x ∈ [-0.054, 0.088], y ∈ [-0.044, 0.044], z ∈ [-0.055, 0]. In a shelf it is what hits the
 # board above when the hand reaches in (seen in simulation), so collision checks include it.
@@ -68,12 +99,24 @@ def hand_boxes(opening: float = MAX_OPENING, padding: float = 0.0) -> tuple[Hand
 
 
 def closing_region(opening: float = MAX_OPENING) -> HandBox:
-    """The free space between the finger pads, where the object must be for the grasp to hold."""
+    """The space between the rubber pads (pad length and width): the object points the stability
+    network looks at (it was trained with this box; `finger_region` is the whole fingers')."""
     z_mid = FINGER_MOUNT + FINGER_LENGTH - PAD_LENGTH / 2
     return HandBox(
         "closing_region",
         np.array([0.0, 0.0, z_mid]),
         np.array([opening / 2, PAD_WIDTH / 2, PAD_LENGTH / 2]),
+    )
+
+
+def finger_region(opening: float = MAX_OPENING) -> HandBox:
+    """The box the fingers sweep when they close from `opening`, over their whole length and
+    width: where a grasp holds the object (the intention criterion's contact region, the
+    analytic stability terms' fill and opposition)."""
+    return HandBox(
+        "finger_region",
+        np.array([0.0, 0.0, FINGER_MOUNT + FINGER_LENGTH / 2]),
+        np.array([opening / 2, FINGER_WIDTH / 2, FINGER_LENGTH / 2]),
     )
 
 

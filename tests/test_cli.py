@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import io
+import threading
+import urllib.request
 from pathlib import Path
 
 import pytest
@@ -158,3 +160,36 @@ def test_every_registered_command_has_help_that_teaches(capsys: pytest.CaptureFi
         assert main([name, "--help"]) == 0
         text = " ".join(capsys.readouterr().out.split())
         assert " ".join(command.description.split()[:6]) in text
+
+
+def test_view_serves_the_report_until_interrupted(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from gracelang.report.serve import ReportServer
+
+    opened: list[str] = []
+    monkeypatch.setattr("webbrowser.open", lambda url: opened.append(url) or True)
+    monkeypatch.setenv("DISPLAY", ":0")
+
+    def one_request_then_ctrl_c(server: ReportServer) -> None:
+        server.timeout = 5
+        fetch = threading.Thread(target=urllib.request.urlopen, args=(server.url,))
+        fetch.start()
+        server.handle_request()  # the page, served once
+        fetch.join()
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(ReportServer, "serve_forever", one_request_then_ctrl_c)
+    (tmp_path / "report.html").write_text("<html></html>")
+    code, out, err = run("view", str(tmp_path), "--no-browser")
+    assert code == 0, err
+    assert "http://127.0.0.1:" in out and "stopped" in out and opened == []
+    code, out, _ = run("view", str(tmp_path))
+    assert code == 0 and opened == [out.split(" at ")[1].split()[0]]
+
+
+def test_view_without_a_report_is_a_usage_error(tmp_path: Path) -> None:
+    code, _, err = run("view", str(tmp_path))
+    assert code == 2 and "no report.html" in err
+    code, _, err = run("view", str(tmp_path), "--port", "70000")
+    assert code == 2 and "--port" in err

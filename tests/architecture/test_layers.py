@@ -20,7 +20,17 @@ SHARED = {"errors", "context", "lazy", "threads"}
 ALLOWED: dict[str, set[str]] = {
     "gracelang": set(),  # the public API: names resolved lazily (gracelang/lazy.py)
     # cli's check/fmt/explain/backends/lsp use lang, compiler, schema and lsp only
-    "cli": {"gracelang", "runner", "experiments", "intent", "lang", "compiler", "schema", "lsp"},
+    "cli": {
+        "gracelang",
+        "runner",
+        "experiments",
+        "intent",
+        "lang",
+        "compiler",
+        "schema",
+        "lsp",
+        "report",  # `gracec view` serves a run's report.html
+    },
     "runner": {"optim", "sim", "scenes", "io", "intent", "compiler", "sampling", "report"},
     "experiments": {"runner", "compiler", "scenes"},
     "training": {"sim", "scenes", "criteria", "geometry"},

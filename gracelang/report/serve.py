@@ -38,9 +38,8 @@ class _FolderHandler(SimpleHTTPRequestHandler):
 
     timeout = REQUEST_TIMEOUT
 
-    def list_directory(self, path):  # type: ignore[no-untyped-def]
+    def list_directory(self, path: str | os.PathLike[str]) -> None:
         self.send_error(404, "no listings")
-        return None
 
     def log_message(self, format: str, *args: object) -> None:
         pass

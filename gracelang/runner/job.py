@@ -223,9 +223,9 @@ def _write_html(
     display: Display,
 ) -> None:
     context, cloud = seen
-    toward = context.T_world_base[:3, 3] - context.object.points.mean(axis=0)
     with display.stage("report", "writing report.html"):
-        report.files["html"] = str(write_run_html(folder, report, result, cloud, toward))
+        path = write_run_html(folder, report, result, cloud, context.T_world_base)
+    report.files["html"] = str(path)
 
 
 def _render(

@@ -8,19 +8,26 @@ grasps, probabilities and levels are the optimizer's result; outcomes are the ex
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from gracelang.context import Context
+from gracelang.errors import GraceRuntimeError
 from gracelang.optim import OptimizationResult
 from gracelang.report import GraspSet, Outcome, SceneCloud, write_report_html
 from gracelang.runner.report import ExecutedGrasp, RunReport
 
+if TYPE_CHECKING:
+    from gracelang.sim.perception import Perception
+
 VIEW_MARGIN = 0.25  # [m] scene points kept round the target's cloud
 
 
-def scene_cloud(perception, context: Context, target: str) -> SceneCloud:  # type: ignore[no-untyped-def]
+def scene_cloud(perception: Perception, context: Context, target: str) -> SceneCloud:
     """The target by part (from the criteria's context) and the other bodies by name, nearby."""
+    if context.object is None:
+        raise GraceRuntimeError(f"the context has no cloud of '{target}' to report")
     world = perception.world
     names = world.body_names()
     skip = {world.objects[target].body, world.robot.body if world.robot is not None else -2}
@@ -62,10 +69,11 @@ def write_run_html(
     report: RunReport,
     result: OptimizationResult,
     cloud: SceneCloud,
-    toward: np.ndarray | None = None,
+    T_world_base: np.ndarray,
 ) -> Path:
-    """`folder/report.html`; `toward` (from the target to the robot) places the camera on the
-    robot's side, as the PNG's is."""
+    """`folder/report.html`, the camera on the robot's side of the target, as the PNG's is."""
+    on_target = np.asarray(cloud.focus, dtype=bool)[cloud.labels]  # (N,) the target's points
+    toward = np.asarray(T_world_base)[:3, 3] - cloud.points_world[on_target].mean(axis=0)
     meta = {
         "rules": Path(report.rules).name,
         "scene": report.scene,

@@ -92,7 +92,8 @@ class GraspSet:
 
     def __post_init__(self) -> None:
         T = np.asarray(self.T_world_grasp, dtype=np.float64).reshape(-1, 4, 4)
-        p = np.asarray(self.probabilities, dtype=np.float64).reshape(len(T), -1)
+        p = np.asarray(self.probabilities, dtype=np.float64)
+        p = p.reshape(len(T), p.size // len(T) if len(T) else len(self.criteria))
         if p.shape[1] != len(self.criteria) or len(self.level_of) != len(self.criteria):
             raise ReportError(
                 f"grasp set '{self.name}': {p.shape[1]} probability columns, "

@@ -16,10 +16,10 @@ from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
-from gracelang.report import SceneCloud
+from gracelang.report import GraspSet, SceneCloud
 from gracelang.runner.display import Display
 from gracelang.runner.report import ExecutedGrasp, RunReport
-from gracelang.runner.report_html import scene_cloud, write_run_html
+from gracelang.runner.report_html import grasp_set, no_grasps, scene_cloud, write_run_html
 from gracelang.runner.request import RunRequest
 from gracelang.sampling import SamplingError
 
@@ -71,8 +71,13 @@ def run_job(
                 _execute(world, result, request, report, target, display)
             if request.render:
                 _render(world, result, folder, report, target, display)
-        if result is not None and seen is not None:
-            _write_html(seen, result, folder, report, display)
+        if seen is not None:
+            grasps = (
+                grasp_set(report.method, result, report.executed)
+                if result is not None
+                else no_grasps(report.method, hierarchy)
+            )
+            _write_html(seen, grasps, folder, report, display)
     report.timings.update(display.timings)
     report.write(folder)
     return RunOutcome(report, result, folder)
@@ -217,14 +222,14 @@ def _execute(
 
 def _write_html(
     seen: tuple[Context, SceneCloud],
-    result: OptimizationResult,
+    grasps: GraspSet,
     folder: Path,
     report: RunReport,
     display: Display,
 ) -> None:
     context, cloud = seen
     with display.stage("report", "writing report.html"):
-        path = write_run_html(folder, report, result, cloud, context.T_world_base)
+        path = write_run_html(folder, report, grasps, cloud, context.T_world_base)
     report.files["html"] = str(path)
 
 

@@ -12,6 +12,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
 from gracelang.optim import OptimizationResult
@@ -64,10 +65,25 @@ def grasp_set(name: str, result: OptimizationResult, executed: list[ExecutedGras
     )
 
 
+def no_grasps(name: str, hierarchy: Hierarchy) -> GraspSet:
+    """An empty set (the run found no grasp): the page still shows what the cameras saw."""
+    spec = hierarchy.spec
+    n = len(spec.criterion_names)
+    return GraspSet(
+        name,
+        np.zeros((0, 4, 4)),
+        np.zeros(0),
+        tuple(spec.criterion_names),
+        tuple(spec.level_of),
+        np.zeros((0, n)),
+        np.zeros(0, int),
+    )
+
+
 def write_run_html(
     folder: Path,
     report: RunReport,
-    result: OptimizationResult,
+    grasps: GraspSet,
     cloud: SceneCloud,
     T_world_base: np.ndarray,
 ) -> Path:
@@ -87,5 +103,4 @@ def write_run_html(
         else report.no_grasp_reason or "not executed",
     }
     title = f"{Path(report.rules).stem} on {report.scene} / {report.target}"
-    grasps = grasp_set(report.method, result, report.executed)
     return write_report_html(folder / "report.html", cloud, grasps, title, meta, toward)

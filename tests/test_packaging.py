@@ -31,7 +31,8 @@ def test_wheel_ships_grammar_and_parses_without_the_checkout(tmp_path: Path) -> 
     site = tmp_path / "site"
     with zipfile.ZipFile(wheel) as archive:
         assert "gracelang/grammar/grace.lark" in archive.namelist()
-        for asset in ("three.min.js", "LICENSE-three.txt", "viewer.js", "viewer.css", "errors.js"):
+        assets = ("three.min.js", "LICENSE-three.txt", "viewer.js", "panel.js", "viewer.css")
+        for asset in assets:
             assert f"gracelang/report/assets/{asset}" in archive.namelist()  # report.html's
         archive.extractall(site)
     script = (

@@ -48,6 +48,7 @@ TEMPLATE = """<!DOCTYPE html>
 <div id="tip" hidden></div>
 {data_open}{data}</script>
 <script>{three}</script>
+<script>{panel}</script>
 <script>{viewer}</script>
 </body>
 </html>
@@ -93,6 +94,7 @@ def render_html(payload: Mapping[str, Any]) -> str:
         css=asset("viewer.css"),
         data=data,
         three=asset("three.min.js"),
+        panel=asset("panel.js"),
         viewer=asset("viewer.js"),
     )
 

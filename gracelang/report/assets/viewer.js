@@ -16,6 +16,7 @@
   const panel = document.getElementById("panel");
   const tip = document.getElementById("tip");
   const sets = data.sets;
+  const text = window.gracePanel;  // panel.js
   const state = { colour: "U", level: "all", top: 0, selected: null, hover: null };
   // the initial view from the URL, e.g. report.html#colour=p:clear&level=2&top=10&select=3
   // (select=RANK in the first set, or SET:RANK)
@@ -42,7 +43,6 @@
   const RDYLBU = ["#d73027", "#fc8d59", "#fee090", "#e0f3f8", "#91bfdb", "#4575b4"];
   const LEVELS = ["#d73027", "#fee08b", "#1a9850"];
   const PASS = "#1a9850", FAIL = "#d73027";
-  const HINT = '<p class="hint">hover a grasp; click it (or a row) for its criteria</p>';
   const STRONG = 5;  // the best grasps drawn opaque; the rest faint, so the best stay visible
   const allU = sets.flatMap((s) => s.grasps.map((g) => g.U));
   const uLow = allU.length ? Math.min(...allU) : -1;
@@ -133,8 +133,9 @@
       v.grasps.forEach((item, i) => {
         item.group.visible = shown(item.data, i);
         const active = [state.selected, state.hover].some((x) => x && x.set === v && x.index === i);
-        // with a grasp selected, the others fade; else the best STRONG shown are opaque
-        const strong = active || (!state.selected && item.group.visible && visible++ < STRONG);
+        // with a grasp selected, the others of its set fade; else the best STRONG shown are opaque
+        const calm = !state.selected || state.selected.set !== v;
+        const strong = active || (calm && item.group.visible && visible++ < STRONG);
         const [palm, finger] = item.materials;
         palm.opacity = active ? 0.8 : strong ? 0.4 : 0.12;  // the palm would hide the object
         finger.opacity = active ? 1.0 : strong ? 0.92 : 0.2;
@@ -196,7 +197,7 @@
     if (!same && (hit || state.hover)) { state.hover = hit; restyle(); }
     tip.hidden = !hit;
     if (hit) {
-      tip.innerHTML = summary(hit.set.set, hit.index);
+      tip.innerHTML = text.summary(hit.set.set, hit.index);
       tip.style.left = event.clientX + 14 + "px";
       tip.style.top = event.clientY + 14 + "px";
     }
@@ -206,79 +207,27 @@
     if (hit) select(hit.set, hit.index);
     else if (state.selected) {  // a click on nothing clears the selection
       state.selected = null;
-      document.getElementById("detail").innerHTML = HINT;
+      document.getElementById("detail").innerHTML = text.HINT;
       restyle();
     }
   });
 
   function select(v, index) {
     state.selected = { set: v, index };
-    document.getElementById("detail").innerHTML = detail(v.set, index);
+    document.getElementById("detail").innerHTML = text.detail(v.set, index);
     restyle();
   }
 
-  // ---- text -----------------------------------------------------------------------------
-  const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" }[c]));
-  const outcomeText = (o) => (o ? (o.success ? "✔ " : "✘ ") + o.category : "not executed");
-  function summary(set, i) {
-    const g = set.grasps[i];
-    return `<b>${esc(set.name)} #${g.rank}</b> U ${g.U.toFixed(3)} · level ${g.level}/${set.levels.length}` +
-      `<br>${g.fails ? "fails first: <b>" + esc(g.fails) + "</b>" : "every level holds"}<br>${esc(outcomeText(g.outcome))}`;
-  }
-  function detail(set, i) {
-    const g = set.grasps[i];
-    const rows = set.levels.map((members, lv) => members.map((c) => {
-      const p = g.p[set.criteria.indexOf(c)];
-      return `<tr class="${p > 0.5 ? "pass" : "fail"}"><td>${lv + 1}</td><td>${esc(c)}</td>` +
-        `<td>${p.toFixed(3)}</td><td>${c === g.fails ? "← first to fail" : ""}</td></tr>`;
-    }).join("")).join("");
-    const o = g.outcome;
-    return `<h3>${esc(set.name)} grasp #${g.rank}</h3>` +
-      `<p>U = ${g.U.toFixed(4)}; levels satisfied from the top: ${g.level} of ${set.levels.length}</p>` +
-      `<table><tr><th>level</th><th>criterion</th><th>p</th><th></th></tr>${rows}</table>` +
-      `<p>executed: <b>${esc(outcomeText(o))}</b>${o && o.detail ? "<br><small>" + esc(o.detail) + "</small>" : ""}</p>`;
-  }
-
   function drawLegend() {
-    const box = document.getElementById("legend");
-    let scale;
-    if (state.colour === "U") {
-      scale = `<div class="ramp" style="background:linear-gradient(90deg,${RDYLBU.join(",")})"></div>` +
-        `<div class="ends"><span>U ${uLow.toFixed(2)}</span><span>${uHigh.toFixed(2)}</span></div>`;
-    } else if (state.colour === "level") {
-      scale = [...Array(nLevels + 1).keys()].map((lv) =>
-        `<span class="sw" style="background:#${levelColour(lv).getHexString()}"></span>${lv} `).join("") +
-        "<small> levels satisfied</small>";
-    } else {
-      scale = `<span class="sw" style="background:${PASS}"></span>p &gt; 0.5 ` +
-        `<span class="sw" style="background:${FAIL}"></span>fails (${esc(state.colour.slice(2))})`;
-    }
-    const points = data.cloud.legend.filter((e) => e.count > 0).map((e) =>
-      `<div><span class="sw" style="background:${e.color}"></span>${esc(e.name)}</div>`).join("");
-    box.innerHTML = `<div class="scale">${scale}</div><div class="points">${points}</div>`;
+    const scale = {
+      mode: state.colour, ramp: RDYLBU, low: uLow, high: uHigh, pass: PASS, fail: FAIL,
+      levels: [...Array(nLevels + 1).keys()].map((lv) => "#" + levelColour(lv).getHexString()),
+    };
+    document.getElementById("legend").innerHTML = text.legend(scale, data.cloud.legend);
   }
 
   function buildPanel() {
-    const meta = Object.entries(data.meta).map(([k, v]) => `<tr><td>${esc(k)}</td><td>${esc(v)}</td></tr>`).join("");
-    const criteria = [...new Set(sets.flatMap((s) => s.criteria))];
-    const options = ['<option value="U">utility U</option>', '<option value="level">level satisfied</option>']
-      .concat(criteria.map((c) => `<option value="p:${esc(c)}">pass/fail: ${esc(c)}</option>`)).join("");
-    const levelOptions = ['<option value="all">all levels</option>']
-      .concat([...Array(nLevels + 1).keys()].map((lv) => `<option value="${lv}">level ${lv} only</option>`)).join("");
-    const most = Math.max(...sets.map((s) => s.grasps.length));
-    const tables = sets.map((set, s) => {
-      const rows = set.grasps.map((g, i) =>
-        `<tr data-set="${s}" data-index="${i}"><td>${g.rank}</td><td>${g.U.toFixed(3)}</td>` +
-        `<td>${g.level}</td><td>${esc(g.fails || "–")}</td><td>${esc(g.outcome ? g.outcome.category : "–")}</td></tr>`).join("");
-      return `<h3>${esc(set.name)}: ${set.grasps.length} of ${set.total} grasps` +
-        (set.executed ? `, ${set.successes}/${set.executed} executed succeeded` : "") + "</h3>" +
-        `<table class="grasps"><tr><th>#</th><th>U</th><th>level</th><th>fails first</th><th>outcome</th></tr>${rows}</table>`;
-    }).join("");
-    panel.innerHTML = `<h2>${esc(data.title)}</h2><table class="meta">${meta}</table>` +
-      `<label>colour by <select id="colour">${options}</select></label>` +
-      `<label>show <select id="level">${levelOptions}</select></label>` +
-      `<label>best <input id="top" type="range" min="1" max="${most}" value="${most}"> <span id="topn">${most}</span></label>` +
-      `<div id="legend"></div><p class="hint">drag: rotate · right-drag: pan · wheel: zoom</p><div id="detail">${HINT}</div>${tables}`;
+    panel.innerHTML = text.panel(data, nLevels);
     document.getElementById("colour").value = state.colour;
     document.getElementById("level").value = state.level;
     if (state.top) {
@@ -295,11 +244,7 @@
     panel.querySelectorAll("tr[data-set]").forEach((row) => {
       row.onclick = () => select(views[Number(row.dataset.set)], Number(row.dataset.index));
     });
-    if (views.length > 1) {
-      view.insertAdjacentHTML("beforeend", views.map((v, k) =>
-        `<div class="setname" style="left:${(100 * k) / views.length}%">${esc(v.set.name)}</div>` +
-        (k ? `<div class="divider" style="left:${(100 * k) / views.length}%"></div>` : "")).join(""));
-    }
+    if (views.length > 1) view.insertAdjacentHTML("beforeend", text.setLabels(sets.map((s) => s.name)));
   }
 
   buildPanel();

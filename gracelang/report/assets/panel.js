@@ -30,9 +30,10 @@
   // pass, fail}
   function legend(scale, cloudLegend) {
     let html;
+    const digits = Math.min(6, Math.max(2, 1 - Math.floor(Math.log10(scale.high - scale.low))));
     if (scale.mode === "U") {
       html = `<div class="ramp" style="background:linear-gradient(90deg,${scale.ramp.join(",")})"></div>` +
-        `<div class="ends"><span>U ${scale.low.toFixed(2)}</span><span>${scale.high.toFixed(2)}</span></div>`;
+        `<div class="ends"><span>U ${scale.low.toFixed(digits)}</span><span>${scale.high.toFixed(digits)}</span></div>`;
     } else if (scale.mode === "level") {
       html = scale.levels.map((colour, lv) =>
         `<span class="sw" style="background:${colour}"></span>${lv} `).join("") + "<small> levels satisfied</small>";

@@ -12,6 +12,7 @@ from __future__ import annotations
 import base64
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from itertools import cycle
 from typing import Any
 
 import numpy as np
@@ -33,7 +34,7 @@ CONTEXT_COLORS = ("#b4b4b4", "#c9bd9f", "#98a4b4", "#cdb7b7", "#a3b39a", "#8f8f8
 
 def label_colors(is_target: Sequence[bool]) -> tuple[str, ...]:
     """A colour per label: the target's parts from PART_COLORS, the others CONTEXT_COLORS."""
-    parts, others = iter(PART_COLORS * 8), iter(CONTEXT_COLORS * 8)
+    parts, others = cycle(PART_COLORS), cycle(CONTEXT_COLORS)
     return tuple(next(parts) if t else next(others) for t in is_target)
 
 

@@ -6,7 +6,7 @@ criterion ever needs the simulator.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -131,7 +131,7 @@ class Context:
     T_world_base: np.ndarray = field(default_factory=lambda: np.eye(4))
     scene: SceneGeometry = field(default_factory=SceneGeometry)
     task: str | None = None  # the user's intent, e.g. "handover"
-    cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    cache: dict[Hashable, Any] = field(default_factory=dict, repr=False, compare=False)
     robot: str = "panda"  # the arm whose kinematics `execution.*` criteria use
 
     def __post_init__(self) -> None:

@@ -11,7 +11,7 @@ import argparse
 import importlib
 import sys
 from collections.abc import Sequence
-from typing import TextIO
+from typing import NoReturn, TextIO
 
 from gracelang.cli.registry import (
     COMMANDS,
@@ -53,7 +53,7 @@ exit codes: 0 ok, 1 problems in a .grace file, 2 bad command line or parameter v
 class _Parser(argparse.ArgumentParser):
     """argparse that raises instead of exiting, so `main` can return exit codes."""
 
-    def error(self, message: str) -> None:  # type: ignore[override]
+    def error(self, message: str) -> NoReturn:
         self.print_usage(sys.stderr)
         raise _UsageError(f"{self.prog}: error: {message}")
 

@@ -166,7 +166,7 @@ def _steps() -> Experiment:
     settings = [(t, 2) for t in (1, 5, 10, 20)] + [(10, k) for k in (1, 5)]
     methods = []
     for t, k in sorted(settings):
-        points = ((T, t),) if k == 2 else ()
+        points: tuple[tuple[str, int], ...] = ((T, t),) if k == 2 else ()
         points += ((K, k),) if t == 10 else ()  # T=10, K=2 runs once, on both curves
         params = {"steps": t, "inner_steps": k}
         methods.append(Method(f"T={t}, K={k}", "grace", SEC, params, points=points))

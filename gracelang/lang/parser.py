@@ -14,6 +14,7 @@ from typing import Any
 
 from lark import Lark, Token, Tree, UnexpectedEOF, UnexpectedInput
 from lark.exceptions import UnexpectedToken
+from lark.tree import Meta
 
 from gracelang.lang import ast
 from gracelang.lang.diagnostics import Diagnostic, DiagnosticSink
@@ -101,9 +102,10 @@ def _line_column(text: str, offset: int) -> tuple[int, int]:
     return line, column
 
 
-def _span(meta_or_token: object) -> ast.Span:
+def _span(meta_or_token: Meta | Token) -> ast.Span:
     m = meta_or_token
-    return ast.Span(m.line, m.column, m.end_line, m.end_column)  # type: ignore[attr-defined]
+    # lark types the positions as optional; with propagate_positions every node has them
+    return ast.Span(m.line, m.column, m.end_line, m.end_column)  # type: ignore[arg-type]
 
 
 def _name(token: Token) -> ast.Name:

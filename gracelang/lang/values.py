@@ -59,7 +59,7 @@ def resolve_arguments(
     for param in schema.params:
         if param.name in values or param.name in seen:
             continue
-        if param.required:
+        if param.default is None:  # required
             sink.error(
                 path,
                 _owner_span(arguments),
@@ -68,7 +68,7 @@ def resolve_arguments(
                 f"{param.name}: {param.doc}",
             )
         else:
-            values[param.name] = param.default  # type: ignore[assignment]
+            values[param.name] = param.default
     return ResolvedArguments(values, frozenset(seen))
 
 

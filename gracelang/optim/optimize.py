@@ -36,7 +36,9 @@ def resolve_params(
     spec = hierarchy.spec.optimize
     method = method or spec.method
     schema = get_method(method).schema
-    params: dict[str, ParamValue] = {p.name: p.default for p in schema.params if not p.required}
+    params: dict[str, ParamValue] = {
+        p.name: p.default for p in schema.params if p.default is not None
+    }
     if spec.method == method:
         params.update({k: v for k, v in spec.params.items() if k in spec.explicit})
     given = {k: v for k, v in overrides.items() if v is not None}

@@ -5,6 +5,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import torch
@@ -55,7 +56,7 @@ class OptimizationResult:
     def save_npz(self, path: str | Path) -> Path:
         """transforms (R,4,4), utility, expected_rank, level_satisfied, p_<criterion> each."""
         path = Path(path)
-        arrays = {
+        arrays: dict[str, Any] = {
             "transforms": self.grasps.detach().numpy(),
             "utility": self.utility,
             "expected_rank": -self.utility,

@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from gracelang.compiler import compile_file
 from gracelang.compiler.hierarchy import Hierarchy
@@ -18,6 +19,10 @@ from gracelang.runner.display import Display
 from gracelang.runner.report import ExecutedGrasp, RunReport
 from gracelang.runner.request import RunRequest
 from gracelang.sampling import SamplingError
+
+if TYPE_CHECKING:
+    from gracelang.intent import Intent
+    from gracelang.scenes import Scene
 
 
 @dataclass
@@ -71,7 +76,7 @@ def run_job(
     return RunOutcome(report, result, folder)
 
 
-def _read_intent(say: str | None):  # type: ignore[no-untyped-def]
+def _read_intent(say: str | None) -> Intent | None:
     if not say:
         return None
     from gracelang.intent import read_intent
@@ -82,13 +87,13 @@ def _read_intent(say: str | None):  # type: ignore[no-untyped-def]
     return intent
 
 
-def _intent_json(intent) -> dict | None:  # type: ignore[no-untyped-def]
+def _intent_json(intent: Intent | None) -> dict[str, Any] | None:
     import json
 
     return None if intent is None else json.loads(intent.to_json())
 
 
-def _target(scene, name: str | None, named_kind: str | None) -> str:  # type: ignore
+def _target(scene: Scene, name: str | None, named_kind: str | None) -> str:
     """The object to grasp: given, else the one the sentence names, else the scene's target."""
     names = [o.name for o in scene.objects]
     if name:
@@ -126,7 +131,7 @@ def _folder(request: RunRequest) -> Path:
 def _perceive_and_optimize(
     world,
     hierarchy: Hierarchy,
-    request: RunRequest,  # type: ignore
+    request: RunRequest,
     report: RunReport,
     target: str,
     display: Display,
@@ -162,7 +167,7 @@ def _save_grasps(result: OptimizationResult, folder: Path, report: RunReport) ->
 def _execute(
     world,
     result: OptimizationResult,
-    request: RunRequest,  # type: ignore
+    request: RunRequest,
     report: RunReport,
     target: str,
     display: Display,
@@ -170,7 +175,7 @@ def _execute(
     """Execute the best grasps whose first priority holds; none such is `no grasp`."""
     from gracelang import sim
 
-    top = request.top or int(result.params.get("top", 10))  # type: ignore[arg-type]
+    top = request.top or int(result.params.get("top", 10))
     eligible = [i for i in range(min(top, len(result))) if result.level_satisfied[i] >= 1]
     if not eligible:
         best = result.evaluation.level_probabilities[0, 0].item()
@@ -201,7 +206,7 @@ def _render(
     world,
     result: OptimizationResult,
     folder: Path,
-    report: RunReport,  # type: ignore
+    report: RunReport,
     target: str,
     display: Display,
 ) -> None:

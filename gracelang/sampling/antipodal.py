@@ -77,11 +77,11 @@ class AntipodalSampler:
     def _cloud(self, cloud: ObjectCloud, gen: torch.Generator) -> tuple[torch.Tensor, torch.Tensor]:
         normals = cloud.normals if cloud.normals is not None else estimate_normals(cloud.points)
         points = torch.as_tensor(cloud.points)  # (N, 3) [m]
-        normals = torch.as_tensor(np.asarray(normals, dtype=np.float64))
+        unit = torch.as_tensor(np.asarray(normals, dtype=np.float64))
         if len(points) > self.max_points:
             pick = torch.randperm(len(points), generator=gen)[: self.max_points]
-            points, normals = points[pick], normals[pick]
-        return points, torch.nn.functional.normalize(normals, dim=-1)
+            points, unit = points[pick], unit[pick]
+        return points, torch.nn.functional.normalize(unit, dim=-1)
 
     def _candidates(
         self, points: torch.Tensor, normals: torch.Tensor, m: int, gen: torch.Generator
@@ -246,8 +246,8 @@ class AntipodalSampler:
         them cheaply first; the survivors are checked against all points (the same answer as a
         single full pass).
         """
-        centers, halves = gripper.box_arrays(gripper.MAX_OPENING, padding=0.0, wrist=True)
-        centers, halves = torch.as_tensor(centers), torch.as_tensor(halves)
+        centers_np, halves_np = gripper.box_arrays(gripper.MAX_OPENING, padding=0.0, wrist=True)
+        centers, halves = torch.as_tensor(centers_np), torch.as_tensor(halves_np)
         clear = _no_point_inside(grasps, points[::SCREEN_STRIDE], centers, halves)
         survivors = torch.nonzero(clear)[:, 0]
         clear[survivors] = _no_point_inside(grasps[survivors], points, centers, halves)

@@ -47,7 +47,7 @@ def check_value(param: Param, value: Any, owner: str) -> ParamValue:
         raise ParameterError(param.name, owner, f"{where(param, owner)} must be finite")
     if param.kind == "integer" and not float(value).is_integer():
         raise ParameterError(param.name, owner, f"{where(param, owner)} takes a whole number")
-    number: ParamValue = int(value) if param.kind == "integer" else float(value)
+    number: ParamValue = int(float(value)) if param.kind == "integer" else float(value)
     if not param.accepts(float(number)):
         hint = f"{param.name} must be {range_text_si(param)}"
         raise ParameterError(param.name, owner, range_message(float(number), param, owner), hint)

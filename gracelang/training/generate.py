@@ -45,7 +45,7 @@ def write_chunk(folder: Path, spec: ChunkSpec) -> tuple[str, int, int]:
             return spec.split, 0, 0
     final = chunk_path(folder, spec)
     tmp = final.with_suffix(f".tmp{os.getpid()}.npz")
-    np.savez_compressed(tmp, **arrays)
+    np.savez_compressed(tmp, allow_pickle=False, **arrays)
     os.replace(tmp, final)
     return spec.split, len(arrays["labels"]), int((arrays["labels"] == 1).sum())
 

@@ -25,10 +25,10 @@ CACHE_KEY = "collision.boxes/cloud"
 def obstacle_points(context: Context, with_object: bool) -> np.ndarray | None:
     """The environment cloud, and the target's own points when the hand must not hit it either
     (they never lie inside a finger or the palm of a good grasp: they sit between the pads)."""
-    parts = [context.environment_points]
+    candidates = [context.environment_points]
     if with_object and context.object is not None:
-        parts.append(context.object.points)
-    parts = [p for p in parts if p is not None and len(p)]
+        candidates.append(context.object.points)
+    parts = [p for p in candidates if p is not None and len(p)]
     return np.concatenate(parts) if parts else None
 
 

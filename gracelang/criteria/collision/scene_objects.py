@@ -130,10 +130,11 @@ def cloud_lower_bounds(
         )
         if len(g) == 0:
             continue
-        g, m = torch.from_numpy(g), torch.from_numpy(m)
-        sd = box_screen.screen(frames, g * K + k, torch.index_select(points, 1, m))
+        grasp_rows, point_rows = torch.from_numpy(g), torch.from_numpy(m)
+        selected = torch.index_select(points, 1, point_rows)
+        sd = box_screen.screen(frames, grasp_rows * K + k, selected)
         flat = torch.full((B * n_obj,), float("inf"), dtype=sd.dtype).scatter_reduce(
-            0, g * n_obj + tile[m], sd, reduce="amin", include_self=True
+            0, grasp_rows * n_obj + tile[point_rows], sd, reduce="amin", include_self=True
         )
         bounds[:, k, :] = flat.reshape(B, n_obj).double().numpy() - slack
     return bounds

@@ -17,13 +17,13 @@ _NEAR_PI = -0.99  # cos θ below which the rotation axis is read from the symmet
 
 
 @njit(cache=True)
-def workspace(n):  # type: ignore[no-untyped-def]
+def workspace(n):
     """Scratch arrays for `forward`: joint axes (n, 3) and origins (n, 3), one 3 × 3 product."""
     return np.empty((n, 3)), np.empty((n, 3)), np.empty((3, 3))
 
 
 @njit(cache=True)
-def forward(chain, q, R, t, J, work):  # type: ignore[no-untyped-def]
+def forward(chain, q, R, t, J, work):
     """Fill R (3, 3), t (3,) with the frame pose and J (6, n) with its LOCAL Jacobian at q (n,).
 
     `chain` = (offsets (n, 3), rotations (n, 3, 3), axes (n,), frame offset (3,), frame
@@ -63,21 +63,21 @@ def forward(chain, q, R, t, J, work):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _add_rotated(R, v, t):  # type: ignore[no-untyped-def]
+def _add_rotated(R, v, t):
     """t += R v, on 3-vectors (the small products are written out: no BLAS call)."""
     for r in range(3):
         t[r] += R[r, 0] * v[0] + R[r, 1] * v[1] + R[r, 2] * v[2]
 
 
 @njit(cache=True)
-def _matmul(A, B, out):  # type: ignore[no-untyped-def]
+def _matmul(A, B, out):
     for r in range(3):
         for c in range(3):
             out[r, c] = A[r, 0] * B[0, c] + A[r, 1] * B[1, c] + A[r, 2] * B[2, c]
 
 
 @njit(cache=True)
-def body_error(R, t, R_target, t_target, e):  # type: ignore[no-untyped-def]
+def body_error(R, t, R_target, t_target, e):
     """Fill e (6,) with log(T⁻¹ T*) = (v, ω), as `se3.log(se3.inverse(T) @ T_target)`.
 
     Written on scalars (no temporary arrays): it runs once per row and iteration.
@@ -109,7 +109,7 @@ def body_error(R, t, R_target, t_target, e):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _so3_log(R, e):  # type: ignore[no-untyped-def]
+def _so3_log(R, e):
     """Fill e[3:6] with the rotation vector of R (3, 3), angle in [0, π]."""
     cos = min(max((R[0, 0] + R[1, 1] + R[2, 2] - 1) / 2, -1.0), 1.0)
     vx, vy, vz = R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]
@@ -138,7 +138,7 @@ def _so3_log(R, e):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _factor(J, lam2, free, L):  # type: ignore[no-untyped-def]
+def _factor(J, lam2, free, L):
     """Fill L (6, 6) with the Cholesky factor of J F Jᵀ + λ² I (F = diag(free)); False if a
     pivot was lost to rounding (J singular, λ tiny), which is then kept positive: huge, not NaN.
     """
@@ -161,7 +161,7 @@ def _factor(J, lam2, free, L):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _solve_factored(L, e, x):  # type: ignore[no-untyped-def]
+def _solve_factored(L, e, x):
     """Fill x (6,) with (L Lᵀ)⁻¹ e."""
     for r in range(6):
         acc = e[r]
@@ -176,7 +176,7 @@ def _solve_factored(L, e, x):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def dls_step(J, e, lam2, free, dq):  # type: ignore[no-untyped-def]
+def dls_step(J, e, lam2, free, dq):
     """Fill dq (n,) with Jᵀ (J Jᵀ + λ² I)⁻¹ e over the joints where `free` (n,) is True."""
     L, x = np.empty((6, 6)), np.empty(6)
     _factor(J, lam2, free, L)
@@ -189,7 +189,7 @@ def dls_step(J, e, lam2, free, dq):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def manipulability(J, regularisation, L):  # type: ignore[no-untyped-def]
+def manipulability(J, regularisation, L):
     """ω = sqrt(det(J Jᵀ + εI)) = Π diag(L) of its Cholesky factor; 0 where that fails."""
     if not _factor(J, regularisation, np.ones(J.shape[1]), L):
         return 0.0
@@ -200,7 +200,7 @@ def manipulability(J, regularisation, L):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)
-def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iterations):  # type: ignore[no-untyped-def]
+def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iterations):
     """Run the projected DLS iteration on each row of q (B, n) in place (see `ik_dls.solve`).
 
     settings = (max_iterations, tolerance, damping, max_step, adaptive, patience, progress,
@@ -243,14 +243,14 @@ def solve_rows(chain, lower, upper, R_target, t_target, q, settings, error, iter
 
 
 @njit(cache=True)
-def _cross(a, b, out):  # type: ignore[no-untyped-def]
+def _cross(a, b, out):
     out[0] = a[1] * b[2] - a[2] * b[1]
     out[1] = a[2] * b[0] - a[0] * b[2]
     out[2] = a[0] * b[1] - a[1] * b[0]
 
 
 @njit(cache=True)
-def omega_gradient(work, p, regularisation, grad):  # type: ignore[no-untyped-def]
+def omega_gradient(work, p, regularisation, grad):
     """Fill grad (n,) with dω/dq after `forward` filled `work`; returns ω.
 
     With the base-aligned Jacobian J (columns [z_i × (p - o_i); z_i]) and A = J Jᵀ + εI,
@@ -298,7 +298,7 @@ def omega_gradient(work, p, regularisation, grad):  # type: ignore[no-untyped-de
 
 
 @njit(cache=True, nogil=True)
-def pose_terms(chain, q, damping, regularisation, R, t, J, pinv, omega, grad_omega):  # type: ignore[no-untyped-def]
+def pose_terms(chain, q, damping, regularisation, R, t, J, pinv, omega, grad_omega):
     """What the criterion needs at IK solutions q (B, n), filled in place: the frame pose R (B,
     3, 3), t (B, 3), the LOCAL Jacobian J (B, 6, n) and its damped pseudo-inverse J⁺ (B, n, 6),
     the manipulability ω (B,) and its gradient dω/dq (B, n).

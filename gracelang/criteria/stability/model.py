@@ -113,7 +113,8 @@ class StabilityNet(nn.Module):
 
     def control_features(self) -> torch.Tensor:
         """(features,) pooled features of the gripper's control points (indicator 1, normal 0)."""
-        rel = (self.control - REGION_CENTER.to(self.control.dtype)) / SCALE
+        control = self.get_buffer("control")  # (C, 3) [m], registered in __init__
+        rel = (control - REGION_CENTER.to(control.dtype)) / SCALE
         x = torch.cat((rel, torch.zeros_like(rel), torch.ones_like(rel[:, :1])), -1)
         return torch.relu(self.second(torch.relu(self.first(x)))).amax(0)
 

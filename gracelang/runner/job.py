@@ -20,7 +20,13 @@ from gracelang.optim import OptimizationResult, optimize, resolve_params
 from gracelang.report import GraspSet, SceneCloud
 from gracelang.runner.display import Display
 from gracelang.runner.report import ExecutedGrasp, RunReport
-from gracelang.runner.report_html import grasp_set, no_grasps, scene_cloud, write_run_html
+from gracelang.runner.report_html import (
+    drawn_opening,
+    grasp_set,
+    no_grasps,
+    scene_cloud,
+    write_run_html,
+)
 from gracelang.runner.request import RunRequest
 from gracelang.sampling import SamplingError
 
@@ -78,7 +84,7 @@ def run_job(
                 _render(world, result, folder, report, target, display)
         if seen is not None:
             grasps = (
-                grasp_set(report.method, result, report.executed)
+                grasp_set(report.method, result, report.executed, drawn_opening(hierarchy))
                 if result is not None
                 else no_grasps(report.method, hierarchy)
             )

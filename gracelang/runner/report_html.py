@@ -15,6 +15,7 @@ import numpy as np
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
+from gracelang.geometry.gripper import MAX_OPENING
 from gracelang.optim import OptimizationResult
 from gracelang.report import GraspSet, Outcome, SceneCloud, write_report_html
 from gracelang.runner.report import ExecutedGrasp, RunReport
@@ -50,7 +51,22 @@ def scene_cloud(perception: Perception, context: Context, target: str) -> SceneC
     )
 
 
-def grasp_set(name: str, result: OptimizationResult, executed: list[ExecutedGrasp]) -> GraspSet:
+def drawn_opening(hierarchy: Hierarchy) -> float:
+    """[m] the hand's opening as the collision criterion checks it (its `opening` parameter;
+    fully open, as the executor approaches, when no criterion sets one)."""
+    for criterion in hierarchy.spec.criteria:
+        opening = criterion.params.get("opening")
+        if criterion.backend.startswith("collision.") and isinstance(opening, int | float):
+            return float(opening)
+    return MAX_OPENING
+
+
+def grasp_set(
+    name: str,
+    result: OptimizationResult,
+    executed: list[ExecutedGrasp],
+    opening: float = MAX_OPENING,
+) -> GraspSet:
     """The result as one side of a report, with the outcomes of the grasps that were executed."""
     evaluation = result.evaluation
     return GraspSet(
@@ -62,6 +78,7 @@ def grasp_set(name: str, result: OptimizationResult, executed: list[ExecutedGras
         evaluation.probability_matrix.detach().numpy(),
         result.level_satisfied,
         {g.rank - 1: Outcome(g.success, g.category, g.detail) for g in executed},
+        opening,
     )
 
 

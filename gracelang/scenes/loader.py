@@ -49,7 +49,12 @@ def builtin_scenes() -> tuple[str, ...]:
 
 
 def load_scene(name_or_path: str | Path) -> Scene:
-    """A built-in scene by name (`shelf`, `diner`, `box`, `bowl`, ...) or a scene file by path."""
+    """A built-in scene by name (`shelf`, `diner`, `box`, `bowl`, ...), a generated one
+    (`gen-shelf:7`, see `generate.py`) or a scene file by path."""
+    from gracelang.scenes.generate import generate_scene, is_generated
+
+    if is_generated(str(name_or_path)):
+        return generate_scene(str(name_or_path))
     text, source = _read(str(name_or_path))
     try:
         data = tomllib.loads(text)
@@ -69,7 +74,8 @@ def _read(name_or_path: str) -> tuple[str, str]:
         raise SceneError(
             name_or_path,
             None,
-            f"a built-in scene name ({', '.join(names)}) or a path to a .toml file",
+            f"a built-in scene name ({', '.join(names)}), a generated one (FAMILY:SEED with "
+            "FAMILY gen-table, gen-shelf or gen-box) or a path to a .toml file",
         )
     ref = resources.files("gracelang.scenes").joinpath("data", name_or_path + ".toml")
     return ref.read_text(), f"builtin:{name_or_path}"

@@ -22,7 +22,7 @@ from gracelang.cli.registry import (
 )
 from gracelang.errors import GraceError, ParameterError
 
-COMMAND_MODULES = ("run", "check", "explain", "backends", "intent", "scene", "bench")
+COMMAND_MODULES = ("run", "check", "explain", "backends", "intent", "scene", "bench", "lsp")
 DEFAULT_COMMAND = "run"  # `gracec RULES.grace --scene shelf`
 
 __all__ = ["EXIT_DIAGNOSTICS", "EXIT_OK", "EXIT_RUNTIME", "EXIT_USAGE", "build_parser", "main"]

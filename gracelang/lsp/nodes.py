@@ -1,0 +1,87 @@
+"""The AST node under the cursor, found by walking the parsed module."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from gracelang.lang import ast
+from gracelang.lang.loader import Program
+from gracelang.lsp.positions import LineIndex
+
+
+@dataclass(frozen=True)
+class Target:
+    """What the cursor is on.
+
+    `kind` is `backend` (a criterion's backend name), `method` (the optimizer after `optimize`),
+    `parameter` (an argument's name; `owner` is the backend or method, `in_optimize` says
+    which), `reference` (a criterion name in a priority), `criterion` (a declared name) or
+    `use` (the path of a `use`).
+    """
+
+    kind: str
+    name: ast.Name
+    owner: str = ""
+    in_optimize: bool = False
+
+
+def target_at(module: ast.Module, index: LineIndex, offset: int) -> Target | None:
+    """The named thing of `module` at `offset` (0-based, in `index.text`), if any."""
+    for item in module.items:
+        if not index.contains(item.span, offset):
+            continue
+        found = _in_item(item, index, offset)
+        if found is not None:
+            return found
+    return None
+
+
+def _in_item(item: ast.Item, index: LineIndex, offset: int) -> Target | None:
+    def on(name: ast.Name) -> bool:
+        return index.contains(name.span, offset)
+
+    if isinstance(item, ast.CriterionDecl):
+        if on(item.backend):
+            return Target("backend", item.backend)
+        if on(item.name):
+            return Target("criterion", item.name)
+        return _in_arguments(item.arguments, item.backend.text, False, on)
+    if isinstance(item, ast.OptimizeDecl):
+        if on(item.method):
+            return Target("method", item.method)
+        return _in_arguments(item.arguments, item.method.text, True, on)
+    if isinstance(item, ast.PriorityDecl):
+        return next((Target("reference", n) for n in item.names if on(n)), None)
+    if isinstance(item, ast.UseDecl) and index.contains(item.path.span, offset):
+        return Target("use", ast.Name(item.path.value, item.path.span))
+    return None
+
+
+def _in_arguments(
+    arguments: tuple[ast.Argument, ...],
+    owner: str,
+    in_optimize: bool,
+    on: Callable[[ast.Name], bool],
+) -> Target | None:
+    for argument in arguments:
+        if on(argument.name):
+            return Target("parameter", argument.name, owner, in_optimize)
+    return None
+
+
+@dataclass(frozen=True)
+class Declaration:
+    decl: ast.CriterionDecl
+    path: str  # the file it is declared in, as the loader names it
+
+
+def declaration_of(program: Program, name: str) -> Declaration | None:
+    """Where criterion `name` is declared: in the document itself, else in a used file."""
+    for decl in program.main.of_type(ast.CriterionDecl):
+        if decl.name.text == name:
+            return Declaration(decl, program.main.path)
+    for imported in program.imported:
+        if imported.decl.name.text == name:
+            return Declaration(imported.decl, imported.path)
+    return None

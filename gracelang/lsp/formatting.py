@@ -1,14 +1,23 @@
 """Formatting: the whole document in the layout of `gracec fmt` (`gracelang.lang.formatter`).
 
-A document that does not parse is left as it is (no edits): its diagnostics say why.
+A document that does not parse is left as it is (no edits): its diagnostics say why. The server
+offers formatting only where the formatter is installed.
 """
 
 from __future__ import annotations
+
+import importlib.util
 
 from lsprotocol import types
 
 from gracelang.errors import GraceSyntaxError
 from gracelang.lsp.documents import Documents
+
+FORMATTER = "gracelang.lang.formatter"
+
+
+def formatter_available() -> bool:
+    return importlib.util.find_spec(FORMATTER) is not None
 
 
 def formatting(documents: Documents, uri: str) -> list[types.TextEdit] | None:

@@ -15,7 +15,7 @@ from gracelang.lsp.completion import TRIGGERS, completion
 from gracelang.lsp.definition import definition
 from gracelang.lsp.diagnostics import lsp_diagnostics
 from gracelang.lsp.documents import Documents
-from gracelang.lsp.formatting import formatting
+from gracelang.lsp.formatting import formatter_available, formatting
 from gracelang.lsp.hover import hover
 
 
@@ -79,10 +79,12 @@ def build_server() -> GraceServer:
     def on_definition(ls: GraceServer, params: types.DefinitionParams) -> types.Location | None:
         return definition(ls.documents, params.text_document.uri, params.position)
 
-    @server.feature(types.TEXT_DOCUMENT_FORMATTING)
-    def on_formatting(
-        ls: GraceServer, params: types.DocumentFormattingParams
-    ) -> list[types.TextEdit] | None:
-        return formatting(ls.documents, params.text_document.uri)
+    if formatter_available():
+
+        @server.feature(types.TEXT_DOCUMENT_FORMATTING)
+        def on_formatting(
+            ls: GraceServer, params: types.DocumentFormattingParams
+        ) -> list[types.TextEdit] | None:
+            return formatting(ls.documents, params.text_document.uri)
 
     return server

@@ -25,7 +25,7 @@ def range_of(text: str, needle: str) -> types.Range:
 
 def test_initialize_advertises_the_features(session: Session) -> None:
     caps = session.initialize_result.capabilities
-    assert caps.hover_provider and caps.definition_provider and caps.document_formatting_provider
+    assert caps.hover_provider and caps.definition_provider
     assert caps.completion_provider is not None
     assert {".", "=", ":"} <= set(caps.completion_provider.trigger_characters or ())
     sync = caps.text_document_sync

@@ -3,6 +3,8 @@ stdio, and the server's imports: no numerical stack."""
 
 from __future__ import annotations
 
+import importlib.machinery
+import importlib.util
 import json
 import re
 import subprocess
@@ -46,11 +48,12 @@ def test_formatting_a_file_that_does_not_parse_gives_no_edits(
 
 
 def test_the_handler_calls_format_source_and_keeps_unparsable_text(
-    session: Session, workspace: Path, monkeypatch: pytest.MonkeyPatch
+    workspace: Path, monkeypatch: pytest.MonkeyPatch, request: pytest.FixtureRequest
 ) -> None:
     """Until the formatter lands, a stand-in with its signature (the server runs in this
     process): it strips trailing spaces, and raises `GraceSyntaxError` on what does not parse."""
     module = types.ModuleType("gracelang.lang.formatter")
+    module.__spec__ = importlib.machinery.ModuleSpec(module.__name__, None)
     calls: list[tuple[str, str]] = []
 
     def format_source(text: str, path: str = "<string>") -> str:
@@ -62,6 +65,8 @@ def test_the_handler_calls_format_source_and_keeps_unparsable_text(
 
     module.format_source = format_source  # type: ignore[attr-defined]
     monkeypatch.setitem(sys.modules, "gracelang.lang.formatter", module)
+    session = Session(workspace)  # started after the formatter is there: it offers formatting
+    request.addfinalizer(session.close)
     path = workspace / "spaces.grace"
     text = "criterion a = stability.net()   \npriority 1: a"
     session.open(path.as_uri(), text)
@@ -161,3 +166,9 @@ def test_gracec_lsp_answers_over_stdio() -> None:
     assert answers[1]["result"]["serverInfo"]["name"] == "gracec-lsp"
     assert "hoverProvider" in answers[1]["result"]["capabilities"]
     assert "error" not in answers[2]
+
+
+def test_without_a_formatter_formatting_is_not_offered(session: Session) -> None:
+    if importlib.util.find_spec("gracelang.lang.formatter") is not None:
+        pytest.skip("the formatter is installed")
+    assert not session.initialize_result.capabilities.document_formatting_provider

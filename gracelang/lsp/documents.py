@@ -61,7 +61,8 @@ class Documents:
     def update(self, uri: str, text: str, version: int | None = None) -> Snapshot:
         path, base_dir = uri_to_path(uri)
         analysis = analyze_source(text, path, base_dir)
-        program = load_source(text, path, DiagnosticSink(), base_dir)
+        parses = not any(d.code == "syntax" and d.path == path for d in analysis.diagnostics)
+        program = load_source(text, path, DiagnosticSink(), base_dir) if parses else None
         imported = program.imported if program else _imported_by_uses(text, path, base_dir)
         index = LineIndex(text, self.encoding)
         snapshot = Snapshot(uri, version, text, path, index, analysis, program, imported)

@@ -99,8 +99,9 @@ print(" ".join(sorted(m for m in sys.modules if m.split(".")[0] in sys.argv[2:])
 """
 
 
-def test_the_server_loads_no_numerical_stack() -> None:
-    """Checking, hovering and completing every shipped rule file imports no heavy library."""
+@pytest.fixture(scope="module")
+def loaded() -> set[str]:
+    """The heavy modules loaded after checking, hovering and completing every shipped file."""
     done = subprocess.run(
         [sys.executable, "-c", SCRIPT, str(ROOT / "rules"), *HEAVY, "numpy"],
         capture_output=True,
@@ -109,7 +110,10 @@ def test_the_server_loads_no_numerical_stack() -> None:
         cwd=ROOT,
         check=True,
     )
-    loaded = set(done.stdout.split())
+    return set(done.stdout.split())
+
+
+def test_the_server_loads_no_numerical_stack(loaded: set[str]) -> None:
     assert not loaded & set(HEAVY), loaded
 
 
@@ -118,16 +122,8 @@ def test_the_server_loads_no_numerical_stack() -> None:
     "imports numpy at module level",
     strict=False,
 )
-def test_the_server_loads_no_numpy() -> None:
-    done = subprocess.run(
-        [sys.executable, "-c", SCRIPT, str(ROOT / "rules"), "numpy"],
-        capture_output=True,
-        text=True,
-        timeout=60,
-        cwd=ROOT,
-        check=True,
-    )
-    assert done.stdout.split() == []
+def test_the_server_loads_no_numpy(loaded: set[str]) -> None:
+    assert "numpy" not in loaded
 
 
 def frame(message: dict) -> bytes:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import logging
 from typing import TextIO
 
 from gracelang.cli.registry import EXIT_OK, command
@@ -29,6 +30,11 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
     server = build_server()
     if args.tcp:
+        # pygls ends a TCP session's `exit` with sys.exit inside asyncio's connection callback,
+        # which asyncio logs as a traceback; that exit is the normal end here.
+        logging.getLogger("asyncio").addFilter(
+            lambda record: not (record.exc_info and record.exc_info[0] is SystemExit)
+        )
         print(f"gracec lsp: listening on {args.host}:{args.port}", file=err)
         server.start_tcp(args.host, args.port)
     else:

@@ -55,8 +55,11 @@ def build_server() -> GraceServer:
 
     @server.feature(types.TEXT_DOCUMENT_DID_SAVE)
     def did_save(ls: GraceServer, params: types.DidSaveTextDocumentParams) -> None:
-        doc = ls.workspace.get_text_document(params.text_document.uri)
-        ls.check(doc.uri, doc.source, doc.version)
+        """Check the saved file, and the other open ones again: they may `use` it."""
+        saved = params.text_document.uri
+        for uri in [saved, *(u for u in ls.documents.open if u != saved)]:
+            doc = ls.workspace.get_text_document(uri)
+            ls.check(uri, doc.source, doc.version)
 
     @server.feature(types.TEXT_DOCUMENT_DID_CLOSE)
     def did_close(ls: GraceServer, params: types.DidCloseTextDocumentParams) -> None:

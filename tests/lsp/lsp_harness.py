@@ -105,6 +105,13 @@ class Session:
             raise AssertionError(f"server error: {self.errors}")
         return next(p for p in reversed(self.diagnostics[uri]) if p.version == version)
 
+    def wait_published(self, uri: str, count: int) -> types.PublishDiagnosticsParams:
+        """The latest diagnostics of `uri` once it has had `count` publications."""
+        with self._published:
+            if not self._published.wait_for(lambda: len(self.diagnostics[uri]) >= count, TIMEOUT):
+                raise TimeoutError(f"{uri} was published {len(self.diagnostics[uri])} times")
+        return self.diagnostics[uri][-1]
+
     # -- requests ---------------------------------------------------------------------------
     def hover(self, uri: str, line: int, character: int) -> types.Hover | None:
         params = types.HoverParams(

@@ -96,3 +96,19 @@ def test_closing_clears_the_diagnostics(session: Session, workspace: Path) -> No
     session.client.text_document_did_close(types.DidCloseTextDocumentParams(identifier))
     cleared = session.wait_diagnostics(uri, None)
     assert list(cleared.diagnostics) == []
+
+
+def test_saving_a_used_file_checks_the_files_that_use_it_again(
+    session: Session, workspace: Path
+) -> None:
+    lib = workspace / "lib.grace"
+    lib.write_text("criterion s = stability.net()\n", encoding="utf-8")
+    main = (workspace / "main.grace").as_uri()
+    assert list(session.open(main, 'use "lib.grace"\npriority 1: s\n', version=1).diagnostics) == []
+    broken = "criterion s = stability.nett()\n"
+    session.open(lib.as_uri(), broken, version=1)
+    lib.write_text(broken, encoding="utf-8")
+    saved = types.TextDocumentIdentifier(lib.as_uri())
+    session.client.text_document_did_save(types.DidSaveTextDocumentParams(saved))
+    rechecked = session.wait_published(main, 2)  # opened, then checked again
+    assert [d.code for d in rechecked.diagnostics] == ["unknown-backend"]

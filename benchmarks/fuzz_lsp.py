@@ -13,6 +13,7 @@ import argparse
 import os
 import platform
 import shutil
+import statistics
 import sys
 import tempfile
 import time
@@ -31,6 +32,22 @@ def machine() -> str:
     return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}"
 
 
+def round_trips(session: Session, workspace: Path, repeats: int) -> tuple[float, float]:
+    """Median seconds of a change until its diagnostics arrive, and of a completion request."""
+    path = workspace / "use.grace"
+    text = path.read_text(encoding="utf-8")
+    session.open(path.as_uri(), text, version=0)
+    changes, completions = [], []
+    for version in range(1, repeats + 1):
+        start = time.perf_counter()
+        session.change(path.as_uri(), text + "#" * (version % 2), version)
+        changes.append(time.perf_counter() - start)
+        start = time.perf_counter()
+        session.completion(path.as_uri(), 4, len("criterion by_handle = intention.region("))
+        completions.append(time.perf_counter() - start)
+    return statistics.median(changes), statistics.median(completions)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--documents", type=int, default=10_000)
@@ -42,13 +59,16 @@ def main() -> None:
         for path in (ROOT / "rules").glob("*.grace"):
             shutil.copy(path, workspace / path.name)
         session = Session(workspace)
-        start = time.perf_counter()
         try:
+            change, complete = round_trips(session, workspace, repeats=200)
+            start = time.perf_counter()
             counts = lsp_fuzz.run(session, workspace, args.documents, args.seed, special)
+            seconds = time.perf_counter() - start
         finally:
             session.close()
-        seconds = time.perf_counter() - start
     print(f"machine: {machine()}")
+    print(f"rules/use.grace: didChange -> publishDiagnostics {change * 1e3:.1f} ms, ", end="")
+    print(f"completion {complete * 1e3:.1f} ms (median of 200 round trips)")
     print(f"special files in use: {'mixed in' if special else 'skipped (loader reads them)'}")
     requests = sum(counts[k] for k in ("hover", "completion", "definition"))
     print(f"{counts['documents']} documents, {requests} requests, 0 server errors, {seconds:.1f} s")

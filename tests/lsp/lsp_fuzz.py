@@ -61,7 +61,7 @@ def special_files_refused() -> bool:
 def mutate(rng: random.Random, special: bool) -> str:
     text = rng.choice(SEEDS)
     tokens = TOKENS + SPECIAL if special else TOKENS
-    for _ in range(rng.randint(1, 6)):
+    for _ in range(rng.choice([0, 1, 1, 2, 3, 6])):  # some left whole, to hover what parses
         kind = rng.choice(["delete", "insert", "insert", "bytes", "unicode", "lines"])
         at = rng.randint(0, len(text))
         if kind == "delete":

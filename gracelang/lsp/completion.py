@@ -221,7 +221,7 @@ def _files(uri: str, typed: str) -> list[types.CompletionItem]:
     folder = base_dir / typed.rsplit("/", 1)[0] if "/" in typed else base_dir
     try:
         found = sorted(p for p in folder.glob("*.grace") if p.is_file() and str(p) != path)
-    except OSError:
+    except (OSError, ValueError):  # no such folder, or a name no file can have (a NUL)
         return []
     prefix = typed.rsplit("/", 1)[0] + "/" if "/" in typed else ""
     return [types.CompletionItem(label=prefix + p.name, kind=Kind.File) for p in found[:200]]

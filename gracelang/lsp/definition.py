@@ -6,8 +6,7 @@ from __future__ import annotations
 from lsprotocol import types
 
 from gracelang.lsp.documents import Documents, path_to_uri, uri_to_path
-from gracelang.lsp.hover import target_under_cursor
-from gracelang.lsp.nodes import declaration_of
+from gracelang.lsp.nodes import declaration_of, target_under_cursor
 from gracelang.lsp.positions import LineIndex
 
 

@@ -61,7 +61,9 @@ def _foreign(d: Diagnostic, snapshot: Snapshot) -> types.Diagnostic:
     where = snapshot.index.range(use.path.span) if use else snapshot.index.offset_range(0, 0)
     source = snapshot.analysis.sources.get(d.path, "")
     related = types.DiagnosticRelatedInformation(
-        location=types.Location(path_to_uri(d.path), LineIndex(source).range(d.span)),
+        location=types.Location(
+            path_to_uri(d.path), LineIndex(source, snapshot.index.encoding).range(d.span)
+        ),
         message=_message(d),
     )
     foreign = Diagnostic(d.path, d.span, d.severity, d.code, f"in '{d.path}': {d.message}", d.hint)

@@ -4,38 +4,14 @@ range, a criterion's declaration."""
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 
 from lsprotocol import types
 
 from gracelang.lang.loader import Program
 from gracelang.lsp.documents import Documents, Snapshot
-from gracelang.lsp.nodes import Target, declaration_of, target_at
+from gracelang.lsp.nodes import Target, declaration_of, target_under_cursor
 from gracelang.lsp.positions import LineIndex
 from gracelang.lsp.schemas import owner_title, param_markdown, schema_markdown, schema_of
-
-
-@dataclass(frozen=True)
-class Found:
-    snapshot: Snapshot  # the version that parsed (this one, or the last good one)
-    target: Target
-    range: types.Range  # of the target, in the current version
-
-
-def target_under_cursor(documents: Documents, uri: str, position: types.Position) -> Found | None:
-    """The node under the cursor, from this version's parse or else the last good one, as long
-    as the text of that node is unchanged."""
-    current, parsed = documents.get(uri), documents.parsed(uri)
-    if current is None or parsed is None or parsed.program is None:
-        return None
-    offset = current.index.offset(position)
-    target = target_at(parsed.program.main, parsed.index, offset)
-    if target is None:
-        return None
-    begin, end = parsed.index.offsets(target.name.span)
-    if current.text[begin:end] != parsed.text[begin:end]:
-        return None
-    return Found(parsed, target, current.index.offset_range(begin, end))
 
 
 def hover(documents: Documents, uri: str, position: types.Position) -> types.Hover | None:

@@ -1,12 +1,15 @@
-"""The AST node under the cursor, found by walking the parsed module."""
+"""The AST node under the cursor, found by walking the parsed module, and declarations."""
 
 from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from lsprotocol import types
+
 from gracelang.lang import ast
 from gracelang.lang.loader import Program
+from gracelang.lsp.documents import Documents, Snapshot
 from gracelang.lsp.positions import LineIndex
 
 
@@ -85,3 +88,26 @@ def declaration_of(program: Program, name: str) -> Declaration | None:
         if imported.decl.name.text == name:
             return Declaration(imported.decl, imported.path)
     return None
+
+
+@dataclass(frozen=True)
+class Found:
+    snapshot: Snapshot  # the version that parsed (this one, or the last good one)
+    target: Target
+    range: types.Range  # of the target, in the current version
+
+
+def target_under_cursor(documents: Documents, uri: str, position: types.Position) -> Found | None:
+    """The node under the cursor, from this version's parse or else the last good one, as long
+    as the text of that node is unchanged."""
+    current, parsed = documents.get(uri), documents.parsed(uri)
+    if current is None or parsed is None or parsed.program is None:
+        return None
+    offset = current.index.offset(position)
+    target = target_at(parsed.program.main, parsed.index, offset)
+    if target is None:
+        return None
+    begin, end = parsed.index.offsets(target.name.span)
+    if current.text[begin:end] != parsed.text[begin:end]:
+        return None
+    return Found(parsed, target, current.index.offset_range(begin, end))

@@ -33,7 +33,7 @@ class LineIndex:
     def __init__(self, text: str, encoding: str = types.PositionEncodingKind.Utf16) -> None:
         self.text = text
         self.encoding = encoding
-        self._span_lines = [0] + [i + 1 for i, c in enumerate(text) if c == "\n"]
+        self._span_lines = [0] + [m.end() for m in re.finditer("\n", text)]
         self._lsp_lines = [0] + [m.end() for m in _LSP_BREAK.finditer(text)]
 
     def span_offset(self, line: int, column: int) -> int:

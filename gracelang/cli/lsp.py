@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import logging
 from typing import TextIO
 
 from gracelang.cli.registry import EXIT_OK, command
@@ -30,6 +29,8 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
     server = build_server()
     if args.tcp:
+        import logging
+
         # pygls ends a TCP session's `exit` with sys.exit inside asyncio's connection callback,
         # which asyncio logs as a traceback; that exit is the normal end here.
         logging.getLogger("asyncio").addFilter(

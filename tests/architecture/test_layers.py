@@ -24,7 +24,7 @@ ALLOWED: dict[str, set[str]] = {
     "runner": {"optim", "sim", "scenes", "io", "intent", "compiler", "sampling", "report"},
     "experiments": {"runner", "compiler", "scenes"},
     "training": {"sim", "scenes", "criteria", "geometry"},
-    "lsp": {"lang", "compiler", "schema"},
+    "lsp": {"gracelang", "lang", "compiler", "schema"},  # gracelang: __version__ only
     "optim": {"compiler", "sampling", "geometry", "schema"},
     "compiler": {"lang", "schema", "criteria"},  # criteria: the registry, when evaluating
     "criteria": {"geometry", "schema"},

@@ -117,11 +117,6 @@ def test_the_server_loads_no_numerical_stack(loaded: set[str]) -> None:
     assert not loaded & set(HEAVY), loaded
 
 
-@pytest.mark.xfail(
-    reason="gracelang.geometry.gripper (imported by criteria.catalog for the built-in schemas) "
-    "imports numpy at module level",
-    strict=False,
-)
 def test_the_server_loads_no_numpy(loaded: set[str]) -> None:
     assert "numpy" not in loaded
 

@@ -94,6 +94,14 @@ class OptimizeDecl:
     span: Span
 
 
+@dataclass(frozen=True)
+class Comment:
+    """A `#` comment as written (trailing whitespace removed); not part of `Module.items`."""
+
+    text: str
+    span: Span
+
+
 Item = HierarchyDecl | UseDecl | CriterionDecl | PriorityDecl | OptimizeDecl
 
 

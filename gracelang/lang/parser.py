@@ -2,13 +2,16 @@
 
 Lark's LALR parser stops at the first error. To report the others, a file that fails is cut into
 statements (a keyword at the start of a line begins one) and each is parsed alone, with the rest
-of the text blanked so that lines and columns stay true.
+of the text blanked so that lines and columns stay true. The grammar ignores comments; the lexer
+hands them to `_collect_comment`, so `parse_with_comments` (for the formatter) gets them from the
+same single parse.
 """
 
 from __future__ import annotations
 
 import itertools
 import re
+from contextvars import ContextVar
 from functools import cache
 from typing import Any
 
@@ -22,19 +25,67 @@ from gracelang.lang.syntax_messages import describe_error
 
 _STATEMENT_START = re.compile(r"^[ \t]*(hierarchy|use|criterion|priority|optimize)\b", re.M)
 _MAX_SYNTAX_ERRORS = 50
+_MAX_LEVEL_DIGITS = 9  # a priority needs at most 2 (there are at most 45); int() fails past 4300
+_comments: ContextVar[list[Token] | None] = ContextVar("grace_comments", default=None)
+
+
+def _collect_comment(token: Token) -> Token:
+    """Lexer callback for the ignored COMMENT terminal: kept while `parse_with_comments` runs."""
+    collected = _comments.get()
+    if collected is not None:
+        collected.append(token)
+    return token
 
 
 @cache
 def _lark() -> Lark:
-    return Lark(grammar_text(), parser="lalr", propagate_positions=True, maybe_placeholders=True)
+    return Lark(
+        grammar_text(),
+        parser="lalr",
+        propagate_positions=True,
+        maybe_placeholders=True,
+        lexer_callbacks={"COMMENT": _collect_comment},
+    )
+
+
+class _LiteralTooLarge(Exception):
+    def __init__(self, span: ast.Span, digits: int):
+        self.span, self.digits = span, digits
 
 
 def parse(text: str, path: str = "<string>") -> tuple[ast.Module | None, list[Diagnostic]]:
     """Parse `text`; the module is None when there were syntax errors."""
     try:
-        return _to_module(_lark().parse(text), path), []
+        tree = _lark().parse(text)
     except UnexpectedInput as whole_file_error:
-        first = whole_file_error
+        return None, _syntax_errors(text, path, whole_file_error)
+    try:
+        return _to_module(tree, path), []
+    except _LiteralTooLarge as e:
+        sink = DiagnosticSink()
+        message = f"priority number too large ({e.digits} digits)"
+        sink.error(path, e.span, "syntax", message, "priorities are whole numbers 1, 2, 3, ...")
+        return None, sink.items
+
+
+def parse_with_comments(
+    text: str, path: str = "<string>"
+) -> tuple[ast.Module | None, tuple[ast.Comment, ...], list[Diagnostic]]:
+    """`parse`, and the file's comments in source order (none when it does not parse)."""
+    collected: list[Token] = []
+    reset = _comments.set(collected)
+    try:
+        module, diagnostics = parse(text, path)
+    finally:
+        _comments.reset(reset)
+    if module is None:
+        return None, (), diagnostics
+    comments = tuple(ast.Comment(str(t).rstrip(), _span(t)) for t in collected)
+    return module, comments, diagnostics
+
+
+def _syntax_errors(text: str, path: str, first: UnexpectedInput) -> list[Diagnostic]:
+    """Every statement that fails alone, or `first` when each parses alone."""
     sink = DiagnosticSink()
     chunks = _statement_chunks(text)
     for begin, end in chunks[:_MAX_SYNTAX_ERRORS]:
@@ -46,7 +97,7 @@ def parse(text: str, path: str = "<string>") -> tuple[ast.Module | None, list[Di
             sink.error(path, _error_span(e, isolated), "syntax", message, hint)
     if not sink.items:  # every statement parses alone, but not together
         sink.error(path, _error_span(first, text), "syntax", *describe_error(first, text))
-    return None, sink.items
+    return sink.items
 
 
 def _statement_chunks(text: str) -> list[tuple[int, int]]:
@@ -145,6 +196,9 @@ def _item(tree: Tree) -> ast.Item:
         return ast.CriterionDecl(_name(name), dotted, _arguments(arguments), span)
     if tree.data == "priority_decl":
         level, *names = kids
+        digits = len(str(level).lstrip("0"))
+        if digits > _MAX_LEVEL_DIGITS:
+            raise _LiteralTooLarge(_span(level), digits)
         return ast.PriorityDecl(int(level), _span(level), tuple(_name(n) for n in names), span)
     if tree.data == "optimize_decl":
         method, arguments = kids

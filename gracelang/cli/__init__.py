@@ -22,7 +22,7 @@ from gracelang.cli.registry import (
 )
 from gracelang.errors import GraceError, ParameterError
 
-COMMAND_MODULES = ("run", "check", "explain", "backends", "intent", "scene", "bench")
+COMMAND_MODULES = ("run", "check", "fmt", "explain", "backends", "intent", "scene", "bench")
 DEFAULT_COMMAND = "run"  # `gracec RULES.grace --scene shelf`
 
 __all__ = ["EXIT_DIAGNOSTICS", "EXIT_OK", "EXIT_RUNTIME", "EXIT_USAGE", "build_parser", "main"]
@@ -36,6 +36,7 @@ Compile ranked grasp criteria written in the .grace language and find grasps tha
 EPILOG = """\
 examples:
   gracec check rules/*.grace
+  gracec fmt --check rules/*.grace
   gracec explain rules/handover.grace
   gracec explain rules/handover.grace --emit ir
   gracec backends collision.boxes

@@ -18,7 +18,7 @@ comments two spaces after the code, full-line comments on lines of their own.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from itertools import accumulate
+from itertools import accumulate, pairwise
 
 from gracelang.errors import GraceSyntaxError
 from gracelang.lang import ast
@@ -43,7 +43,9 @@ def format_source(text: str, path: str = "<string>") -> str:
         raise GraceSyntaxError(diagnostics, {path: text})
     source = _Source(text)
     placement = place_comments(module, comments, source.lines)
-    statements = [_settle(item, a) for item, a in zip(module.items, placement.statements)]
+    statements = [
+        _settle(item, a) for item, a in zip(module.items, placement.statements, strict=True)
+    ]
     units: list[ast.Comment | _Statement] = []
     for s in statements:
         s.first_unit, s.unit = len(units), len(units) + len(s.before)
@@ -52,7 +54,7 @@ def format_source(text: str, path: str = "<string>") -> str:
     blank = _blank_lines(units, statements, source)
     _align(statements, blank)
     out: list[str] = []
-    for unit, gap in zip(units, blank):
+    for unit, gap in zip(units, blank, strict=True):
         out += [""] * gap
         out += [unit.text] if isinstance(unit, ast.Comment) else unit.render(source)
     return "".join(line + "\n" for line in out)
@@ -138,7 +140,7 @@ def _blank_lines(
     blank = [0] * len(units)
     for i in range(1, len(units)):
         blank[i] = int(source.blank_between(_unit_lines(units[i - 1])[1], _unit_lines(units[i])[0]))
-    for prev, s in zip(statements, statements[1:]):
+    for prev, s in pairwise(statements):
         gap = range(prev.unit + 1, s.unit + 1)
         if _GROUP[type(prev.item)] != _GROUP[type(s.item)] and not any(blank[i] for i in gap):
             blank[s.first_unit] = 1
@@ -148,7 +150,7 @@ def _blank_lines(
 def _align(statements: list[_Statement], blank: list[int]) -> None:
     """Pad criterion names so that `=` lines up in each run of criteria without blank lines."""
     runs: list[list[_Statement]] = []
-    for prev, s in zip([None, *statements], statements):
+    for prev, s in zip([None, *statements], statements, strict=False):
         if not isinstance(s.item, ast.CriterionDecl):
             continue
         joined = (

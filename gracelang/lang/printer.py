@@ -1,5 +1,6 @@
-"""AST back to text: canonical `.grace` source (parse → print → parse is the identity on the
-AST, spans aside) and an indented dump with spans for `gracec explain --emit ast`."""
+"""AST back to text: plain `.grace` source (parse → print → parse is the identity on the AST,
+spans aside) and an indented dump with spans for `gracec explain --emit ast`. The layout users
+see, with comments, alignment and wrapping, is `formatter.py` (`gracec fmt`)."""
 
 from __future__ import annotations
 

@@ -9,7 +9,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gracelang.lang import ast
-from gracelang.lang.parser import parse
+from gracelang.lang.parser import parse, parse_with_comments
 from gracelang.lang.printer import format_module
 
 RULES = sorted((Path(__file__).parents[2] / "rules").glob("*.grace"))
@@ -115,3 +115,26 @@ def test_generated_programs_round_trip(lines: list[str]) -> None:
     again, diagnostics = parse(format_module(module))
     assert diagnostics == []
     assert strip_spans(again) == strip_spans(module)
+
+
+def test_comments_are_collected_once_each_with_their_spans() -> None:
+    text = "# a\ncriterion x = b.c(  # c\n k = 1, # d\n)# e\n#f"
+    module, comments, diagnostics = parse_with_comments(text)
+    assert module is not None and diagnostics == []
+    assert [(c.text, c.span.line, c.span.column) for c in comments] == [
+        ("# a", 1, 1),
+        ("# c", 2, 21),
+        ("# d", 3, 9),
+        ("# e", 4, 2),
+        ("#f", 5, 1),
+    ]
+    assert parse(text)[0] is not None  # plain parse is unaffected
+
+
+def test_a_huge_priority_number_is_a_syntax_error_not_a_crash() -> None:
+    module, diagnostics = parse("priority " + "9" * 5000 + ": s\n", "p.grace")
+    assert module is None
+    assert [(d.code, d.span.column, d.message) for d in diagnostics] == [
+        ("syntax", 10, "priority number too large (5000 digits)")
+    ]
+    assert parse("priority 000000000001: s\n")[0] is not None  # leading zeros are not digits

@@ -151,7 +151,7 @@ def special_files(counts: Counter, failures: list[str]) -> list[str]:
     return lines
 
 
-def special_uses() -> list[str]:
+def special_uses(counts: Counter, failures: list[str]) -> list[str]:
     """`use "/dev/zero"` and `use "/"` through check, each in a bounded child process."""
     lines = []
     for target in ("/dev/zero", "/"):
@@ -170,7 +170,10 @@ def special_uses() -> list[str]:
             )
             verdict = f"TRACEBACK ({last})" if crashed else last
         except subprocess.TimeoutExpired:
-            verdict = "TIMEOUT after 120 s"
+            crashed, verdict = True, "TIMEOUT after 120 s"
+        if crashed:
+            counts["check traceback"] += 1
+            failures.append(f'check of use "{target}": {verdict}')
         lines.append(f'  check of use "{target}": {verdict}')
     return lines
 
@@ -197,12 +200,16 @@ def main_fuzz() -> int:
         run_text(text, registry, counts, failures)
     seconds = time.perf_counter() - start
     files = special_files(counts, failures)
-    uses = special_uses()
+    uses = special_uses(counts, failures)
     total = args.inputs + len(special_texts())
     print(
         f"fuzz_language: {total} inputs ({dict(kinds)} + {len(special_texts())} special), "
         f"seed {args.seed}, {seconds:.0f} s"
     )
+    for law in ("traceback", "not idempotent", "hierarchy changed", "comments changed"):
+        counts.setdefault(f"fmt {law}", 0)
+    counts.setdefault("check traceback", 0)
+    counts.setdefault("cli traceback", 0)
     for key in sorted(counts):
         print(f"  {key:<24} {counts[key]}")
     print("special files:", *files, sep="\n")

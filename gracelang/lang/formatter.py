@@ -150,9 +150,11 @@ def _blank_lines(
 def _align(statements: list[_Statement], blank: list[int]) -> None:
     """Pad criterion names so that `=` lines up in each run of criteria without blank lines."""
     runs: list[list[_Statement]] = []
+    widths: list[int] = []  # the longest name of each run
     for prev, s in zip([None, *statements], statements, strict=False):
         if not isinstance(s.item, ast.CriterionDecl):
             continue
+        width = len(s.item.name.text)
         joined = (
             prev is not None
             and isinstance(prev.item, ast.CriterionDecl)
@@ -160,12 +162,13 @@ def _align(statements: list[_Statement], blank: list[int]) -> None:
         )
         if joined:
             runs[-1].append(s)
+            widths[-1] = max(widths[-1], width)
         else:
             runs.append([s])
-    for run in runs:
-        pad = max(len(s.item.name.text) for s in run)  # type: ignore[union-attr]
+            widths.append(width)
+    for run, width in zip(runs, widths, strict=True):
         for s in run:
-            s.pad = pad
+            s.pad = width
 
 
 def _header(item: ast.CriterionDecl | ast.OptimizeDecl, pad: int) -> str:

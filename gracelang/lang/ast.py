@@ -96,7 +96,7 @@ class OptimizeDecl:
 
 @dataclass(frozen=True)
 class Comment:
-    """A `#` comment as written (trailing whitespace removed); not part of `Module.items`."""
+    """A `#` comment as written (trailing ASCII whitespace removed); not in `Module.items`."""
 
     text: str
     span: Span

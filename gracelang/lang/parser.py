@@ -80,7 +80,7 @@ def parse_with_comments(
         _comments.reset(reset)
     if module is None:
         return None, (), diagnostics
-    comments = tuple(ast.Comment(str(t).rstrip(), _span(t)) for t in collected)
+    comments = tuple(ast.Comment(str(t).rstrip(" \t\r\f\v"), _span(t)) for t in collected)
     return module, comments, diagnostics
 
 

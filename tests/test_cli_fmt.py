@@ -5,6 +5,7 @@ from __future__ import annotations
 import io
 import os
 import shutil
+import subprocess
 import sys
 from pathlib import Path
 
@@ -114,3 +115,17 @@ def test_missing_file_folder_or_special_file_is_a_usage_error(folder: Path, targ
 def test_fmt_is_listed_in_help(capsys: pytest.CaptureFixture[str]) -> None:
     assert run("--help")[0] == 0
     assert "gracec fmt" in capsys.readouterr().out
+
+
+def test_fmt_imports_no_numerical_stack() -> None:
+    """`gracec fmt` reads text only: no torch, numpy, numba, pinocchio or pybullet."""
+    script = (
+        "import sys; from gracelang.cli import main\n"
+        f"code = main(['fmt', '--check', {str(ROOT / 'rules' / 'sec.grace')!r}])\n"
+        "heavy = {'torch', 'numpy', 'numba', 'pinocchio', 'pybullet'} & set(sys.modules)\n"
+        "print(code, sorted(heavy))\n"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, check=True
+    )
+    assert done.stdout.strip() == "0 []", done.stderr

@@ -31,7 +31,9 @@ def test_a_generated_scene_is_valid(name: str) -> None:
 def test_the_same_name_gives_the_same_scene_and_seeds_differ() -> None:
     first, again, other = (load_scene(n) for n in ("gen-shelf:3", "gen-shelf:3", "gen-shelf:4"))
     poses = [o.T_world_object for o in first.objects]
-    assert all(np.array_equal(p, o.T_world_object) for p, o in zip(poses, again.objects))
+    assert all(
+        np.array_equal(p, o.T_world_object) for p, o in zip(poses, again.objects, strict=True)
+    )
     assert [f.size for f in first.fixtures] != [f.size for f in other.fixtures]
 
 

@@ -1,19 +1,31 @@
-"""`gracec check FILE...`: every problem of every file, then the exit code."""
+"""`gracec check FILE...`: every problem of every file, then the exit code.
+
+`--format json` prints one JSON document on stdout instead (`diagnostics_json`, documented in
+docs/language.md), for editors and CI; the exit code is the same as for text.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
 from typing import TextIO
 
 from gracelang.cli.common import report_diagnostics
 from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, command
-from gracelang.compiler.frontend import analyze_file
+from gracelang.compiler.frontend import Analysis, analyze_file
+from gracelang.lang.diagnostics import diagnostics_json
 
 
 def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("files", nargs="+", metavar="FILE")
     parser.add_argument("--strict", action="store_true", help="treat warnings as errors")
     parser.add_argument("--quiet", "-q", action="store_true", help="print only problems")
+    parser.add_argument(
+        "--format",
+        choices=("text", "json"),
+        default="text",
+        help="text for people (default), json for editors and CI (one document on stdout)",
+    )
 
 
 @command(
@@ -21,21 +33,33 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "check .grace files",
     "Check .grace files and report every problem, with its line, column and a hint.",
     _arguments,
-    epilog="example: gracec check rules/*.grace",
+    epilog="examples: gracec check rules/*.grace\n"
+    "          gracec check --format json rules/*.grace",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Check every file; all problems of all files are printed before the exit code is set."""
-    failed = False
+    files = []
     for path in args.files:
         analysis = analyze_file(path)
-        report_diagnostics(analysis, err)
-        warned = any(d.severity == "warning" for d in analysis.diagnostics)
-        failed |= not analysis.ok or (args.strict and warned)
-        if analysis.spec is not None and not args.quiet:
-            spec = analysis.spec
-            print(
-                f"{path}: ok ({spec.n_levels} level{'s' * (spec.n_levels != 1)}, "
-                f"{len(spec.criteria)} criteri{'a' if len(spec.criteria) != 1 else 'on'})",
-                file=out,
-            )
-    return EXIT_DIAGNOSTICS if failed else EXIT_OK
+        files.append((path, _passes(analysis, args.strict), analysis.diagnostics))
+        if args.format == "text":
+            _report_text(path, analysis, args.quiet, out, err)
+    if args.format == "json":
+        print(json.dumps(diagnostics_json(files), indent=2, ensure_ascii=False), file=out)
+    return EXIT_OK if all(ok for _, ok, _ in files) else EXIT_DIAGNOSTICS
+
+
+def _passes(analysis: Analysis, strict: bool) -> bool:
+    warned = any(d.severity == "warning" for d in analysis.diagnostics)
+    return analysis.ok and not (strict and warned)
+
+
+def _report_text(path: str, analysis: Analysis, quiet: bool, out: TextIO, err: TextIO) -> None:
+    report_diagnostics(analysis, err)
+    if analysis.spec is not None and not quiet:
+        spec = analysis.spec
+        print(
+            f"{path}: ok ({spec.n_levels} level{'s' * (spec.n_levels != 1)}, "
+            f"{len(spec.criteria)} criteri{'a' if len(spec.criteria) != 1 else 'on'})",
+            file=out,
+        )

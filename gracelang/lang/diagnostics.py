@@ -6,14 +6,20 @@ Rendered form:
         5 | criterion clear = collision.boxes(clearence = 2.5 mm)
           |                                   ^^^^^^^^^
           = hint: did you mean 'clearance'? valid parameters: clearance, sharpness
+
+Data form (`Diagnostic.to_dict`, `diagnostics_json`): what `gracec check --format json` prints
+and what editors and CI read; the language server converts `Diagnostic` itself.
 """
 
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any
 
 from gracelang.lang.ast import Span
+
+JSON_VERSION = 1  # of the `diagnostics_json` document; raised when a field changes meaning
 
 
 @dataclass(frozen=True)
@@ -24,6 +30,28 @@ class Diagnostic:
     code: str  # stable identifier, e.g. "unknown-backend"
     message: str
     hint: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain JSON data: the span flattened, 1-based, end exclusive (as `Span`)."""
+        return {
+            "path": self.path,
+            "line": self.span.line,
+            "column": self.span.column,
+            "end_line": self.span.end_line,
+            "end_column": self.span.end_column,
+            "severity": self.severity,
+            "code": self.code,
+            "message": self.message,
+            "hint": self.hint,
+        }
+
+    @staticmethod
+    def from_dict(data: dict[str, Any]) -> Diagnostic:
+        """The inverse of `to_dict`."""
+        span = Span(data["line"], data["column"], data["end_line"], data["end_column"])
+        return Diagnostic(
+            data["path"], span, data["severity"], data["code"], data["message"], data["hint"]
+        )
 
     def headline(self) -> str:
         return f"{self.path}:{self.span.line}:{self.span.column}: {self.severity}: {self.message}"
@@ -69,6 +97,26 @@ def render_all(diagnostics: Iterable[Diagnostic], sources: dict[str, str]) -> st
     if counts:
         blocks.append(", ".join(counts))
     return "\n".join(blocks)
+
+
+def diagnostics_json(files: Iterable[tuple[str, bool, Sequence[Diagnostic]]]) -> dict[str, Any]:
+    """The JSON document of a check over (path, ok, diagnostics) per file checked.
+
+    `ok` is the caller's verdict (e.g. `--strict` fails on warnings); a diagnostic's own `path`
+    may differ from its file's, when it is in a file reached through `use`.
+    """
+    reports = [
+        {"path": path, "ok": ok, "diagnostics": [d.to_dict() for d in diagnostics]}
+        for path, ok, diagnostics in files
+    ]
+    every = [d for report in reports for d in report["diagnostics"]]
+    errors = sum(d["severity"] == "error" for d in every)
+    return {
+        "version": JSON_VERSION,
+        "files": reports,
+        "errors": errors,
+        "warnings": len(every) - errors,
+    }
 
 
 @dataclass

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import io
+import json
+import os
 from pathlib import Path
 
 import pytest
@@ -43,6 +45,68 @@ def test_check_strict_turns_warnings_into_failure() -> None:
 def test_check_missing_file_is_a_diagnostic() -> None:
     code, _, err = run("check", "no/such.grace")
     assert code == 1 and "cannot find 'no/such.grace'" in err
+
+
+def test_check_json_is_one_document_with_every_diagnostic() -> None:
+    bad = str(FIXTURES / "unknown_parameter__invalid.grace")
+    warning = str(FIXTURES / "unused__warning.grace")
+    code, out, err = run("check", "--format", "json", RULES[0], bad, warning)
+    assert code == 1 and err == ""
+    doc = json.loads(out)
+    assert [f["path"] for f in doc["files"]] == [RULES[0], bad, warning]
+    assert [f["ok"] for f in doc["files"]] == [True, False, True]
+    assert (doc["errors"], doc["warnings"]) == (2, 2)
+    first = doc["files"][1]["diagnostics"][0]
+    assert first == {
+        "path": bad,
+        "line": 1,
+        "column": 35,
+        "end_line": 1,
+        "end_column": 44,
+        "severity": "error",
+        "code": "unknown-parameter",
+        "message": "unknown parameter 'clearence' for 'collision.boxes'",
+        "hint": first["hint"],
+    }
+    assert first["hint"].startswith("did you mean 'clearance'?")
+
+
+def test_check_json_exit_codes_follow_text() -> None:
+    warning = str(FIXTURES / "unused__warning.grace")
+    code, out, _ = run("check", "--format", "json", *RULES)
+    assert code == 0 and json.loads(out)["errors"] == 0
+    code, out, _ = run("check", "--format", "json", "--strict", warning)
+    assert code == 1 and json.loads(out)["files"][0]["ok"] is False
+    code, out, _ = run("check", "--format", "json", "no/such.grace")
+    assert code == 1 and json.loads(out)["files"][0]["diagnostics"][0]["code"] == "missing-file"
+
+
+def test_check_json_names_the_used_file_a_diagnostic_is_in() -> None:
+    code, out, _ = run("check", "--format", "json", str(FIXTURES / "cycle_a__invalid.grace"))
+    (diagnostic,) = json.loads(out)["files"][0]["diagnostics"]
+    assert code == 1 and diagnostic["path"] == str(FIXTURES / "cycle_b.grace")
+
+
+def test_check_rejects_an_unknown_format() -> None:
+    assert run("check", "--format", "xml", RULES[0])[0] == 2
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs POSIX special files")
+@pytest.mark.timeout(30)  # a read that blocks on the pipe fails here instead of hanging
+def test_check_special_files_are_diagnostics_and_never_block(tmp_path: Path) -> None:
+    fifo = tmp_path / "pipe.grace"
+    os.mkfifo(fifo)
+    big = tmp_path / "big.grace"
+    big.write_bytes(b"#" * (1 << 20) + b"\n")
+    for path, code in [
+        ("/dev/zero", "not-a-file"),
+        (str(tmp_path), "not-a-file"),
+        (str(fifo), "not-a-file"),
+        (str(big), "file-too-large"),
+    ]:
+        status, out, _ = run("check", "--format", "json", path)
+        (diagnostic,) = json.loads(out)["files"][0]["diagnostics"]
+        assert status == 1 and diagnostic["code"] == code, path
 
 
 def test_explain_shows_levels_formula_and_si_parameters() -> None:

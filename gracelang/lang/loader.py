@@ -14,6 +14,7 @@ from pathlib import Path
 from gracelang.lang import ast
 from gracelang.lang.diagnostics import DiagnosticSink
 from gracelang.lang.parser import parse
+from gracelang.lang.source_file import Refused, read_bounded
 
 
 @dataclass(frozen=True)
@@ -44,7 +45,7 @@ def read_text(
     """
     where_path, where_span = at if at else (shown, ast.Span.point())
     try:
-        data = path.read_bytes()
+        data = read_bounded(path, shown)
     except FileNotFoundError:
         sink.error(
             where_path,
@@ -55,11 +56,21 @@ def read_text(
             + (f"next to '{where_path}'" if at else "from the current folder"),
         )
         return None
-    except OSError as e:
+    except Refused as e:
+        sink.error(where_path, where_span, e.code, e.message, e.hint)
+        return None
+    except (OSError, ValueError) as e:  # ValueError: a path the OS cannot encode
         sink.error(
-            where_path, where_span, "unreadable-file", f"cannot read '{shown}': {e.strerror or e}"
+            where_path,
+            where_span,
+            "unreadable-file",
+            f"cannot read '{shown}': {getattr(e, 'strerror', None) or e}",
         )
         return None
+    return _decode(data, shown, sink, sources)
+
+
+def _decode(data: bytes, shown: str, sink: DiagnosticSink, sources: dict[str, str]) -> str | None:
     try:
         return data.decode("utf-8")
     except UnicodeDecodeError as e:

@@ -125,6 +125,7 @@ def check_arguments(state: CheckState) -> None:
                 declared.path,
                 state.sink,
                 f"'{declared.decl.backend.text}'",
+                declared.decl.backend.span,
             )
 
 
@@ -271,7 +272,12 @@ def check_optimize(state: CheckState) -> None:
         )
         return
     resolved = resolve_arguments(
-        decl.arguments, schema, state.path, state.sink, method_owner(decl.method.text)
+        decl.arguments,
+        schema,
+        state.path,
+        state.sink,
+        method_owner(decl.method.text),
+        decl.method.span,
     )
     state.optimize = (decl, resolved)
 

@@ -33,8 +33,12 @@ def resolve_arguments(
     path: str,
     sink: DiagnosticSink,
     owner: str,
+    at: ast.Span | None = None,
 ) -> ResolvedArguments:
-    """Check each argument; report problems to `sink`; fill defaults for the rest."""
+    """Check each argument; report problems to `sink`; fill defaults for the rest.
+
+    A missing required parameter is reported at `at`, the owner's name in the source.
+    """
     values: dict[str, ParamValue] = {}
     seen: dict[str, ast.Argument] = {}
     for arg in arguments:
@@ -62,7 +66,7 @@ def resolve_arguments(
         if param.required:
             sink.error(
                 path,
-                _owner_span(arguments),
+                at or ast.Span.point(),
                 "missing-argument",
                 f"{owner} needs parameter '{param.name}'",
                 f"{param.name}: {param.doc}",
@@ -70,10 +74,6 @@ def resolve_arguments(
         else:
             values[param.name] = param.default  # type: ignore[assignment]
     return ResolvedArguments(values, frozenset(seen))
-
-
-def _owner_span(arguments: tuple[ast.Argument, ...]) -> ast.Span:
-    return arguments[0].span if arguments else ast.Span.point()
 
 
 def _unknown_parameter(

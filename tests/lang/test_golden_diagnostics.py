@@ -9,6 +9,7 @@ pipe) are made in a copy of the fixture folder by `SPECIAL_FILES`.
 
 from __future__ import annotations
 
+import ast
 import os
 import shutil
 from collections.abc import Callable
@@ -17,6 +18,7 @@ from pathlib import Path
 import pytest
 from fixture_registry import FixtureMethods, fixture_registry
 
+import gracelang.lang
 from gracelang.compiler import analyze_file
 from gracelang.lang.diagnostics import render_all
 from gracelang.lang.source_file import MAX_SOURCE_BYTES
@@ -48,7 +50,8 @@ def render(name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[
     for file_name, make in SPECIAL_FILES.items():
         make(folder / file_name)
     analysis = analyze(name, folder, monkeypatch)
-    return render_all(analysis.diagnostics, analysis.sources) + "\n", analysis.ok
+    codes = ", ".join(d.code for d in analysis.diagnostics)  # pinned too: JSON readers use them
+    return render_all(analysis.diagnostics, analysis.sources) + f"\ncodes: {codes}\n", analysis.ok
 
 
 @pytest.mark.timeout(60)  # a read that blocks on the pipe fails instead of hanging
@@ -83,3 +86,60 @@ def test_valid_fixtures_compile_without_diagnostics(
 def test_cycle_b_alone_closes_the_cycle_through_cycle_a(monkeypatch: pytest.MonkeyPatch) -> None:
     analysis = analyze("cycle_b.grace", FIXTURES, monkeypatch)
     assert [d.code for d in analysis.diagnostics] == ["use-cycle"]
+
+
+# Codes written as templates in gracelang/lang, with every value the template takes.
+TEMPLATES = {"duplicate-{word}": {"duplicate-hierarchy", "duplicate-optimize"}}
+
+
+def emitted_codes() -> set[str]:
+    """Every code gracelang/lang can emit: the third argument of each `sink.error(...)` /
+    `sink.warning(...)` call and the first of each `Refused(...)`, read from the source."""
+    codes: set[str] = set()
+    for path in sorted(Path(gracelang.lang.__file__).parent.glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            code = _code_argument(node)
+            if isinstance(code, ast.Constant) and isinstance(code.value, str):
+                codes.add(code.value)
+            elif isinstance(code, ast.JoinedStr):
+                template = _template(code)
+                assert template in TEMPLATES, f"{path.name}: add {template!r} to TEMPLATES"
+                codes |= TEMPLATES[template]
+    return codes
+
+
+def _template(code: ast.JoinedStr) -> str:
+    """f"duplicate-{word}" as the string 'duplicate-{word}'."""
+    return "".join(
+        "{" + ast.unparse(part.value) + "}"
+        if isinstance(part, ast.FormattedValue)
+        else str(getattr(part, "value", ""))
+        for part in code.values
+    )
+
+
+def _code_argument(node: ast.AST) -> ast.expr | None:
+    if not isinstance(node, ast.Call):
+        return None
+    func = node.func
+    if isinstance(func, ast.Attribute) and func.attr in ("error", "warning") and len(node.args) > 2:
+        return node.args[2]
+    if isinstance(func, ast.Name) and func.id == "Refused" and node.args:
+        return node.args[0]
+    return None
+
+
+def fixture_codes() -> set[str]:
+    found: set[str] = set()
+    for path in FIXTURES.glob("*.expected"):
+        line = path.read_text(encoding="utf-8").splitlines()[-1]
+        assert line.startswith("codes: "), path.name
+        found |= set(line.removeprefix("codes: ").split(", "))
+    return found
+
+
+def test_every_diagnostic_code_has_a_fixture() -> None:
+    emitted = emitted_codes()
+    assert {"syntax", "not-a-file", "duplicate-optimize", "unknown-method"} <= emitted
+    assert emitted - fixture_codes() == set()
+    assert fixture_codes() - emitted == set()  # no fixture pins a code that no longer exists

@@ -126,9 +126,20 @@ def test_no_object_and_no_initial_grasps_is_a_clear_error(hierarchy: gracelang.H
 
 
 def test_adaptive_sigma_changes_with_success(hierarchy: gracelang.Hierarchy) -> None:
-    result = optimize(hierarchy, Context(), initial=start_grasps(), adaptive=True)
-    sigmas = {round(s.sigma_translation, 6) for s in result.history}
-    assert len(sigmas) > 1 and all(math.isfinite(s) for s in sigmas)
+    """With annealing off (anneal = 1) Σ moves only through the 1/5 success rule."""
+
+    def sigmas(adaptive: bool) -> list[tuple[float, float]]:
+        result = optimize(
+            hierarchy, Context(), initial=start_grasps(), adaptive=adaptive, anneal=1.0
+        )
+        return [(s.sigma_translation, s.sigma_rotation) for s in result.history]
+
+    fixed, adapted = sigmas(False), sigmas(True)
+    assert fixed == [(0.02, 0.3)] * len(fixed)
+    assert adapted[:2] == fixed[:2]  # the rule acts after the first iteration's selection
+    assert len({t for t, _ in adapted}) > 2 and all(math.isfinite(t) for t, _ in adapted)
+    for t, r in adapted:  # translation and rotation widen and shrink together
+        assert r / t == pytest.approx(0.3 / 0.02)
 
 
 def test_anneal_shrinks_sigma_geometrically_to_its_fraction(

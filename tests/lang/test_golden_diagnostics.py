@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import ast
 import os
+import re
 import shutil
 from collections.abc import Callable
 from pathlib import Path
@@ -143,3 +144,9 @@ def test_every_diagnostic_code_has_a_fixture() -> None:
     assert {"syntax", "not-a-file", "duplicate-optimize", "unknown-method"} <= emitted
     assert emitted - fixture_codes() == set()
     assert fixture_codes() - emitted == set()  # no fixture pins a code that no longer exists
+
+
+def test_every_diagnostic_code_is_documented() -> None:
+    text = (FIXTURES.parents[2] / "docs" / "language.md").read_text(encoding="utf-8")
+    documented = set(re.findall(r"^\| `([a-z0-9-]+)` \| (?:error|warning) \|", text, re.M))
+    assert documented == emitted_codes()

@@ -72,7 +72,8 @@ class Diagnostic:
 
 
 def _line_of(source: str, line: int) -> str | None:
-    rows = source.splitlines()
+    """Row `line` as the parser counts rows: only "\n" ends one (not "\u2028", "\x0c", ...)."""
+    rows = source.split("\n")
     return rows[line - 1].rstrip("\r") if 1 <= line <= len(rows) else None
 
 

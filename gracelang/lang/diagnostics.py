@@ -106,15 +106,15 @@ def diagnostics_json(files: Iterable[tuple[str, bool, Sequence[Diagnostic]]]) ->
     `ok` is the caller's verdict (e.g. `--strict` fails on warnings); a diagnostic's own `path`
     may differ from its file's, when it is in a file reached through `use`.
     """
-    reports = [
-        {"path": path, "ok": ok, "diagnostics": [d.to_dict() for d in diagnostics]}
-        for path, ok, diagnostics in files
-    ]
-    every = [d for report in reports for d in report["diagnostics"]]
-    errors = sum(d["severity"] == "error" for d in every)
+    files = list(files)
+    every = [d for _, _, diagnostics in files for d in diagnostics]
+    errors = sum(d.severity == "error" for d in every)
     return {
         "version": JSON_VERSION,
-        "files": reports,
+        "files": [
+            {"path": path, "ok": ok, "diagnostics": [d.to_dict() for d in diagnostics]}
+            for path, ok, diagnostics in files
+        ],
         "errors": errors,
         "warnings": len(every) - errors,
     }

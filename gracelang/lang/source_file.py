@@ -13,6 +13,8 @@ import os
 import stat
 from pathlib import Path
 
+from gracelang.errors import GraceError
+
 MAX_SOURCE_BYTES = 1 << 20  # 1 MiB: rule files are a few kB; anything larger is a mistake
 _KINDS = (
     (stat.S_ISDIR, "a directory"),
@@ -23,8 +25,9 @@ _KINDS = (
 )
 
 
-class Refused(Exception):
-    """The path exists but is not something to read as source: a diagnostic's code and text."""
+class Refused(GraceError):
+    """The path exists but is not something to read as source: a diagnostic's code and text
+    (the loader turns it into that diagnostic; it never reaches a user as an exception)."""
 
     def __init__(self, code: str, message: str, hint: str) -> None:
         super().__init__(message)

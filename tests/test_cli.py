@@ -85,6 +85,7 @@ def test_check_json_names_the_used_file_a_diagnostic_is_in() -> None:
     code, out, _ = run("check", "--format", "json", str(FIXTURES / "cycle_a__invalid.grace"))
     (diagnostic,) = json.loads(out)["files"][0]["diagnostics"]
     assert code == 1 and diagnostic["path"] == str(FIXTURES / "cycle_b.grace")
+    assert "→" in diagnostic["message"] and out.isascii()  # escaped: any stdout can print it
 
 
 def test_check_rejects_an_unknown_format() -> None:

@@ -45,7 +45,8 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         if args.format == "text":
             _report_text(path, analysis, args.quiet, out, err)
     if args.format == "json":
-        print(json.dumps(diagnostics_json(files), indent=2, ensure_ascii=False), file=out)
+        # ASCII (\u escapes): any stdout encoding takes it, and a path's undecodable bytes too
+        print(json.dumps(diagnostics_json(files), indent=2), file=out)
     return EXIT_OK if all(ok for _, ok, _ in files) else EXIT_DIAGNOSTICS
 
 

@@ -62,9 +62,19 @@ TOKENS = [
     "1e999",
     "\u2028",
     "\r",
-    *(f'use "{name}"\n' for name in ("pipe.grace", "zero.grace", "folder", "big.grace")),
-    'use "/dev/zero"\n',
-    'use "/"\n',
+]
+# `use` lines inserted between statements: the special files of `base_dir`, and a real one.
+USES = [
+    f'use "{name}"'
+    for name in (
+        "pipe.grace",
+        "zero.grace",
+        "folder",
+        "big.grace",
+        "/dev/zero",
+        "/",
+        "common.grace",
+    )
 ]
 
 
@@ -86,7 +96,7 @@ def base_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def mutated(draw: st.DrawFn) -> str:
     text = draw(st.sampled_from(SEEDS))
     for _ in range(draw(st.integers(1, 6))):
-        kind = draw(st.sampled_from(["delete", "insert", "replace", "lines"]))
+        kind = draw(st.sampled_from(["delete", "insert", "replace", "lines", "use"]))
         at = draw(st.integers(0, len(text)))
         if kind == "delete":
             text = text[:at] + text[at + draw(st.integers(1, 12)) :]
@@ -94,6 +104,10 @@ def mutated(draw: st.DrawFn) -> str:
             piece = draw(st.one_of(st.sampled_from(TOKENS), st.text(max_size=6)))
             cut = draw(st.integers(0, 4)) if kind == "replace" else 0
             text = text[:at] + piece + text[at + cut :]
+        elif kind == "use":
+            lines = text.split("\n")
+            lines.insert(draw(st.integers(0, len(lines))), draw(st.sampled_from(USES)))
+            text = "\n".join(lines)
         else:
             lines = text.splitlines()
             if len(lines) > 1:

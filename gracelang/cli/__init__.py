@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from typing import NoReturn, TextIO
@@ -34,6 +35,7 @@ COMMAND_MODULES = (
     "lsp",
 )
 DEFAULT_COMMAND = "run"  # `gracec RULES.grace --scene shelf`
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, as a shell reports a pipeline whose reader quit
 
 __all__ = ["EXIT_DIAGNOSTICS", "EXIT_OK", "EXIT_RUNTIME", "EXIT_USAGE", "build_parser", "main"]
 
@@ -136,3 +138,12 @@ def main(
     except KeyboardInterrupt:
         print("gracec: interrupted", file=err)
         return 130
+    except BrokenPipeError:  # `gracec ... | head`: the reader stopped reading; say nothing more
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so that the interpreter's final flush does not fail again."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())

@@ -7,6 +7,7 @@ grasps, probabilities and levels are the optimizer's result; outcomes are the ex
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -15,7 +16,6 @@ import numpy as np
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
-from gracelang.geometry.gripper import MAX_OPENING
 from gracelang.optim import OptimizationResult
 from gracelang.report import GraspSet, Outcome, SceneCloud, write_report_html
 from gracelang.runner.report import ExecutedGrasp, RunReport
@@ -51,25 +51,25 @@ def scene_cloud(perception: Perception, context: Context, target: str) -> SceneC
     )
 
 
-def drawn_opening(hierarchy: Hierarchy) -> float:
-    """[m] the hand's opening as the collision criterion checks it (its `opening` parameter;
-    fully open, as the executor approaches, when no criterion sets one)."""
+def drawn_opening(hierarchy: Hierarchy) -> float | None:
+    """[m] the hand's opening as the collision criterion checks it (its `opening` parameter);
+    None without one: the report's default, fully open as the executor approaches."""
     for criterion in hierarchy.spec.criteria:
         opening = criterion.params.get("opening")
         if criterion.backend.startswith("collision.") and isinstance(opening, int | float):
             return float(opening)
-    return MAX_OPENING
+    return None
 
 
 def grasp_set(
     name: str,
     result: OptimizationResult,
     executed: list[ExecutedGrasp],
-    opening: float = MAX_OPENING,
+    opening: float | None = None,
 ) -> GraspSet:
     """The result as one side of a report, with the outcomes of the grasps that were executed."""
     evaluation = result.evaluation
-    return GraspSet(
+    drawn = GraspSet(
         name,
         result.grasps.detach().numpy(),
         result.utility,
@@ -78,8 +78,8 @@ def grasp_set(
         evaluation.probability_matrix.detach().numpy(),
         result.level_satisfied,
         {g.rank - 1: Outcome(g.success, g.category, g.detail) for g in executed},
-        opening,
     )
+    return drawn if opening is None else replace(drawn, opening=opening)
 
 
 def no_grasps(name: str, hierarchy: Hierarchy) -> GraspSet:

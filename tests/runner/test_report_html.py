@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 from gracelang.compiler import compile_file
-from gracelang.geometry.gripper import MAX_OPENING
 from gracelang.report.demo import demo_cloud
 from gracelang.report.page import read_payload
 from gracelang.runner.report import RunReport
@@ -35,4 +34,4 @@ def test_the_hand_is_drawn_at_the_opening_the_collision_criterion_checks(tmp_pat
     rules.write_text("criterion c = collision.boxes(opening = 5 cm)\npriority 1: c\n")
     assert drawn_opening(compile_file(rules)) == pytest.approx(0.05)
     rules.write_text("criterion s = stability.antipodal()\npriority 1: s\n")
-    assert drawn_opening(compile_file(rules)) == MAX_OPENING  # fully open, as executed
+    assert drawn_opening(compile_file(rules)) is None  # the report's default: fully open

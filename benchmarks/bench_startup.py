@@ -7,6 +7,8 @@ Run: python benchmarks/bench_startup.py [--repeats 10]
 from __future__ import annotations
 
 import argparse
+import resource
+import statistics
 import subprocess
 import sys
 from pathlib import Path
@@ -30,6 +32,18 @@ def gracec(argv: list[str]) -> None:
     subprocess.run([*command, *argv], cwd=ROOT, capture_output=True, check=False)
 
 
+def median_cpu_seconds(argv: list[str], repeats: int) -> float:
+    """Median CPU time (user + system) of the child: what the wall time is on an idle machine,
+    and unlike it, not inflated when other work shares the cores."""
+    times = []
+    for _ in range(repeats):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
+        gracec(argv)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        times.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
+    return statistics.median(times)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=10)
@@ -37,10 +51,11 @@ def main() -> None:
     print(machine())
     baseline = median_seconds(lambda: subprocess.run([sys.executable, "-c", "pass"]), args.repeats)
     print(f"python -c pass (interpreter start): {baseline:.3f} s")
-    print(f"median wall of {args.repeats} runs, after one warm-up:")
+    print(f"median of {args.repeats} runs, after one warm-up: wall, CPU (user + system)")
     for label, argv in COMMANDS.items():
         seconds = median_seconds(lambda a=argv: gracec(a), args.repeats, warmup=True)
-        print(f"  {label:<38} {seconds:.3f} s")
+        cpu = median_cpu_seconds(argv, args.repeats)
+        print(f"  {label:<38} {seconds:.3f} s   {cpu:.3f} s")
 
 
 if __name__ == "__main__":

@@ -74,3 +74,21 @@ class UnknownBackendError(BackendError):
 
 class GraceRuntimeError(GraceError):
     """Running a job failed for a reason outside the `.grace` source (scene, simulator, I/O)."""
+
+
+class GraspFormatError(GraceError):
+    """A grasp file is not what its format says (or a grasp set cannot be written in one).
+
+    `path` is the file, `where` the key or line that is wrong (or None), `problem` what was found
+    and `expected` what the format holds there, so that a user can fix the file from the message.
+    """
+
+    def __init__(
+        self, path: object, problem: str, where: str | None = None, expected: str | None = None
+    ):
+        self.path = str(path)
+        self.where = where
+        self.problem = problem
+        self.expected = expected
+        place = self.path + (f": {where}" if where else "")
+        super().__init__(f"{place}: {problem}" + (f"; expected {expected}" if expected else ""))

@@ -18,6 +18,10 @@ import numpy as np
 
 TCP_OFFSET = 0.1034  # [m] hand base to the TCP, along +z
 FINGER_MOUNT = 0.0584  # [m] hand base to the finger joint, along +z
+# [m] hand base to the fingertips along +z, as ACRONYM and Contact-GraspNet model the Panda
+# (`panda_gripper_coords.yml`; ACRONYM's gripper collision mesh ends there). Other tools' grasp
+# frames (graspnetAPI) are placed by their fingertips, so gracelang.io converts with this one.
+FINGERTIP_DEPTH = 0.1122
 FINGER_LENGTH = 0.0545  # [m] along +z, finger joint to fingertip
 FINGER_THICKNESS = 0.0264  # [m] along x, from the inner pad outwards
 FINGER_WIDTH = 0.022  # [m] along y

@@ -1,0 +1,24 @@
+"""Readers and writers of grasps in other tools' formats (DESIGN.md §2 `io/`).
+
+    grasps = read_grasps("predictions.npz", trusted=True, T_world_cam=T)  # Contact-GraspNet
+    write_grasps("grasps.yaml", grasps)                                    # GraspGen's YAML
+
+Every reader returns a `GraspSet` in gracelang's grasp frame (origin at the Panda hand base,
++z approach, +x closing); each format module documents its frame conversion and the tests in
+tests/io pin it with known poses. `FORMATS` lists the formats by name.
+"""
+
+from gracelang.errors import GraspFormatError
+from gracelang.io.format import Format
+from gracelang.io.graspset import GraspSet
+from gracelang.io.registry import FORMATS, guess_format, read_grasps, write_grasps
+
+__all__ = [
+    "FORMATS",
+    "Format",
+    "GraspFormatError",
+    "GraspSet",
+    "guess_format",
+    "read_grasps",
+    "write_grasps",
+]

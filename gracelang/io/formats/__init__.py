@@ -1,0 +1,1 @@
+"""One module per grasp format; `gracelang.io.registry` lists them."""

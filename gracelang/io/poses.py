@@ -1,0 +1,51 @@
+"""Batched pose conversions between (position, quaternion) and 4×4 transforms (scipy)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+from gracelang.errors import GraspFormatError
+
+QUATERNION_TOLERANCE = 1e-6  # max | |q| − 1 | accepted; such quaternions are normalised
+
+
+def transforms_from_quaternions(
+    position: np.ndarray, quat_wxyz: np.ndarray, path: str | Path, where: str
+) -> np.ndarray:
+    """(N, 4, 4) from positions (N, 3) [m] and scalar-first unit quaternions (N, 4)."""
+    norm = np.linalg.norm(quat_wxyz, axis=1)
+    bad = ~(np.abs(norm - 1.0) <= QUATERNION_TOLERANCE)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise GraspFormatError(
+            path, f"grasp {i} has a quaternion of norm {norm[i]:.6g}", where, "unit quaternions"
+        )
+    T = np.zeros((len(position), 4, 4))
+    if len(position):
+        T[:, :3, :3] = Rotation.from_quat(quat_wxyz, scalar_first=True).as_matrix()
+    T[:, :3, 3] = position
+    T[:, 3, 3] = 1.0
+    return T
+
+
+def quaternions_from_transforms(T: np.ndarray) -> np.ndarray:
+    """(N, 4) scalar-first unit quaternions (w ≥ 0) of the rotations of (N, 4, 4) transforms."""
+    if not len(T):
+        return np.zeros((0, 4))
+    return Rotation.from_matrix(T[:, :3, :3]).as_quat(canonical=True, scalar_first=True)
+
+
+def apply_frame(T_a_b: np.ndarray, T_b_grasp: np.ndarray) -> np.ndarray:
+    """(N, 4, 4) T_a_grasp = T_a_b · T_b_grasp for one rigid (4, 4) T_a_b."""
+    return np.einsum("ij,njk->nik", np.asarray(T_a_b, dtype=np.float64), T_b_grasp)
+
+
+def inverse(T: np.ndarray) -> np.ndarray:
+    """The inverse of one rigid (4, 4) transform."""
+    T_inv = np.eye(4)
+    T_inv[:3, :3] = T[:3, :3].T
+    T_inv[:3, 3] = -T[:3, :3].T @ T[:3, 3]
+    return T_inv

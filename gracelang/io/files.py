@@ -46,7 +46,7 @@ def write_json(path: Path, data: object) -> None:
         tmp.write_text(json.dumps(data), encoding="utf-8")
 
 
-def open_npz(path: Path, allow_pickle: bool = False):  # type: ignore[no-untyped-def]
+def open_npz(path: Path, allow_pickle: bool = False) -> np.lib.npyio.NpzFile:
     """np.load of an .npz archive (its keys are listed without unpickling anything)."""
     require_file(path)
     try:
@@ -59,23 +59,30 @@ def open_npz(path: Path, allow_pickle: bool = False):  # type: ignore[no-untyped
 
 
 def load_npy(path: Path, mmap: bool = False) -> np.ndarray:
+    """np.load of a numeric .npy array (memory-mapped: only its header is read)."""
     require_file(path)
+    with open(path, "rb") as f:
+        magic = f.read(6)
+    if magic != b"\x93NUMPY":
+        zipped = magic.startswith(b"PK")
+        raise GraspFormatError(
+            path,
+            "an .npz archive, not a single .npy array" if zipped else "not an .npy array",
+            expected="numpy's save format",
+        )
     try:
-        array = np.load(path, mmap_mode="r" if mmap else None, allow_pickle=False)
+        return np.load(path, mmap_mode="r" if mmap else None, allow_pickle=False)
     except ValueError as e:
-        if "allow_pickle" in str(e):
+        if "allow_pickle" in str(e) or "Python objects" in str(e):
             raise GraspFormatError(
                 path, "an array of Python objects (a pickle)", expected="a numeric array"
             ) from e
         raise GraspFormatError(path, "not an .npy array", expected="numpy's save format") from e
     except (OSError, EOFError) as e:
         raise GraspFormatError(path, "not an .npy array", expected="numpy's save format") from e
-    if not isinstance(array, np.ndarray):
-        raise GraspFormatError(path, "an .npz archive, not a single .npy array")
-    return array
 
 
-def npz_array(npz, path: Path, key: str) -> np.ndarray:  # type: ignore[no-untyped-def]
+def npz_array(npz: np.lib.npyio.NpzFile, path: Path, key: str) -> np.ndarray:
     """npz[key], or a GraspFormatError that lists the keys the archive has."""
     if key not in npz.files:
         raise GraspFormatError(path, f"no key '{key}' (keys: {', '.join(npz.files) or 'none'})")
@@ -91,7 +98,7 @@ def save_npz(path: Path, arrays: dict[str, np.ndarray], compressed: bool = False
     """np.savez into `path` atomically (through a file object: np.savez would add .npz)."""
     save = np.savez_compressed if compressed else np.savez
     with atomic_write(path) as tmp, open(tmp, "wb") as f:
-        save(f, **arrays)
+        save(f, **arrays)  # type: ignore[arg-type]
 
 
 def json_array(value: object, path: Path, where: str, expected: str) -> np.ndarray:

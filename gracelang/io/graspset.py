@@ -112,9 +112,17 @@ def checked_vector(values: object, n: int, path: str | Path, where: str) -> np.n
 
 
 def rotation_error(R: np.ndarray) -> np.ndarray:
-    """(N,) max of |RᵀR − I| and |det R − 1| for (N, 3, 3) matrices."""
-    gram = np.einsum("nji,njk->nik", R, R) - np.eye(3)
-    return np.maximum(np.abs(gram).max(axis=(1, 2), initial=0.0), np.abs(np.linalg.det(R) - 1.0))
+    """(N,) max of |RᵀR − I| and |det R − 1| for (N, 3, 3) matrices, from the columns' dot
+    products (several times faster than batched 3×3 matrix products for a million grasps)."""
+    c = [np.ascontiguousarray(R[:, :, i]) for i in range(3)]  # (N, 3) each
+
+    def dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return np.einsum("ni,ni->n", a, b)
+
+    error = np.abs(np.linalg.norm(np.cross(c[0], c[1]) - c[2], axis=1))  # det and handedness
+    for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)):
+        np.maximum(error, np.abs(dot(c[i], c[j]) - float(i == j)), out=error)
+    return error
 
 
 def project_rotations(R: np.ndarray) -> np.ndarray:

@@ -2,33 +2,28 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 from scipy.spatial.transform import Rotation
-
-from gracelang.errors import GraspFormatError
 
 QUATERNION_TOLERANCE = 1e-6  # max | |q| − 1 | accepted; such quaternions are normalised
 
 
-def transforms_from_quaternions(
-    position: np.ndarray, quat_wxyz: np.ndarray, path: str | Path, where: str
-) -> np.ndarray:
-    """(N, 4, 4) from positions (N, 3) [m] and scalar-first unit quaternions (N, 4)."""
-    norm = np.linalg.norm(quat_wxyz, axis=1)
-    bad = ~(np.abs(norm - 1.0) <= QUATERNION_TOLERANCE)
-    if bad.any():
-        i = int(np.flatnonzero(bad)[0])
-        raise GraspFormatError(
-            path, f"grasp {i} has a quaternion of norm {norm[i]:.6g}", where, "unit quaternions"
-        )
+def transforms_from_quaternions(position: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
+    """(N, 4, 4) from positions (N, 3) [m] and scalar-first unit quaternions (N, 4); check them
+    first with `first_non_unit`."""
     T = np.zeros((len(position), 4, 4))
     if len(position):
         T[:, :3, :3] = Rotation.from_quat(quat_wxyz, scalar_first=True).as_matrix()
     T[:, :3, 3] = position
     T[:, 3, 3] = 1.0
     return T
+
+
+def first_non_unit(quat: np.ndarray) -> tuple[int, float] | None:
+    """(index, norm) of the first quaternion whose norm is off 1 by more than the tolerance."""
+    norm = np.linalg.norm(quat, axis=1)
+    bad = np.flatnonzero(~(np.abs(norm - 1.0) <= QUATERNION_TOLERANCE))
+    return (int(bad[0]), float(norm[bad[0]])) if len(bad) else None
 
 
 def quaternions_from_transforms(T: np.ndarray) -> np.ndarray:

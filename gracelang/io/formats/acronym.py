@@ -7,11 +7,17 @@ object mesh after scaling by its scale. ACRONYM's data is CC BY-NC 4.0: we ship 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+import numpy as np
 
 from gracelang.errors import GraspFormatError
 from gracelang.io import files
 from gracelang.io.format import Format, Probe
 from gracelang.io.graspset import GraspSet, checked_transforms, checked_vector
+
+if TYPE_CHECKING:
+    import h5py
 
 H5_TRANSFORMS = "grasps/transforms"
 H5_SUCCESS = "grasps/qualities/flex/object_in_gripper"
@@ -115,14 +121,14 @@ def write_graspgen_json(
     files.write_json(path, data)
 
 
-def _json_transforms(value: object, path: Path, key: str):  # type: ignore[no-untyped-def]
+def _json_transforms(value: object, path: Path, key: str) -> np.ndarray:
     where = f"key '{key}'"
     return checked_transforms(
         files.json_array(value, path, where, "(N, 4, 4) transforms"), path, where
     )
 
 
-def _dataset(f, path: Path, key: str):  # type: ignore[no-untyped-def]
+def _dataset(f: h5py.File, path: Path, key: str) -> np.ndarray:
     if key not in f:
         raise GraspFormatError(
             path,
@@ -132,14 +138,14 @@ def _dataset(f, path: Path, key: str):  # type: ignore[no-untyped-def]
     return f[key][()]
 
 
-def _text(f, key: str) -> str | None:  # type: ignore[no-untyped-def]
+def _text(f: h5py.File, key: str) -> str | None:
     if key not in f:
         return None
     value = f[key][()]
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
-def _number(f, key: str) -> float | None:  # type: ignore[no-untyped-def]
+def _number(f: h5py.File, key: str) -> float | None:
     return float(f[key][()]) if key in f else None
 
 

@@ -45,7 +45,8 @@ def read(path: Path) -> GraspSet:
     if "contact_pts" in by_key:
         contacts = _stack(by_key["contact_pts"], segments, (3,), path, "key 'contact_pts'")
         widths = 2.0 * np.einsum("ni,ni->n", T[:, :3, 0], T[:, :3, 3] - contacts)
-    segment = np.concatenate([np.full(len(grasps[s]), float(s)) for s in segments] or [[]])
+    counts = [len(grasps[s]) for s in segments]
+    segment = np.repeat(np.array(segments, dtype=np.float64), counts)
     meta = {"format": "contact-graspnet", "source": str(path), "frame": "camera (OpenCV)"}
     return GraspSet(T, scores, widths, meta, {"segment": segment})
 
@@ -72,7 +73,7 @@ def matches(probe: Probe) -> bool:
     return "pred_grasps_cam" in probe.keys
 
 
-def _segments(npz, path: Path, key: str) -> dict:  # type: ignore[no-untyped-def]
+def _segments(npz: np.lib.npyio.NpzFile, path: Path, key: str) -> dict:
     if key not in npz.files:
         raise GraspFormatError(
             path,
@@ -94,7 +95,9 @@ def _segments(npz, path: Path, key: str) -> dict:  # type: ignore[no-untyped-def
     return value
 
 
-def _stack(values: dict, segments: list, row: tuple[int, ...], path: Path, where: str):  # type: ignore[no-untyped-def]
+def _stack(
+    values: dict, segments: list, row: tuple[int, ...], path: Path, where: str
+) -> np.ndarray:
     parts = []
     for s in segments:
         array = np.asarray(values[s])

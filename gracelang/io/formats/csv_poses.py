@@ -15,7 +15,11 @@ from gracelang.errors import GraspFormatError
 from gracelang.io import files
 from gracelang.io.format import Format
 from gracelang.io.graspset import GraspSet, checked_transforms, checked_vector
-from gracelang.io.poses import quaternions_from_transforms, transforms_from_quaternions
+from gracelang.io.poses import (
+    first_non_unit,
+    quaternions_from_transforms,
+    transforms_from_quaternions,
+)
 
 POSE = ("x", "y", "z", "qw", "qx", "qy", "qz")
 OPTIONAL = ("score", "width")
@@ -42,7 +46,15 @@ def read(path: Path) -> GraspSet:
         raise GraspFormatError(
             path, "not finite (NaN or inf)", f"line {np.flatnonzero(bad)[0] + 2}", "finite numbers"
         )
-    T = transforms_from_quaternions(position, quat, path, "columns qw, qx, qy, qz")
+    bad_quat = first_non_unit(quat)
+    if bad_quat is not None:
+        raise GraspFormatError(
+            path,
+            f"a quaternion of norm {bad_quat[1]:.6g}",
+            f"line {bad_quat[0] + 2}",
+            "a unit quaternion (qw, qx, qy, qz)",
+        )
+    T = transforms_from_quaternions(position, quat)
     T = checked_transforms(T, path, "columns qw, qx, qy, qz")
     scores, widths = (
         checked_vector(column[c], len(T), path, f"column '{c}'") if c in column else None

@@ -41,12 +41,17 @@ def write(path: Path, grasps: GraspSet) -> None:
             "the grasps have no scores",
             expected="a utility per grasp (the gracelang format's 'utility')",
         )
-    criteria = grasps.meta.get("criteria") or [k[2:] for k in grasps.extra if k.startswith("p_")]
+    named = grasps.meta.get("criteria")
+    criteria = (
+        list(named)
+        if isinstance(named, list | tuple)
+        else [k[2:] for k in grasps.extra if k.startswith("p_")]
+    )
     arrays = {
         "transforms": grasps.T_world_grasp,
         "utility": grasps.scores,
         "expected_rank": -grasps.scores,
-        "criteria": np.array(list(criteria), dtype=str),  # type: ignore[call-overload]
+        "criteria": np.asarray([str(c) for c in criteria]),
     }
     arrays.update(grasps.extra)
     if "level_satisfied" in arrays:

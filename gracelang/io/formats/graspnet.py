@@ -27,6 +27,9 @@ from gracelang.io.graspset import GraspSet, checked_transforms
 ROW = 17
 # R_ours = R_gn @ P: ours' x, y, z axes are graspnet's y, z, x axes
 P_GN_OURS = np.array([[0.0, 0.0, 1.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0]])
+# P only permutes columns: R_gn @ P == R_gn[:, :, TO_OURS], R @ Pᵀ == R[:, :, TO_GRASPNET]
+TO_OURS = np.argmax(P_GN_OURS, axis=0)  # [1, 2, 0]
+TO_GRASPNET = np.argmax(P_GN_OURS, axis=1)  # [2, 0, 1]
 DEFAULT_DEPTH = 0.02  # [m] graspnet's depths are 0.01 .. 0.04
 DEFAULT_HEIGHT = 0.02  # [m] graspnet's GRASP_HEIGHT
 
@@ -44,7 +47,7 @@ def read(path: Path) -> GraspSet:
     if bad.any():
         raise GraspFormatError(
             path,
-            f"row {np.flatnonzero(bad)[0]} is not finite (NaN or inf)",
+            f"grasp {np.flatnonzero(bad)[0]} is not finite (NaN or inf)",
             expected="finite numbers",
         )
     T_gn = np.zeros((len(rows), 4, 4))
@@ -81,7 +84,7 @@ def write(path: Path, grasps: GraspSet, depth: float | None = None) -> None:
 def from_graspnet(T_gn: np.ndarray, depth: np.ndarray) -> np.ndarray:
     """(N, 4, 4) grasps in our frame from graspnet poses (N, 4, 4) and depths (N,) [m]."""
     T = T_gn.copy()
-    T[:, :3, :3] = T_gn[:, :3, :3] @ P_GN_OURS
+    T[:, :3, :3] = T_gn[:, :3, TO_OURS]
     T[:, :3, 3] += (depth - FINGERTIP_DEPTH)[:, None] * T_gn[:, :3, 0]
     return T
 
@@ -89,7 +92,7 @@ def from_graspnet(T_gn: np.ndarray, depth: np.ndarray) -> np.ndarray:
 def to_graspnet(T: np.ndarray, depth: np.ndarray) -> np.ndarray:
     """The inverse of `from_graspnet`: graspnet's approach x is our z."""
     T_gn = T.copy()
-    T_gn[:, :3, :3] = T[:, :3, :3] @ P_GN_OURS.T
+    T_gn[:, :3, :3] = T[:, :3, TO_GRASPNET]
     T_gn[:, :3, 3] -= (depth - FINGERTIP_DEPTH)[:, None] * T[:, :3, 2]
     return T_gn
 

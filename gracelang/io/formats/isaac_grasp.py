@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import yaml
@@ -23,7 +24,11 @@ from gracelang.errors import GraspFormatError
 from gracelang.io import files
 from gracelang.io.format import Format
 from gracelang.io.graspset import GraspSet, checked_transforms
-from gracelang.io.poses import quaternions_from_transforms, transforms_from_quaternions
+from gracelang.io.poses import (
+    first_non_unit,
+    quaternions_from_transforms,
+    transforms_from_quaternions,
+)
 
 _Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 _Dumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
@@ -54,7 +59,15 @@ def read(path: Path) -> GraspSet:
         )
     names = _ordered(list(grasps))
     rows = np.array([_row(grasps[n], path, n) for n in names], dtype=np.float64).reshape(-1, 8)
-    T = transforms_from_quaternions(rows[:, 1:4], rows[:, 4:8], path, "key 'grasps'")
+    bad = first_non_unit(rows[:, 4:8])
+    if bad is not None:
+        raise GraspFormatError(
+            path,
+            f"an orientation of norm {bad[1]:.6g}",
+            f"key 'grasps/{names[bad[0]]}'",
+            "a unit quaternion",
+        )
+    T = transforms_from_quaternions(rows[:, 1:4], rows[:, 4:8])
     confidence = rows[:, 0]
     scores = None if np.isnan(confidence).all() else confidence
     if scores is not None and np.isnan(scores).any():
@@ -100,18 +113,25 @@ def _ordered(names: list) -> list:
 def _row(entry: object, path: Path, name: object) -> list[float]:
     """[confidence (NaN if absent), x, y, z, w, qx, qy, qz] of one entry."""
     where = f"key 'grasps/{name}'"
+    expected = "confidence, position [x, y, z], orientation {w, xyz: [x, y, z]}"
+    orientation = entry.get("orientation") if isinstance(entry, dict) else None
+    missing = [
+        k for k in ("position", "orientation") if not isinstance(entry, dict) or k not in entry
+    ]
+    missing += [
+        f"orientation/{k}"
+        for k in ("w", "xyz")
+        if isinstance(orientation, dict) and k not in orientation
+    ]
+    if missing:
+        raise GraspFormatError(path, f"no {', '.join(missing)}", where, expected)
+    entry, orientation = cast(dict, entry), cast(dict, orientation)
     try:
-        position = [float(v) for v in entry["position"]]  # type: ignore[index]
-        orientation = entry["orientation"]  # type: ignore[index]
+        position = [float(v) for v in entry["position"]]
         quat = [float(orientation["w"])] + [float(v) for v in orientation["xyz"]]
-        confidence = float(entry.get("confidence", np.nan))  # type: ignore[union-attr]
-    except (KeyError, TypeError, ValueError, AttributeError) as e:
-        raise GraspFormatError(
-            path,
-            f"{type(e).__name__}: {e}",
-            where,
-            "confidence, position [x, y, z], orientation {w, xyz: [x, y, z]}",
-        ) from e
+        confidence = float(entry.get("confidence", np.nan))
+    except (TypeError, ValueError) as e:
+        raise GraspFormatError(path, f"values that are not numbers ({e})", where, expected) from e
     if len(position) != 3 or len(quat) != 4:
         raise GraspFormatError(
             path, f"position of {len(position)} and xyz of {len(quat) - 1} numbers", where, "3 each"

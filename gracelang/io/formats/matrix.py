@@ -7,6 +7,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -30,10 +31,10 @@ def read(path: Path) -> GraspSet:
     elif suffix == ".json":
         data = files.load_json(path)
         data = {"transforms": data} if isinstance(data, list) else data
-        files.json_key(data, "transforms", path)
+        files.json_key(data, "transforms", path)  # data is a dict from here on
         arrays = {
             k: files.json_array(v, path, f"key '{k}'", "a list of numbers")
-            for k, v in data.items()  # type: ignore[union-attr]
+            for k, v in cast(dict, data).items()
             if k in ("transforms", "scores", "widths")
         }
     else:

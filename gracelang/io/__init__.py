@@ -5,13 +5,21 @@
 
 Every reader returns a `GraspSet` in gracelang's grasp frame (origin at the Panda hand base,
 +z approach, +x closing); each format module documents its frame conversion and the tests in
-tests/io pin it with known poses. `FORMATS` lists the formats by name.
+tests/io pin it with known poses. `FORMATS` lists the formats by name; it is plain data, and
+the readers (numpy, h5py, yaml) are imported on first use.
 """
 
 from gracelang.errors import GraspFormatError
+from gracelang.io.catalog import FORMATS
 from gracelang.io.format import Format
-from gracelang.io.graspset import GraspSet
-from gracelang.io.registry import FORMATS, guess_format, read_grasps, write_grasps
+from gracelang.lazy import lazy_exports
+
+_LAZY = {
+    "GraspSet": "gracelang.io.graspset",
+    "guess_format": "gracelang.io.registry",
+    "read_grasps": "gracelang.io.registry",
+    "write_grasps": "gracelang.io.registry",
+}
 
 __all__ = [
     "FORMATS",
@@ -22,3 +30,5 @@ __all__ = [
     "read_grasps",
     "write_grasps",
 ]
+
+__getattr__ = lazy_exports(__name__, _LAZY, globals())

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 QUATERNION_TOLERANCE = 1e-6  # max | |q| − 1 | accepted; such quaternions are normalised
 
@@ -11,6 +10,8 @@ QUATERNION_TOLERANCE = 1e-6  # max | |q| − 1 | accepted; such quaternions are 
 def transforms_from_quaternions(position: np.ndarray, quat_wxyz: np.ndarray) -> np.ndarray:
     """(N, 4, 4) from positions (N, 3) [m] and scalar-first unit quaternions (N, 4); check them
     first with `first_non_unit`."""
+    from scipy.spatial.transform import Rotation  # 0.3 s to import: only when needed
+
     T = np.zeros((len(position), 4, 4))
     if len(position):
         T[:, :3, :3] = Rotation.from_quat(quat_wxyz, scalar_first=True).as_matrix()
@@ -28,6 +29,8 @@ def first_non_unit(quat: np.ndarray) -> tuple[int, float] | None:
 
 def quaternions_from_transforms(T: np.ndarray) -> np.ndarray:
     """(N, 4) scalar-first unit quaternions (w ≥ 0) of the rotations of (N, 4, 4) transforms."""
+    from scipy.spatial.transform import Rotation
+
     if not len(T):
         return np.zeros((0, 4))
     return Rotation.from_matrix(T[:, :3, :3]).as_quat(canonical=True, scalar_first=True)

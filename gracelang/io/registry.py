@@ -12,33 +12,12 @@ import numpy as np
 
 from gracelang.errors import GraspFormatError
 from gracelang.io import files
+from gracelang.io.catalog import FORMATS
 from gracelang.io.format import Format, Probe
-from gracelang.io.formats import (
-    acronym,
-    contact_graspnet,
-    csv_poses,
-    gracelang_npz,
-    graspnet,
-    isaac_grasp,
-    matrix,
-)
 from gracelang.io.graspset import GraspSet, as_grasp_set, checked_transforms
 from gracelang.io.poses import apply_frame, inverse
 
-# Order matters where extensions are shared: the content tests run in this order, the most
-# specific first, and the first writer of an extension is its default (matrix: plain arrays).
-_ORDER = (
-    matrix.FORMAT,
-    gracelang_npz.FORMAT,
-    contact_graspnet.FORMAT,
-    graspnet.FORMAT,
-    acronym.H5,
-    acronym.JSON,
-    acronym.GRASPGEN_JSON,
-    isaac_grasp.FORMAT,
-    csv_poses.FORMAT,
-)
-FORMATS: dict[str, Format] = {f.name: f for f in _ORDER}
+_ORDER = tuple(FORMATS.values())
 _SNIFF_ORDER = (*_ORDER[1:], _ORDER[0])  # the plain matrix last: it matches the most
 
 PICKLE_WHY = (
@@ -102,7 +81,7 @@ def write_grasps(
     path = Path(path)
     grasps = as_grasp_set(grasps)
     fmt = get_format(format, path) if format else _default_writer(path)
-    if fmt.write is None:
+    if fmt.writer is None:
         raise GraspFormatError(path, f"the {fmt.name} format is read-only")
     if fmt.camera_frame and T_world_cam is None:
         raise GraspFormatError(
@@ -145,7 +124,7 @@ def guess_format(path: Path) -> Format:
         return candidates[0]
     probe = _probe(path)
     for fmt in candidates:
-        if fmt.matches is not None and fmt.matches(probe):
+        if fmt.matches(probe):
             return fmt
     found = f"keys {', '.join(sorted(probe.keys))}" if probe.keys else f"shape {probe.shape}"
     raise GraspFormatError(
@@ -158,7 +137,7 @@ def guess_format(path: Path) -> Format:
 def _default_writer(path: Path) -> Format:
     suffix = path.suffix.lower()
     for fmt in _ORDER:
-        if suffix in fmt.extensions and fmt.write is not None:
+        if suffix in fmt.extensions and fmt.writer is not None:
             return fmt
     raise GraspFormatError(
         path,

@@ -13,7 +13,7 @@ import numpy as np
 
 from gracelang.errors import GraspFormatError
 from gracelang.io import files
-from gracelang.io.format import Format, Probe
+from gracelang.io.format import Probe
 from gracelang.io.graspset import GraspSet, checked_transforms, checked_vector
 
 if TYPE_CHECKING:
@@ -165,38 +165,11 @@ def _object(grasps: GraspSet, obj: str | None, scale: float | None) -> tuple[obj
     )
 
 
-def _is_acronym_json(probe: Probe) -> bool:
+def matches_json(probe: Probe) -> bool:
     return "transforms" in probe.keys and (
         "quality_flex_object_in_gripper" in probe.keys or "object" in probe.keys
     )
 
 
-def _is_graspgen_json(probe: Probe) -> bool:
+def matches_graspgen_json(probe: Probe) -> bool:
     return "grasps/transforms" in probe.nested
-
-
-H5 = Format(
-    "acronym",
-    "ACRONYM HDF5 (grasps/transforms, grasps/qualities/flex/object_in_gripper, object/file, "
-    "object/scale); gracelang's frame, in the scaled object's frame",
-    (".h5", ".hdf5"),
-    read_h5,
-    write_h5,
-)
-JSON = Format(
-    "acronym-json",
-    "ACRONYM JSON (transforms, quality_flex_object_in_gripper, object, object_scale)",
-    (".json",),
-    read_json,
-    write_json,
-    _is_acronym_json,
-)
-GRASPGEN_JSON = Format(
-    "graspgen-json",
-    "GraspGen training JSON (object.file, object.scale, grasps.transforms, "
-    "grasps.object_in_gripper)",
-    (".json",),
-    read_graspgen_json,
-    write_graspgen_json,
-    _is_graspgen_json,
-)

@@ -16,7 +16,7 @@ import numpy as np
 from gracelang.errors import GraspFormatError
 from gracelang.geometry.gripper import MAX_OPENING, TCP_OFFSET
 from gracelang.io import files
-from gracelang.io.format import Format, Probe
+from gracelang.io.format import Probe
 from gracelang.io.graspset import GraspSet, checked_transforms, checked_vector
 
 KEYS = ("pred_grasps_cam", "scores", "contact_pts")
@@ -114,16 +114,3 @@ def _stack(
             )
         parts.append(array.astype(np.float64))
     return np.concatenate(parts) if parts else np.zeros((0, *row))
-
-
-FORMAT = Format(
-    "contact-graspnet",
-    "Contact-GraspNet predictions .npz (pred_grasps_cam, scores, contact_pts per segment); "
-    "OpenCV camera frame, needs the camera pose; a pickle, read only with --trusted",
-    (".npz",),
-    read,
-    write,
-    matches,
-    camera_frame=True,
-    pickled=True,
-)

@@ -13,7 +13,6 @@ import numpy as np
 
 from gracelang.errors import GraspFormatError
 from gracelang.io import files
-from gracelang.io.format import Format
 from gracelang.io.graspset import GraspSet, checked_transforms, checked_vector
 from gracelang.io.poses import (
     first_non_unit,
@@ -106,13 +105,3 @@ def _bad_line(path: Path, width: int) -> tuple[str, str, str]:
             if len(cells) != width:
                 return f"{len(cells)} values", f"line {number}", f"{width}, one per header name"
     return "unreadable", "", "numbers"
-
-
-FORMAT = Format(
-    "csv",
-    "CSV with a header x,y,z,qw,qx,qy,qz[,score,width] (position [m], scalar-first "
-    "quaternion; the header decides the order) in gracelang's frame",
-    (".csv",),
-    read,
-    write,
-)

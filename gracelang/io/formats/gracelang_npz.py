@@ -12,7 +12,7 @@ import numpy as np
 
 from gracelang.errors import GraspFormatError
 from gracelang.io import files
-from gracelang.io.format import Format, Probe
+from gracelang.io.format import Probe
 from gracelang.io.graspset import GraspSet, checked_transforms, checked_vector
 
 
@@ -61,13 +61,3 @@ def write(path: Path, grasps: GraspSet) -> None:
 
 def matches(probe: Probe) -> bool:
     return {"transforms", "utility"} <= probe.keys
-
-
-FORMAT = Format(
-    "gracelang",
-    "gracelang's run grasps.npz (transforms, utility, level_satisfied, p_<criterion>)",
-    (".npz",),
-    read,
-    write,
-    matches,
-)

@@ -21,7 +21,7 @@ import numpy as np
 from gracelang.errors import GraspFormatError
 from gracelang.geometry.gripper import FINGERTIP_DEPTH, MAX_OPENING
 from gracelang.io import files
-from gracelang.io.format import Format, Probe
+from gracelang.io.format import Probe
 from gracelang.io.graspset import GraspSet, checked_transforms
 
 ROW = 17
@@ -105,14 +105,3 @@ def _column(values: object, n: int, default: float, override: float | None = Non
     if override is not None or values is None:
         return np.full(n, default if override is None else override, dtype=np.float64)
     return np.asarray(values, dtype=np.float64)
-
-
-FORMAT = Format(
-    "graspnet",
-    "graspnetAPI GraspGroup .npy (N,17): score, width, height, depth, R, t, object id; "
-    "approach +x, converted by the fingertips",
-    (".npy",),
-    read,
-    write,
-    matches,
-)

@@ -22,7 +22,6 @@ import yaml
 
 from gracelang.errors import GraspFormatError
 from gracelang.io import files
-from gracelang.io.format import Format
 from gracelang.io.graspset import GraspSet, checked_transforms
 from gracelang.io.poses import (
     first_non_unit,
@@ -137,13 +136,3 @@ def _row(entry: object, path: Path, name: object) -> list[float]:
             path, f"position of {len(position)} and xyz of {len(quat) - 1} numbers", where, "3 each"
         )
     return [confidence, *position, *quat]
-
-
-FORMAT = Format(
-    "graspgen",
-    "GraspGen / Isaac Sim isaac_grasp YAML (grasps: name: confidence, position, orientation "
-    "{w, xyz}); gracelang's frame, ordered by the names' numbers",
-    (".yaml", ".yml"),
-    read,
-    write,
-)

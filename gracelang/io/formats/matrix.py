@@ -13,7 +13,7 @@ import numpy as np
 
 from gracelang.errors import GraspFormatError
 from gracelang.io import files
-from gracelang.io.format import Format, Probe
+from gracelang.io.format import Probe
 from gracelang.io.graspset import GraspSet, checked_transforms, checked_vector
 
 MATRICES = "(N, 4, 4) transforms"
@@ -85,14 +85,3 @@ def _transforms_key(arrays: dict[str, np.ndarray], path: Path) -> str:
 
 def _meta(path: Path) -> dict[str, object]:
     return {"format": "matrix", "source": str(path), "frame": "file"}
-
-
-FORMAT = Format(
-    "matrix",
-    "4×4 grasp transforms in gracelang's frame (+z approach, +x closing): .npy (N,4,4), "
-    ".npz / JSON with 'transforms' and optional 'scores', 'widths'",
-    (".npy", ".npz", ".json"),
-    read,
-    write,
-    matches,
-)

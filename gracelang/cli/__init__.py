@@ -22,7 +22,7 @@ from gracelang.cli.registry import (
 )
 from gracelang.errors import GraceError, ParameterError
 
-COMMAND_MODULES = ("run", "check", "explain", "backends", "intent", "scene", "bench")
+COMMAND_MODULES = ("run", "rank", "check", "explain", "backends", "intent", "scene", "bench")
 DEFAULT_COMMAND = "run"  # `gracec RULES.grace --scene shelf`
 
 __all__ = ["EXIT_DIAGNOSTICS", "EXIT_OK", "EXIT_RUNTIME", "EXIT_USAGE", "build_parser", "main"]
@@ -43,6 +43,7 @@ examples:
   gracec scene shelf --check --png shelf.png
   gracec bench samples --seeds 3 --workers 2
   gracec rules/handover.grace --scene shelf --samples 50 --seed 1
+  gracec rank rules/sec.grace --grasps grasps.yaml --scene shelf --refine --execute
 
 Each command has its own --help.
 exit codes: 0 ok, 1 problems in a .grace file, 2 bad command line or parameter value,

@@ -9,6 +9,7 @@ from typing import TextIO
 from gracelang.cli.common import one_torch_thread, report_diagnostics
 from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, command
 from gracelang.compiler.frontend import analyze_file
+from gracelang.io.catalog import FORMATS, WRITABLE
 from gracelang.schema.check import check_values
 from gracelang.schema.methods import METHODS, method_owner
 
@@ -20,6 +21,10 @@ OPTIMIZER_FLAGS = {
     "inner_steps": "gradient steps per child (K)",
     "seed": "random seed (default: 0)",
 }
+
+
+# a run has no camera pose to write camera-frame formats (Contact-GraspNet) in
+EXPORTS = tuple(name for name in WRITABLE if not FORMATS[name].camera_frame)
 
 
 def _arguments(parser: argparse.ArgumentParser) -> None:
@@ -41,6 +46,11 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--top", type=int, help="best grasps to execute (default: 10)")
     parser.add_argument("--no-execute", action="store_true", help="optimize only")
     parser.add_argument("--out", help="run folder (default: a new folder under runs/)")
+    parser.add_argument(
+        "--export",
+        choices=EXPORTS,
+        help="also write the grasps in this format (grasps-FORMAT.EXT in the run folder)",
+    )
 
 
 @command(
@@ -78,6 +88,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         top=args.top,
         execute=not args.no_execute,
         out=Path(args.out) if args.out else None,
+        export=args.export,
     )
     outcome = run_job(request, Display(err))
     print(summary_table(outcome.report, outcome.result), file=out)

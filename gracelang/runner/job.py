@@ -15,6 +15,7 @@ from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
 from gracelang.runner.display import Display
+from gracelang.runner.export import export_grasps
 from gracelang.runner.report import ExecutedGrasp, RunReport
 from gracelang.runner.request import RunRequest
 from gracelang.sampling import SamplingError
@@ -41,9 +42,9 @@ def run_job(
     hierarchy = hierarchy or compile_file(request.rules)
     intent = _read_intent(request.say)
     scene = sim.load_scene(request.scene)
-    target = _target(scene, request.target, intent.object if intent else None)
+    target = pick_target(scene, request.target, intent.object if intent else None)
     method, params = resolve_params(hierarchy, request.method, request.overrides)
-    folder = _folder(request)
+    folder = run_folder(request.out, request.rules, request.scene)
     report = RunReport(
         str(request.rules),
         hierarchy.spec_hash,
@@ -61,9 +62,10 @@ def run_job(
     with world:
         result = _perceive_and_optimize(world, hierarchy, request, report, target, display)
         if result is not None:
-            _save_grasps(result, folder, report)
+            save_grasps(result, folder, report, request.export)
             if request.execute:
-                _execute(world, result, request, report, target, display)
+                top = request.top or int(result.params.get("top", 10))  # type: ignore[arg-type]
+                execute_best(world, result, top, request.seed, report, target, display)
             if request.render:
                 _render(world, result, folder, report, target, display)
     report.timings.update(display.timings)
@@ -88,7 +90,7 @@ def _intent_json(intent) -> dict | None:  # type: ignore[no-untyped-def]
     return None if intent is None else json.loads(intent.to_json())
 
 
-def _target(scene, name: str | None, named_kind: str | None) -> str:  # type: ignore
+def pick_target(scene, name: str | None, named_kind: str | None) -> str:  # type: ignore
     """The object to grasp: given, else the one the sentence names, else the scene's target."""
     names = [o.name for o in scene.objects]
     if name:
@@ -109,12 +111,13 @@ def _target(scene, name: str | None, named_kind: str | None) -> str:  # type: ig
     return scene.target
 
 
-def _folder(request: RunRequest) -> Path:
-    if request.out is not None:
-        request.out.mkdir(parents=True, exist_ok=True)
-        return request.out
+def run_folder(out: Path | None, rules: Path, scene: str) -> Path:
+    """`out` (made if missing), else a new runs/STAMP-RULES-SCENE folder."""
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        return out
     stamp = time.strftime("%Y%m%d-%H%M%S")
-    base = Path("runs") / f"{stamp}-{request.rules.stem}-{Path(request.scene).stem}"
+    base = Path("runs") / f"{stamp}-{rules.stem}-{Path(scene).stem}"
     folder, k = base, 1
     while folder.exists():
         k += 1
@@ -155,23 +158,31 @@ def _perceive_and_optimize(
     return result
 
 
-def _save_grasps(result: OptimizationResult, folder: Path, report: RunReport) -> None:
+def save_grasps(
+    result: OptimizationResult, folder: Path, report: RunReport, export: str | None = None
+) -> None:
+    """grasps.npz, and the same grasps in the `export` format (gracelang.io) beside it."""
     report.files["grasps"] = str(result.save_npz(folder / "grasps.npz"))
+    if export:
+        report.files[f"grasps ({export})"] = str(export_grasps(result, folder / "grasps", export))
 
 
-def _execute(
-    world,
+def execute_best(
+    world,  # type: ignore[no-untyped-def]
     result: OptimizationResult,
-    request: RunRequest,  # type: ignore
+    top: int,
+    seed: int,
     report: RunReport,
     target: str,
     display: Display,
+    gate: bool = True,
 ) -> None:
-    """Execute the best grasps whose first priority holds; none such is `no grasp`."""
+    """Execute the `top` best grasps whose first priority holds (all `top` if not `gate`, e.g.
+    in another tool's order); none such is `no grasp`."""
     from gracelang import sim
 
-    top = request.top or int(result.params.get("top", 10))  # type: ignore[arg-type]
-    eligible = [i for i in range(min(top, len(result))) if result.level_satisfied[i] >= 1]
+    top_ones = range(min(top, len(result)))
+    eligible = [i for i in top_ones if not gate or result.level_satisfied[i] >= 1]
     if not eligible:
         best = result.evaluation.level_probabilities[0, 0].item()
         report.no_grasp_reason = (
@@ -181,9 +192,7 @@ def _execute(
         return
     with display.stage("execution", f"executing {len(eligible)} grasps"):
         for n, i in enumerate(eligible, start=1):
-            outcome = sim.execute_grasp(
-                world, result.grasps[i].numpy(), target, seed=request.seed + i
-            )
+            outcome = sim.execute_grasp(world, result.grasps[i].numpy(), target, seed=seed + i)
             report.executed.append(
                 ExecutedGrasp(
                     i + 1,

@@ -19,6 +19,7 @@ class RunRequest:
     execute: bool = True
     out: Path | None = None  # default: a new folder under runs/
     render: bool = True
+    export: str | None = None  # also write the grasps in this gracelang.io format
 
     @property
     def seed(self) -> int:

@@ -15,6 +15,8 @@ from gracelang.io import files
 from gracelang.io.format import Probe
 from gracelang.io.graspset import GraspSet, checked_transforms, checked_vector
 
+EXTRA = ("level_satisfied", "source_index")  # per-grasp columns read besides p_<criterion>
+
 
 def read(path: Path) -> GraspSet:
     with files.open_npz(path) as npz:
@@ -22,7 +24,7 @@ def read(path: Path) -> GraspSet:
         utility = checked_vector(
             files.npz_array(npz, path, "utility"), len(T), path, "key 'utility'"
         )
-        columns = [k for k in npz.files if k.startswith("p_") or k == "level_satisfied"]
+        columns = [k for k in npz.files if k.startswith("p_") or k in EXTRA]
         extra = {k: checked_vector(npz[k], len(T), path, f"key '{k}'") for k in columns}
         criteria = (
             [str(c) for c in files.npz_array(npz, path, "criteria")]

@@ -34,9 +34,13 @@ _SOURCES = {
     "GraceSourceError": "gracelang.errors",
     "GraceSyntaxError": "gracelang.errors",
     "ParameterError": "gracelang.errors",
+    "GraspFormatError": "gracelang.errors",
     "UnknownBackendError": "gracelang.errors",
     "OptimizationResult": "gracelang.optim",
     "optimize": "gracelang.optim",
+    "GraspSet": "gracelang.io",
+    "read_grasps": "gracelang.io",
+    "write_grasps": "gracelang.io",
 }
 
 __all__ = [
@@ -52,6 +56,8 @@ __all__ = [
     "GraceSemanticError",
     "GraceSourceError",
     "GraceSyntaxError",
+    "GraspFormatError",
+    "GraspSet",
     "Hierarchy",
     "ObjectCloud",
     "OptimizationResult",
@@ -63,7 +69,9 @@ __all__ = [
     "compile_file",
     "compile_source",
     "optimize",
+    "read_grasps",
     "register",
+    "write_grasps",
 ]
 
 if TYPE_CHECKING:
@@ -86,9 +94,11 @@ if TYPE_CHECKING:
         GraceSemanticError,
         GraceSourceError,
         GraceSyntaxError,
+        GraspFormatError,
         ParameterError,
         UnknownBackendError,
     )
+    from gracelang.io import GraspSet, read_grasps, write_grasps
     from gracelang.optim import OptimizationResult, optimize
 
 __getattr__ = lazy_exports(__name__, _SOURCES, globals())

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from gracelang.cli.common import one_torch_thread, report_diagnostics
 from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, EXIT_USAGE, command
@@ -14,6 +14,9 @@ from gracelang.compiler.frontend import analyze_file
 from gracelang.io.catalog import FORMATS, WRITABLE
 from gracelang.schema.check import check_values
 from gracelang.schema.methods import METHODS, method_owner
+
+if TYPE_CHECKING:
+    from gracelang.runner import RankOutcome
 
 
 def _arguments(parser: argparse.ArgumentParser) -> None:
@@ -111,7 +114,7 @@ def rank(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return EXIT_OK
 
 
-def _summary(outcome, top: int) -> str:  # type: ignore[no-untyped-def]
+def _summary(outcome: RankOutcome, top: int) -> str:
     """The ranked table (and the refined one), what was executed, the times and the files."""
     from gracelang.runner import ranked_table
 

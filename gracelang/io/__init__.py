@@ -9,6 +9,8 @@ tests/io pin it with known poses. `FORMATS` lists the formats by name; it is pla
 the readers (numpy, h5py, yaml) are imported on first use.
 """
 
+from typing import TYPE_CHECKING
+
 from gracelang.errors import GraspFormatError
 from gracelang.io.catalog import FORMATS
 from gracelang.io.format import Format
@@ -30,5 +32,9 @@ __all__ = [
     "read_grasps",
     "write_grasps",
 ]
+
+if TYPE_CHECKING:
+    from gracelang.io.graspset import GraspSet
+    from gracelang.io.registry import guess_format, read_grasps, write_grasps
 
 __getattr__ = lazy_exports(__name__, _LAZY, globals())

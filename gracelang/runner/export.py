@@ -6,14 +6,13 @@ from pathlib import Path
 
 import numpy as np
 
+from gracelang.io import GraspSet
 from gracelang.optim.result import OptimizationResult
 
 
-def grasp_set(result: OptimizationResult, **columns: np.ndarray):  # type: ignore[no-untyped-def]
+def grasp_set(result: OptimizationResult, **columns: np.ndarray) -> GraspSet:
     """The result as a gracelang.io GraspSet: scores = U, with level_satisfied and p_<criterion>
     (and any further per-grasp `columns`) as extra columns."""
-    from gracelang.io import GraspSet
-
     extra = {f"p_{k}": v.astype(np.float64) for k, v in result.probabilities.items()}
     extra["level_satisfied"] = result.level_satisfied.astype(np.float64)
     extra.update(columns)
@@ -30,4 +29,4 @@ def export_grasps(
     from gracelang.io import FORMATS, write_grasps
 
     path = stem.with_name(f"{stem.name}-{fmt}{FORMATS[fmt].extensions[0]}")
-    return write_grasps(path, grasp_set(result), fmt, T_world_cam=T_world_cam)  # type: ignore[no-any-return]
+    return write_grasps(path, grasp_set(result), fmt, T_world_cam=T_world_cam)

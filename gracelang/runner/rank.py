@@ -25,6 +25,7 @@ from gracelang.runner.export import export_grasps, grasp_set
 from gracelang.runner.job import execute_best, pick_target, run_folder
 from gracelang.runner.ranking import Ranking, rank_grasps
 from gracelang.runner.report import RunReport
+from gracelang.schema.params import ParamValue
 
 
 @dataclass(frozen=True)
@@ -76,7 +77,7 @@ def run_rank(
         raise GraceRuntimeError(f"{request.grasps}: the file holds no grasps")
     scene = sim.load_scene(request.scene)
     target = pick_target(scene, request.target, None)
-    method, params = ("rank", {})
+    method, params = "rank", dict[str, ParamValue]()
     if request.refine:
         method, params = resolve_params(hierarchy, request.method, request.overrides)
     folder = run_folder(request.out, request.rules, request.scene)
@@ -98,7 +99,7 @@ def run_rank(
         _save(ranking.ranked, folder, "grasps", report, request, T_world_cam, ranking.order)
         refined = None
         if request.refine:
-            initial = ranking.ranked.grasps[: int(params["samples"])]  # type: ignore[call-overload]
+            initial = ranking.ranked.grasps[: int(params["samples"])]
             with display.stage("optimization", f"refining the best {len(initial)} ({method})"):
                 refined = optimize(
                     hierarchy, context, method, initial=initial, progress=display.iteration,

@@ -19,10 +19,10 @@ import numpy as np
 from gracelang.geometry.dimensions import (
     DEFAULT_PADDING,
     FINGER_LENGTH,
-    FINGERTIP_DEPTH,
     FINGER_MOUNT,
     FINGER_THICKNESS,
     FINGER_WIDTH,
+    FINGERTIP_DEPTH,
     MAX_OPENING,
     PAD_LENGTH,
     PAD_WIDTH,
@@ -32,8 +32,8 @@ from gracelang.geometry.dimensions import (
 
 __all__ = [
     "DEFAULT_PADDING",
-    "FINGER_LENGTH",
     "FINGERTIP_DEPTH",
+    "FINGER_LENGTH",
     "FINGER_MOUNT",
     "FINGER_THICKNESS",
     "FINGER_WIDTH",

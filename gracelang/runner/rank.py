@@ -25,7 +25,6 @@ from gracelang.runner.export import export_grasps, grasp_set
 from gracelang.runner.job import execute_best, pick_target, run_folder
 from gracelang.runner.ranking import Ranking, rank_grasps
 from gracelang.runner.report import RunReport
-from gracelang.schema.params import ParamValue
 
 
 @dataclass(frozen=True)
@@ -77,7 +76,7 @@ def run_rank(
         raise GraceRuntimeError(f"{request.grasps}: the file holds no grasps")
     scene = sim.load_scene(request.scene)
     target = pick_target(scene, request.target, None)
-    method, params = "rank", dict[str, ParamValue]()
+    method, params = "rank", dict[str, Any]()
     if request.refine:
         method, params = resolve_params(hierarchy, request.method, request.overrides)
     folder = run_folder(request.out, request.rules, request.scene)

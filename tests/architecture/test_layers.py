@@ -19,8 +19,19 @@ SHARED = {"errors", "context", "lazy", "threads"}
 
 ALLOWED: dict[str, set[str]] = {
     "gracelang": set(),  # the public API: names resolved lazily (gracelang/lazy.py)
-    # cli's check/fmt/explain/backends/lsp use lang, compiler, schema and lsp only
-    "cli": {"gracelang", "runner", "experiments", "intent", "lang", "compiler", "schema", "lsp"},
+    # cli's check/fmt/explain/backends/lsp use lang, compiler, schema and lsp only; io: the
+    # format catalog (plain data) for rank's and run's --format/--export choices
+    "cli": {
+        "gracelang",
+        "runner",
+        "experiments",
+        "intent",
+        "lang",
+        "compiler",
+        "schema",
+        "lsp",
+        "io",
+    },
     "runner": {"optim", "sim", "scenes", "io", "intent", "compiler", "sampling", "report"},
     "experiments": {"runner", "compiler", "scenes"},
     "training": {"sim", "scenes", "criteria", "geometry"},

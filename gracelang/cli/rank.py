@@ -80,6 +80,10 @@ def rank(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     report_diagnostics(analysis, err)
     if analysis.spec is None:
         return EXIT_DIAGNOSTICS
+    if args.keep_order and args.refine:
+        print("gracec rank: error: --keep-order executes the file's grasps; --refine replaces "
+              "them: give one of the two", file=err)  # fmt: skip
+        return EXIT_USAGE
     if args.export and FORMATS[args.export].camera_frame and not args.camera_pose:
         print(f"gracec rank: error: --export {args.export} needs --camera-pose", file=err)
         return EXIT_USAGE

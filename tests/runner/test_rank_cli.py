@@ -104,3 +104,6 @@ def test_rank_bad_inputs_exit_cleanly(rules: str, tmp_path: Path) -> None:
         "rank", rules, "--grasps", "x.npz", "--scene", "bowl", "--export", "contact-graspnet"
     )
     assert code == 2 and "--export contact-graspnet needs --camera-pose" in err
+    code, _, err = run("rank", rules, "--grasps", "x.npz", "--scene", "bowl", "--keep-order",
+                       "--refine")  # fmt: skip
+    assert code == 2 and "give one of the two" in err

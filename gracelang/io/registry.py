@@ -1,5 +1,6 @@
-"""The formats by name, and `read_grasps` / `write_grasps`, which pick one and apply the policies
-every format shares: trusted pickles only, camera poses for camera-frame files, checked input."""
+"""`read_grasps` / `write_grasps`: pick a format of the catalog (named, or guessed from the file)
+and apply what every format shares: pickles only when trusted, camera poses for camera-frame
+files, checked transforms, atomic writes."""
 
 from __future__ import annotations
 
@@ -53,10 +54,10 @@ def read_grasps(
             f"{fmt.name} poses are in the camera frame",
             expected="the camera's pose T_world_cam (gracec: --camera-pose FILE, a 4×4 matrix)",
         )
-    grasps = fmt.read(path)
     if T_world_cam is None:
-        return grasps
-    T_world_cam = _camera_pose(T_world_cam, path)
+        return fmt.read(path)
+    T_world_cam = _camera_pose(T_world_cam, path)  # checked before reading a large file
+    grasps = fmt.read(path)
     meta = {**grasps.meta, "frame": "world", "T_world_cam": T_world_cam.tolist()}
     return dataclasses.replace(
         grasps, T_world_grasp=apply_frame(T_world_cam, grasps.T_world_grasp), meta=meta

@@ -31,3 +31,10 @@ def test_criteria_on_arrays_example_scores_and_compiles() -> None:
 
 def test_optimize_on_arrays_example_improves_the_samples() -> None:
     assert "U after GRaCE-OPT: best -1.000" in run_example("optimize_on_arrays.py")
+
+
+def test_rank_graspnet_file_example_puts_the_wall_grasps_last() -> None:
+    out = run_example("rank_graspnet_file.py")
+    assert "5 grasps from graspnet" in out and "wrote ranked.yaml: 5 grasps" in out
+    lines = [line for line in out.splitlines() if "file #" in line]
+    assert all("tool score 0.9" not in line and "tool score 0.8" not in line for line in lines[:3])

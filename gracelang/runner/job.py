@@ -9,6 +9,7 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from gracelang.compiler import compile_file
 from gracelang.compiler.hierarchy import Hierarchy
@@ -19,6 +20,11 @@ from gracelang.runner.export import export_grasps
 from gracelang.runner.report import ExecutedGrasp, RunReport
 from gracelang.runner.request import RunRequest
 from gracelang.sampling import SamplingError
+
+if TYPE_CHECKING:
+    from gracelang.intent import Intent
+    from gracelang.scenes import Scene
+    from gracelang.sim import World
 
 
 @dataclass
@@ -64,7 +70,7 @@ def run_job(
         if result is not None:
             save_grasps(result, folder, report, request.export)
             if request.execute:
-                top = request.top or int(result.params.get("top", 10))  # type: ignore[arg-type]
+                top = request.top or int(result.params.get("top", 10))
                 execute_best(world, result, top, request.seed, report, target, display)
             if request.render:
                 _render(world, result, folder, report, target, display)
@@ -73,7 +79,7 @@ def run_job(
     return RunOutcome(report, result, folder)
 
 
-def _read_intent(say: str | None):  # type: ignore[no-untyped-def]
+def _read_intent(say: str | None) -> Intent | None:
     if not say:
         return None
     from gracelang.intent import read_intent
@@ -84,13 +90,13 @@ def _read_intent(say: str | None):  # type: ignore[no-untyped-def]
     return intent
 
 
-def _intent_json(intent) -> dict | None:  # type: ignore[no-untyped-def]
+def _intent_json(intent: Intent | None) -> dict[str, Any] | None:
     import json
 
     return None if intent is None else json.loads(intent.to_json())
 
 
-def pick_target(scene, name: str | None, named_kind: str | None) -> str:  # type: ignore
+def pick_target(scene: Scene, name: str | None, named_kind: str | None) -> str:
     """The object to grasp: given, else the one the sentence names, else the scene's target."""
     names = [o.name for o in scene.objects]
     if name:
@@ -129,7 +135,7 @@ def run_folder(out: Path | None, rules: Path, scene: str) -> Path:
 def _perceive_and_optimize(
     world,
     hierarchy: Hierarchy,
-    request: RunRequest,  # type: ignore
+    request: RunRequest,
     report: RunReport,
     target: str,
     display: Display,
@@ -168,7 +174,7 @@ def save_grasps(
 
 
 def execute_best(
-    world,  # type: ignore[no-untyped-def]
+    world: World,
     result: OptimizationResult,
     top: int,
     seed: int,
@@ -210,7 +216,7 @@ def _render(
     world,
     result: OptimizationResult,
     folder: Path,
-    report: RunReport,  # type: ignore
+    report: RunReport,
     target: str,
     display: Display,
 ) -> None:

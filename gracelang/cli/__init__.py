@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 from typing import NoReturn, TextIO
@@ -22,8 +23,20 @@ from gracelang.cli.registry import (
 )
 from gracelang.errors import GraceError, ParameterError
 
-COMMAND_MODULES = ("run", "rank", "check", "explain", "backends", "intent", "scene", "bench")
+COMMAND_MODULES = (
+    "run",
+    "rank",
+    "check",
+    "fmt",
+    "explain",
+    "backends",
+    "intent",
+    "scene",
+    "bench",
+    "lsp",
+)
 DEFAULT_COMMAND = "run"  # `gracec RULES.grace --scene shelf`
+EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, as a shell reports a pipeline whose reader quit
 
 __all__ = ["EXIT_DIAGNOSTICS", "EXIT_OK", "EXIT_RUNTIME", "EXIT_USAGE", "build_parser", "main"]
 
@@ -36,6 +49,7 @@ Compile ranked grasp criteria written in the .grace language and find grasps tha
 EPILOG = """\
 examples:
   gracec check rules/*.grace
+  gracec fmt --check rules/*.grace
   gracec explain rules/handover.grace
   gracec explain rules/handover.grace --emit ir
   gracec backends collision.boxes
@@ -126,3 +140,12 @@ def main(
     except KeyboardInterrupt:
         print("gracec: interrupted", file=err)
         return 130
+    except BrokenPipeError:  # `gracec ... | head`: the reader stopped reading; say nothing more
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
+
+
+def _silence_stdout() -> None:
+    """Point stdout at /dev/null so that the interpreter's final flush does not fail again."""
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, sys.stdout.fileno())

@@ -25,6 +25,7 @@ from gracelang.errors import GraceError, ParameterError
 
 COMMAND_MODULES = (
     "run",
+    "rank",
     "check",
     "fmt",
     "explain",
@@ -58,6 +59,7 @@ examples:
   gracec bench samples --seeds 3 --workers 2
   gracec rules/handover.grace --scene shelf --samples 50 --seed 1
   gracec view runs/LAST --no-browser
+  gracec rank rules/sec.grace --grasps grasps.yaml --scene shelf --refine --execute
 
 Each command has its own --help.
 exit codes: 0 ok, 1 problems in a .grace file, 2 bad command line or parameter value,

@@ -22,6 +22,7 @@ from gracelang.geometry.dimensions import (
     FINGER_MOUNT,
     FINGER_THICKNESS,
     FINGER_WIDTH,
+    FINGERTIP_DEPTH,
     MAX_OPENING,
     PAD_LENGTH,
     PAD_WIDTH,
@@ -31,6 +32,7 @@ from gracelang.geometry.dimensions import (
 
 __all__ = [
     "DEFAULT_PADDING",
+    "FINGERTIP_DEPTH",
     "FINGER_LENGTH",
     "FINGER_MOUNT",
     "FINGER_THICKNESS",

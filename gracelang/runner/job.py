@@ -19,6 +19,7 @@ from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
 from gracelang.report import GraspSet, SceneCloud
 from gracelang.runner.display import Display
+from gracelang.runner.export import export_grasps
 from gracelang.runner.report import ExecutedGrasp, RunReport
 from gracelang.runner.report_html import (
     drawn_opening,
@@ -33,6 +34,7 @@ from gracelang.sampling import SamplingError
 if TYPE_CHECKING:
     from gracelang.intent import Intent
     from gracelang.scenes import Scene
+    from gracelang.sim import World
 
 
 @dataclass
@@ -56,9 +58,9 @@ def run_job(
     hierarchy = hierarchy or compile_file(request.rules)
     intent = _read_intent(request.say)
     scene = sim.load_scene(request.scene)
-    target = _target(scene, request.target, intent.object if intent else None)
+    target = pick_target(scene, request.target, intent.object if intent else None)
     method, params = resolve_params(hierarchy, request.method, request.overrides)
-    folder = _folder(request)
+    folder = run_folder(request.out, request.rules, request.scene)
     report = RunReport(
         str(request.rules),
         hierarchy.spec_hash,
@@ -77,9 +79,10 @@ def run_job(
         seen = _perceive(world, request, report, target, display)
         result = _optimize(hierarchy, seen[0], request, report, display) if seen else None
         if result is not None:
-            _save_grasps(result, folder, report)
+            save_grasps(result, folder, report, request.export)
             if request.execute:
-                _execute(world, result, request, report, target, display)
+                top = request.top or int(result.params.get("top", 10))
+                execute_best(world, result, top, request.seed, report, target, display)
             if request.render:
                 _render(world, result, folder, report, target, display)
         if seen is not None:
@@ -111,7 +114,7 @@ def _intent_json(intent: Intent | None) -> dict[str, Any] | None:
     return None if intent is None else json.loads(intent.to_json())
 
 
-def _target(scene: Scene, name: str | None, named_kind: str | None) -> str:
+def pick_target(scene: Scene, name: str | None, named_kind: str | None) -> str:
     """The object to grasp: given, else the one the sentence names, else the scene's target."""
     names = [o.name for o in scene.objects]
     if name:
@@ -132,12 +135,13 @@ def _target(scene: Scene, name: str | None, named_kind: str | None) -> str:
     return scene.target
 
 
-def _folder(request: RunRequest) -> Path:
-    if request.out is not None:
-        request.out.mkdir(parents=True, exist_ok=True)
-        return request.out
+def run_folder(out: Path | None, rules: Path, scene: str) -> Path:
+    """`out` (made if missing), else a new runs/STAMP-RULES-SCENE folder."""
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        return out
     stamp = time.strftime("%Y%m%d-%H%M%S")
-    base = Path("runs") / f"{stamp}-{request.rules.stem}-{Path(request.scene).stem}"
+    base = Path("runs") / f"{stamp}-{rules.stem}-{Path(scene).stem}"
     folder, k = base, 1
     while folder.exists():
         k += 1
@@ -189,23 +193,31 @@ def _optimize(
     return result
 
 
-def _save_grasps(result: OptimizationResult, folder: Path, report: RunReport) -> None:
+def save_grasps(
+    result: OptimizationResult, folder: Path, report: RunReport, export: str | None = None
+) -> None:
+    """grasps.npz, and the same grasps in the `export` format (gracelang.io) beside it."""
     report.files["grasps"] = str(result.save_npz(folder / "grasps.npz"))
+    if export:
+        report.files[f"grasps ({export})"] = str(export_grasps(result, folder / "grasps", export))
 
 
-def _execute(
-    world,
+def execute_best(
+    world: World,
     result: OptimizationResult,
-    request: RunRequest,
+    top: int,
+    seed: int,
     report: RunReport,
     target: str,
     display: Display,
+    gate: bool = True,
 ) -> None:
-    """Execute the best grasps whose first priority holds; none such is `no grasp`."""
+    """Execute the `top` best grasps whose first priority holds (all `top` if not `gate`, e.g.
+    in another tool's order); none such is `no grasp`."""
     from gracelang import sim
 
-    top = request.top or int(result.params.get("top", 10))
-    eligible = [i for i in range(min(top, len(result))) if result.level_satisfied[i] >= 1]
+    top_ones = range(min(top, len(result)))
+    eligible = [i for i in top_ones if not gate or result.level_satisfied[i] >= 1]
     if not eligible:
         best = result.evaluation.level_probabilities[0, 0].item()
         report.no_grasp_reason = (
@@ -215,9 +227,7 @@ def _execute(
         return
     with display.stage("execution", f"executing {len(eligible)} grasps"):
         for n, i in enumerate(eligible, start=1):
-            outcome = sim.execute_grasp(
-                world, result.grasps[i].numpy(), target, seed=request.seed + i
-            )
+            outcome = sim.execute_grasp(world, result.grasps[i].numpy(), target, seed=seed + i)
             report.executed.append(
                 ExecutedGrasp(
                     i + 1,

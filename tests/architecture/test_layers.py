@@ -19,7 +19,8 @@ SHARED = {"errors", "context", "lazy", "threads"}
 
 ALLOWED: dict[str, set[str]] = {
     "gracelang": set(),  # the public API: names resolved lazily (gracelang/lazy.py)
-    # cli's check/fmt/explain/backends/lsp use lang, compiler, schema and lsp only
+    # cli's check/fmt/explain/backends/lsp use lang, compiler, schema and lsp only; io: the
+    # format catalog (plain data) for rank's and run's --format/--export choices
     "cli": {
         "gracelang",
         "runner",
@@ -30,6 +31,7 @@ ALLOWED: dict[str, set[str]] = {
         "schema",
         "lsp",
         "report",  # `gracec view` serves a run's report.html
+        "io",
     },
     "runner": {"optim", "sim", "scenes", "io", "intent", "compiler", "sampling", "report"},
     "experiments": {"runner", "compiler", "scenes"},

@@ -33,6 +33,11 @@ COMMANDS = [
     ["backends"],
     ["backends", "execution.reach"],
     ["run", "--help"],
+    ["fmt", "--check", "rules/handover.grace"],
+    ["check", "--format", "json", "rules/sec.grace"],
+    ["rank", "--help"],
+    ["view", "--help"],
+    ["lsp", "--help"],
 ]
 
 

@@ -55,6 +55,7 @@ class ObjectCloud:
     part_labels: np.ndarray | None = None  # (N,) int
     part_names: tuple[str, ...] = ()
     kind: str | None = None  # object kind, e.g. "scissors"
+    name: str | None = None  # where it came from, for messages, e.g. "object 'mug' of scene x"
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "points", _points("object points", self.points, False))

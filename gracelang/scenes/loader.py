@@ -4,6 +4,8 @@
     [robot]            position = [x, y, z], yaw (rad), home = [7 joint angles]
     [[fixture]]        name, type (table|shelf|container|bowl|block), position, yaw, size, ...
     [[object]]         name, kind, position, rpy or yaw, params = {...}, fixed
+                       or a user's file: mesh = "x.obj" | urdf = "x.urdf", scale, mass,
+                       friction, [[object.part]] (see gracelang/scenes/user_objects.py)
     [[camera]]         position, look_at, up, width, height, fov_deg, near, far, noise
 
 See docs/scenes.md for every key.
@@ -26,6 +28,7 @@ from gracelang.scenes.model import (
     pose_matrix,
 )
 from gracelang.scenes.objects import KINDS, object_params
+from gracelang.scenes.user_objects import is_user_object, parse_user_object
 
 FIXTURE_TYPES = ("table", "shelf", "container", "bowl", "block")
 _SIZE_LENGTH = {"table": 2, "shelf": 3, "container": 3, "bowl": 2, "block": 3}
@@ -203,6 +206,8 @@ def _fixture(r: _Reader) -> FixtureSpec:
 
 
 def _object(r: _Reader) -> ObjectSpec:
+    if is_user_object(r.table):
+        return parse_user_object(r, pose_matrix(r.vector("position", 3), r.rpy()), _fixed(r))
     r.check_keys({"name", "kind", "position", "rpy", "yaw", "params", "fixed"})
     kind = r.string("kind", "")
     if kind not in KINDS:
@@ -211,11 +216,15 @@ def _object(r: _Reader) -> ObjectSpec:
     allowed = object_params(kind)
     params.check_keys(set(allowed))
     values = {k: params.number(k, positive=True) for k in params.table}
+    T = pose_matrix(r.vector("position", 3), r.rpy())
+    return ObjectSpec(r.string("name", kind), kind, T, values, _fixed(r))
+
+
+def _fixed(r: _Reader) -> bool:
     fixed = r.table.get("fixed", False)
     if not isinstance(fixed, bool):
         raise r.fail("fixed", "true or false", fixed)
-    T = pose_matrix(r.vector("position", 3), r.rpy())
-    return ObjectSpec(r.string("name", kind), kind, T, values, fixed)
+    return fixed
 
 
 def _camera(r: _Reader) -> CameraSpec:

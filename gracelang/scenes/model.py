@@ -44,14 +44,52 @@ class FixtureSpec:
 
 
 @dataclass(frozen=True)
-class ObjectSpec:
-    """A movable object from the procedural library, placed with its bottom-centre frame."""
+class PartRegion:
+    """A named part of a mesh or URDF object: a box, a sphere or a mesh file of its own.
+
+    box: `values` = (xmin, ymin, zmin, xmax, ymax, zmax) [m]; sphere: (x, y, z, radius) [m];
+    both in the object frame after `scale`. mesh: `mesh` is the part's file (scaled like the
+    object), `values` is empty.
+    """
 
     name: str
-    kind: str
+    shape: str  # "box" | "sphere" | "mesh"
+    values: tuple[float, ...] = ()
+    mesh: str | None = None
+
+
+@dataclass(frozen=True)
+class MeshSource:
+    """Where a user's object comes from: a mesh file or a URDF, its scale and its parts."""
+
+    path: str  # absolute path of the mesh (OBJ, STL, PLY, GLB/GLTF) or URDF file
+    scale: float = 1.0
+    parts: tuple[PartRegion, ...] = ()
+    rest: str = "body"  # part name of the surface no region covers
+    urdf: bool = False
+
+    @property
+    def labelled(self) -> bool:
+        """True if the object has parts (a URDF's links count as parts)."""
+        return bool(self.parts) or self.urdf
+
+
+@dataclass(frozen=True)
+class ObjectSpec:
+    """A movable object placed in the world.
+
+    From the procedural library (`source` None; its frame at the bottom centre) or from a user's
+    mesh or URDF file (`source`; its frame is the file's own, scaled by `source.scale`).
+    """
+
+    name: str
+    kind: str  # library kind, or for a user's object the task table's row (default "mesh")
     T_world_object: np.ndarray  # (4, 4)
     params: dict[str, float] = field(default_factory=dict)
     fixed: bool = False  # True: static (never moves), e.g. a bowl used as a fixture
+    source: MeshSource | None = None
+    mass: float | None = None  # [kg] default: from the volume
+    friction: float | None = None  # lateral friction; default: the library objects'
 
 
 @dataclass(frozen=True)

@@ -30,7 +30,7 @@ def _write_obj(path: Path, groups: list[tuple[str, np.ndarray, np.ndarray]]) -> 
 def write_object_assets(obj: PartedObject, folder: Path, stem: str) -> tuple[str, list[str]]:
     """Write `stem_collision.obj` (one group per convex piece) and one visual OBJ per part."""
     collision = folder / f"{stem}_collision.obj"
-    visuals = [str(folder / f"{stem}_{name}.obj") for name in obj.part_names]
+    visuals = [str(folder / f"{stem}_{name}.obj") for name in obj.visual_parts]
     if collision.exists():  # written by an earlier build of the same world
         return str(collision), visuals
     _write_obj(

@@ -98,8 +98,13 @@ def add_object(
     stem: str,
     fixed: bool = False,
     color=None,
+    mass: float | None = None,
+    friction: float | None = None,
 ) -> int:
-    """A library object as a compound of convex hulls, each part coloured by its name."""
+    """An object as a compound of convex hulls, each part coloured by its name.
+
+    `mass` [kg] and `friction` default to the model's mass and the library's friction.
+    """
     collision_file, visual_files = write_object_assets(model, folder, stem)
     shape = pb.createCollisionShape(pb.GEOM_MESH, fileName=collision_file, physicsClientId=client)
     visual = pb.createVisualShapeArray(
@@ -108,7 +113,7 @@ def add_object(
     # createMultiBody takes the link frame; getBasePositionAndOrientation reports the inertial
     # frame (centre of mass); `object_pose` converts back.
     position, quaternion = pose_to_pq(T_world_object)
-    mass = 0.0 if fixed else model.mass
+    mass = 0.0 if fixed else (model.mass if mass is None else mass)
     body = pb.createMultiBody(
         mass,
         shape,
@@ -118,13 +123,13 @@ def add_object(
         baseInertialFramePosition=list(model.center_of_mass),
         physicsClientId=client,
     )
-    for k, name in enumerate(model.part_names):
+    for k, name in enumerate(model.visual_parts):
         rgb = color if color is not None else PART_COLORS.get(name, (0.6, 0.6, 0.6))
         pb.changeVisualShape(body, -1, shapeIndex=k, rgbaColor=[*rgb, 1], physicsClientId=client)
     pb.changeDynamics(
         body,
         -1,
-        lateralFriction=OBJECT_FRICTION,
+        lateralFriction=OBJECT_FRICTION if friction is None else friction,
         spinningFriction=0.002,
         rollingFriction=0.0005,
         physicsClientId=client,

@@ -78,12 +78,14 @@ class Perception:
         points, views = points[keep], views[keep]
         T_object_world = np.linalg.inv(self.world.object_pose(name))
         points_object = points @ T_object_world[:3, :3].T + T_object_world[:3, 3]
+        model = ob.model
         return ObjectCloud(
             points,
             estimate_normals(points, views),
-            ob.model.label_points(points_object),
-            ob.model.part_names,
-            ob.model.kind,
+            model.label_points(points_object) if model.labelled else None,
+            model.part_names if model.labelled else (),
+            model.kind,
+            _describe(self.world, name),
         )
 
     def environment_points(
@@ -161,6 +163,15 @@ def perceive(
         [np.tile(im.camera.position, (len(im.points_world), 1)) for im in images]
     )
     return Perception(world, points, bodies, views, tuple(cameras))
+
+
+def _describe(world: World, name: str) -> str:
+    """Where an object comes from, for messages: "object 'mug' (mesh mug.obj, scene x.toml)"."""
+    spec = world.scene.object(name)
+    if spec.source is None:
+        return f"object '{name}' (library kind {spec.kind}) of scene {world.scene.source}"
+    what = "urdf" if spec.source.urdf else "mesh"
+    return f"object '{name}' ({what} {spec.source.path}) of scene {world.scene.source}"
 
 
 def _with_noise(camera: CameraSpec, noise: float) -> CameraSpec:

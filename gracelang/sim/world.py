@@ -22,7 +22,9 @@ from gracelang.scenes import Scene, load_scene
 from gracelang.scenes.fixtures import fixture_boxes
 from gracelang.scenes.objects import PartedObject, make_object
 from gracelang.sim import bodies
+from gracelang.sim.decompose import object_model
 from gracelang.sim.robot import Panda
+from gracelang.sim.urdf_objects import add_urdf, urdf_pose
 
 TIME_STEP = 1.0 / 240.0  # [s]
 SETTLE_STEPS = 240  # one second of simulated time
@@ -34,11 +36,12 @@ class SimError(GraceRuntimeError):
 
 @dataclass(frozen=True)
 class ObjectBody:
-    """A library object in the world: its body id, its spec name and its part-labelled model."""
+    """An object in the world: its body id, its spec name and its part-labelled model."""
 
     name: str
     body: int
     model: PartedObject
+    urdf: bool = False  # its frame is the URDF's base link, not the model's bottom centre
 
 
 class World:
@@ -80,9 +83,20 @@ class World:
                 body = bodies.add_boxes(c, fixture_boxes(f, self.scene.floor_z), f.color)
             self.fixture_bodies.append(body)
         for spec in self.scene.objects:
-            model = make_object(spec.kind, **spec.params)
+            if spec.source is not None and spec.source.urdf:
+                body, model = add_urdf(c, spec)
+                self.objects[spec.name] = ObjectBody(spec.name, body, model, urdf=True)
+                continue
+            model = object_model(spec)
             body = bodies.add_object(
-                c, model, spec.T_world_object, self._folder, spec.name, fixed=spec.fixed
+                c,
+                model,
+                spec.T_world_object,
+                self._folder,
+                spec.name,
+                fixed=spec.fixed,
+                mass=spec.mass,
+                friction=spec.friction,
             )
             self.objects[spec.name] = ObjectBody(spec.name, body, model)
         if self.with_robot:
@@ -165,6 +179,8 @@ class World:
         """(4, 4) current pose of object `name` in the world frame."""
         self.ensure_settled()
         ob = self.objects[name]
+        if ob.urdf:
+            return urdf_pose(self.client, ob.body)
         return bodies.object_pose(self.client, ob.body, ob.model)
 
     def object_poses(self) -> dict[str, np.ndarray]:

@@ -151,6 +151,14 @@ def _labelled_cloud(name: str, context: Context) -> ObjectCloud:
     cloud = context.object
     if cloud is None:
         raise BackendError(name, "needs the target object's point cloud (context.object)")
+    if (cloud.part_labels is None or not cloud.part_names) and cloud.name:
+        raise BackendError(
+            name,
+            f"{cloud.name} has no parts, so no task region can be scored on it; give it parts "
+            "in the scene file: [[object.part]] tables with name and box = [xmin, ymin, zmin, "
+            "xmax, ymax, zmax] or sphere = [x, y, z, r] in the object frame, or mesh = a "
+            "per-part file (docs/own-object.md), or drop the intention criterion",
+        )
     if cloud.part_labels is None or not cloud.part_names:
         raise BackendError(
             name,

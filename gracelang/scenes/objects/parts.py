@@ -74,6 +74,17 @@ class PartedObject:
         return np.repeat(self.piece_labels, counts)
 
     @property
+    def labelled(self) -> bool:
+        """True: its clouds carry part labels (every library object has parts)."""
+        return True
+
+    @cached_property
+    def visual_parts(self) -> tuple[str, ...]:
+        """Part names that own at least one piece, in `part_names` order (one visual each)."""
+        present = {p.part for p in self.pieces}
+        return tuple(n for n in self.part_names if n in present)
+
+    @property
     def mass(self) -> float:
         """[kg] density times the summed piece volumes, kept in a graspable range."""
         volume = sum(p.hull.volume for p in self.pieces)
@@ -93,7 +104,7 @@ class PartedObject:
                 trimesh.Trimesh,
                 trimesh.util.concatenate([p.hull for p in self.pieces if p.part == name]),
             )
-            for name in self.part_names
+            for name in self.visual_parts
         }
 
     def piece_distances(self, points_object: np.ndarray) -> np.ndarray:

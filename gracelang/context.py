@@ -56,6 +56,7 @@ class ObjectCloud:
     part_names: tuple[str, ...] = ()
     kind: str | None = None  # object kind, e.g. "scissors"
     name: str | None = None  # where it came from, for messages, e.g. "object 'mug' of scene x"
+    parts_hint: str | None = None  # how to give it part labels if it has none
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "points", _points("object points", self.points, False))

@@ -7,7 +7,8 @@ from pathlib import Path
 from typing import TextIO
 
 from gracelang.cli.common import one_torch_thread, report_diagnostics
-from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, command
+from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, EXIT_USAGE, command
+from gracelang.cli.sensor import add_sensor_arguments, run_sensor
 from gracelang.compiler.frontend import analyze_file
 from gracelang.schema.check import check_values
 from gracelang.schema.methods import METHODS, method_owner
@@ -26,9 +27,9 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("rules", metavar="RULES.grace")
     parser.add_argument(
         "--scene",
-        required=True,
         help="built-in scene (shelf, diner, box, bowl) or a path to a scene .toml file",
     )
+    add_sensor_arguments(parser)
     parser.add_argument("--object", help="target object in the scene (default: the scene's)")
     parser.add_argument("--say", help='what the user wants, e.g. "hand over the scissors"')
     parser.add_argument(
@@ -49,7 +50,9 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "Perceive a scene, optimize grasps against RULES.grace, execute the best with the Panda "
     "in simulation, and write a run folder (grasps.npz, report.json, pictures).",
     _arguments,
-    epilog="example: gracec rules/handover.grace --scene shelf --say 'hand over the scissors'",
+    epilog="examples:\n  gracec rules/handover.grace --scene shelf --say 'hand over the scissors'\n"
+    "  gracec rules/sec.grace --cloud scan.ply --near 0.5,0,0.05 --base 0,0,0,0\n"
+    "  gracec rules/sec.grace --depth d.png --intrinsics K.json --camera-pose cam.txt",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Compile the rules, check the flags, then perceive, optimize and execute."""
@@ -65,6 +68,16 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     overrides = check_values(METHODS[method], given, method_owner(method))  # ParameterError: 2
     overrides.pop("top", None)
 
+    sources = [f for f in ("scene", "cloud", "depth") if getattr(args, f) is not None]
+    if len(sources) != 1:
+        print(
+            "gracec run: error: give exactly one of --scene, --cloud or --depth"
+            + (f" (got {', '.join('--' + f for f in sources)})" if sources else ""),
+            file=err,
+        )
+        return EXIT_USAGE
+    if args.scene is None:
+        return run_sensor(args, overrides, out, err)
     from gracelang.runner import Display, RunRequest, run_job, summary_table
 
     one_torch_thread()

@@ -113,13 +113,19 @@ def _folder(request: RunRequest) -> Path:
     if request.out is not None:
         request.out.mkdir(parents=True, exist_ok=True)
         return request.out
+    folder = new_run_folder(request.rules, request.scene)
+    folder.mkdir(parents=True)
+    return folder
+
+
+def new_run_folder(rules: Path, source: str | Path) -> Path:
+    """`runs/STAMP-RULES-SOURCE` (with -2, -3, ... if taken); not created."""
     stamp = time.strftime("%Y%m%d-%H%M%S")
-    base = Path("runs") / f"{stamp}-{request.rules.stem}-{Path(request.scene).stem}"
+    base = Path("runs") / f"{stamp}-{rules.stem}-{Path(source).stem}"
     folder, k = base, 1
     while folder.exists():
         k += 1
         folder = base.with_name(f"{base.name}-{k}")
-    folder.mkdir(parents=True)
     return folder
 
 

@@ -62,6 +62,7 @@ class RunReport:
     timings: dict[str, float] = field(default_factory=dict)
     versions: dict[str, str] = field(default_factory=versions)
     files: dict[str, str] = field(default_factory=dict)
+    sensor: dict[str, Any] | None = None  # a sensor run: the input, frames, plane, target
 
     @property
     def successes(self) -> int:

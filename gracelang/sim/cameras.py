@@ -110,3 +110,38 @@ def default_cameras(
         look_from(target_position, toward, float(a), 0.45 + 0.3 * (k % 2), distance, noise=noise)
         for k, a in enumerate(azimuths)
     )
+
+
+@dataclass(frozen=True)
+class DepthView:
+    """One camera as a real depth sensor reports it: metric depth, pinhole K, optical pose."""
+
+    depth: np.ndarray  # (H, W) [m], 0 where nothing was hit
+    segmentation: np.ndarray  # (H, W) body id, -1 for nothing
+    rgb: np.ndarray  # (H, W, 3) uint8
+    intrinsics: dict[str, float]  # fx, fy, cx, cy [px], width, height
+    T_world_optical: np.ndarray  # (4, 4) camera frame: x right, y down, z forward
+
+
+def depth_view(client: int, camera: CameraSpec) -> DepthView:
+    """Render one camera and convert the OpenGL depth buffer to metres along the optical axis."""
+    view_list, proj_list = matrices(camera)
+    w, h, rgb, buffer, seg = pb.getCameraImage(
+        camera.width,
+        camera.height,
+        view_list,
+        proj_list,
+        renderer=pb.ER_TINY_RENDERER,
+        physicsClientId=client,
+    )
+    buffer = np.reshape(np.asarray(buffer), (h, w))
+    seg = np.reshape(np.asarray(seg), (h, w)).astype(np.int64)
+    n, f = camera.near, camera.far
+    depth = f * n / (f - (f - n) * buffer)
+    depth[(seg < 0) | (buffer >= 1.0)] = 0.0
+    fy = (h / 2) / np.tan(np.radians(camera.fov_deg) / 2)
+    K = {"fx": fy, "fy": fy, "cx": w / 2 - 0.5, "cy": h / 2 - 0.5, "width": w, "height": h}
+    view = np.asarray(view_list).reshape(4, 4).T  # world -> OpenGL eye (y up, z backward)
+    T_world_optical = np.linalg.inv(view) @ np.diag([1.0, -1.0, -1.0, 1.0])
+    image = np.reshape(np.asarray(rgb, dtype=np.uint8), (h, w, 4))[:, :, :3]
+    return DepthView(depth, seg, image, K, T_world_optical)

@@ -10,9 +10,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.spatial import cKDTree
 
 from gracelang.context import Context, Mesh, ObjectCloud, SceneGeometry
+from gracelang.geometry.clouds import estimate_normals, voxel_keep
 from gracelang.scenes.fixtures import scene_boxes
 from gracelang.scenes.model import CameraSpec
 from gracelang.scenes.objects import make_object
@@ -22,37 +22,11 @@ from gracelang.sim.world import World
 OBJECT_VOXEL = 0.002  # [m]
 ENVIRONMENT_VOXEL = 0.005  # [m]
 CROP_MARGIN = 0.25  # [m] around the target's cloud
-NORMAL_NEIGHBOURS = 12
-
-
-def voxel_keep(points: np.ndarray, voxel: float) -> np.ndarray:
-    """Indices of one point per occupied voxel (the first seen), in increasing order."""
-    if len(points) == 0 or voxel <= 0:
-        return np.arange(len(points))
-    cells = np.floor(points / voxel).astype(np.int64)
-    cells -= cells.min(axis=0)
-    span = cells.max(axis=0) + 1
-    keys = (cells[:, 0] * span[1] + cells[:, 1]) * span[2] + cells[:, 2]  # one int per voxel
-    _, first = np.unique(keys, return_index=True)
-    return np.sort(first)
-
-
-def estimate_normals(
-    points: np.ndarray, viewpoints: np.ndarray, k: int = NORMAL_NEIGHBOURS
-) -> np.ndarray:
-    """(N, 3) unit normals by PCA over k neighbours, flipped to face the camera that saw them."""
-    n = len(points)
-    if n < 3:
-        return np.tile([0.0, 0.0, 1.0], (n, 1))
-    _, idx = cKDTree(points).query(points, k=min(k, n))
-    neighbours = points[idx]  # (N, k, 3)
-    centred = neighbours - neighbours.mean(axis=1, keepdims=True)
-    cov = np.einsum("nki,nkj->nij", centred, centred)
-    _, vectors = np.linalg.eigh(cov)  # ascending eigenvalues
-    normals = vectors[:, :, 0]
-    flip = np.einsum("ni,ni->n", normals, viewpoints - points) < 0
-    normals[flip] *= -1
-    return normals
+PARTS_HINT = (
+    "give it parts in the scene file: [[object.part]] tables with a name and box = [xmin, ymin, "
+    "zmin, xmax, ymax, zmax] or sphere = [x, y, z, r] in the object frame, or mesh = a per-part "
+    "file (docs/own-object.md); or drop the intention criterion"
+)
 
 
 @dataclass(frozen=True)
@@ -86,6 +60,7 @@ class Perception:
             model.part_names if model.labelled else (),
             model.kind,
             _describe(self.world, name),
+            None if model.labelled else PARTS_HINT,
         )
 
     def environment_points(

@@ -154,10 +154,8 @@ def _labelled_cloud(name: str, context: Context) -> ObjectCloud:
     if (cloud.part_labels is None or not cloud.part_names) and cloud.name:
         raise BackendError(
             name,
-            f"{cloud.name} has no parts, so no task region can be scored on it; give it parts "
-            "in the scene file: [[object.part]] tables with name and box = [xmin, ymin, zmin, "
-            "xmax, ymax, zmax] or sphere = [x, y, z, r] in the object frame, or mesh = a "
-            "per-part file (docs/own-object.md), or drop the intention criterion",
+            f"{cloud.name} has no parts, so no task region can be scored on it; "
+            + (cloud.parts_hint or "give its cloud part_labels and part_names"),
         )
     if cloud.part_labels is None or not cloud.part_names:
         raise BackendError(

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gracelang.scenes.objects import PartedObject
 from gracelang.training.grasps import sample_grasps
 from gracelang.training.objects import (
     HELDOUT_KINDS,
@@ -43,14 +44,25 @@ class ChunkSpec:
 
 def make_chunk(spec: ChunkSpec) -> dict[str, np.ndarray]:
     """Build the instance, sample its cloud and grasps, label each grasp in the floating hand."""
-    from gracelang.sim.floating import FloatingHand  # the simulator only in the workers
-
     rng = spec.rng()
     kind = spec.kinds[spec.index % len(spec.kinds)]
     instance = random_instance(kind, rng)
-    obj = instance.build()
-    points, normals = surface_cloud(obj, spec.cloud_points, rng)
-    T_object_grasp, perturbed = sample_grasps(points, normals, spec.grasps, rng)
+    labelled = label_object(instance.build(), spec.grasps, spec.cloud_points, rng)
+    return {
+        "kind": np.array(kind),
+        "params": np.array(repr(sorted(instance.params.items()))),
+        **labelled,
+    }
+
+
+def label_object(
+    obj: PartedObject, grasps: int, cloud_points: int, rng: np.random.Generator
+) -> dict[str, np.ndarray]:
+    """Cloud, grasps and floating-hand labels of any part-labelled object (library or mesh)."""
+    from gracelang.sim.floating import FloatingHand  # the simulator only in the workers
+
+    points, normals = surface_cloud(obj, cloud_points, rng)
+    T_object_grasp, perturbed = sample_grasps(points, normals, grasps, rng)
     labels = np.empty(len(T_object_grasp), np.int8)
     details = []
     with FloatingHand(obj) as hand:
@@ -63,8 +75,6 @@ def make_chunk(spec: ChunkSpec) -> dict[str, np.ndarray]:
             )
             details.append(outcome.detail)
     return {
-        "kind": np.array(kind),
-        "params": np.array(repr(sorted(instance.params.items()))),
         "points": points.astype(np.float32),
         "normals": normals.astype(np.float32),
         "T_object_grasp": T_object_grasp.astype(np.float32),

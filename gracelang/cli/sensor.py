@@ -25,7 +25,11 @@ def add_sensor_arguments(parser: argparse.ArgumentParser) -> None:
     )
     g.add_argument("--crop", help="the target inside a box: xmin,ymin,zmin,xmax,ymax,zmax [m]")
     g.add_argument("--near", help="the target: the cluster nearest x,y,z [m]")
-    g.add_argument("--base", help="robot base pose in the world: x,y,z,yaw or a 4x4 file")
+    g.add_argument(
+        "--base",
+        help="robot base pose in the world: x,y,z,yaw or a 4x4 file (write --base=-0.2,... "
+        "when the first number is negative)",
+    )
     g.add_argument(
         "--camera-pose",
         help="pose of the cloud's (camera's) frame in the world: x,y,z,yaw or 4x4 file",

@@ -196,7 +196,7 @@ def _target(
     if given.crop is not None:
         lo, hi = np.asarray(given.crop[:3]), np.asarray(given.crop[3:])
         inside = np.all((points >= lo) & (points <= hi), axis=1)
-        return inside & off, f"crop box {list(given.crop)} without the plane"
+        return inside & off, f"crop box {_listed(given.crop)} without the plane"
     labels = np.full(len(points), -1)
     labels[off] = _cluster_labels(points[off])
     if not off.any():
@@ -205,9 +205,13 @@ def _target(
         index = np.flatnonzero(off)
         _, nearest = cKDTree(points[index]).query(np.asarray(given.near))
         label = labels[index[nearest]]
-        return labels == label, f"the cluster nearest {list(given.near)}"
+        return labels == label, f"the cluster nearest {_listed(given.near)}"
     counts = np.bincount(labels[off])
     return labels == int(np.argmax(counts)), "the largest cluster off the plane"
+
+
+def _listed(values: tuple[float, ...]) -> str:
+    return "[" + ", ".join(f"{v:.4g}" for v in values) + "]"
 
 
 def _cluster_labels(points: np.ndarray) -> np.ndarray:

@@ -22,6 +22,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import torch
 
 from gracelang.runner import Display, RunRequest, run_job
 from gracelang.runner.cloud import CloudRequest, run_cloud_job
@@ -34,7 +35,6 @@ from _machine import machine
 
 ROOT = Path(__file__).resolve().parents[1]
 RULES = ROOT / "rules" / "sec.grace"
-QUIET = Display(quiet=True)
 
 
 def execute_top(world, result, target: str, top: int = 10) -> tuple[int, int]:  # type: ignore[no-untyped-def]
@@ -69,10 +69,12 @@ def main() -> None:
     parser.add_argument("--camera", type=int, default=1, help="which default camera for --depth")
     parser.add_argument("--skip-memory", action="store_true")
     args = parser.parse_args()
+    torch.set_num_threads(1)  # as the CLI runs (gracelang.cli.common.one_torch_thread)
     print(f"machine: {machine()}")
     tmp = Path(tempfile.mkdtemp(prefix="bench_cloud_"))
     scene_run = run_job(
-        RunRequest(RULES, args.scene, args.target, out=tmp / "scene", render=False), QUIET
+        RunRequest(RULES, args.scene, args.target, out=tmp / "scene", render=False),
+        Display(quiet=True),
     ).report
     print(f"scene run ({args.scene}/{args.target}): {scene_run.successes}/10 top-10 success")
 
@@ -84,7 +86,7 @@ def main() -> None:
     base = world.scene.robot.T_world_base
     sensor = SensorInput(cloud=cloud, near=tuple(position), T_world_base=base)
     request = CloudRequest(RULES, sensor, out=tmp / "cloud_run", render=False)
-    outcome = run_cloud_job(request, QUIET)
+    outcome = run_cloud_job(request, Display(quiet=True))
     ok, n = execute_top(world, outcome.result, args.target)
     points = outcome.report.sensor["points_read"]  # type: ignore[index]
     print(f"--cloud ({points} points, {outcome.report.target}): {ok}/10 ({n} executed)")
@@ -99,13 +101,17 @@ def main() -> None:
         T_world_base=base,
         T_world_camera=read_pose(str(files["camera_pose"]), "--camera-pose"),
     )
-    outcome_d = run_cloud_job(CloudRequest(RULES, sensor_d, out=tmp / "depth_run"), QUIET)
+    outcome_d = run_cloud_job(
+        CloudRequest(RULES, sensor_d, out=tmp / "depth_run"), Display(quiet=True)
+    )
     ok_d, n_d = execute_top(world, outcome_d.result, args.target)
     points_d = outcome_d.report.sensor["target_points"]  # type: ignore[index]
     print(f"--depth (camera {args.camera}, {points_d} target points): {ok_d}/10 ({n_d} executed)")
 
     wall, cpu = time.perf_counter(), time.process_time()
-    timed = run_cloud_job(CloudRequest(RULES, sensor, out=tmp / "timed"), QUIET).report
+    timed = run_cloud_job(
+        CloudRequest(RULES, sensor, out=tmp / "timed"), Display(quiet=True)
+    ).report
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     stages = ", ".join(f"{k} {v:.2f}" for k, v in timed.timings.items())
     print(f"--cloud {points} points after imports: {wall:.2f} s wall, {cpu:.2f} s CPU ({stages})")

@@ -27,7 +27,7 @@ def cloud(tmp_path):
     [{"near": (0.5, 0.0, 0.03)}, {"crop": (0.45, -0.05, -0.1, 0.55, 0.05, 0.2)}, {}],
 )
 def test_the_target_is_the_box_and_the_plane_is_kept_as_environment(cloud, how):
-    path, truth = cloud
+    path, _ = cloud
     seen = sensor_context(SensorInput(cloud=path, **how))
     assert np.allclose(np.abs(seen.plane[:3]), [0, 0, 1], atol=0.02) and seen.plane[2] > 0
     target = seen.context.object.points

@@ -31,3 +31,16 @@ def test_criteria_on_arrays_example_scores_and_compiles() -> None:
 
 def test_optimize_on_arrays_example_improves_the_samples() -> None:
     assert "U after GRaCE-OPT: best -1.000" in run_example("optimize_on_arrays.py")
+
+
+def test_own_object_example_writes_a_scene_with_a_mesh_and_parts(tmp_path) -> None:
+    from gracelang.scenes import load_scene
+
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "own_object.py"), str(tmp_path / "own")],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    spec = load_scene(tmp_path / "own" / "scene.toml").object("mug")
+    assert spec.source is not None and [p.name for p in spec.source.parts] == ["handle", "rim"]

@@ -45,11 +45,37 @@ def _object(o: ObjectSpec) -> list[str]:
         f"position = {_vec(o.T_world_object[:3, 3])}",
         f"rpy = {_vec(matrix_rpy(o.T_world_object))}",
     ]
+    if o.source is not None:
+        return lines + _user_object(o)
     if o.params:
         inner = ", ".join(f"{k} = {_num(v)}" for k, v in o.params.items())
         lines.append(f"params = {{ {inner} }}")
     if o.fixed:
         lines.append("fixed = true")
+    return lines
+
+
+def _user_object(o: ObjectSpec) -> list[str]:
+    """The keys of a mesh or URDF object; file paths are written absolute."""
+    source = o.source
+    assert source is not None
+    lines = [f"{'urdf' if source.urdf else 'mesh'} = {json.dumps(source.path)}"]
+    lines.append(f"scale = {_num(source.scale)}")
+    if source.rest != "body":
+        lines.append(f'rest = "{source.rest}"')
+    if o.mass is not None:
+        lines.append(f"mass = {_num(o.mass)}")
+    if o.friction is not None:
+        lines.append(f"friction = {_num(o.friction)}")
+    if o.fixed:
+        lines.append("fixed = true")
+    for part in source.parts:
+        lines += ["[[object.part]]", f'name = "{part.name}"']
+        lines.append(
+            f"mesh = {json.dumps(part.mesh)}"
+            if part.shape == "mesh"
+            else f"{part.shape} = {_vec(part.values)}"
+        )
     return lines
 
 

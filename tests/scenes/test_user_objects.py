@@ -93,3 +93,14 @@ def test_every_generated_shape_passes_the_checks():
         assert shape.mesh.is_watertight, shape.name
         assert 0.005 < shape.mesh.extents.max() < 0.3, shape.name
         assert abs(shape.mesh.bounds[0, 2]) < 1e-9, shape.name
+
+
+def test_a_mesh_scene_survives_the_writer(tmp_path):
+    from gracelang.scenes.writer import scene_to_toml
+
+    scene = load_scene(write_shape_scene(make_shape(6, 0), tmp_path))
+    again = tmp_path / "again.toml"
+    again.write_text(scene_to_toml(scene))
+    spec, back = scene.object("target"), load_scene(again).object("target")
+    assert back.source == spec.source and back.kind == spec.kind
+    assert np.allclose(back.T_world_object, spec.T_world_object, atol=1e-6)

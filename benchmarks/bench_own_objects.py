@@ -49,13 +49,35 @@ def run_one(index: int, seed: int, rules: Path, folder: Path) -> tuple[str, int,
     return shape.name, sum(e.success for e in done), len(done), note
 
 
+def build_timing(folder: Path) -> None:
+    """Wall and CPU seconds of building the mug scene: cold cache, then from the cache."""
+    import os
+
+    from gracelang.sim import build_world
+    from gracelang.sim.decompose import CACHE_ENV, mesh_model
+
+    os.environ[CACHE_ENV] = str(folder / "cache")  # an empty cache: the first build decomposes
+    scene = write_shape_scene(make_shape(6, 0), folder / "timing")
+    for label in ("first build (VHACD)", "second build (cached)"):
+        mesh_model.cache_clear()  # a new process would have no in-memory copy either
+        wall, cpu = time.perf_counter(), time.process_time()
+        build_world(scene).close()
+        wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        print(f"mug scene, {label}: {wall:.2f} s wall, {cpu:.2f} s CPU")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--set", choices=("eval", "tuning"), default="eval")
     parser.add_argument("--count", type=int, default=20)
     parser.add_argument("--rules", type=Path, default=ROOT / "rules" / "sec.grace")
+    parser.add_argument("--build-timing", action="store_true", help="only time scene builds")
     args = parser.parse_args()
     print(f"machine: {machine()}")
+    if args.build_timing:
+        with tempfile.TemporaryDirectory(prefix="bench_own_") as tmp:
+            build_timing(Path(tmp))
+        return
     print(f"set {args.set}, rules {args.rules.name}, top-10 executed per object")
     total_ok = total = 0
     start = time.perf_counter()

@@ -34,7 +34,7 @@ ALLOWED: dict[str, set[str]] = {
     },
     "experiments": {"runner", "compiler", "scenes"},
     "training": {"sim", "scenes", "criteria", "geometry"},
-    "lsp": {"lang", "compiler", "schema"},
+    "lsp": {"gracelang", "lang", "compiler", "schema"},  # gracelang: __version__ only
     "optim": {"compiler", "sampling", "geometry", "schema"},
     "compiler": {"lang", "schema", "criteria"},  # criteria: the registry, when evaluating
     "criteria": {"geometry", "schema"},

@@ -21,7 +21,7 @@ MAX_METRES = 20.0  # [m] a cloud reaching farther than this from its origin is i
 class SensorInputError(GraceError):
     """A sensor file (cloud, depth image, intrinsics, mask, pose) is not what was expected."""
 
-    def __init__(self, path: str, expected: str, got: str = ""):
+    def __init__(self, path: str | Path, expected: str, got: str | None = ""):
         self.path, self.expected, self.got = str(path), expected, got
         super().__init__(f"{path}: expected {expected}" + (f"; got {got}" if got else ""))
 
@@ -177,13 +177,13 @@ def read_pose(text: str, what: str) -> np.ndarray:
     if not path.is_file():
         raise SensorInputError(what, "x,y,z,yaw or an existing file with a 4x4 matrix", text)
     try:
-        T = np.load(path) if path.suffix == ".npy" else np.loadtxt(path, ndmin=2)
+        loaded = np.load(path) if path.suffix == ".npy" else np.loadtxt(path, ndmin=2)
     except (ValueError, OSError) as e:
         raise SensorInputError(path, "a 4x4 matrix (.npy or text)", str(e)) from e
-    T = np.asarray(T, dtype=np.float64).reshape(-1)
-    if T.size != 16:
-        raise SensorInputError(path, "a 4x4 matrix (16 numbers)", f"{T.size} numbers")
-    T = T.reshape(4, 4)
+    values = np.asarray(loaded, dtype=np.float64).reshape(-1)
+    if values.size != 16:
+        raise SensorInputError(path, "a 4x4 matrix (16 numbers)", f"{values.size} numbers")
+    T = values.reshape(4, 4)
     R = T[:3, :3]
     if not np.allclose(R @ R.T, np.eye(3), atol=1e-4) or not np.allclose(T[3], [0, 0, 0, 1]):
         raise SensorInputError(path, "a rigid transform (orthonormal rotation, last row 0 0 0 1)")

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from gracelang.compiler import compile_file
+from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.io.clouds import SensorInputError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
 from gracelang.runner.cloud_picture import cloud_picture
@@ -99,7 +100,13 @@ def run_cloud_job(request: CloudRequest, display: Display | None = None) -> RunO
     return RunOutcome(report, result, final)
 
 
-def _optimize(hierarchy, seen: SensorScene, request: CloudRequest, report, display):  # type: ignore[no-untyped-def]
+def _optimize(
+    hierarchy: Hierarchy,
+    seen: SensorScene,
+    request: CloudRequest,
+    report: RunReport,
+    display: Display,
+) -> OptimizationResult | None:
     try:
         with display.stage("optimization", f"optimizing ({report.method})"):
             result = optimize(

@@ -120,9 +120,7 @@ def _around(rng: np.random.Generator, distance: float) -> tuple[np.ndarray, floa
     return np.array([distance * math.cos(angle), distance * math.sin(angle)]), angle
 
 
-def _target(
-    rng: np.random.Generator, objects: tuple[ObjectSpec, ...], candidates: set[str]
-) -> str:
+def _target(rng: np.random.Generator, objects: tuple[ObjectSpec, ...], candidates: set[str]) -> str:
     """A target among `candidates` in the reach band, chosen at random."""
     reachable = [
         o.name
@@ -141,7 +139,9 @@ def _table(name: str, rng: np.random.Generator) -> Scene:
     table = FixtureSpec("table", "table", T_table, size, thickness=0.04)
     surface = _Surface(T_table, (size[0] / 2 - 0.02, size[1] / 2 - 0.02), 1.0)
     taken = [(0.0, 0.0, 0.2)]  # keep the robot's base clear
-    objects = _objects(_place(rng, surface, _kinds(rng, int(rng.integers(4, 10)), UPRIGHT + LYING), taken))
+    objects = _objects(
+        _place(rng, surface, _kinds(rng, int(rng.integers(4, 10)), UPRIGHT + LYING), taken)
+    )
     target = _target(rng, objects, {o.name for o in objects})
     return _scene(name, "a generated table", (table,), objects, target, TABLE_FLOOR)
 

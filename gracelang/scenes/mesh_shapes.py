@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 import trimesh
@@ -37,7 +38,7 @@ def _rest(mesh: trimesh.Trimesh) -> trimesh.Trimesh:
 
 
 def _join(*meshes: trimesh.Trimesh) -> trimesh.Trimesh:
-    return trimesh.util.concatenate(list(meshes))
+    return cast(trimesh.Trimesh, trimesh.util.concatenate(list(meshes)))
 
 
 def _moved(mesh: trimesh.Trimesh, offset, axis=None, angle: float = 0.0) -> trimesh.Trimesh:

@@ -13,6 +13,7 @@ import hashlib
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pybullet as pb
@@ -62,7 +63,8 @@ def convex_pieces(path: str, scale: float) -> list[np.ndarray]:
     pieces = _decompose(mesh)
     cached.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.NamedTemporaryFile(dir=cached.parent, suffix=".npz", delete=False) as f:
-        np.savez(f, **{f"piece{k}": v for k, v in enumerate(pieces)})
+        arrays: dict[str, Any] = {f"piece{k}": v for k, v in enumerate(pieces)}
+        np.savez(f, **arrays)
     os.replace(f.name, cached)  # atomic: a crash never leaves half a cache entry
     return pieces
 

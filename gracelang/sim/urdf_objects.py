@@ -9,6 +9,7 @@ loads in (an articulated object is labelled at its zero joint positions).
 from __future__ import annotations
 
 import functools
+from typing import cast
 
 import numpy as np
 import pybullet as pb
@@ -100,6 +101,6 @@ def _shape_vertices(shape: tuple) -> np.ndarray | None:
         make = trimesh.creation.cylinder if kind == pb.GEOM_CYLINDER else trimesh.creation.capsule
         return make(radius=dims[1], height=dims[0]).vertices
     if kind == pb.GEOM_MESH:
-        mesh = trimesh.load(filename.decode(), force="mesh")
+        mesh = cast(trimesh.Trimesh, trimesh.load(filename.decode(), force="mesh"))
         return np.asarray(mesh.convex_hull.vertices) * np.asarray(dims)
     return None

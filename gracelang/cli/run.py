@@ -77,6 +77,13 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         )
         return EXIT_USAGE
     if args.scene is None:
+        if args.object is not None:
+            print(
+                "gracec run: error: --object names a scene object; with --cloud or --depth "
+                "give the target as --mask, --crop or --near",
+                file=err,
+            )
+            return EXIT_USAGE
         return run_sensor(args, overrides, out, err)
     from gracelang.runner import Display, RunRequest, run_job, summary_table
 

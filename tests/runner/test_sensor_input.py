@@ -72,6 +72,7 @@ CASES = {
     "empty crop": ["--cloud", "good.npz", "--crop", "2,2,2,3,3,3"],
     "two sources": ["--scene", "diner", "--cloud", "good.npz"],
     "no source": [],
+    "object with a cloud": ["--cloud", "good.npz", "--object", "mug"],
 }
 
 

@@ -8,7 +8,6 @@ loads in (an articulated object is labelled at its zero joint positions).
 
 from __future__ import annotations
 
-import functools
 from typing import cast
 
 import numpy as np
@@ -46,17 +45,17 @@ def add_urdf(client: int, spec: ObjectSpec) -> tuple[int, PartedObject]:
         pb.changeDynamics(body, link, lateralFriction=friction, physicsClientId=client)
         if spec.mass is not None and link == -1:
             pb.changeDynamics(body, -1, mass=spec.mass, physicsClientId=client)
-    return body, _model(spec.source, spec.kind, _pieces(client, body, spec))
+    key = (spec.source, spec.kind)
+    if key not in _MODELS:  # worlds rebuild every trial; the model is made once per file
+        _MODELS[key] = assemble(spec.kind, spec.source, _pieces(client, body, spec), None)
+    return body, _MODELS[key]
 
 
-@functools.lru_cache(maxsize=64)
-def _model(source: MeshSource, kind: str, pieces: tuple) -> PartedObject:
-    model = assemble(kind, source, [(part, np.asarray(v)) for part, v in pieces], None)
-    return model
+_MODELS: dict[tuple[MeshSource, str], PartedObject] = {}
 
 
-def _pieces(client: int, body: int, spec: ObjectSpec) -> tuple:
-    """((link name, vertices as nested tuples) ...) of every collision shape, object frame."""
+def _pieces(client: int, body: int, spec: ObjectSpec) -> list[tuple[str, np.ndarray]]:
+    """(link name, (V, 3) vertices [m]) of every collision shape, in the object frame."""
     T_object_world = np.linalg.inv(urdf_pose(client, body))
     names = {-1: pb.getBodyInfo(body, physicsClientId=client)[0].decode()}
     for j in range(pb.getNumJoints(body, physicsClientId=client)):
@@ -70,10 +69,10 @@ def _pieces(client: int, body: int, spec: ObjectSpec) -> tuple:
                 continue
             T = T_object_world @ T_world_link @ pq_to_pose(shape[5], shape[6])
             v = vertices @ T[:3, :3].T + T[:3, 3]
-            out.append((name, tuple(map(tuple, np.round(v, 9)))))
+            out.append((name, v))
     if not out:
         raise UrdfError(f"{spec.source.path}: the URDF has no collision geometry to label")  # type: ignore[union-attr]
-    return tuple(out)
+    return out
 
 
 def _com_pose(client: int, body: int, link: int) -> np.ndarray:

@@ -28,6 +28,8 @@ CLUSTER_RADIUS = 0.01  # [m] points closer than this are one object
 CROP_MARGIN = 0.25  # [m] environment kept around the target
 MIN_TARGET_POINTS = 30
 PLANE_THRESHOLD = 0.006  # [m] points this close to the plane belong to it
+SUPPORT_RADIUS = 0.3  # [m] points this close to the target's hint vote for its plane
+MAX_TARGET_SPAN = 0.6  # [m] a bigger target is a cluster joined to the scene
 PARTS_HINT = (
     "a sensor cloud has no part labels; drop the intention criterion, or build the Context in "
     "Python with Context.from_arrays(..., part_labels=..., part_names=...)"
@@ -131,20 +133,13 @@ def sensor_context(given: SensorInput, task: str | None = None, seed: int = 0) -
     points = points[keep]
     colors = None if colors is None else colors[keep]
     mask = None if mask is None else mask[keep]
-    plane, on_plane = fit_plane(points if mask is None else points[~mask], seed=seed)
-    if mask is not None:
-        on_plane = np.abs(points @ plane[:3] + plane[3]) < PLANE_THRESHOLD
-    heights = points[~on_plane] @ plane[:3] + plane[3]
-    if len(heights) and np.median(heights) < 0:
-        plane = -plane  # the normal points up: to the side the objects stand on
+    plane = _support_plane(given, points, mask, seed)
+    on_plane = np.abs(points @ plane[:3] + plane[3]) < PLANE_THRESHOLD
     target, selection = _target(given, points, on_plane, mask)
-    if target.sum() < MIN_TARGET_POINTS:
-        raise SensorInputError(
-            given.source,
-            f"a target of at least {MIN_TARGET_POINTS} points ({selection})",
-            f"{int(target.sum())} points",
-        )
+    _check_target(given, points[target], selection)
     obj = points[target]
+    if (obj @ plane[:3] + plane[3]).mean() < 0:
+        plane = -plane  # the normal points up: to the side the target stands on
     cloud = ObjectCloud(
         obj,
         _normals(obj, given),
@@ -159,6 +154,44 @@ def sensor_context(given: SensorInput, task: str | None = None, seed: int = 0) -
         task=task,
     )
     return SensorScene(context, points, target, plane, colors, selection, raw)
+
+
+def _support_plane(
+    given: SensorInput, points: np.ndarray, mask: np.ndarray | None, seed: int
+) -> np.ndarray:
+    """(4,) the plane the target stands on: the dominant one near the target's hint.
+
+    Near a hint (the --near point, the crop's centre, the mask's centroid) only the points
+    within SUPPORT_RADIUS vote, so a shelf board wins over the floor; with no hint, all do.
+    """
+    hint = None
+    if mask is not None:
+        hint = points[mask].mean(axis=0)
+    elif given.near is not None:
+        hint = np.asarray(given.near)
+    elif given.crop is not None:
+        hint = (np.asarray(given.crop[:3]) + np.asarray(given.crop[3:])) / 2
+    voters = np.ones(len(points), bool) if mask is None else ~mask
+    if hint is not None:
+        local = voters & (np.linalg.norm(points - hint, axis=1) < SUPPORT_RADIUS)
+        voters = local if local.sum() >= 100 else voters
+    return fit_plane(points[voters], PLANE_THRESHOLD, seed=seed)[0]
+
+
+def _check_target(given: SensorInput, obj: np.ndarray, selection: str) -> None:
+    if len(obj) < MIN_TARGET_POINTS:
+        raise SensorInputError(
+            given.source,
+            f"a target of at least {MIN_TARGET_POINTS} points ({selection})",
+            f"{len(obj)} points",
+        )
+    span = float(np.linalg.norm(obj.max(axis=0) - obj.min(axis=0)))
+    if span > MAX_TARGET_SPAN:
+        raise SensorInputError(
+            given.source,
+            f"a graspable target ({selection}) no larger than {MAX_TARGET_SPAN} m",
+            f"{span:.2f} m across: it is joined to other things; give --crop or --mask",
+        )
 
 
 def _normals(obj: np.ndarray, given: SensorInput) -> np.ndarray:

@@ -10,7 +10,7 @@ import pytest
 from test_sensor_input import RULES, table_scene
 
 from gracelang.cli import main
-from gracelang.io.clouds import read_pose
+from gracelang.io.clouds import SensorInputError, read_pose
 from gracelang.runner.cloud_target import SensorInput, sensor_context
 
 
@@ -56,3 +56,27 @@ def test_a_cloud_run_writes_grasps_in_the_cloud_and_base_frames(cloud, tmp_path)
     report = json.loads((folder / "report.json").read_text())
     assert report["sensor"]["executed"] is False and report["executed"] == []
     assert report["files"]["grasps"] == str(folder / "grasps.npz")
+
+
+def test_the_support_plane_is_the_one_under_the_target_not_the_largest(tmp_path):
+    rng = np.random.default_rng(2)
+    floor = np.column_stack([rng.uniform(-1, 1, (20000, 2)), np.zeros(20000)])
+    board = np.column_stack([rng.uniform([0.3, -0.4], [0.7, 0.4], (3000, 2)), np.full(3000, 0.3)])
+    wall = np.column_stack(
+        [np.full(3000, 0.7), rng.uniform(-0.4, 0.4, 3000), rng.uniform(0, 0.6, 3000)]
+    )
+    box = rng.uniform([0.48, -0.02, 0.3], [0.52, 0.02, 0.36], (800, 3))
+    np.save(tmp_path / "shelf.npy", np.vstack([floor, board, wall, box]))
+    seen = sensor_context(SensorInput(cloud=tmp_path / "shelf.npy", near=(0.5, 0.0, 0.3)))
+    assert np.isclose(seen.plane[3], -0.3, atol=0.005) and seen.plane[2] > 0.99
+    target = seen.context.object.points
+    assert np.all(np.abs(target[:, :2] - [0.5, 0.0]) < 0.025) and target[:, 2].min() > 0.3
+
+
+def test_a_target_joined_to_the_scene_is_refused(tmp_path):
+    rng = np.random.default_rng(3)
+    floor = np.column_stack([rng.uniform(-1, 1, (20000, 2)), np.zeros(20000)])
+    beam = rng.uniform([-0.5, 0.0, 0.0], [0.5, 0.03, 0.03], (30000, 3))  # a 1 m beam on it
+    np.save(tmp_path / "beam.npy", np.vstack([floor, beam]))
+    with pytest.raises(SensorInputError, match="joined to other things; give --crop or --mask"):
+        sensor_context(SensorInput(cloud=tmp_path / "beam.npy", near=(0.0, 0.0, 0.03)))

@@ -20,7 +20,7 @@ GOLDEN = Path(__file__).parent / "golden" / "sensor_errors.txt"
 def table_scene(n: int = 4000, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
     """A 60 cm table top at z = 0 with a 4 cm box on it: (points (N, 3) [m], box mask (N,))."""
     rng = np.random.default_rng(seed)
-    table = np.column_stack([rng.uniform(0.2, 0.8, (n, 2)), np.zeros(n)])
+    table = np.column_stack([rng.uniform([0.2, -0.3], [0.8, 0.3], (n, 2)), np.zeros(n)])
     box = rng.uniform([-0.02, -0.02, 0.0], [0.02, 0.02, 0.06], (n // 4, 3))
     box[np.arange(len(box)) % 3 == 0, 0] = 0.02  # points on the faces, not only inside
     box += [0.5, 0.0, 0.0]

@@ -115,6 +115,16 @@ def load_file(path: str | Path, sink: DiagnosticSink) -> tuple[Program | None, d
     return program, program.sources
 
 
+def _can_name_a_file(path: str) -> bool:
+    """Whether `path` can be a file name here: not blank, no NUL, encodable (a lone surrogate,
+    which a language client may send, is not)."""
+    try:
+        os.fsencode(path)
+    except UnicodeEncodeError:
+        return False
+    return bool(path.strip()) and "\x00" not in path
+
+
 def _key(path: Path) -> str:
     return os.path.normcase(os.path.realpath(path))
 
@@ -129,7 +139,7 @@ def _follow_uses(
 ) -> None:
     done = set() if done is None else done
     for use in module.of_type(ast.UseDecl):
-        if not use.path.value.strip() or "\x00" in use.path.value:
+        if not _can_name_a_file(use.path.value):
             sink.error(
                 module.path,
                 use.path.span,

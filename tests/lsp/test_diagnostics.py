@@ -112,3 +112,14 @@ def test_saving_a_used_file_checks_the_files_that_use_it_again(
     session.client.text_document_did_save(types.DidSaveTextDocumentParams(saved))
     rechecked = session.wait_published(main, 2)  # opened, then checked again
     assert [d.code for d in rechecked.diagnostics] == ["unknown-backend"]
+
+
+def test_a_lone_surrogate_in_a_use_path_is_reported_not_crashed_on(
+    session: Session, workspace: Path
+) -> None:
+    """JSON may carry a lone surrogate ("\\udecb") that no file name can hold; the loader once
+    crashed on it (found by benchmarks/fuzz_lsp.py). Now it is a bad path like any other."""
+    uri = (workspace / "surrogate.grace").as_uri()
+    text = 'use "x\udecb.grace"\ncriterion a = stability.net()\npriority 1: a\n'
+    published = session.open(uri, text)
+    assert [d.code for d in published.diagnostics] == ["bad-path"]

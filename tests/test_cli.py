@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 import io
+import json
+import os
+import threading
+import urllib.request
 from pathlib import Path
 
 import pytest
@@ -43,6 +47,69 @@ def test_check_strict_turns_warnings_into_failure() -> None:
 def test_check_missing_file_is_a_diagnostic() -> None:
     code, _, err = run("check", "no/such.grace")
     assert code == 1 and "cannot find 'no/such.grace'" in err
+
+
+def test_check_json_is_one_document_with_every_diagnostic() -> None:
+    bad = str(FIXTURES / "unknown_parameter__invalid.grace")
+    warning = str(FIXTURES / "unused__warning.grace")
+    code, out, err = run("check", "--format", "json", RULES[0], bad, warning)
+    assert code == 1 and err == ""
+    doc = json.loads(out)
+    assert [f["path"] for f in doc["files"]] == [RULES[0], bad, warning]
+    assert [f["ok"] for f in doc["files"]] == [True, False, True]
+    assert (doc["errors"], doc["warnings"]) == (2, 2)
+    first = doc["files"][1]["diagnostics"][0]
+    assert first == {
+        "path": bad,
+        "line": 1,
+        "column": 35,
+        "end_line": 1,
+        "end_column": 44,
+        "severity": "error",
+        "code": "unknown-parameter",
+        "message": "unknown parameter 'clearence' for 'collision.boxes'",
+        "hint": first["hint"],
+    }
+    assert first["hint"].startswith("did you mean 'clearance'?")
+
+
+def test_check_json_exit_codes_follow_text() -> None:
+    warning = str(FIXTURES / "unused__warning.grace")
+    code, out, _ = run("check", "--format", "json", *RULES)
+    assert code == 0 and json.loads(out)["errors"] == 0
+    code, out, _ = run("check", "--format", "json", "--strict", warning)
+    assert code == 1 and json.loads(out)["files"][0]["ok"] is False
+    code, out, _ = run("check", "--format", "json", "no/such.grace")
+    assert code == 1 and json.loads(out)["files"][0]["diagnostics"][0]["code"] == "missing-file"
+
+
+def test_check_json_names_the_used_file_a_diagnostic_is_in() -> None:
+    code, out, _ = run("check", "--format", "json", str(FIXTURES / "cycle_a__invalid.grace"))
+    (diagnostic,) = json.loads(out)["files"][0]["diagnostics"]
+    assert code == 1 and diagnostic["path"] == str(FIXTURES / "cycle_b.grace")
+    assert "→" in diagnostic["message"] and out.isascii()  # escaped: any stdout can print it
+
+
+def test_check_rejects_an_unknown_format() -> None:
+    assert run("check", "--format", "xml", RULES[0])[0] == 2
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="needs POSIX special files")
+@pytest.mark.timeout(30)  # a read that blocks on the pipe fails here instead of hanging
+def test_check_special_files_are_diagnostics_and_never_block(tmp_path: Path) -> None:
+    fifo = tmp_path / "pipe.grace"
+    os.mkfifo(fifo)
+    big = tmp_path / "big.grace"
+    big.write_bytes(b"#" * (1 << 20) + b"\n")
+    for path, code in [
+        ("/dev/zero", "not-a-file"),
+        (str(tmp_path), "not-a-file"),
+        (str(fifo), "not-a-file"),
+        (str(big), "file-too-large"),
+    ]:
+        status, out, _ = run("check", "--format", "json", path)
+        (diagnostic,) = json.loads(out)["files"][0]["diagnostics"]
+        assert status == 1 and diagnostic["code"] == code, path
 
 
 def test_explain_shows_levels_formula_and_si_parameters() -> None:
@@ -158,3 +225,55 @@ def test_every_registered_command_has_help_that_teaches(capsys: pytest.CaptureFi
         assert main([name, "--help"]) == 0
         text = " ".join(capsys.readouterr().out.split())
         assert " ".join(command.description.split()[:6]) in text
+
+
+def test_output_into_a_closed_pipe_ends_quietly(tmp_path: Path) -> None:
+    """`gracec check --format json ... | head -1` prints no traceback when head stops reading.
+
+    The file has a few thousand problems, so the JSON is far larger than a pipe's buffer and
+    the writer is still writing when the reader leaves."""
+    import subprocess
+    import sys
+
+    many = tmp_path / "many.grace"
+    many.write_text("".join(f"criterion c{i} = nope.x()\n" for i in range(3000)))
+    command = [sys.executable, "-m", "gracelang.cli", "check", "--format", "json", str(many)]
+    writer = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, cwd=ROOT)
+    assert writer.stdout is not None and writer.stderr is not None
+    writer.stdout.read(100)
+    writer.stdout.close()  # the reader leaves
+    err = writer.stderr.read().decode()
+    assert writer.wait(timeout=60) == 141 and "Traceback" not in err, err
+
+
+def test_view_serves_the_report_until_interrupted(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from gracelang.report.serve import ReportServer
+
+    opened: list[str] = []
+    monkeypatch.setattr("webbrowser.open", lambda url: opened.append(url) or True)
+    monkeypatch.setenv("DISPLAY", ":0")
+
+    def one_request_then_ctrl_c(server: ReportServer) -> None:
+        server.timeout = 5
+        fetch = threading.Thread(target=urllib.request.urlopen, args=(server.url,))
+        fetch.start()
+        server.handle_request()  # the page, served once
+        fetch.join()
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(ReportServer, "serve_forever", one_request_then_ctrl_c)
+    (tmp_path / "report.html").write_text("<html></html>")
+    code, out, err = run("view", str(tmp_path), "--no-browser")
+    assert code == 0, err
+    assert "http://127.0.0.1:" in out and "stopped" in out and opened == []
+    code, out, _ = run("view", str(tmp_path))
+    assert code == 0 and opened == [out.split(" at ")[1].split()[0]]
+
+
+def test_view_without_a_report_is_a_usage_error(tmp_path: Path) -> None:
+    code, _, err = run("view", str(tmp_path))
+    assert code == 2 and "no report.html" in err
+    code, _, err = run("view", str(tmp_path), "--port", "70000")
+    assert code == 2 and "--port" in err

@@ -8,15 +8,25 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from gracelang.compiler import compile_file
 from gracelang.compiler.hierarchy import Hierarchy
+from gracelang.context import Context
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
+from gracelang.report import GraspSet, SceneCloud
 from gracelang.runner.display import Display
 from gracelang.runner.report import ExecutedGrasp, RunReport
+from gracelang.runner.report_html import (
+    drawn_opening,
+    grasp_set,
+    no_grasps,
+    scene_cloud,
+    write_run_html,
+)
 from gracelang.runner.request import RunRequest
 from gracelang.sampling import SamplingError
 
@@ -64,13 +74,21 @@ def run_job(
     with display.stage("world", f"building {scene.name}"):
         world = sim.build_world(scene, seed=request.seed)
     with world:
-        result = _perceive_and_optimize(world, hierarchy, request, report, target, display)
+        seen = _perceive(world, request, report, target, display)
+        result = _optimize(hierarchy, seen[0], request, report, display) if seen else None
         if result is not None:
             _save_grasps(result, folder, report)
             if request.execute:
                 _execute(world, result, request, report, target, display)
             if request.render:
                 _render(world, result, folder, report, target, display)
+        if seen is not None:
+            grasps = (
+                grasp_set(report.method, result, report.executed, drawn_opening(hierarchy))
+                if result is not None
+                else no_grasps(report.method, hierarchy)
+            )
+            _write_html(seen, grasps, folder, report, display)
     report.timings.update(display.timings)
     report.write(folder)
     return RunOutcome(report, result, folder)
@@ -134,24 +152,35 @@ def new_run_folder(rules: Path, source: str | Path) -> Path:
     return folder
 
 
-def _perceive_and_optimize(
+def _perceive(
     world,
-    hierarchy: Hierarchy,
     request: RunRequest,
     report: RunReport,
     target: str,
     display: Display,
-) -> OptimizationResult | None:
+) -> tuple[Context, SceneCloud] | None:
+    """The criteria's context and the labelled cloud for report.html; None if nothing is seen."""
     from gracelang import sim
 
     try:
         with display.stage("perception", f"perceiving {target}"):
-            context = sim.perceive(world, seed=request.seed, target=target).context(
-                target, task=report.task
-            )
+            cameras = partial(display.progress, "  cameras")
+            perception = sim.perceive(world, seed=request.seed, target=target, progress=cameras)
+            context = perception.context(target, task=report.task)
+            cloud = scene_cloud(perception, context, target)
     except GraceError as e:
         report.no_grasp_reason = f"perception of '{target}' failed: {e}"
         return None
+    return context, cloud
+
+
+def _optimize(
+    hierarchy: Hierarchy,
+    context: Context,
+    request: RunRequest,
+    report: RunReport,
+    display: Display,
+) -> OptimizationResult | None:
     try:
         with display.stage("optimization", f"optimizing ({report.method})"):
             result = optimize(
@@ -206,6 +235,19 @@ def _execute(
                 )
             )
             display.trial(n, len(eligible), outcome.category)
+
+
+def _write_html(
+    seen: tuple[Context, SceneCloud],
+    grasps: GraspSet,
+    folder: Path,
+    report: RunReport,
+    display: Display,
+) -> None:
+    context, cloud = seen
+    with display.stage("report", "writing report.html"):
+        path = write_run_html(folder, report, grasps, cloud, context.T_world_base)
+    report.files["html"] = str(path)
 
 
 def _render(

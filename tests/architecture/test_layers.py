@@ -20,7 +20,19 @@ SHARED = {"errors", "context", "lazy", "threads"}
 ALLOWED: dict[str, set[str]] = {
     "gracelang": set(),  # the public API: names resolved lazily (gracelang/lazy.py)
     # cli's check/fmt/explain/backends/lsp use lang, compiler, schema and lsp only
-    "cli": {"gracelang", "runner", "experiments", "intent", "lang", "compiler", "schema", "lsp"},
+    "cli": {
+        "gracelang",
+        "runner",
+        "experiments",
+        "intent",
+        "lang",
+        "compiler",
+        "schema",
+        "lsp",
+        "report",  # `gracec view` serves a run's report.html
+    },
+    # geometry: the cloud helpers a sensor run shares with sim's perception (voxels, normals,
+    # the supporting plane) and the hand's dimensions for its picture
     "runner": {
         "optim",
         "sim",

@@ -95,3 +95,19 @@ def test_intention_on_an_object_without_parts_names_it_and_the_fix(tmp_path, cac
         BackendError, match=r"object 'target' \(mesh .*box\.obj\).*\[\[object\.part\]\]"
     ):
         hierarchy.utility(torch.eye(4).unsqueeze(0).double(), context)
+
+
+@pytest.mark.slow
+def test_the_panda_lifts_a_mesh_object_by_a_top_down_grasp(tmp_path, cache):
+    from gracelang.geometry.gripper import TCP_OFFSET
+    from gracelang.sim import execute_grasp
+
+    shape = make_shape(2, 0)  # an upright cylinder, 4-7 cm across
+    with build_world(write_shape_scene(shape, tmp_path)) as world:
+        T_object = world.object_pose("target")
+        height = shape.mesh.extents[2]
+        T = np.eye(4)
+        T[:3, :3] = np.diag([1.0, -1.0, -1.0])  # approach straight down, close along x
+        T[:3, 3] = T_object[:3, 3] + [0, 0, height - 0.02 + TCP_OFFSET]
+        outcome = execute_grasp(world, T, "target")
+    assert outcome.success, outcome.detail

@@ -63,6 +63,8 @@ def special_texts() -> list[str]:
         s + "\x00\n",
         "# \x00 in a comment\n" + s,
         'use "\x00"\n' + s,
+        'use "x\udecb.grace"\n' + s,  # a lone surrogate, as a language client may send
+        "criterion s\udecb = stability.net()\npriority 1: s\n",
         'criterion s = stability.net(x = "\x00")\npriority 1: s\n',
         s + "# " + "x" * 200_000 + "\n",
         "criterion s = stability.net(" + ", ".join(f"p{i} = {i}" for i in range(5000)) + ")\n",

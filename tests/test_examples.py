@@ -38,3 +38,16 @@ def test_rank_graspnet_file_example_puts_the_wall_grasps_last() -> None:
     assert "5 grasps from graspnet" in out and "wrote ranked.yaml: 5 grasps" in out
     lines = [line for line in out.splitlines() if "file #" in line]
     assert all("tool score 0.9" not in line and "tool score 0.8" not in line for line in lines[:3])
+
+
+def test_own_object_example_writes_a_scene_with_a_mesh_and_parts(tmp_path) -> None:
+    from gracelang.scenes import load_scene
+
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "own_object.py"), str(tmp_path / "own")],
+        capture_output=True,
+        text=True,
+    )
+    assert done.returncode == 0, done.stderr
+    spec = load_scene(tmp_path / "own" / "scene.toml").object("mug")
+    assert spec.source is not None and [p.name for p in spec.source.parts] == ["handle", "rim"]

@@ -1,4 +1,4 @@
-"""Readers and writers of grasps in other tools' formats (DESIGN.md §2 `io/`).
+"""Readers and writers: grasps in other tools' formats, and sensor data (DESIGN.md §2 `io/`).
 
     grasps = read_grasps("predictions.npz", trusted=True, T_world_cam=T)  # Contact-GraspNet
     write_grasps("grasps.yaml", grasps)                                    # GraspGen's YAML
@@ -6,7 +6,8 @@
 Every reader returns a `GraspSet` in gracelang's grasp frame (origin at the Panda hand base,
 +z approach, +x closing); each format module documents its frame conversion and the tests in
 tests/io pin it with known poses. `FORMATS` lists the formats by name; it is plain data, and
-the readers (numpy, h5py, yaml) are imported on first use.
+the readers (numpy, h5py, yaml) are imported on first use. Sensor data: `read_cloud` (PLY,
+PCD, NPY, NPZ), `read_depth` with `read_intrinsics`, `read_pose`.
 """
 
 from typing import TYPE_CHECKING
@@ -21,6 +22,12 @@ _LAZY = {
     "guess_format": "gracelang.io.registry",
     "read_grasps": "gracelang.io.registry",
     "write_grasps": "gracelang.io.registry",
+    **dict.fromkeys(
+        ("SensorCloud", "SensorInputError", "read_cloud", "read_pose"), "gracelang.io.clouds"
+    ),
+    **dict.fromkeys(
+        ("Intrinsics", "depth_to_points", "read_depth", "read_intrinsics"), "gracelang.io.depth"
+    ),
 }
 
 __all__ = [
@@ -28,12 +35,22 @@ __all__ = [
     "Format",
     "GraspFormatError",
     "GraspSet",
+    "Intrinsics",
+    "SensorCloud",
+    "SensorInputError",
+    "depth_to_points",
     "guess_format",
+    "read_cloud",
+    "read_depth",
     "read_grasps",
+    "read_intrinsics",
+    "read_pose",
     "write_grasps",
 ]
 
 if TYPE_CHECKING:
+    from gracelang.io.clouds import SensorCloud, SensorInputError, read_cloud, read_pose
+    from gracelang.io.depth import Intrinsics, depth_to_points, read_depth, read_intrinsics
     from gracelang.io.graspset import GraspSet
     from gracelang.io.registry import guess_format, read_grasps, write_grasps
 

@@ -135,18 +135,24 @@ def pick_target(scene: Scene, name: str | None, named_kind: str | None) -> str:
     return scene.target
 
 
-def run_folder(out: Path | None, rules: Path, scene: str) -> Path:
-    """`out` (made if missing), else a new runs/STAMP-RULES-SCENE folder."""
+def run_folder(out: Path | None, rules: Path, source: str | Path) -> Path:
+    """`out` (made if missing), else a new runs/STAMP-RULES-SOURCE folder, made."""
     if out is not None:
         out.mkdir(parents=True, exist_ok=True)
         return out
+    folder = new_run_folder(rules, source)
+    folder.mkdir(parents=True)
+    return folder
+
+
+def new_run_folder(rules: Path, source: str | Path) -> Path:
+    """`runs/STAMP-RULES-SOURCE` (with -2, -3, ... if taken); not created."""
     stamp = time.strftime("%Y%m%d-%H%M%S")
-    base = Path("runs") / f"{stamp}-{rules.stem}-{Path(scene).stem}"
+    base = Path("runs") / f"{stamp}-{rules.stem}-{Path(source).stem}"
     folder, k = base, 1
     while folder.exists():
         k += 1
         folder = base.with_name(f"{base.name}-{k}")
-    folder.mkdir(parents=True)
     return folder
 
 

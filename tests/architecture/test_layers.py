@@ -33,7 +33,19 @@ ALLOWED: dict[str, set[str]] = {
         "report",  # `gracec view` serves a run's report.html
         "io",
     },
-    "runner": {"optim", "sim", "scenes", "io", "intent", "compiler", "sampling", "report"},
+    # geometry: the cloud helpers a sensor run shares with sim's perception (voxels, normals,
+    # the supporting plane) and the hand's dimensions for its picture
+    "runner": {
+        "optim",
+        "sim",
+        "scenes",
+        "io",
+        "intent",
+        "compiler",
+        "sampling",
+        "geometry",
+        "report",
+    },
     "experiments": {"runner", "compiler", "scenes"},
     "training": {"sim", "scenes", "criteria", "geometry"},
     "lsp": {"gracelang", "lang", "compiler", "schema"},  # gracelang: __version__ only

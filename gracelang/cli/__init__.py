@@ -22,7 +22,7 @@ from gracelang.cli.registry import (
 )
 from gracelang.errors import GraceError, ParameterError
 
-COMMAND_MODULES = ("run", "check", "explain", "backends", "intent", "scene", "bench")
+COMMAND_MODULES = ("run", "compare", "check", "explain", "backends", "intent", "scene", "bench")
 DEFAULT_COMMAND = "run"  # `gracec RULES.grace --scene shelf`
 
 __all__ = ["EXIT_DIAGNOSTICS", "EXIT_OK", "EXIT_RUNTIME", "EXIT_USAGE", "build_parser", "main"]
@@ -42,6 +42,7 @@ examples:
   gracec intent "hand over the scissors"
   gracec scene shelf --check --png shelf.png
   gracec bench samples --seeds 3 --workers 2
+  gracec compare rules/sce.grace rules/sec_ordered.grace --scene conflict_reach --execute
   gracec rules/handover.grace --scene shelf --samples 50 --seed 1
 
 Each command has its own --help.

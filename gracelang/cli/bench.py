@@ -16,6 +16,13 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--scenes", nargs="+", help="default: the experiment's (shelf, diner)")
     parser.add_argument("--targets", nargs="+", help="target objects (default: every target)")
     parser.add_argument("--seeds", type=int, help="seeds 0..N-1 (default: the experiment's)")
+    parser.add_argument(
+        "--first-seed",
+        type=int,
+        default=0,
+        help="start the seeds here (--seeds 3 --first-seed 10: seeds 10, 11, 12), e.g. to keep "
+        "the seeds looked at while designing a scene apart from the ones reported",
+    )
     parser.add_argument("--workers", type=int, default=1, help="local worker processes")
     parser.add_argument(
         "--ray",
@@ -52,7 +59,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     result = run_experiment(
         args.experiment,
         scenes=args.scenes,
-        seeds=args.seeds,
+        seeds=_seeds(args.experiment, args.seeds, args.first_seed),
         targets=args.targets,
         workers=args.workers,
         ray=args.ray,
@@ -72,3 +79,10 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         file=out,
     )
     return EXIT_OK
+
+
+def _seeds(experiment: str, count: int | None, first: int) -> int | list[int] | None:
+    """`--seeds N --first-seed S` as the seeds themselves; None: the experiment's default."""
+    if not first:
+        return count
+    return list(range(first, first + (count or EXPERIMENTS[experiment].seeds)))

@@ -66,6 +66,10 @@ class Experiment:
     top: int = TOP
     curves: tuple[Curve, ...] = ()
     log_x: bool = False
+    # the paper's figures beside ours: (method label, criterion, mean top-10 probability)
+    paper: tuple[tuple[str, str, float], ...] = ()
+    # (criterion, method that raises it, method that lowers it): the gains the table reports
+    contrasts: tuple[tuple[str, str, str], ...] = ()
 
     def with_methods(self, labels: Sequence[str]) -> Experiment:
         """The experiment restricted to the named methods (unknown names are an error)."""
@@ -148,16 +152,26 @@ def _optimizer() -> Experiment:
 
 
 def _priorities() -> Experiment:
+    sce, sec = "S > C > E", "S > E > C"
     methods = (
         Method("S > C = E", "grace", "sec.grace"),
-        Method("S > C > E", "grace", "sce.grace"),
-        Method("S > E > C", "grace", "sec_ordered.grace"),
+        Method(sce, "grace", "sce.grace"),
+        Method(sec, "grace", "sec_ordered.grace"),
     )
     return Experiment(
         "priorities",
         "Reordered priorities: mean criterion probabilities, initial vs optimized (paper Table V)",
         methods,
         table="priorities",
+        # conflict_reach first: the scene where E and C conflict (docs/experiments.md)
+        scenes=("conflict_reach", *SCENES),
+        paper=(
+            (sec, "reachable", 0.76),
+            (sec, "clear", 0.63),
+            (sce, "reachable", 0.56),
+            (sce, "clear", 0.89),
+        ),
+        contrasts=(("reachable", sec, sce), ("clear", sce, sec)),
     )
 
 

@@ -3,7 +3,8 @@
 `successes.png`: per scene, the mean successes among the executed grasps per object, one bar per
 method, standard deviation as error bars; below, each method's optimization time.
 `curves.png` (experiments with curves): success and time along the swept parameter.
-`priorities.png`: mean criterion probabilities, initial vs optimized, per ordering.
+`priorities.png`: mean criterion probabilities, initial, optimized and top k, per ordering
+(per scene), with the paper's Table V marked.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from gracelang.experiments.grid import Experiment, curve_points
-from gracelang.experiments.tables import by, ok_rows, scene_objects, stat
+from gracelang.experiments.tables import by, ok_rows, scene_objects, stat, top_mean
 from gracelang.experiments.trial import TrialRow
 
 
@@ -92,35 +93,55 @@ def curves(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -> Path
 
 
 def priority_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -> Path:
-    good = by(ok_rows(rows), lambda r: r.method)
-    criteria = list(dict.fromkeys(c for r in ok_rows(rows) for c in r.mean_probabilities))
+    """Per scene (rows of panels) and criterion (columns): mean p of the initial samples, of
+    the returned grasps and of the top k per ordering; the paper's Table V as black marks."""
+    good = ok_rows(rows)
+    criteria = list(dict.fromkeys(c for r in good for c in r.mean_probabilities))
+    scenes = list(dict.fromkeys(r.scene for r in good))
     methods = [m.label for m in experiment.methods]
-    fig, axes = plt.subplots(
-        1, max(1, len(criteria)), figsize=(4 * max(1, len(criteria)), 4), squeeze=False
+    paper = {(m, c): v for m, c, v in experiment.paper}
+    ncol, nrow = max(1, len(criteria)), max(1, len(scenes))
+    fig, axes = plt.subplots(nrow, ncol, figsize=(4 * ncol, 3.6 * nrow), squeeze=False)
+    series = (
+        ("initial", lambda r, c: r.initial_mean_probabilities.get(c, np.nan)),
+        ("optimized", lambda r, c: r.mean_probabilities.get(c, np.nan)),
+        (f"top {experiment.top}", lambda r, c: _or_nan(top_mean(r, c))),
     )
-    for j, c in enumerate(criteria):
-        ax = axes[0, j]
-        xs = np.arange(len(methods))
-        for k, (attr, label) in enumerate(
-            (("initial_mean_probabilities", "initial"), ("mean_probabilities", "optimized"))
-        ):
-            values = [
-                stat(getattr(r, attr).get(c, np.nan) for r in good.get(m, [])) for m in methods
-            ]
-            ax.bar(
-                xs + (k - 0.5) * 0.4,
-                [v.mean for v in values],
-                0.4,
-                yerr=[v.std for v in values],
-                capsize=2,
-                label=label,
-            )
-        ax.set_xticks(xs, methods)
-        ax.set_ylim(0, 1.05)
-        ax.set_title(f"P({c})")
-        ax.legend(fontsize="small")
+    for i, scene in enumerate(scenes):
+        groups = by([r for r in good if r.scene == scene], lambda r: r.method)
+        for j, c in enumerate(criteria):
+            ax = axes[i, j]
+            xs = np.arange(len(methods))
+            for k, (label, value) in enumerate(series):
+                stats = [stat(value(r, c) for r in groups.get(m, [])) for m in methods]
+                ax.bar(
+                    xs + (k - 1) * 0.27,
+                    [v.mean for v in stats],
+                    0.27,
+                    yerr=[v.std for v in stats],
+                    capsize=2,
+                    label=label,
+                )
+            marks = [(x, paper[(m, c)]) for x, m in enumerate(methods) if (m, c) in paper]
+            if marks:
+                ax.scatter(
+                    *zip(*[(x + 0.27, v) for x, v in marks], strict=True),
+                    marker="_",
+                    s=300,
+                    color="black",
+                    label="paper",
+                    zorder=3,
+                )
+            ax.set_xticks(xs, methods)
+            ax.set_ylim(0, 1.05)
+            ax.set_title(f"{scene}: P({c})")
+            ax.legend(fontsize="x-small")
     _suptitle(fig, experiment.title)
     return _save(fig, path)
+
+
+def _or_nan(value: float | None) -> float:
+    return np.nan if value is None else value
 
 
 def plot_all(experiment: Experiment, rows: Sequence[TrialRow], folder: Path) -> list[Path]:

@@ -112,26 +112,73 @@ def outcome_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
     return _table(["method", *CATEGORIES], body)
 
 
+def top_mean(row: TrialRow, criterion: str) -> float | None:
+    """Mean probability of `criterion` over a run's top-k grasps (Table V's figure)."""
+    values = [g.probabilities[criterion] for g in row.grasps if criterion in g.probabilities]
+    return sum(values) / len(values) if values else None
+
+
 def priorities_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
+    """Per scene: each ordering's mean p of every criterion, initial samples, all R returned
+    grasps, the top k, and the paper's Table V beside the top k."""
     good = ok_rows(rows)
     criteria = list(dict.fromkeys(c for r in good for c in r.mean_probabilities))
+    paper = {(m, c): v for m, c, v in experiment.paper}
     header = ["ordering", "hierarchy"]
     for c in criteria:
-        header += [f"{c}: initial", f"{c}: optimized"]
+        header += [f"{c}: initial", f"{c}: optimized", f"{c}: top {experiment.top}"]
+        header += [f"{c}: paper"] if any(pc == c for _, pc in paper) else []
     header.append(f"successes / {experiment.top}")
-    groups = by(good, lambda r: r.method)
+    tables = []
+    for scene, mine_scene in by(good, lambda r: r.scene).items():
+        groups = by(mine_scene, lambda r: r.method)
+        body = []
+        for m in experiment.methods:
+            mine = groups.get(m.label, [])
+            line: list[object] = [m.label, mine[0].hierarchy if mine else ""]
+            for c in criteria:
+                line += [
+                    _mean(r.initial_mean_probabilities.get(c) for r in mine),
+                    _mean(r.mean_probabilities.get(c) for r in mine),
+                    _mean(top_mean(r, c) for r in mine),
+                ]
+                if any(pc == c for _, pc in paper):
+                    line.append(f"{paper[(m.label, c)]:.2f}" if (m.label, c) in paper else "–")
+            line.append(stat(r.successes for r in mine))
+            body.append(line)
+        tables.append(f"### {scene}\n\n" + _table(header, body))
+    return "\n\n".join(tables)
+
+
+def contrast_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
+    """The gain in mean top-k p of a criterion raised in priority over the ordering that lowers
+    it, per scene and per target, beside the paper's gain."""
+    good = ok_rows(rows)
+    paper = {(m, c): v for m, c, v in experiment.paper}
+    pairs = scene_objects(good)
+    scenes = list(dict.fromkeys(s for s, _ in pairs))
+    header = ["criterion raised", "in", "against", "paper", *scenes]
+    header += [f"{s}/{t}" for s, t in pairs]
     body = []
-    for m in experiment.methods:
-        mine = groups.get(m.label, [])
-        line: list[object] = [m.label, mine[0].hierarchy if mine else ""]
-        for c in criteria:
-            line += [
-                _mean(r.initial_mean_probabilities.get(c) for r in mine),
-                _mean(r.mean_probabilities.get(c) for r in mine),
-            ]
-        line.append(stat(r.successes for r in mine))
+    for criterion, raised, lowered in experiment.contrasts:
+        ref = (paper.get((raised, criterion)), paper.get((lowered, criterion)))
+        line: list[object] = [criterion, raised, lowered, _gain(*ref)]
+        for keep in [*((s, None) for s in scenes), *pairs]:
+            mine = [r for r in good if r.scene == keep[0] and keep[1] in (None, r.target)]
+            line.append(_gain(*(_top(mine, method, criterion) for method in (raised, lowered))))
         body.append(line)
     return _table(header, body)
+
+
+def _top(rows: Sequence[TrialRow], method: str, criterion: str) -> float | None:
+    s = stat(v for r in rows if r.method == method if (v := top_mean(r, criterion)) is not None)
+    return s.mean if s.n else None
+
+
+def _gain(raised: float | None, lowered: float | None) -> str:
+    if raised is None or lowered is None:
+        return "–"
+    return f"{raised:.2f} vs {lowered:.2f} ({raised - lowered:+.2f})"
 
 
 def _mean(values: Iterable[float | None]) -> str:
@@ -144,6 +191,12 @@ def markdown(experiment: Experiment, rows: Sequence[TrialRow], preamble: str = "
     parts = [f"# {experiment.title}", preamble.strip()] if preamble else [f"# {experiment.title}"]
     if experiment.table == "priorities":
         parts += ["## Mean criterion probabilities", priorities_table(experiment, rows)]
+        if experiment.contrasts:
+            parts += [
+                f"## Raising a criterion: its mean p over the top {experiment.top}, raised vs "
+                "lowered (gain)",
+                contrast_table(experiment, rows),
+            ]
     else:
         parts += [
             "## Successes, top-1 and optimization time",

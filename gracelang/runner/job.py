@@ -41,9 +41,9 @@ def run_job(
     hierarchy = hierarchy or compile_file(request.rules)
     intent = _read_intent(request.say)
     scene = sim.load_scene(request.scene)
-    target = _target(scene, request.target, intent.object if intent else None)
+    target = pick_target(scene, request.target, intent.object if intent else None)
     method, params = resolve_params(hierarchy, request.method, request.overrides)
-    folder = _folder(request)
+    folder = run_folder(request)
     report = RunReport(
         str(request.rules),
         hierarchy.spec_hash,
@@ -63,7 +63,7 @@ def run_job(
         if result is not None:
             _save_grasps(result, folder, report)
             if request.execute:
-                _execute(world, result, request, report, target, display)
+                execute_top(world, result, request, report, target, display)
             if request.render:
                 _render(world, result, folder, report, target, display)
     report.timings.update(display.timings)
@@ -88,7 +88,7 @@ def _intent_json(intent) -> dict | None:  # type: ignore[no-untyped-def]
     return None if intent is None else json.loads(intent.to_json())
 
 
-def _target(scene, name: str | None, named_kind: str | None) -> str:  # type: ignore
+def pick_target(scene, name: str | None, named_kind: str | None) -> str:  # type: ignore
     """The object to grasp: given, else the one the sentence names, else the scene's target."""
     names = [o.name for o in scene.objects]
     if name:
@@ -109,7 +109,7 @@ def _target(scene, name: str | None, named_kind: str | None) -> str:  # type: ig
     return scene.target
 
 
-def _folder(request: RunRequest) -> Path:
+def run_folder(request: RunRequest) -> Path:
     if request.out is not None:
         request.out.mkdir(parents=True, exist_ok=True)
         return request.out
@@ -159,7 +159,7 @@ def _save_grasps(result: OptimizationResult, folder: Path, report: RunReport) ->
     report.files["grasps"] = str(result.save_npz(folder / "grasps.npz"))
 
 
-def _execute(
+def execute_top(
     world,
     result: OptimizationResult,
     request: RunRequest,  # type: ignore

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from gracelang.optim.result import OptimizationResult
 from gracelang.runner.report import RunReport
+from gracelang.runner.tradeoff import tradeoffs
 
 
 def summary_table(report: RunReport, result: OptimizationResult | None, rows: int = 10) -> str:
-    """Best grasps (U, p per criterion, level, outcome), then times per stage and the folder."""
+    """Best grasps (U, p per criterion, level, outcome), the levels the best one gives up and
+    why, then times per stage and the folder."""
     lines = [
         f"{report.rules} on {report.scene} / {report.target}"
         + (f" (task {report.task})" if report.task else "")
@@ -29,6 +31,7 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
         lines += [
             "  ".join(cell.rjust(w) for cell, w in zip(row, widths, strict=True)) for row in table
         ]
+        lines += [f"trade-off: {t}" for t in tradeoffs(result)]
     if report.no_grasp_reason:
         lines.append(f"no grasp: {report.no_grasp_reason}")
     elif report.executed:

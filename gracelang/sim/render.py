@@ -7,7 +7,9 @@ as in the paper's figures.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -76,8 +78,14 @@ def render_world_png(
     camera: CameraSpec | None = None,
     title: str | None = None,
     score_range: tuple[float, float] | None = None,
+    colors: Sequence[Any] | None = None,
+    legend: Mapping[str, Any] | None = None,
 ) -> Path:
-    """Render a built world, with grasps (R, 4, 4) coloured by scores (R,), to a PNG."""
+    """Render a built world, with grasps (R, 4, 4) coloured by scores (R,), to a PNG.
+
+    `colors` (R matplotlib colours) replaces the score colours, e.g. one per set of grasps that
+    `legend` (label -> colour) names; scores then only order the drawing (best on top).
+    """
     camera = camera or view_camera(world)
     image = _capture_without_robot(world, camera)
     fig, ax = plt.subplots(figsize=(camera.width / 100, camera.height / 100), dpi=100)
@@ -85,7 +93,10 @@ def render_world_png(
     ax.set_axis_off()
     if grasps is not None and len(grasps):
         grasps = np.asarray(grasps, float).reshape(-1, 4, 4)
-        _draw_grasps(fig, ax, grasps, scores, image, score_range)
+        _draw_grasps(fig, ax, grasps, scores, image, score_range, colors)
+    if legend:
+        handles = [plt.Line2D([], [], color=c, linewidth=3, label=k) for k, c in legend.items()]
+        ax.legend(handles=handles, loc="lower right", fontsize=9)
     ax.set_title(title or f"{world.scene.name}: target '{world.scene.target}'", fontsize=13)
     fig.tight_layout()
     path = Path(png_path)
@@ -101,7 +112,7 @@ def _capture_without_robot(world: World, camera: CameraSpec):
         return capture(world.client, camera)
 
 
-def _draw_grasps(fig, ax, grasps, scores, image, score_range=None) -> None:
+def _draw_grasps(fig, ax, grasps, scores, image, score_range=None, fixed_colors=None) -> None:
     segments = gripper_outline()  # (S, 2, 3)
     world_segments = (
         np.einsum("rij,skj->rski", grasps[:, :3, :3], segments) + grasps[:, None, None, :3, 3]
@@ -118,6 +129,8 @@ def _draw_grasps(fig, ax, grasps, scores, image, score_range=None) -> None:
         low, high = score_range or (scores.min(), max(scores.max(), scores.min() + 1e-9))
         norm = plt.Normalize(low, high)
         colors = [cmap(norm(s)) for s in scores]
+    if fixed_colors is not None:
+        colors, norm = list(fixed_colors), None
     order = np.argsort(scores) if scores is not None else np.arange(len(grasps))
     for r in order:  # best drawn last, on top
         for seg in pixels[r]:

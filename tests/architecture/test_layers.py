@@ -21,7 +21,18 @@ ALLOWED: dict[str, set[str]] = {
     "gracelang": set(),  # the public API: names resolved lazily (gracelang/lazy.py)
     # cli's check/fmt/explain/backends/lsp use lang, compiler, schema and lsp only
     "cli": {"gracelang", "runner", "experiments", "intent", "lang", "compiler", "schema", "lsp"},
-    "runner": {"optim", "sim", "scenes", "io", "intent", "compiler", "sampling", "report"},
+    # runner -> criteria: compare reports the part a grasp holds (criteria.intention.grasped_part)
+    "runner": {
+        "optim",
+        "sim",
+        "scenes",
+        "io",
+        "intent",
+        "compiler",
+        "sampling",
+        "report",
+        "criteria",
+    },
     "experiments": {"runner", "compiler", "scenes"},
     "training": {"sim", "scenes", "criteria", "geometry"},
     "lsp": {"lang", "compiler", "schema"},

@@ -56,3 +56,30 @@ def test_curves_plot_for_experiments_with_curves(tmp_path: Path) -> None:
     exp = replace(EXP, methods=methods, curves=(Curve("a", "samples"), Curve("b", "samples")))
     paths = plot_all(exp, rows(), tmp_path)
     assert {p.name for p in paths} == {"successes.png", "curves.png"}
+
+
+def test_contrast_table_gives_the_raised_criterion_gain_beside_the_paper() -> None:
+    exp = replace(
+        EXP,
+        table="priorities",
+        paper=(("n", "clear", 0.9), ("m", "clear", 0.6)),
+        contrasts=(("clear", "n", "m"),),
+    )
+    base = rows()
+    # every top-k grasp of ok_row has p(clear) 0.9; lower method m's to 0.5: a gain of 0.4
+    lowered = [
+        replace(
+            r,
+            grasps=tuple(
+                replace(g, probabilities={**g.probabilities, "clear": 0.5}) for g in r.grasps
+            ),
+        )
+        if r.method == "m"
+        else r
+        for r in base
+    ]
+    text = markdown(exp, lowered)
+    line = next(line for line in text.splitlines() if line.startswith("| clear | n | m |"))
+    assert "0.90 vs 0.60 (+0.30)" in line  # the paper's
+    assert line.count("(+0.40)") == 2  # the scene and its one target
+    assert "| clear: paper |" in text

@@ -57,7 +57,7 @@ def _reason(pool: Evaluation, held: torch.Tensor, level: int) -> str:
     meets = p_level > 0.5
     n = int(meets.sum())
     if n == 0:
-        return f"no evaluated grasp satisfies it (best P {float(p_level.max()):.3g})"
+        return f"no evaluated grasp satisfies it (best P {_p(float(p_level.max()))})"
     above = [
         k for k, lv in enumerate(pool.level_of) if lv < level and bool(held[lv])
     ]  # criteria of the levels above that the best grasp keeps
@@ -66,7 +66,7 @@ def _reason(pool: Evaluation, held: torch.Tensor, level: int) -> str:
     never = [(pool.criteria[k], float(b)) for k, b in zip(above, best, strict=True) if b <= 0.5]
     among = f"among the {n} evaluated grasps that satisfy it"
     if never:
-        kept = " or ".join(f"`{c}` (best p {b:.3g})" for c, b in never)
+        kept = " or ".join(f"`{c}` (best p {_p(b)})" for c, b in never)
         return f"{among}, none keeps {kept}"
     fails = (p <= 0.5).sum(dim=0)  # (A,) grasps failing each criterion
     if int((p > 0.5).all(dim=1).sum()) > 0:
@@ -77,3 +77,7 @@ def _reason(pool: Evaluation, held: torch.Tensor, level: int) -> str:
         if f > 0
     )
     return f"{among}, none keeps every level above together ({worst})"
+
+
+def _p(value: float) -> str:
+    return f"{value:.2f}" if value >= 0.005 else "< 0.01"

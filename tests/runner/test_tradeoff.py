@@ -36,7 +36,7 @@ def test_names_the_higher_criterion_that_no_grasp_meeting_the_level_keeps() -> N
 def test_a_level_no_grasp_meets_and_a_best_grasp_that_keeps_everything() -> None:
     none_clear = _result([[0.9, 0.9, 0.1]], [[0.9, 0.9, 0.3]])
     (found,) = tradeoffs(none_clear)
-    assert "no evaluated grasp satisfies it (best P 0.3)" in str(found)
+    assert "no evaluated grasp satisfies it (best P 0.30)" in str(found)
     assert tradeoffs(_result([[0.9, 0.9, 0.9]], [[0.5, 0.1, 0.1]])) == []
 
 

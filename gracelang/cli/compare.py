@@ -54,8 +54,8 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     analyses = [analyze_file(path) for path in (args.rules_a, args.rules_b)]
     for analysis in analyses:
         report_diagnostics(analysis, err)
-    specs = [a.spec for a in analyses]
-    if specs[0] is None or specs[1] is None:
+    specs = [a.spec for a in analyses if a.spec is not None]
+    if len(specs) < 2:
         return EXIT_DIAGNOSTICS
     given = {name: getattr(args, name) for name in OPTIMIZER_FLAGS}
     given = {k: v for k, v in given.items() if v is not None}

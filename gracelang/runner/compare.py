@@ -105,10 +105,11 @@ def run_compare(request: CompareRequest, display: Display | None = None) -> Comp
         context = _perceive(world, target, request.seed, display)
         _, params = resolve_params(hierarchies[0], request.method, request.overrides)
         samples = _sample(context, int(params["samples"]), request.seed, display)
-        sides = tuple(
+        a, b = (
             _side(label, h, path, request, scene.name, target, context, samples, display)
             for label, h, path in zip(LABELS, hierarchies, request.rules, strict=True)
         )
+        sides = (a, b)
         for side in sides:
             side_folder = folder / side.label.lower()
             side_folder.mkdir(parents=True, exist_ok=True)
@@ -128,6 +129,7 @@ def run_compare(request: CompareRequest, display: Display | None = None) -> Comp
                 comparison.files["picture"] = str(_render(world, comparison))
     comparison.timings = dict(display.timings)
     for side in sides:
+        side.report.timings = _own_timings(comparison.timings, side.label)
         side.report.write(folder / side.label.lower())
     path = folder / "compare.json"
     comparison.files["json"] = str(path)
@@ -135,7 +137,17 @@ def run_compare(request: CompareRequest, display: Display | None = None) -> Comp
     return comparison
 
 
-def _perceive(world, target: str, seed: int, display: Display):  # type: ignore[no-untyped-def]
+def _own_timings(timings: dict[str, float], label: str) -> dict[str, float]:
+    """The shared stages and this side's own ("optimization A" -> "optimization")."""
+    others = [f" {other}" for other in LABELS if other != label]
+    return {
+        name.removesuffix(f" {label}"): seconds
+        for name, seconds in timings.items()
+        if not any(name.endswith(o) for o in others)
+    }
+
+
+def _perceive(world: Any, target: str, seed: int, display: Display) -> Any:
     from gracelang import sim
 
     try:
@@ -145,7 +157,7 @@ def _perceive(world, target: str, seed: int, display: Display):  # type: ignore[
         raise GraceRuntimeError(f"perception of '{target}' failed: {e}") from e
 
 
-def _sample(context, n: int, seed: int, display: Display):  # type: ignore[no-untyped-def]
+def _sample(context: Any, n: int, seed: int, display: Display) -> Any:
     try:
         with display.stage("sampling", f"sampling {n} grasps (seed {seed})"):
             return AntipodalSampler().sample(context.object, n, seed)
@@ -194,7 +206,7 @@ def _side(
     return Side(label, hierarchy, report, result, parts, tradeoffs(result))
 
 
-def _execute(world, side: Side, request: CompareRequest, target: str, display: Display) -> None:  # type: ignore[no-untyped-def]
+def _execute(world: Any, side: Side, request: CompareRequest, target: str, display: Display) -> None:
     run = RunRequest(
         Path(side.report.rules), request.scene, overrides=request.overrides, top=request.top
     )
@@ -208,7 +220,7 @@ def _top_grasps(sides: tuple[Side, Side], k: int) -> tuple[np.ndarray, np.ndarra
     return a.result.grasps[: a.top(k)].numpy(), b.result.grasps[: b.top(k)].numpy()
 
 
-def _render(world, comparison: Comparison) -> Path:  # type: ignore[no-untyped-def]
+def _render(world: Any, comparison: Comparison) -> Path:
     from gracelang.sim.render import render_world_png, view_camera
 
     k = comparison.request.top

@@ -17,6 +17,7 @@ from pathlib import Path
 import torch
 
 from gracelang.compiler import compile_file
+from gracelang.errors import GraceRuntimeError
 from gracelang.sampling import AntipodalSampler
 
 
@@ -62,6 +63,8 @@ def measure_conflict(
     name = target or world_scene.target
     with sim.build_world(world_scene, seed=seed) as world:
         context = sim.perceive(world, seed=seed, target=name).context(name)
+    if context.object is None:
+        raise GraceRuntimeError(f"'{name}' was not seen in {world_scene.name}: no cloud to sample")
     grasps = AntipodalSampler().sample(context.object, samples, seed)
     logits = torch.cat([hierarchy.logits(g, context) for g in grasps.split(chunk)])
     held = (logits > 0).double()  # (n, C): p > 0.5

@@ -54,6 +54,7 @@ def test_side_by_side_text_and_folders(rules: tuple[str, str], tmp_path: Path) -
         report = json.loads((out_dir / side / "report.json").read_text())
         assert report["scene"] == "bowl" and (out_dir / side / "grasps.npz").is_file()
         assert report["executed"] == []  # compare does not execute unless asked
+        assert "optimization" in report["timings"] and "perception" in report["timings"]
     data = json.loads((out_dir / "compare.json").read_text())
     assert [s["levels"] for s in data["sides"]] == ["clear > reach", "reach > clear"]
 

@@ -206,7 +206,9 @@ def _side(
     return Side(label, hierarchy, report, result, parts, tradeoffs(result))
 
 
-def _execute(world: Any, side: Side, request: CompareRequest, target: str, display: Display) -> None:
+def _execute(
+    world: Any, side: Side, request: CompareRequest, target: str, display: Display
+) -> None:
     run = RunRequest(
         Path(side.report.rules), request.scene, overrides=request.overrides, top=request.top
     )

@@ -64,10 +64,11 @@ def _reason(pool: Evaluation, held: torch.Tensor, level: int) -> str:
     p = pool.probability_matrix[meets][:, above]  # (n, A)
     best = p.max(dim=0).values if above else torch.zeros(0)
     never = [(pool.criteria[k], float(b)) for k, b in zip(above, best, strict=True) if b <= 0.5]
-    among = f"among the {n} evaluated grasps that satisfy it"
+    among = f"among the {n} evaluated grasps that satisfy it" if n > 1 else "one grasp satisfies it"
+    none = "none keeps" if n > 1 else "but does not keep"
     if never:
         kept = " or ".join(f"`{c}` (best p {_p(b)})" for c, b in never)
-        return f"{among}, none keeps {kept}"
+        return f"{among}, {none} {kept}"
     fails = (p <= 0.5).sum(dim=0)  # (A,) grasps failing each criterion
     if int((p > 0.5).all(dim=1).sum()) > 0:
         return f"{among}, some keep every level above but have a lower utility"
@@ -76,7 +77,7 @@ def _reason(pool: Evaluation, held: torch.Tensor, level: int) -> str:
         for k, f in sorted(zip(above, fails.tolist(), strict=True), key=lambda kf: -kf[1])
         if f > 0
     )
-    return f"{among}, none keeps every level above together ({worst})"
+    return f"{among}, {none} every level above together ({worst})"
 
 
 def _p(value: float) -> str:

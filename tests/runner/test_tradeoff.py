@@ -46,3 +46,12 @@ def test_criteria_that_hold_apart_but_never_together() -> None:
     (found,) = tradeoffs(result)
     assert "none keeps every level above together" in str(found)
     assert "`stable` fails on 2" in str(found) and "`reachable` fails on 1" in str(found)
+
+
+def test_the_run_summary_names_what_blocked_a_level() -> None:
+    from gracelang.runner import RunReport, summary_table
+
+    result = _result([[0.9, 0.95, 0.1]], [[0.8, 0.2, 0.9]])
+    text = summary_table(RunReport("r.grace", "h", "shelf", "mug", 0, "grace", {}), result)
+    assert "trade-off: level 3 (clear) given up: one grasp satisfies it, but does not keep" in text
+    assert "none keeps `reachable` (best p 0.20)" in text

@@ -54,4 +54,4 @@ def test_the_run_summary_names_what_blocked_a_level() -> None:
     result = _result([[0.9, 0.95, 0.1]], [[0.8, 0.2, 0.9]])
     text = summary_table(RunReport("r.grace", "h", "shelf", "mug", 0, "grace", {}), result)
     assert "trade-off: level 3 (clear) given up: one grasp satisfies it, but does not keep" in text
-    assert "none keeps `reachable` (best p 0.20)" in text
+    assert "does not keep `reachable` (best p 0.20)" in text

@@ -202,7 +202,8 @@ def _side(
     report.grasps_found = len(result)
     report.best_utility = float(result.utility[0])
     n = min(request.top, len(result))
-    parts = grasped_part(result.grasps[:n], context.object) if n else []
+    labelled = n and context.object.part_labels is not None and context.object.part_names
+    parts = grasped_part(result.grasps[:n], context.object) if labelled else [None] * n
     return Side(label, hierarchy, report, result, parts, tradeoffs(result))
 
 

@@ -26,6 +26,7 @@ from gracelang.errors import GraceError, ParameterError
 COMMAND_MODULES = (
     "run",
     "rank",
+    "compare",
     "check",
     "fmt",
     "explain",
@@ -57,6 +58,7 @@ examples:
   gracec intent "hand over the scissors"
   gracec scene shelf --check --png shelf.png
   gracec bench samples --seeds 3 --workers 2
+  gracec compare rules/sce.grace rules/sec_ordered.grace --scene conflict_reach --execute
   gracec rules/handover.grace --scene shelf --samples 50 --seed 1
   gracec view runs/LAST --no-browser
   gracec rank rules/sec.grace --grasps grasps.yaml --scene shelf --refine --execute

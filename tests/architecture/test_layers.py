@@ -35,6 +35,7 @@ ALLOWED: dict[str, set[str]] = {
     },
     # geometry: the cloud helpers a sensor run shares with sim's perception (voxels, normals,
     # the supporting plane) and the hand's dimensions for its picture
+    # runner -> criteria: compare reports the part a grasp holds (criteria.intention.grasped_part)
     "runner": {
         "optim",
         "sim",
@@ -45,6 +46,7 @@ ALLOWED: dict[str, set[str]] = {
         "sampling",
         "geometry",
         "report",
+        "criteria",
     },
     "experiments": {"runner", "compiler", "scenes"},
     "training": {"sim", "scenes", "criteria", "geometry"},

@@ -6,7 +6,7 @@ criterion ever needs the simulator.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -55,6 +55,8 @@ class ObjectCloud:
     part_labels: np.ndarray | None = None  # (N,) int
     part_names: tuple[str, ...] = ()
     kind: str | None = None  # object kind, e.g. "scissors"
+    name: str | None = None  # where it came from, for messages, e.g. "object 'mug' of scene x"
+    parts_hint: str | None = None  # how to give it part labels if it has none
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "points", _points("object points", self.points, False))
@@ -131,7 +133,7 @@ class Context:
     T_world_base: np.ndarray = field(default_factory=lambda: np.eye(4))
     scene: SceneGeometry = field(default_factory=SceneGeometry)
     task: str | None = None  # the user's intent, e.g. "handover"
-    cache: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+    cache: dict[Hashable, Any] = field(default_factory=dict, repr=False, compare=False)
     robot: str = "panda"  # the arm whose kinematics `execution.*` criteria use
 
     def __post_init__(self) -> None:

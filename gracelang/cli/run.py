@@ -7,8 +7,10 @@ from pathlib import Path
 from typing import TextIO
 
 from gracelang.cli.common import one_torch_thread, report_diagnostics
-from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, command
+from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, EXIT_USAGE, command
+from gracelang.cli.sensor import add_sensor_arguments, run_sensor
 from gracelang.compiler.frontend import analyze_file
+from gracelang.io.catalog import FORMATS, WRITABLE
 from gracelang.schema.check import check_values
 from gracelang.schema.methods import METHODS, method_owner
 
@@ -22,13 +24,17 @@ OPTIMIZER_FLAGS = {
 }
 
 
+# a run has no camera pose to write camera-frame formats (Contact-GraspNet) in
+EXPORTS = tuple(name for name in WRITABLE if not FORMATS[name].camera_frame)
+
+
 def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("rules", metavar="RULES.grace")
     parser.add_argument(
         "--scene",
-        required=True,
         help="built-in scene (shelf, diner, box, bowl) or a path to a scene .toml file",
     )
+    add_sensor_arguments(parser)
     parser.add_argument("--object", help="target object in the scene (default: the scene's)")
     parser.add_argument("--say", help='what the user wants, e.g. "hand over the scissors"')
     parser.add_argument(
@@ -48,6 +54,11 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         "the outcomes do not depend on it",
     )
     parser.add_argument("--out", help="run folder (default: a new folder under runs/)")
+    parser.add_argument(
+        "--export",
+        choices=EXPORTS,
+        help="also write the grasps in this format (grasps-FORMAT.EXT in the run folder)",
+    )
 
 
 @command(
@@ -56,7 +67,9 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "Perceive a scene, optimize grasps against RULES.grace, execute the best with the Panda "
     "in simulation, and write a run folder (grasps.npz, report.json, pictures).",
     _arguments,
-    epilog="example: gracec rules/handover.grace --scene shelf --say 'hand over the scissors'",
+    epilog="examples:\n  gracec rules/handover.grace --scene shelf --say 'hand over the scissors'\n"
+    "  gracec rules/sec.grace --cloud scan.ply --near 0.5,0,0.05 --base 0,0,0,0\n"
+    "  gracec rules/sec.grace --depth d.png --intrinsics K.json --camera-pose cam.txt",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Compile the rules, check the flags, then perceive, optimize and execute."""
@@ -72,6 +85,23 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     overrides = check_values(METHODS[method], given, method_owner(method))  # ParameterError: 2
     overrides.pop("top", None)
 
+    sources = [f for f in ("scene", "cloud", "depth") if getattr(args, f) is not None]
+    if len(sources) != 1:
+        print(
+            "gracec run: error: give exactly one of --scene, --cloud or --depth"
+            + (f" (got {', '.join('--' + f for f in sources)})" if sources else ""),
+            file=err,
+        )
+        return EXIT_USAGE
+    if args.scene is None:
+        if args.object is not None:
+            print(
+                "gracec run: error: --object names a scene object; with --cloud or --depth "
+                "give the target as --mask, --crop or --near",
+                file=err,
+            )
+            return EXIT_USAGE
+        return run_sensor(args, overrides, out, err)
     from gracelang.runner import Display, RunRequest, run_job, summary_table
     from gracelang.runner.executing import default_workers
 
@@ -86,6 +116,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         top=args.top,
         execute=not args.no_execute,
         out=Path(args.out) if args.out else None,
+        export=args.export,
         workers=args.workers or default_workers(args.top or 10),  # the default `top` is 10
     )
     outcome = run_job(request, Display(err))

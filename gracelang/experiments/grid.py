@@ -66,6 +66,10 @@ class Experiment:
     top: int = TOP
     curves: tuple[Curve, ...] = ()
     log_x: bool = False
+    # the paper's figures beside ours: (method label, criterion, mean top-10 probability)
+    paper: tuple[tuple[str, str, float], ...] = ()
+    # (criterion, method that raises it, method that lowers it): the gains the table reports
+    contrasts: tuple[tuple[str, str, str], ...] = ()
 
     def with_methods(self, labels: Sequence[str]) -> Experiment:
         """The experiment restricted to the named methods (unknown names are an error)."""
@@ -148,16 +152,26 @@ def _optimizer() -> Experiment:
 
 
 def _priorities() -> Experiment:
+    sce, sec = "S > C > E", "S > E > C"
     methods = (
         Method("S > C = E", "grace", "sec.grace"),
-        Method("S > C > E", "grace", "sce.grace"),
-        Method("S > E > C", "grace", "sec_ordered.grace"),
+        Method(sce, "grace", "sce.grace"),
+        Method(sec, "grace", "sec_ordered.grace"),
     )
     return Experiment(
         "priorities",
         "Reordered priorities: mean criterion probabilities, initial vs optimized (paper Table V)",
         methods,
         table="priorities",
+        # conflict_reach first: the scene where E and C conflict (docs/experiments.md)
+        scenes=("conflict_reach", *SCENES),
+        paper=(
+            (sec, "reachable", 0.76),
+            (sec, "clear", 0.63),
+            (sce, "reachable", 0.56),
+            (sce, "clear", 0.89),
+        ),
+        contrasts=(("reachable", sec, sce), ("clear", sce, sec)),
     )
 
 
@@ -166,7 +180,7 @@ def _steps() -> Experiment:
     settings = [(t, 2) for t in (1, 5, 10, 20)] + [(10, k) for k in (1, 5)]
     methods = []
     for t, k in sorted(settings):
-        points = ((T, t),) if k == 2 else ()
+        points: tuple[tuple[str, int], ...] = ((T, t),) if k == 2 else ()
         points += ((K, k),) if t == 10 else ()  # T=10, K=2 runs once, on both curves
         params = {"steps": t, "inner_steps": k}
         methods.append(Method(f"T={t}, K={k}", "grace", SEC, params, points=points))

@@ -33,8 +33,12 @@ def resolve_arguments(
     path: str,
     sink: DiagnosticSink,
     owner: str,
+    at: ast.Span | None = None,
 ) -> ResolvedArguments:
-    """Check each argument; report problems to `sink`; fill defaults for the rest."""
+    """Check each argument; report problems to `sink`; fill defaults for the rest.
+
+    A missing required parameter is reported at `at`, the owner's name in the source.
+    """
     values: dict[str, ParamValue] = {}
     seen: dict[str, ast.Argument] = {}
     for arg in arguments:
@@ -59,21 +63,17 @@ def resolve_arguments(
     for param in schema.params:
         if param.name in values or param.name in seen:
             continue
-        if param.required:
+        if param.default is None:  # required
             sink.error(
                 path,
-                _owner_span(arguments),
+                at or ast.Span.point(),
                 "missing-argument",
                 f"{owner} needs parameter '{param.name}'",
                 f"{param.name}: {param.doc}",
             )
         else:
-            values[param.name] = param.default  # type: ignore[assignment]
+            values[param.name] = param.default
     return ResolvedArguments(values, frozenset(seen))
-
-
-def _owner_span(arguments: tuple[ast.Argument, ...]) -> ast.Span:
-    return arguments[0].span if arguments else ast.Span.point()
 
 
 def _unknown_parameter(

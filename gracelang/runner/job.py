@@ -8,17 +8,34 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from gracelang.compiler import compile_file
 from gracelang.compiler.hierarchy import Hierarchy
+from gracelang.context import Context
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
+from gracelang.report import GraspSet, SceneCloud
 from gracelang.runner.display import Display
 from gracelang.runner.executing import Executor
+from gracelang.runner.export import export_grasps
 from gracelang.runner.report import ExecutedGrasp, RunReport
+from gracelang.runner.report_html import (
+    drawn_opening,
+    grasp_set,
+    no_grasps,
+    scene_cloud,
+    write_run_html,
+)
 from gracelang.runner.request import RunRequest
 from gracelang.sampling import SamplingError
+
+if TYPE_CHECKING:
+    from gracelang.intent import Intent
+    from gracelang.scenes import Scene
+    from gracelang.sim import TrialOutcome, World
 
 
 @dataclass
@@ -42,9 +59,9 @@ def run_job(
     hierarchy = hierarchy or compile_file(request.rules)
     intent = _read_intent(request.say)
     scene = sim.load_scene(request.scene)
-    target = _target(scene, request.target, intent.object if intent else None)
+    target = pick_target(scene, request.target, intent.object if intent else None)
     method, params = resolve_params(hierarchy, request.method, request.overrides)
-    folder = _folder(request)
+    folder = run_folder(request.out, request.rules, request.scene)
     report = RunReport(
         str(request.rules),
         hierarchy.spec_hash,
@@ -62,21 +79,32 @@ def run_job(
         world = sim.build_world(scene, seed=request.seed)
     with world:
         try:
-            result = _perceive_and_optimize(world, hierarchy, request, report, target, display)
+            seen = _perceive(world, request, report, target, display)
+            result = _optimize(hierarchy, seen[0], request, report, display) if seen else None
             if result is not None:
-                _save_grasps(result, folder, report)
+                save_grasps(result, folder, report, request.export)
                 if request.execute:
-                    _execute(world, executor, result, request, report, target, display)
+                    top = request.top or int(result.params.get("top", 10))
+                    execute_best(
+                        world, result, top, request.seed, report, target, display, executor=executor
+                    )
                 if request.render:
                     _render(world, result, folder, report, target, display)
         finally:
             executor.close()
+        if seen is not None:
+            grasps = (
+                grasp_set(report.method, result, report.executed, drawn_opening(hierarchy))
+                if result is not None
+                else no_grasps(report.method, hierarchy)
+            )
+            _write_html(seen, grasps, folder, report, display)
     report.timings.update(display.timings)
     report.write(folder)
     return RunOutcome(report, result, folder)
 
 
-def _read_intent(say: str | None):  # type: ignore[no-untyped-def]
+def _read_intent(say: str | None) -> Intent | None:
     if not say:
         return None
     from gracelang.intent import read_intent
@@ -87,13 +115,13 @@ def _read_intent(say: str | None):  # type: ignore[no-untyped-def]
     return intent
 
 
-def _intent_json(intent) -> dict | None:  # type: ignore[no-untyped-def]
+def _intent_json(intent: Intent | None) -> dict[str, Any] | None:
     import json
 
     return None if intent is None else json.loads(intent.to_json())
 
 
-def _target(scene, name: str | None, named_kind: str | None) -> str:  # type: ignore
+def pick_target(scene: Scene, name: str | None, named_kind: str | None) -> str:
     """The object to grasp: given, else the one the sentence names, else the scene's target."""
     names = [o.name for o in scene.objects]
     if name:
@@ -114,38 +142,56 @@ def _target(scene, name: str | None, named_kind: str | None) -> str:  # type: ig
     return scene.target
 
 
-def _folder(request: RunRequest) -> Path:
-    if request.out is not None:
-        request.out.mkdir(parents=True, exist_ok=True)
-        return request.out
-    stamp = time.strftime("%Y%m%d-%H%M%S")
-    base = Path("runs") / f"{stamp}-{request.rules.stem}-{Path(request.scene).stem}"
-    folder, k = base, 1
-    while folder.exists():
-        k += 1
-        folder = base.with_name(f"{base.name}-{k}")
+def run_folder(out: Path | None, rules: Path, source: str | Path) -> Path:
+    """`out` (made if missing), else a new runs/STAMP-RULES-SOURCE folder, made."""
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        return out
+    folder = new_run_folder(rules, source)
     folder.mkdir(parents=True)
     return folder
 
 
-def _perceive_and_optimize(
+def new_run_folder(rules: Path, source: str | Path) -> Path:
+    """`runs/STAMP-RULES-SOURCE` (with -2, -3, ... if taken); not created."""
+    stamp = time.strftime("%Y%m%d-%H%M%S")
+    base = Path("runs") / f"{stamp}-{rules.stem}-{Path(source).stem}"
+    folder, k = base, 1
+    while folder.exists():
+        k += 1
+        folder = base.with_name(f"{base.name}-{k}")
+    return folder
+
+
+def _perceive(
     world,
-    hierarchy: Hierarchy,
-    request: RunRequest,  # type: ignore
+    request: RunRequest,
     report: RunReport,
     target: str,
     display: Display,
-) -> OptimizationResult | None:
+) -> tuple[Context, SceneCloud] | None:
+    """The criteria's context and the labelled cloud for report.html; None if nothing is seen."""
     from gracelang import sim
 
     try:
         with display.stage("perception", f"perceiving {target}"):
-            context = sim.perceive(world, seed=request.seed, target=target).context(
-                target, task=report.task
-            )
+            cameras = partial(display.progress, "  cameras")
+            perception = sim.perceive(world, seed=request.seed, target=target, progress=cameras)
+            context = perception.context(target, task=report.task)
+            cloud = scene_cloud(perception, context, target)
     except GraceError as e:
         report.no_grasp_reason = f"perception of '{target}' failed: {e}"
         return None
+    return context, cloud
+
+
+def _optimize(
+    hierarchy: Hierarchy,
+    context: Context,
+    request: RunRequest,
+    report: RunReport,
+    display: Display,
+) -> OptimizationResult | None:
     try:
         with display.stage("optimization", f"optimizing ({report.method})"):
             result = optimize(
@@ -160,22 +206,31 @@ def _perceive_and_optimize(
     return result
 
 
-def _save_grasps(result: OptimizationResult, folder: Path, report: RunReport) -> None:
+def save_grasps(
+    result: OptimizationResult, folder: Path, report: RunReport, export: str | None = None
+) -> None:
+    """grasps.npz, and the same grasps in the `export` format (gracelang.io) beside it."""
     report.files["grasps"] = str(result.save_npz(folder / "grasps.npz"))
+    if export:
+        report.files[f"grasps ({export})"] = str(export_grasps(result, folder / "grasps", export))
 
 
-def _execute(
-    world,
-    executor: Executor,
+def execute_best(
+    world: World,
     result: OptimizationResult,
-    request: RunRequest,  # type: ignore
+    top: int,
+    seed: int,
     report: RunReport,
     target: str,
     display: Display,
+    gate: bool = True,
+    executor: Executor | None = None,
 ) -> None:
-    """Execute the best grasps whose first priority holds; none such is `no grasp`."""
-    top = request.top or int(result.params.get("top", 10))  # type: ignore[arg-type]
-    eligible = [i for i in range(min(top, len(result))) if result.level_satisfied[i] >= 1]
+    """Execute the `top` best grasps whose first priority holds (all `top` if not `gate`, e.g.
+    in another tool's order); none such is `no grasp`. `executor` may run them in worker
+    processes (same outcomes); default: here, one after the other."""
+    top_ones = range(min(top, len(result)))
+    eligible = [i for i in top_ones if not gate or result.level_satisfied[i] >= 1]
     if not eligible:
         best = result.evaluation.level_probabilities[0, 0].item()
         report.no_grasp_reason = (
@@ -183,32 +238,45 @@ def _execute(
             f"see the p columns for the criterion that fails)"
         )
         return
+    executor = executor or Executor(world.scene, world.seed)
+
+    def done(n: int, outcome: TrialOutcome) -> None:
+        i = eligible[n - 1]
+        report.executed.append(
+            ExecutedGrasp(
+                i + 1,
+                float(result.utility[i]),
+                outcome.success,
+                outcome.category,
+                outcome.detail,
+                sum(outcome.timings.values()),
+            )
+        )
+        display.trial(n, len(eligible), outcome.category)
+
     with display.stage("execution", f"executing {len(eligible)} grasps"):
         grasps = [result.grasps[i].numpy() for i in eligible]
-        seeds = [request.seed + i for i in eligible]
+        executor.run(world, grasps, target, [seed + i for i in eligible], done)
 
-        def done(n: int, outcome) -> None:  # type: ignore[no-untyped-def]
-            i = eligible[n - 1]
-            report.executed.append(
-                ExecutedGrasp(
-                    i + 1,
-                    float(result.utility[i]),
-                    outcome.success,
-                    outcome.category,
-                    outcome.detail,
-                    sum(outcome.timings.values()),
-                )
-            )
-            display.trial(n, len(eligible), outcome.category)
 
-        executor.run(world, grasps, target, seeds, done)
+def _write_html(
+    seen: tuple[Context, SceneCloud],
+    grasps: GraspSet,
+    folder: Path,
+    report: RunReport,
+    display: Display,
+) -> None:
+    context, cloud = seen
+    with display.stage("report", "writing report.html"):
+        path = write_run_html(folder, report, grasps, cloud, context.T_world_base)
+    report.files["html"] = str(path)
 
 
 def _render(
     world,
     result: OptimizationResult,
     folder: Path,
-    report: RunReport,  # type: ignore
+    report: RunReport,
     target: str,
     display: Display,
 ) -> None:

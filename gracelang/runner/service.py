@@ -145,9 +145,11 @@ class GraspService:
 def error_body(kind: str, error: BaseException) -> dict[str, Any]:
     """{"ok": false, "error": {...}}: the kind, the message and, for .grace sources, the
     diagnostics as text (they quote only the request's text and files under the folder)."""
+    from gracelang.lang.diagnostics import render_all
+
     out: dict[str, Any] = {"kind": kind, "message": str(error)}
     if isinstance(error, GraceSourceError):
-        out["diagnostics"] = error.render()
+        out["diagnostics"] = render_all(error.diagnostics, error.sources)
     return {"ok": False, "error": out}
 
 
@@ -194,7 +196,11 @@ class _Handler(BaseHTTPRequestHandler):
             response = self.service.answer(body)
         except Exception as e:  # the service keeps serving whatever one request does
             status, kind = _classify(e)
-            return self._send(status, error_body(kind, e))
+            try:
+                body = error_body(kind, e)
+            except Exception:  # never leave a client without an answer
+                body = _bad(kind, str(e))
+            return self._send(status, body)
         self._send(HTTPStatus.OK, response)
 
     def _state(self) -> dict[str, Any]:

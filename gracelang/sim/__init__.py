@@ -67,5 +67,4 @@ __all__ = [
     "reference_grasps",
     "render_scene_png",
     "render_world_png",
-    "scene_command",
 ]

@@ -13,10 +13,10 @@ import numpy as np
 import torch
 
 from gracelang.criteria.intention import region_kernel
-from gracelang.criteria.intention.contact import REGION_CENTER, REGION_HALF_EXTENTS
+from gracelang.criteria.intention.contact import REGION
 from gracelang.criteria.intention.parts import PartPoints
 
-BOX = np.array([REGION_CENTER, REGION_HALF_EXTENTS])  # (2, 3) [m] grasp frame
+BOX = np.array([REGION.center, REGION.half_extents])  # (2, 3) [m] grasp frame: finger_region()
 
 
 class _RegionDistances(torch.autograd.Function):

@@ -131,6 +131,12 @@ def _labelled_cloud(name: str, context: Context) -> ObjectCloud:
     cloud = context.object
     if cloud is None:
         raise BackendError(name, "needs the target object's point cloud (context.object)")
+    if (cloud.part_labels is None or not cloud.part_names) and cloud.name:
+        raise BackendError(
+            name,
+            f"{cloud.name} has no parts, so no task region can be scored on it; "
+            + (cloud.parts_hint or "give its cloud part_labels and part_names"),
+        )
     if cloud.part_labels is None or not cloud.part_names:
         raise BackendError(
             name,

@@ -2,7 +2,8 @@
 
 For grasp (R, t) and point x the contact box (centre c, half extents h, grasp frame) gives
 u = Rᵀ(x - t), q = |u - c| - h and the signed distance
-s = sqrt(‖max(q, 0)‖² + ε²) - ε + min(max_j q_j, 0), as `contact.region_signed_distances`.
+s = sqrt(‖max(q, 0)‖² + ε²) - ε + min(max_j q_j, 0) (`contact.region_signed_distances`,
+within ε = 1 nm).
 Per group (preferred, avoided) the soft minimum d = m - τ log Σ_k exp(-(s_k - m)/τ) (m the
 group's hard minimum), and over all points the hard minimum. Only the points with
 s ≤ m + KEEP·τ enter the sum; every other term is below e^-KEEP of the largest one, so
@@ -23,7 +24,7 @@ import numpy as np
 from numba import njit
 
 KEEP = 25.0  # terms below e^-KEEP of a group's largest one are left out of its soft minimum
-EPS = 1e-9  # [m] as contact._EPS: keeps the gradient of the outside distance finite
+EPS = 1e-9  # [m] keeps the gradient of the outside distance finite (as the first version did)
 MARGIN = 1e-9  # [m] on every cell bound: covers the rounding of the bound itself
 
 

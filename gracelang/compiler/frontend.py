@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 from gracelang.compiler.ir import HierarchySpec
 from gracelang.compiler.lower import lower
-from gracelang.errors import GraceSemanticError, GraceSyntaxError
+from gracelang.errors import GraceSemanticError, GraceSourceError, GraceSyntaxError
 from gracelang.lang.checks import CHECKS, CheckState
 from gracelang.lang.diagnostics import Diagnostic, DiagnosticSink
 from gracelang.lang.loader import Program, load_file, load_source
@@ -124,3 +124,23 @@ def _registry_of(lookup: SchemaLookup | None) -> Registry | None:
     from gracelang.criteria.registry import Registry
 
     return lookup if isinstance(lookup, Registry) else None
+
+
+def use_paths(text: str, path: str = "<string>") -> list[tuple[str, int]]:
+    """The `use` paths of `text` with their lines, as the loader will read them; [] when the
+    text does not parse (the compiler then reports why). Reads no file: a caller that must keep
+    a text's `use`s inside a folder checks them with this before compiling (`gracec serve`)."""
+    from gracelang.lang import ast
+    from gracelang.lang.parser import parse
+
+    module, _ = parse(text, path)
+    if module is None:
+        return []
+    return [(u.path.value, u.path.span.line) for u in module.of_type(ast.UseDecl)]
+
+
+def render_error(error: GraceSourceError) -> str:
+    """Every diagnostic of `error`, rendered with its source line and caret."""
+    from gracelang.lang.diagnostics import render_all
+
+    return render_all(error.diagnostics, error.sources)

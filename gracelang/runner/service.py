@@ -109,13 +109,12 @@ class GraspService:
         return compile_source(rules.text, rules.shown, rules.base_dir)
 
     def _overrides(self, hierarchy: Hierarchy, request: GraspRequest) -> tuple[str, dict[str, Any]]:
-        from gracelang.schema.check import check_values
-        from gracelang.schema.methods import METHODS, method_owner
+        """The method and the request's overrides, checked as the command line's flags are
+        (`resolve_params`: `check_values` against the method's schema)."""
+        from gracelang.optim import resolve_params
 
-        method = request.method or hierarchy.spec.optimize.method
-        if method not in METHODS:
-            raise RequestError(f"unknown method {method!r}; methods: {', '.join(METHODS)}")
-        return method, check_values(METHODS[method], request.overrides, method_owner(method))
+        method, _ = resolve_params(hierarchy, request.method, request.overrides)
+        return method, request.overrides
 
     def _context(self, spec: CloudSpec | SceneSpec) -> Context:
         from gracelang.context import Context
@@ -145,11 +144,11 @@ class GraspService:
 def error_body(kind: str, error: BaseException) -> dict[str, Any]:
     """{"ok": false, "error": {...}}: the kind, the message and, for .grace sources, the
     diagnostics as text (they quote only the request's text and files under the folder)."""
-    from gracelang.lang.diagnostics import render_all
+    from gracelang.compiler.frontend import render_error
 
     out: dict[str, Any] = {"kind": kind, "message": str(error)}
     if isinstance(error, GraceSourceError):
-        out["diagnostics"] = render_all(error.diagnostics, error.sources)
+        out["diagnostics"] = render_error(error)
     return {"ok": False, "error": out}
 
 

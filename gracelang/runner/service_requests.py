@@ -17,9 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from gracelang.compiler.frontend import use_paths
 from gracelang.errors import GraceError
-from gracelang.lang import ast
-from gracelang.lang.parser import parse
 
 BUILTIN_SCENES = ("shelf", "diner", "box", "bowl")
 
@@ -114,17 +113,13 @@ def confined_uses(text: str, shown: str, base_dir: Path, root: Path) -> None:
     seen: set[Path] = set()
     while stack:
         text, shown, base = stack.pop()
-        module, _ = parse(text, shown)
-        if module is None:  # the compiler reports the syntax errors, from this text alone
-            continue
-        for use in module.of_type(ast.UseDecl):
-            value = use.path.value
+        for value, line in use_paths(text, shown):
             if not value.strip() or "\x00" in value:
                 continue  # the compiler reports it without reading anything
             path = (base / value).resolve()
             if not path.is_relative_to(root):
                 raise RequestError(
-                    f"{shown}:{use.path.span.line}: 'use \"{value}\"' reaches outside the "
+                    f"{shown}:{line}: 'use \"{value}\"' reaches outside the "
                     "service's rules folder; a request may only use files inside it"
                 )
             if path in seen or not path.is_file():

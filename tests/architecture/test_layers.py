@@ -51,6 +51,7 @@ ALLOWED: dict[str, set[str]] = {
     "experiments": {"runner", "compiler", "scenes"},
     "training": {"sim", "scenes", "criteria", "geometry"},
     "lsp": {"gracelang", "lang", "compiler", "schema"},  # gracelang: __version__ only
+    "client": set(),  # the grasp service's client: the standard library only
     "optim": {"compiler", "sampling", "geometry", "schema"},
     "compiler": {"lang", "schema", "criteria"},  # criteria: the registry, when evaluating
     "criteria": {"geometry", "schema"},

@@ -5,8 +5,8 @@ index, so a worker that builds the same scene with the same seed gives the same 
 process would: the job's outcomes do not depend on the number of workers (tested). Workers are
 started the way `gracelang.experiments.executors` starts its trial pool (spawn context: fork
 and PyBullet/torch threads do not mix); each builds its world once and keeps it for the grasps
-it is handed. They are started before perception and optimization, so that their imports and
-world builds overlap with that work instead of adding to it.
+it is handed, and this process executes trials too. They are started before perception and
+optimization, so that their imports and world builds overlap with that work.
 """
 
 from __future__ import annotations
@@ -55,12 +55,13 @@ class Executor:
 
     @classmethod
     def start(cls, scene: Scene, seed: int, workers: int) -> Executor:
-        """With workers > 1, start the pool now and have every worker build its world."""
+        """With workers > 1, start workers - 1 helper processes now (this process is the
+        last worker) and have each build its world."""
         if workers <= 1:
             return cls(scene, seed)
         context = multiprocessing.get_context("spawn")
-        pool = ProcessPoolExecutor(workers, mp_context=context)
-        for _ in range(workers):
+        pool = ProcessPoolExecutor(workers - 1, mp_context=context)
+        for _ in range(workers - 1):
             pool.submit(_warm, scene, seed)
         return cls(scene, seed, pool)
 
@@ -72,29 +73,36 @@ class Executor:
         seeds: Sequence[int],
         on_done: Callable[[int, TrialOutcome], None],
     ) -> list[TrialOutcome]:
-        """Outcomes of the grasps (4, 4) in order; `on_done(n, outcome)` as each finishes, in
-        order (n counts from 1)."""
-        if self.pool is None:
-            from gracelang.sim import execute_grasp
+        """Outcomes of the grasps (4, 4) in order; `on_done(n, outcome)` for each, in order
+        (n counts from 1). The helpers take trials from the front, this process from the back
+        (every trial not yet started), until they meet."""
+        from gracelang.sim import execute_grasp
 
+        pairs = list(zip(grasps, seeds, strict=True))
+        if self.pool is None:
             outcomes = []
-            for n, (T, seed) in enumerate(zip(grasps, seeds, strict=True), start=1):
+            for n, (T, seed) in enumerate(pairs, start=1):
                 outcomes.append(execute_grasp(world, T, target, seed=seed))
                 on_done(n, outcomes[-1])
             return outcomes
         futures: list[Future] = [
             self.pool.submit(_execute, self.scene, self.seed, np.asarray(T), target, seed)
-            for T, seed in zip(grasps, seeds, strict=True)
+            for T, seed in pairs
         ]
+        here: dict[int, TrialOutcome] = {}
+        for j in reversed(range(len(pairs))):
+            if not futures[j].cancel():
+                break  # a helper has it, and every trial before it
+            here[j] = execute_grasp(world, pairs[j][0], target, seed=pairs[j][1])
         outcomes = []
-        for n, (future, T, seed) in enumerate(zip(futures, grasps, seeds, strict=True), start=1):
-            try:
-                outcomes.append(future.result())
-            except Exception:  # a dead worker: the same trial here gives the same outcome
-                from gracelang.sim import execute_grasp
-
-                outcomes.append(execute_grasp(world, T, target, seed=seed))
-            on_done(n, outcomes[-1])
+        for j, (T, seed) in enumerate(pairs):
+            if j not in here:
+                try:
+                    here[j] = futures[j].result()
+                except Exception:  # a dead helper: the same trial here gives the same outcome
+                    here[j] = execute_grasp(world, T, target, seed=seed)
+            outcomes.append(here[j])
+            on_done(j + 1, here[j])
         return outcomes
 
     def close(self) -> None:

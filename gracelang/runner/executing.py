@@ -35,8 +35,9 @@ def default_workers(trials: int) -> int:
     only as many as `trials` keeps busy for TRIALS_PER_WORKER trials each; else 1 (here).
 
     Oversubscribed: a 1-minute load average of cores + 0.5 or more. Measured on 2 cores with
-    rules/handover.grace on the shelf: at load 1.7, 8.5-8.8 s wall with two workers against
-    10.2-12.0 s serial; at load 5-6, 23-28 s against 18 s (the workers' start only adds CPU).
+    rules/handover.grace on the shelf: at load 0.8-1.1, 9.0-10.2 s wall with one helper and
+    this process against 9.7-10.9 s here alone; at load 5-6, two helpers took 23-28 s against
+    18 s here alone (their start only adds CPU when no core is free).
     """
     cores = os.cpu_count() or 1
     if os.getloadavg()[0] >= cores + 0.5:

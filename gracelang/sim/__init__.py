@@ -32,11 +32,9 @@ _PICTURES = {
     "load_grasps_npz": "gracelang.sim.render",
     "render_scene_png": "gracelang.sim.render",
     "render_world_png": "gracelang.sim.render",
-    "scene_command": "gracelang.sim.command",
 }
 __getattr__ = lazy_exports(__name__, _PICTURES, globals())
 if TYPE_CHECKING:
-    from gracelang.sim.command import scene_command
     from gracelang.sim.render import load_grasps_npz, render_scene_png, render_world_png
 
 __all__ = [

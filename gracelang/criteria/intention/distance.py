@@ -21,7 +21,7 @@ BOX = np.array([REGION.center, REGION.half_extents])  # (2, 3) [m] grasp frame: 
 
 class _RegionDistances(torch.autograd.Function):
     @staticmethod
-    def forward(  # type: ignore[override]
+    def forward(
         ctx: Any, T_world_grasp: torch.Tensor, parts: PartPoints, tau: float, absent: float
     ) -> torch.Tensor:
         T = np.ascontiguousarray(T_world_grasp.detach().cpu().numpy(), dtype=np.float64)

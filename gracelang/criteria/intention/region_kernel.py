@@ -29,7 +29,7 @@ MARGIN = 1e-9  # [m] on every cell bound: covers the rounding of the bound itsel
 
 
 @njit(cache=True)
-def _local(R, t, x):  # type: ignore[no-untyped-def]
+def _local(R, t, x):
     """u = Rᵀ (x - t) for one point x (3,)."""
     d0, d1, d2 = x[0] - t[0], x[1] - t[1], x[2] - t[2]
     return (
@@ -40,7 +40,7 @@ def _local(R, t, x):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _signed(u0, u1, u2, box):  # type: ignore[no-untyped-def]
+def _signed(u0, u1, u2, box):
     """Signed distance [m] of a point at u (grasp frame) to the box (2, 3: centre, half)."""
     q0 = abs(u0 - box[0, 0]) - box[1, 0]
     q1 = abs(u1 - box[0, 1]) - box[1, 1]
@@ -51,7 +51,7 @@ def _signed(u0, u1, u2, box):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _slope(v, half, top, inv):  # type: ignore[no-untyped-def]
+def _slope(v, half, top, inv):
     """∂s/∂u_j for one axis: v = u_j - c_j, `top` = max_j q_j, `inv` 1 / (outside norm + ε)."""
     q = abs(v) - half
     sign = 1.0 if v > 0 else (-1.0 if v < 0 else 0.0)
@@ -59,7 +59,7 @@ def _slope(v, half, top, inv):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _normal(u, box):  # type: ignore[no-untyped-def]
+def _normal(u, box):
     """n = ∂s/∂u (3 scalars) at a point u (3,), as torch's autograd of the signed distance."""
     v0, v1, v2 = u[0] - box[0, 0], u[1] - box[0, 1], u[2] - box[0, 2]
     q0, q1, q2 = abs(v0) - box[1, 0], abs(v1) - box[1, 1], abs(v2) - box[1, 2]
@@ -74,7 +74,7 @@ def _normal(u, box):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True, nogil=True)  # the hierarchy runs criteria on two threads
-def distances(T, parts, box, tau, want_grad, out, jac):  # type: ignore[no-untyped-def]
+def distances(T, parts, box, tau, want_grad, out, jac):
     """Fill out (B, 3) with (soft min over group 0, over group 1, hard min over all) and, if
     want_grad, jac (B, 3, 12) (zeros on entry) with their derivatives.
 
@@ -127,7 +127,7 @@ def distances(T, parts, box, tau, want_grad, out, jac):  # type: ignore[no-untyp
 
 
 @njit(cache=True)
-def _soft_min(g, R, t, parts, seen, limit, m, box, tau, want_grad, acc):  # type: ignore[no-untyped-def]
+def _soft_min(g, R, t, parts, seen, limit, m, box, tau, want_grad, acc):
     """m - τ log Σ exp(-(s - m)/τ) over group g's points within KEEP·τ of its minimum m, and
     (want_grad) acc (12,) = its derivative Σ w ∂s/∂(R, t) / Σ w, w the terms of the sum."""
     points, cells, cell_group = parts[0], parts[1], parts[2]
@@ -150,7 +150,7 @@ def _soft_min(g, R, t, parts, seen, limit, m, box, tau, want_grad, acc):  # type
 
 
 @njit(cache=True)
-def _accumulate(x, w, n0, n1, n2, acc):  # type: ignore[no-untyped-def]
+def _accumulate(x, w, n0, n1, n2, acc):
     """acc (12,) += w (x nᵀ row-major, n) at point x (3,): the sums `_finish` turns into
     derivatives."""
     n0, n1, n2 = w * n0, w * n1, w * n2
@@ -164,7 +164,7 @@ def _accumulate(x, w, n0, n1, n2, acc):  # type: ignore[no-untyped-def]
 
 
 @njit(cache=True)
-def _finish(R, t, acc, scale):  # type: ignore[no-untyped-def]
+def _finish(R, t, acc, scale):
     """acc (12,) := scale · ∂/∂(R row-major, t) from the sums of `_accumulate`:
     ∂s/∂R_ij = n_j (x_i - t_i), ∂s/∂t_i = -Σ_j R_ij n_j (n = ∂s/∂u)."""
     n0, n1, n2 = acc[9] * scale, acc[10] * scale, acc[11] * scale

@@ -16,15 +16,19 @@ from typing import Any
 import numpy as np
 
 from gracelang.compiler import compile_file
-from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.io.clouds import SensorInputError
-from gracelang.optim import OptimizationResult, optimize, resolve_params
+from gracelang.optim import OptimizationResult, resolve_params
 from gracelang.runner.cloud_picture import cloud_picture
 from gracelang.runner.cloud_target import SensorInput, SensorScene, sensor_context
 from gracelang.runner.display import Display
-from gracelang.runner.job import RunOutcome, _intent_json, _read_intent, new_run_folder
+from gracelang.runner.job import (
+    RunOutcome,
+    _intent_json,
+    _read_intent,
+    new_run_folder,
+    optimize_into_report,
+)
 from gracelang.runner.report import RunReport
-from gracelang.sampling import SamplingError
 
 __all__ = ["CloudRequest", "SensorInputError", "run_cloud_job"]
 
@@ -73,7 +77,9 @@ def run_cloud_job(request: CloudRequest, display: Display | None = None) -> RunO
     shutil.rmtree(partial, ignore_errors=True)
     partial.mkdir(parents=True)
     try:
-        result = _optimize(hierarchy, seen, request, report, display)
+        result = optimize_into_report(
+            hierarchy, seen.context, request.method, request.overrides, report, display
+        )
         if result is not None:
             _save(result, seen, sensor, partial, final, report)
             if request.render:
@@ -98,31 +104,6 @@ def run_cloud_job(request: CloudRequest, display: Display | None = None) -> RunO
         shutil.rmtree(partial, ignore_errors=True)
         raise
     return RunOutcome(report, result, final)
-
-
-def _optimize(
-    hierarchy: Hierarchy,
-    seen: SensorScene,
-    request: CloudRequest,
-    report: RunReport,
-    display: Display,
-) -> OptimizationResult | None:
-    try:
-        with display.stage("optimization", f"optimizing ({report.method})"):
-            result = optimize(
-                hierarchy,
-                seen.context,
-                request.method,
-                progress=display.iteration,
-                **request.overrides,
-            )
-    except SamplingError as e:
-        report.no_grasp_reason = f"the sampler found no candidate: {e}"
-        return None
-    report.grasps_found = len(result)
-    report.best_utility = float(result.utility[0])
-    report.timings["sampling"] = result.timings["sampling"]
-    return result
 
 
 def _save(

@@ -7,6 +7,7 @@ never imports `optim`); everything it calls is also usable on its own.
 from __future__ import annotations
 
 import time
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import partial
 from pathlib import Path
@@ -80,7 +81,13 @@ def run_job(
     with world:
         try:
             seen = _perceive(world, request, report, target, display)
-            result = _optimize(hierarchy, seen[0], request, report, display) if seen else None
+            result = (
+                optimize_into_report(
+                    hierarchy, seen[0], request.method, request.overrides, report, display
+                )
+                if seen
+                else None
+            )
             if result is not None:
                 save_grasps(result, folder, report, request.export)
                 if request.execute:
@@ -185,18 +192,18 @@ def _perceive(
     return context, cloud
 
 
-def _optimize(
+def optimize_into_report(
     hierarchy: Hierarchy,
     context: Context,
-    request: RunRequest,
+    method: str | None,
+    overrides: Mapping[str, Any],
     report: RunReport,
     display: Display,
 ) -> OptimizationResult | None:
+    """Optimize as a job does: timed and shown; no candidate is `no grasp` in the report."""
     try:
         with display.stage("optimization", f"optimizing ({report.method})"):
-            result = optimize(
-                hierarchy, context, request.method, progress=display.iteration, **request.overrides
-            )
+            result = optimize(hierarchy, context, method, progress=display.iteration, **overrides)
     except SamplingError as e:
         report.no_grasp_reason = f"the sampler found no candidate: {e}"
         return None

@@ -45,7 +45,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         print(f"gracec serve: {e}", file=err)
         return EXIT_USAGE
     one_torch_thread()
-    server.verbose = args.verbose  # type: ignore[attr-defined]
+    server.verbose = args.verbose
     port = server.server_address[1]
     print(
         f"serving {service.root} on http://{args.host}:{port} (POST /grasps, GET /health)", file=out

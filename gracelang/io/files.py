@@ -4,9 +4,10 @@ from __future__ import annotations
 
 import json
 import os
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -94,11 +95,13 @@ def npz_array(npz: np.lib.npyio.NpzFile, path: Path, key: str) -> np.ndarray:
         ) from e
 
 
-def save_npz(path: Path, arrays: dict[str, np.ndarray], compressed: bool = False) -> None:
-    """np.savez into `path` atomically (through a file object: np.savez would add .npz)."""
+def save_npz(path: Path, arrays: Mapping[str, Any], compressed: bool = False) -> None:
+    """np.savez into `path` atomically (through a file object: np.savez would add .npz).
+
+    Values are arrays, or dicts of arrays (Contact-GraspNet's layout, saved as pickles)."""
     save = np.savez_compressed if compressed else np.savez
     with atomic_write(path) as tmp, open(tmp, "wb") as f:
-        save(f, **arrays)  # type: ignore[arg-type]
+        save(f, allow_pickle=True, **arrays)
 
 
 def json_array(value: object, path: Path, where: str, expected: str) -> np.ndarray:

@@ -59,7 +59,9 @@ class SensorInput:
 
     @property
     def source(self) -> Path:
-        return self.cloud if self.cloud is not None else self.depth  # type: ignore[return-value]
+        source = self.cloud if self.cloud is not None else self.depth
+        assert source is not None, "a sensor input has a cloud or a depth image"
+        return source
 
 
 @dataclass(frozen=True)
@@ -212,8 +214,8 @@ def _read(given: SensorInput) -> tuple[np.ndarray, np.ndarray | None, np.ndarray
     depth = read_depth(given.depth, K)
     points, pixels = depth_to_points(depth, K)
     mask = read_mask(given.mask, depth.shape).reshape(-1)[pixels] if given.mask else None
-    if mask is not None and not mask.any():
-        raise SensorInputError(given.mask, "a mask covering pixels with valid depth")  # type: ignore[arg-type]
+    if given.mask is not None and mask is not None and not mask.any():
+        raise SensorInputError(given.mask, "a mask covering pixels with valid depth")
     colors = None
     if given.color is not None:
         colors = read_color(given.color, depth.shape).reshape(-1, 3)[pixels]

@@ -229,7 +229,9 @@ def _bad(kind: str, message: str) -> dict[str, Any]:
     return {"ok": False, "error": {"kind": kind, "message": message}}
 
 
-class _Server(HTTPServer):
+class ServiceServer(HTTPServer):
+    """The HTTP server of `gracec serve`; `verbose` logs each request on stderr."""
+
     request_queue_size = QUEUE
     verbose = False
 
@@ -237,7 +239,7 @@ class _Server(HTTPServer):
         """A connection that broke (timeout, reset) is dropped quietly; serving goes on."""
 
 
-def make_server(service: GraspService, host: str = "127.0.0.1", port: int = 8642) -> HTTPServer:
+def make_server(service: GraspService, host: str = "127.0.0.1", port: int = 8642) -> ServiceServer:
     """An HTTP server for `service` bound to host:port (port 0: any free one)."""
     handler = type("Handler", (_Handler,), {"service": service})
-    return _Server((host, port), handler)
+    return ServiceServer((host, port), handler)

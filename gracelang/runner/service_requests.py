@@ -166,9 +166,9 @@ def _cloud(cloud: Any) -> CloudSpec:
         raise RequestError("'context.cloud' must be an object")
     points = _array(cloud, "points", np.float64, (-1, 3))
     mask = _array(cloud, "target_mask", bool, (len(points),))
-    normals = _array(cloud, "normals", np.float64, (len(points), 3), required=False)
-    labels = _array(cloud, "part_labels", np.int64, (len(points),), required=False)
-    T = _array(cloud, "T_world_base", np.float64, (4, 4), required=False)
+    normals = _optional_array(cloud, "normals", np.float64, (len(points), 3))
+    labels = _optional_array(cloud, "part_labels", np.int64, (len(points),))
+    T = _optional_array(cloud, "T_world_base", np.float64, (4, 4))
     names = cloud.get("part_names", [])
     if not isinstance(names, list) or not all(isinstance(n, str) for n in names):
         raise RequestError("'cloud.part_names' must be a list of strings")
@@ -189,13 +189,13 @@ def _cloud(cloud: Any) -> CloudSpec:
     )
 
 
-def _array(
-    cloud: dict, key: str, dtype: Any, shape: tuple[int, ...], required: bool = True
-) -> np.ndarray:
+def _optional_array(cloud: dict, key: str, dtype: Any, shape: tuple[int, ...]) -> np.ndarray | None:
+    return None if cloud.get(key) is None else _array(cloud, key, dtype, shape)
+
+
+def _array(cloud: dict, key: str, dtype: Any, shape: tuple[int, ...]) -> np.ndarray:
     if key not in cloud or cloud[key] is None:
-        if required:
-            raise RequestError(f"'cloud.{key}' is missing")
-        return None  # type: ignore[return-value]
+        raise RequestError(f"'cloud.{key}' is missing")
     try:
         array = np.asarray(cloud[key], dtype=dtype)
     except (TypeError, ValueError) as e:

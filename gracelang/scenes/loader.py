@@ -136,11 +136,15 @@ class _Reader:
             raise self.fail(name, f"a list of {count}, all positive", value)
         return tuple(float(v) for v in value)
 
+    def vector3(self, name: str, default: Any = None) -> tuple[float, float, float]:
+        x, y, z = self.vector(name, 3, default)
+        return x, y, z
+
     def rpy(self) -> tuple[float, float, float]:
         if self.has("rpy") and self.has("yaw"):
             raise self.fail("yaw", "either 'rpy' or 'yaw', not both")
         if self.has("rpy"):
-            return self.vector("rpy", 3)  # type: ignore[return-value]
+            return self.vector3("rpy")
         return (0.0, 0.0, self.number("yaw", 0.0))
 
     def tables(self, name: str) -> list[_Reader]:
@@ -239,9 +243,9 @@ def _camera(r: _Reader) -> CameraSpec:
     )
     d = CameraSpec((0, 0, 0), (1, 0, 0))
     return CameraSpec(
-        position=r.vector("position", 3),  # type: ignore[arg-type]
-        look_at=r.vector("look_at", 3),  # type: ignore[arg-type]
-        up=r.vector("up", 3, list(d.up)),  # type: ignore[arg-type]
+        position=r.vector3("position"),
+        look_at=r.vector3("look_at"),
+        up=r.vector3("up", list(d.up)),
         width=int(r.number("width", d.width, positive=True)),
         height=int(r.number("height", d.height, positive=True)),
         fov_deg=r.number("fov_deg", d.fov_deg, positive=True),

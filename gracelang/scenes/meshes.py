@@ -143,7 +143,7 @@ class MeshObject(PartedObject):
 
     @property
     def mass(self) -> float:
-        return self.mass_kg if self.mass_kg is not None else PartedObject.mass.fget(self)  # type: ignore[attr-defined]
+        return self.mass_kg if self.mass_kg is not None else super().mass
 
     def label_points(self, points_object: np.ndarray) -> np.ndarray:
         """(N,) part label of each point: its region's, else its nearest piece's."""

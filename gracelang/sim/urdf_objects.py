@@ -71,7 +71,8 @@ def _pieces(client: int, body: int, spec: ObjectSpec) -> list[tuple[str, np.ndar
             v = vertices @ T[:3, :3].T + T[:3, 3]
             out.append((name, v))
     if not out:
-        raise UrdfError(f"{spec.source.path}: the URDF has no collision geometry to label")  # type: ignore[union-attr]
+        where = spec.source.path if spec.source is not None else spec.name
+        raise UrdfError(f"{where}: the URDF has no collision geometry to label")
     return out
 
 

@@ -154,7 +154,7 @@ def _meta(path: Path, fmt: str, obj: object, scale: object) -> dict[str, object]
     if obj is not None:
         meta["object_file"] = str(obj)
     if scale is not None:
-        meta["object_scale"] = float(scale)  # type: ignore[arg-type]
+        meta["object_scale"] = float(str(scale))  # an HDF5 or JSON scalar
     return meta
 
 

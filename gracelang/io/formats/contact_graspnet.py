@@ -66,7 +66,7 @@ def write(path: Path, grasps: GraspSet, segment: int = -1) -> None:
         "scores": {k: scores[m] for k, m in pick.items()},
         "contact_pts": {k: contacts[m] for k, m in pick.items()},
     }
-    files.save_npz(path, arrays)  # type: ignore[arg-type]
+    files.save_npz(path, arrays)
 
 
 def matches(probe: Probe) -> bool:

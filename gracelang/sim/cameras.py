@@ -35,22 +35,44 @@ def matrices(camera: CameraSpec) -> tuple[list[float], list[float]]:
     return view, projection
 
 
-def capture(client: int, camera: CameraSpec, rng: np.random.Generator | None = None) -> CameraImage:
-    """Render one camera and back-project the pixels that hit something."""
+@dataclass(frozen=True)
+class _Render:
+    """One camera's raw render: RGB (h, w, 3), the depth buffer and segmentation (h, w), and
+    the view and projection matrices (4, 4)."""
+
+    rgb: np.ndarray
+    buffer: np.ndarray
+    seg: np.ndarray
+    view: np.ndarray
+    projection: np.ndarray
+
+
+def _render(client: int, camera: CameraSpec, flags: int = 0) -> _Render:
+    """The one call to PyBullet's renderer that every view of a camera goes through."""
     view_list, proj_list = matrices(camera)
-    w, h, rgb, depth, seg = pb.getCameraImage(
+    w, h, rgb, buffer, seg = pb.getCameraImage(
         camera.width,
         camera.height,
         view_list,
         proj_list,
         renderer=pb.ER_TINY_RENDERER,
+        flags=flags,
         physicsClientId=client,
     )
-    rgb = np.reshape(np.asarray(rgb, dtype=np.uint8), (h, w, 4))[:, :, :3]
-    view = np.asarray(view_list).reshape(4, 4).T
-    projection = np.asarray(proj_list).reshape(4, 4).T
-    depth = np.reshape(np.asarray(depth), (h, w))
-    seg = np.reshape(np.asarray(seg), (h, w))
+    return _Render(
+        np.reshape(np.asarray(rgb, dtype=np.uint8), (h, w, 4))[:, :, :3],
+        np.reshape(np.asarray(buffer), (h, w)),
+        np.reshape(np.asarray(seg), (h, w)),
+        np.asarray(view_list).reshape(4, 4).T,
+        np.asarray(proj_list).reshape(4, 4).T,
+    )
+
+
+def capture(client: int, camera: CameraSpec, rng: np.random.Generator | None = None) -> CameraImage:
+    """Render one camera and back-project the pixels that hit something."""
+    r = _render(client, camera)
+    rgb, view, projection, depth, seg = r.rgb, r.view, r.projection, r.buffer, r.seg
+    h, w = depth.shape
     hit = (seg >= 0) & (depth < 1.0)
     v, u = np.nonzero(hit)
     ndc = np.stack(
@@ -69,24 +91,9 @@ def capture(client: int, camera: CameraSpec, rng: np.random.Generator | None = N
 def picture(client: int, camera: CameraSpec) -> CameraImage:
     """Render one camera for looking at: the RGB image and matrices, no points (the
     back-projection of every pixel and the segmentation mask cost more than the picture)."""
-    view_list, proj_list = matrices(camera)
-    w, h, rgb, _, _ = pb.getCameraImage(
-        camera.width,
-        camera.height,
-        view_list,
-        proj_list,
-        renderer=pb.ER_TINY_RENDERER,
-        flags=pb.ER_NO_SEGMENTATION_MASK,
-        physicsClientId=client,
-    )
-    return CameraImage(
-        camera,
-        np.zeros((0, 3)),
-        np.zeros(0, dtype=np.int64),
-        np.reshape(np.asarray(rgb, dtype=np.uint8), (h, w, 4))[:, :, :3],
-        np.asarray(view_list).reshape(4, 4).T,
-        np.asarray(proj_list).reshape(4, 4).T,
-    )
+    r = _render(client, camera, flags=pb.ER_NO_SEGMENTATION_MASK)
+    no_points = np.zeros((0, 3))
+    return CameraImage(camera, no_points, np.zeros(0, dtype=np.int64), r.rgb, r.view, r.projection)
 
 
 def look_from(
@@ -148,23 +155,15 @@ class DepthView:
 
 def depth_view(client: int, camera: CameraSpec) -> DepthView:
     """Render one camera and convert the OpenGL depth buffer to metres along the optical axis."""
-    view_list, proj_list = matrices(camera)
-    w, h, rgb, buffer, seg = pb.getCameraImage(
-        camera.width,
-        camera.height,
-        view_list,
-        proj_list,
-        renderer=pb.ER_TINY_RENDERER,
-        physicsClientId=client,
-    )
-    buffer = np.reshape(np.asarray(buffer), (h, w))
-    seg = np.reshape(np.asarray(seg), (h, w)).astype(np.int64)
+    r = _render(client, camera)
+    buffer, seg = r.buffer, r.seg.astype(np.int64)
+    h, w = buffer.shape
     n, f = camera.near, camera.far
     depth = f * n / (f - (f - n) * buffer)
     depth[(seg < 0) | (buffer >= 1.0)] = 0.0
     fy = (h / 2) / np.tan(np.radians(camera.fov_deg) / 2)
     K = {"fx": fy, "fy": fy, "cx": w / 2 - 0.5, "cy": h / 2 - 0.5, "width": w, "height": h}
-    view = np.asarray(view_list).reshape(4, 4).T  # world -> OpenGL eye (y up, z backward)
-    T_world_optical = np.linalg.inv(view) @ np.diag([1.0, -1.0, -1.0, 1.0])
-    image = np.reshape(np.asarray(rgb, dtype=np.uint8), (h, w, 4))[:, :, :3]
+    # r.view: world -> OpenGL eye (y up, z backward)
+    T_world_optical = np.linalg.inv(r.view) @ np.diag([1.0, -1.0, -1.0, 1.0])
+    image = r.rgb
     return DepthView(depth, seg, image, K, T_world_optical)

@@ -2,33 +2,21 @@
 
 from __future__ import annotations
 
-import io
 import json
 from pathlib import Path
 
 import pytest
+from cli_testkit import CLEAR_FIRST, REACH_FIRST, run, small_rules
 
-from gracelang.cli import main
-
-CRITERIA = """
-criterion clear = collision.boxes(clearance = 2.5 mm)
-criterion reach = execution.reach()
-optimize grace(samples = 8, steps = 1, inner_steps = 1, perturbations = 2)
-"""
-CLEAR_FIRST = CRITERIA + "priority 1: clear\npriority 2: reach\n"
-REACH_FIRST = CRITERIA + "priority 1: reach\npriority 2: clear\n"
-
-
-def run(*argv: str) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    return main(list(argv), stdout=out, stderr=err), out.getvalue(), err.getvalue()
+CLEAR_FIRST_RULES = small_rules(8, CLEAR_FIRST)
+REACH_FIRST_RULES = small_rules(8, REACH_FIRST)
 
 
 @pytest.fixture
 def rules(tmp_path: Path) -> tuple[str, str]:
     a, b = tmp_path / "clear_first.grace", tmp_path / "reach_first.grace"
-    a.write_text(CLEAR_FIRST)
-    b.write_text(REACH_FIRST)
+    a.write_text(CLEAR_FIRST_RULES)
+    b.write_text(REACH_FIRST_RULES)
     return str(a), str(b)
 
 

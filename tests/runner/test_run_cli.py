@@ -2,28 +2,16 @@
 
 from __future__ import annotations
 
-import io
 import json
 from pathlib import Path
 
 import numpy as np
 import pytest
+from cli_testkit import run, small_rules
 
-from gracelang.cli import main
 from gracelang.report.page import read_payload
 
-RULES = """
-criterion clear = collision.boxes(clearance = 2.5 mm)
-criterion reach = execution.reach()
-priority 1: clear
-priority 2: reach
-optimize grace(samples = 8, steps = 1, inner_steps = 1, perturbations = 2)
-"""
-
-
-def run(*argv: str) -> tuple[int, str, str]:
-    out, err = io.StringIO(), io.StringIO()
-    return main(list(argv), stdout=out, stderr=err), out.getvalue(), err.getvalue()
+RULES = small_rules(samples=8)
 
 
 @pytest.fixture

@@ -178,6 +178,42 @@ BUILTINS: dict[str, Builtin] = {
             Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
         ),
         _builtin(
+            "collision.robot",
+            (
+                "Arm clearance: the Panda's links (spheres enclosing its collision meshes) at "
+                "the IK solutions of the grasp and the pre-grasp, against the environment cloud; "
+                "p = σ(C (d_min - clearance))."
+            ),
+            "gracelang.criteria.collision.robot",
+            ("torch", "pinocchio", "numba"),
+            Param("clearance", "length", 0.005, "required distance of every link", 0.0, 0.1),
+            Param("sharpness", "number", 1000.0, "slope C of the logit", 0.0, None, low_open=True),
+            Param(
+                "smoothing",
+                "length",
+                0.001,
+                "temperature τ of the smooth minimum",
+                0.0,
+                0.01,
+                low_open=True,
+            ),
+            Param(
+                "pregrasp",
+                "length",
+                PREGRASP_DISTANCE,
+                "pre-grasp offset; equal to execution.reach's, the IK solutions are shared",
+                0.0,
+                0.5,
+            ),
+            Param("solver", "string", "dls", "IK solver", choices=("dls", "ipopt")),
+            Param(
+                "free_arm",
+                "boolean",
+                True,
+                "where the arm collides, search the IK solutions (restarts) for a free one",
+            ),
+        ),
+        _builtin(
             "intention.region",
             (
                 "Task regions: the contact region on the parts the task prefers, off the "

@@ -35,11 +35,12 @@ def _solve_once(
     return ik_dls.solve(panda.chain, T_base_target, q0, options)
 
 
-def _restart_seeds(panda: PandaModel, n: int) -> torch.Tensor:
-    """Seeds (n · RESTARTS, dof), row-major by target: the ready pose, then seeded random poses."""
+def restart_seeds(panda: PandaModel, n: int, restarts: int = RESTARTS) -> torch.Tensor:
+    """Seeds (n · restarts, dof), row-major by target: the ready pose, then seeded random
+    poses."""
     chain = panda.chain
     gen = torch.Generator().manual_seed(RESTART_SEED)
-    u = torch.rand(RESTARTS - 1, chain.dof, generator=gen, dtype=torch.float64)
+    u = torch.rand(restarts - 1, chain.dof, generator=gen, dtype=torch.float64)
     mid, half = (chain.upper + chain.lower) / 2, (chain.upper - chain.lower) / 2
     per_target = torch.cat((panda.q_ready[None], mid + 0.8 * half * (2 * u - 1)))  # (R, dof)
     return per_target.repeat(n, 1)
@@ -70,7 +71,7 @@ def solve(
     if retry.numel():
         # all restarts of all failed rows in one batch: the cost is that of a single restart
         targets = T_base_target[retry].repeat_interleave(RESTARTS, 0)
-        seeds = _restart_seeds(panda, retry.numel())
+        seeds = restart_seeds(panda, retry.numel())
         again = _solve_once(panda, targets, seeds, solver, RESTART_OPTIONS)
         norms = again.error.norm(dim=-1).reshape(-1, RESTARTS)
         best = norms.argmin(1) + RESTARTS * torch.arange(retry.numel())

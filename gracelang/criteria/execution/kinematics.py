@@ -50,6 +50,22 @@ def forward(chain: SerialChain, q: torch.Tensor) -> tuple[torch.Tensor, torch.Te
     return torch.stack(axes, 1), torch.stack(origins, 1), torch.cat((top, bottom), 1)
 
 
+def link_frames(chain: SerialChain, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
+    """Rotations (B, n, 3, 3) and origins (B, n, 3) of the n joint frames after their joint's
+    rotation, i.e. the frames of the links `panda_link1` .. `panda_link7`, in the base frame."""
+    B = q.shape[0]
+    P = chain.placements.to(q.dtype)
+    R = torch.eye(3, dtype=q.dtype).expand(B, 3, 3)
+    t = torch.zeros(B, 3, dtype=q.dtype)
+    rotations, origins = [], []
+    for k, axis in enumerate(chain.axes):
+        t = t + R @ P[k, :3, 3]
+        R = _rotate_about(R @ P[k, :3, :3], axis, q[:, k])
+        rotations.append(R)
+        origins.append(t)
+    return torch.stack(rotations, 1), torch.stack(origins, 1)
+
+
 def fk(chain: SerialChain, q: torch.Tensor) -> torch.Tensor:
     """T_base_frame (B, 4, 4) of the target frame for configurations q (B, n)."""
     return forward(chain, q)[2]

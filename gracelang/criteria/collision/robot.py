@@ -1,0 +1,183 @@
+"""`collision.robot`: the whole arm's clearance at the configurations the executor will use.
+
+`collision.boxes` sees the hand; the links behind it (a forearm inside a shelf board) are what a
+real arm hits on the way in. This criterion places the spheres of `arm_spheres` at the IK
+solutions of the grasp and the pre-grasp, which `execution.arm` solves once per batch for this
+criterion and `execution.reach` alike, and measures their distance to the environment cloud.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+import numpy as np
+import torch
+from scipy.spatial import cKDTree
+
+from gracelang.criteria.base import Criterion
+from gracelang.criteria.catalog import builtin_params
+from gracelang.criteria.collision import arm_spheres
+from gracelang.criteria.execution import arm, free_arm, kinematics
+from gracelang.criteria.execution.arm import PoseSolution
+from gracelang.criteria.execution.robot import PandaModel, load_panda
+from gracelang.criteria.registry import register
+from gracelang.errors import BackendUnavailableError
+from gracelang.geometry import se3
+from gracelang.geometry.validate import require_grasps
+
+if TYPE_CHECKING:
+    from gracelang.context import Context
+
+
+def _place(R: torch.Tensor, t: torch.Tensor, local: torch.Tensor) -> torch.Tensor:
+    """Points (..., K, 3) of link frames (..., K, 3, 3), (..., K, 3): R p + t, written out (a
+    batch of 3 × 3 products costs more as matmuls)."""
+    return (R * local[..., None, :]).sum(-1) + t
+
+
+SATURATION = 20.0  # logit at which the horizon sits (as `collision.boxes`)
+CACHE_KEY = "collision.robot/cloud"
+
+
+class ArmClearance:
+    """Distances from the arm's spheres to one environment cloud, in the robot's base frame."""
+
+    def __init__(self, points_base: np.ndarray, horizon: float, smoothing: float):
+        self.tree = cKDTree(points_base) if len(points_base) else None
+        self.points = torch.from_numpy(points_base)
+        self.horizon, self.smoothing = horizon, smoothing
+        self.spheres = arm_spheres.load()
+
+    def sphere_distances(self, panda: PandaModel, q: torch.Tensor) -> torch.Tensor:
+        """(B, S) [m] signed distance of each sphere to its nearest cloud point, capped at the
+        horizon; differentiable in q (B, n) with the nearest points held fixed.
+
+        Two stages: a ball around each link's spheres first, then only the spheres of links whose
+        ball comes within the horizon of the cloud (most links of most grasps do not).
+        """
+        R, t = kinematics.link_frames(panda.chain, q)  # (B, n, 3, 3), (B, n, 3)
+        s = self.spheres
+        B, S = q.shape[0], len(s)
+        far = torch.full((B, S), self.horizon, dtype=q.dtype)
+        if self.tree is None or B == 0:
+            return far + 0 * t.sum()
+        balls = _place(R, t, s.link_centres[None].expand(B, -1, -1))  # (B, n, 3)
+        gap, _ = self.tree.query(
+            balls.detach().reshape(-1, 3).numpy(),
+            k=1,
+            distance_upper_bound=self.horizon + float(s.link_radii.max()),
+        )
+        near_link = torch.from_numpy(gap).reshape(B, -1) < self.horizon + s.link_radii
+        near = near_link[:, s.link]  # (B, S)
+        if not near.any():
+            return far + 0 * t.sum()
+        b, k = torch.nonzero(near, as_tuple=True)
+        centres = _place(R[b, s.link[k]][:, None], t[b, s.link[k]][:, None], s.centres[k, None])
+        centres = centres[:, 0]  # (N, 3) the near spheres only
+        bound = self.horizon + float(s.radii.max())
+        gap, index = self.tree.query(centres.detach().numpy(), k=1, distance_upper_bound=bound)
+        found = torch.from_numpy(np.isfinite(gap))
+        nearest = self.points[torch.from_numpy(np.where(np.isfinite(gap), index, 0))]
+        d = (centres - nearest).norm(dim=-1).clamp_min(1e-9) - s.radii[k]
+        d = torch.where(found, d.clamp_max(self.horizon), torch.full_like(d, self.horizon))
+        return far.index_put((b, k), d)
+
+    def smooth_min(self, d: torch.Tensor) -> torch.Tensor:
+        """-τ log Σ exp(-d/τ) over the last axis (B, K) and one term at the horizon (B,)."""
+        tau = self.smoothing
+        horizon = torch.full_like(d[:, :1], self.horizon)
+        return -tau * torch.logsumexp(-torch.cat((d, horizon), 1) / tau, dim=1)
+
+
+@register("collision.robot")
+class RobotCollision(Criterion):
+    """Arm clearance: p = σ(C (d_min - clearance)), d_min over the links at both configurations.
+
+    d_min is a smooth minimum (temperature `smoothing`, a lower bound of the hard minimum) of
+    the signed distances from the spheres enclosing `panda_link1` .. `panda_link7` to the nearest
+    environment point, at the IK solutions of the grasp and of the pre-grasp (`pregrasp` back
+    along the approach). With `free_arm`, a pose whose arm is not clear is solved again from
+    restarts (`execution.free_arm`) and the clearest converged solution kept: the 7-DoF arm often
+    has a free elbow for the same hand pose. Gradient: through the spheres' forward kinematics
+    and the implicit IK solution q*(g) (`execution.arm`), nearest points held fixed.
+    An empty cloud means nothing to hit: d_min is the horizon.
+    """
+
+    params = builtin_params("collision.robot")
+
+    @property
+    def horizon(self) -> float:
+        s = self.settings
+        return float(s["clearance"] + SATURATION / s["sharpness"] + SATURATION * s["smoothing"])
+
+    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        return self.settings["sharpness"] * (
+            self.distances(T_world_grasp, context) - self.settings["clearance"]
+        )
+
+    def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        """d_min (B,) [m], differentiable w.r.t. the grasps."""
+        require_grasps(T_world_grasp, self.name)
+        panda = self._robot(context)
+        s = self.settings
+        solution = arm.solve_arm(
+            panda, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
+        )
+        clearance = self._clearance(context)
+        per_pose = []
+        for pose in solution.poses():
+            d = clearance.sphere_distances(panda, pose.q_star)  # (B, S)
+            if s["free_arm"]:
+                d = self._freed(panda, pose, d, clearance, context)[1]
+            per_pose.append(d)
+        return clearance.smooth_min(torch.cat(per_pose, 1))
+
+    def _freed(
+        self,
+        panda: PandaModel,
+        pose: PoseSolution,
+        d: torch.Tensor,
+        clearance: ArmClearance,
+        context: Context,
+    ) -> tuple[PoseSolution, torch.Tensor]:
+        """`pose` with its arm freed where it can be (`execution.free_arm`), and the sphere
+        distances d (B, S) there: those of `pose` (given) where it kept its solution."""
+
+        def clear_of(q: torch.Tensor) -> torch.Tensor:
+            return clearance.smooth_min(clearance.sphere_distances(panda, q))
+
+        freed, changed = free_arm.search(
+            panda,
+            pose,
+            clearance.smooth_min(d.detach()),
+            clear_of,
+            float(self.settings["clearance"]),
+            context.cache,
+        )
+        if changed.numel():
+            d = d.index_put((changed,), clearance.sphere_distances(panda, freed.q_star[changed]))
+        return freed, d
+
+    def _clearance(self, context: Context) -> ArmClearance:
+        """The environment cloud in the base frame and its KD-tree, once per context."""
+        key = (context.environment_points, context.T_world_base.tobytes(), self.horizon)
+        cached = context.cache.get(CACHE_KEY)
+        if cached is not None and cached[0][0] is key[0] and cached[0][1:] == key[1:]:
+            return cached[1]
+        points = context.environment_points
+        if points is None:
+            points = np.zeros((0, 3))
+        T_base_world = se3.inverse(torch.as_tensor(context.T_world_base)).numpy()
+        points_base = points @ T_base_world[:3, :3].T + T_base_world[:3, 3]
+        clearance = ArmClearance(points_base, self.horizon, float(self.settings["smoothing"]))
+        context.cache[CACHE_KEY] = (key, clearance)
+        return clearance
+
+    def _robot(self, context: Context) -> PandaModel:
+        if context.robot != "panda":
+            raise BackendUnavailableError(
+                self.name,
+                f"no arm model for robot {context.robot!r}",
+                "the built-in model is 'panda' (example-robot-data)",
+            )
+        return load_panda()

@@ -1,0 +1,127 @@
+"""A free arm for the same hand pose: where the arm's IK solution collides, solve again from other
+seeds and keep the clearest converged solution.
+
+The Panda has one redundant joint, so a hand pose is reached by a one-parameter family of
+configurations (and several branches: elbow up or down, wrist flipped). The first solution the
+warm-started DLS finds is the one nearest its seed, not the one that keeps the forearm out of a
+shelf board. Rows whose clearance is short get candidates: a walk along the self-motion from the
+first solution both ways (the elbow's swivel), the nearest remembered *free* configuration and
+`ik`'s restart seeds (the ready pose and seeded random poses, for the other branches), solved in
+one batch; the clearest converged candidate replaces the first solution when it is clearer. Free
+solutions are remembered in `Context.cache`, so a child of a freed parent starts from its
+parent's free arm and is usually clear at once; so are searches that found nothing free, and a
+pose next to one of those (`warm_start.FAILURE_RADIUS`) is not searched again, as `ik` does not
+restart next to a remembered IK failure.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import torch
+
+from gracelang.criteria.execution import arm, ik, ik_dls
+from gracelang.criteria.execution.arm import PoseSolution
+from gracelang.criteria.execution.ik_dls import IKResult
+from gracelang.criteria.execution.robot import PandaModel
+from gracelang.criteria.execution.warm_start import WarmStartStore
+
+STORE_KEY = "execution.free_arm/solutions"
+RESTARTS = 3  # the ready pose and two random ones: other branches (elbow, wrist) than the walk's
+OPTIONS = ik_dls.IKOptions(max_iterations=30)  # as ik's restarts: a retry needing more rarely helps
+
+WALK_STEPS = 6  # configurations each way along the self-motion from the first solution
+WALK_STEP = 0.5  # [rad] joint-space length of a step, before projecting back onto the pose
+WALK_OPTIONS = ik_dls.IKOptions(max_iterations=8)
+
+ClearanceFn = Callable[[torch.Tensor], torch.Tensor]  # q (B, n) -> d_min (B,) [m]
+
+
+def free_store(cache: dict, dof: int) -> WarmStartStore:
+    """The context's memory of free configurations, created on first use."""
+    store = cache.get(STORE_KEY)
+    if not isinstance(store, WarmStartStore) or store.q.shape[1] != dof:
+        store = WarmStartStore(q=np.zeros((0, dof)))
+        cache[STORE_KEY] = store
+    return store
+
+
+def self_motion_walk(
+    panda: PandaModel, T_base_target: torch.Tensor, q_first: torch.Tensor
+) -> torch.Tensor:
+    """(M, 2 · WALK_STEPS, n) configurations along the self-motion through q_first (M, n), both
+    ways: a step along the null space of J (rank 1 for the 7-DoF arm, so its largest column is
+    the direction), kept pointing the same way, then DLS back onto the hand pose. This is the
+    elbow's swivel about the shoulder-wrist axis, which random restarts sample only by luck."""
+    out = []
+    for sign in (1.0, -1.0):
+        q, heading = q_first, None
+        for _ in range(WALK_STEPS):
+            N = ik_dls.pose_terms(panda.chain, q, arm.PSEUDO_INVERSE_DAMPING).null_space()
+            if heading is None:
+                column = N.norm(dim=1).argmax(1)  # (M,) N's largest column: the null direction
+                heading = sign * N[torch.arange(len(q)), :, column]
+            direction = (N @ heading[:, :, None])[:, :, 0]
+            direction = direction / direction.norm(dim=1, keepdim=True).clamp_min(1e-12)
+            q = ik_dls.solve(panda.chain, T_base_target, q + WALK_STEP * direction, WALK_OPTIONS).q
+            heading = direction
+            out.append(q)
+    return torch.stack(out, 1)
+
+
+def search(
+    panda: PandaModel,
+    pose: PoseSolution,
+    d_first: torch.Tensor,
+    clearance_of: ClearanceFn,
+    clearance: float,
+    cache: dict,
+) -> tuple[PoseSolution, torch.Tensor]:
+    """`pose` with the rows whose arm is closer than `clearance` [m] (d_first (B,), the arm's
+    clearance at `pose`) solved again for a clearer arm (see the module doc), and the indices of
+    the rows that changed; rows that did not converge are left as they are."""
+    no_change = torch.zeros(0, dtype=torch.int64)
+    with torch.no_grad():
+        store = free_store(cache, panda.chain.dof)
+        targets = pose.T_base_target.detach()
+        short = pose.converged & (d_first < clearance)
+        remembered, hard = store.seeds(targets, panda.q_ready)
+        rows = torch.nonzero(short & ~hard)[:, 0]
+        if rows.numel() == 0:
+            free = ~short
+            store.add(targets[free], pose.result.q[free], free[free])
+            return pose, no_change
+        M = rows.numel()
+        walk = self_motion_walk(panda, targets[rows], pose.result.q[rows])
+        restarts = ik.restart_seeds(panda, M, RESTARTS).reshape(M, RESTARTS, -1)
+        seeds = torch.cat((walk, restarts), 1)
+        if len(store):
+            seeds = torch.cat((remembered[rows, None], seeds), 1)
+        k = seeds.shape[1]
+        again = ik_dls.solve(
+            panda.chain, targets[rows].repeat_interleave(k, 0), seeds.reshape(M * k, -1), OPTIONS
+        )
+        d = torch.where(ik.converged(again), clearance_of(again.q), -torch.inf).reshape(M, k)
+        best_d, best = d.max(1)
+        better = best_d > d_first[rows]
+        chosen = (best + k * torch.arange(M))[better]
+        changed = rows[better]
+        q, error = pose.result.q.clone(), pose.result.error.clone()
+        q[changed], error[changed] = again.q[chosen], again.error[chosen]
+        d_final = d_first.clone()
+        d_final[changed] = best_d[better]
+        free = pose.converged & (d_final >= clearance)
+        searched = torch.zeros(len(q), dtype=torch.bool)
+        searched[rows] = True
+        kept = free | searched  # free rows, and searched ones as failures: not searched again
+        store.add(targets[kept], q[kept], free[kept])
+    if changed.numel() == 0:
+        return pose, no_change
+    result = IKResult(q, error, pose.result.iterations)
+    terms = ik_dls.pose_terms(panda.chain, q, arm.PSEUDO_INVERSE_DAMPING)
+    q_star = arm.implicit_solution(result, terms, pose.T_base_target)
+    moved = torch.zeros(len(q), dtype=torch.bool)
+    moved[changed] = True
+    q_star = torch.where(moved[:, None], q_star, pose.q_star)
+    return PoseSolution(result, terms, pose.T_base_target, q_star), changed

@@ -1,0 +1,152 @@
+"""collision.robot: the spheres enclose the links, the arm's clearance, its gradient through IK,
+the free-arm search, and the IK solution shared with execution.reach."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from gracelang.context import Context
+from gracelang.criteria.collision import arm_spheres
+from gracelang.criteria.collision.robot import RobotCollision
+from gracelang.criteria.execution import free_arm, ik, kinematics
+from gracelang.criteria.execution.reach import ReachCriterion
+from gracelang.criteria.execution.robot import load_panda
+from gracelang.criteria.execution.warm_start import store_for
+from gracelang.geometry import se3
+from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+
+T_HAND_GRASP = torch.from_numpy(np.linalg.inv(T_GRASP_PANDA_HAND))
+Q_ELBOW_OUT = (0.3, 0.2, 0.1, -2.0, 0.0, 2.2, 0.8)  # [rad] a reachable, well-conditioned pose
+
+
+def _grasps(q: torch.Tensor) -> torch.Tensor:
+    """World grasps (B, 4, 4) whose panda_hand targets are FK(q) (base = world)."""
+    return kinematics.fk(load_panda().chain, q) @ T_HAND_GRASP
+
+
+def _context(cloud: np.ndarray | None, q: torch.Tensor) -> Context:
+    """A context whose IK starts at q (B, n): the solutions are q's own arm poses."""
+    context = Context(environment_points=cloud)
+    T_hand = kinematics.fk(load_panda().chain, q)
+    store_for(context.cache, 7).add(T_hand, q, torch.ones(len(q), dtype=torch.bool))
+    return context
+
+
+def _sphere_centres(q: torch.Tensor) -> torch.Tensor:
+    """(B, S, 3) sphere centres of configurations q (B, n) in the base frame."""
+    spheres = arm_spheres.load()
+    R, t = kinematics.link_frames(load_panda().chain, q)
+    return (R[:, spheres.link] @ spheres.centres[None, :, :, None])[..., 0] + t[:, spheres.link]
+
+
+def _blob(centre, radius: float = 0.02, n: int = 300, seed: int = 0) -> np.ndarray:
+    """n points in a ball: an obstacle."""
+    rng = np.random.default_rng(seed)
+    v = rng.normal(size=(n, 3))
+    v *= (radius * rng.uniform(size=(n, 1)) ** (1 / 3)) / np.linalg.norm(v, axis=1, keepdims=True)
+    return np.asarray(centre) + v
+
+
+def test_spheres_enclose_every_link_collision_mesh():
+    trimesh = pytest.importorskip("trimesh")
+    from gracelang.criteria.collision.fit_arm_spheres import collision_mesh_dir
+
+    spheres = arm_spheres.load()
+    for k, link in enumerate(arm_spheres.ARM_LINKS):
+        mesh = trimesh.load(collision_mesh_dir() / f"{link.removeprefix('panda_')}.stl")
+        samples, _ = trimesh.sample.sample_surface(mesh, 5000, seed=1)  # not the fitting seed
+        points = torch.from_numpy(np.concatenate([mesh.vertices, samples]))
+        mine = spheres.link == k
+        gap = (points[:, None] - spheres.centres[mine][None]).norm(dim=-1) - spheres.radii[mine]
+        assert gap.min(1).values.max() <= 0.0, f"{link}: a surface point outside every sphere"
+
+
+def test_link_frames_match_pinocchio():
+    pin = pytest.importorskip("pinocchio")
+    panda = load_panda()
+    q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
+    R, t = kinematics.link_frames(panda.chain, q)
+    pin.forwardKinematics(panda.model, panda.data, q[0].numpy())
+    pin.updateFramePlacements(panda.model, panda.data)
+    for k, link in enumerate(arm_spheres.ARM_LINKS):
+        placement = panda.data.oMf[panda.model.getFrameId(link)]
+        assert np.allclose(placement.rotation, R[0, k].numpy(), atol=1e-10)
+        assert np.allclose(placement.translation, t[0, k].numpy(), atol=1e-10)
+
+
+def test_empty_cloud_is_clear_and_a_cloud_on_the_forearm_is_not():
+    q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
+    T = _grasps(q)
+    criterion = RobotCollision(free_arm=False)
+    assert torch.sigmoid(criterion.logits(T, Context())) > 0.999
+    forearm = _sphere_centres(q)[0, arm_spheres.load().link == 4].mean(0).numpy()
+    hit = _context(_blob(forearm), q)
+    assert torch.sigmoid(criterion.logits(T, hit)) < 1e-3
+    far = _context(_blob(forearm + np.array([0.0, 0.0, 2.0])), q)
+    assert torch.sigmoid(criterion.logits(T, far)) > 0.999
+
+
+def test_distance_is_the_sphere_gap_to_the_nearest_point():
+    q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
+    centres = _sphere_centres(q)[0]
+    spheres = arm_spheres.load()
+    point = centres[30] + torch.tensor([0.0, 0.0, spheres.radii[30] + 0.01])  # 1 cm off sphere 30
+    criterion = RobotCollision(free_arm=False, pregrasp=0.0)
+    d = criterion.distances(_grasps(q), _context(point[None].numpy(), q))
+    exact = ((centres - point).norm(dim=1) - spheres.radii).min()
+    assert float(exact) <= 0.01 + 1e-9
+    tau = criterion.settings["smoothing"]
+    assert float(exact) - tau * np.log(len(spheres) + 1) - 1e-9 <= float(d) <= float(exact) + 1e-9
+
+
+def test_gradient_matches_finite_differences_through_ik():
+    q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
+    forearm = _sphere_centres(q)[0, arm_spheres.load().link == 3].mean(0).numpy()
+    cloud = _blob(forearm + np.array([0.0, 0.12, 0.0]), radius=0.005, n=20)
+    criterion = RobotCollision(free_arm=False)
+    T0 = _grasps(q)
+
+    def d_of(xi: torch.Tensor) -> torch.Tensor:  # the same branch of solutions every time
+        return criterion.distances(se3.perturb(T0, xi[None]), _context(cloud, q))
+
+    xi = torch.zeros(6, dtype=torch.float64, requires_grad=True)
+    d = d_of(xi)
+    assert float(d.detach()) < criterion.horizon - 1e-3, "the obstacle must be within the horizon"
+    (grad,) = torch.autograd.grad(d.sum(), xi)
+    eps = 1e-5
+    numeric = torch.stack(
+        [(d_of(eps * e) - d_of(-eps * e))[0] / (2 * eps) for e in torch.eye(6, dtype=torch.float64)]
+    )
+    assert torch.allclose(grad, numeric, rtol=5e-3, atol=1e-4), (grad, numeric)
+
+
+def test_free_arm_finds_another_configuration_for_the_same_hand_pose():
+    panda = load_panda()
+    q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
+    T = _grasps(q)
+    elbow = _sphere_centres(q)[0, arm_spheres.load().link == 3].mean(0).numpy()
+    cloud = _blob(elbow, radius=0.03)
+    stuck = RobotCollision(free_arm=False, pregrasp=0.0).logits(T, _context(cloud, q))
+    context = _context(cloud, q)  # the first solution is the colliding one
+    freed = RobotCollision(free_arm=True, pregrasp=0.0).logits(T, context)
+    assert torch.sigmoid(stuck) < 0.01 < 0.99 < torch.sigmoid(freed)
+    # the criterion's free configuration still puts the hand on the grasp
+    q_free = free_arm.free_store(context.cache, 7).q[-1:]
+    reached = kinematics.fk(panda.chain, torch.from_numpy(q_free))
+    assert float(se3.distance(reached, T @ torch.from_numpy(T_GRASP_PANDA_HAND))) < 1e-4
+
+
+def test_reach_and_robot_share_one_ik_solve(monkeypatch):
+    calls = []
+    solve = ik.solve
+    monkeypatch.setattr(ik, "solve", lambda *a, **k: calls.append(1) or solve(*a, **k))
+    q = torch.tensor([Q_ELBOW_OUT, Q_ELBOW_OUT], dtype=torch.float64)
+    T = _grasps(q).requires_grad_(True)
+    context = Context(environment_points=_blob([2.0, 2.0, 2.0]))
+    ReachCriterion(pregrasp=0.05).logits(T, context)
+    RobotCollision(pregrasp=0.05).logits(T, context)
+    assert len(calls) == 2  # the grasp and the pre-grasp, once each
+    RobotCollision(pregrasp=0.08).logits(T, context)  # another pre-grasp: solved afresh
+    assert len(calls) == 4

@@ -16,10 +16,11 @@ criterion holds     = intention.region(task = "hold", radius = 1 mm, sharpness =
 criterion reachable = execution.reach(omega_min = 0.001, ik_tolerance = 1 cm, pregrasp = 5 cm,
                                       sharpness = 1000)
 criterion clear     = collision.boxes(clearance = 4 mm, sharpness = 1000)
+criterion arm_clear = collision.robot(pregrasp = 5 cm)
 criterion handover  = intention.region(task = "handover", radius = 3 cm)
 
 priority 1: holds
-priority 2: reachable and clear
+priority 2: reachable and clear and arm_clear
 priority 3: handover
 
 optimize grace(samples = 30, steps = 4, perturbations = 4, inner_steps = 1)

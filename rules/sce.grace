@@ -3,5 +3,5 @@ hierarchy sce
 use "common.grace"
 
 priority 1: stable
-priority 2: clear
+priority 2: clear and arm_clear
 priority 3: reachable

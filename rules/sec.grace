@@ -3,6 +3,6 @@ hierarchy sec
 use "common.grace"
 
 priority 1: stable
-priority 2: reachable and clear
+priority 2: reachable and clear and arm_clear
 
 optimize grace(samples = 50, steps = 10, inner_steps = 2)

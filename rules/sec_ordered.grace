@@ -4,4 +4,4 @@ use "common.grace"
 
 priority 1: stable
 priority 2: reachable
-priority 3: clear
+priority 3: clear and arm_clear

@@ -8,6 +8,6 @@ criterion by_handle = intention.region(task = "use", radius = 3 cm)
 
 priority 1: stable
 priority 2: by_handle
-priority 3: reachable and clear
+priority 3: reachable and clear and arm_clear
 
 optimize grace(samples = 50, steps = 10, inner_steps = 2)

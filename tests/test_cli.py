@@ -115,7 +115,7 @@ def test_check_special_files_are_diagnostics_and_never_block(tmp_path: Path) -> 
 def test_explain_shows_levels_formula_and_si_parameters() -> None:
     code, out, _ = run("explain", str(ROOT / "rules/handover.grace"))
     assert code == 0
-    assert "U(g) = 4·p(stable) + 2·p(reachable)·p(clear) + 1·p(handover) − 8" in out
+    assert "U(g) = 4·p(stable) + 2·p(reachable)·p(clear)·p(arm_clear) + 1·p(handover) − 8" in out
     assert "clearance = 0.0025 m" in out and "pregrasp = 0.05 m" in out
 
 

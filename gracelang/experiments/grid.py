@@ -132,10 +132,12 @@ def _samples() -> Experiment:
 
 
 def _ablation() -> Experiment:
+    # C is the hand's and the arm's clearance together; "hand only" is the paper's C alone
     variants = (
-        ("S", ("reachable", "clear")),
-        ("S+E", ("clear",)),
+        ("S", ("reachable", "clear", "arm_clear")),
+        ("S+E", ("clear", "arm_clear")),
         ("S+C", ("reachable",)),
+        ("S+E+C (hand only)", ("arm_clear",)),
         ("S+E+C", ()),
     )
     methods = tuple(Method(label, "grace", SEC, {}, drop) for label, drop in variants)

@@ -40,12 +40,12 @@ def test_without_removes_criteria_and_changes_keys() -> None:
 def test_derived_spec_keeps_order_and_drops_empty_levels() -> None:
     spec = load_spec(str(resolve_rules("sec_ordered.grace")), ())
     derived = derive_spec(spec, ("stable",))
-    assert [level.names for level in derived.levels] == [("reachable",), ("clear",)]
+    assert [level.names for level in derived.levels] == [("reachable",), ("clear", "arm_clear")]
     assert [level.index for level in derived.levels] == [1, 2]
     with pytest.raises(GraceRuntimeError, match="no criterion"):
         derive_spec(spec, ("stabel",))
     with pytest.raises(GraceRuntimeError, match="empty"):
-        derive_spec(spec, ("stable", "reachable", "clear"))
+        derive_spec(spec, ("stable", "reachable", "clear", "arm_clear"))
 
 
 def test_unknown_names_are_errors_that_list_the_choices() -> None:

@@ -50,10 +50,10 @@ def test_tiny_sweep_writes_rows_table_and_plots(serial) -> None:
     run, seen = serial
     assert seen == [(1, 2), (2, 2)] and run.ran == 2 and run.failed == 0
     for row in run.rows:
-        assert row.status == OK and row.hierarchy == "reachable & clear"
+        assert row.status == OK and row.hierarchy == "reachable & clear & arm_clear"
         assert len(row.grasps) == 2 and all(g.category in CATEGORIES for g in row.grasps)
         assert row.grasps[0].utility >= row.grasps[1].utility
-        assert set(row.mean_probabilities) == {"reachable", "clear"}
+        assert set(row.mean_probabilities) == {"reachable", "clear", "arm_clear"}
         assert row.timings["optimize"] > 0 and row.timings["trial"] >= row.timings["optimize"]
     table = run.files["table"].read_text()
     assert "grace-tiny" in table and "filter-tiny" in table and "removed" in table

@@ -23,6 +23,7 @@ from gracelang.criteria.execution.robot import PandaModel, load_panda
 from gracelang.criteria.registry import register
 from gracelang.errors import BackendUnavailableError
 from gracelang.geometry import se3
+from gracelang.geometry.clouds import voxel_cover
 from gracelang.geometry.validate import require_grasps
 
 if TYPE_CHECKING:
@@ -35,6 +36,7 @@ def _place(R: torch.Tensor, t: torch.Tensor, local: torch.Tensor) -> torch.Tenso
     return (R * local[..., None, :]).sum(-1) + t
 
 
+COARSE_VOXEL = 0.02  # [m] voxel of the cover that culls far links and spheres
 SATURATION = 20.0  # logit at which the horizon sits (as `collision.boxes`)
 CACHE_KEY = "collision.robot/cloud"
 
@@ -45,15 +47,29 @@ class ArmClearance:
     def __init__(self, points_base: np.ndarray, horizon: float, smoothing: float):
         self.tree = cKDTree(points_base) if len(points_base) else None
         self.points = torch.from_numpy(points_base)
+        coarse, self.cover = voxel_cover(points_base, COARSE_VOXEL)
+        self.coarse = cKDTree(coarse) if len(coarse) else None
         self.horizon, self.smoothing = horizon, smoothing
         self.spheres = arm_spheres.load()
+
+    def _near(self, centres: np.ndarray, radii: torch.Tensor) -> torch.Tensor:
+        """(N,) True where a ball (centres (N, 3), radii (N,)) may come within the horizon of
+        the cloud: tested on the coarse cover, whose distances less its radius are lower bounds
+        (a cheap query: few points, so the search ends early)."""
+        if len(centres) == 0:
+            return torch.zeros(0, dtype=torch.bool)
+        reach = self.horizon + self.cover
+        bound = reach + float(radii.max())
+        gap, _ = self.coarse.query(centres, k=1, distance_upper_bound=bound)
+        return torch.from_numpy(gap) < reach + radii
 
     def sphere_distances(self, panda: PandaModel, q: torch.Tensor) -> torch.Tensor:
         """(B, S) [m] signed distance of each sphere to its nearest cloud point, capped at the
         horizon; differentiable in q (B, n) with the nearest points held fixed.
 
-        Two stages: a ball around each link's spheres first, then only the spheres of links whose
-        ball comes within the horizon of the cloud (most links of most grasps do not).
+        Three stages: a ball around each link's spheres, then the spheres of the links whose ball
+        may come within the horizon, both against the cloud's coarse cover; then the exact
+        nearest point for the spheres still near (most spheres of most grasps are not).
         """
         R, t = kinematics.link_frames(panda.chain, q)  # (B, n, 3, 3), (B, n, 3)
         s = self.spheres
@@ -62,18 +78,13 @@ class ArmClearance:
         if self.tree is None or B == 0:
             return far + 0 * t.sum()
         balls = _place(R, t, s.link_centres[None].expand(B, -1, -1))  # (B, n, 3)
-        gap, _ = self.tree.query(
-            balls.detach().reshape(-1, 3).numpy(),
-            k=1,
-            distance_upper_bound=self.horizon + float(s.link_radii.max()),
-        )
-        near_link = torch.from_numpy(gap).reshape(B, -1) < self.horizon + s.link_radii
-        near = near_link[:, s.link]  # (B, S)
-        if not near.any():
-            return far + 0 * t.sum()
-        b, k = torch.nonzero(near, as_tuple=True)
+        balls_near = self._near(balls.detach().reshape(-1, 3).numpy(), s.link_radii.repeat(B))
+        b, k = torch.nonzero(balls_near.reshape(B, -1)[:, s.link], as_tuple=True)
         centres = _place(R[b, s.link[k]][:, None], t[b, s.link[k]][:, None], s.centres[k, None])
-        centres = centres[:, 0]  # (N, 3) the near spheres only
+        near = self._near(centres[:, 0].detach().numpy(), s.radii[k])
+        b, k, centres = b[near], k[near], centres[near, 0]  # (N, 3) the near spheres only
+        if len(b) == 0:
+            return far + 0 * t.sum()
         bound = self.horizon + float(s.radii.max())
         gap, index = self.tree.query(centres.detach().numpy(), k=1, distance_upper_bound=bound)
         found = torch.from_numpy(np.isfinite(gap))

@@ -3,7 +3,8 @@
     python -m benchmarks.bench_criteria [--threads 1] [--repeats 5] [--profile] [--only boxes]
 
 Prints, for this machine: `execution.reach` warm-started (pre-grasp included) on ES-like batches
-(children next to their parents), `collision.boxes` against a 20,000-point shelf cloud (in
+(children next to their parents), `collision.robot` (the whole arm at the grasp and the
+pre-grasp, in batches of 500 like the optimizer's), `collision.boxes` against a 20,000-point shelf cloud (in
 large batches, and in the optimizer's calls of 100), `collision.coal` (and python-fcl) against
 a shelf of six boxes, and Ipopt vs damped least squares on the same IK targets. Figures are
 medians of repeats; nothing here is asserted.
@@ -26,6 +27,7 @@ import torch
 from gracelang.context import Box, Context, SceneGeometry
 from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.criteria.collision.exact import ExactCollision
+from gracelang.criteria.collision.robot import RobotCollision
 from gracelang.criteria.execution import ik, ik_dls, ik_ipopt, kinematics
 from gracelang.criteria.execution.reach import ReachCriterion
 from gracelang.criteria.execution.robot import load_panda
@@ -116,6 +118,28 @@ def bench_reach(repeats: int, batch: int, profile: bool) -> None:
         _profile(lambda: criterion.logits(children(parents, 99), context).sum().backward())
 
 
+def bench_robot(repeats: int, batch: int, profile: bool, free_arm: bool = True) -> None:
+    """collision.robot on ES-like children of grasps at the shelf's middle board, warm-started,
+    with the IK solution shared with execution.reach: its own cost is the difference between
+    the two criteria together and execution.reach alone."""
+    context = Context(environment_points=shelf_cloud(20000))
+    reach, robot = ReachCriterion(), RobotCollision(free_arm=free_arm)
+    parents = grasps_near_object(batch, seed=0)
+    p = torch.sigmoid(robot.logits(parents, context))  # warms the IK and free-arm stores
+    batches = [children(parents, seed) for seed in range(1, repeats + 1)]
+    both = rate(lambda T: reach.logits(T, context) + robot.logits(T, context), batches)
+    alone = rate(lambda T: reach.logits(T, context), batches)
+    own = 1 / (1 / both - 1 / alone)
+    print(
+        f"collision.robot  warm, pre-grasp, gradients     {own:9.0f} grasps/s  (target 10000; "
+        f"B={batch}, p>0.5: {float((p > 0.5).double().mean()):.2f}, IK shared with reach)"
+    )
+    print(f"execution.reach + collision.robot together     {both:9.0f} grasps/s")
+    if profile:
+        T = children(parents, 99).requires_grad_(True)
+        _profile(lambda: (reach.logits(T, context) + robot.logits(T, context)).sum().backward())
+
+
 def bench_boxes(repeats: int, batch: int, profile: bool) -> None:
     context = Context(environment_points=shelf_cloud(20000))
     criterion = BoxesCollision()
@@ -202,6 +226,7 @@ def _profile(fn: Callable[[], object]) -> None:
 BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "reach": lambda args: bench_reach(args.repeats, 2000, args.profile),
     "boxes": lambda args: bench_boxes(args.repeats, 10000, args.profile),
+    "robot": lambda args: bench_robot(args.repeats, 500, args.profile),
     "exact": lambda args: bench_exact(args.repeats, 5000, args.profile),
     "ik": lambda args: bench_ik_solvers(40, 2000),
 }

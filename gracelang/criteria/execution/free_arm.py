@@ -31,6 +31,7 @@ STORE_KEY = "execution.free_arm/solutions"
 RESTARTS = 3  # the ready pose and two random ones: other branches (elbow, wrist) than the walk's
 OPTIONS = ik_dls.IKOptions(max_iterations=30)  # as ik's restarts: a retry needing more rarely helps
 
+SEARCH_BUDGET = 32  # rows per call that get the walk and the restarts
 WALK_STEPS = 6  # configurations each way along the self-motion from the first solution
 WALK_STEP = 0.5  # [rad] joint-space length of a step, before projecting back onto the pose
 WALK_OPTIONS = ik_dls.IKOptions(max_iterations=8)
@@ -80,48 +81,70 @@ def search(
 ) -> tuple[PoseSolution, torch.Tensor]:
     """`pose` with the rows whose arm is closer than `clearance` [m] (d_first (B,), the arm's
     clearance at `pose`) solved again for a clearer arm (see the module doc), and the indices of
-    the rows that changed; rows that did not converge are left as they are."""
+    the rows that changed; rows that did not converge are left as they are.
+
+    A row next to a remembered free arm tries that one only; a row next to a remembered search
+    that found nothing is not searched; the others (at most SEARCH_BUDGET per call, so that a
+    batch deep in clutter costs a bounded time) get the walk and the restarts.
+    """
     no_change = torch.zeros(0, dtype=torch.int64)
     with torch.no_grad():
         store = free_store(cache, panda.chain.dof)
         targets = pose.T_base_target.detach()
         short = pose.converged & (d_first < clearance)
-        remembered, hard = store.seeds(targets, panda.q_ready)
-        rows = torch.nonzero(short & ~hard)[:, 0]
-        if rows.numel() == 0:
-            free = ~short
-            store.add(targets[free], pose.result.q[free], free[free])
-            return pose, no_change
-        M = rows.numel()
-        walk = self_motion_walk(panda, targets[rows], pose.result.q[rows])
-        restarts = ik.restart_seeds(panda, M, RESTARTS).reshape(M, RESTARTS, -1)
-        seeds = torch.cat((walk, restarts), 1)
-        if len(store):
-            seeds = torch.cat((remembered[rows, None], seeds), 1)
-        k = seeds.shape[1]
-        again = ik_dls.solve(
-            panda.chain, targets[rows].repeat_interleave(k, 0), seeds.reshape(M * k, -1), OPTIONS
-        )
-        d = torch.where(ik.converged(again), clearance_of(again.q), -torch.inf).reshape(M, k)
-        best_d, best = d.max(1)
-        better = best_d > d_first[rows]
-        chosen = (best + k * torch.arange(M))[better]
-        changed = rows[better]
+        remembered, near, was_free = store.neighbours(targets, panda.q_ready)
+        quick = torch.nonzero(short & near & was_free)[:, 0]
+        full = torch.nonzero(short & ~near)[:, 0][:SEARCH_BUDGET]
+        seeds = [remembered[quick, None]]
+        if full.numel():
+            M = full.numel()
+            walk = self_motion_walk(panda, targets[full], pose.result.q[full])
+            restarts = ik.restart_seeds(panda, M, RESTARTS).reshape(M, RESTARTS, -1)
+            seeds.append(torch.cat((walk, restarts), 1))
+        tried = [
+            _clearest(panda, targets, rows, candidates, clearance_of)
+            for rows, candidates in zip((quick, full), seeds, strict=False)
+            if rows.numel()
+        ]
         q, error = pose.result.q.clone(), pose.result.error.clone()
-        q[changed], error[changed] = again.q[chosen], again.error[chosen]
         d_final = d_first.clone()
-        d_final[changed] = best_d[better]
+        changed = []
+        for rows, q_best, error_best, d_best in tried:
+            better = d_best > d_first[rows]
+            q[rows[better]], error[rows[better]] = q_best[better], error_best[better]
+            d_final[rows[better]] = d_best[better]
+            changed.append(rows[better])
+        changed_rows = torch.cat(changed) if changed else no_change
         free = pose.converged & (d_final >= clearance)
         searched = torch.zeros(len(q), dtype=torch.bool)
-        searched[rows] = True
-        kept = free | searched  # free rows, and searched ones as failures: not searched again
+        searched[full] = True
+        kept = free | searched  # free rows, and full searches as failures: not searched again
         store.add(targets[kept], q[kept], free[kept])
-    if changed.numel() == 0:
+    if changed_rows.numel() == 0:
         return pose, no_change
     result = IKResult(q, error, pose.result.iterations)
     terms = ik_dls.pose_terms(panda.chain, q, arm.PSEUDO_INVERSE_DAMPING)
     q_star = arm.implicit_solution(result, terms, pose.T_base_target)
     moved = torch.zeros(len(q), dtype=torch.bool)
-    moved[changed] = True
+    moved[changed_rows] = True
     q_star = torch.where(moved[:, None], q_star, pose.q_star)
-    return PoseSolution(result, terms, pose.T_base_target, q_star), changed
+    return PoseSolution(result, terms, pose.T_base_target, q_star), changed_rows
+
+
+def _clearest(
+    panda: PandaModel,
+    targets: torch.Tensor,
+    rows: torch.Tensor,
+    seeds: torch.Tensor,
+    clearance_of: ClearanceFn,
+) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+    """The rows' clearest converged solutions from seeds (M, k, n): rows, q (M, n), error
+    (M, 6) and clearance (M,) (-inf where no candidate converged)."""
+    M, k = seeds.shape[:2]
+    again = ik_dls.solve(
+        panda.chain, targets[rows].repeat_interleave(k, 0), seeds.reshape(M * k, -1), OPTIONS
+    )
+    d = torch.where(ik.converged(again), clearance_of(again.q), -torch.inf).reshape(M, k)
+    best_d, best = d.max(1)
+    chosen = best + k * torch.arange(M)
+    return rows, again.q[chosen], again.error[chosen], best_d

@@ -52,12 +52,22 @@ class WarmStartStore:
     ) -> tuple[torch.Tensor, torch.Tensor]:
         """Initial guesses (B, n) and `hard` (B,): the nearest stored outcome's configuration
         (`fallback` (n,) when the store is empty); hard where that is a nearby failure."""
+        q, near, solved = self.neighbours(T_base_target, fallback)
+        return q, near & ~solved
+
+    def neighbours(
+        self, T_base_target: torch.Tensor, fallback: torch.Tensor
+    ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        """The nearest stored outcome of each target: its configuration (B, n) (`fallback` when
+        the store is empty), whether it lies within FAILURE_RADIUS (B,), whether it was solved
+        (B,)."""
         B = T_base_target.shape[0]
         if len(self) == 0:
-            return fallback.expand(B, -1).clone(), torch.zeros(B, dtype=torch.bool)
+            no = torch.zeros(B, dtype=torch.bool)
+            return fallback.expand(B, -1).clone(), no, no.clone()
         distance, index = self._nearest(pose_features(T_base_target))
-        hard = (~self.solved[index]) & (distance < FAILURE_RADIUS)
-        return torch.from_numpy(self.q[index].copy()), torch.from_numpy(hard)
+        near = torch.from_numpy(distance < FAILURE_RADIUS)
+        return torch.from_numpy(self.q[index].copy()), near, torch.from_numpy(self.solved[index])
 
     def _nearest(self, features: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Exact nearest stored entry: a KD-tree over most entries, brute force over the newest.

@@ -4,8 +4,8 @@
 
 Prints, for this machine: `execution.reach` warm-started (pre-grasp included) on ES-like batches
 (children next to their parents), `collision.robot` (the whole arm at the grasp and the
-pre-grasp, in batches of 500 like the optimizer's), `collision.boxes` against a 20,000-point shelf cloud (in
-large batches, and in the optimizer's calls of 100), `collision.coal` (and python-fcl) against
+pre-grasp, in batches of 500), `collision.boxes` against a 20,000-point shelf cloud (in large
+batches, and in the optimizer's calls of 100), `collision.coal` (and python-fcl) against
 a shelf of six boxes, and Ipopt vs damped least squares on the same IK targets. Figures are
 medians of repeats; nothing here is asserted.
 """

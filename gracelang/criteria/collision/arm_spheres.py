@@ -19,15 +19,21 @@ SPHERES_FILE = Path(__file__).with_name("arm_spheres.json")
 ARM_LINKS = tuple(f"panda_link{k}" for k in range(1, 8))  # link k moves with joint k
 
 
+GROUPS_PER_LINK = 2  # culling balls per link, each around the spheres of one half of it
+
+
 @dataclass(frozen=True)
 class ArmSpheres:
-    """Sphere centres in their link's frame and radii, flattened over the links."""
+    """Sphere centres in their link's frame and radii, flattened over the links, and the
+    culling groups: a ball around each half of a link's spheres."""
 
     link: torch.Tensor  # (S,) int64: index of the joint whose frame carries the sphere
     centres: torch.Tensor  # (S, 3) float64 [m], in that joint's frame
     radii: torch.Tensor  # (S,) float64 [m]
-    link_centres: torch.Tensor  # (n, 3) [m] per link: a ball around all of its spheres ...
-    link_radii: torch.Tensor  # (n,) [m] ... for culling links far from every obstacle
+    group: torch.Tensor  # (S,) int64: the culling group of each sphere
+    group_link: torch.Tensor  # (G,) int64: the link of each group
+    group_centres: torch.Tensor  # (G, 3) [m] in the link's frame
+    group_radii: torch.Tensor  # (G,) [m]: the ball holds every sphere of the group
 
     def __len__(self) -> int:
         return len(self.radii)
@@ -35,7 +41,7 @@ class ArmSpheres:
 
 @functools.lru_cache(maxsize=1)
 def load() -> ArmSpheres:
-    """The shipped spheres, read once per process."""
+    """The shipped spheres, read once per process, grouped for culling."""
     data = json.loads(SPHERES_FILE.read_text())
     links, rows = [], []
     for k, name in enumerate(ARM_LINKS):
@@ -45,10 +51,25 @@ def load() -> ArmSpheres:
     table = torch.tensor(rows, dtype=torch.float64)
     link = torch.tensor(links)
     centres, radii = table[:, :3].contiguous(), table[:, 3].contiguous()
-    ball_centres, ball_radii = [], []
-    for k in range(len(ARM_LINKS)):  # centred on the mean of the link's sphere centres
-        c, r = centres[link == k], radii[link == k]
-        middle = c.mean(0)
-        ball_centres.append(middle)
-        ball_radii.append(((c - middle).norm(dim=1) + r).max())
-    return ArmSpheres(link, centres, radii, torch.stack(ball_centres), torch.stack(ball_radii))
+    group = torch.empty_like(link)
+    group_link, group_centres, group_radii = [], [], []
+    for k in range(len(ARM_LINKS)):  # halves along the link's longest extent
+        mine = torch.nonzero(link == k)[:, 0]
+        c = centres[mine]
+        axis = torch.linalg.svd(c - c.mean(0), full_matrices=False).Vh[0]
+        order = mine[torch.argsort((c - c.mean(0)) @ axis)]
+        for part in torch.tensor_split(order, GROUPS_PER_LINK):
+            middle = centres[part].mean(0)
+            group[part] = len(group_link)
+            group_link.append(k)
+            group_centres.append(middle)
+            group_radii.append(((centres[part] - middle).norm(dim=1) + radii[part]).max())
+    return ArmSpheres(
+        link,
+        centres,
+        radii,
+        group,
+        torch.tensor(group_link),
+        torch.stack(group_centres),
+        torch.stack(group_radii),
+    )

@@ -67,9 +67,9 @@ class ArmClearance:
         """(B, S) [m] signed distance of each sphere to its nearest cloud point, capped at the
         horizon; differentiable in q (B, n) with the nearest points held fixed.
 
-        Three stages: a ball around each link's spheres, then the spheres of the links whose ball
-        may come within the horizon, both against the cloud's coarse cover; then the exact
-        nearest point for the spheres still near (most spheres of most grasps are not).
+        Three stages: a ball around each half of a link's spheres, then the spheres of the
+        halves whose ball may come within the horizon, both against the cloud's coarse cover;
+        then the exact nearest point for the spheres still near (most spheres are not).
         """
         R, t = kinematics.link_frames(panda.chain, q)  # (B, n, 3, 3), (B, n, 3)
         s = self.spheres
@@ -77,9 +77,9 @@ class ArmClearance:
         far = torch.full((B, S), self.horizon, dtype=q.dtype)
         if self.tree is None or B == 0:
             return far + 0 * t.sum()
-        balls = _place(R, t, s.link_centres[None].expand(B, -1, -1))  # (B, n, 3)
-        balls_near = self._near(balls.detach().reshape(-1, 3).numpy(), s.link_radii.repeat(B))
-        b, k = torch.nonzero(balls_near.reshape(B, -1)[:, s.link], as_tuple=True)
+        balls = _place(R[:, s.group_link], t[:, s.group_link], s.group_centres)  # (B, G, 3)
+        balls_near = self._near(balls.detach().reshape(-1, 3).numpy(), s.group_radii.repeat(B))
+        b, k = torch.nonzero(balls_near.reshape(B, -1)[:, s.group], as_tuple=True)
         centres = _place(R[b, s.link[k]][:, None], t[b, s.link[k]][:, None], s.centres[k, None])
         near = self._near(centres[:, 0].detach().numpy(), s.radii[k])
         b, k, centres = b[near], k[near], centres[near, 0]  # (N, 3) the near spheres only

@@ -13,8 +13,18 @@ from gracelang.experiments.grid import EXPERIMENTS
 
 def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("experiment", choices=tuple(EXPERIMENTS))
-    parser.add_argument("--scenes", nargs="+", help="default: the experiment's (shelf, diner)")
-    parser.add_argument("--targets", nargs="+", help="target objects (default: every target)")
+    parser.add_argument(
+        "--scenes",
+        nargs="+",
+        help="default: the experiment's (shelf, diner; generalize: the held-out generated "
+        "scenes; targets: builtin). 'builtin' is every shipped scene, FAMILY:FIRST-LAST a seed "
+        "range of a generated family (gen-shelf:0-9: seeds 0 to 9)",
+    )
+    parser.add_argument(
+        "--targets",
+        nargs="+",
+        help="only these target objects (default or 'all': every target of every scene)",
+    )
     parser.add_argument("--seeds", type=int, help="seeds 0..N-1 (default: the experiment's)")
     parser.add_argument(
         "--first-seed",
@@ -49,7 +59,8 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "Run (or resume) one of the paper's experiments: trials are appended to a results file as "
     "they finish, then a markdown table and PNG plots are written. See docs/experiments.md.",
     _arguments,
-    epilog="example: gracec bench samples --seeds 3 --workers 2",
+    epilog="examples: gracec bench samples --seeds 3 --workers 2; "
+    "gracec bench generalize --scenes gen-shelf:0-9 gen-table:0-9; gracec bench targets",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run or resume an experiment; print where its table and plots went."""

@@ -60,7 +60,7 @@ class Experiment:
     name: str
     title: str
     methods: tuple[Method, ...]
-    table: str = "success"  # success | priorities
+    table: str = "success"  # success | priorities | generalize | targets
     scenes: tuple[str, ...] = SCENES
     seeds: int = 3
     top: int = TOP
@@ -70,6 +70,8 @@ class Experiment:
     paper: tuple[tuple[str, str, float], ...] = ()
     # (criterion, method that raises it, method that lowers it): the gains the table reports
     contrasts: tuple[tuple[str, str, str], ...] = ()
+    # (method, baseline) compared side by side, per scene family and per scene/target
+    versus: tuple[str, ...] = ()
 
     def with_methods(self, labels: Sequence[str]) -> Experiment:
         """The experiment restricted to the named methods (unknown names are an error)."""
@@ -192,8 +194,52 @@ def _steps() -> Experiment:
     )
 
 
+# The held-out generated scenes (40): never run while tuning; seeds 0-9 are the tuning seeds.
+HELD_OUT = ("gen-shelf:100-113", "gen-table:100-112", "gen-box:100-112")
+
+
+def _generalize() -> Experiment:
+    methods = (
+        Method("GRaCE-50", "grace", SEC, {"samples": 50}),
+        Method("filter-5000", "filter", SEC, {"samples": 5000}),
+    )
+    return Experiment(
+        "generalize",
+        "Generalisation: GRaCE-50 vs filter-5000 (S; E and C) on generated scenes",
+        methods,
+        table="generalize",
+        scenes=HELD_OUT,
+        seeds=1,
+        versus=("GRaCE-50", "filter-5000"),
+    )
+
+
+def _targets() -> Experiment:
+    methods = (
+        Method("GRaCE-50", "grace", SEC, {"samples": 50}),
+        Method("filter-1000", "filter", SEC, {"samples": 1000}),
+    )
+    return Experiment(
+        "targets",
+        "Every target of every built-in scene: GRaCE-50 vs filter-1000 (S; E and C)",
+        methods,
+        table="targets",
+        scenes=("builtin",),
+        versus=("GRaCE-50", "filter-1000"),
+    )
+
+
 EXPERIMENTS: dict[str, Experiment] = {
-    e.name: e for e in (_samples(), _ablation(), _optimizer(), _priorities(), _steps())
+    e.name: e
+    for e in (
+        _samples(),
+        _ablation(),
+        _optimizer(),
+        _priorities(),
+        _steps(),
+        _generalize(),
+        _targets(),
+    )
 }
 
 

@@ -20,7 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from gracelang.experiments.grid import Experiment, curve_points
-from gracelang.experiments.tables import by, ok_rows, scene_objects, stat, top_mean
+from gracelang.experiments.rowstats import by, ok_rows, scene_objects, stat, top_mean
 from gracelang.experiments.trial import TrialRow
 
 

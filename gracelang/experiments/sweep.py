@@ -13,17 +13,23 @@ import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
+from gracelang.errors import ParameterError
 from gracelang.experiments.executors import execute
 from gracelang.experiments.grid import Experiment, Method, TrialSpec, get_experiment
 from gracelang.experiments.hierarchies import load_spec, resolve_rules
 from gracelang.experiments.plots import plot_all
+from gracelang.experiments.scenesets import expand_scenes
 from gracelang.experiments.store import ResultStore, write_grasps_csv
 from gracelang.experiments.tables import markdown
 from gracelang.experiments.trial import FAILED, TrialRow
 from gracelang.runner.display import Display
 
+if TYPE_CHECKING:
+    from gracelang.scenes import Scene
+
+ALL_TARGETS = "all"  # --targets all: every target of every scene, as without --targets
 ProgressFn = Callable[[int, int, TrialRow], None]  # (finished, total, row)
 
 
@@ -63,14 +69,18 @@ def plan(
 ) -> tuple[list[TrialSpec], list[str]]:
     """The trial specs of `experiment` and the methods that `without` left with no criterion.
 
-    `targets` restricts each scene's target objects (default: all of `scene.targets`); `rules`
-    replaces every method's rules file; `without` removes criteria from every hierarchy that has
-    them (e.g. `("stable",)` while stability is unavailable).
+    `scenes` may hold `builtin` and seed ranges (`gen-shelf:0-9`, see `scenesets`); `targets`
+    restricts each scene's target objects (default or `["all"]`: all of `scene.targets`; a name
+    that no scene has is an error); `rules` replaces every method's rules file; `without` removes
+    criteria from every hierarchy that has them (e.g. `("stable",)` while stability is unavailable).
     """
     from gracelang.scenes import load_scene
 
     seed_list = list(range(seeds)) if isinstance(seeds, int) else list(seeds or [])
     seed_list = seed_list or list(range(experiment.seeds))
+    names = expand_scenes(scenes or experiment.scenes)
+    loaded = {name: load_scene(name) for name in names}  # by the name trials load it with
+    chosen = _targets(list(loaded.values()), targets)
     specs: list[TrialSpec] = []
     skipped: list[str] = []
     for method in experiment.methods:
@@ -79,9 +89,8 @@ def plan(
             skipped.append(method.label)
             continue
         path, drop, spec_hash = resolved
-        for scene_name in scenes or experiment.scenes:
-            scene = load_scene(scene_name)
-            for target in [t for t in scene.targets if not targets or t in targets]:
+        for scene_name, scene in loaded.items():
+            for target in [t for t in scene.targets if chosen is None or t in chosen]:
                 for seed in seed_list:
                     specs.append(
                         TrialSpec(
@@ -97,6 +106,23 @@ def plan(
                         )
                     )
     return specs, skipped
+
+
+def _targets(scenes: Sequence[Scene], targets: Sequence[str] | None) -> set[str] | None:
+    """The target names asked for (None: every target); a name no scene has is an error."""
+    if not targets or list(targets) == [ALL_TARGETS]:
+        return None
+    offered = list(dict.fromkeys(t for scene in scenes for t in scene.targets))
+    unknown = [t for t in targets if t not in offered]
+    if unknown:
+        raise ParameterError(
+            "targets",
+            "gracec bench",
+            f"no scene of the sweep has the target {', '.join(map(repr, unknown))}; "
+            f"their targets: {', '.join(offered)}",
+            f"leave --targets out (or write '{ALL_TARGETS}') for every target of every scene",
+        )
+    return set(targets)
 
 
 def _resolve_method(

@@ -4,63 +4,28 @@ Success tables give, per method, the successes among the `top` executed grasps (
 deviation over the runs: objects × seeds), the top-1 success rate and the optimization wall time
 (sampling + optimizing); a per-object table and a failure-category table (paper Table IV) follow.
 The priorities table gives mean criterion probabilities of the initial samples and of the
-returned grasps (paper Table V). Failed trials (crashed twice) are counted, not averaged in.
+returned grasps (paper Table V). `generalize` and `targets` compare two methods on executed
+success (`comparison`). Every table ends with the agreement metric (`metrics`), the failure
+breakdown and the outcome categories. Failed trials (crashed twice) are counted, not averaged in.
 """
 
 from __future__ import annotations
 
-import math
-from collections import defaultdict
-from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
+from collections.abc import Iterable, Sequence
 
+from gracelang.experiments.comparison import (
+    FAILURE_LINES,
+    agreement_table,
+    failure_table,
+    family_table,
+    method_table,
+    versus_table,
+)
 from gracelang.experiments.grid import Experiment
-from gracelang.experiments.trial import FAILED, NOT_EXECUTED, TrialRow
+from gracelang.experiments.rowstats import by, md_table, ok_rows, scene_objects, stat, top_mean
+from gracelang.experiments.trial import NOT_EXECUTED, TrialRow
 
 CATEGORIES = ("success", "robot_error", "grasp_failure", NOT_EXECUTED, "sim_error")
-
-
-@dataclass(frozen=True)
-class Stat:
-    mean: float
-    std: float  # sample standard deviation (0 for one value)
-    n: int
-
-    def __str__(self) -> str:
-        if self.n == 0:
-            return "–"
-        return f"{self.mean:.2f} ± {self.std:.2f}"
-
-
-def stat(values: Iterable[float]) -> Stat:
-    xs = [float(v) for v in values]
-    if not xs:
-        return Stat(math.nan, math.nan, 0)
-    mean = sum(xs) / len(xs)
-    var = sum((x - mean) ** 2 for x in xs) / (len(xs) - 1) if len(xs) > 1 else 0.0
-    return Stat(mean, math.sqrt(var), len(xs))
-
-
-def ok_rows(rows: Iterable[TrialRow]) -> list[TrialRow]:
-    return [r for r in rows if r.status != FAILED]
-
-
-def by(rows: Iterable[TrialRow], key: Callable[[TrialRow], object]) -> dict[object, list[TrialRow]]:
-    groups: dict[object, list[TrialRow]] = defaultdict(list)
-    for r in rows:
-        groups[key(r)].append(r)
-    return groups
-
-
-def _table(header: Sequence[str], body: Iterable[Sequence[object]]) -> str:
-    lines = ["| " + " | ".join(header) + " |", "|" + "|".join("---" for _ in header) + "|"]
-    lines += ["| " + " | ".join(str(c) for c in row) + " |" for row in body]
-    return "\n".join(lines)
-
-
-def scene_objects(rows: Iterable[TrialRow]) -> list[tuple[str, str]]:
-    """(scene, target) pairs in order of first appearance."""
-    return list(dict.fromkeys((r.scene, r.target) for r in rows))
 
 
 def success_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
@@ -85,7 +50,7 @@ def success_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
             ]
         line.append(f"{len(mine)} ({len(mine) - len(good)})")
         body.append(line)
-    return _table(header, body)
+    return md_table(header, body)
 
 
 def object_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
@@ -96,7 +61,7 @@ def object_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
         [m.label, *(stat(r.successes for r in groups.get((m.label, s, t), [])) for s, t in pairs)]
         for m in experiment.methods
     ]
-    return _table(header, body)
+    return md_table(header, body)
 
 
 def outcome_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
@@ -109,13 +74,7 @@ def outcome_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
             for g in r.grasps:
                 counts[g.category] = counts.get(g.category, 0) + 1
         body.append([m.label, *counts.values()])
-    return _table(["method", *CATEGORIES], body)
-
-
-def top_mean(row: TrialRow, criterion: str) -> float | None:
-    """Mean probability of `criterion` over a run's top-k grasps (Table V's figure)."""
-    values = [g.probabilities[criterion] for g in row.grasps if criterion in g.probabilities]
-    return sum(values) / len(values) if values else None
+    return md_table(["method", *CATEGORIES], body)
 
 
 def priorities_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
@@ -146,7 +105,7 @@ def priorities_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
                     line.append(f"{paper[(m.label, c)]:.2f}" if (m.label, c) in paper else "–")
             line.append(stat(r.successes for r in mine))
             body.append(line)
-        tables.append(f"### {scene}\n\n" + _table(header, body))
+        tables.append(f"### {scene}\n\n" + md_table(header, body))
     return "\n\n".join(tables)
 
 
@@ -167,7 +126,7 @@ def contrast_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
             mine = [r for r in good if r.scene == keep[0] and keep[1] in (None, r.target)]
             line.append(_gain(*(_top(mine, method, criterion) for method in (raised, lowered))))
         body.append(line)
-    return _table(header, body)
+    return md_table(header, body)
 
 
 def _top(rows: Sequence[TrialRow], method: str, criterion: str) -> float | None:
@@ -186,23 +145,49 @@ def _mean(values: Iterable[float | None]) -> str:
     return f"{s.mean:.3f}" if s.n else "–"
 
 
+AGREEMENT_NOTE = (
+    "Of the executed grasps whose criteria are all above 0.5, those that failed with a robot "
+    "collision or no IK: no IK solution (pre-grasp, approach or lift), a collision at the "
+    "pre-grasp, no collision-free motion to the pre-grasp, or another robot error "
+    "(`gracelang/experiments/metrics.py`). A collision on the approach is shown beside it, not "
+    "counted; drops and short lifts are in the next table."
+)
+
+
 def markdown(experiment: Experiment, rows: Sequence[TrialRow], preamble: str = "") -> str:
     """The whole `table.md` of an experiment."""
+    top = experiment.top
     parts = [f"# {experiment.title}", preamble.strip()] if preamble else [f"# {experiment.title}"]
     if experiment.table == "priorities":
         parts += ["## Mean criterion probabilities", priorities_table(experiment, rows)]
         if experiment.contrasts:
             parts += [
-                f"## Raising a criterion: its mean p over the top {experiment.top}, raised vs "
-                "lowered (gain)",
+                f"## Raising a criterion: its mean p over the top {top}, raised vs lowered (gain)",
                 contrast_table(experiment, rows),
             ]
+    elif experiment.table in ("generalize", "targets"):
+        parts += [f"## Executed top-{top} success per method", method_table(experiment, rows)]
+        if experiment.table == "generalize":
+            parts += [
+                f"## Executed top-{top} success per scene family",
+                family_table(experiment, rows),
+            ]
+        if versus := versus_table(experiment, rows):
+            parts += [f"## {' vs '.join(experiment.versus)} per scene and target", versus]
     else:
         parts += [
             "## Successes, top-1 and optimization time",
             success_table(experiment, rows),
-            f"## Successes / {experiment.top} per object (mean ± std over seeds)",
+            f"## Successes / {top} per object (mean ± std over seeds)",
             object_table(experiment, rows),
         ]
-    parts += ["## Outcomes of the executed grasps", outcome_table(experiment, rows)]
+    parts += [
+        "## Agreement: confident grasps the arm could not reach",
+        AGREEMENT_NOTE,
+        agreement_table(experiment, rows),
+        f"## Why ranked grasps fail (the {FAILURE_LINES} most frequent reasons, top {top})",
+        failure_table(experiment, rows),
+        "## Outcomes of the executed grasps",
+        outcome_table(experiment, rows),
+    ]
     return "\n\n".join(p for p in parts if p) + "\n"

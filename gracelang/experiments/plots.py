@@ -4,7 +4,8 @@
 method, standard deviation as error bars; below, each method's optimization time.
 `curves.png` (experiments with curves): success and time along the swept parameter.
 `priorities.png`: mean criterion probabilities, initial, optimized and top k, per ordering
-(per scene), with the paper's Table V marked.
+(per scene), with the paper's Table V marked. For `generalize`, `successes.png` shows executed
+success per scene family instead; for `targets`, successes per scene/target on one axis.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from gracelang.experiments.grid import Experiment, curve_points
+from gracelang.experiments.metrics import family, success
 from gracelang.experiments.rowstats import by, ok_rows, scene_objects, stat, top_mean
 from gracelang.experiments.trial import TrialRow
 
@@ -140,6 +142,53 @@ def priority_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) 
     return _save(fig, path)
 
 
+def family_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -> Path:
+    """Executed success per scene family (and over all), one bar per method; beside it each
+    method's optimization time: the generalize experiment's figure."""
+    good = ok_rows(rows)
+    groups = [("all", good), *by(good, lambda r: family(r.scene)).items()]
+    methods = [m.label for m in experiment.methods if any(r.method == m.label for r in good)]
+    fig, (ax, ax_time) = plt.subplots(1, 2, figsize=(11, 4), width_ratios=(3, 1))
+    width = 0.8 / max(1, len(methods))
+    for i, m in enumerate(methods):
+        rates = [success(r for r in mine if r.method == m).rate for _, mine in groups]
+        xs = np.arange(len(groups)) + (i - (len(methods) - 1) / 2) * width
+        ax.bar(xs, [100 * _or_nan(v) for v in rates], width, label=m)
+    ax.set_xticks(np.arange(len(groups)), [str(name) for name, _ in groups])
+    ax.set_ylim(0, 100)
+    ax.set_ylabel(f"executed top-{experiment.top} grasps that succeed [%]")
+    ax.legend(fontsize="small")
+    times = [stat(r.optimize_seconds or 0.0 for r in good if r.method == m) for m in methods]
+    colors = [f"C{i}" for i in range(len(methods))]
+    ax_time.bar(
+        methods, [t.mean for t in times], yerr=[t.std for t in times], capsize=2, color=colors
+    )
+    ax_time.set_ylabel("optimization time [s]")
+    _suptitle(fig, experiment.title)
+    return _save(fig, path)
+
+
+def pair_bars(experiment: Experiment, rows: Sequence[TrialRow], path: Path) -> Path:
+    """Mean successes of the top k per scene/target pair, one bar per method, on one axis
+    (a panel per scene does not fit every built-in scene): the targets experiment's figure."""
+    good = ok_rows(rows)
+    pairs = scene_objects(good)
+    methods = [m.label for m in experiment.methods if any(r.method == m.label for r in good)]
+    groups = by(good, lambda r: (r.method, r.scene, r.target))
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.6 * len(pairs) * max(1, len(methods))), 4.5))
+    width = 0.8 / max(1, len(methods))
+    for i, m in enumerate(methods):
+        stats = [stat(r.successes for r in groups.get((m, s, t), [])) for s, t in pairs]
+        xs = np.arange(len(pairs)) + (i - (len(methods) - 1) / 2) * width
+        ax.bar(xs, [v.mean for v in stats], width, yerr=[v.std for v in stats], capsize=2, label=m)
+    ax.set_xticks(np.arange(len(pairs)), [f"{s}/{t}" for s, t in pairs], rotation=60, ha="right")
+    ax.set_ylim(0, experiment.top)
+    ax.set_ylabel(f"successes / {experiment.top}")
+    ax.legend(fontsize="small")
+    _suptitle(fig, experiment.title)
+    return _save(fig, path)
+
+
 def _or_nan(value: float | None) -> float:
     return np.nan if value is None else value
 
@@ -148,7 +197,8 @@ def plot_all(experiment: Experiment, rows: Sequence[TrialRow], folder: Path) -> 
     """Every plot that applies to the experiment, written into `folder`."""
     if not ok_rows(rows):
         return []
-    paths = [success_bars(experiment, rows, folder / "successes.png")]
+    bars = {"generalize": family_bars, "targets": pair_bars}.get(experiment.table, success_bars)
+    paths = [bars(experiment, rows, folder / "successes.png")]
     if experiment.curves:
         paths.append(curves(experiment, rows, folder / "curves.png"))
     if experiment.table == "priorities":

@@ -4,12 +4,14 @@ rows (no simulation)."""
 from __future__ import annotations
 
 from dataclasses import replace
+from pathlib import Path
 
 from bench_tasks import EYE, spec
 
 from gracelang.experiments.comparison import failure_table, family_table, versus_table
 from gracelang.experiments.grid import Experiment, Method, get_experiment
 from gracelang.experiments.metrics import agreement, arm_failure, family, success
+from gracelang.experiments.plots import plot_all
 from gracelang.experiments.tables import markdown
 from gracelang.experiments.trial import FAILED, NOT_EXECUTED, GraspRecord, TrialRow
 
@@ -146,3 +148,9 @@ def test_shipped_generalize_and_targets_experiments() -> None:
     assert gen.top == 10 and {m.rules for m in gen.methods} == {"sec.grace"}
     targets = get_experiment("targets")
     assert targets.versus == ("GRaCE-50", "filter-1000") and targets.seeds == 3
+
+
+def test_generalize_and_targets_plots(tmp_path: Path) -> None:
+    for table in ("generalize", "targets"):
+        (path,) = plot_all(replace(EXP, table=table), rows(), tmp_path / table)
+        assert path.name == "successes.png" and path.stat().st_size > 5_000

@@ -77,7 +77,7 @@ def method_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
 def family_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
     """Executed success of every method side by side, over all scenes and per family."""
     labels, pair = _labels(experiment, rows), _pair(experiment, rows)
-    header = ["scenes", "trials", *(f"{m}: success / executed" for m in labels)]
+    header = ["scenes", "runs per method", *(f"{m}: success / executed" for m in labels)]
     header += [f"{pair[0]} − {pair[1]}"] if pair else []
     body = []
     for name, mine in _groups(ok_rows(rows)):
@@ -104,21 +104,22 @@ def versus_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
     header += [f"{m}: success / executed" for m in pair]
     header += [f"{a} − {b}", "below"]
     groups = by(good, lambda r: (r.method, r.scene, r.target))
-    body, below = [], []
+    body, below, apart = [], [], []
     for scene, target in scene_objects(good):
         fa, fb = (success(groups.get((m, scene, target), [])) for m in pair)
         seeds = {r.seed for r in good if r.scene == scene and r.target == target}
         low = fa.slots == fb.slots and fa.successes < fb.successes
         below += [f"{scene}/{target}"] if low else []
+        apart += [f"{scene}/{target}"] if fa.slots != fb.slots else []
         counts = [f"{f.successes} / {f.slots}" for f in (fa, fb)]
         gap = f"{fa.successes - fb.successes:+d}"
         body.append([scene, target, len(seeds), *counts, fa, fb, gap, "**below**" if low else ""])
-    pairs = len(body)
-    summary = (
-        f"{a} ≥ {b} on {pairs - len(below)} of {pairs} scene/target pairs"
-        + (f"; below on {', '.join(below)}." if below else ".")
-        + " (A pair whose two methods ran a different number of trials is not compared.)"
+    compared = len(body) - len(apart)
+    summary = f"{a} ≥ {b} on {compared - len(below)} of {compared} scene/target pairs" + (
+        f"; below on {', '.join(below)}." if below else "."
     )
+    if apart:  # a trial missing or failed on one side: the sums are not comparable
+        summary += f" Not compared (unequal trials): {', '.join(apart)}."
     return summary + "\n\n" + md_table(header, body)
 
 

@@ -99,7 +99,7 @@ def test_success_is_over_executed_grasps_and_skips_failed_trials() -> None:
 def test_family_table_puts_methods_side_by_side_per_family() -> None:
     lines = family_table(EXP, rows()).splitlines()
     assert lines[0] == (
-        "| scenes | trials | A: success / executed | B: success / executed | A − B |"
+        "| scenes | runs per method | A: success / executed | B: success / executed | A − B |"
     )
     assert lines[2] == "| all | 2 | 3 / 7 (43 %) | 5 / 8 (62 %) | -20 points |"
     assert "| gen-shelf | 1 | 1 / 4 (25 %) | 4 / 4 (100 %) | -75 points |" in lines
@@ -114,6 +114,10 @@ def test_versus_table_flags_targets_where_the_method_is_below() -> None:
     box = next(line for line in text.splitlines() if line.startswith("| gen-box:1 |"))
     assert box.endswith("| +1 |  |")
     assert versus_table(EXP, [r for r in rows() if r.method == "A"]) == ""  # no baseline
+    extra = row("A", "gen-box:1", "mug", [grasp(1, "success")], seed=2)
+    text = versus_table(EXP, [*rows(), extra])
+    assert text.startswith("A ≥ B on 0 of 1 scene/target pairs; below on gen-shelf:3/can.")
+    assert "Not compared (unequal trials): gen-box:1/mug." in text.splitlines()[0]
 
 
 def test_failure_table_counts_reasons_with_numbers_blanked() -> None:

@@ -52,7 +52,9 @@ def load() -> ArmSpheres:
     link = torch.tensor(links)
     centres, radii = table[:, :3].contiguous(), table[:, 3].contiguous()
     group = torch.empty_like(link)
-    group_link, group_centres, group_radii = [], [], []
+    group_link: list[int] = []
+    group_centres: list[torch.Tensor] = []
+    group_radii: list[torch.Tensor] = []
     for k in range(len(ARM_LINKS)):  # halves along the link's longest extent
         mine = torch.nonzero(link == k)[:, 0]
         c = centres[mine]

@@ -56,8 +56,8 @@ class ArmClearance:
         """(N,) True where a ball (centres (N, 3), radii (N,)) may come within the horizon of
         the cloud: tested on the coarse cover, whose distances less its radius are lower bounds
         (a cheap query: few points, so the search ends early)."""
-        if len(centres) == 0:
-            return torch.zeros(0, dtype=torch.bool)
+        if len(centres) == 0 or self.coarse is None:
+            return torch.zeros(len(centres), dtype=torch.bool)
         reach = self.horizon + self.cover
         bound = reach + float(radii.max())
         gap, _ = self.coarse.query(centres, k=1, distance_upper_bound=bound)

@@ -19,8 +19,9 @@ import pybullet as pb
 from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_PANDA_HAND
 from gracelang.scenes.objects import PartedObject, make_object
 from gracelang.sim import bodies
+from gracelang.sim.armsearch import translate
 from gracelang.sim.assets import write_hand_urdf
-from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE, translate
+from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE
 from gracelang.sim.outcome import GRASP_FAILURE, SIM_ERROR, SUCCESS, TrialOutcome
 from gracelang.sim.robot import FINGER_FRICTION, FINGER_OPEN
 from gracelang.sim.world import TIME_STEP, reset_physics

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from gracelang.scenes import builtin_scenes
-from gracelang.sim.execute import execute_grasp, translate
+from gracelang.sim.armsearch import translate
+from gracelang.sim.execute import execute_grasp
 from gracelang.sim.handgrasps import reference_grasps
 from gracelang.sim.render import render_world_png, view_camera
 from gracelang.sim.world import build_world

@@ -20,6 +20,8 @@ class TrialOutcome:
     category: str
     detail: str
     timings: dict[str, float] = field(default_factory=dict)  # [s] wall time per phase
+    moved: float = 0.0  # [m] how far the object went during the extraction (0: not closed)
+    motion: str = ""  # the extraction that ran, e.g. "lift 3.0 cm + retreat 12.0 cm"
 
     @classmethod
     def failed(cls, category: str, detail: str, timings: dict[str, float]) -> TrialOutcome:

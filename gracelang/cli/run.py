@@ -24,6 +24,10 @@ OPTIMIZER_FLAGS = {
 }
 
 
+# gracelang.sim.extraction.EXTRACTIONS, spelled out so that `run --help` starts without
+# pybullet (tests/runner/test_extraction_option.py checks they agree)
+EXTRACTIONS = ("extract", "lift")
+
 # a run has no camera pose to write camera-frame formats (Contact-GraspNet) in
 EXPORTS = tuple(name for name in WRITABLE if not FORMATS[name].camera_frame)
 
@@ -52,6 +56,14 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         help="processes that execute the grasps (default: one per core for 6+ grasps, unless the "
         "machine is oversubscribed); "
         "the outcomes do not depend on it",
+    )
+    parser.add_argument(
+        "--extraction",
+        choices=EXTRACTIONS,
+        default="extract",
+        help="how an executed grasp takes the object away: extract (default: lift as far as the "
+        "space above allows, then retreat along the approach, 15 cm in all) or lift (15 cm "
+        "straight up, the old executor's)",
     )
     parser.add_argument("--out", help="run folder (default: a new folder under runs/)")
     parser.add_argument(
@@ -118,6 +130,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         out=Path(args.out) if args.out else None,
         export=args.export,
         workers=args.workers or default_workers(args.top or 10),  # the default `top` is 10
+        extraction=args.extraction,
     )
     outcome = run_job(request, Display(err))
     print(summary_table(outcome.report, outcome.result), file=out)

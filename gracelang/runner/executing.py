@@ -53,18 +53,19 @@ class Executor:
     scene: Scene
     seed: int
     pool: ProcessPoolExecutor | None = None
+    extraction: str = "extract"  # how the object is taken away (gracelang.sim.extraction)
 
     @classmethod
-    def start(cls, scene: Scene, seed: int, workers: int) -> Executor:
+    def start(cls, scene: Scene, seed: int, workers: int, extraction: str = "extract") -> Executor:
         """With workers > 1, start workers - 1 helper processes now (this process is the
         last worker) and have each build its world."""
         if workers <= 1:
-            return cls(scene, seed)
+            return cls(scene, seed, extraction=extraction)
         context = multiprocessing.get_context("spawn")
         pool = ProcessPoolExecutor(workers - 1, mp_context=context)
         for _ in range(workers - 1):
             pool.submit(_warm, scene, seed)
-        return cls(scene, seed, pool)
+        return cls(scene, seed, pool, extraction)
 
     def run(
         self,
@@ -83,25 +84,31 @@ class Executor:
         if self.pool is None:
             outcomes = []
             for n, (T, seed) in enumerate(pairs, start=1):
-                outcomes.append(execute_grasp(world, T, target, seed=seed))
+                outcomes.append(
+                    execute_grasp(world, T, target, seed=seed, extraction=self.extraction)
+                )
                 on_done(n, outcomes[-1])
             return outcomes
         futures: list[Future] = [
-            self.pool.submit(_execute, self.scene, self.seed, np.asarray(T), target, seed)
+            self.pool.submit(
+                _execute, self.scene, self.seed, np.asarray(T), target, seed, self.extraction
+            )
             for T, seed in pairs
         ]
         here: dict[int, TrialOutcome] = {}
         for j in reversed(range(len(pairs))):
             if not futures[j].cancel():
                 break  # a helper has it, and every trial before it
-            here[j] = execute_grasp(world, pairs[j][0], target, seed=pairs[j][1])
+            here[j] = execute_grasp(
+                world, pairs[j][0], target, seed=pairs[j][1], extraction=self.extraction
+            )
         outcomes = []
         for j, (T, seed) in enumerate(pairs):
             if j not in here:
                 try:
                     here[j] = futures[j].result()
                 except Exception:  # a dead helper: the same trial here gives the same outcome
-                    here[j] = execute_grasp(world, T, target, seed=seed)
+                    here[j] = execute_grasp(world, T, target, seed=seed, extraction=self.extraction)
             outcomes.append(here[j])
             on_done(j + 1, here[j])
         return outcomes
@@ -124,7 +131,9 @@ def _warm(scene: Scene, seed: int) -> None:
     _world(scene, seed)
 
 
-def _execute(scene: Scene, seed: int, T: np.ndarray, target: str, trial_seed: int) -> TrialOutcome:
+def _execute(
+    scene: Scene, seed: int, T: np.ndarray, target: str, trial_seed: int, extraction: str
+) -> TrialOutcome:
     from gracelang.sim import execute_grasp
 
-    return execute_grasp(_world(scene, seed), T, target, seed=trial_seed)
+    return execute_grasp(_world(scene, seed), T, target, seed=trial_seed, extraction=extraction)

@@ -75,7 +75,9 @@ def run_job(
         _intent_json(intent),
         list(hierarchy.criterion_names),
     )
-    executor = Executor.start(scene, request.seed, request.workers if request.execute else 1)
+    executor = Executor.start(
+        scene, request.seed, request.workers if request.execute else 1, request.extraction
+    )
     with display.stage("world", f"building {scene.name}"):
         world = sim.build_world(scene, seed=request.seed)
     with world:

@@ -21,6 +21,7 @@ class RunRequest:
     render: bool = True
     export: str | None = None  # also write the grasps in this gracelang.io format
     workers: int = 1  # processes that execute the grasps (1: in this one; same outcomes)
+    extraction: str = "extract"  # how executed grasps take the object away (sim.extraction)
 
     @property
     def seed(self) -> int:

@@ -7,6 +7,7 @@ same choice) for the grasp and its Rz(π) twin; for each pre-grasp solution it f
 approach line and checks the arm at the pre-grasp, along the approach and along the extraction
 (arm and carried object). The first free combination wins; with none, the one that got furthest
 is kept so the trial's phases report what went wrong, as they did with the first solution.
+A free candidate the planner finds no way to is followed by the next one (execute.PLANS).
 """
 
 from __future__ import annotations
@@ -112,17 +113,17 @@ class ArmSearch:
         return ", ".join(found) if found else None
 
     # -- the search -----------------------------------------------------------------------
-    def choose(self, T_world_grasp: np.ndarray) -> Choice:
-        """The first free candidate over the seeds, else the one that got furthest."""
-        best = Choice(T_world_grasp)
+    def choices(self, T_world_grasp: np.ndarray) -> Iterator[Choice]:
+        """The free candidates, in seed order, searched for only as far as they are asked for;
+        meanwhile `best` is the candidate that got furthest."""
+        self.best = Choice(T_world_grasp)
         for tried, (T, seed) in enumerate(self._seeds(T_world_grasp), start=1):
             choice = self._try(T, seed)
             choice.tried = tried
-            if choice.stage > best.stage:
-                best = choice
+            if choice.stage > self.best.stage:
+                self.best = choice
             if choice.stage == FREE:
-                break
-        return best
+                yield choice
 
     def _seeds(self, T_world_grasp: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray]]:
         """(grasp twin, seed): home and FIRST_SEEDS random seeds for each twin, then

@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import itertools
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import replace
 
 import numpy as np
 import pybullet as pb
 
 from gracelang.sim import planner
-from gracelang.sim.armsearch import NO_EXTRACTION, PREGRASP_HIT, ArmSearch, Choice
+from gracelang.sim.armsearch import FREE, NO_EXTRACTION, PREGRASP_HIT, ArmSearch, Choice
 from gracelang.sim.extraction import DISTANCE, EXTRACTIONS, Extraction
 from gracelang.sim.outcome import GRASP_FAILURE, ROBOT_ERROR, SIM_ERROR, SUCCESS, TrialOutcome
 from gracelang.sim.robot import FINGER_LINKS
@@ -28,6 +28,7 @@ CLOSE_FORCE = 40.0  # [N] per finger
 CLOSE_STEPS, LIFT_STEPS, HOLD_STEPS = 60, 180, 60  # at 240 Hz; LIFT_STEPS for DISTANCE
 HELD_DISTANCE = 0.005  # [m] object within this of both fingers counts as held
 TOUCH_DISTANCE = 0.001  # [m] the held object closer than this to another body touches it
+PLANS = 3  # free arm configurations the planner may try to reach, one after the other
 
 
 class _Trial:
@@ -51,12 +52,14 @@ class _Trial:
         self.search = ArmSearch(world, self.target, self.rng, mode)
         self.mode = mode
         self.timings: dict[str, float] = {}
-        self.choice: Choice  # filled in by kinematics()
+        self.choice: Choice  # filled in by kinematics(), with the free ones still to try
+        self.free: Iterator[Choice] = iter(())
         self.moved = 0.0  # [m] how far the object went during the extraction
 
     def kinematics(self, T_world_grasp: np.ndarray) -> str | None:
         """Choose the arm (armsearch): None, or the IK failure of the best candidate."""
-        self.choice = self.search.choose(T_world_grasp)
+        self.free = self.search.choices(T_world_grasp)
+        self.choice = next(self.free, None) or self.search.best
         if self.choice.stage < PREGRASP_HIT or self.choice.stage == NO_EXTRACTION:
             return self.choice.failure
         return None
@@ -69,12 +72,18 @@ class _Trial:
         if hit:
             return GRASP_FAILURE, f"collision at the pre-grasp with {hit}"
         robot = self.robot
-        path = planner.plan(
-            robot.home, q_pre, self.search.is_free, robot.lower, robot.upper, self.rng
-        )
-        if path is None:
-            return ROBOT_ERROR, "no collision-free motion to the pre-grasp"
-        return None
+        for _ in range(PLANS):
+            path = planner.plan(
+                robot.home, q_pre, self.search.is_free, robot.lower, robot.upper, self.rng
+            )
+            if path is not None:
+                return None
+            choice = next(self.free, None) if self.choice.stage == FREE else None
+            if choice is None:
+                break
+            self.choice, q_pre = choice, choice.q_pre
+            assert q_pre is not None
+        return ROBOT_ERROR, "no collision-free motion to the pre-grasp"
 
     def approach_line(self) -> str | None:
         assert self.choice.q_pre is not None

@@ -1,0 +1,140 @@
+"""The arm search: it keeps looking past colliding IK solutions, reports the furthest failure when
+none is free, and its seeds are reproducible; in simulation, a post where the first solution's
+elbow would be and a board just above a can (slow)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as pb
+import pytest
+
+from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_PANDA_HAND
+from gracelang.scenes import parse_scene
+from gracelang.sim import GRASP_FAILURE, SUCCESS, World, execute_grasp
+from gracelang.sim.armsearch import (
+    APPROACH_HIT,
+    FIRST_SEEDS,
+    FREE,
+    MORE_SEEDS,
+    NO_PREGRASP_IK,
+    PREGRASP_HIT,
+    ArmSearch,
+    Choice,
+    translate,
+)
+from gracelang.sim.handgrasps import grasp_in_object, topdown_in_world
+
+
+class FakeRobot:
+    home = np.zeros(7)
+    lower, upper = -np.ones(7), np.ones(7)
+
+
+def fake_search(stages: list[int], seed: int = 0) -> tuple[ArmSearch, list[np.ndarray]]:
+    """An ArmSearch whose k-th candidate gets to stages[k] (NO_PREGRASP_IK after the list)."""
+    search = ArmSearch.__new__(ArmSearch)
+    search.robot, search.rng = FakeRobot(), np.random.default_rng(seed)  # type: ignore[assignment]
+    seen: list[np.ndarray] = []
+
+    def fake_try(T: np.ndarray, q_seed: np.ndarray) -> Choice:
+        seen.append(q_seed)
+        stage = stages[len(seen) - 1] if len(seen) <= len(stages) else NO_PREGRASP_IK
+        return Choice(T, stage, None if stage == FREE else f"stage {stage}", q_seed)
+
+    search._try = fake_try  # type: ignore[method-assign]
+    return search, seen
+
+
+def test_the_first_free_candidate_is_taken_after_colliding_ones():
+    search, seen = fake_search([PREGRASP_HIT, APPROACH_HIT, FREE, FREE])
+    choice = next(search.choices(np.eye(4)))
+    assert choice.stage == FREE and choice.tried == 3 and len(seen) == 3
+    assert seen[0] == pytest.approx(FakeRobot.home)  # home first, as the old executor did
+
+
+def test_without_a_free_candidate_the_furthest_one_is_kept():
+    search, seen = fake_search([NO_PREGRASP_IK, PREGRASP_HIT, APPROACH_HIT, PREGRASP_HIT])
+    assert next(search.choices(np.eye(4)), None) is None
+    assert search.best.stage == APPROACH_HIT and search.best.tried == 3
+    assert len(seen) == 2 * (1 + FIRST_SEEDS + MORE_SEEDS)  # every seed of both twins
+
+
+def test_the_seeds_are_the_same_for_the_same_generator_and_cover_both_twins():
+    runs = []
+    for _ in range(2):
+        search, seen = fake_search([])
+        list(search.choices(np.eye(4)))
+        runs.append(seen)
+    assert all(a == pytest.approx(b) for a, b in zip(*runs, strict=True))
+    assert runs[0][1 + FIRST_SEEDS] == pytest.approx(FakeRobot.home)  # the twin's round starts
+
+
+BLOCK_ON_TABLE = {
+    "scene": {"name": "post_over_block", "targets": ["block"], "floor_z": -0.75},
+    "fixture": [{"type": "table", "position": [0.6, 0.0, 0.0], "size": [0.6, 0.8]}],
+    "object": [
+        {
+            "name": "block",
+            "kind": "box",
+            "position": [0.5, 0.0, 0.0],
+            "params": {"size_x": 0.04, "size_y": 0.1, "size_z": 0.04},
+        }
+    ],
+}
+ELBOW = 3  # panda_link3, the elbow of the home-seeded solution
+
+
+@pytest.mark.slow
+def test_a_post_at_the_first_solutions_elbow_is_avoided_by_another_solution():
+    with World(parse_scene(BLOCK_ON_TABLE, "test:block")) as world:
+        G = topdown_in_world(world.object_pose("block"), (0, 0, 0.02), (1, 0, 0))
+        robot = world.robot
+        assert robot is not None
+        T_pre = translate(G, (0, 0, -PREGRASP_DISTANCE)) @ T_GRASP_PANDA_HAND
+        q_first = robot.ik(T_pre, [robot.home])
+        robot.set_arm(q_first)
+        elbow = pb.getLinkState(robot.body, ELBOW, physicsClientId=world.client)[4]
+    post = {"name": "post", "type": "block", "position": list(elbow), "size": [0.1] * 3}
+    scene = parse_scene({**BLOCK_ON_TABLE, "fixture": [*BLOCK_ON_TABLE["fixture"], post]}, "t")
+    with World(scene) as world:
+        robot = world.robot
+        assert robot is not None
+        robot.set_arm(q_first)
+        assert robot.contacts([world.fixture_bodies[-1]]), "the first solution hits the post"
+        outcome = execute_grasp(world, G, "block")
+    assert outcome.category == SUCCESS, outcome.detail
+
+
+def can_under_board(gap: float) -> World:
+    """A can on a shelf board with the next board `gap` [m] above its top."""
+    can_top = 0.3 + 0.12
+    shelf = {
+        "name": "shelf",
+        "type": "shelf",
+        "position": [0.66, 0, 0],
+        "size": [0.3, 0.8, 0.86],
+        "thickness": 0.02,
+        "boards": [0.3, can_top + gap + 0.02],
+    }
+    scene = {
+        "scene": {"name": "can_under_board", "targets": ["can"], "floor_z": 0},
+        "robot": {"position": [0, 0, 0], "home": [0, -0.6, 0, -2.2, 0, 1.7, 0.785]},
+        "fixture": [shelf],
+        "object": [{"name": "can", "kind": "can", "position": [0.6, 0.12, 0.301]}],
+    }
+    return World(parse_scene(scene, "test:can_under_board"))
+
+
+@pytest.mark.slow
+def test_a_can_under_a_board_is_lifted_short_of_it_and_retreated_not_lifted_straight():
+    with can_under_board(0.04) as world:
+        T_world_can = world.object_pose("can")
+        G = T_world_can @ grasp_in_object((0, 0, 0.06), (1, 0, 0), (0, 1, 0))  # from the front
+        old = execute_grasp(world, G, "can", extraction="lift")
+        assert old.category == GRASP_FAILURE and "rose only" in old.detail
+        new = execute_grasp(world, G, "can", keep_final_state=True)
+        assert new.category == SUCCESS, new.detail
+        assert "retreat" in new.motion and new.moved > 0.1
+        # out of the shelf, in the hand, touching nothing else
+        assert world.object_pose("can")[0, 3] < T_world_can[0, 3] - 0.1
+        assert new.detail.startswith("lifted and held: moved")

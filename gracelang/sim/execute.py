@@ -114,7 +114,7 @@ class _Trial:
     def _held(self, motion: Extraction, rise: float) -> str | None:
         """Held: both fingers within HELD_DISTANCE of the object, and it left its support:
         `lift` as always, risen at least half the lift; `extract`, touching nothing but the
-        robot and moved at least half the planned distance."""
+        robot and moved at least half as far as the hand (from the grasp to the end)."""
         for link in FINGER_LINKS:
             near = pb.getClosestPoints(
                 self.robot.body, self.target, HELD_DISTANCE, link, physicsClientId=self.client
@@ -131,7 +131,7 @@ class _Trial:
         touching = self.search.touching(self.target, TOUCH_DISTANCE)
         if touching:
             return f"the object still touches {touching} after {motion.describe()}"
-        if self.moved < motion.distance / 2:
+        if self.moved < motion.displacement / 2:
             return f"the object moved only {self.moved * 100:.1f} cm during {motion.describe()}"
         return None
 

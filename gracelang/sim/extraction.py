@@ -40,7 +40,13 @@ class Extraction:
 
     @property
     def distance(self) -> float:
+        """[m] along the path: lift + retreat."""
         return self.lift + self.retreat
+
+    @property
+    def displacement(self) -> float:
+        """[m] from the grasp to the motion's end, straight."""
+        return float(np.linalg.norm(self.offsets[-1])) if len(self.offsets) else 0.0
 
     def describe(self) -> str:
         """E.g. "lift 15.0 cm" or "lift 3.0 cm + retreat 12.0 cm"."""

@@ -50,7 +50,8 @@ def test_seed0_shelf_handover_same_grasps_and_outcomes(tmp_path: Path) -> None:
          "detail": e.detail}
         for e in outcome.report.executed
     ]  # fmt: skip
-    assert [(e["rank"], e["category"], e["detail"]) for e in executed] == [
+    # the details now go on with the distance moved and the motion: "lifted and held: moved ..."
+    assert [(e["rank"], e["category"], e["detail"].split(":")[0]) for e in executed] == [
         (e["rank"], e["category"], e["detail"]) for e in reference["executed"]
     ]
 

@@ -44,6 +44,7 @@ def test_under_a_board_it_lifts_short_of_it_then_retreats_along_the_approach():
     assert motion.offsets[-1] == pytest.approx([-motion.retreat, 0, motion.lift])
     assert np.all(motion.offsets[:, 2] <= ceiling)
     assert motion.describe() == "lift 3.0 cm + retreat 12.0 cm"
+    assert motion.displacement == pytest.approx(np.hypot(0.03, 0.12))
 
 
 def test_each_waypoint_is_solved_from_the_previous_one():

@@ -62,11 +62,11 @@ def plan(
     `lift`: None if any waypoint is out of reach. `extract`: never None; check `distance`.
     """
     if mode == "lift":
-        offsets = [UP * DISTANCE * s for s in np.linspace(0, 1, LIFT_WAYPOINTS + 1)[1:]]
-        qs = _follow(offsets, q_grasp, reach)
-        if len(qs) < len(offsets):
+        heights = [UP * DISTANCE * s for s in np.linspace(0, 1, LIFT_WAYPOINTS + 1)[1:]]
+        qs = _follow(heights, q_grasp, reach)
+        if len(qs) < len(heights):
             return None
-        return Extraction(DISTANCE, 0.0, np.array(offsets), qs)
+        return Extraction(DISTANCE, 0.0, np.array(heights), qs)
     if mode != "extract":
         raise ValueError(f"extraction must be one of {', '.join(EXTRACTIONS)}, not '{mode}'")
     up = _probe(np.zeros(3), UP, DISTANCE, q_grasp, reach)

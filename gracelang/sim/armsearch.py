@@ -62,15 +62,24 @@ class ArmSearch:
         self.world, self.robot, self.client = world, world.robot, world.client
         self.target, self.rng, self.mode = target, rng, mode
         self.others = world.obstacle_bodies(exclude=(target,))
+        body = self.robot.body
+        self._links = {  # robot link index -> its URDF name, for the failure messages
+            j: pb.getJointInfo(body, j, physicsClientId=self.client)[12].decode()
+            for j in range(pb.getNumJoints(body, physicsClientId=self.client))
+        }
 
     # -- checks at the robot's current q --------------------------------------------------
     def collision(self, allow_target: float | None) -> str | None:
-        """Names of what the robot penetrates at its current q (the target allowed that deep)."""
+        """What the robot penetrates at its current q (the target allowed that deep), e.g.
+        "shelf (panda_link5, panda_hand)": the bodies, then the robot's links that hit them."""
         hits = self.robot.contacts(self.others, 0.0)
         hits = [h for h in hits if h[2] < -OBSTACLE_PENETRATION]
         if allow_target is not None:
             hits += [h for h in self.robot.contacts([self.target], 0.0) if h[2] < -allow_target]
-        return self._names(h[0] for h in hits)
+        if not hits:
+            return None
+        links = sorted({h[1] for h in hits})
+        return f"{self._names(h[0] for h in hits)} ({', '.join(self._links[k] for k in links)})"
 
     def is_free(self, q: np.ndarray) -> bool:
         self.robot.set_arm(q)

@@ -1,7 +1,7 @@
 """Choosing the arm's configuration for a grasp: IK restarts through the 7-DoF arm's null space.
 
 One hand pose has a one-dimensional family of arm configurations (plus discrete branches), and
-the first IK solution may put panda_link6 inside a shelf while another elbow is clear. `choose`
+the first IK solution may put panda_link6 inside a shelf while another elbow is clear. `choices`
 tries seeds (home, then random ones drawn from the trial's generator, so the same seed gives the
 same choice) for the grasp and its Rz(π) twin; for each pre-grasp solution it follows the
 approach line and checks the arm at the pre-grasp, along the approach and along the extraction
@@ -23,8 +23,7 @@ from gracelang.sim import extraction
 from gracelang.sim.extraction import Extraction
 from gracelang.sim.world import World
 
-FIRST_SEEDS = 4  # random seeds after home in the first round, per twin (the old executor's)
-MORE_SEEDS = 8  # random seeds per twin in the second round, when the first found no free arm
+RANDOM_SEEDS = 12  # per grasp twin, after home: 26 IK seeds at most
 APPROACH_STEPS = 10
 TARGET_PENETRATION = 0.003  # [m] the open hand may graze the target this deep on approach
 OBSTACLE_PENETRATION = 0.001  # [m]
@@ -135,16 +134,15 @@ class ArmSearch:
                 yield choice
 
     def _seeds(self, T_world_grasp: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-        """(grasp twin, seed): home and FIRST_SEEDS random seeds for each twin, then
-        MORE_SEEDS random ones for each; drawn only when reached."""
+        """(grasp twin, seed): home for the grasp and for its twin (solutions near home are
+        the natural ones, with room to lift and a short way there), then RANDOM_SEEDS random
+        seeds for each, alternating; drawn only when reached."""
         twins = (T_world_grasp, T_world_grasp @ FLIP)
         robot = self.robot
         for T in twins:
-            randoms = [self.rng.uniform(robot.lower, robot.upper) for _ in range(FIRST_SEEDS)]
-            for seed in [robot.home, *randoms]:
-                yield T, seed
-        for T in twins:
-            for _ in range(MORE_SEEDS):
+            yield T, robot.home
+        for _ in range(RANDOM_SEEDS):
+            for T in twins:
                 yield T, self.rng.uniform(robot.lower, robot.upper)
 
     def _try(self, T_world_grasp: np.ndarray, seed: np.ndarray) -> Choice:
@@ -193,15 +191,18 @@ class ArmSearch:
 
     def _reach_from(self, T_world_grasp: np.ndarray):
         """extraction.ReachFn for this grasp: IK only for `lift` (as it always was); for
-        `extract` also the arm against the obstacles and the carried target."""
+        `extract` IK that follows the path (Panda.track), the arm against the obstacles and
+        the carried target."""
         T_world_hand = T_world_grasp @ T_GRASP_PANDA_HAND
 
         def reach(offset: np.ndarray, q_previous: np.ndarray) -> np.ndarray | None:
             T = T_world_hand.copy()
             T[:3, 3] += offset
-            q = self.robot.ik(T, [q_previous])
-            if q is None or self.mode == "lift":
-                return q
+            if self.mode == "lift":
+                return self.robot.ik(T, [q_previous])
+            q = self.robot.track(T, q_previous)
+            if q is None:
+                return None
             self.robot.set_arm(q)
             if self.collision(allow_target=None) or self.carried_hit(offset):
                 return None

@@ -134,6 +134,17 @@ class Panda:
         finally:
             self.set_arm(saved)
 
+    def track(self, T_world_hand: np.ndarray, q_from: np.ndarray) -> np.ndarray | None:
+        """Joint angles for a hand pose close to the one at `q_from` (a path's next waypoint):
+        damped least squares from q_from, which stays on its branch of the null space, else
+        `ik` seeded by it; None if neither works."""
+        saved = self.arm_q()
+        try:
+            q = self._dls(np.clip(q_from, self.lower, self.upper), T_world_hand)
+        finally:
+            self.set_arm(saved)
+        return q if q is not None else self.ik(T_world_hand, [q_from])
+
     def _ik_from(self, seed, position, quaternion, T_target) -> np.ndarray | None:
         """PyBullet's IK for a first guess, then damped least squares with joint limits."""
         self.set_arm(seed)

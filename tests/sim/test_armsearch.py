@@ -13,11 +13,10 @@ from gracelang.scenes import parse_scene
 from gracelang.sim import GRASP_FAILURE, SUCCESS, World, execute_grasp
 from gracelang.sim.armsearch import (
     APPROACH_HIT,
-    FIRST_SEEDS,
     FREE,
-    MORE_SEEDS,
     NO_PREGRASP_IK,
     PREGRASP_HIT,
+    RANDOM_SEEDS,
     ArmSearch,
     Choice,
     translate,
@@ -30,14 +29,15 @@ class FakeRobot:
     lower, upper = -np.ones(7), np.ones(7)
 
 
-def fake_search(stages: list[int], seed: int = 0) -> tuple[ArmSearch, list[np.ndarray]]:
-    """An ArmSearch whose k-th candidate gets to stages[k] (NO_PREGRASP_IK after the list)."""
+def fake_search(stages: list[int], seed: int = 0) -> tuple[ArmSearch, list[tuple]]:
+    """An ArmSearch whose k-th candidate gets to stages[k] (NO_PREGRASP_IK after the list);
+    the list it returns fills with the (grasp twin, IK seed) of each candidate tried."""
     search = ArmSearch.__new__(ArmSearch)
     search.robot, search.rng = FakeRobot(), np.random.default_rng(seed)  # type: ignore[assignment]
-    seen: list[np.ndarray] = []
+    seen: list[tuple] = []
 
     def fake_try(T: np.ndarray, q_seed: np.ndarray) -> Choice:
-        seen.append(q_seed)
+        seen.append((T, q_seed))
         stage = stages[len(seen) - 1] if len(seen) <= len(stages) else NO_PREGRASP_IK
         return Choice(T, stage, None if stage == FREE else f"stage {stage}", q_seed)
 
@@ -49,24 +49,30 @@ def test_the_first_free_candidate_is_taken_after_colliding_ones():
     search, seen = fake_search([PREGRASP_HIT, APPROACH_HIT, FREE, FREE])
     choice = next(search.choices(np.eye(4)))
     assert choice.stage == FREE and choice.tried == 3 and len(seen) == 3
-    assert seen[0] == pytest.approx(FakeRobot.home)  # home first, as the old executor did
+    # home first, for the grasp and for its twin
+    assert seen[0][1] == pytest.approx(FakeRobot.home)
+    assert seen[1][1] == pytest.approx(FakeRobot.home)
 
 
 def test_without_a_free_candidate_the_furthest_one_is_kept():
     search, seen = fake_search([NO_PREGRASP_IK, PREGRASP_HIT, APPROACH_HIT, PREGRASP_HIT])
     assert next(search.choices(np.eye(4)), None) is None
     assert search.best.stage == APPROACH_HIT and search.best.tried == 3
-    assert len(seen) == 2 * (1 + FIRST_SEEDS + MORE_SEEDS)  # every seed of both twins
+    assert len(seen) == 2 * (1 + RANDOM_SEEDS)  # every seed of both twins
 
 
-def test_the_seeds_are_the_same_for_the_same_generator_and_cover_both_twins():
+def test_the_seeds_repeat_for_the_same_generator_and_alternate_the_twins():
     runs = []
     for _ in range(2):
         search, seen = fake_search([])
         list(search.choices(np.eye(4)))
         runs.append(seen)
-    assert all(a == pytest.approx(b) for a, b in zip(*runs, strict=True))
-    assert runs[0][1 + FIRST_SEEDS] == pytest.approx(FakeRobot.home)  # the twin's round starts
+    assert all(np.allclose(a[1], b[1]) for a, b in zip(*runs, strict=True))
+    twins = [T for T, _ in runs[0]]
+    assert np.allclose(twins[0], np.eye(4)) and not np.allclose(twins[1], np.eye(4))
+    assert all(np.allclose(T, twins[k % 2]) for k, T in enumerate(twins))
+    random_seeds = [q for _, q in runs[0][2:]]
+    assert len({tuple(q) for q in random_seeds}) == len(random_seeds)  # each one new
 
 
 BLOCK_ON_TABLE = {

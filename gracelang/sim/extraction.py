@@ -2,10 +2,10 @@
 
 `extract` (the default) lifts straight up as far as the space above allows, keeping CLEARANCE
 below the first blocked probe, then retreats along the grasp's -z (back out the way the hand
-came in) for the rest of DISTANCE; `lift` is the fixed straight lift of DISTANCE. The planner is
-plain numpy: `reach(offset, q_previous)` is the simulator's only part, giving the arm's joint
-angles with the hand (and the carried object) moved by `offset` [m, world frame], or None where
-the arm cannot go or something is in the way.
+came in, levelled where that points down) for the rest of DISTANCE; `lift` is the fixed
+straight lift of DISTANCE. The planner is plain numpy: `reach(offset, q_previous)` is the
+simulator's only part, giving the arm's joint angles with the hand (and the carried object)
+moved by `offset` [m, world frame], or None where the arm cannot go or something is in the way.
 """
 
 from __future__ import annotations
@@ -73,11 +73,20 @@ def plan(
     lift = len(up) * PROBE_STEP
     rest = round((DISTANCE - lift) / PROBE_STEP) * PROBE_STEP
     start = up[-1] if up else (np.zeros(3), q_grasp)
-    back = -np.asarray(z_world_grasp, dtype=float)
-    back_path = _probe(start[0], back / np.linalg.norm(back), rest, start[1], reach)
+    back = _level(-np.asarray(z_world_grasp, dtype=float))
+    back_path = _probe(start[0], back, rest, start[1], reach) if back is not None else []
     path = up + back_path
     offsets = np.array([o for o, _ in path]).reshape(-1, 3)
     return Extraction(lift, len(back_path) * PROBE_STEP, offsets, [q for _, q in path])
+
+
+def _level(direction: np.ndarray) -> np.ndarray | None:
+    """The unit retreat direction with its downward part removed (going down would drive the
+    object into its support); None if nothing is left (the hand came straight up)."""
+    level = direction.copy()
+    level[2] = max(level[2], 0.0)
+    norm = float(np.linalg.norm(level))
+    return level / norm if norm > 1e-6 else None
 
 
 def _probe(

@@ -47,6 +47,16 @@ def test_under_a_board_it_lifts_short_of_it_then_retreats_along_the_approach():
     assert motion.displacement == pytest.approx(np.hypot(0.03, 0.12))
 
 
+def test_a_retreat_never_goes_down_into_the_support():
+    tilted = np.array([0.8, 0.0, 0.6])  # the hand came in rising: -z points down
+    motion = extraction.plan("extract", tilted, np.zeros(3), reach_below(0.0))
+    assert motion.lift == 0.0 and motion.retreat == pytest.approx(DISTANCE)
+    assert motion.offsets[:, 2] == pytest.approx(0.0)
+    assert motion.offsets[-1] == pytest.approx([-DISTANCE, 0, 0])
+    straight_up = np.array([0.0, 0.0, 1.0])  # from below: no way back but down
+    assert extraction.plan("extract", straight_up, np.zeros(3), reach_below(0.0)).distance == 0
+
+
 def test_each_waypoint_is_solved_from_the_previous_one():
     calls: list = []
     q_grasp = np.array([9.0, 9.0, 9.0])

@@ -52,25 +52,24 @@ class Population:
 
 def evolve(
     evaluate: Evaluate,
-    initial: torch.Tensor,
+    start: Population,
     settings: EvolutionSettings,
     generator: torch.Generator,
     progress: ProgressFn | None = None,
 ) -> tuple[Population, list[IterationStats], int]:
-    """Run T iterations from `initial` (R, 4, 4); returns the kept population, stats, count."""
-    with torch.no_grad():
-        first = evaluate(initial)
-    population = Population(initial, first.logits, first.utility)
+    """Run T iterations from the scored `start` (R grasps); returns the kept population, stats
+    and the count of grasps evaluated for the children (the start's own are the caller's)."""
+    population = start
     sigma = torch.tensor(
         [settings.sigma_translation] * 3 + [settings.sigma_rotation] * 3, dtype=torch.float64
     )
     history = [_stats(0, population, sigma)]
-    count = len(initial)
+    count = 0
     for t in range(1, settings.steps + 1):
         sigma_t = sigma * settings.schedule(t)
         children, evaluated = _children(evaluate, population, settings, sigma_t, generator)
         count += evaluated
-        population, from_children = _select(population, children, len(initial))
+        population, from_children = _select(population, children, len(start.grasps))
         history.append(_stats(t, population, sigma_t))
         if settings.adaptive:
             sigma = sigma * (1.22 if from_children > 0.2 else 0.82)

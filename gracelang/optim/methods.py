@@ -8,14 +8,16 @@ Methods (DESIGN.md §1): `grace` (GRaCE-OPT), `filter` (sample n, keep the best 
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import torch
 
 from gracelang.compiler.evaluation import Evaluation
 from gracelang.errors import GraceRuntimeError
 from gracelang.optim.evolution import EvolutionSettings, Population, ProgressFn, evolve
+from gracelang.optim.pool import start_from_pool
 from gracelang.optim.result import IterationStats
 from gracelang.optim.tangent import Evaluate, ascend
 from gracelang.schema.methods import METHODS as SCHEMAS
@@ -32,6 +34,7 @@ class MethodRun:
     first: Evaluation
     history: list[IterationStats]
     evaluations: int
+    timings: Mapping[str, float] = field(default_factory=dict)  # [s], within the run
 
 
 RunFn = Callable[[Evaluate, torch.Tensor, Params, torch.Generator, ProgressFn | None], MethodRun]
@@ -78,6 +81,7 @@ def _evolution(
     generator: torch.Generator,
     progress: ProgressFn | None,
 ) -> MethodRun:
+    """From `grasps` (pool > 0: the pool, see `gracelang.optim.pool`; else the R samples)."""
     settings = EvolutionSettings(
         steps=int(params["steps"]),
         perturbations=int(params["perturbations"]),
@@ -90,10 +94,17 @@ def _evolution(
         adaptive=bool(params["adaptive"]),
         anneal=float(params["anneal"]),
     )
-    population, history, count = evolve(evaluate, grasps, settings, generator, progress)
-    with torch.no_grad():
-        first = evaluate(grasps)
-    return MethodRun(population, first, history, count + len(grasps))
+    if int(params.get("pool", 0)) > 0:
+        start = time.perf_counter()
+        keep, spacing = int(params["samples"]), float(params["spacing"])
+        population, first = start_from_pool(evaluate, grasps, keep, spacing)
+        timings = {"pool": time.perf_counter() - start}
+    else:
+        with torch.no_grad():
+            first = evaluate(grasps)
+        population, timings = _scored(grasps, first), {}
+    population, history, count = evolve(evaluate, population, settings, generator, progress)
+    return MethodRun(population, first, history, count + len(grasps), timings)
 
 
 @method("filter")

@@ -59,7 +59,9 @@ def optimize(
     """Find grasps for `hierarchy` in `context`; see the module doc for methods and parameters.
 
     `initial` (n, 4, 4) replaces sampling; otherwise `sampler` (default: antipodal) draws
-    `samples` grasps on `context.object`. Runs on one torch thread (see `gracelang.threads`).
+    `samples` grasps on `context.object`, or `pool` of them for a method with a pool (`grace`,
+    `es`: the population starts from the best `samples` of the pool, or of `initial`; see
+    `gracelang.optim.pool`). Runs on one torch thread (see `gracelang.threads`).
     """
     with single_thread():
         return _optimize(hierarchy, context, method, sampler, initial, progress, overrides)
@@ -78,7 +80,7 @@ def _optimize(
     seed = int(params["seed"])
     generator = torch.Generator().manual_seed(seed)
     start = time.perf_counter()
-    grasps = _initial(context, initial, sampler, int(params["samples"]), seed)
+    grasps = _initial(context, initial, sampler, _drawn(params), seed)
     sampled = time.perf_counter()
     weighting = str(params.get("lower_bound", "uniform"))
 
@@ -91,10 +93,17 @@ def _optimize(
     order = torch.sort(final.utility, descending=True, stable=True).indices
     final_grasps = final.grasps[order].detach()
     evaluation = hierarchy.evaluate_logits(final.logits[order], weighting)
-    timings = {"sampling": sampled - start, "optimization": done - sampled}
+    timings = {"sampling": sampled - start, **run.timings}
+    timings["optimization"] = done - sampled - sum(run.timings.values())
     return OptimizationResult(
         method, params, final_grasps, evaluation, first, tuple(history), timings, count
     )
+
+
+def _drawn(params: Mapping[str, ParamValue]) -> int:
+    """Grasps to draw from q0: the pool when the method has one (at least R), else R."""
+    samples, pool = int(params["samples"]), int(params.get("pool", 0))
+    return max(pool, samples) if pool > 0 else samples
 
 
 def _initial(

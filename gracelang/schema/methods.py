@@ -25,6 +25,23 @@ from collections.abc import Sequence
 from gracelang.schema.params import BackendSchema, Param
 
 SAMPLES = Param("samples", "integer", 50, "grasps drawn from the sampler q0 (R)", 1, 100_000)
+POOL = Param(
+    "pool",
+    "integer",
+    300,
+    "grasps drawn from q0 and scored once; the R lineages start from their best "
+    "(0: off, start from R draws, the paper)",
+    0,
+    1_000_000,
+)
+SPACING = Param(
+    "spacing",
+    "length",
+    0.0,
+    "least SE(3) distance between the lineages picked from the pool (0: the best R by U)",
+    0.0,
+    None,
+)
 STEPS = Param("steps", "integer", 10, "outer iterations (T)", 0, 10_000)
 INNER = Param("inner_steps", "integer", 2, "gradient steps on L per child (K)", 0, 1_000)
 CHILDREN = Param("perturbations", "integer", 2, "children drawn per parent (Θ)", 1, 10_000)
@@ -56,6 +73,8 @@ METHODS: dict[str, BackendSchema] = {
             "grace",
             (
                 SAMPLES,
+                POOL,
+                SPACING,
                 STEPS,
                 INNER,
                 CHILDREN,
@@ -79,7 +98,19 @@ METHODS: dict[str, BackendSchema] = {
         ),
         BackendSchema(
             "es",
-            (SAMPLES, STEPS, CHILDREN, SIGMA_T, SIGMA_R, ANNEAL, ADAPTIVE, SEED, TOP),
+            (
+                SAMPLES,
+                POOL,
+                SPACING,
+                STEPS,
+                CHILDREN,
+                SIGMA_T,
+                SIGMA_R,
+                ANNEAL,
+                ADAPTIVE,
+                SEED,
+                TOP,
+            ),
             "evolution strategy only, no gradient steps",
         ),
         BackendSchema(

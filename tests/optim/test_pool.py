@@ -1,0 +1,150 @@
+"""The feasible pool of `grace` and `es`: drawn, scored once, counted; the lineages start from
+its best, spaced apart when asked; `pool = 0` is the paper's start from R draws."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+import pytest
+import torch
+
+import gracelang
+from gracelang.compiler.evaluation import Evaluation
+from gracelang.context import Context, ObjectCloud
+from gracelang.criteria.registry import Registry
+from gracelang.geometry import se3
+from gracelang.optim import optimize
+from gracelang.optim.evolution import EvolutionSettings, Population, evolve
+from gracelang.optim.pool import spaced_best
+from tests.optim.test_optimize import SOURCE, start_grasps
+
+R, T, THETA, K = 6, 3, 2, 2  # samples, steps, perturbations, inner_steps
+SMALL = {"samples": R, "steps": T, "perturbations": THETA, "inner_steps": K}
+
+
+@dataclass
+class FakeSampler:
+    """q0 that records how many grasps it was asked for."""
+
+    asked: list[int] = field(default_factory=list)
+
+    def sample(self, cloud: ObjectCloud, n: int, seed: int) -> torch.Tensor:
+        self.asked.append(n)
+        return start_grasps(n, seed)
+
+
+@pytest.fixture
+def hierarchy(test_registry: Registry) -> gracelang.Hierarchy:
+    return gracelang.compile_source(SOURCE, registry=test_registry)
+
+
+@pytest.fixture
+def context() -> Context:
+    return Context(object=ObjectCloud(np.zeros((4, 3))))
+
+
+def children_evaluated() -> int:
+    return T * R * THETA * (K + 1)  # K gradient steps and one scoring per child
+
+
+@pytest.mark.parametrize("method", ["grace", "es"])
+def test_the_pool_is_drawn_scored_once_and_counted(
+    hierarchy: gracelang.Hierarchy, context: Context, method: str
+) -> None:
+    sampler = FakeSampler()
+    result = optimize(hierarchy, context, method, sampler=sampler, pool=40, **_for(method))
+    assert sampler.asked == [40]
+    assert len(result) == R  # R stays `samples`
+    assert result.initial.utility.shape == (40,)  # `initial` reports the pool
+    inner = K if method == "grace" else 0
+    assert result.evaluations == 40 + T * R * THETA * (inner + 1)
+    assert result.timings["pool"] >= 0 and result.timings["sampling"] >= 0
+
+
+def test_the_population_starts_from_the_pools_best(
+    hierarchy: gracelang.Hierarchy, context: Context
+) -> None:
+    pool = start_grasps(40, seed=5)
+    result = optimize(hierarchy, context, initial=pool, pool=40, **{**SMALL, "steps": 0})
+    best = torch.sort(result.initial.utility, descending=True).values[:R]
+    assert torch.allclose(torch.as_tensor(result.utility), best.double())
+    assert result.history[0].best_utility == pytest.approx(float(best[0]))
+    assert result.utility.max() > np.median(result.initial.utility.numpy())
+
+
+def test_the_pool_beats_r_draws_when_few_grasps_are_good(
+    hierarchy: gracelang.Hierarchy, context: Context
+) -> None:
+    """Six draws hold no grasp as high as the best of sixty; the population keeps the latter."""
+    off = optimize(hierarchy, context, sampler=FakeSampler(), pool=0, **SMALL)
+    on = optimize(hierarchy, context, sampler=FakeSampler(), pool=60, **SMALL)
+    assert on.history[0].best_utility > off.history[0].best_utility
+    assert on.utility[0] >= off.utility[0]
+
+
+def test_pool_zero_is_the_papers_start_from_r_draws(
+    hierarchy: gracelang.Hierarchy, context: Context
+) -> None:
+    """R draws in the sampler's order, scored once, evolved: what `evolve` does on its own."""
+    sampler = FakeSampler()
+    result = optimize(hierarchy, context, sampler=sampler, pool=0, seed=3, **SMALL)
+    assert sampler.asked == [R] and "pool" not in result.timings
+    assert result.evaluations == R + children_evaluated()
+
+    def evaluate(grasps: torch.Tensor) -> Evaluation:
+        return hierarchy.evaluate(grasps, context, "uniform")
+
+    drawn = start_grasps(R, 3)
+    with torch.no_grad():
+        first = evaluate(drawn)
+    p = result.params
+    settings = EvolutionSettings(
+        T, THETA, K, float(p["sigma_translation"]), float(p["sigma_rotation"]),
+        float(p["step_translation"]), float(p["step_rotation"]), anneal=float(p["anneal"]),
+    )  # fmt: skip
+    gen = torch.Generator().manual_seed(3)
+    final, _, _ = evolve(evaluate, Population(drawn, first.logits, first.utility), settings, gen)
+    order = torch.sort(final.utility, descending=True, stable=True).indices
+    assert torch.equal(result.grasps, final.grasps[order])
+    assert torch.equal(result.initial.logits, first.logits)
+
+
+def test_spaced_best_keeps_the_picks_apart_in_order_of_utility() -> None:
+    """Ten near-copies of the best grasp and ten spread ones: one copy, then the spread ones."""
+    gen = torch.Generator().manual_seed(0)
+    copies = se3.exp(torch.randn(10, 6, generator=gen, dtype=torch.float64) * 1e-4)
+    spread = se3.exp(
+        torch.randn(10, 6, generator=gen, dtype=torch.float64)
+        * torch.tensor([0.5, 0.5, 0.5, 0.0, 0.0, 0.0], dtype=torch.float64)
+    )
+    grasps = torch.cat([copies, spread])
+    utility = torch.cat([torch.linspace(0, -0.1, 10), torch.linspace(-1, -2, 10)])
+    pick = spaced_best(grasps, utility, 6, spacing=0.05)
+    assert pick[0] == 0 and not (pick[1:] < 10).any()  # one copy, the best
+    d = se3.distance(grasps[pick][:, None], grasps[pick][None])
+    assert (d[~torch.eye(6, dtype=torch.bool)] >= 0.05).all()
+    assert (torch.diff(utility[pick]) <= 0).all()  # in order of U
+    assert torch.equal(spaced_best(grasps, utility, 6, spacing=0.0), torch.arange(6))
+
+
+def test_spaced_best_fills_with_the_best_of_the_rest_when_too_few_lie_apart() -> None:
+    grasps = se3.exp(torch.randn(8, 6, dtype=torch.float64) * 1e-4)  # all within 1 mm
+    utility = torch.linspace(0, -1, 8)
+    pick = spaced_best(grasps, utility, 5, spacing=0.05)
+    assert torch.equal(pick, torch.arange(5))  # the first is spaced, four fill in order
+    assert len(spaced_best(grasps, utility, 20, spacing=0.05)) == 8
+
+
+def test_spacing_reaches_the_population(hierarchy: gracelang.Hierarchy, context: Context) -> None:
+    pool = start_grasps(60, seed=2)
+    at_once = {**SMALL, "steps": 0}
+    result = optimize(hierarchy, context, initial=pool, pool=60, spacing=0.06, **at_once)
+    d = se3.distance(result.grasps[:, None], result.grasps[None])
+    assert (d[~torch.eye(R, dtype=torch.bool)] >= 0.06).all()
+    tight = optimize(hierarchy, context, initial=pool, pool=60, **at_once)
+    assert tight.utility.mean() >= result.utility.mean()  # spacing gives up some U
+
+
+def _for(method: str) -> dict[str, int]:
+    return SMALL if method == "grace" else {k: v for k, v in SMALL.items() if k != "inner_steps"}

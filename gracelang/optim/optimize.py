@@ -21,6 +21,7 @@ from gracelang.errors import GraceRuntimeError
 from gracelang.optim.evolution import ProgressFn
 from gracelang.optim.methods import get_method
 from gracelang.optim.result import OptimizationResult
+from gracelang.optim.spacing import spaced_order
 from gracelang.sampling import AntipodalSampler, Sampler
 from gracelang.schema.check import check_values
 from gracelang.schema.methods import method_owner
@@ -90,7 +91,7 @@ def _optimize(
     run = get_method(method).run(evaluate, grasps, params, generator, progress)
     final, first, history, count = run.final, run.first, run.history, run.evaluations
     done = time.perf_counter()
-    order = torch.sort(final.utility, descending=True, stable=True).indices
+    order = spaced_order(final.grasps, final.utility, float(params.get("top_spacing", 0.0)))
     final_grasps = final.grasps[order].detach()
     evaluation = hierarchy.evaluate_logits(final.logits[order], weighting)
     timings = {"sampling": sampled - start, **run.timings}

@@ -27,7 +27,8 @@ class IterationStats:
 
 @dataclass(frozen=True)
 class OptimizationResult:
-    """Grasps sorted by utility, best first, with what the hierarchy says of each."""
+    """Grasps ranked, best first, with what the hierarchy says of each: sorted by utility, or
+    with `top_spacing` > 0 (grace, es) the grasps that far apart first (`optim.spacing`)."""
 
     method: str
     params: Mapping[str, ParamValue]

@@ -42,6 +42,15 @@ SPACING = Param(
     0.0,
     None,
 )
+TOP_SPACING = Param(
+    "top_spacing",
+    "length",
+    0.0,
+    "least SE(3) distance between the returned grasps, greedily in order of U; the rest follow "
+    "(0: sorted by U)",
+    0.0,
+    None,
+)
 STEPS = Param("steps", "integer", 10, "outer iterations (T)", 0, 10_000)
 INNER = Param("inner_steps", "integer", 2, "gradient steps on L per child (K)", 0, 1_000)
 CHILDREN = Param("perturbations", "integer", 2, "children drawn per parent (Θ)", 1, 10_000)
@@ -88,6 +97,7 @@ METHODS: dict[str, BackendSchema] = {
                 BOUND,
                 SEED,
                 TOP,
+                TOP_SPACING,
             ),
             "GRaCE-OPT: evolution strategy outside, gradient ascent on L inside",
         ),
@@ -110,6 +120,7 @@ METHODS: dict[str, BackendSchema] = {
                 ADAPTIVE,
                 SEED,
                 TOP,
+                TOP_SPACING,
             ),
             "evolution strategy only, no gradient steps",
         ),

@@ -16,7 +16,7 @@ from gracelang.criteria.registry import Registry
 from gracelang.geometry import se3
 from gracelang.optim import optimize
 from gracelang.optim.evolution import EvolutionSettings, Population, evolve
-from gracelang.optim.pool import spaced_best
+from gracelang.optim.spacing import spaced_best, spaced_order
 from tests.optim.test_optimize import SOURCE, start_grasps
 
 R, T, THETA, K = 6, 3, 2, 2  # samples, steps, perturbations, inner_steps
@@ -148,3 +148,29 @@ def test_spacing_reaches_the_population(hierarchy: gracelang.Hierarchy, context:
 
 def _for(method: str) -> dict[str, int]:
     return SMALL if method == "grace" else {k: v for k, v in SMALL.items() if k != "inner_steps"}
+
+
+def test_top_spacing_puts_grasps_apart_first_and_keeps_every_grasp(
+    hierarchy: gracelang.Hierarchy, context: Context
+) -> None:
+    pool = start_grasps(40)
+    plain = optimize(hierarchy, context, initial=pool, pool=40, **SMALL)
+    spaced = optimize(hierarchy, context, initial=pool, pool=40, top_spacing=0.03, **SMALL)
+    rows = [torch.sort(r.grasps.flatten(1), 0).values for r in (plain, spaced)]
+    assert torch.equal(*rows)  # the same population, reordered
+    top = spaced.grasps[:3]
+    d = se3.distance(top[:, None], top[None])
+    assert (d[~torch.eye(3, dtype=torch.bool)] >= 0.03).all()
+    assert spaced.utility[0] == plain.utility[0]  # the best grasp stays first
+    assert list(plain.utility) == sorted(plain.utility, reverse=True)
+
+
+def test_spaced_order_is_a_permutation_and_zero_is_the_utility_order() -> None:
+    gen = torch.Generator().manual_seed(1)
+    grasps = se3.exp(torch.randn(30, 6, generator=gen, dtype=torch.float64) * 0.02)
+    utility = torch.randn(30, generator=gen, dtype=torch.float64)
+    order = spaced_order(grasps, utility, 0.02)
+    assert sorted(order.tolist()) == list(range(30))
+    by_u = torch.sort(utility, descending=True, stable=True).indices
+    assert torch.equal(spaced_order(grasps, utility, 0.0), by_u)
+    assert order[0] == by_u[0]

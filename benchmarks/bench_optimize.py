@@ -1,11 +1,13 @@
 """Wall time of the optimization stage alone: sampling plus GRaCE-OPT, for every rules file.
 
-R = 50, T = 10, K = 2 (the paper's defaults, whatever the file's `optimize` block says) on the
+R = 50, T = 10, K = 2 (the paper's defaults, whatever the file's `optimize` block says; the
+feasible pool at its default, `--param pool=0` for the paper's start from R draws) on the
 target each file is meant for: the `use` files on the diner's spatula, every other file on the
 shelf's mug (`--scene` puts them all on one scene). Perception runs once per scene, untimed.
-Prints, per file, the median over seeds and where the time goes: sampling, the criteria's
-forward pass and each criterion's share of it (they overlap, since the hierarchy runs them on
-two threads), and the rest (backward passes and the optimizer); then U before and after.
+Prints, per file, the median over seeds and where the time goes: sampling (the whole pool
+when there is one), the criteria's forward pass and each criterion's share of it (they overlap,
+since the hierarchy runs them on two threads; scoring the pool is part of it), and the rest
+(backward passes and the optimizer); then U before (of the pool) and after.
 The CPU column is the process's CPU time (both threads): on a shared machine it shows what the
 run costs when the wall clock is inflated by other load. Target (issue 19): at most 1.2 s
 median wall time for every shipped file. The paper: ~14 s per grasp.
@@ -86,12 +88,13 @@ def measure(rules: Path, target: str, context, repeats: int, overrides: dict) ->
         cpus.append(time.process_time() - cpu)
     median, total = statistics.median(walls), sum(walls)
     sampling = sum(r.timings["sampling"] for r in results)
+    pool = sum(r.timings.get("pool", 0.0) for r in results)  # scoring the pool, in "criteria"
     criteria = spent.pop("criteria")
     shares = ", ".join(f"{name} {seconds / total:.0%}" for name, seconds in spent.items())
     print(
         f"{rules.name:<22}{target:<9}{median:7.3f} s (CPU {statistics.median(cpus):5.2f} s)   "
         f"sampling {sampling / total:4.0%}, "
-        f"criteria {criteria / total:4.0%} ({shares}), "
+        f"criteria {criteria / total:4.0%} ({shares}; the pool's scoring {pool / total:.0%}), "
         f"backward + optimizer {(total - sampling - criteria) / total:4.0%}"
     )
     for r in results:

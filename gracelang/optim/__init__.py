@@ -1,7 +1,7 @@
 """optim stage: GRaCE-OPT and the baselines (filter, es, gradient) behind `optimize`."""
 
 from gracelang.optim.methods import METHODS, Method, get_method
-from gracelang.optim.optimize import optimize, resolve_params
+from gracelang.optim.optimize import drawn_count, optimize, resolve_params
 from gracelang.optim.result import IterationStats, OptimizationResult
 
 __all__ = [
@@ -9,6 +9,7 @@ __all__ = [
     "IterationStats",
     "Method",
     "OptimizationResult",
+    "drawn_count",
     "get_method",
     "optimize",
     "resolve_params",

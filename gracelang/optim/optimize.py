@@ -81,7 +81,7 @@ def _optimize(
     seed = int(params["seed"])
     generator = torch.Generator().manual_seed(seed)
     start = time.perf_counter()
-    grasps = _initial(context, initial, sampler, _drawn(params), seed)
+    grasps = _initial(context, initial, sampler, drawn_count(params), seed)
     sampled = time.perf_counter()
     weighting = str(params.get("lower_bound", "uniform"))
 
@@ -101,7 +101,7 @@ def _optimize(
     )
 
 
-def _drawn(params: Mapping[str, ParamValue]) -> int:
+def drawn_count(params: Mapping[str, ParamValue]) -> int:
     """Grasps to draw from q0: the pool when the method has one (at least R), else R."""
     samples, pool = int(params["samples"]), int(params.get("pool", 0))
     return max(pool, samples) if pool > 0 else samples

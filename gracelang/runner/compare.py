@@ -19,7 +19,7 @@ import numpy as np
 from gracelang.compiler import compile_file
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.errors import GraceError, GraceRuntimeError
-from gracelang.optim import OptimizationResult, optimize, resolve_params
+from gracelang.optim import OptimizationResult, drawn_count, optimize, resolve_params
 from gracelang.runner.display import Display
 from gracelang.runner.job import execute_best, pick_target, run_folder
 from gracelang.runner.moves import Moves, grasp_moves
@@ -103,7 +103,7 @@ def run_compare(request: CompareRequest, display: Display | None = None) -> Comp
     with world:
         context = _perceive(world, target, request.seed, display)
         _, params = resolve_params(hierarchies[0], request.method, request.overrides)
-        samples = _sample(context, int(params["samples"]), request.seed, display)
+        samples = _sample(context, drawn_count(params), request.seed, display)  # with the pool
         a, b = (
             _side(label, h, path, request, scene.name, target, context, samples, display)
             for label, h, path in zip(LABELS, hierarchies, request.rules, strict=True)

@@ -16,6 +16,15 @@ did both: over shelf and diner, seeds 0-5, the sweep's own trials held 296 of 30
 grasps against 290 for the constant Σ, fork_1 60 of 60 against 54 (benchmarks/bench_sigma.py),
 for 7 % more optimization time on the shelf mug (the finer children stay near the shelf, where
 collision checks cost more).
+`grace` and `es` start from a feasible pool (issue 13, `gracelang.optim.pool`): `pool` grasps
+drawn and scored once, the R lineages from the best of them. Fifty draws on the mug packed in
+the `box` held no grasp that meets every level at seed 0 (0 of 10 executed; filter-1000 10):
+a pool of 100 found them (10 of 10). The pool's cost is the sampler's, linear in the grasps
+drawn (scoring them once is 2-3 % of the stage): 100 adds about a fifth to sampling +
+GRaCE-OPT on the shelf mug, 200 half, 300 twice that, so the default is 100. `spacing` and
+`top_spacing` (greedy minimum SE(3) distance, of the lineages and of the returned order) are
+off: neither changed the share of top-10 grasps that meet every level on the tuning scenes,
+and the top ten keep near-copies either way (the evolution refills round the best lineages).
 """
 
 from __future__ import annotations
@@ -28,7 +37,7 @@ SAMPLES = Param("samples", "integer", 50, "grasps drawn from the sampler q0 (R)"
 POOL = Param(
     "pool",
     "integer",
-    300,
+    100,
     "grasps drawn from q0 and scored once; the R lineages start from their best "
     "(0: off, start from R draws, the paper)",
     0,

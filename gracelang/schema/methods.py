@@ -23,8 +23,8 @@ a pool of 100 found them (10 of 10). The pool's cost is the sampler's, linear in
 drawn (scoring them once is 2-3 % of the stage): 100 adds about a fifth to sampling +
 GRaCE-OPT on the shelf mug, 200 half, 300 twice that, so the default is 100. `spacing` and
 `top_spacing` (greedy minimum SE(3) distance, of the lineages and of the returned order) are
-off: neither changed the share of top-10 grasps that meet every level on the tuning scenes,
-and the top ten keep near-copies either way (the evolution refills round the best lineages).
+off: at 2 cm, executed over ten targets and two seeds, they held 192 and 186 of 200 grasps
+against 189 without, within noise (docs/experiments.md, "The feasible pool").
 """
 
 from __future__ import annotations

@@ -28,7 +28,8 @@ Params = Mapping[str, ParamValue]
 
 @dataclass(frozen=True)
 class MethodRun:
-    """What a method returns: the final population, the initial evaluation, stats, count."""
+    """What a method returns: the final population, the initial evaluation, stats, count, and
+    the time of its own stages (`pool`: scoring the pool)."""
 
     final: Population
     first: Evaluation

@@ -1,10 +1,10 @@
 """The feasible pool: where GRaCE-OPT (and `es`) start when the feasible region is small.
 
-Fifty samples of q0 may hold no grasp that satisfies the hierarchy (a mug in a box: about one
-sample in twenty-five does), and children of infeasible parents rarely climb into a region that
-small. So the method draws `pool` grasps with the same sampler, scores them once in one batch,
-and starts its R = `samples` lineages from the best of them by U. R stays what the paper means;
-the pool only chooses where the lineages begin.
+Fifty samples of q0 may hold no grasp that satisfies the hierarchy (on the mug packed in the
+`box` scene about one sample in thirty does), and children of infeasible parents rarely climb
+into a region that small. So the method draws `pool` grasps with the same sampler, scores
+them once in one batch, and starts its R = `samples` lineages from the best of them by U.
+R stays what the paper means; the pool only chooses where the lineages begin.
 
 The best R by U alone may sit on one spot (one feasible patch, a dozen near-copies of one
 grasp). With `spacing` > 0 they are picked apart instead (`gracelang.optim.spacing`); when fewer

@@ -18,6 +18,7 @@ from gracelang.schema.methods import METHODS, method_owner
 # `optimize` block (gracelang.schema.check)
 OPTIMIZER_FLAGS = {
     "samples": "grasps drawn from the sampler (R)",
+    "pool": "grasps drawn and scored once; the R lineages start from their best (0: off)",
     "steps": "outer iterations (T)",
     "inner_steps": "gradient steps per child (K)",
     "seed": "random seed (default: 0)",

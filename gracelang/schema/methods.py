@@ -16,6 +16,15 @@ did both: over shelf and diner, seeds 0-5, the sweep's own trials held 296 of 30
 grasps against 290 for the constant Σ, fork_1 60 of 60 against 54 (benchmarks/bench_sigma.py),
 for 7 % more optimization time on the shelf mug (the finer children stay near the shelf, where
 collision checks cost more).
+`grace` and `es` start from a feasible pool (issue 13, `gracelang.optim.pool`): `pool` grasps
+drawn and scored once, the R lineages from the best of them. Fifty draws on the mug packed in
+the `box` held no grasp that meets every level at seed 0 (0 of 10 executed; filter-1000 10):
+a pool of 100 found them (10 of 10). The pool's cost is the sampler's, linear in the grasps
+drawn (scoring them once is 2-3 % of the stage): 100 adds about a fifth to sampling +
+GRaCE-OPT on the shelf mug, 200 half, 300 twice that, so the default is 100. `spacing` and
+`top_spacing` (greedy minimum SE(3) distance, of the lineages and of the returned order) are
+off: at 2 cm, executed over ten targets and two seeds, they held 192 and 186 of 200 grasps
+against 189 without, within noise (docs/experiments.md, "The feasible pool").
 """
 
 from __future__ import annotations
@@ -25,6 +34,32 @@ from collections.abc import Sequence
 from gracelang.schema.params import BackendSchema, Param
 
 SAMPLES = Param("samples", "integer", 50, "grasps drawn from the sampler q0 (R)", 1, 100_000)
+POOL = Param(
+    "pool",
+    "integer",
+    100,
+    "grasps drawn from q0 and scored once; the R lineages start from their best "
+    "(0: off, start from R draws, the paper)",
+    0,
+    1_000_000,
+)
+SPACING = Param(
+    "spacing",
+    "length",
+    0.0,
+    "least SE(3) distance between the lineages picked from the pool (0: the best R by U)",
+    0.0,
+    None,
+)
+TOP_SPACING = Param(
+    "top_spacing",
+    "length",
+    0.0,
+    "least SE(3) distance between the returned grasps, greedily in order of U; the rest follow "
+    "(0: sorted by U)",
+    0.0,
+    None,
+)
 STEPS = Param("steps", "integer", 10, "outer iterations (T)", 0, 10_000)
 INNER = Param("inner_steps", "integer", 2, "gradient steps on L per child (K)", 0, 1_000)
 CHILDREN = Param("perturbations", "integer", 2, "children drawn per parent (Θ)", 1, 10_000)
@@ -56,6 +91,8 @@ METHODS: dict[str, BackendSchema] = {
             "grace",
             (
                 SAMPLES,
+                POOL,
+                SPACING,
                 STEPS,
                 INNER,
                 CHILDREN,
@@ -69,6 +106,7 @@ METHODS: dict[str, BackendSchema] = {
                 BOUND,
                 SEED,
                 TOP,
+                TOP_SPACING,
             ),
             "GRaCE-OPT: evolution strategy outside, gradient ascent on L inside",
         ),
@@ -79,7 +117,20 @@ METHODS: dict[str, BackendSchema] = {
         ),
         BackendSchema(
             "es",
-            (SAMPLES, STEPS, CHILDREN, SIGMA_T, SIGMA_R, ANNEAL, ADAPTIVE, SEED, TOP),
+            (
+                SAMPLES,
+                POOL,
+                SPACING,
+                STEPS,
+                CHILDREN,
+                SIGMA_T,
+                SIGMA_R,
+                ANNEAL,
+                ADAPTIVE,
+                SEED,
+                TOP,
+                TOP_SPACING,
+            ),
             "evolution strategy only, no gradient steps",
         ),
         BackendSchema(

@@ -74,41 +74,47 @@ class Executor:
         target: str,
         seeds: Sequence[int],
         on_done: Callable[[int, TrialOutcome], None],
+        hints: Sequence[np.ndarray | None] | None = None,
     ) -> list[TrialOutcome]:
         """Outcomes of the grasps (4, 4) in order; `on_done(n, outcome)` for each, in order
-        (n counts from 1). The helpers take trials from the front, this process from the back
-        (every trial not yet started), until they meet."""
+        (n counts from 1). `hints`: per grasp, the pre-grasp configuration the criteria judged
+        (the executor's first IK seed), or None. The helpers take trials from the front, this
+        process from the back (every trial not yet started), until they meet."""
         from gracelang.sim import execute_grasp
 
-        pairs = list(zip(grasps, seeds, strict=True))
+        hints = list(hints) if hints is not None else [None] * len(grasps)
+        trials = list(zip(grasps, seeds, hints, strict=True))
+
+        def here_now(j: int) -> TrialOutcome:
+            T, seed, hint = trials[j]
+            return execute_grasp(
+                world, T, target, seed=seed, extraction=self.extraction, q_pre_hint=hint
+            )
+
         if self.pool is None:
             outcomes = []
-            for n, (T, seed) in enumerate(pairs, start=1):
-                outcomes.append(
-                    execute_grasp(world, T, target, seed=seed, extraction=self.extraction)
-                )
-                on_done(n, outcomes[-1])
+            for j in range(len(trials)):
+                outcomes.append(here_now(j))
+                on_done(j + 1, outcomes[-1])
             return outcomes
         futures: list[Future] = [
             self.pool.submit(
-                _execute, self.scene, self.seed, np.asarray(T), target, seed, self.extraction
+                _execute, self.scene, self.seed, np.asarray(T), target, seed, self.extraction, hint
             )
-            for T, seed in pairs
+            for T, seed, hint in trials
         ]
         here: dict[int, TrialOutcome] = {}
-        for j in reversed(range(len(pairs))):
+        for j in reversed(range(len(trials))):
             if not futures[j].cancel():
                 break  # a helper has it, and every trial before it
-            here[j] = execute_grasp(
-                world, pairs[j][0], target, seed=pairs[j][1], extraction=self.extraction
-            )
+            here[j] = here_now(j)
         outcomes = []
-        for j, (T, seed) in enumerate(pairs):
+        for j in range(len(trials)):
             if j not in here:
                 try:
                     here[j] = futures[j].result()
                 except Exception:  # a dead helper: the same trial here gives the same outcome
-                    here[j] = execute_grasp(world, T, target, seed=seed, extraction=self.extraction)
+                    here[j] = here_now(j)
             outcomes.append(here[j])
             on_done(j + 1, here[j])
         return outcomes
@@ -132,8 +138,16 @@ def _warm(scene: Scene, seed: int) -> None:
 
 
 def _execute(
-    scene: Scene, seed: int, T: np.ndarray, target: str, trial_seed: int, extraction: str
+    scene: Scene,
+    seed: int,
+    T: np.ndarray,
+    target: str,
+    trial_seed: int,
+    extraction: str,
+    hint: np.ndarray | None,
 ) -> TrialOutcome:
     from gracelang.sim import execute_grasp
 
-    return execute_grasp(_world(scene, seed), T, target, seed=trial_seed, extraction=extraction)
+    return execute_grasp(
+        _world(scene, seed), T, target, seed=trial_seed, extraction=extraction, q_pre_hint=hint
+    )

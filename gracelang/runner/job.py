@@ -19,6 +19,7 @@ from gracelang.context import Context
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
 from gracelang.report import GraspSet, SceneCloud
+from gracelang.runner.arm_hints import HintFn, pregrasp_hints
 from gracelang.runner.display import Display
 from gracelang.runner.executing import Executor
 from gracelang.runner.export import export_grasps
@@ -90,12 +91,20 @@ def run_job(
                 if seen
                 else None
             )
-            if result is not None:
+            if result is not None and seen is not None:
                 save_grasps(result, folder, report, request.export)
                 if request.execute:
                     top = request.top or int(result.params.get("top", 10))
                     execute_best(
-                        world, result, top, request.seed, report, target, display, executor=executor
+                        world,
+                        result,
+                        top,
+                        request.seed,
+                        report,
+                        target,
+                        display,
+                        executor=executor,
+                        hints=pregrasp_hints(hierarchy, seen[0]),
                     )
                 if request.render:
                     _render(world, result, folder, report, target, display)
@@ -234,10 +243,12 @@ def execute_best(
     display: Display,
     gate: bool = True,
     executor: Executor | None = None,
+    hints: HintFn | None = None,
 ) -> None:
     """Execute the `top` best grasps whose first priority holds (all `top` if not `gate`, e.g.
     in another tool's order); none such is `no grasp`. `executor` may run them in worker
-    processes (same outcomes); default: here, one after the other."""
+    processes (same outcomes); default: here, one after the other. `hints` gives each grasp's
+    pre-grasp configuration as the criteria judged it (`arm_hints`)."""
     top_ones = range(min(top, len(result)))
     eligible = [i for i in top_ones if not gate or result.level_satisfied[i] >= 1]
     if not eligible:
@@ -265,7 +276,8 @@ def execute_best(
 
     with display.stage("execution", f"executing {len(eligible)} grasps"):
         grasps = [result.grasps[i].numpy() for i in eligible]
-        executor.run(world, grasps, target, [seed + i for i in eligible], done)
+        arms = hints(result.grasps[eligible]) if hints is not None else None
+        executor.run(world, grasps, target, [seed + i for i in eligible], done, arms)
 
 
 def _write_html(

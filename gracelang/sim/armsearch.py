@@ -2,12 +2,13 @@
 
 One hand pose has a one-dimensional family of arm configurations (plus discrete branches), and
 the first IK solution may put panda_link6 inside a shelf while another elbow is clear. `choices`
-tries seeds (home, then random ones drawn from the trial's generator, so the same seed gives the
-same choice) for the grasp and its Rz(π) twin; for each pre-grasp solution it follows the
-approach line and checks the arm at the pre-grasp, along the approach and along the extraction
-(arm and carried object). The first free combination wins; with none, the one that got furthest
-is kept so the trial's phases report what went wrong, as they did with the first solution.
-A free candidate the planner finds no way to is followed by the next one (execute.PLANS).
+tries seeds (the criteria's own pre-grasp configuration when the caller passes it, home, then
+random ones drawn from the trial's generator, so the same seed gives the same choice) for the
+grasp and its Rz(π) twin; for each pre-grasp solution it follows the approach line and checks
+the arm at the pre-grasp, along the approach and along the extraction (arm and carried object).
+The first free combination wins; with none, the one that got furthest is kept so the trial's
+phases report what went wrong, as they did with the first solution. A free candidate the planner
+finds no way to is followed by the next one (execute.PLANS).
 """
 
 from __future__ import annotations
@@ -56,10 +57,18 @@ class Choice:
 class ArmSearch:
     """The collision checks of a trial and the search over IK seeds that uses them."""
 
-    def __init__(self, world: World, target: int, rng: np.random.Generator, mode: str):
+    def __init__(
+        self,
+        world: World,
+        target: int,
+        rng: np.random.Generator,
+        mode: str,
+        q_pre_hint: np.ndarray | None = None,
+    ):
         assert world.robot is not None
         self.world, self.robot, self.client = world, world.robot, world.client
         self.target, self.rng, self.mode = target, rng, mode
+        self.q_pre_hint = q_pre_hint
         self.others = world.obstacle_bodies(exclude=(target,))
         body = self.robot.body
         self._links = {  # robot link index -> its URDF name, for the failure messages
@@ -134,11 +143,14 @@ class ArmSearch:
                 yield choice
 
     def _seeds(self, T_world_grasp: np.ndarray) -> Iterator[tuple[np.ndarray, np.ndarray]]:
-        """(grasp twin, seed): home for the grasp and for its twin (solutions near home are
-        the natural ones, with room to lift and a short way there), then RANDOM_SEEDS random
-        seeds for each, alternating; drawn only when reached."""
+        """(grasp twin, seed): the hint first if given (the pre-grasp configuration the
+        criteria judged, `collision.robot`), then home for the grasp and for its twin
+        (solutions near home are the natural ones, with room to lift and a short way there),
+        then RANDOM_SEEDS random seeds for each, alternating; drawn only when reached."""
         twins = (T_world_grasp, T_world_grasp @ FLIP)
         robot = self.robot
+        if self.q_pre_hint is not None:
+            yield T_world_grasp, np.asarray(self.q_pre_hint, dtype=float)
         for T in twins:
             yield T, robot.home
         for _ in range(RANDOM_SEEDS):

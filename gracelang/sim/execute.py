@@ -34,7 +34,9 @@ PLANS = 3  # free arm configurations the planner may try to reach, one after the
 class _Trial:
     """One grasp trial's state; methods are its phases, each returning a failure or None."""
 
-    def __init__(self, world: World, target: str, seed: int, mode: str):
+    def __init__(
+        self, world: World, target: str, seed: int, mode: str, q_pre_hint: np.ndarray | None
+    ):
         if world.robot is None:
             raise SimError("execute_grasp needs a world built with the robot (with_robot=True)")
         if target not in world.objects:
@@ -49,7 +51,7 @@ class _Trial:
         self.target_name = target
         self.target = world.objects[target].body
         self.rng = np.random.default_rng([world.seed, seed])  # IK restarts and the planner
-        self.search = ArmSearch(world, self.target, self.rng, mode)
+        self.search = ArmSearch(world, self.target, self.rng, mode, q_pre_hint)
         self.mode = mode
         self.timings: dict[str, float] = {}
         self.choice: Choice  # filled in by kinematics(), with the free ones still to try
@@ -154,6 +156,7 @@ def execute_grasp(
     seed: int = 0,
     keep_final_state: bool = False,
     extraction: str = "extract",
+    q_pre_hint: np.ndarray | None = None,
 ) -> TrialOutcome:
     """Run one grasp (4, 4) in the grasp frame on `target` (default: the scene's first target).
 
@@ -161,13 +164,15 @@ def execute_grasp(
     far as the space above allows then retreat, or `lift`, 15 cm straight up). The world is
     reset before the trial and, unless `keep_final_state`, again before anyone next reads it,
     so object poses read between trials are always the settled ones. `seed` drives IK restarts
-    and the planner; the same world, grasp and seed give the same outcome.
+    and the planner; the same world, grasp and seed give the same outcome. `q_pre_hint` (7,)
+    [rad] is tried first as the pre-grasp's IK seed: the configuration the criteria judged
+    (`collision.robot`), so that the executor uses the arm they scored when it is free.
     """
     start = time.perf_counter()
     trial = None
     try:
         world.reset()
-        trial = _Trial(world, target or world.scene.target, seed, extraction)
+        trial = _Trial(world, target or world.scene.target, seed, extraction, q_pre_hint)
         outcome = _run(trial, np.asarray(T_world_grasp, dtype=float))
     except pb.error as e:
         timings = trial.timings if trial else {}

@@ -90,7 +90,8 @@ def test_method_parameters(session: Session, workspace: Path) -> None:
 def test_criterion_names_after_priority_and_after_and(session: Session, workspace: Path) -> None:
     head = 'use "common.grace"\ncriterion near = intention.region()\n'
     first = labels(complete_end(session, workspace, head + "priority 1: "))
-    assert set(first) == {"near", "stable", "reachable", "clear", "arm_clear"}  # local and from common.grace
+    # local and from common.grace
+    assert set(first) == {"near", "stable", "reachable", "clear", "arm_clear"}
     after_and = labels(complete_end(session, workspace, head + "priority 1: near and "))
     assert set(after_and) == {"stable", "reachable", "clear", "arm_clear"}  # not `near` again
 

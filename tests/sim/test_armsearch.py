@@ -29,11 +29,14 @@ class FakeRobot:
     lower, upper = -np.ones(7), np.ones(7)
 
 
-def fake_search(stages: list[int], seed: int = 0) -> tuple[ArmSearch, list[tuple]]:
+def fake_search(
+    stages: list[int], seed: int = 0, hint: np.ndarray | None = None
+) -> tuple[ArmSearch, list[tuple]]:
     """An ArmSearch whose k-th candidate gets to stages[k] (NO_PREGRASP_IK after the list);
     the list it returns fills with the (grasp twin, IK seed) of each candidate tried."""
     search = ArmSearch.__new__(ArmSearch)
     search.robot, search.rng = FakeRobot(), np.random.default_rng(seed)  # type: ignore[assignment]
+    search.q_pre_hint = hint
     seen: list[tuple] = []
 
     def fake_try(T: np.ndarray, q_seed: np.ndarray) -> Choice:
@@ -51,6 +54,15 @@ def test_the_first_free_candidate_is_taken_after_colliding_ones():
     assert choice.stage == FREE and choice.tried == 3 and len(seen) == 3
     # home first, for the grasp and for its twin
     assert seen[0][1] == pytest.approx(FakeRobot.home)
+    assert seen[1][1] == pytest.approx(FakeRobot.home)
+
+
+def test_the_criteria_hint_is_the_first_seed_then_home():
+    hint = np.full(7, 0.25)
+    search, seen = fake_search([PREGRASP_HIT, FREE], hint=hint)
+    choice = next(search.choices(np.eye(4)))
+    assert choice.tried == 2
+    assert seen[0][1] == pytest.approx(hint) and np.array_equal(seen[0][0], np.eye(4))
     assert seen[1][1] == pytest.approx(FakeRobot.home)
 
 

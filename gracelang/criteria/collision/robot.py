@@ -143,6 +143,26 @@ class RobotCollision(Criterion):
             per_pose.append(d)
         return clearance.smooth_min(torch.cat(per_pose, 1))
 
+    def pregrasp_configurations(
+        self, T_world_grasp: torch.Tensor, context: Context
+    ) -> np.ndarray | None:
+        """(B, n) [rad] the pre-grasp configurations this criterion judged (the free arm where
+        it found one), for an executor to start from; None without a pre-grasp."""
+        with torch.no_grad():
+            panda = self._robot(context)
+            s = self.settings
+            solution = arm.solve_arm(
+                panda, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
+            )
+            pose = solution.pregrasp
+            if pose is None:
+                return None
+            if s["free_arm"]:
+                clearance = self._clearance(context)
+                d = clearance.sphere_distances(panda, pose.result.q)
+                pose = self._freed(panda, pose, d, clearance, context)[0]
+            return pose.result.q.numpy()
+
     def _freed(
         self,
         panda: PandaModel,

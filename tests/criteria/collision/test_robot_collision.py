@@ -10,7 +10,7 @@ import torch
 from gracelang.context import Context
 from gracelang.criteria.collision import arm_spheres
 from gracelang.criteria.collision.robot import RobotCollision
-from gracelang.criteria.execution import free_arm, ik, kinematics
+from gracelang.criteria.execution import arm, free_arm, ik, kinematics
 from gracelang.criteria.execution.reach import ReachCriterion
 from gracelang.criteria.execution.robot import load_panda
 from gracelang.criteria.execution.warm_start import store_for
@@ -150,3 +150,18 @@ def test_reach_and_robot_share_one_ik_solve(monkeypatch):
     assert len(calls) == 2  # the grasp and the pre-grasp, once each
     RobotCollision(pregrasp=0.08).logits(T, context)  # another pre-grasp: solved afresh
     assert len(calls) == 4
+
+
+def test_pregrasp_configurations_are_the_judged_arm_at_the_pregrasp():
+    panda = load_panda()
+    q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
+    T = _grasps(q)
+    elbow = _sphere_centres(q)[0, arm_spheres.load().link == 3].mean(0).numpy()
+    context = _context(_blob(elbow, radius=0.03), q)
+    criterion = RobotCollision(pregrasp=0.05)
+    q_pre = torch.from_numpy(criterion.pregrasp_configurations(T, context))
+    T_pre = T @ arm.translation_z(-0.05) @ torch.from_numpy(T_GRASP_PANDA_HAND)
+    assert float(se3.distance(kinematics.fk(panda.chain, q_pre), T_pre)) < 1e-4
+    clearance = criterion._clearance(context)
+    d = clearance.smooth_min(clearance.sphere_distances(panda, q_pre))
+    assert float(d) > criterion.settings["clearance"]  # the free arm, not the first solution

@@ -9,12 +9,14 @@ the *executed* grasps whose criteria are all above 0.5 (every entry of
 - `pre-grasp collision`: "collision at the pre-grasp with ..." (the arm or hand, at the IK
   solution for the pre-grasp, inside the environment);
 - `no free motion`: "no collision-free motion to the pre-grasp" (the planner found no path);
+- `arm hit on the approach`: "collision on the approach with X (links)" where the links named
+  include an arm link (`panda_link1` .. `panda_link7`);
 - `other robot error`: any other `robot_error` outcome (kept, so that a new executor message
   of that category is still counted rather than lost).
 
-A collision on the final approach ("collision on the approach with ..."), a drop or a short lift
-is not counted: the detail does not say whether the arm or the hand hit, and the approach is the
-hand's path into the grasp. Approach collisions of confident grasps are shown beside the metric
+A collision of the hand alone on the final approach (only `panda_hand` or the fingers named), a
+drop or a short lift is not counted: that is the hand's path into the grasp, `collision.boxes`'
+business. Approach collisions of confident grasps are shown beside the metric
 (`Agreement.approach`), and every failure is in the failure breakdown.
 """
 
@@ -34,8 +36,10 @@ ARM_FAILURES = (  # (kind, prefix of TrialOutcome.detail), see gracelang/sim/exe
     ("pre-grasp collision", "collision at the pre-grasp"),
     ("no free motion", "no collision-free motion"),
 )
-APPROACH = "collision on the approach"  # shown beside the metric, not in it
+APPROACH = "collision on the approach"  # shown beside the metric; in it if an arm link hit
+ARM_LINK = re.compile(r"\bpanda_link[1-7]\b")
 OTHER_ROBOT_ERROR = "other robot error"
+ARM_ON_APPROACH = "arm hit on the approach"
 ROBOT_ERROR = "robot_error"  # gracelang.sim.outcome.ROBOT_ERROR (not imported: no simulator)
 
 
@@ -52,6 +56,8 @@ def arm_failure(g: GraspRecord) -> str | None:
     for kind, prefix in ARM_FAILURES:
         if g.detail.startswith(prefix):
             return kind
+    if g.detail.startswith(APPROACH) and ARM_LINK.search(g.detail):
+        return ARM_ON_APPROACH
     return OTHER_ROBOT_ERROR if g.category == ROBOT_ERROR else None
 
 

@@ -158,3 +158,16 @@ def test_generalize_and_targets_plots(tmp_path: Path) -> None:
     for table in ("generalize", "targets"):
         (path,) = plot_all(replace(EXP, table=table), rows(), tmp_path / table)
         assert path.name == "successes.png" and path.stat().st_size > 5_000
+
+
+def test_an_arm_link_hit_on_the_approach_counts_and_a_hand_hit_does_not():
+    from gracelang.experiments.metrics import ARM_ON_APPROACH, arm_failure
+
+    def grasp(detail: str) -> GraspRecord:
+        return GraspRecord(1, -1.0, {"a": 0.9}, 2, True, False, "grasp_failure", detail, 0.1, [])
+
+    assert arm_failure(grasp("collision on the approach with shelf (panda_link6)")) == (
+        ARM_ON_APPROACH
+    )
+    assert arm_failure(grasp("collision on the approach with shelf (panda_hand)")) is None
+    assert arm_failure(grasp("collision on the approach with bowl (panda_leftfinger)")) is None

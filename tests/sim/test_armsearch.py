@@ -7,6 +7,7 @@ from __future__ import annotations
 import numpy as np
 import pybullet as pb
 import pytest
+from test_execute import BOX_ON_TABLE
 
 from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_PANDA_HAND
 from gracelang.scenes import parse_scene
@@ -87,18 +88,7 @@ def test_the_seeds_repeat_for_the_same_generator_and_alternate_the_twins():
     assert len({tuple(q) for q in random_seeds}) == len(random_seeds)  # each one new
 
 
-BLOCK_ON_TABLE = {
-    "scene": {"name": "post_over_block", "targets": ["block"], "floor_z": -0.75},
-    "fixture": [{"type": "table", "position": [0.6, 0.0, 0.0], "size": [0.6, 0.8]}],
-    "object": [
-        {
-            "name": "block",
-            "kind": "box",
-            "position": [0.5, 0.0, 0.0],
-            "params": {"size_x": 0.04, "size_y": 0.1, "size_z": 0.04},
-        }
-    ],
-}
+BLOCK_ON_TABLE = {**BOX_ON_TABLE, "scene": {**BOX_ON_TABLE["scene"], "name": "post_over_block"}}
 ELBOW = 3  # panda_link3, the elbow of the home-seeded solution
 
 

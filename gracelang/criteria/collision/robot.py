@@ -19,9 +19,8 @@ from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.collision import arm_spheres
 from gracelang.criteria.execution import arm, free_arm, kinematics
 from gracelang.criteria.execution.arm import PoseSolution
-from gracelang.criteria.execution.robot import PandaModel, load_panda
+from gracelang.criteria.execution.robot import PandaModel, panda_for
 from gracelang.criteria.registry import register
-from gracelang.errors import BackendUnavailableError
 from gracelang.geometry import se3
 from gracelang.geometry.clouds import voxel_cover
 from gracelang.geometry.validate import require_grasps
@@ -129,7 +128,7 @@ class RobotCollision(Criterion):
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], differentiable w.r.t. the grasps."""
         require_grasps(T_world_grasp, self.name)
-        panda = self._robot(context)
+        panda = panda_for(context.robot, self.name)
         s = self.settings
         solution = arm.solve_arm(
             panda, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
@@ -149,7 +148,7 @@ class RobotCollision(Criterion):
         """(B, n) [rad] the pre-grasp configurations this criterion judged (the free arm where
         it found one), for an executor to start from; None without a pre-grasp."""
         with torch.no_grad():
-            panda = self._robot(context)
+            panda = panda_for(context.robot, self.name)
             s = self.settings
             solution = arm.solve_arm(
                 panda, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
@@ -203,12 +202,3 @@ class RobotCollision(Criterion):
         clearance = ArmClearance(points_base, self.horizon, float(self.settings["smoothing"]))
         context.cache[CACHE_KEY] = (key, clearance)
         return clearance
-
-    def _robot(self, context: Context) -> PandaModel:
-        if context.robot != "panda":
-            raise BackendUnavailableError(
-                self.name,
-                f"no arm model for robot {context.robot!r}",
-                "the built-in model is 'panda' (example-robot-data)",
-            )
-        return load_panda()

@@ -18,14 +18,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-import numpy as np
 import torch
 
 from gracelang.criteria.execution import arm, ik, ik_dls
 from gracelang.criteria.execution.arm import PoseSolution
 from gracelang.criteria.execution.ik_dls import IKResult
 from gracelang.criteria.execution.robot import PandaModel
-from gracelang.criteria.execution.warm_start import WarmStartStore
+from gracelang.criteria.execution.warm_start import WarmStartStore, store_for
 
 STORE_KEY = "execution.free_arm/solutions"
 RESTARTS = 3  # the ready pose and two random ones: other branches (elbow, wrist) than the walk's
@@ -40,12 +39,8 @@ ClearanceFn = Callable[[torch.Tensor], torch.Tensor]  # q (B, n) -> d_min (B,) [
 
 
 def free_store(cache: dict, dof: int) -> WarmStartStore:
-    """The context's memory of free configurations, created on first use."""
-    store = cache.get(STORE_KEY)
-    if not isinstance(store, WarmStartStore) or store.q.shape[1] != dof:
-        store = WarmStartStore(q=np.zeros((0, dof)))
-        cache[STORE_KEY] = store
-    return store
+    """The context's memory of free configurations (and of searches that found none)."""
+    return store_for(cache, dof, STORE_KEY)
 
 
 def self_motion_walk(

@@ -26,30 +26,6 @@ def _rotate_about(R: torch.Tensor, axis: int, q: torch.Tensor) -> torch.Tensor:
     return torch.stack(cols, -1)
 
 
-def forward(chain: SerialChain, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-    """Joint axes (B, n, 3), joint origins (B, n, 3) and the target frame pose (B, 4, 4).
-
-    All in the base frame; q is (B, n) [rad].
-    """
-    B = q.shape[0]
-    P = chain.placements.to(q.dtype)
-    R = torch.eye(3, dtype=q.dtype).expand(B, 3, 3)
-    t = torch.zeros(B, 3, dtype=q.dtype)
-    axes, origins = [], []
-    for k, axis in enumerate(chain.axes):
-        t = t + R @ P[k, :3, 3]
-        R = R @ P[k, :3, :3]
-        axes.append(R[:, :, axis])
-        origins.append(t)
-        R = _rotate_about(R, axis, q[:, k])
-    F = chain.T_last_frame.to(q.dtype)
-    t = t + R @ F[:3, 3]
-    R = R @ F[:3, :3]
-    top = torch.cat((R, t[:, :, None]), -1)
-    bottom = torch.tensor([[0.0, 0.0, 0.0, 1.0]], dtype=q.dtype).expand(B, 1, 4)
-    return torch.stack(axes, 1), torch.stack(origins, 1), torch.cat((top, bottom), 1)
-
-
 def link_frames(chain: SerialChain, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
     """Rotations (B, n, 3, 3) and origins (B, n, 3) of the n joint frames after their joint's
     rotation, i.e. the frames of the links `panda_link1` .. `panda_link7`, in the base frame."""
@@ -64,6 +40,21 @@ def link_frames(chain: SerialChain, q: torch.Tensor) -> tuple[torch.Tensor, torc
         rotations.append(R)
         origins.append(t)
     return torch.stack(rotations, 1), torch.stack(origins, 1)
+
+
+def forward(chain: SerialChain, q: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+    """Joint axes (B, n, 3), joint origins (B, n, 3) and the target frame pose (B, 4, 4).
+
+    All in the base frame; q is (B, n) [rad]. A joint's rotation leaves its own axis in place,
+    so the axis is that column of its link's frame.
+    """
+    R, t = link_frames(chain, q)
+    axes = torch.stack([R[:, k, :, axis] for k, axis in enumerate(chain.axes)], 1)
+    F = chain.T_last_frame.to(q.dtype)
+    R_last = R[:, -1]
+    top = torch.cat((R_last @ F[:3, :3], (t[:, -1] + R_last @ F[:3, 3])[:, :, None]), -1)
+    bottom = torch.tensor([[0.0, 0.0, 0.0, 1.0]], dtype=q.dtype).expand(q.shape[0], 1, 4)
+    return axes, t, torch.cat((top, bottom), 1)
 
 
 def fk(chain: SerialChain, q: torch.Tensor) -> torch.Tensor:

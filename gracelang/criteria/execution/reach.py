@@ -10,11 +10,10 @@ from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.execution import ik, kinematics
 from gracelang.criteria.execution.arm import PoseSolution, hand_targets, residual, solve_arm
-from gracelang.criteria.execution.robot import PandaModel, load_panda
+from gracelang.criteria.execution.robot import panda_for
 from gracelang.criteria.execution.warm_start import store_for
 from gracelang.criteria.logit_ops import logit_and
 from gracelang.criteria.registry import register
-from gracelang.errors import BackendUnavailableError
 from gracelang.geometry import se3
 from gracelang.geometry.validate import require_grasps
 
@@ -45,7 +44,7 @@ class ReachCriterion(Criterion):
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         require_grasps(T_world_grasp, self.name)
         arm = solve_arm(
-            self._robot(context),
+            panda_for(context.robot, self.name),
             T_world_grasp,
             context,
             float(self.settings["pregrasp"]),
@@ -55,15 +54,6 @@ class ReachCriterion(Criterion):
         if arm.pregrasp is not None:
             logit = logit_and(logit, self._pose_logit(arm.pregrasp))
         return logit
-
-    def _robot(self, context: Context) -> PandaModel:
-        if context.robot != "panda":
-            raise BackendUnavailableError(
-                self.name,
-                f"no kinematic model for robot {context.robot!r}",
-                "the built-in model is 'panda' (example-robot-data)",
-            )
-        return load_panda()
 
     def _pose_logit(self, pose: PoseSolution) -> torch.Tensor:
         """Logits (B,) of one pose from its shared solution (`execution.arm`).
@@ -85,7 +75,7 @@ class ReachCriterion(Criterion):
     def solve(self, T_world_grasp: torch.Tensor, context: Context) -> dict[str, torch.Tensor]:
         """Diagnostics without gradients: q, d, ω for the grasp (and the pre-grasp if any)."""
         require_grasps(T_world_grasp, self.name)
-        panda = self._robot(context)
+        panda = panda_for(context.robot, self.name)
         with torch.no_grad():
             T_base_hand, T_base_pre = hand_targets(
                 T_world_grasp, context, float(self.settings["pregrasp"])

@@ -132,3 +132,14 @@ def load_panda() -> PandaModel:
     if frame.parentJoint != model.njoints - 1:
         raise BackendUnavailableError(BACKEND, f"{HAND_FRAME} is not attached to the last joint")
     return PandaModel(model, model.createData(), hand, model.getFrameId(TCP_FRAME), chain, urdf)
+
+
+def panda_for(robot: str, backend: str) -> PandaModel:
+    """The Panda model for a context's `robot`, the only arm with a built-in model."""
+    if robot != "panda":
+        raise BackendUnavailableError(
+            backend,
+            f"no kinematic model for robot {robot!r}",
+            "the built-in model is 'panda' (example-robot-data)",
+        )
+    return load_panda()

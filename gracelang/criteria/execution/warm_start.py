@@ -101,10 +101,10 @@ class WarmStartStore:
             self._tree = None
 
 
-def store_for(cache: dict, dof: int) -> WarmStartStore:
-    """The context's store, created on first use."""
-    store = cache.get(CACHE_KEY)
+def store_for(cache: dict, dof: int, key: str = CACHE_KEY) -> WarmStartStore:
+    """The context's store under `key` (IK outcomes by default), created on first use."""
+    store = cache.get(key)
     if not isinstance(store, WarmStartStore) or store.q.shape[1] != dof:
         store = WarmStartStore(q=np.zeros((0, dof)))
-        cache[CACHE_KEY] = store
+        cache[key] = store
     return store

@@ -175,8 +175,13 @@ class ArmSearch:
             return _at(choice, PREGRASP_HIT, "the pre-grasp collides")
         if self.approach_hit(choice.q_pre, approach):
             return _at(choice, APPROACH_HIT, "the approach collides")
+        base = self.world.scene.robot.T_world_base[:3, 3]
         choice.extraction = extraction.plan(
-            self.mode, T_world_grasp[:3, 2], approach[-1], self._reach_from(T_world_grasp)
+            self.mode,
+            T_world_grasp[:3, 2],
+            approach[-1],
+            self._reach_from(T_world_grasp),
+            toward_robot=base - T_world_grasp[:3, 3],
         )
         if choice.extraction is None:
             return _at(choice, NO_EXTRACTION, "no IK solution for the lift")

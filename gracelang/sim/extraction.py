@@ -2,7 +2,8 @@
 
 `extract` (the default) lifts straight up as far as the space above allows, keeping CLEARANCE
 below the first blocked probe, then retreats along the grasp's -z (back out the way the hand
-came in, levelled where that points down) for the rest of DISTANCE; `lift` is the fixed
+came in, levelled where that points down), or towards the robot where that gets further, for
+the rest of DISTANCE; `lift` is the fixed
 straight lift of DISTANCE. The planner is plain numpy: `reach(offset, q_previous)` is the
 simulator's only part, giving the arm's joint angles with the hand (and the carried object)
 moved by `offset` [m, world frame], or None where the arm cannot go or something is in the way.
@@ -55,11 +56,19 @@ class Extraction:
 
 
 def plan(
-    mode: str, z_world_grasp: np.ndarray, q_grasp: np.ndarray, reach: ReachFn
+    mode: str,
+    z_world_grasp: np.ndarray,
+    q_grasp: np.ndarray,
+    reach: ReachFn,
+    toward_robot: np.ndarray | None = None,
 ) -> Extraction | None:
     """The motion for `mode` (one of EXTRACTIONS) from the grasp whose +z is `z_world_grasp`.
 
     `lift`: None if any waypoint is out of reach. `extract`: never None; check `distance`.
+    The retreat goes back along the approach (levelled); where that is blocked short of the
+    distance (a hand that came down into a shelf has no way back but up), it goes towards
+    the robot instead (`toward_robot`, world, horizontal: the side a shelf is open to and the
+    arm reaches best), whichever gets further.
     """
     if mode == "lift":
         heights = [UP * DISTANCE * s for s in np.linspace(0, 1, LIFT_WAYPOINTS + 1)[1:]]
@@ -73,8 +82,14 @@ def plan(
     lift = len(up) * PROBE_STEP
     rest = round((DISTANCE - lift) / PROBE_STEP) * PROBE_STEP
     start = up[-1] if up else (np.zeros(3), q_grasp)
-    back = _level(-np.asarray(z_world_grasp, dtype=float))
-    back_path = _probe(start[0], back, rest, start[1], reach) if back is not None else []
+    back_path: list[tuple[np.ndarray, np.ndarray]] = []
+    for way in (-np.asarray(z_world_grasp, dtype=float), toward_robot):
+        direction = _level(way) if way is not None else None
+        if direction is None or len(back_path) * PROBE_STEP >= rest - 1e-9:
+            continue
+        candidate = _probe(start[0], direction, rest, start[1], reach)
+        if len(candidate) > len(back_path):
+            back_path = candidate
     path = up + back_path
     offsets = np.array([o for o, _ in path]).reshape(-1, 3)
     return Extraction(lift, len(back_path) * PROBE_STEP, offsets, [q for _, q in path])

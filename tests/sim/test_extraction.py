@@ -85,3 +85,15 @@ def test_the_old_lift_is_straight_up_and_needs_every_waypoint():
 def test_an_unknown_mode_is_refused():
     with pytest.raises(ValueError, match="extract, lift"):
         extraction.plan("yank", APPROACH_X, np.zeros(3), reach_below(1.0))
+
+
+def test_a_hand_that_came_down_under_a_board_retreats_towards_the_robot():
+    ceiling = 0.035  # room for a 2 cm lift; back along -z is straight up, blocked
+    toward_robot = np.array([-0.6, 0.0, -0.3])  # the base: behind and below the grasp
+    motion = extraction.plan(
+        "extract", TOP_DOWN, np.zeros(3), reach_below(ceiling), toward_robot=toward_robot
+    )
+    assert motion.lift == pytest.approx(0.02) and motion.distance == pytest.approx(DISTANCE)
+    assert motion.offsets[-1] == pytest.approx([-motion.retreat, 0, motion.lift])  # levelled
+    without = extraction.plan("extract", TOP_DOWN, np.zeros(3), reach_below(ceiling))
+    assert without.distance == pytest.approx(0.02)

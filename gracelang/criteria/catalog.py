@@ -181,8 +181,8 @@ BUILTINS: dict[str, Builtin] = {
             "collision.robot",
             (
                 "Arm clearance: the Panda's links (spheres enclosing its collision meshes) at "
-                "the IK solutions of the grasp and the pre-grasp, against the environment cloud; "
-                "p = σ(C (d_min - clearance))."
+                "the IK solutions of the grasp and the pre-grasp, against the environment cloud "
+                "and the scene geometry where the context has it; p = σ(C (d_min - clearance))."
             ),
             "gracelang.criteria.collision.robot",
             ("torch", "pinocchio", "numba"),
@@ -210,7 +210,7 @@ BUILTINS: dict[str, Builtin] = {
                 "free_arm",
                 "boolean",
                 True,
-                "where the arm collides, search the IK solutions (restarts) for a free one",
+                "where the arm collides, search its self-motion and restarts for a free one",
             ),
         ),
         _builtin(

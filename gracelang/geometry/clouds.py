@@ -32,6 +32,23 @@ def voxel_cover(points: np.ndarray, voxel: float) -> tuple[np.ndarray, float]:
     return kept, float(np.linalg.norm(points - kept[owner.reshape(-1)], axis=1).max())
 
 
+def mesh_points(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> np.ndarray:
+    """Points on a triangle mesh's faces, about `spacing` [m] apart (a regular barycentric
+    grid on each face, its corners included), so that a cloud's distances see the mesh."""
+    tri = vertices[faces]  # (F, 3, 3)
+    edge = np.linalg.norm(tri - np.roll(tri, 1, axis=1), axis=2).max(1)  # (F,) longest edge
+    out = [vertices]
+    for n in np.unique(np.ceil(edge / spacing).astype(int)):
+        if n < 2:
+            continue
+        i, j = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
+        keep = i + j <= n
+        w = np.stack([i[keep], j[keep], n - i[keep] - j[keep]], 1) / n  # (P, 3) barycentric
+        faces_n = tri[np.ceil(edge / spacing).astype(int) == n]
+        out.append(np.einsum("pk,fkd->fpd", w, faces_n).reshape(-1, 3))
+    return np.concatenate(out)
+
+
 def estimate_normals(
     points: np.ndarray, viewpoints: np.ndarray, k: int = NORMAL_NEIGHBOURS
 ) -> np.ndarray:

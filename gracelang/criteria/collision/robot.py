@@ -22,7 +22,8 @@ from gracelang.criteria.execution.arm import PoseSolution
 from gracelang.criteria.execution.robot import PandaModel, panda_for
 from gracelang.criteria.registry import register
 from gracelang.geometry import se3
-from gracelang.geometry.clouds import voxel_cover
+from gracelang.geometry.box_distance import box_signed_distance
+from gracelang.geometry.clouds import mesh_points, voxel_cover, voxel_keep
 from gracelang.geometry.validate import require_grasps
 
 if TYPE_CHECKING:
@@ -35,15 +36,25 @@ def _place(R: torch.Tensor, t: torch.Tensor, local: torch.Tensor) -> torch.Tenso
     return (R * local[..., None, :]).sum(-1) + t
 
 
+MESH_SPACING = 0.005  # [m] between the points that stand for a scene mesh (the cloud's voxel)
 COARSE_VOXEL = 0.02  # [m] voxel of the cover that culls far links and spheres
 SATURATION = 20.0  # logit at which the horizon sits (as `collision.boxes`)
 CACHE_KEY = "collision.robot/cloud"
 
 
 class ArmClearance:
-    """Distances from the arm's spheres to one environment cloud, in the robot's base frame."""
+    """Distances from the arm's spheres to one environment cloud and the scene's exact boxes
+    (K of them, none without scene geometry), in the robot's base frame."""
 
-    def __init__(self, points_base: np.ndarray, horizon: float, smoothing: float):
+    def __init__(
+        self,
+        points_base: np.ndarray,
+        horizon: float,
+        smoothing: float,
+        T_base_boxes: torch.Tensor | None = None,  # (K, 4, 4)
+        box_halves: torch.Tensor | None = None,  # (K, 3) [m]
+    ):
+        self.T_base_boxes, self.box_halves = T_base_boxes, box_halves
         self.tree = cKDTree(points_base) if len(points_base) else None
         self.points = torch.from_numpy(points_base)
         coarse, self.cover = voxel_cover(points_base, COARSE_VOXEL)
@@ -75,7 +86,7 @@ class ArmClearance:
         B, S = q.shape[0], len(s)
         far = torch.full((B, S), self.horizon, dtype=q.dtype)
         if self.tree is None or B == 0:
-            return far + 0 * t.sum()
+            return self._with_boxes(far + 0 * t.sum(), R, t)
         balls = _place(R[:, s.group_link], t[:, s.group_link], s.group_centres)  # (B, G, 3)
         balls_near = self._near(balls.detach().reshape(-1, 3).numpy(), s.group_radii.repeat(B))
         b, k = torch.nonzero(balls_near.reshape(B, -1)[:, s.group], as_tuple=True)
@@ -83,14 +94,43 @@ class ArmClearance:
         near = self._near(centres[:, 0].detach().numpy(), s.radii[k])
         b, k, centres = b[near], k[near], centres[near, 0]  # (N, 3) the near spheres only
         if len(b) == 0:
-            return far + 0 * t.sum()
+            return self._with_boxes(far + 0 * t.sum(), R, t)
         bound = self.horizon + float(s.radii.max())
         gap, index = self.tree.query(centres.detach().numpy(), k=1, distance_upper_bound=bound)
         found = torch.from_numpy(np.isfinite(gap))
         nearest = self.points[torch.from_numpy(np.where(np.isfinite(gap), index, 0))]
         d = (centres - nearest).norm(dim=-1).clamp_min(1e-9) - s.radii[k]
         d = torch.where(found, d.clamp_max(self.horizon), torch.full_like(d, self.horizon))
-        return far.index_put((b, k), d)
+        return self._with_boxes(far.index_put((b, k), d), R, t)
+
+    def _with_boxes(self, d: torch.Tensor, R: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
+        """d (B, S) lowered to each sphere's exact signed distance to the nearest scene box:
+        the parts of shelves and tables that no camera saw are there too. Screened without
+        autograd first; only the spheres within the horizon of a box are differentiated."""
+        if self.T_base_boxes is None or self.box_halves is None or len(self.box_halves) == 0:
+            return d
+        s = self.spheres
+        with torch.no_grad():
+            centres = _place(R[:, s.link], t[:, s.link], s.centres)  # (B, S, 3)
+            near = self._to_boxes(centres) - s.radii < self.horizon
+        b, k = torch.nonzero(near, as_tuple=True)
+        if len(b) == 0:
+            return d
+        centres = _place(R[b, s.link[k]], t[b, s.link[k]], s.centres[k])  # (N, 3)
+        gap = self._to_boxes(centres) - s.radii[k]
+        return d.index_put((b, k), torch.minimum(d[b, k], gap))
+
+    def _to_boxes(self, points: torch.Tensor) -> torch.Tensor:
+        """(...,) signed distance of points (..., 3) to the nearest scene box."""
+        assert self.T_base_boxes is not None and self.box_halves is not None
+        R_box, t_box = self.T_base_boxes[:, :3, :3], self.T_base_boxes[:, :3, 3]  # (K, 3, 3)
+        flat = points.reshape(-1, 3)
+        # box-frame coordinates (3, N, K): Rᵀ (p - t), as one product per box
+        shift = torch.einsum("kd,kdj->jk", t_box, R_box)[:, None]  # (3, 1, K)
+        local = torch.einsum("nd,kdj->jnk", flat, R_box) - shift
+        halves = tuple(self.box_halves[:, j] for j in range(3))
+        sd = box_signed_distance(tuple(local), halves).amin(-1)
+        return sd.reshape(points.shape[:-1])
 
     def smooth_min(self, d: torch.Tensor) -> torch.Tensor:
         """-τ log Σ exp(-d/τ) over the last axis (B, K) and one term at the horizon (B,)."""
@@ -104,12 +144,14 @@ class RobotCollision(Criterion):
     """Arm clearance: p = σ(C (d_min - clearance)), d_min over the links at both configurations.
 
     d_min is a smooth minimum (temperature `smoothing`, a lower bound of the hard minimum) of
-    the signed distances from the spheres enclosing `panda_link1` .. `panda_link7` to the nearest
-    environment point, at the IK solutions of the grasp and of the pre-grasp (`pregrasp` back
-    along the approach). With `free_arm`, a pose whose arm is not clear is solved again from
-    restarts (`execution.free_arm`) and the clearest converged solution kept: the 7-DoF arm often
-    has a free elbow for the same hand pose. Gradient: through the spheres' forward kinematics
-    and the implicit IK solution q*(g) (`execution.arm`), nearest points held fixed.
+    the signed distances from the spheres enclosing `panda_link1` .. `panda_link7` to the
+    nearest environment point, or to the context's scene geometry where it has some (boxes
+    exactly, meshes by points on their faces), at the IK solutions of the grasp and of the
+    pre-grasp (`pregrasp` back along the approach). With `free_arm`, a pose whose arm is not
+    clear is solved again (`execution.free_arm`: the self-motion and restarts) and the clearest
+    converged solution kept: the 7-DoF arm often has a free elbow for the same hand pose.
+    Gradient: through the spheres' forward kinematics and the implicit IK solution q*(g)
+    (`execution.arm`), nearest points held fixed.
     An empty cloud means nothing to hit: d_min is the horizon.
     """
 
@@ -189,16 +231,32 @@ class RobotCollision(Criterion):
         return freed, d
 
     def _clearance(self, context: Context) -> ArmClearance:
-        """The environment cloud in the base frame and its KD-tree, once per context."""
-        key = (context.environment_points, context.T_world_base.tobytes(), self.horizon)
+        """The obstacles in the base frame, once per context: the environment cloud with
+        points on the scene's meshes (`MESH_SPACING` apart) and its KD-tree, and the scene's
+        boxes, whose distances are exact."""
+        key = (context.environment_points, context.scene, context.T_world_base.tobytes())
         cached = context.cache.get(CACHE_KEY)
-        if cached is not None and cached[0][0] is key[0] and cached[0][1:] == key[1:]:
+        if (
+            cached is not None
+            and all(a is b for a, b in zip(cached[0][:2], key[:2], strict=True))
+            and cached[0][2:] == (key[2], self.horizon)
+        ):
             return cached[1]
-        points = context.environment_points
-        if points is None:
-            points = np.zeros((0, 3))
-        T_base_world = se3.inverse(torch.as_tensor(context.T_world_base)).numpy()
-        points_base = points @ T_base_world[:3, :3].T + T_base_world[:3, 3]
-        clearance = ArmClearance(points_base, self.horizon, float(self.settings["smoothing"]))
-        context.cache[CACHE_KEY] = (key, clearance)
+        parts = [p for p in (context.environment_points,) if p is not None]
+        for mesh in context.scene.meshes:
+            on_faces = mesh_points(mesh.vertices, mesh.faces, MESH_SPACING)
+            parts.append(on_faces[voxel_keep(on_faces, MESH_SPACING)])
+        points = np.concatenate(parts) if parts else np.zeros((0, 3))
+        T_base_world = se3.inverse(torch.as_tensor(context.T_world_base))
+        points_base = points @ T_base_world[:3, :3].numpy().T + T_base_world[:3, 3].numpy()
+        boxes = context.scene.boxes
+        T_base_boxes = (
+            T_base_world @ torch.from_numpy(np.stack([b.T_world_box for b in boxes]))
+            if boxes
+            else None
+        )
+        halves = torch.from_numpy(np.stack([b.half_extents for b in boxes])) if boxes else None
+        smoothing = float(self.settings["smoothing"])
+        clearance = ArmClearance(points_base, self.horizon, smoothing, T_base_boxes, halves)
+        context.cache[CACHE_KEY] = ((*key, self.horizon), clearance)
         return clearance

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import torch
 
-from gracelang.context import Context
+from gracelang.context import Context, Mesh
 from gracelang.criteria.collision import arm_spheres
 from gracelang.criteria.collision.robot import RobotCollision
 from gracelang.criteria.execution import arm, free_arm, ik, kinematics
@@ -165,3 +165,32 @@ def test_pregrasp_configurations_are_the_judged_arm_at_the_pregrasp():
     clearance = criterion._clearance(context)
     d = clearance.smooth_min(clearance.sphere_distances(panda, q_pre))
     assert float(d) > criterion.settings["clearance"]  # the free arm, not the first solution
+
+
+def test_a_scene_box_counts_where_the_cloud_has_no_points_and_is_exact():
+    from gracelang.context import Box, SceneGeometry
+
+    q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
+    T = _grasps(q)
+    centres = _sphere_centres(q)[0]
+    spheres = arm_spheres.load()
+    box = np.eye(4)
+    top = float((centres[:, 2] + spheres.radii).max())  # a board 1 cm above the arm's top
+    box[:3, 3] = [*centres[40, :2].numpy(), top + 0.06]
+    context = _context(None, q)
+    context.scene = SceneGeometry(boxes=(Box(box, np.array([0.05, 0.05, 0.05])),))
+    criterion = RobotCollision(free_arm=False, pregrasp=0.0)
+    d = float(criterion.distances(T, context))
+    outside = np.maximum(np.abs(centres.numpy() - box[:3, 3]) - 0.05, 0.0)  # the box is upright
+    exact = float((np.linalg.norm(outside, axis=1) - spheres.radii.numpy()).min())
+    assert 0.0 < exact < criterion.horizon - 0.01  # clear, and near enough to count
+    tau = criterion.settings["smoothing"]
+    assert exact - tau * np.log(len(spheres) + 1) - 1e-6 <= d <= exact + 1e-6
+    # the same board as a mesh: points on its faces
+    import trimesh
+
+    mesh = trimesh.creation.box(extents=[0.1] * 3, transform=box)
+    context = _context(None, q)
+    context.scene = SceneGeometry(meshes=(Mesh(mesh.vertices, mesh.faces),))
+    d_mesh = float(RobotCollision(free_arm=False, pregrasp=0.0).distances(T, context))
+    assert abs(d_mesh - d) < 0.005  # the points are 5 mm apart

@@ -37,7 +37,22 @@ def _place(R: torch.Tensor, t: torch.Tensor, local: torch.Tensor) -> torch.Tenso
 
 
 MESH_SPACING = 0.005  # [m] between the points that stand for a scene mesh (the cloud's voxel)
+ON_BOX = 0.002  # [m] cloud points this close to a scene box are left to the box's exact distance
 COARSE_VOXEL = 0.02  # [m] voxel of the cover that culls far links and spheres
+
+
+def to_boxes(
+    points: torch.Tensor, T_base_boxes: torch.Tensor, halves: torch.Tensor
+) -> torch.Tensor:
+    """(...,) signed distance of points (..., 3) to the nearest of K boxes (K, 4, 4), (K, 3)."""
+    R_box, t_box = T_base_boxes[:, :3, :3], T_base_boxes[:, :3, 3]  # (K, 3, 3), (K, 3)
+    # box-frame coordinates (3, N, K): Rᵀ (p - t), as one product per box
+    shift = torch.einsum("kd,kdj->jk", t_box, R_box)[:, None]  # (3, 1, K)
+    local = torch.einsum("nd,kdj->jnk", points.reshape(-1, 3), R_box) - shift
+    sd = box_signed_distance(tuple(local), tuple(halves[:, j] for j in range(3))).amin(-1)
+    return sd.reshape(points.shape[:-1])
+
+
 SATURATION = 20.0  # logit at which the horizon sits (as `collision.boxes`)
 CACHE_KEY = "collision.robot/cloud"
 
@@ -106,14 +121,15 @@ class ArmClearance:
     def _with_boxes(self, d: torch.Tensor, R: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
         """d (B, S) lowered to each sphere's exact signed distance to the nearest scene box:
         the parts of shelves and tables that no camera saw are there too. Screened without
-        autograd first; only the spheres within the horizon of a box are differentiated."""
+        autograd on half-link balls; only the spheres of balls within the horizon of a box are
+        differentiated."""
         if self.T_base_boxes is None or self.box_halves is None or len(self.box_halves) == 0:
             return d
         s = self.spheres
-        with torch.no_grad():
-            centres = _place(R[:, s.link], t[:, s.link], s.centres)  # (B, S, 3)
-            near = self._to_boxes(centres) - s.radii < self.horizon
-        b, k = torch.nonzero(near, as_tuple=True)
+        with torch.no_grad():  # the half-link balls, then every sphere of the near ones
+            balls = _place(R[:, s.group_link], t[:, s.group_link], s.group_centres)  # (B, G, 3)
+            near_group = self._to_boxes(balls) - s.group_radii < self.horizon
+            b, k = torch.nonzero(near_group[:, s.group], as_tuple=True)
         if len(b) == 0:
             return d
         centres = _place(R[b, s.link[k]], t[b, s.link[k]], s.centres[k])  # (N, 3)
@@ -121,16 +137,8 @@ class ArmClearance:
         return d.index_put((b, k), torch.minimum(d[b, k], gap))
 
     def _to_boxes(self, points: torch.Tensor) -> torch.Tensor:
-        """(...,) signed distance of points (..., 3) to the nearest scene box."""
         assert self.T_base_boxes is not None and self.box_halves is not None
-        R_box, t_box = self.T_base_boxes[:, :3, :3], self.T_base_boxes[:, :3, 3]  # (K, 3, 3)
-        flat = points.reshape(-1, 3)
-        # box-frame coordinates (3, N, K): Rᵀ (p - t), as one product per box
-        shift = torch.einsum("kd,kdj->jk", t_box, R_box)[:, None]  # (3, 1, K)
-        local = torch.einsum("nd,kdj->jnk", flat, R_box) - shift
-        halves = tuple(self.box_halves[:, j] for j in range(3))
-        sd = box_signed_distance(tuple(local), halves).amin(-1)
-        return sd.reshape(points.shape[:-1])
+        return to_boxes(points, self.T_base_boxes, self.box_halves)
 
     def smooth_min(self, d: torch.Tensor) -> torch.Tensor:
         """-τ log Σ exp(-d/τ) over the last axis (B, K) and one term at the horizon (B,)."""
@@ -176,12 +184,14 @@ class RobotCollision(Criterion):
             panda, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
         )
         clearance = self._clearance(context)
-        per_pose = []
-        for pose in solution.poses():
-            d = clearance.sphere_distances(panda, pose.q_star)  # (B, S)
-            if s["free_arm"]:
-                d = self._freed(panda, pose, d, clearance, context)[1]
-            per_pose.append(d)
+        poses = solution.poses()
+        q_all = torch.cat([pose.q_star for pose in poses])  # both poses in one pass
+        per_pose = list(clearance.sphere_distances(panda, q_all).split(len(T_world_grasp)))
+        if s["free_arm"]:
+            per_pose = [
+                self._freed(panda, pose, d, clearance, context)[1]
+                for pose, d in zip(poses, per_pose, strict=True)
+            ]
         return clearance.smooth_min(torch.cat(per_pose, 1))
 
     def pregrasp_configurations(
@@ -256,6 +266,10 @@ class RobotCollision(Criterion):
             else None
         )
         halves = torch.from_numpy(np.stack([b.half_extents for b in boxes])) if boxes else None
+        if T_base_boxes is not None and halves is not None and len(points_base):
+            # points the exact boxes account for are not needed twice
+            gap = to_boxes(torch.from_numpy(points_base), T_base_boxes, halves)
+            points_base = points_base[(gap >= ON_BOX).numpy()]
         smoothing = float(self.settings["smoothing"])
         clearance = ArmClearance(points_base, self.horizon, smoothing, T_base_boxes, halves)
         context.cache[CACHE_KEY] = ((*key, self.horizon), clearance)

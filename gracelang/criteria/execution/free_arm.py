@@ -31,8 +31,8 @@ RESTARTS = 3  # the ready pose and two random ones: other branches (elbow, wrist
 OPTIONS = ik_dls.IKOptions(max_iterations=30)  # as ik's restarts: a retry needing more rarely helps
 
 SEARCH_BUDGET = 32  # rows per call that get the walk and the restarts
-WALK_STEPS = 6  # configurations each way along the self-motion from the first solution
-WALK_STEP = 0.5  # [rad] joint-space length of a step, before projecting back onto the pose
+WALK_STEPS = 4  # configurations each way along the self-motion from the first solution
+WALK_STEP = 0.75  # [rad] joint-space length of a step, before projecting back onto the pose
 WALK_OPTIONS = ik_dls.IKOptions(max_iterations=8)
 
 ClearanceFn = Callable[[torch.Tensor], torch.Tensor]  # q (B, n) -> d_min (B,) [m]
@@ -96,20 +96,16 @@ def search(
             walk = self_motion_walk(panda, targets[full], pose.result.q[full])
             restarts = ik.restart_seeds(panda, M, RESTARTS).reshape(M, RESTARTS, -1)
             seeds.append(torch.cat((walk, restarts), 1))
-        tried = [
-            _clearest(panda, targets, rows, candidates, clearance_of)
-            for rows, candidates in zip((quick, full), seeds, strict=False)
-            if rows.numel()
-        ]
+        groups = [(r, c) for r, c in zip((quick, full), seeds, strict=False) if r.numel()]
         q, error = pose.result.q.clone(), pose.result.error.clone()
         d_final = d_first.clone()
-        changed = []
-        for rows, q_best, error_best, d_best in tried:
+        changed_rows = no_change
+        if groups:
+            rows, q_best, error_best, d_best = _clearest(panda, targets, groups, clearance_of)
             better = d_best > d_first[rows]
-            q[rows[better]], error[rows[better]] = q_best[better], error_best[better]
-            d_final[rows[better]] = d_best[better]
-            changed.append(rows[better])
-        changed_rows = torch.cat(changed) if changed else no_change
+            changed_rows = rows[better]
+            q[changed_rows], error[changed_rows] = q_best[better], error_best[better]
+            d_final[changed_rows] = d_best[better]
         free = pose.converged & (d_final >= clearance)
         searched = torch.zeros(len(q), dtype=torch.bool)
         searched[full] = True
@@ -129,17 +125,21 @@ def search(
 def _clearest(
     panda: PandaModel,
     targets: torch.Tensor,
-    rows: torch.Tensor,
-    seeds: torch.Tensor,
+    groups: list[tuple[torch.Tensor, torch.Tensor]],
     clearance_of: ClearanceFn,
 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
-    """The rows' clearest converged solutions from seeds (M, k, n): rows, q (M, n), error
-    (M, 6) and clearance (M,) (-inf where no candidate converged)."""
-    M, k = seeds.shape[:2]
-    again = ik_dls.solve(
-        panda.chain, targets[rows].repeat_interleave(k, 0), seeds.reshape(M * k, -1), OPTIONS
+    """The clearest converged solution of each row, from the groups' (rows (M,), seeds (M, k,
+    n)) candidates, all solved and measured in one batch: rows (R,), q (R, n), error (R, 6),
+    clearance (R,) (-inf where no candidate of the row converged)."""
+    rows = torch.cat([r for r, _ in groups])
+    k_of = torch.cat([torch.full((len(r),), c.shape[1]) for r, c in groups])
+    owner = torch.repeat_interleave(torch.arange(len(rows)), k_of)  # (N,) candidate -> row
+    seeds = torch.cat([c.reshape(-1, c.shape[-1]) for _, c in groups])
+    again = ik_dls.solve(panda.chain, targets[rows][owner], seeds, OPTIONS)
+    d = torch.where(ik.converged(again), clearance_of(again.q), -torch.inf)  # (N,)
+    best_d = torch.full((len(rows),), -torch.inf, dtype=d.dtype).scatter_reduce(0, owner, d, "amax")
+    first = torch.arange(len(d))
+    chosen = torch.full((len(rows),), len(d)).scatter_reduce(
+        0, owner, torch.where(d == best_d[owner], first, len(d)), "amin"
     )
-    d = torch.where(ik.converged(again), clearance_of(again.q), -torch.inf).reshape(M, k)
-    best_d, best = d.max(1)
-    chosen = best + k * torch.arange(M)
     return rows, again.q[chosen], again.error[chosen], best_d

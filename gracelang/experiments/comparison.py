@@ -13,6 +13,7 @@ from collections.abc import Sequence
 from gracelang.experiments.grid import Experiment
 from gracelang.experiments.metrics import (
     ARM_FAILURES,
+    ARM_ON_APPROACH,
     OTHER_ROBOT_ERROR,
     agreement,
     failures,
@@ -125,9 +126,9 @@ def versus_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
 
 def agreement_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
     """The agreement metric (see `metrics`) per method, over all scenes and per family."""
-    kinds = [k for k, _ in ARM_FAILURES] + [OTHER_ROBOT_ERROR]
+    kinds = [k for k, _ in ARM_FAILURES] + [ARM_ON_APPROACH, OTHER_ROBOT_ERROR]
     header = ["method", "scenes", "executed with all p > 0.5", "robot collision or no IK", "rate"]
-    header += [*kinds, "approach collision (not counted)", "failed for any reason"]
+    header += [*kinds, "hand hit on the approach (not counted)", "failed for any reason"]
     body = []
     for label in _labels(experiment, rows):
         for name, mine in _groups(ok_rows(r for r in rows if r.method == label)):

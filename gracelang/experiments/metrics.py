@@ -93,7 +93,7 @@ def agreement(rows: Iterable[TrialRow]) -> Agreement:
     sure = [g for g in executed(rows) if confident(g)]
     kinds = Counter(k for g in sure if (k := arm_failure(g)) is not None)
     failed = sum(not g.success for g in sure)
-    approach = sum(g.detail.startswith(APPROACH) for g in sure)
+    approach = sum(g.detail.startswith(APPROACH) and arm_failure(g) is None for g in sure)
     return Agreement(len(sure), sum(kinds.values()), failed, approach, dict(kinds))
 
 

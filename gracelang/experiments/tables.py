@@ -148,9 +148,9 @@ def _mean(values: Iterable[float | None]) -> str:
 AGREEMENT_NOTE = (
     "Of the executed grasps whose criteria are all above 0.5, those that failed with a robot "
     "collision or no IK: no IK solution (pre-grasp, approach or lift), a collision at the "
-    "pre-grasp, no collision-free motion to the pre-grasp, or another robot error "
-    "(`gracelang/experiments/metrics.py`). A collision on the approach is shown beside it, not "
-    "counted; drops and short lifts are in the next table."
+    "pre-grasp, no collision-free motion to the pre-grasp, an arm link hit on the approach, or "
+    "another robot error (`gracelang/experiments/metrics.py`). The hand alone hitting on the "
+    "approach is shown beside it, not counted; drops and short lifts are in the next table."
 )
 
 

@@ -130,9 +130,11 @@ def bench_robot(repeats: int, batch: int, profile: bool, free_arm: bool = True) 
     both = rate(lambda T: reach.logits(T, context) + robot.logits(T, context), batches)
     alone = rate(lambda T: reach.logits(T, context), batches)
     own = 1 / (1 / both - 1 / alone)
+    search = "with" if free_arm else "without"
     print(
         f"collision.robot  warm, pre-grasp, gradients     {own:9.0f} grasps/s  (target 10000; "
-        f"B={batch}, p>0.5: {float((p > 0.5).double().mean()):.2f}, IK shared with reach)"
+        f"{search} the free-arm search; B={batch}, "
+        f"p>0.5: {float((p > 0.5).double().mean()):.2f}, IK shared with reach)"
     )
     print(f"execution.reach + collision.robot together     {both:9.0f} grasps/s")
     if profile:
@@ -226,7 +228,7 @@ def _profile(fn: Callable[[], object]) -> None:
 BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "reach": lambda args: bench_reach(args.repeats, 2000, args.profile),
     "boxes": lambda args: bench_boxes(args.repeats, 10000, args.profile),
-    "robot": lambda args: bench_robot(args.repeats, 500, args.profile),
+    "robot": lambda args: [bench_robot(args.repeats, 500, args.profile, f) for f in (False, True)],
     "exact": lambda args: bench_exact(args.repeats, 5000, args.profile),
     "ik": lambda args: bench_ik_solvers(40, 2000),
 }

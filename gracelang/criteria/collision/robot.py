@@ -89,8 +89,8 @@ class ArmClearance:
         return torch.from_numpy(gap) < reach + radii
 
     def sphere_distances(self, panda: PandaModel, q: torch.Tensor) -> torch.Tensor:
-        """(B, S) [m] signed distance of each sphere to its nearest cloud point, capped at the
-        horizon; differentiable in q (B, n) with the nearest points held fixed.
+        """(B, S) [m] signed distance of each sphere to its nearest cloud point or scene box,
+        capped at the horizon; differentiable in q (B, n) with the nearest points held fixed.
 
         Three stages: a ball around each half of a link's spheres, then the spheres of the
         halves whose ball may come within the horizon, both against the cloud's coarse cover;
@@ -105,9 +105,9 @@ class ArmClearance:
         balls = _place(R[:, s.group_link], t[:, s.group_link], s.group_centres)  # (B, G, 3)
         balls_near = self._near(balls.detach().reshape(-1, 3).numpy(), s.group_radii.repeat(B))
         b, k = torch.nonzero(balls_near.reshape(B, -1)[:, s.group], as_tuple=True)
-        centres = _place(R[b, s.link[k]][:, None], t[b, s.link[k]][:, None], s.centres[k, None])
-        near = self._near(centres[:, 0].detach().numpy(), s.radii[k])
-        b, k, centres = b[near], k[near], centres[near, 0]  # (N, 3) the near spheres only
+        centres = _place(R[b, s.link[k]], t[b, s.link[k]], s.centres[k])  # (N, 3)
+        near = self._near(centres.detach().numpy(), s.radii[k])
+        b, k, centres = b[near], k[near], centres[near]  # the near spheres only
         if len(b) == 0:
             return self._with_boxes(far + 0 * t.sum(), R, t)
         bound = self.horizon + float(s.radii.max())

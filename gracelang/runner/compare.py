@@ -20,6 +20,7 @@ from gracelang.compiler import compile_file
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, drawn_count, optimize, resolve_params
+from gracelang.runner.arm_hints import pregrasp_hints
 from gracelang.runner.display import Display
 from gracelang.runner.job import execute_best, pick_target, run_folder
 from gracelang.runner.moves import Moves, grasp_moves
@@ -114,7 +115,7 @@ def run_compare(request: CompareRequest, display: Display | None = None) -> Comp
             side_folder.mkdir(parents=True, exist_ok=True)
             side.report.files["grasps"] = str(side.result.save_npz(side_folder / "grasps.npz"))
             if request.execute:
-                _execute(world, side, request, target, display)
+                _execute(world, side, request, target, display, context)
         comparison = Comparison(
             request,
             scene.name,
@@ -209,10 +210,16 @@ def _side(
 
 
 def _execute(
-    world: Any, side: Side, request: CompareRequest, target: str, display: Display
+    world: Any,
+    side: Side,
+    request: CompareRequest,
+    target: str,
+    display: Display,
+    context: Any,
 ) -> None:
     top = request.top or int(side.result.params.get("top", 10))
-    execute_best(world, side.result, top, request.seed, side.report, target, display)
+    hints = pregrasp_hints(side.hierarchy, replace(context, cache={}))
+    execute_best(world, side.result, top, request.seed, side.report, target, display, hints=hints)
     if "execution" in display.timings:
         display.timings[f"execution {side.label}"] = display.timings.pop("execution")
 

@@ -20,6 +20,7 @@ from gracelang.compiler import compile_file
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
+from gracelang.runner.arm_hints import pregrasp_hints
 from gracelang.runner.display import Display
 from gracelang.runner.export import export_grasps, grasp_set
 from gracelang.runner.job import execute_best, pick_target, run_folder
@@ -110,7 +111,10 @@ def run_rank(
         report.best_utility = float(chosen.utility.max())
         if request.execute:
             gate = chosen is not ranking.in_file  # another tool's order runs as it is
-            execute_best(world, chosen, request.top, request.seed, report, target, display, gate)
+            hints = pregrasp_hints(hierarchy, context)
+            execute_best(
+                world, chosen, request.top, request.seed, report, target, display, gate, hints=hints
+            )
     report.timings.update(display.timings)
     report.write(folder)
     return RankOutcome(report, ranking, refined, folder, chosen.method)

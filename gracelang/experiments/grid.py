@@ -200,34 +200,32 @@ def _steps() -> Experiment:
 HELD_OUT = ("gen-shelf:100-113", "gen-table:100-112", "gen-box:100-112")
 
 
-def _generalize() -> Experiment:
+def _grace_versus_filter(name: str, doc: str, filtered: int, **where: Any) -> Experiment:
+    """GRaCE-50 against filter-`filtered` under S; E and C, tabled side by side."""
+    grace, filter_ = "GRaCE-50", f"filter-{filtered}"
     methods = (
-        Method("GRaCE-50", "grace", SEC, {"samples": 50}),
-        Method("filter-5000", "filter", SEC, {"samples": 5000}),
+        Method(grace, "grace", SEC, {"samples": 50}),
+        Method(filter_, "filter", SEC, {"samples": filtered}),
     )
-    return Experiment(
+    return Experiment(name, doc, methods, table=name, versus=(grace, filter_), **where)
+
+
+def _generalize() -> Experiment:
+    return _grace_versus_filter(
         "generalize",
         "Generalisation: GRaCE-50 vs filter-5000 (S; E and C) on generated scenes",
-        methods,
-        table="generalize",
+        5000,
         scenes=HELD_OUT,
         seeds=1,
-        versus=("GRaCE-50", "filter-5000"),
     )
 
 
 def _targets() -> Experiment:
-    methods = (
-        Method("GRaCE-50", "grace", SEC, {"samples": 50}),
-        Method("filter-1000", "filter", SEC, {"samples": 1000}),
-    )
-    return Experiment(
+    return _grace_versus_filter(
         "targets",
         "Every target of every built-in scene: GRaCE-50 vs filter-1000 (S; E and C)",
-        methods,
-        table="targets",
+        1000,
         scenes=("builtin",),
-        versus=("GRaCE-50", "filter-1000"),
     )
 
 

@@ -20,18 +20,6 @@ def voxel_keep(points: np.ndarray, voxel: float) -> np.ndarray:
     return np.sort(first)
 
 
-def voxel_cover(points: np.ndarray, voxel: float) -> tuple[np.ndarray, float]:
-    """(K, 3) one point per occupied voxel, and the cover's radius [m]: the farthest any point
-    lies from its voxel's kept point (≤ voxel·√3). A distance to the kept points, less that
-    radius, bounds the distance to the whole cloud from below."""
-    if len(points) == 0:
-        return points, 0.0
-    cells = np.floor(points / voxel).astype(np.int64)
-    _, first, owner = np.unique(cells, axis=0, return_index=True, return_inverse=True)
-    kept = points[first]
-    return kept, float(np.linalg.norm(points - kept[owner.reshape(-1)], axis=1).max())
-
-
 def mesh_points(vertices: np.ndarray, faces: np.ndarray, spacing: float) -> np.ndarray:
     """Points on a triangle mesh's faces, about `spacing` [m] apart (a regular barycentric
     grid on each face, its corners included), so that a cloud's distances see the mesh."""

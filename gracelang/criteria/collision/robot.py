@@ -4,10 +4,17 @@
 real arm hits on the way in. This criterion places the spheres of `arm_spheres` at the IK
 solutions of the grasp and the pre-grasp, which `execution.arm` solves once per batch for this
 criterion and `execution.reach` alike, and measures their distance to the environment cloud.
+
+Each batch is measured once without autograd (`ArmClearance.measure`: a distance-bound grid
+culls the far spheres in a compiled kernel, a KD-tree and the exact boxes give the rest), the
+free-arm search measures its candidates the same way, and only the spheres that matter to the
+smooth minimum are then differentiated (`ArmClearance.differentiable`).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -16,14 +23,15 @@ from scipy.spatial import cKDTree
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
-from gracelang.criteria.collision import arm_spheres
+from gracelang.criteria.collision import arm_kernel, arm_spheres
+from gracelang.criteria.collision.culling import KEEP
 from gracelang.criteria.execution import arm, free_arm, kinematics
 from gracelang.criteria.execution.arm import PoseSolution
 from gracelang.criteria.execution.robot import PandaModel, panda_for
 from gracelang.criteria.registry import register
-from gracelang.geometry import se3
+from gracelang.geometry import distance_bound, se3
 from gracelang.geometry.box_distance import box_signed_distance
-from gracelang.geometry.clouds import mesh_points, voxel_cover, voxel_keep
+from gracelang.geometry.clouds import mesh_points, voxel_keep
 from gracelang.geometry.validate import require_grasps
 
 if TYPE_CHECKING:
@@ -38,7 +46,7 @@ def _place(R: torch.Tensor, t: torch.Tensor, local: torch.Tensor) -> torch.Tenso
 
 MESH_SPACING = 0.005  # [m] between the points that stand for a scene mesh (the cloud's voxel)
 ON_BOX = 0.002  # [m] cloud points this close to a scene box are left to the box's exact distance
-COARSE_VOXEL = 0.02  # [m] voxel of the cover that culls far links and spheres
+BOUND_CELL = 0.02  # [m] cell of the grid that culls far links and spheres
 
 
 def to_boxes(
@@ -57,9 +65,42 @@ SATURATION = 20.0  # logit at which the horizon sits (as `collision.boxes`)
 CACHE_KEY = "collision.robot/cloud"
 
 
+@dataclass(frozen=True)
+class ArmDistances:
+    """Each sphere's signed distance [m] at a batch of configurations, capped at the horizon,
+    and what it was measured to: the nearest cloud point or the nearest scene box (indices,
+    -1 for the one that is not nearer, both -1 at the horizon). No autograd: the measurement
+    that `ArmClearance.differentiable` makes differentiable."""
+
+    d: torch.Tensor  # (B, S) [m]
+    point: torch.Tensor  # (B, S) int64
+    box: torch.Tensor  # (B, S) int64
+
+    def columns(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
+        return self.d, self.point, self.box
+
+    def with_rows(self, rows: torch.Tensor, other: ArmDistances) -> ArmDistances:
+        """These distances with `rows` replaced by `other`'s (one row each)."""
+        pairs = zip(self.columns(), other.columns(), strict=True)
+        return ArmDistances(*(a.index_put((rows,), b) for a, b in pairs))
+
+    def split(self, size: int) -> list[ArmDistances]:
+        """Consecutive blocks of `size` rows (one per pose)."""
+        blocks = zip(*(a.split(size) for a in self.columns()), strict=True)
+        return [ArmDistances(*block) for block in blocks]
+
+    @staticmethod
+    def cat(parts: Sequence[ArmDistances]) -> ArmDistances:
+        return ArmDistances(
+            *(torch.cat(c) for c in zip(*(p.columns() for p in parts), strict=True))
+        )
+
+
 class ArmClearance:
     """Distances from the arm's spheres to one environment cloud and the scene's exact boxes
-    (K of them, none without scene geometry), in the robot's base frame."""
+    (K of them, none without scene geometry), in the robot's base frame, with the obstacles'
+    `DistanceBound` that culls far spheres (`BOUND_CELL` cells, exact up to the largest
+    culling ball's reach)."""
 
     def __init__(
         self,
@@ -69,76 +110,90 @@ class ArmClearance:
         T_base_boxes: torch.Tensor | None = None,  # (K, 4, 4)
         box_halves: torch.Tensor | None = None,  # (K, 3) [m]
     ):
-        self.T_base_boxes, self.box_halves = T_base_boxes, box_halves
-        self.tree = cKDTree(points_base) if len(points_base) else None
-        self.points = torch.from_numpy(points_base)
-        coarse, self.cover = voxel_cover(points_base, COARSE_VOXEL)
-        self.coarse = cKDTree(coarse) if len(coarse) else None
         self.horizon, self.smoothing = horizon, smoothing
         self.spheres = arm_spheres.load()
+        no_boxes = T_base_boxes is None or box_halves is None
+        self.T_base_boxes = torch.zeros((0, 4, 4)) if no_boxes else T_base_boxes
+        self.box_halves = torch.zeros((0, 3)) if no_boxes else box_halves
+        self.tree = cKDTree(points_base) if len(points_base) else None
+        self.points = torch.from_numpy(points_base)
+        margin = horizon + float(self.spheres.group_radii.max()) + BOUND_CELL
+        boxes = self.T_base_boxes.numpy(), self.box_halves.numpy()
+        self.bound = distance_bound.build(points_base, *boxes, margin, BOUND_CELL)
+        s = self.spheres
+        kernel_order = (s.link, s.centres, s.radii, s.group, s.group_link, s.group_centres)
+        self._kernel_spheres = tuple(a.numpy() for a in (*kernel_order, s.group_radii))
 
-    def _near(self, centres: np.ndarray, radii: torch.Tensor) -> torch.Tensor:
-        """(N,) True where a ball (centres (N, 3), radii (N,)) may come within the horizon of
-        the cloud: tested on the coarse cover, whose distances less its radius are lower bounds
-        (a cheap query: few points, so the search ends early)."""
-        if len(centres) == 0 or self.coarse is None:
-            return torch.zeros(len(centres), dtype=torch.bool)
-        reach = self.horizon + self.cover
-        bound = reach + float(radii.max())
-        gap, _ = self.coarse.query(centres, k=1, distance_upper_bound=bound)
-        return torch.from_numpy(gap) < reach + radii
+    def measure(self, panda: PandaModel, q: torch.Tensor) -> ArmDistances:
+        """The spheres' distances at configurations q (B, n), without autograd.
 
-    def sphere_distances(self, panda: PandaModel, q: torch.Tensor) -> torch.Tensor:
-        """(B, S) [m] signed distance of each sphere to its nearest cloud point or scene box,
-        capped at the horizon; differentiable in q (B, n) with the nearest points held fixed.
-
-        Three stages: a ball around each half of a link's spheres, then the spheres of the
-        halves whose ball may come within the horizon, both against the cloud's coarse cover;
-        then the exact nearest point for the spheres still near (most spheres are not).
+        The spheres that may come within the horizon (`arm_kernel.near_spheres` on the
+        obstacles' `DistanceBound`; most spheres are far) get the exact distance to the
+        nearest cloud point (KD-tree) and to the nearest box.
         """
-        R, t = kinematics.link_frames(panda.chain, q)  # (B, n, 3, 3), (B, n, 3)
-        s = self.spheres
-        B, S = q.shape[0], len(s)
-        far = torch.full((B, S), self.horizon, dtype=q.dtype)
-        if self.tree is None or B == 0:
-            return self._with_boxes(far + 0 * t.sum(), R, t)
-        balls = _place(R[:, s.group_link], t[:, s.group_link], s.group_centres)  # (B, G, 3)
-        balls_near = self._near(balls.detach().reshape(-1, 3).numpy(), s.group_radii.repeat(B))
-        b, k = torch.nonzero(balls_near.reshape(B, -1)[:, s.group], as_tuple=True)
-        centres = _place(R[b, s.link[k]], t[b, s.link[k]], s.centres[k])  # (N, 3)
-        near = self._near(centres.detach().numpy(), s.radii[k])
-        b, k, centres = b[near], k[near], centres[near]  # the near spheres only
+        B, S = q.shape[0], len(self.spheres)
+        d = torch.full((B, S), self.horizon, dtype=torch.float64)
+        point = torch.full((B, S), -1, dtype=torch.int64)
+        box = point.clone()
+        with torch.no_grad():
+            R, t = kinematics.link_frames(panda.chain, q.detach())
+        bound = self.bound
+        b, k, centres = arm_kernel.near_spheres(
+            R.numpy(), t.numpy(), *self._kernel_spheres,
+            bound.lower, bound.origin, bound.cell, bound.outside, self.horizon,
+        )  # fmt: skip
         if len(b) == 0:
-            return self._with_boxes(far + 0 * t.sum(), R, t)
-        bound = self.horizon + float(s.radii.max())
-        gap, index = self.tree.query(centres.detach().numpy(), k=1, distance_upper_bound=bound)
-        found = torch.from_numpy(np.isfinite(gap))
-        nearest = self.points[torch.from_numpy(np.where(np.isfinite(gap), index, 0))]
-        d = (centres - nearest).norm(dim=-1).clamp_min(1e-9) - s.radii[k]
-        d = torch.where(found, d.clamp_max(self.horizon), torch.full_like(d, self.horizon))
-        return self._with_boxes(far.index_put((b, k), d), R, t)
+            return ArmDistances(d, point, box)
+        radii = self._kernel_spheres[2][k]
+        to_cloud, nearest = np.full(len(b), np.inf), np.full(len(b), -1)
+        if self.tree is not None:
+            bound_gap = self.horizon + float(radii.max())
+            to_cloud, nearest = self.tree.query(centres, k=1, distance_upper_bound=bound_gap)
+        to_box, which = arm_kernel.box_gaps(
+            centres, self.T_base_boxes[:, :3, :3].numpy(), self.T_base_boxes[:, :3, 3].numpy(),
+            self.box_halves.numpy(),
+        )  # fmt: skip
+        on_box = to_box < to_cloud
+        gap = np.minimum(to_cloud, to_box) - radii
+        near = gap < self.horizon
+        b, k, on_box = torch.from_numpy(b[near]), torch.from_numpy(k[near]), on_box[near]
+        d[b, k] = torch.from_numpy(gap[near])
+        point[b, k] = torch.from_numpy(np.where(on_box, -1, nearest[near]))
+        box[b, k] = torch.from_numpy(np.where(on_box, which[near], -1))
+        return ArmDistances(d, point, box)
 
-    def _with_boxes(self, d: torch.Tensor, R: torch.Tensor, t: torch.Tensor) -> torch.Tensor:
-        """d (B, S) lowered to each sphere's exact signed distance to the nearest scene box:
-        the parts of shelves and tables that no camera saw are there too. Screened without
-        autograd on half-link balls; only the spheres of balls within the horizon of a box are
-        differentiated."""
-        if self.T_base_boxes is None or self.box_halves is None or len(self.box_halves) == 0:
-            return d
-        s = self.spheres
-        with torch.no_grad():  # the half-link balls, then every sphere of the near ones
-            balls = _place(R[:, s.group_link], t[:, s.group_link], s.group_centres)  # (B, G, 3)
-            near_group = self._to_boxes(balls) - s.group_radii < self.horizon
-            b, k = torch.nonzero(near_group[:, s.group], as_tuple=True)
+    def differentiable(
+        self, panda: PandaModel, q: torch.Tensor, measured: ArmDistances
+    ) -> torch.Tensor:
+        """(B, S) the measured distances, differentiable in q (B, n) for the spheres that matter
+        to the smooth minimum: within KEEP·τ of their row's least (the others weigh less than
+        e^-KEEP of it) and short of the horizon. The nearest points and boxes are held fixed."""
+        if not (torch.is_grad_enabled() and q.requires_grad):
+            return measured.d
+        d = measured.d
+        row_min = d.min(1, keepdim=True).values
+        active = (d < self.horizon) & (d <= row_min + KEEP * self.smoothing)
+        b, k = torch.nonzero(active, as_tuple=True)
         if len(b) == 0:
-            return d
-        centres = _place(R[b, s.link[k]], t[b, s.link[k]], s.centres[k])  # (N, 3)
-        gap = self._to_boxes(centres) - s.radii[k]
-        return d.index_put((b, k), torch.minimum(d[b, k], gap))
-
-    def _to_boxes(self, points: torch.Tensor) -> torch.Tensor:
-        assert self.T_base_boxes is not None and self.box_halves is not None
-        return to_boxes(points, self.T_base_boxes, self.box_halves)
+            return d + 0 * q.sum()
+        rows, config = torch.unique(b, return_inverse=True)
+        R, t = kinematics.link_frames(panda.chain, q[rows])  # (M, n, 3, 3), (M, n, 3)
+        s = self.spheres
+        link = s.link[k]
+        centres = _place(R[config, link], t[config, link], s.centres[k])  # (N, 3)
+        point, box = measured.point[b, k], measured.box[b, k]
+        on_box = box >= 0
+        to_point = (centres - self.points[point.clamp_min(0)]).norm(dim=-1).clamp_min(1e-9)
+        gap = to_point
+        if bool(on_box.any()):
+            j = box.clamp_min(0)
+            R_box, t_box = self.T_base_boxes[j, :3, :3], self.T_base_boxes[j, :3, 3]
+            local = ((centres - t_box)[:, :, None] * R_box).sum(1)  # (N, 3): Rᵀ (c - t)
+            halves = self.box_halves[j]
+            to_box = box_signed_distance(local.unbind(1), halves.unbind(1))
+            gap = torch.where(on_box, to_box, to_point)
+        exact = (gap - s.radii[k]).clamp_max(self.horizon)
+        return d.index_put((b, k), exact)
 
     def smooth_min(self, d: torch.Tensor) -> torch.Tensor:
         """-τ log Σ exp(-d/τ) over the last axis (B, K) and one term at the horizon (B,)."""
@@ -159,7 +214,8 @@ class RobotCollision(Criterion):
     clear is solved again (`execution.free_arm`: the self-motion and restarts) and the clearest
     converged solution kept: the 7-DoF arm often has a free elbow for the same hand pose.
     Gradient: through the spheres' forward kinematics and the implicit IK solution q*(g)
-    (`execution.arm`), nearest points held fixed.
+    (`execution.arm`), nearest points held fixed, for the spheres within KEEP·τ of their
+    configuration's least distance (the others weigh less than e^-KEEP in the minimum).
     An empty cloud means nothing to hit: d_min is the horizon.
     """
 
@@ -184,15 +240,20 @@ class RobotCollision(Criterion):
             panda, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
         )
         clearance = self._clearance(context)
+        B = len(T_world_grasp)
         poses = solution.poses()
         q_all = torch.cat([pose.q_star for pose in poses])  # both poses in one pass
-        per_pose = list(clearance.sphere_distances(panda, q_all).split(len(T_world_grasp)))
+        measured = clearance.measure(panda, q_all)
         if s["free_arm"]:
-            per_pose = [
-                self._freed(panda, pose, d, clearance, context)[1]
-                for pose, d in zip(poses, per_pose, strict=True)
+            freed = [
+                self._freed(panda, pose, part, clearance, context)
+                for pose, part in zip(poses, measured.split(B), strict=True)
             ]
-        return clearance.smooth_min(torch.cat(per_pose, 1))
+            poses = tuple(pose for pose, _ in freed)
+            measured = ArmDistances.cat([m for _, m in freed])
+            q_all = torch.cat([pose.q_star for pose in poses])
+        d = clearance.differentiable(panda, q_all, measured)
+        return clearance.smooth_min(torch.cat(d.split(B), 1))
 
     def pregrasp_configurations(
         self, T_world_grasp: torch.Tensor, context: Context
@@ -210,35 +271,39 @@ class RobotCollision(Criterion):
                 return None
             if s["free_arm"]:
                 clearance = self._clearance(context)
-                d = clearance.sphere_distances(panda, pose.result.q)
-                pose = self._freed(panda, pose, d, clearance, context)[0]
+                measured = clearance.measure(panda, pose.q_star)
+                pose = self._freed(panda, pose, measured, clearance, context)[0]
             return pose.result.q.numpy()
 
     def _freed(
         self,
         panda: PandaModel,
         pose: PoseSolution,
-        d: torch.Tensor,
+        measured: ArmDistances,
         clearance: ArmClearance,
         context: Context,
-    ) -> tuple[PoseSolution, torch.Tensor]:
-        """`pose` with its arm freed where it can be (`execution.free_arm`), and the sphere
-        distances d (B, S) there: those of `pose` (given) where it kept its solution."""
+    ) -> tuple[PoseSolution, ArmDistances]:
+        """`pose` with its arm freed where it can be (`execution.free_arm`), and the spheres'
+        distances there: `measured` (at `pose`) where it kept its solution."""
+
+        candidates: list[ArmDistances] = []  # what `search` measured, to keep the chosen
 
         def clear_of(q: torch.Tensor) -> torch.Tensor:
-            return clearance.smooth_min(clearance.sphere_distances(panda, q))
+            candidates.append(clearance.measure(panda, q))
+            return clearance.smooth_min(candidates[-1].d)
 
-        freed, changed = free_arm.search(
+        freed, changed, picked = free_arm.search(
             panda,
             pose,
-            clearance.smooth_min(d.detach()),
+            clearance.smooth_min(measured.d),
             clear_of,
             float(self.settings["clearance"]),
             context.cache,
         )
         if changed.numel():
-            d = d.index_put((changed,), clearance.sphere_distances(panda, freed.q_star[changed]))
-        return freed, d
+            chosen = ArmDistances(*(a[picked] for a in candidates[-1].columns()))
+            measured = measured.with_rows(changed, chosen)
+        return freed, measured
 
     def _clearance(self, context: Context) -> ArmClearance:
         """The obstacles in the base frame, once per context: the environment cloud with

@@ -17,12 +17,13 @@ restart next to a remembered IK failure.
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import fields
 
 import torch
 
 from gracelang.criteria.execution import arm, ik, ik_dls
 from gracelang.criteria.execution.arm import PoseSolution
-from gracelang.criteria.execution.ik_dls import IKResult
+from gracelang.criteria.execution.ik_dls import IKResult, PoseTerms
 from gracelang.criteria.execution.robot import PandaModel
 from gracelang.criteria.execution.warm_start import WarmStartStore, store_for
 
@@ -73,10 +74,12 @@ def search(
     clearance_of: ClearanceFn,
     clearance: float,
     cache: dict,
-) -> tuple[PoseSolution, torch.Tensor]:
+) -> tuple[PoseSolution, torch.Tensor, torch.Tensor]:
     """`pose` with the rows whose arm is closer than `clearance` [m] (d_first (B,), the arm's
-    clearance at `pose`) solved again for a clearer arm (see the module doc), and the indices of
-    the rows that changed; rows that did not converge are left as they are.
+    clearance at `pose`) solved again for a clearer arm (see the module doc), the indices of
+    the rows that changed, and for each of them the row of its new configuration in the one
+    batch of candidates that `clearance_of` was called with (so that the caller can keep what
+    it measured there); rows that did not converge are left as they are.
 
     A row next to a remembered free arm tries that one only; a row next to a remembered search
     that found nothing is not searched; the others (at most SEARCH_BUDGET per call, so that a
@@ -86,11 +89,11 @@ def search(
     with torch.no_grad():
         store = free_store(cache, panda.chain.dof)
         targets = pose.T_base_target.detach()
-        short = pose.converged & (d_first < clearance)
-        remembered, near, was_free = store.neighbours(targets, panda.q_ready)
-        quick = torch.nonzero(short & near & was_free)[:, 0]
-        full = torch.nonzero(short & ~near)[:, 0][:SEARCH_BUDGET]
-        seeds = [remembered[quick, None]]
+        short = torch.nonzero(pose.converged & (d_first < clearance))[:, 0]
+        remembered, near, was_free = store.neighbours(targets[short], panda.q_ready)
+        quick = short[near & was_free]
+        full = short[~near][:SEARCH_BUDGET]
+        seeds = [remembered[near & was_free, None]]
         if full.numel():
             M = full.numel()
             walk = self_motion_walk(panda, targets[full], pose.result.q[full])
@@ -99,12 +102,12 @@ def search(
         groups = [(r, c) for r, c in zip((quick, full), seeds, strict=False) if r.numel()]
         q, error = pose.result.q.clone(), pose.result.error.clone()
         d_final = d_first.clone()
-        changed_rows = no_change
+        changed_rows, picked = no_change, no_change
         if groups:
-            rows, q_best, error_best, d_best = _clearest(panda, targets, groups, clearance_of)
+            rows, chosen, again, d_best = _clearest(panda, targets, groups, clearance_of)
             better = d_best > d_first[rows]
-            changed_rows = rows[better]
-            q[changed_rows], error[changed_rows] = q_best[better], error_best[better]
+            changed_rows, picked = rows[better], chosen[better]
+            q[changed_rows], error[changed_rows] = again.q[picked], again.error[picked]
             d_final[changed_rows] = d_best[better]
         free = pose.converged & (d_final >= clearance)
         searched = torch.zeros(len(q), dtype=torch.bool)
@@ -112,14 +115,28 @@ def search(
         kept = free | searched  # free rows, and full searches as failures: not searched again
         store.add(targets[kept], q[kept], free[kept])
     if changed_rows.numel() == 0:
-        return pose, no_change
-    result = IKResult(q, error, pose.result.iterations)
-    terms = ik_dls.pose_terms(panda.chain, q, arm.PSEUDO_INVERSE_DAMPING)
-    q_star = arm.implicit_solution(result, terms, pose.T_base_target)
-    moved = torch.zeros(len(q), dtype=torch.bool)
-    moved[changed_rows] = True
-    q_star = torch.where(moved[:, None], q_star, pose.q_star)
-    return PoseSolution(result, terms, pose.T_base_target, q_star), changed_rows
+        return pose, no_change, no_change
+    return _with_rows(panda, pose, changed_rows, q, error), changed_rows, picked
+
+
+def _with_rows(
+    panda: PandaModel, pose: PoseSolution, rows: torch.Tensor, q: torch.Tensor, error: torch.Tensor
+) -> PoseSolution:
+    """`pose` with the solutions (q, error) (B, ...) of `rows`: their kernel terms and their
+    differentiable solutions made afresh, the other rows' kept."""
+    terms = ik_dls.pose_terms(panda.chain, q[rows], arm.PSEUDO_INVERSE_DAMPING)
+    T_rows = pose.T_base_target[rows]
+    result = IKResult(q[rows], error[rows], pose.result.iterations[rows])
+    q_star = pose.q_star.index_put((rows,), arm.implicit_solution(result, terms, T_rows))
+    merged = PoseTerms(
+        *(
+            getattr(pose.terms, f.name).index_put((rows,), getattr(terms, f.name))
+            for f in fields(PoseTerms)
+        )
+    )
+    return PoseSolution(
+        IKResult(q, error, pose.result.iterations), merged, pose.T_base_target, q_star
+    )
 
 
 def _clearest(
@@ -127,10 +144,11 @@ def _clearest(
     targets: torch.Tensor,
     groups: list[tuple[torch.Tensor, torch.Tensor]],
     clearance_of: ClearanceFn,
-) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor, torch.Tensor]:
+) -> tuple[torch.Tensor, torch.Tensor, IKResult, torch.Tensor]:
     """The clearest converged solution of each row, from the groups' (rows (M,), seeds (M, k,
-    n)) candidates, all solved and measured in one batch: rows (R,), q (R, n), error (R, 6),
-    clearance (R,) (-inf where no candidate of the row converged)."""
+    n)) candidates, all solved and measured in one batch: rows (R,), the index of each row's
+    chosen candidate (R,), the candidates' solutions (N rows) and each row's clearance (R,)
+    (-inf where no candidate of the row converged)."""
     rows = torch.cat([r for r, _ in groups])
     k_of = torch.cat([torch.full((len(r),), c.shape[1]) for r, c in groups])
     owner = torch.repeat_interleave(torch.arange(len(rows)), k_of)  # (N,) candidate -> row
@@ -142,4 +160,4 @@ def _clearest(
     chosen = torch.full((len(rows),), len(d)).scatter_reduce(
         0, owner, torch.where(d == best_d[owner], first, len(d)), "amin"
     )
-    return rows, again.q[chosen], again.error[chosen], best_d
+    return rows, chosen, again, best_d

@@ -163,7 +163,7 @@ def test_pregrasp_configurations_are_the_judged_arm_at_the_pregrasp():
     T_pre = T @ arm.translation_z(-0.05) @ torch.from_numpy(T_GRASP_PANDA_HAND)
     assert float(se3.distance(kinematics.fk(panda.chain, q_pre), T_pre)) < 1e-4
     clearance = criterion._clearance(context)
-    d = clearance.smooth_min(clearance.sphere_distances(panda, q_pre))
+    d = clearance.smooth_min(clearance.measure(panda, q_pre).d)
     assert float(d) > criterion.settings["clearance"]  # the free arm, not the first solution
 
 
@@ -194,3 +194,59 @@ def test_a_scene_box_counts_where_the_cloud_has_no_points_and_is_exact():
     context.scene = SceneGeometry(meshes=(Mesh(mesh.vertices, mesh.faces),))
     d_mesh = float(RobotCollision(free_arm=False, pregrasp=0.0).distances(T, context))
     assert abs(d_mesh - d) < 0.005  # the points are 5 mm apart
+
+
+def _cluttered(q: torch.Tensor, seed: int = 0):
+    """The criterion's obstacles for a cloud and two turned boxes around the arm at q (B, n),
+    near enough to many of its spheres."""
+    from gracelang.context import Box, SceneGeometry
+
+    rng = np.random.default_rng(seed)
+    centres = _sphere_centres(q).reshape(-1, 3).numpy()
+    cloud = centres[rng.choice(len(centres), 40)] + rng.normal(scale=0.05, size=(40, 3))
+    boxes = []
+    for k in rng.choice(len(centres), 2):
+        T = se3.exp(torch.from_numpy(rng.normal(size=6))).numpy()
+        T[:3, 3] = centres[k] + rng.normal(scale=0.05, size=3)
+        boxes.append(Box(T, rng.uniform(0.01, 0.06, 3)))
+    context = Context(environment_points=cloud, scene=SceneGeometry(boxes=tuple(boxes)))
+    return RobotCollision(free_arm=False, pregrasp=0.0)._clearance(context)
+
+
+def _brute_force(clearance, q: torch.Tensor) -> torch.Tensor:
+    """(B, S) every sphere's signed distance to every cloud point and box, capped."""
+    from gracelang.criteria.collision.robot import to_boxes
+
+    c = _sphere_centres(q)
+    radii = arm_spheres.load().radii
+    to_cloud = (c[:, :, None] - clearance.points[None, None]).norm(dim=-1).amin(-1)
+    to_box = to_boxes(c, clearance.T_base_boxes, clearance.box_halves)
+    return (torch.minimum(to_cloud, to_box) - radii).clamp_max(clearance.horizon)
+
+
+def test_measured_distances_are_every_sphere_s_gap_to_cloud_and_boxes():
+    panda = load_panda()
+    gen = torch.Generator().manual_seed(3)
+    q = panda.q_ready + 0.6 * torch.randn(64, 7, generator=gen, dtype=torch.float64)
+    clearance = _cluttered(q)
+    measured = clearance.measure(panda, q)
+    exact = _brute_force(clearance, q)
+    assert int((exact < clearance.horizon).sum()) > 200  # the culling had work to do
+    assert torch.allclose(measured.d, exact, atol=1e-12)
+
+
+def test_only_terms_that_matter_are_differentiated_and_the_gradient_is_the_whole_one():
+    panda = load_panda()
+    gen = torch.Generator().manual_seed(4)
+    q = panda.q_ready + 0.6 * torch.randn(32, 7, generator=gen, dtype=torch.float64)
+    clearance = _cluttered(q, seed=1)
+    q_mine, q_all = q.clone().requires_grad_(True), q.clone().requires_grad_(True)
+    mine = clearance.smooth_min(
+        clearance.differentiable(panda, q_mine, clearance.measure(panda, q))
+    )
+    whole = clearance.smooth_min(_brute_force(clearance, q_all))
+    assert torch.allclose(mine, whole, atol=1e-12)
+    mine.sum().backward()
+    whole.sum().backward()
+    assert q_all.grad.abs().max() > 0.1  # [m/rad] the obstacles are near: a gradient to match
+    assert torch.allclose(q_mine.grad, q_all.grad, rtol=1e-9, atol=1e-12)

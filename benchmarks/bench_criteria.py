@@ -4,10 +4,10 @@
 
 Prints, for this machine: `execution.reach` warm-started (pre-grasp included) on ES-like batches
 (children next to their parents), `collision.robot` (the whole arm at the grasp and the
-pre-grasp, in batches of 500), `collision.boxes` against a 20,000-point shelf cloud (in large
-batches, and in the optimizer's calls of 100), `collision.coal` (and python-fcl) against
-a shelf of six boxes, and Ipopt vs damped least squares on the same IK targets. Figures are
-medians of repeats; nothing here is asserted.
+pre-grasp, in batches of 500 and in the optimizer's calls of 100), `collision.boxes` against a
+20,000-point shelf cloud (in large batches, and in calls of 100), `collision.coal` (and
+python-fcl) against a shelf of six boxes, and Ipopt vs damped least squares on the same IK
+targets. Figures are medians of repeats; nothing here is asserted.
 """
 
 from __future__ import annotations
@@ -137,6 +137,11 @@ def bench_robot(repeats: int, batch: int, profile: bool, free_arm: bool = True) 
         f"p>0.5: {float((p > 0.5).double().mean()):.2f}, IK shared with reach)"
     )
     print(f"execution.reach + collision.robot together     {both:9.0f} grasps/s")
+    calls = [T for seed in range(repeats) for T in children(parents, 50 + seed).split(100)]
+    both = rate(lambda T: reach.logits(T, context) + robot.logits(T, context), calls)
+    alone = rate(lambda T: reach.logits(T, context), calls)
+    print(f"collision.robot  the same in calls of 100 grasps  {1 / (1 / both - 1 / alone):9.0f} "
+          "grasps/s  (optimizer)")  # fmt: skip
     if profile:
         T = children(parents, 99).requires_grad_(True)
         _profile(lambda: (reach.logits(T, context) + robot.logits(T, context)).sum().backward())

@@ -38,27 +38,13 @@ def _bound(lower, origin, cell, outside, x0, x1, x2):
 
 
 @njit(cache=True)
-def near_spheres(
-    R,
-    t,
-    link,
-    centres,
-    radii,
-    group,
-    group_link,
-    group_centres,
-    group_radii,
-    lower,
-    origin,
-    cell,
-    outside,
-    horizon,
-):
+def near_spheres(R, t, spheres, lower, origin, cell, outside, horizon):
     """The spheres that may lie within `horizon` of an obstacle, over configurations whose
     link frames are R (B, n, 3, 3), t (B, n, 3): configuration (M,), sphere (M,) and centre
-    (M, 3) of each. Spheres: link (S,), centres (S, 3) in the link frame, radii (S,), culling
-    group (S,); groups: link (G,), centres (G, 3), radii (G,); the bound: lower, origin, cell,
-    outside (`DistanceBound`)."""
+    (M, 3) of each. `spheres` = (link (S,), centres (S, 3) in the link frame, radii (S,),
+    culling group (S,), the groups' links (G,), centres (G, 3) and radii (G,)), as in
+    `ArmSpheres`; the bound: lower, origin, cell, outside (`DistanceBound`)."""
+    link, centres, radii, group, group_link, group_centres, group_radii = spheres
     B = R.shape[0]
     S = radii.shape[0]
     G = group_radii.shape[0]

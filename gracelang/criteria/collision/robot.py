@@ -112,9 +112,10 @@ class ArmClearance:
     ):
         self.horizon, self.smoothing = horizon, smoothing
         self.spheres = arm_spheres.load()
-        no_boxes = T_base_boxes is None or box_halves is None
-        self.T_base_boxes = torch.zeros((0, 4, 4)) if no_boxes else T_base_boxes
-        self.box_halves = torch.zeros((0, 3)) if no_boxes else box_halves
+        if T_base_boxes is None or box_halves is None:
+            T_base_boxes, box_halves = torch.zeros((0, 4, 4)), torch.zeros((0, 3))
+        self.T_base_boxes: torch.Tensor = T_base_boxes
+        self.box_halves: torch.Tensor = box_halves
         self.tree = cKDTree(points_base) if len(points_base) else None
         self.points = torch.from_numpy(points_base)
         margin = horizon + float(self.spheres.group_radii.max()) + BOUND_CELL
@@ -139,7 +140,7 @@ class ArmClearance:
             R, t = kinematics.link_frames(panda.chain, q.detach())
         bound = self.bound
         b, k, centres = arm_kernel.near_spheres(
-            R.numpy(), t.numpy(), *self._kernel_spheres,
+            R.numpy(), t.numpy(), self._kernel_spheres,
             bound.lower, bound.origin, bound.cell, bound.outside, self.horizon,
         )  # fmt: skip
         if len(b) == 0:

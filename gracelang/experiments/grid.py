@@ -15,6 +15,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from gracelang.errors import GraceRuntimeError
+from gracelang.schema.methods import METHODS as METHOD_SCHEMAS
 
 SCENES = ("shelf", "diner")  # the paper's Shelf and Diner
 TOP = 10  # grasps executed per run (the paper's "successes out of 10")
@@ -104,12 +105,17 @@ class TrialSpec:
 
     @property
     def key(self) -> str:
-        """Stable identity of the trial in a results file (resume skips keys already there)."""
+        """Stable identity of the trial in a results file (resume skips keys already there).
+
+        It holds the defaults of the method's optimizer too: the spec has the rules file's own
+        method's, not those of the `filter` or `es` a method runs instead, and a resumed
+        sweep must not keep rows made under defaults that have since changed."""
         config = {
             **self.method.canonical(),
             "drop": sorted(self.drop),
             "spec": self.spec_hash,
             "top": self.top,
+            "defaults": {p.name: p.default for p in METHOD_SCHEMAS[self.method.optimizer].params},
         }
         digest = hashlib.sha1(json.dumps(config, sort_keys=True).encode()).hexdigest()[:10]
         return f"{self.method.label}|{self.scene}|{self.target}|{self.seed}|{digest}"

@@ -37,6 +37,22 @@ def test_without_removes_criteria_and_changes_keys() -> None:
     assert not {s.key for s in full} & {s.key for s in reduced}
 
 
+def test_keys_change_with_the_defaults_of_the_optimizer_a_method_runs(monkeypatch) -> None:
+    """filter-1000 runs `filter` on a file that names `grace`: the spec has grace's defaults
+    only, so a changed `filter` default must change the key (a resumed sweep reruns it)."""
+    from dataclasses import replace
+
+    from gracelang.experiments import grid
+
+    exp = get_experiment("samples").with_methods(["filter-1000", "GRaCE-50"])
+    before = [s.key for s in plan(exp, scenes=["shelf"], seeds=1, targets=["mug"])[0]]
+    schema = grid.METHOD_SCHEMAS["filter"]
+    changed = tuple(replace(p, default=7) if p.name == "top" else p for p in schema.params)
+    monkeypatch.setitem(grid.METHOD_SCHEMAS, "filter", replace(schema, params=changed))
+    after = [s.key for s in plan(exp, scenes=["shelf"], seeds=1, targets=["mug"])[0]]
+    assert before[0] != after[0] and before[1] == after[1]  # filter's key moved, grace's not
+
+
 def test_derived_spec_keeps_order_and_drops_empty_levels() -> None:
     spec = load_spec(str(resolve_rules("sec_ordered.grace")), ())
     derived = derive_spec(spec, ("stable",))

@@ -4,7 +4,8 @@ For a random surface point p1 with outward normal n1, the closing axis points in
 (-n1); the first point p2 along that ray (within a thin cylinder) whose normal points along the
 axis is the opposite contact. Grasps close on the midpoint of p1, p2 with approach directions
 spun around the closing axis, at a depth that puts the contacts between the finger pads; those
-whose palm or fingers would sit inside the object are dropped. Everything is batched in torch.
+whose palm or fingers would sit inside the object are dropped. The scans over the object's
+points are compiled loops (`kernels`); the rest is batched in torch.
 
 A point whose ray finds no opposite contact lies on a thin part seen from one side (a 4 mm
 plate: its underside and its edges are hidden from the cameras or too thin for a normal).
@@ -24,6 +25,7 @@ import torch
 
 from gracelang.context import ObjectCloud
 from gracelang.geometry import gripper
+from gracelang.sampling import kernels
 from gracelang.sampling.base import SamplingError
 from gracelang.sampling.normals import estimate_normals
 
@@ -105,21 +107,16 @@ class AntipodalSampler:
     def _opposite(
         self, points: torch.Tensor, normals: torch.Tensor, p1: torch.Tensor, axis: torch.Tensor
     ) -> tuple[torch.Tensor, torch.Tensor]:
-        """The nearest point along each ray whose normal points along it, and which rays had one.
-
-        Distances along and across each ray come from (m, 3) × (3, N) products rather than an
-        (m, N, 3) difference, four times less work on the (m, N) pairs.
-        """
-        pts, p1 = _about_centre(points, p1)
-        along = axis @ pts.T - (axis * p1).sum(-1, keepdim=True)  # (m, N) [m]
-        dist2 = _squared_distances(pts, p1)
-        radial2 = dist2 - along**2
-        facing = axis @ normals.T > math.cos(self.cone)
-        hit = (along > self.min_width) & (along < self.max_width)
-        hit &= (radial2 < self.ray_radius**2) & facing
-        along = torch.where(hit, along, torch.full_like(along, math.inf))
-        nearest = along.argmin(dim=1)
-        return points[nearest], hit.any(dim=1)
+        """The nearest point along each ray whose normal points along it, and which rays had one
+        (`kernels.opposite`, on points and p1 centred on the cloud)."""
+        pts, p1c = _about_centre(points, p1)
+        found = torch.from_numpy(
+            kernels.opposite(
+                pts.numpy(), normals.numpy(), p1c.numpy(), axis.contiguous().numpy(),
+                self.min_width, self.max_width, self.ray_radius, math.cos(self.cone),
+            )
+        )  # fmt: skip
+        return points[found.clamp_min(0)], found >= 0
 
     def _spun(self, center: torch.Tensor, x: torch.Tensor, gen: torch.Generator) -> torch.Tensor:
         """Antipodal grasps (m·A, 4, 4): closing axis x, approaches spun evenly around it."""
@@ -193,26 +190,18 @@ class AntipodalSampler:
     def _span(
         self, points: torch.Tensor, p1: torch.Tensor, n1: torch.Tensor, x: torch.Tensor
     ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
-        """Midpoint (m, 3), width (m,) [m] of the cloud along each line, and whether it fits.
-
-        Offsets along x, n1 and their cross product come from (m, 3) × (3, N) products, points
-        and p1 centred on the cloud (as in `_opposite`).
-        """
+        """Midpoint (m, 3), width (m,) [m] of the cloud along each line, and whether it fits:
+        it spans more than `min_width` and less than `max_width`, and nothing under it, as wide
+        as a finger, lies deeper than `pinch_thickness` (a big body's sides go deeper than a
+        thin part). The scan is `kernels.spans`, on points and p1 centred on the cloud."""
         pts, p1c = _about_centre(points, p1)
-
-        def offset(u: torch.Tensor) -> torch.Tensor:  # (m, N) [m] of every point from p1 along u
-            return u @ pts.T - (u * p1c).sum(-1, keepdim=True)
-
-        along, height = offset(x), offset(n1)  # height: above the tangent plane
-        beside = offset(torch.linalg.cross(n1, x, dim=-1)).abs()
-        r = self.ray_radius
-        near = (beside < r) & (height.abs() < r)
-        low = torch.where(near, along, torch.full_like(along, math.inf)).amin(dim=1)  # (m,)
-        high = torch.where(near, along, torch.full_like(along, -math.inf)).amax(dim=1)
-        # under the span, as wide as a finger: a big body's sides go deeper than a thin part
-        under = (beside < gripper.FINGER_WIDTH / 2) & (along > low[:, None] - r)
-        under &= along < high[:, None] + r
-        deep = (under & (height < -self.pinch_thickness)).any(dim=1)
+        low, high, deep = (
+            torch.from_numpy(a)
+            for a in kernels.spans(
+                pts.numpy(), p1c.numpy(), n1.contiguous().numpy(), x.contiguous().numpy(),
+                self.ray_radius, gripper.FINGER_WIDTH / 2, self.pinch_thickness,
+            )
+        )  # fmt: skip
         width = high - low
         fits = (width > self.min_width) & (width < self.max_width) & ~deep
         return p1 + (low + high)[:, None] / 2 * x, width, fits
@@ -246,12 +235,14 @@ class AntipodalSampler:
         them cheaply first; the survivors are checked against all points (the same answer as a
         single full pass).
         """
-        centers_np, halves_np = gripper.box_arrays(gripper.MAX_OPENING, padding=0.0, wrist=True)
-        centers, halves = torch.as_tensor(centers_np), torch.as_tensor(halves_np)
-        clear = _no_point_inside(grasps, points[::SCREEN_STRIDE], centers, halves)
-        survivors = torch.nonzero(clear)[:, 0]
-        clear[survivors] = _no_point_inside(grasps[survivors], points, centers, halves)
-        return clear
+        centers, halves = gripper.box_arrays(gripper.MAX_OPENING, padding=0.0, wrist=True)
+        R = grasps[:, :3, :3].contiguous().numpy()
+        t = grasps[:, :3, 3].contiguous().numpy()
+        pts = points.numpy()
+        clear = kernels.clear_of_points(R, t, pts[::SCREEN_STRIDE].copy(), centers, halves)
+        survivors = np.nonzero(clear)[0]
+        clear[survivors] = kernels.clear_of_points(R[survivors], t[survivors], pts, centers, halves)
+        return torch.from_numpy(clear)
 
 
 def _about_centre(points: torch.Tensor, p: torch.Tensor) -> tuple[torch.Tensor, torch.Tensor]:
@@ -272,20 +263,6 @@ def _next_round(m: int, missing: int, per_point: float) -> int:
     if per_point <= 0:
         return 2 * m
     return min(2 * m, max(32, math.ceil(2 * missing / per_point)))
-
-
-def _no_point_inside(
-    grasps: torch.Tensor, points: torch.Tensor, centers: torch.Tensor, halves: torch.Tensor
-) -> torch.Tensor:
-    """(K,) True where none of `points` (N, 3) lies in a box (centers, half extents in the grasp
-    frame) of grasp k."""
-    clear = []
-    for chunk in grasps.split(1024):  # bounds memory at (1024, N, boxes)
-        R, t = chunk[:, :3, :3], chunk[:, :3, 3]
-        local = torch.einsum("kji,kpj->kpi", R, points[None] - t[:, None])  # grasp frame
-        inside = ((local[:, :, None] - centers).abs() < halves).all(-1)  # (k, N, boxes)
-        clear.append(~inside.any(dim=(1, 2)))
-    return torch.cat(clear) if clear else torch.zeros(0, dtype=torch.bool)
 
 
 def _unit(v: torch.Tensor) -> torch.Tensor:

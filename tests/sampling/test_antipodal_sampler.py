@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pytest
 import torch
@@ -77,11 +79,17 @@ def test_clouds_without_normals_still_sample() -> None:
     assert len(T) == 16
 
 
-def test_the_coarse_collision_pass_changes_no_answer() -> None:
-    """The two-pass hand check agrees with one pass over every point, on colliding and clear
-    candidates alike."""
-    from gracelang.sampling.antipodal import _no_point_inside
+def _clear_all_pairs(grasps, points, centers, halves) -> torch.Tensor:
+    """(K,) no point strictly inside a box of grasp k: every (grasp, point, box) at once."""
+    R, t = grasps[:, :3, :3], grasps[:, :3, 3]
+    local = torch.einsum("kji,kpj->kpi", R, points[None] - t[:, None])  # grasp frame
+    inside = ((local[:, :, None] - centers).abs() < halves).all(-1)  # (K, N, boxes)
+    return ~inside.any(dim=(1, 2))
 
+
+def test_the_hand_check_is_the_all_pairs_answer() -> None:
+    """The two-pass compiled hand check agrees with every (grasp, point, box) at once, on
+    colliding and clear candidates alike."""
     cloud = box_cloud((0.02, 0.03, 0.05))
     points = torch.as_tensor(cloud.points)
     gen = torch.Generator().manual_seed(0)
@@ -94,9 +102,61 @@ def test_the_coarse_collision_pass_changes_no_answer() -> None:
     centers, halves = (
         torch.as_tensor(a) for a in gripper.box_arrays(gripper.MAX_OPENING, 0.0, wrist=True)
     )
-    full = _no_point_inside(grasps, points, centers, halves)
+    full = _clear_all_pairs(grasps, points, centers, halves)
     assert 0 < int(full.sum()) < len(full)  # both outcomes occur
     assert torch.equal(AntipodalSampler()._hand_clear(grasps, points), full)
+
+
+def test_the_ray_and_span_scans_are_the_all_pairs_answers() -> None:
+    """`kernels.opposite` and `kernels.spans` against the same tests on every (ray, point)
+    pair at once, on a plate's cloud with rays and lines from its own points (its faces are
+    thin, its sides deep)."""
+    from gracelang.sampling import kernels
+
+    cloud = box_cloud((0.05, 0.03, 0.004))
+    pts = torch.as_tensor(cloud.points)
+    normals = torch.nn.functional.normalize(torch.as_tensor(cloud.normals), dim=-1)
+    gen = torch.Generator().manual_seed(1)
+    pick = torch.randint(len(pts), (300,), generator=gen)
+    p1, axis = pts[pick], -normals[pick]
+    s = AntipodalSampler()
+    along = axis @ pts.T - (axis * p1).sum(-1, keepdim=True)  # (m, N)
+    radial2 = (pts[None] - p1[:, None]).square().sum(-1) - along**2
+    hit = (along > s.min_width) & (along < s.max_width) & (radial2 < s.ray_radius**2)
+    hit &= axis @ normals.T > math.cos(s.cone)
+    nearest = torch.where(hit, along, torch.inf).argmin(1)
+    expected = torch.where(hit.any(1), nearest, -1)
+    found = kernels.opposite(
+        pts.numpy(), normals.numpy(), p1.numpy(), axis.numpy(),
+        s.min_width, s.max_width, s.ray_radius, math.cos(s.cone),
+    )  # fmt: skip
+    assert 50 < int(hit.any(1).sum()) < 300  # rays with and without an opposite point
+    assert torch.equal(torch.from_numpy(found), expected)
+
+    x = torch.nn.functional.normalize(
+        torch.linalg.cross(axis, torch.randn(300, 3, generator=gen, dtype=torch.float64), dim=-1),
+        dim=-1,
+    )
+    n1 = normals[pick]
+    side = torch.linalg.cross(n1, x, dim=-1)
+
+    def offset(u: torch.Tensor) -> torch.Tensor:
+        return u @ pts.T - (u * p1).sum(-1, keepdim=True)
+
+    along, height, beside = offset(x), offset(n1), offset(side).abs()
+    r, half_finger = s.ray_radius, gripper.FINGER_WIDTH / 2
+    near = (beside < r) & (height.abs() < r)
+    low = torch.where(near, along, torch.inf).amin(1)
+    high = torch.where(near, along, -torch.inf).amax(1)
+    under = (beside < half_finger) & (along > low[:, None] - r) & (along < high[:, None] + r)
+    deep = (under & (height < -s.pinch_thickness)).any(1)
+    got = kernels.spans(
+        pts.numpy(), p1.numpy(), n1.numpy(), x.numpy(), r, half_finger, s.pinch_thickness
+    )
+    assert 0 < int(deep.sum()) < 300  # lines over a thin side and over the body
+    assert torch.allclose(torch.from_numpy(got[0]), low, atol=1e-15)
+    assert torch.allclose(torch.from_numpy(got[1]), high, atol=1e-15)
+    assert torch.equal(torch.from_numpy(got[2]), deep)
 
 
 def test_a_plate_seen_from_above_is_pinched_across_its_width() -> None:

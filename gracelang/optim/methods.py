@@ -17,7 +17,7 @@ import torch
 from gracelang.compiler.evaluation import Evaluation
 from gracelang.errors import GraceRuntimeError
 from gracelang.optim.evolution import EvolutionSettings, Population, ProgressFn, evolve
-from gracelang.optim.pool import start_from_pool
+from gracelang.optim.pool import PoolGrowth, start_from_pool
 from gracelang.optim.result import IterationStats
 from gracelang.optim.tangent import Evaluate, ascend
 from gracelang.schema.methods import METHODS as SCHEMAS
@@ -38,7 +38,18 @@ class MethodRun:
     timings: Mapping[str, float] = field(default_factory=dict)  # [s], within the run
 
 
-RunFn = Callable[[Evaluate, torch.Tensor, Params, torch.Generator, ProgressFn | None], MethodRun]
+@dataclass(frozen=True)
+class Draw:
+    """More grasps from q0 for a method's pool: `sample(count, round)`, and the criterion
+    columns that decide whether the pool holds enough feasible grasps (`pool.PoolGrowth`)."""
+
+    sample: Callable[[int, int], torch.Tensor]
+    constraints: tuple[int, ...]
+
+
+RunFn = Callable[
+    [Evaluate, torch.Tensor, Params, torch.Generator, ProgressFn | None, Draw | None], MethodRun
+]
 
 
 @dataclass(frozen=True)
@@ -81,8 +92,10 @@ def _evolution(
     params: Params,
     generator: torch.Generator,
     progress: ProgressFn | None,
+    draw: Draw | None,
 ) -> MethodRun:
-    """From `grasps` (pool > 0: the pool, see `gracelang.optim.pool`; else the R samples)."""
+    """From `grasps` (pool > 0: the pool, see `gracelang.optim.pool`, grown by `draw` when it
+    holds too few grasps that satisfy every level; else the R samples)."""
     settings = EvolutionSettings(
         steps=int(params["steps"]),
         perturbations=int(params["perturbations"]),
@@ -98,14 +111,18 @@ def _evolution(
     if int(params.get("pool", 0)) > 0:
         start = time.perf_counter()
         keep, spacing = int(params["samples"]), float(params["spacing"])
-        population, first = start_from_pool(evaluate, grasps, keep, spacing)
+        limit = int(params.get("pool_max", 0))
+        grow = None
+        if draw is not None:
+            grow = PoolGrowth(draw.sample, int(params["top"]), limit, draw.constraints)
+        population, first = start_from_pool(evaluate, grasps, keep, spacing, grow)
         timings = {"pool": time.perf_counter() - start}
     else:
         with torch.no_grad():
             first = evaluate(grasps)
         population, timings = _scored(grasps, first), {}
     population, history, count = evolve(evaluate, population, settings, generator, progress)
-    return MethodRun(population, first, history, count + len(grasps), timings)
+    return MethodRun(population, first, history, count + len(first.logits), timings)
 
 
 @method("filter")
@@ -115,6 +132,7 @@ def _filter(
     params: Params,
     generator: torch.Generator,
     progress: ProgressFn | None,
+    draw: Draw | None,
 ) -> MethodRun:
     with torch.no_grad():
         ev = evaluate(grasps)
@@ -129,6 +147,7 @@ def _gradient(
     params: Params,
     generator: torch.Generator,
     progress: ProgressFn | None,
+    draw: Draw | None,
 ) -> MethodRun:
     with torch.no_grad():
         first = evaluate(grasps)

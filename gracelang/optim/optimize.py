@@ -19,7 +19,8 @@ from gracelang.compiler.hierarchy import Hierarchy, as_grasps
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
 from gracelang.optim.evolution import ProgressFn
-from gracelang.optim.methods import get_method
+from gracelang.optim.methods import Draw, get_method
+from gracelang.optim.pool import constraint_columns
 from gracelang.optim.result import OptimizationResult
 from gracelang.optim.spacing import spaced_order
 from gracelang.sampling import AntipodalSampler, Sampler
@@ -27,6 +28,8 @@ from gracelang.schema.check import check_values
 from gracelang.schema.methods import method_owner
 from gracelang.schema.params import ParamValue
 from gracelang.threads import single_thread
+
+ROUND_SEED_STRIDE = 1_000_003  # the pool's r-th extra draw uses seed + r · stride
 
 
 def resolve_params(
@@ -88,13 +91,29 @@ def _optimize(
     def evaluate(T: torch.Tensor) -> Evaluation:
         return hierarchy.evaluate(T, context, weighting)
 
-    run = get_method(method).run(evaluate, grasps, params, generator, progress)
+    drawing = [0.0]  # [s] spent drawing more for the pool, within the method's run
+    cloud = context.object
+
+    def draw(count: int, round_: int) -> torch.Tensor:
+        assert cloud is not None  # `_initial` sampled on it
+        begin = time.perf_counter()
+        more = (sampler or AntipodalSampler()).sample(
+            cloud, count, seed + round_ * ROUND_SEED_STRIDE
+        )
+        drawing[0] += time.perf_counter() - begin
+        return more
+
+    constraints = constraint_columns([c.backend for c in hierarchy.spec.criteria])
+    more = Draw(draw, constraints) if initial is None else None
+    run = get_method(method).run(evaluate, grasps, params, generator, progress, more)
     final, first, history, count = run.final, run.first, run.history, run.evaluations
     done = time.perf_counter()
     order = spaced_order(final.grasps, final.utility, float(params.get("top_spacing", 0.0)))
     final_grasps = final.grasps[order].detach()
     evaluation = hierarchy.evaluate_logits(final.logits[order], weighting)
-    timings = {"sampling": sampled - start, **run.timings}
+    timings = {"sampling": sampled - start + drawing[0], **run.timings}
+    if "pool" in timings:
+        timings["pool"] -= drawing[0]
     timings["optimization"] = done - sampled - sum(run.timings.values())
     return OptimizationResult(
         method, params, final_grasps, evaluation, first, tuple(history), timings, count

@@ -43,6 +43,15 @@ POOL = Param(
     0,
     1_000_000,
 )
+POOL_MAX = Param(
+    "pool_max",
+    "integer",
+    1600,
+    "the pool grows, doubling, up to this many grasps while fewer than `top` of it are "
+    "feasible: p > 0.5 on every criterion but the intention.* ones (at most `pool`: no growth)",
+    0,
+    1_000_000,
+)
 SPACING = Param(
     "spacing",
     "length",
@@ -92,6 +101,7 @@ METHODS: dict[str, BackendSchema] = {
             (
                 SAMPLES,
                 POOL,
+                POOL_MAX,
                 SPACING,
                 STEPS,
                 INNER,
@@ -120,6 +130,7 @@ METHODS: dict[str, BackendSchema] = {
             (
                 SAMPLES,
                 POOL,
+                POOL_MAX,
                 SPACING,
                 STEPS,
                 CHILDREN,

@@ -25,13 +25,19 @@ SMALL = {"samples": R, "steps": T, "perturbations": THETA, "inner_steps": K}
 
 @dataclass
 class FakeSampler:
-    """q0 that records how many grasps it was asked for."""
+    """q0 that records how many grasps it was asked for, and with which seeds; `lift` [m]
+    raises its grasps (0.5 m puts all of them above the test hierarchy's height threshold)."""
 
+    lift: float = 0.0
     asked: list[int] = field(default_factory=list)
+    seeds: list[int] = field(default_factory=list)
 
     def sample(self, cloud: ObjectCloud, n: int, seed: int) -> torch.Tensor:
         self.asked.append(n)
-        return start_grasps(n, seed)
+        self.seeds.append(seed)
+        grasps = start_grasps(n, seed)
+        grasps[:, 2, 3] += self.lift
+        return grasps
 
 
 @pytest.fixture
@@ -53,13 +59,52 @@ def test_the_pool_is_drawn_scored_once_and_counted(
     hierarchy: gracelang.Hierarchy, context: Context, method: str
 ) -> None:
     sampler = FakeSampler()
-    result = optimize(hierarchy, context, method, sampler=sampler, pool=40, **_for(method))
+    result = optimize(
+        hierarchy, context, method, sampler=sampler, pool=40, pool_max=0, **_for(method)
+    )
     assert sampler.asked == [40]
     assert len(result) == R  # R stays `samples`
     assert result.initial.utility.shape == (40,)  # `initial` reports the pool
     inner = K if method == "grace" else 0
     assert result.evaluations == 40 + T * R * THETA * (inner + 1)
     assert result.timings["pool"] >= 0 and result.timings["sampling"] >= 0
+
+
+def test_a_pool_with_too_few_satisfying_grasps_doubles_up_to_pool_max(
+    hierarchy: gracelang.Hierarchy, context: Context
+) -> None:
+    """No draw of `start_grasps` is high enough for level 1: the pool doubles, each round with
+    its own seed, to `pool_max`; every grasp drawn is scored, reported and counted."""
+    sampler = FakeSampler()
+    result = optimize(hierarchy, context, sampler=sampler, pool=40, pool_max=300, **SMALL)
+    assert sampler.asked == [40, 40, 80, 140]  # 40 -> 80 -> 160 -> 300
+    assert len(set(sampler.seeds)) == 4
+    assert result.initial.utility.shape == (300,)
+    assert result.evaluations == 300 + children_evaluated()
+    assert len(result) == R
+
+
+def test_a_pool_with_top_satisfying_grasps_does_not_grow(
+    hierarchy: gracelang.Hierarchy, context: Context
+) -> None:
+    """Raised grasps hold both levels (high, and some upright): `top` of them stop the growth."""
+    sampler = FakeSampler(lift=0.5)
+    result = optimize(hierarchy, context, sampler=sampler, pool=40, pool_max=300, top=3, **SMALL)
+    satisfied = result.initial.level_satisfied == result.initial.n_levels
+    assert 3 <= int(satisfied.sum()) < 40  # enough, and not every grasp: the test can tell
+    assert sampler.asked == [40]
+
+
+def test_feasible_means_every_constraint_and_leaves_the_task_preferences_out() -> None:
+    from gracelang.optim.pool import PoolGrowth, constraint_columns
+
+    backends = ["stability.net", "intention.region", "collision.robot", "test.height"]
+    columns = constraint_columns(backends)
+    assert columns == (0, 2, 3)
+    logits = torch.tensor([[5.0, -5.0, 5.0, 5.0], [5.0, 5.0, -5.0, 5.0], [5.0, 5.0, 5.0, 5.0]])
+    scored = Evaluation(tuple(backends), logits.double(), (0, 1, 1, 1), 2)
+    growth = PoolGrowth(lambda n, r: torch.zeros(0, 4, 4), 1, 10, columns)
+    assert growth.feasible(scored) == 2  # the first despite its preference, not the second
 
 
 def test_the_population_starts_from_the_pools_best(

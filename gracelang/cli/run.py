@@ -19,6 +19,7 @@ from gracelang.schema.methods import METHODS, method_owner
 OPTIMIZER_FLAGS = {
     "samples": "grasps drawn from the sampler (R)",
     "pool": "grasps drawn and scored once; the R lineages start from their best (0: off)",
+    "pool_max": "the pool doubles up to this many while fewer than --top of it are feasible",
     "steps": "outer iterations (T)",
     "inner_steps": "gradient steps per child (K)",
     "seed": "random seed (default: 0)",

@@ -19,9 +19,9 @@ collision checks cost more).
 `grace` and `es` start from a feasible pool (issue 13, `gracelang.optim.pool`): `pool` grasps
 drawn and scored once, the R lineages from the best of them. Fifty draws on the mug packed in
 the `box` held no grasp that meets every level at seed 0 (0 of 10 executed; filter-1000 10):
-a pool of 100 found them (10 of 10). The pool's cost is the sampler's, linear in the grasps
-drawn (scoring them once is 2-3 % of the stage): 100 adds about a fifth to sampling +
-GRaCE-OPT on the shelf mug, 200 half, 300 twice that, so the default is 100. `spacing` and
+a pool of 100 found them (10 of 10). Where even 100 hold fewer than `top` feasible grasps, the
+pool doubles up to `pool_max` = 1,600 (gracelang/optim/pool.py; a fixed pool of 300 gained 3 of
+240 executed grasps on tuning scenes, the growth 12). `spacing` and
 `top_spacing` (greedy minimum SE(3) distance, of the lineages and of the returned order) are
 off: at 2 cm, executed over ten targets and two seeds, they held 192 and 186 of 200 grasps
 against 189 without, within noise (docs/experiments.md, "The feasible pool").

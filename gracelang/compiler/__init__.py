@@ -8,6 +8,7 @@ from gracelang.compiler.frontend import (
     compile_source,
 )
 from gracelang.compiler.ir import CriterionNode, HierarchySpec, Level, OptimizeSpec
+from gracelang.compiler.lower import optimizer_defaults
 
 __all__ = [
     "Analysis",
@@ -19,4 +20,5 @@ __all__ = [
     "analyze_source",
     "compile_file",
     "compile_source",
+    "optimizer_defaults",
 ]

@@ -7,7 +7,8 @@ from pathlib import Path
 from gracelang.compiler.ir import CriterionNode, HierarchySpec, Level, OptimizeSpec
 from gracelang.lang import ast
 from gracelang.lang.checks import CheckState
-from gracelang.schema.methods import DEFAULT_METHOD
+from gracelang.schema.methods import DEFAULT_METHOD, METHOD_LOOKUP
+from gracelang.schema.params import ParamValue, SchemaLookup
 
 
 def default_name(path: str) -> str:
@@ -42,11 +43,18 @@ def _level(state: CheckState, decl: ast.PriorityDecl) -> Level:
     return Level(decl.level, tuple(nodes))
 
 
+def optimizer_defaults(
+    method: str, optimizers: SchemaLookup = METHOD_LOOKUP
+) -> dict[str, ParamValue]:
+    """What `optimize METHOD` without arguments means: each parameter's default."""
+    schema = optimizers.schema(method)
+    params = schema.params if schema is not None else ()
+    return {p.name: p.default for p in params if p.default is not None}
+
+
 def _optimize(state: CheckState) -> OptimizeSpec:
     if state.optimize is None:
-        schema = state.optimizers.schema(DEFAULT_METHOD)
-        params = schema.params if schema is not None else ()
-        defaults = {p.name: p.default for p in params if p.default is not None}
+        defaults = optimizer_defaults(DEFAULT_METHOD, state.optimizers)
         return OptimizeSpec(DEFAULT_METHOD, defaults, frozenset())
     decl, resolved = state.optimize
     return OptimizeSpec(decl.method.text, resolved.values, resolved.explicit)

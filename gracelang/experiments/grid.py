@@ -14,8 +14,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
+from gracelang.compiler import optimizer_defaults
 from gracelang.errors import GraceRuntimeError
-from gracelang.schema.methods import METHODS as METHOD_SCHEMAS
 
 SCENES = ("shelf", "diner")  # the paper's Shelf and Diner
 TOP = 10  # grasps executed per run (the paper's "successes out of 10")
@@ -115,7 +115,7 @@ class TrialSpec:
             "drop": sorted(self.drop),
             "spec": self.spec_hash,
             "top": self.top,
-            "defaults": {p.name: p.default for p in METHOD_SCHEMAS[self.method.optimizer].params},
+            "defaults": optimizer_defaults(self.method.optimizer),
         }
         digest = hashlib.sha1(json.dumps(config, sort_keys=True).encode()).hexdigest()[:10]
         return f"{self.method.label}|{self.scene}|{self.target}|{self.seed}|{digest}"

@@ -36,6 +36,7 @@ class MethodRun:
     history: list[IterationStats]
     evaluations: int
     timings: Mapping[str, float] = field(default_factory=dict)  # [s], within the run
+    first_grasps: torch.Tensor | None = None  # what `first` evaluates, when not the input
 
 
 @dataclass(frozen=True)
@@ -115,14 +116,14 @@ def _evolution(
         grow = None
         if draw is not None:
             grow = PoolGrowth(draw.sample, int(params["top"]), limit, draw.constraints)
-        population, first = start_from_pool(evaluate, grasps, keep, spacing, grow)
+        population, first, grasps = start_from_pool(evaluate, grasps, keep, spacing, grow)
         timings = {"pool": time.perf_counter() - start}
     else:
         with torch.no_grad():
             first = evaluate(grasps)
         population, timings = _scored(grasps, first), {}
     population, history, count = evolve(evaluate, population, settings, generator, progress)
-    return MethodRun(population, first, history, count + len(first.logits), timings)
+    return MethodRun(population, first, history, count + len(grasps), timings, grasps)
 
 
 @method("filter")

@@ -115,8 +115,9 @@ def _optimize(
     if "pool" in timings:
         timings["pool"] -= drawing[0]
     timings["optimization"] = done - sampled - sum(run.timings.values())
+    drawn = run.first_grasps if run.first_grasps is not None else grasps
     return OptimizationResult(
-        method, params, final_grasps, evaluation, first, tuple(history), timings, count
+        method, params, final_grasps, evaluation, first, tuple(history), timings, count, drawn
     )
 
 

@@ -40,10 +40,10 @@ def start_from_pool(
     keep: int,
     spacing: float,
     grow: PoolGrowth | None = None,
-) -> tuple[Population, Evaluation]:
+) -> tuple[Population, Evaluation, torch.Tensor]:
     """Score `pool` (P, 4, 4) once (and what `grow` adds to it); the population of its `keep`
-    spaced best, and the pool's evaluation (what `OptimizationResult.initial` reports: the
-    sampler's grasps, all of them)."""
+    spaced best, the pool's evaluation and the pool (what `OptimizationResult.initial` and
+    `initial_grasps` report: the sampler's grasps, all of them)."""
     with torch.no_grad():
         scored = evaluate(pool)
     round_ = 0
@@ -57,7 +57,7 @@ def start_from_pool(
             logits = torch.cat((scored.logits, evaluate(more).logits))
         pool, scored = torch.cat((pool, more)), replace(scored, logits=logits)
     pick = spaced_best(pool, scored.utility, keep, spacing)
-    return Population(pool[pick], scored.logits[pick], scored.utility[pick]), scored
+    return Population(pool[pick], scored.logits[pick], scored.utility[pick]), scored, pool
 
 
 PREFERENCES = ("intention",)  # criterion families the growth test leaves out (module doc)

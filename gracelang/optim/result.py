@@ -38,6 +38,7 @@ class OptimizationResult:
     history: tuple[IterationStats, ...]
     timings: dict[str, float] = field(default_factory=dict)  # [s] per stage
     evaluations: int = 0  # grasps passed through the criteria, all calls summed
+    initial_grasps: torch.Tensor | None = None  # (P, 4, 4) what `initial` evaluates
 
     @property
     def utility(self) -> np.ndarray:

@@ -42,13 +42,13 @@ def test_keys_change_with_the_defaults_of_the_optimizer_a_method_runs(monkeypatc
     only, so a changed `filter` default must change the key (a resumed sweep reruns it)."""
     from dataclasses import replace
 
-    from gracelang.experiments import grid
+    from gracelang.schema.methods import METHODS
 
     exp = get_experiment("samples").with_methods(["filter-1000", "GRaCE-50"])
     before = [s.key for s in plan(exp, scenes=["shelf"], seeds=1, targets=["mug"])[0]]
-    schema = grid.METHOD_SCHEMAS["filter"]
+    schema = METHODS["filter"]
     changed = tuple(replace(p, default=7) if p.name == "top" else p for p in schema.params)
-    monkeypatch.setitem(grid.METHOD_SCHEMAS, "filter", replace(schema, params=changed))
+    monkeypatch.setitem(METHODS, "filter", replace(schema, params=changed))
     after = [s.key for s in plan(exp, scenes=["shelf"], seeds=1, targets=["mug"])[0]]
     assert before[0] != after[0] and before[1] == after[1]  # filter's key moved, grace's not
 

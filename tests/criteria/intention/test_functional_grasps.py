@@ -24,8 +24,6 @@ import torch
 import gracelang
 from gracelang.criteria.intention import grasped_part
 from gracelang.errors import BackendUnavailableError
-from gracelang.optim import drawn_count
-from gracelang.sampling import AntipodalSampler
 
 RULES = Path(__file__).resolve().parents[3] / "rules"
 VARIANTS = {"holds": "{task}_holds.grace", "stable": "{task}.grace"}
@@ -83,8 +81,8 @@ def test_blocked_fork_handover_falls_back_to_the_handle(variant: str) -> None:
     assert grasped_part(result.grasps[:1], context.object)[0] == "handle"
     assert_feasible(levels[:1], {k: v[:1] for k, v in p.items()})
     assert p["handover"][0] < 0.5  # the function is given up, not the feasibility
-    # the same samples GRaCE-OPT started from, its pool (the sampler is deterministic for a seed)
-    samples = AntipodalSampler().sample(context.object, drawn_count(result.params), 0)
+    samples = result.initial_grasps  # what GRaCE-OPT started from: its pool
+    assert samples is not None
     on_head = torch.tensor([part == "head" for part in grasped_part(samples, context.object)])
     initial = result.initial
     assert on_head.any()  # the head was tried...

@@ -25,7 +25,7 @@ from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.collision import arm_kernel, arm_spheres
 from gracelang.criteria.collision.culling import KEEP
-from gracelang.criteria.execution import arm, free_arm, kinematics
+from gracelang.criteria.execution import arm, free_arm, ik_dls, kinematics
 from gracelang.criteria.execution.arm import PoseSolution
 from gracelang.criteria.execution.robot import PandaModel, panda_for
 from gracelang.criteria.registry import register
@@ -47,6 +47,9 @@ def _place(R: torch.Tensor, t: torch.Tensor, local: torch.Tensor) -> torch.Tenso
 MESH_SPACING = 0.005  # [m] between the points that stand for a scene mesh (the cloud's voxel)
 ON_BOX = 0.002  # [m] cloud points this close to a scene box are left to the box's exact distance
 BOUND_CELL = 0.02  # [m] cell of the grid that culls far links and spheres
+# points per KD-tree leaf: the near spheres' queries took 7.1 ms at 32 against 8.6 at scipy's 16
+# (14,400 spheres, 20,000-point shelf cloud); 64 gave 7.4, 128 13.1
+LEAF_SIZE = 32
 
 
 def to_boxes(
@@ -116,7 +119,7 @@ class ArmClearance:
             T_base_boxes, box_halves = torch.zeros((0, 4, 4)), torch.zeros((0, 3))
         self.T_base_boxes: torch.Tensor = T_base_boxes
         self.box_halves: torch.Tensor = box_halves
-        self.tree = cKDTree(points_base) if len(points_base) else None
+        self.tree = cKDTree(points_base, leafsize=LEAF_SIZE) if len(points_base) else None
         self.points = torch.from_numpy(points_base)
         margin = horizon + float(self.spheres.group_radii.max()) + BOUND_CELL
         boxes = self.T_base_boxes.numpy(), self.box_halves.numpy()
@@ -133,35 +136,33 @@ class ArmClearance:
         nearest cloud point (KD-tree) and to the nearest box.
         """
         B, S = q.shape[0], len(self.spheres)
-        d = torch.full((B, S), self.horizon, dtype=torch.float64)
-        point = torch.full((B, S), -1, dtype=torch.int64)
-        box = point.clone()
-        with torch.no_grad():
-            R, t = kinematics.link_frames(panda.chain, q.detach())
+        d = np.full(B * S, self.horizon)  # flat (B·S,): one index per sphere, b·S + k
+        point, box = np.full(B * S, -1), np.full(B * S, -1)
+        R, t = ik_dls.link_frames(panda.chain, q)
         bound = self.bound
         b, k, centres = arm_kernel.near_spheres(
-            R.numpy(), t.numpy(), self._kernel_spheres,
+            R, t, self._kernel_spheres,
             bound.lower, bound.origin, bound.cell, bound.outside, self.horizon,
         )  # fmt: skip
-        if len(b) == 0:
-            return ArmDistances(d, point, box)
-        radii = self._kernel_spheres[2][k]
-        to_cloud, nearest = np.full(len(b), np.inf), np.full(len(b), -1)
-        if self.tree is not None:
-            bound_gap = self.horizon + float(radii.max())
-            to_cloud, nearest = self.tree.query(centres, k=1, distance_upper_bound=bound_gap)
-        to_box, which = arm_kernel.box_gaps(
-            centres, self.T_base_boxes[:, :3, :3].numpy(), self.T_base_boxes[:, :3, 3].numpy(),
-            self.box_halves.numpy(),
-        )  # fmt: skip
-        on_box = to_box < to_cloud
-        gap = np.minimum(to_cloud, to_box) - radii
-        near = gap < self.horizon
-        b, k, on_box = torch.from_numpy(b[near]), torch.from_numpy(k[near]), on_box[near]
-        d[b, k] = torch.from_numpy(gap[near])
-        point[b, k] = torch.from_numpy(np.where(on_box, -1, nearest[near]))
-        box[b, k] = torch.from_numpy(np.where(on_box, which[near], -1))
-        return ArmDistances(d, point, box)
+        if len(b):
+            radii = self._kernel_spheres[2][k]
+            to_cloud, nearest = np.full(len(b), np.inf), np.full(len(b), -1)
+            if self.tree is not None:
+                reach = self.horizon + float(radii.max())
+                to_cloud, nearest = self.tree.query(centres, k=1, distance_upper_bound=reach)
+            to_box, which = arm_kernel.box_gaps(
+                centres, self.T_base_boxes[:, :3, :3].numpy(),
+                self.T_base_boxes[:, :3, 3].numpy(), self.box_halves.numpy(),
+            )  # fmt: skip
+            gap = np.minimum(to_cloud, to_box) - radii
+            near = gap < self.horizon
+            on_box = to_box[near] < to_cloud[near]
+            index = b[near] * S + k[near]
+            d[index] = gap[near]
+            point[index] = np.where(on_box, -1, nearest[near])
+            box[index] = np.where(on_box, which[near], -1)
+        shaped = (torch.from_numpy(a.reshape(B, S)) for a in (d, point, box))
+        return ArmDistances(*shaped)
 
     def differentiable(
         self, panda: PandaModel, q: torch.Tensor, measured: ArmDistances

@@ -84,6 +84,16 @@ def solve(
     return IKResult(torch.from_numpy(q), torch.from_numpy(error), torch.from_numpy(iterations))
 
 
+def link_frames(chain: SerialChain, q: torch.Tensor) -> tuple[np.ndarray, np.ndarray]:
+    """Link frames R (B, n, 3, 3), t (B, n, 3) at configurations q (B, n), computed per row in
+    `ik_kernel` without autograd: what `kinematics.link_frames` gives, for culling."""
+    qn = np.ascontiguousarray(q.detach().numpy(), dtype=np.float64)
+    B, n = qn.shape
+    R, t = np.empty((B, n, 3, 3)), np.empty((B, n, 3))
+    ik_kernel.link_frames(_kernel_chain(chain), qn, R, t)
+    return R, t
+
+
 @functools.lru_cache(maxsize=4)
 def _kernel_chain(chain: SerialChain) -> tuple[np.ndarray, ...]:
     """(offsets, rotations, axes, frame offset, frame rotation) of `chain` for `ik_kernel`."""

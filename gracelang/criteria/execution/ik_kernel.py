@@ -38,17 +38,9 @@ def forward(chain, q, R, t, J, work):
         for c in range(3):
             R[r, c] = 1.0 if r == c else 0.0
     for k in range(n):
-        _add_rotated(R, offsets[k], t)
-        _matmul(R, rotations[k], tmp)
-        a = axes[k]
-        i, j = (a + 1) % 3, (a + 2) % 3
-        c, s = np.cos(q[k]), np.sin(q[k])
+        _through_joint(R, t, offsets[k], rotations[k], axes[k], q[k], tmp)
         for r in range(3):
-            ti, tj = tmp[r, i], tmp[r, j]
-            R[r, a] = tmp[r, a]
-            R[r, i] = c * ti + s * tj
-            R[r, j] = c * tj - s * ti
-            axis_w[k, r] = R[r, a]
+            axis_w[k, r] = R[r, axes[k]]
             origin_w[k, r] = t[r]
     _add_rotated(R, frame_offset, t)
     _matmul(R, frame_rotation, tmp)
@@ -60,6 +52,39 @@ def forward(chain, q, R, t, J, work):
         for r in range(3):
             J[r, k] = R[0, r] * cx + R[1, r] * cy + R[2, r] * cz
             J[3 + r, k] = R[0, r] * ax + R[1, r] * ay + R[2, r] * az
+
+
+@njit(cache=True)
+def _through_joint(R, t, offset, rotation, a, angle, tmp):
+    """(R, t) of a joint's parent frame becomes its link's frame, in place: the joint's fixed
+    placement (offset (3,), rotation (3, 3)), then its rotation by `angle` about axis a."""
+    _add_rotated(R, offset, t)
+    _matmul(R, rotation, tmp)
+    i, j = (a + 1) % 3, (a + 2) % 3
+    c, s = np.cos(angle), np.sin(angle)
+    for r in range(3):
+        ti, tj = tmp[r, i], tmp[r, j]
+        R[r, a] = tmp[r, a]
+        R[r, i] = c * ti + s * tj
+        R[r, j] = c * tj - s * ti
+
+
+@njit(cache=True)
+def link_frames(chain, q, R_links, t_links):
+    """Fill R_links (B, n, 3, 3), t_links (B, n, 3) with the frames of the links after their
+    joints' rotations at configurations q (B, n), as `kinematics.link_frames` (no autograd)."""
+    offsets, rotations, axes = chain[0], chain[1], chain[2]
+    B, n = q.shape
+    R, t, tmp = np.empty((3, 3)), np.empty(3), np.empty((3, 3))
+    for b in range(B):
+        for r in range(3):
+            t[r] = 0.0
+            for c in range(3):
+                R[r, c] = 1.0 if r == c else 0.0
+        for k in range(n):
+            _through_joint(R, t, offsets[k], rotations[k], axes[k], q[b, k], tmp)
+            R_links[b, k] = R
+            t_links[b, k] = t
 
 
 @njit(cache=True)

@@ -89,3 +89,15 @@ def test_a_grasp_closing_on_a_box_puts_the_pads_on_its_faces():
         pad = (align @ data.oMf[model.getFrameId(name)].homogeneous)[:3, 3]
         tip = pad + T_world_grasp[:3, 2] * (TCP_OFFSET - FINGER_MOUNT)  # mount -> TCP
         assert np.allclose(tip, box_center + side * half_width * np.array([0, 1.0, 0]), atol=1e-9)
+
+
+def test_compiled_link_frames_are_the_torch_ones():
+    from gracelang.criteria.execution import ik_dls
+
+    panda = load_panda()
+    gen = torch.Generator().manual_seed(2)
+    q = panda.q_ready + torch.randn(50, 7, generator=gen, dtype=torch.float64)
+    R, t = kinematics.link_frames(panda.chain, q)
+    R_kernel, t_kernel = ik_dls.link_frames(panda.chain, q)
+    assert np.allclose(R_kernel, R.numpy(), atol=1e-12)
+    assert np.allclose(t_kernel, t.numpy(), atol=1e-12)

@@ -39,17 +39,9 @@ class MethodRun:
     first_grasps: torch.Tensor | None = None  # what `first` evaluates, when not the input
 
 
-@dataclass(frozen=True)
-class Draw:
-    """More grasps from q0 for a method's pool: `sample(count, round)`, and the criterion
-    columns that decide whether the pool holds enough feasible grasps (`pool.PoolGrowth`)."""
-
-    sample: Callable[[int, int], torch.Tensor]
-    constraints: tuple[int, ...]
-
-
 RunFn = Callable[
-    [Evaluate, torch.Tensor, Params, torch.Generator, ProgressFn | None, Draw | None], MethodRun
+    [Evaluate, torch.Tensor, Params, torch.Generator, ProgressFn | None, PoolGrowth | None],
+    MethodRun,
 ]
 
 
@@ -93,10 +85,10 @@ def _evolution(
     params: Params,
     generator: torch.Generator,
     progress: ProgressFn | None,
-    draw: Draw | None,
+    grow: PoolGrowth | None,
 ) -> MethodRun:
-    """From `grasps` (pool > 0: the pool, see `gracelang.optim.pool`, grown by `draw` when it
-    holds too few grasps that satisfy every level; else the R samples)."""
+    """From `grasps` (pool > 0: the pool, see `gracelang.optim.pool`, grown by `grow` while it
+    holds too few feasible grasps; else the R samples)."""
     settings = EvolutionSettings(
         steps=int(params["steps"]),
         perturbations=int(params["perturbations"]),
@@ -112,10 +104,6 @@ def _evolution(
     if int(params.get("pool", 0)) > 0:
         start = time.perf_counter()
         keep, spacing = int(params["samples"]), float(params["spacing"])
-        limit = int(params.get("pool_max", 0))
-        grow = None
-        if draw is not None:
-            grow = PoolGrowth(draw.sample, int(params["top"]), limit, draw.constraints)
         population, first, grasps = start_from_pool(evaluate, grasps, keep, spacing, grow)
         timings = {"pool": time.perf_counter() - start}
     else:
@@ -133,7 +121,7 @@ def _filter(
     params: Params,
     generator: torch.Generator,
     progress: ProgressFn | None,
-    draw: Draw | None,
+    grow: PoolGrowth | None,
 ) -> MethodRun:
     with torch.no_grad():
         ev = evaluate(grasps)
@@ -148,7 +136,7 @@ def _gradient(
     params: Params,
     generator: torch.Generator,
     progress: ProgressFn | None,
-    draw: Draw | None,
+    grow: PoolGrowth | None,
 ) -> MethodRun:
     with torch.no_grad():
         first = evaluate(grasps)

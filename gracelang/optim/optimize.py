@@ -19,8 +19,8 @@ from gracelang.compiler.hierarchy import Hierarchy, as_grasps
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
 from gracelang.optim.evolution import ProgressFn
-from gracelang.optim.methods import Draw, get_method
-from gracelang.optim.pool import constraint_columns
+from gracelang.optim.methods import get_method
+from gracelang.optim.pool import PoolGrowth, constraint_columns
 from gracelang.optim.result import OptimizationResult
 from gracelang.optim.spacing import spaced_order
 from gracelang.sampling import AntipodalSampler, Sampler
@@ -103,9 +103,12 @@ def _optimize(
         drawing[0] += time.perf_counter() - begin
         return more
 
-    constraints = constraint_columns([c.backend for c in hierarchy.spec.criteria])
-    more = Draw(draw, constraints) if initial is None else None
-    run = get_method(method).run(evaluate, grasps, params, generator, progress, more)
+    grow = None
+    if initial is None:  # grasps given as `initial` are the whole pool
+        constraints = constraint_columns([c.backend for c in hierarchy.spec.criteria])
+        limit = int(params.get("pool_max", 0))
+        grow = PoolGrowth(draw, int(params["top"]), limit, constraints)
+    run = get_method(method).run(evaluate, grasps, params, generator, progress, grow)
     final, first, history, count = run.final, run.first, run.history, run.evaluations
     done = time.perf_counter()
     order = spaced_order(final.grasps, final.utility, float(params.get("top_spacing", 0.0)))

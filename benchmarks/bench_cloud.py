@@ -24,10 +24,9 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from gracelang.runner import Display, RunRequest, run_job
-from gracelang.runner.cloud import CloudRequest, run_cloud_job
-from gracelang.runner.cloud_target import SensorInput
-from gracelang.sim import build_world, execute_grasp, perceive
+from gracelang.runner import Display, RunRequest, SensorRequest, run_job, run_sensor_job, stages
+from gracelang.sensor import SensorInput
+from gracelang.sim import build_world, perceive
 from gracelang.sim.export import save_cloud, save_depth
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -37,12 +36,16 @@ ROOT = Path(__file__).resolve().parents[1]
 RULES = ROOT / "rules" / "sec.grace"
 
 
-def execute_top(world, result, target: str, top: int = 10) -> tuple[int, int]:  # type: ignore[no-untyped-def]
-    """(successes, executed) of the best `top` grasps whose first priority holds."""
-    eligible = [i for i in range(min(top, len(result))) if result.level_satisfied[i] >= 1]
-    grasps = result.grasps.detach().numpy()
-    ok = sum(execute_grasp(world, grasps[i], target, seed=i).success for i in eligible)
-    return ok, len(eligible)
+def execute_top(world, result, report, target: str, top: int = 10) -> tuple[int, int]:  # type: ignore[no-untyped-def]
+    """(successes, executed) of the best `top` grasps whose first priority holds, executed by
+    the pipeline's stages (trial seeds 0, 1, ...)."""
+    display = Display(quiet=True)
+    try:
+        eligible = stages.eligible_grasps(result, top, report)
+    except stages.NoGrasp:
+        return 0, 0
+    stages.execute_grasps(display, report, world, result, eligible, 0, target)
+    return report.successes, len(report.executed)
 
 
 def peak_memory(cloud: Path, near: str, folder: Path) -> float:
@@ -85,9 +88,9 @@ def main() -> None:
     cloud, _ = save_cloud(perception, tmp / "cloud.npz", args.target)
     base = world.scene.robot.T_world_base
     sensor = SensorInput(cloud=cloud, near=tuple(position), T_world_base=base)
-    request = CloudRequest(RULES, sensor, out=tmp / "cloud_run", render=False)
-    outcome = run_cloud_job(request, Display(quiet=True))
-    ok, n = execute_top(world, outcome.result, args.target)
+    request = SensorRequest(RULES, sensor, out=tmp / "cloud_run", render=False)
+    outcome = run_sensor_job(request, Display(quiet=True))
+    ok, n = execute_top(world, outcome.result, outcome.report, args.target)
     points = outcome.report.sensor["points_read"]  # type: ignore[index]
     print(f"--cloud ({points} points, {outcome.report.target}): {ok}/10 ({n} executed)")
 
@@ -101,16 +104,16 @@ def main() -> None:
         T_world_base=base,
         T_world_camera=read_pose(str(files["camera_pose"]), "--camera-pose"),
     )
-    outcome_d = run_cloud_job(
-        CloudRequest(RULES, sensor_d, out=tmp / "depth_run"), Display(quiet=True)
+    outcome_d = run_sensor_job(
+        SensorRequest(RULES, sensor_d, out=tmp / "depth_run"), Display(quiet=True)
     )
-    ok_d, n_d = execute_top(world, outcome_d.result, args.target)
+    ok_d, n_d = execute_top(world, outcome_d.result, outcome_d.report, args.target)
     points_d = outcome_d.report.sensor["target_points"]  # type: ignore[index]
     print(f"--depth (camera {args.camera}, {points_d} target points): {ok_d}/10 ({n_d} executed)")
 
     wall, cpu = time.perf_counter(), time.process_time()
-    timed = run_cloud_job(
-        CloudRequest(RULES, sensor, out=tmp / "timed"), Display(quiet=True)
+    timed = run_sensor_job(
+        SensorRequest(RULES, sensor, out=tmp / "timed"), Display(quiet=True)
     ).report
     wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     stages = ", ".join(f"{k} {v:.2f}" for k, v in timed.timings.items())

@@ -26,6 +26,8 @@ import torch
 import gracelang
 from gracelang import sim
 from gracelang.criteria.intention import grasped_part
+from gracelang.runner import stages
+from gracelang.runner.display import Display
 from gracelang.scenes.model import CameraSpec
 from gracelang.sim.render import render_world_png, view_camera
 
@@ -99,18 +101,22 @@ def run_case(
 ) -> CaseResult:
     """Perceive, optimize (seeded), measure the parts, execute the best grasp, render."""
     start = time.perf_counter()
-    hierarchy = gracelang.compile_file(rules or RULES / f"{case.task}_holds.grace")
+    rules = rules or RULES / f"{case.task}_holds.grace"
+    hierarchy = gracelang.compile_file(rules)
+    display = Display(quiet=True)
+    report = stages.new_report(rules, hierarchy, case.scene, case.target, seed, None, overrides)
     with sim.build_world(case.scene, seed=seed) as world:
-        context = sim.perceive(world, seed=seed, target=case.target).context(
-            case.target, task=case.task
+        context = stages.perceive_scene(display, world, case.target, seed, case.task).context
+        result = stages.optimize_grasps(
+            display, report, hierarchy, context, None, {**overrides, "seed": seed}
         )
-        result = gracelang.optimize(hierarchy, context, seed=seed, **overrides)
         assert context.object is not None  # perception always gives the target's cloud
         parts = grasped_part(result.grasps[:top], context.object)
         levels = [int(v) for v in result.level_satisfied[:top]]
         outcome = None
         if execute:
-            outcome = sim.execute_grasp(world, result.grasps[0].numpy(), case.target, seed=seed)
+            stages.execute_grasps(display, report, world, result, [0], seed, case.target)
+            outcome = report.executed[0]
         if png is not None:
             best = result.grasps[:10].numpy()
             render_world_png(

@@ -16,8 +16,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
 from _machine import machine
+from conflict import measure_conflict
 
-from gracelang.runner.conflict import measure_conflict
 from gracelang.scenes import load_scene
 
 

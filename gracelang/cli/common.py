@@ -1,11 +1,15 @@
-"""What several commands share: printing diagnostics, the torch thread setting."""
+"""What several commands share: printing diagnostics, the torch thread setting, --min-level."""
 
 from __future__ import annotations
 
+import argparse
 import os
-from typing import TextIO
+from typing import TYPE_CHECKING, TextIO
 
 from gracelang.compiler.frontend import Analysis
+
+if TYPE_CHECKING:
+    from gracelang.compiler.ir import HierarchySpec
 from gracelang.lang.diagnostics import render_all
 
 
@@ -22,3 +26,26 @@ def one_torch_thread() -> None:
     import torch
 
     torch.set_num_threads(int(os.environ.get("GRACE_THREADS", "1")))
+
+
+def add_min_level(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--min-level",
+        type=int,
+        default=1,
+        metavar="N",
+        help="execute only grasps whose priorities 1..N all hold; if none does, execute nothing "
+        "and exit 4 (default: 1, the first priority)",
+    )
+
+
+def check_min_level(args: argparse.Namespace, spec: HierarchySpec, err: TextIO) -> bool:
+    """--min-level within 1..the file's number of levels; else a usage error on `err`."""
+    levels = len(spec.levels)
+    if 1 <= args.min_level <= levels:
+        return True
+    print(
+        f"gracec: error: --min-level {args.min_level}: the rules have levels 1 to {levels}",
+        file=err,
+    )
+    return False

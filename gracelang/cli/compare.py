@@ -63,9 +63,8 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         method = args.method or spec.optimize.method
         check_values(METHODS[method], given, method_owner(method))
 
-    from gracelang.runner.compare import CompareRequest, run_compare
-    from gracelang.runner.compare_text import comparison_text
-    from gracelang.runner.display import Display
+    from gracelang.explanation.compare_text import comparison_text
+    from gracelang.runner import CompareRequest, Display, run_compare
 
     one_torch_thread()
     request = CompareRequest(

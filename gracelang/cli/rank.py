@@ -7,8 +7,13 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
-from gracelang.cli.common import one_torch_thread, report_diagnostics
-from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, EXIT_USAGE, command
+from gracelang.cli.common import (
+    add_min_level,
+    check_min_level,
+    one_torch_thread,
+    report_diagnostics,
+)
+from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, EXIT_REFUSED, EXIT_USAGE, command
 from gracelang.cli.run import OPTIMIZER_FLAGS
 from gracelang.compiler.frontend import analyze_file
 from gracelang.io.catalog import FORMATS, WRITABLE
@@ -57,6 +62,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     for name, help_text in OPTIMIZER_FLAGS.items():
         parser.add_argument(f"--{name.replace('_', '-')}", type=int, help=help_text)
     parser.add_argument("--execute", action="store_true", help="execute the top grasps")
+    add_min_level(parser)
     parser.add_argument(
         "--keep-order",
         action="store_true",
@@ -92,6 +98,8 @@ def rank(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     overrides = check_values(
         METHODS[method], {k: v for k, v in given.items() if v is not None}, method_owner(method)
     )  # a bad value: ParameterError, exit 2
+    if not check_min_level(args, analysis.spec, err):
+        return EXIT_USAGE
 
     from gracelang.runner import Display, RankRequest, run_rank
 
@@ -112,24 +120,26 @@ def rank(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         out=Path(args.out) if args.out else None,
         method=args.method,
         overrides=overrides,
+        min_level=args.min_level,
     )
     outcome = run_rank(request, Display(err))
     print(_summary(outcome, args.top), file=out)
-    return EXIT_OK
+    return EXIT_REFUSED if outcome.report.refusal else EXIT_OK
 
 
 def _summary(outcome: RankOutcome, top: int) -> str:
     """The ranked table (and the refined one), what was executed, the times and the files."""
-    from gracelang.runner import ranked_table
+    from gracelang.explanation.ranked_table import ranked_table
 
     report, ranking, ran = outcome.report, outcome.ranking, outcome.executed_from
     by_rank = {g.rank: g.category for g in report.executed}
-    held = int((ranking.ranked.level_satisfied >= 1).sum())
-    lines = [
-        f"{report.files['source']} under {report.rules} on {report.scene} / {report.target}",
-        f"{len(ranking.ranked)} grasps, {held} satisfy priority 1; ranked by U:",
-        ranked_table(ranking.ranked, ranking.order, top, by_rank if ran == "rank" else None),
-    ]
+    lines = [f"{report.files['source']} under {report.rules} on {report.scene} / {report.target}"]
+    if ranking is not None:
+        held = int((ranking.ranked.level_satisfied >= 1).sum())
+        lines += [
+            f"{len(ranking.ranked)} grasps, {held} satisfy priority 1; ranked by U:",
+            ranked_table(ranking.ranked, ranking.order, top, by_rank if ran == "rank" else None),
+        ]
     if outcome.refined is not None:
         lines += [f"refined ({ran}):", ranked_table(outcome.refined, None, top, by_rank)]
     if ran == "file" and report.executed:
@@ -139,6 +149,8 @@ def _summary(outcome: RankOutcome, top: int) -> str:
         )
     if report.no_grasp_reason:
         lines.append(f"no grasp: {report.no_grasp_reason}")
+    elif report.refusal:
+        lines.append(f"refused: {report.refusal}")
     elif report.executed:
         lines.append(f"executed {len(report.executed)} ({ran}): {report.successes} succeeded")
     lines.append("time: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 from typing import TextIO
 
 EXIT_OK, EXIT_DIAGNOSTICS, EXIT_USAGE, EXIT_RUNTIME = 0, 1, 2, 3
+EXIT_REFUSED = 4  # grasps were found, but none reaches `--min-level`: nothing was executed
 
 Run = Callable[[argparse.Namespace, TextIO, TextIO], int]
 AddArguments = Callable[[argparse.ArgumentParser], None]

@@ -6,8 +6,13 @@ import argparse
 from pathlib import Path
 from typing import TextIO
 
-from gracelang.cli.common import one_torch_thread, report_diagnostics
-from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, EXIT_USAGE, command
+from gracelang.cli.common import (
+    add_min_level,
+    check_min_level,
+    one_torch_thread,
+    report_diagnostics,
+)
+from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, EXIT_REFUSED, EXIT_USAGE, command
 from gracelang.cli.sensor import add_sensor_arguments, run_sensor
 from gracelang.compiler.frontend import analyze_file
 from gracelang.io.catalog import FORMATS, WRITABLE
@@ -52,6 +57,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(f"--{name.replace('_', '-')}", type=int, help=help_text)
     parser.add_argument("--top", type=int, help="best grasps to execute (default: 10)")
     parser.add_argument("--no-execute", action="store_true", help="optimize only")
+    add_min_level(parser)
     parser.add_argument(
         "--workers",
         type=int,
@@ -65,7 +71,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         default="extract",
         help="how an executed grasp takes the object away: extract (default: lift as far as the "
         "space above allows, then retreat along the approach, 15 cm in all) or lift (15 cm "
-        "straight up, the old executor's)",
+        "straight up)",
     )
     parser.add_argument("--out", help="run folder (default: a new folder under runs/)")
     parser.add_argument(
@@ -98,6 +104,8 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         given["top"] = args.top
     overrides = check_values(METHODS[method], given, method_owner(method))  # ParameterError: 2
     overrides.pop("top", None)
+    if not check_min_level(args, analysis.spec, err):
+        return EXIT_USAGE
 
     sources = [f for f in ("scene", "cloud", "depth") if getattr(args, f) is not None]
     if len(sources) != 1:
@@ -116,7 +124,8 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
             )
             return EXIT_USAGE
         return run_sensor(args, overrides, out, err)
-    from gracelang.runner import Display, RunRequest, run_job, summary_table
+    from gracelang.explanation.summary import summary_table
+    from gracelang.runner import Display, RunRequest, run_job
     from gracelang.runner.executing import default_workers
 
     one_torch_thread()
@@ -133,8 +142,9 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         export=args.export,
         workers=args.workers or default_workers(args.top or 10),  # the default `top` is 10
         extraction=args.extraction,
+        min_level=args.min_level,
     )
     outcome = run_job(request, Display(err))
     print(summary_table(outcome.report, outcome.result), file=out)
     print(f"run folder: {outcome.folder}", file=out)
-    return EXIT_OK
+    return EXIT_REFUSED if outcome.report.refusal else EXIT_OK

@@ -41,13 +41,13 @@ def add_sensor_arguments(parser: argparse.ArgumentParser) -> None:
 def run_sensor(args: argparse.Namespace, overrides: dict, out: TextIO, err: TextIO) -> int:
     """Optimize on a sensor cloud and write the run folder; bad input exits 2."""
     from gracelang.cli.common import one_torch_thread
-    from gracelang.runner import Display, summary_table
-    from gracelang.runner.cloud import CloudRequest, SensorInputError, run_cloud_job
-    from gracelang.runner.cloud_target import sensor_input
+    from gracelang.explanation.summary import summary_table
+    from gracelang.runner import Display, SensorRequest, run_sensor_job
+    from gracelang.sensor import SensorInputError, sensor_input
 
     one_torch_thread()
     try:
-        request = CloudRequest(
+        request = SensorRequest(
             rules=Path(args.rules),
             sensor=sensor_input(
                 cloud=args.cloud,
@@ -67,7 +67,7 @@ def run_sensor(args: argparse.Namespace, overrides: dict, out: TextIO, err: Text
             overrides=overrides,
             out=Path(args.out) if args.out else None,
         )
-        outcome = run_cloud_job(request, Display(err))
+        outcome = run_sensor_job(request, Display(err))
     except SensorInputError as e:
         print(f"gracec: error: {e}", file=err)
         return EXIT_USAGE

@@ -35,8 +35,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Serve until interrupted (Ctrl-C)."""
     from gracelang.cli.common import one_torch_thread
-    from gracelang.runner.service import GraspService, make_server
-    from gracelang.runner.service_requests import RequestError
+    from gracelang.service import GraspService, RequestError, make_server
 
     try:
         service = GraspService(args.rules_dir)

@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from gracelang.report.data import GraspSet, Outcome, ReportError, SceneCloud
+from gracelang.report.data import MAX_GRASPS, DrawnGrasps, Outcome, ReportError, SceneCloud
 from gracelang.report.page import render_html, report_payload, write_report_html
 
 __all__ = [
-    "GraspSet",
+    "MAX_GRASPS",
+    "DrawnGrasps",
     "Outcome",
     "ReportError",
     "SceneCloud",

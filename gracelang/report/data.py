@@ -21,7 +21,7 @@ from gracelang.errors import GraceError
 from gracelang.geometry.gripper import MAX_OPENING, TCP_OFFSET, hand_boxes
 
 MAX_POINTS = 30_000  # points kept in a page: 30k * 12 B = 360 kB of positions before base64
-MAX_GRASPS = 50  # grasps per set drawn
+MAX_GRASPS = 100  # grasps drawn per set, in the page and in a run's picture: the best ones
 POINT_SIZE = 0.004  # [m] drawn size of a cloud point
 LABEL_FLOOR = 300  # points every label keeps (if it has them) however small it is
 VIEW_AZIMUTH, VIEW_ELEVATION = 0.6, 0.62  # [rad] the camera off `toward`, as in sim/render.py
@@ -78,7 +78,7 @@ class Outcome:
 
 
 @dataclass(frozen=True)
-class GraspSet:
+class DrawnGrasps:
     """Grasps sorted best first, with what the hierarchy says of each (one side of a report)."""
 
     name: str
@@ -172,7 +172,7 @@ def pack_cloud(cloud: SceneCloud, max_points: int = MAX_POINTS) -> dict[str, Any
     }
 
 
-def first_failing(grasps: GraspSet) -> np.ndarray:
+def first_failing(grasps: DrawnGrasps) -> np.ndarray:
     """(R,) index of the criterion that fails first, -1 where every level holds: in the first
     level that fails, its first criterion with p <= 0.5, else (only the product fails) the
     criterion of that level with the lowest p."""
@@ -185,7 +185,7 @@ def first_failing(grasps: GraspSet) -> np.ndarray:
     return np.where(in_level.any(axis=1), first, -1)
 
 
-def pack_grasps(grasps: GraspSet, max_grasps: int = MAX_GRASPS) -> dict[str, Any]:
+def pack_grasps(grasps: DrawnGrasps, max_grasps: int = MAX_GRASPS) -> dict[str, Any]:
     """One entry per drawn grasp (the best `max_grasps`): transform, U, p, level, fail, outcome."""
     n = min(len(grasps.T_world_grasp), max_grasps)
     fails = first_failing(grasps)[:n]
@@ -237,7 +237,7 @@ def hand_json(opening: float = MAX_OPENING) -> dict[str, Any]:
 
 
 def default_view(
-    sets: Sequence[GraspSet], cloud: SceneCloud, toward: np.ndarray | None = None
+    sets: Sequence[DrawnGrasps], cloud: SceneCloud, toward: np.ndarray | None = None
 ) -> dict[str, list[float]]:
     """Camera target (the TCPs of the best grasps, else the cloud's centre) and eye position,
     seen from `toward` (a world direction, e.g. to the robot) turned 35° about z and raised 35°

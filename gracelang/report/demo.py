@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from gracelang.geometry.gripper import TCP_OFFSET
-from gracelang.report.data import GraspSet, Outcome, SceneCloud
+from gracelang.report.data import DrawnGrasps, Outcome, SceneCloud
 from gracelang.report.page import write_report_html
 
 CRITERIA = ("stable", "reachable", "clear", "handover")
@@ -42,7 +42,7 @@ def demo_cloud(n_points: int = 200_000, seed: int = 0) -> SceneCloud:
     return SceneCloud(points, labels, NAMES, (False, False, True, True))
 
 
-def demo_grasps(n_grasps: int = 50, seed: int = 0, name: str = "grace") -> GraspSet:
+def demo_grasps(n_grasps: int = 50, seed: int = 0, name: str = "grace") -> DrawnGrasps:
     """Side grasps round the mug, approach towards its axis, with made-up probabilities; U and
     the levels follow the GRaCE definitions, so the set is sorted and consistent."""
     rng = np.random.default_rng(seed)
@@ -66,7 +66,7 @@ def demo_grasps(n_grasps: int = 50, seed: int = 0, name: str = "grace") -> Grasp
         )
         for i in range(min(5, n_grasps))
     }
-    return GraspSet(
+    return DrawnGrasps(
         name, T[order], utility[order], CRITERIA, LEVEL_OF, p[order], satisfied[order], outcomes
     )
 

@@ -22,7 +22,7 @@ import numpy as np
 from gracelang.report.data import (
     MAX_GRASPS,
     MAX_POINTS,
-    GraspSet,
+    DrawnGrasps,
     ReportError,
     SceneCloud,
     default_view,
@@ -62,7 +62,7 @@ def asset(name: str) -> str:
 
 def report_payload(
     cloud: SceneCloud,
-    sets: GraspSet | Sequence[GraspSet],
+    sets: DrawnGrasps | Sequence[DrawnGrasps],
     title: str = "gracelang report",
     meta: Mapping[str, Any] | None = None,
     toward: np.ndarray | None = None,
@@ -70,7 +70,7 @@ def report_payload(
     max_grasps: int = MAX_GRASPS,
 ) -> dict[str, Any]:
     """Everything the page draws, as one JSON-ready dict; two sets make a comparison."""
-    sets = [sets] if isinstance(sets, GraspSet) else list(sets)
+    sets = [sets] if isinstance(sets, DrawnGrasps) else list(sets)
     if not 1 <= len(sets) <= 2:
         raise ReportError(f"a report shows one grasp set or compares two, got {len(sets)}")
     return {
@@ -111,7 +111,7 @@ def read_payload(page: str) -> dict[str, Any]:
 def write_report_html(
     path: str | Path,
     cloud: SceneCloud,
-    sets: GraspSet | Sequence[GraspSet],
+    sets: DrawnGrasps | Sequence[DrawnGrasps],
     title: str = "gracelang report",
     meta: Mapping[str, Any] | None = None,
     toward: np.ndarray | None = None,

@@ -1,4 +1,5 @@
-"""The jobs behind `gracec RULES --scene NAME` and `gracec rank`: the only stage that joins sim
+"""The jobs behind the commands (run, sensor run, rank, compare, scene, bench trials): short
+compositions of one pipeline of stages (pipeline.py, stages.py); the only stage that joins sim
 and optim.
 
 Exports are imported on first use (`gracelang.lazy`), so that a trial worker that only needs
@@ -10,42 +11,42 @@ from typing import TYPE_CHECKING
 from gracelang.lazy import lazy_exports
 
 _SOURCES = {
+    "CompareRequest": "gracelang.runner.compare_job",
     "Display": "gracelang.runner.display",
-    "ExecutedGrasp": "gracelang.runner.report",
-    "RankOutcome": "gracelang.runner.rank",
-    "RankRequest": "gracelang.runner.rank",
-    "Ranking": "gracelang.runner.ranking",
+    "NoGrasp": "gracelang.runner.pipeline",
+    "Perceived": "gracelang.runner.pipeline",
+    "RankOutcome": "gracelang.runner.rank_job",
+    "RankRequest": "gracelang.runner.rank_job",
     "RunOutcome": "gracelang.runner.job",
-    "RunReport": "gracelang.runner.report",
     "RunRequest": "gracelang.runner.request",
-    "rank_grasps": "gracelang.runner.ranking",
-    "ranked_table": "gracelang.runner.ranking",
+    "SensorRequest": "gracelang.runner.sensor_job",
+    "run_compare": "gracelang.runner.compare_job",
     "run_job": "gracelang.runner.job",
-    "run_rank": "gracelang.runner.rank",
-    "summary_table": "gracelang.runner.summary",
+    "run_rank": "gracelang.runner.rank_job",
+    "run_sensor_job": "gracelang.runner.sensor_job",
 }
 __getattr__ = lazy_exports(__name__, _SOURCES, globals())
 if TYPE_CHECKING:
+    from gracelang.runner.compare_job import CompareRequest, run_compare
     from gracelang.runner.display import Display
     from gracelang.runner.job import RunOutcome, run_job
-    from gracelang.runner.rank import RankOutcome, RankRequest, run_rank
-    from gracelang.runner.ranking import Ranking, rank_grasps, ranked_table
-    from gracelang.runner.report import ExecutedGrasp, RunReport
+    from gracelang.runner.pipeline import NoGrasp, Perceived
+    from gracelang.runner.rank_job import RankOutcome, RankRequest, run_rank
     from gracelang.runner.request import RunRequest
-    from gracelang.runner.summary import summary_table
+    from gracelang.runner.sensor_job import SensorRequest, run_sensor_job
 
 __all__ = [
+    "CompareRequest",
     "Display",
-    "ExecutedGrasp",
+    "NoGrasp",
+    "Perceived",
     "RankOutcome",
     "RankRequest",
-    "Ranking",
     "RunOutcome",
-    "RunReport",
     "RunRequest",
-    "rank_grasps",
-    "ranked_table",
+    "SensorRequest",
+    "run_compare",
     "run_job",
     "run_rank",
-    "summary_table",
+    "run_sensor_job",
 ]

@@ -1,4 +1,4 @@
-"""The layering of DESIGN.md §2 as a table of allowed arrows, checked on the real import graph.
+"""The layering of docs/architecture.md as a table of allowed arrows, checked on the real imports.
 
 A stage may import itself, the stages its row names and the shared leaf modules; nothing else.
 Adding a stage means adding its row here (and to docs/architecture.md); an arrow against the
@@ -24,6 +24,9 @@ ALLOWED: dict[str, set[str]] = {
     "cli": {
         "gracelang",
         "runner",
+        "explanation",
+        "service",
+        "sensor",
         "experiments",
         "intent",
         "lang",
@@ -33,8 +36,7 @@ ALLOWED: dict[str, set[str]] = {
         "report",  # `gracec view` serves a run's report.html
         "io",
     },
-    # geometry: the cloud helpers a sensor run shares with sim's perception (voxels, normals,
-    # the supporting plane) and the hand's dimensions for its picture
+    # the jobs: the one place that joins sim and optim
     # runner -> criteria: compare reports the part a grasp holds (criteria.intention.grasped_part)
     "runner": {
         "optim",
@@ -44,10 +46,20 @@ ALLOWED: dict[str, set[str]] = {
         "intent",
         "compiler",
         "sampling",
-        "geometry",
+        "artifacts",
+        "explanation",
+        "sensor",
         "report",
         "criteria",
     },
+    # what a run writes: the staged folder, report.json, grasp files, report.html, pictures
+    "artifacts": {"optim", "compiler", "io", "report", "geometry"},
+    # what results say: tables, trade-offs, infeasibility, moves (reads results, runs nothing)
+    "explanation": {"optim", "compiler", "artifacts", "report", "geometry"},
+    # the warm grasp service: perceives and optimizes through the pipeline's stages
+    "service": {"runner", "optim", "compiler", "sim"},
+    # a real sensor's cloud or depth image as a Context
+    "sensor": {"io", "geometry", "sampling"},
     "experiments": {"runner", "compiler", "scenes"},
     "training": {"sim", "scenes", "criteria", "geometry"},
     "lsp": {"gracelang", "lang", "compiler", "schema"},  # gracelang: __version__ only
@@ -134,7 +146,7 @@ def test_no_import_cycles() -> None:
     assert cycles(imports()) == []
 
 
-# The arrows a review found against DESIGN.md §2 (issue 16): each must be caught.
+# Arrows against the layering that must each be caught.
 @pytest.mark.parametrize(
     ("source", "target"),
     [

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from gracelang.geometry.gripper import MAX_OPENING, hand_boxes
-from gracelang.report import GraspSet, Outcome, ReportError, SceneCloud
+from gracelang.report import DrawnGrasps, Outcome, ReportError, SceneCloud
 from gracelang.report.data import downsample, first_failing, pack_cloud, pack_grasps
 from gracelang.report.demo import demo_cloud, demo_grasps
 
@@ -18,11 +18,11 @@ def decode(text: str, dtype: type) -> np.ndarray:
     return np.frombuffer(base64.b64decode(text), dtype=dtype)
 
 
-def small_set(p: np.ndarray, levels: tuple[int, ...] = (0, 1, 1)) -> GraspSet:
+def small_set(p: np.ndarray, levels: tuple[int, ...] = (0, 1, 1)) -> DrawnGrasps:
     n = len(p)
     holds = np.stack([p[:, np.array(levels) == k].prod(axis=1) > 0.5 for k in range(2)], 1)
     satisfied = np.cumprod(holds, axis=1).sum(axis=1)  # levels that hold from the top
-    return GraspSet(
+    return DrawnGrasps(
         "a",
         np.tile(np.eye(4), (n, 1, 1)),
         -np.arange(1, n + 1, dtype=float),
@@ -105,8 +105,8 @@ def test_mismatched_inputs_name_what_is_wrong() -> None:
     with pytest.raises(ReportError, match="index"):
         SceneCloud(np.zeros((2, 3)), np.array([0, 1]), ("a",))
     with pytest.raises(ReportError, match="probability columns"):
-        GraspSet(
+        DrawnGrasps(
             "a", np.tile(np.eye(4), (2, 1, 1)), [-1, -1], ("s",), (0,), np.ones((2, 2)), [1, 1]
         )
     with pytest.raises(ReportError, match="utility needs 2"):
-        GraspSet("a", np.tile(np.eye(4), (2, 1, 1)), [-1], ("s",), (0,), np.ones((2, 1)), [1, 1])
+        DrawnGrasps("a", np.tile(np.eye(4), (2, 1, 1)), [-1], ("s",), (0,), np.ones((2, 1)), [1, 1])

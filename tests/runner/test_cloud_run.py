@@ -11,7 +11,7 @@ from test_sensor_input import RULES, table_scene
 
 from gracelang.cli import main
 from gracelang.io.clouds import SensorInputError, read_pose
-from gracelang.runner.cloud_target import SensorInput, sensor_context
+from gracelang.sensor import SensorInput, sensor_context
 
 
 @pytest.fixture

@@ -5,8 +5,8 @@ from __future__ import annotations
 import torch
 
 from gracelang.compiler.evaluation import Evaluation
+from gracelang.explanation.tradeoff import tradeoffs
 from gracelang.optim.result import OptimizationResult
-from gracelang.runner.tradeoff import tradeoffs
 
 CRITERIA = ("stable", "reachable", "clear")
 
@@ -49,9 +49,21 @@ def test_criteria_that_hold_apart_but_never_together() -> None:
 
 
 def test_the_run_summary_names_what_blocked_a_level() -> None:
-    from gracelang.runner import RunReport, summary_table
+    from gracelang.artifacts import RunReport
+    from gracelang.explanation.summary import summary_table
 
     result = _result([[0.9, 0.95, 0.1]], [[0.8, 0.2, 0.9]])
-    text = summary_table(RunReport("r.grace", "h", "shelf", "mug", 0, "grace", {}), result)
+    text = summary_table(
+        RunReport(
+            rules="r.grace",
+            spec_hash="h",
+            scene="shelf",
+            target="mug",
+            seed=0,
+            method="grace",
+            params={},
+        ),
+        result,
+    )
     assert "trade-off: level 3 (clear) given up: one grasp satisfies it, but does not keep" in text
     assert "does not keep `reachable` (best p 0.20)" in text

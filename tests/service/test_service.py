@@ -13,8 +13,8 @@ import numpy as np
 import pytest
 
 from gracelang.client import GraspClient, ServiceError
-from gracelang.runner import service as service_module
-from gracelang.runner.service import GraspService, make_server
+from gracelang.service import GraspService, make_server
+from gracelang.service import http as service_module
 
 RULES = """
 criterion clear = collision.boxes(clearance = 2.5 mm)

@@ -13,12 +13,13 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from gracelang.artifacts.folder import RunFolder
+from gracelang.artifacts.run_report import ExecutedGrasp, RunReport
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
 from gracelang.optim import OptimizationResult
-from gracelang.report import GraspSet, Outcome, SceneCloud, write_report_html
-from gracelang.runner.report import ExecutedGrasp, RunReport
+from gracelang.report import MAX_GRASPS, DrawnGrasps, Outcome, SceneCloud, write_report_html
 
 if TYPE_CHECKING:
     from gracelang.sim.perception import Perception
@@ -61,32 +62,33 @@ def drawn_opening(hierarchy: Hierarchy) -> float | None:
     return None
 
 
-def grasp_set(
+def drawn_grasps(
     name: str,
     result: OptimizationResult,
     executed: list[ExecutedGrasp],
     opening: float | None = None,
-) -> GraspSet:
-    """The result as one side of a report, with the outcomes of the grasps that were executed."""
-    evaluation = result.evaluation
-    drawn = GraspSet(
+) -> DrawnGrasps:
+    """The best MAX_GRASPS of the result (it is sorted by U) as one side of a report, with the
+    outcomes of the grasps that were executed."""
+    evaluation, n = result.evaluation, min(len(result), MAX_GRASPS)
+    drawn = DrawnGrasps(
         name,
-        result.grasps.detach().numpy(),
-        result.utility,
+        result.grasps[:n].detach().numpy(),
+        result.utility[:n],
         tuple(evaluation.criteria),
         tuple(evaluation.level_of),
-        evaluation.probability_matrix.detach().numpy(),
-        result.level_satisfied,
-        {g.rank - 1: Outcome(g.success, g.category, g.detail) for g in executed},
+        evaluation.probability_matrix[:n].detach().numpy(),
+        result.level_satisfied[:n],
+        {g.rank - 1: Outcome(g.success, g.category, g.detail) for g in executed if g.rank <= n},
     )
     return drawn if opening is None else replace(drawn, opening=opening)
 
 
-def no_grasps(name: str, hierarchy: Hierarchy) -> GraspSet:
+def no_drawn_grasps(name: str, hierarchy: Hierarchy) -> DrawnGrasps:
     """An empty set (the run found no grasp): the page still shows what the cameras saw."""
     spec = hierarchy.spec
     n = len(spec.criterion_names)
-    return GraspSet(
+    return DrawnGrasps(
         name,
         np.zeros((0, 4, 4)),
         np.zeros(0),
@@ -97,14 +99,15 @@ def no_grasps(name: str, hierarchy: Hierarchy) -> GraspSet:
     )
 
 
-def write_run_html(
-    folder: Path,
+def write_run_page(
+    folder: RunFolder,
     report: RunReport,
-    grasps: GraspSet,
+    grasps: DrawnGrasps,
     cloud: SceneCloud,
     T_world_base: np.ndarray,
-) -> Path:
-    """`folder/report.html`, the camera on the robot's side of the target, as the PNG's is."""
+) -> None:
+    """`report.html` in the run folder, the camera on the robot's side of the target, as the
+    PNG's is; listed in the report's files."""
     on_target = np.asarray(cloud.focus, dtype=bool)[cloud.labels]  # (N,) the target's points
     toward = np.asarray(T_world_base)[:3, 3] - cloud.points_world[on_target].mean(axis=0)
     meta = {
@@ -117,7 +120,8 @@ def write_run_html(
         "spec": report.spec_hash[:12],
         "outcome": f"{report.successes}/{len(report.executed)} executed succeeded"
         if report.executed
-        else report.no_grasp_reason or "not executed",
+        else report.no_grasp_reason or report.refusal or "not executed",
     }
     title = f"{Path(report.rules).stem} on {report.scene} / {report.target}"
-    return write_report_html(folder / "report.html", cloud, grasps, title, meta, toward)
+    path = write_report_html(folder.path("report.html"), cloud, grasps, title, meta, toward)
+    report.files["html"] = folder.published(path)

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 import math
+import sys
 from pathlib import Path
 
-from gracelang.runner.conflict import _phi, measure_conflict
+sys.path.insert(0, str(Path(__file__).parents[2] / "benchmarks"))
+from conflict import _phi, measure_conflict
 
 RULES = """
 criterion clear = collision.boxes(clearance = 2.5 mm)

@@ -16,16 +16,17 @@ from typing import Any
 
 import numpy as np
 
+from gracelang.artifacts import RunFolder, RunReport
+from gracelang.artifacts.grasp_files import save_grasps
 from gracelang.compiler import compile_file
 from gracelang.compiler.hierarchy import Hierarchy
-from gracelang.errors import GraceError, GraceRuntimeError
-from gracelang.optim import OptimizationResult, drawn_count, optimize, resolve_params
+from gracelang.explanation.moves import Moves, grasp_moves
+from gracelang.explanation.tradeoff import Tradeoff, tradeoffs
+from gracelang.optim import OptimizationResult, drawn_count, resolve_params
+from gracelang.runner import stages
 from gracelang.runner.arm_hints import pregrasp_hints
 from gracelang.runner.display import Display
-from gracelang.runner.job import execute_best, pick_target, run_folder
-from gracelang.runner.moves import Moves, grasp_moves
-from gracelang.runner.report import RunReport
-from gracelang.runner.tradeoff import Tradeoff, tradeoffs
+from gracelang.runner.pipeline import NoGrasp, Run
 from gracelang.sampling import AntipodalSampler, SamplingError
 
 LABELS = ("A", "B")
@@ -78,14 +79,15 @@ class Comparison:
     request: CompareRequest
     scene: str
     target: str
-    sides: tuple[Side, Side]
-    moves: Moves
+    sides: tuple[Side, ...]  # A and B; empty when nothing was perceived or sampled
+    moves: Moves | None
     folder: Path
     timings: dict[str, float] = field(default_factory=dict)  # [s] per stage
     files: dict[str, str] = field(default_factory=dict)
+    no_grasp_reason: str | None = None  # why there are no sides
 
     def to_json(self) -> str:
-        from gracelang.runner.compare_text import comparison_dict
+        from gracelang.explanation.compare_text import comparison_dict
 
         return json.dumps(comparison_dict(self), indent=2, default=float)
 
@@ -94,113 +96,88 @@ def run_compare(request: CompareRequest, display: Display | None = None) -> Comp
     """Optimize under both hierarchies from the same samples; execute and render if asked."""
     from gracelang import sim
 
-    display = display or Display()
     hierarchies = tuple(compile_file(path) for path in request.rules)
     scene = sim.load_scene(request.scene)
-    target = pick_target(scene, request.target, None)
-    folder = run_folder(request.out, request.rules[0], request.scene)
-    with display.stage("world", f"building {scene.name}"):
-        world = sim.build_world(scene, seed=request.seed)
-    with world:
-        context = _perceive(world, target, request.seed, display)
-        _, params = resolve_params(hierarchies[0], request.method, request.overrides)
-        samples = _sample(context, drawn_count(params), request.seed, display)  # with the pool
-        a, b = (
-            _side(label, h, path, request, scene.name, target, context, samples, display)
-            for label, h, path in zip(LABELS, hierarchies, request.rules, strict=True)
+    target = stages.pick_target(scene, request.target)
+    reports = {
+        f"{label.lower()}/report.json": stages.new_report(
+            path, h, scene.name, target, request.seed, request.method, request.overrides
         )
-        sides = (a, b)
-        for side in sides:
-            side_folder = folder / side.label.lower()
-            side_folder.mkdir(parents=True, exist_ok=True)
-            side.report.files["grasps"] = str(side.result.save_npz(side_folder / "grasps.npz"))
-            if request.execute:
-                _execute(world, side, request, target, display, context)
-        comparison = Comparison(
-            request,
-            scene.name,
-            target,
-            sides,
-            grasp_moves(*_top_grasps(sides, request.top)),
-            folder,
-        )
-        if request.render:
-            with display.stage("render", "rendering both sets of grasps"):
-                comparison.files["picture"] = str(_render(world, comparison))
-    comparison.timings = dict(display.timings)
-    for side in sides:
-        side.report.timings = _own_timings(comparison.timings, side.label)
-        side.report.write(folder / side.label.lower())
-    path = folder / "compare.json"
-    comparison.files["json"] = str(path)
-    path.write_text(comparison.to_json() + "\n", encoding="utf-8")
+        for label, h, path in zip(LABELS, hierarchies, request.rules, strict=True)
+    }
+    folder = RunFolder.create(request.out, request.rules[0], request.scene)
+    run = Run(folder, reports, display, timings=_own_timings)
+    comparison = Comparison(request, scene.name, target, (), None, folder.final)
+    run.at_close(lambda: _write_json(run, comparison))
+    with run:
+        with run.display.stage("world", f"building {scene.name}"):
+            world = sim.build_world(scene, seed=request.seed)
+        with world:
+            context = stages.perceive_scene(run.display, world, target, request.seed).context
+            _, params = resolve_params(hierarchies[0], request.method, request.overrides)
+            samples = _sample(run, context, drawn_count(params), request.seed)  # with the pool
+            comparison.sides = tuple(
+                _side(run, label, h, report, request, context, samples)
+                for label, h, report in zip(LABELS, hierarchies, reports.values(), strict=True)
+            )
+            for side in comparison.sides:
+                save_grasps(side.result, folder, side.report, f"{side.label.lower()}/grasps")
+                if request.execute:
+                    _execute(run, world, side, request, target, context)
+            comparison.moves = grasp_moves(*_top_grasps(comparison.sides, request.top))
+            if request.render:
+                with run.display.stage("render", "rendering both sets of grasps"):
+                    comparison.files["picture"] = folder.published(_render(world, comparison))
+    comparison.folder = run.published or folder.final
     return comparison
 
 
-def _own_timings(timings: dict[str, float], label: str) -> dict[str, float]:
+def _write_json(run: Run, comparison: Comparison) -> None:
+    comparison.timings = dict(run.display.timings)
+    if not comparison.sides:
+        comparison.no_grasp_reason = next(iter(run.reports.values())).no_grasp_reason
+    path = run.folder.path("compare.json")
+    comparison.files["json"] = run.folder.published(path)
+    path.write_text(comparison.to_json() + "\n", encoding="utf-8")
+
+
+def _own_timings(name: str, timings: dict[str, float]) -> dict[str, float]:
     """The shared stages and this side's own ("optimization A" -> "optimization")."""
+    label = name.split("/")[0].upper()
     others = [f" {other}" for other in LABELS if other != label]
     return {
-        name.removesuffix(f" {label}"): seconds
-        for name, seconds in timings.items()
-        if not any(name.endswith(o) for o in others)
+        stage.removesuffix(f" {label}"): seconds
+        for stage, seconds in timings.items()
+        if not any(stage.endswith(o) for o in others)
     }
 
 
-def _perceive(world: Any, target: str, seed: int, display: Display) -> Any:
-    from gracelang import sim
-
+def _sample(run: Run, context: Any, n: int, seed: int) -> Any:
     try:
-        with display.stage("perception", f"perceiving {target}"):
-            return sim.perceive(world, seed=seed, target=target).context(target)
-    except GraceError as e:
-        raise GraceRuntimeError(f"perception of '{target}' failed: {e}") from e
-
-
-def _sample(context: Any, n: int, seed: int, display: Display) -> Any:
-    try:
-        with display.stage("sampling", f"sampling {n} grasps (seed {seed})"):
+        with run.display.stage("sampling", f"sampling {n} grasps (seed {seed})"):
             return AntipodalSampler().sample(context.object, n, seed)
     except SamplingError as e:
-        raise GraceRuntimeError(f"the sampler found no candidate: {e}") from e
+        raise NoGrasp(f"the sampler found no candidate: {e}") from e
 
 
 def _side(
+    run: Run,
     label: str,
     hierarchy: Hierarchy,
-    rules: Path,
+    report: RunReport,
     request: CompareRequest,
-    scene: str,
-    target: str,
     context: Any,
     samples: Any,
-    display: Display,
 ) -> Side:
     from gracelang.criteria.intention import grasped_part
 
-    method, params = resolve_params(hierarchy, request.method, request.overrides)
-    report = RunReport(
-        str(rules),
-        hierarchy.spec_hash,
-        scene,
-        target,
-        request.seed,
-        method,
-        dict(params),
-        criteria=list(hierarchy.criterion_names),
-    )
     fresh = replace(context, cache={})  # no warm starts carried over from the other side
-    with display.stage(f"optimization {label}", f"optimizing {label} ({rules.name}, {method})"):
-        result = optimize(
-            hierarchy,
-            fresh,
-            request.method,
-            initial=samples,
-            progress=display.iteration,
-            **request.overrides,
-        )
-    report.grasps_found = len(result)
-    report.best_utility = float(result.utility[0])
+    result = stages.optimize_grasps(
+        run.display, report, hierarchy, fresh, request.method, request.overrides,
+        stage=f"optimization {label}",
+        label=f"optimizing {label} ({Path(report.rules).name}, {report.method})",
+        initial=samples,
+    )  # fmt: skip
     n = min(request.top, len(result))
     labelled = n and context.object.part_labels is not None and context.object.part_names
     parts: list[str | None] = (
@@ -210,21 +187,22 @@ def _side(
 
 
 def _execute(
-    world: Any,
-    side: Side,
-    request: CompareRequest,
-    target: str,
-    display: Display,
-    context: Any,
+    run: Run, world: Any, side: Side, request: CompareRequest, target: str, context: Any
 ) -> None:
     top = request.top or int(side.result.params.get("top", 10))
     hints = pregrasp_hints(side.hierarchy, replace(context, cache={}))
-    execute_best(world, side.result, top, request.seed, side.report, target, display, hints=hints)
-    if "execution" in display.timings:
-        display.timings[f"execution {side.label}"] = display.timings.pop("execution")
+    try:
+        indices = stages.eligible_grasps(side.result, top, side.report)
+    except NoGrasp as e:  # this side has nothing to execute; the other side may
+        side.report.no_grasp_reason = str(e)
+        return
+    stages.execute_grasps(
+        run.display, side.report, world, side.result, indices, request.seed, target,
+        hints=hints, stage=f"execution {side.label}",
+    )  # fmt: skip
 
 
-def _top_grasps(sides: tuple[Side, Side], k: int) -> tuple[np.ndarray, np.ndarray]:
+def _top_grasps(sides: tuple[Side, ...], k: int) -> tuple[np.ndarray, np.ndarray]:
     a, b = sides
     return a.result.grasps[: a.top(k)].numpy(), b.result.grasps[: b.top(k)].numpy()
 

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
+from gracelang.artifacts.run_report import RunReport
+from gracelang.explanation.tradeoff import tradeoffs
 from gracelang.optim.result import OptimizationResult
-from gracelang.runner.report import RunReport
-from gracelang.runner.tradeoff import tradeoffs
 
 
 def summary_table(report: RunReport, result: OptimizationResult | None, rows: int = 10) -> str:
@@ -32,8 +32,12 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
             "  ".join(cell.rjust(w) for cell, w in zip(row, widths, strict=True)) for row in table
         ]
         lines += [f"trade-off: {t}" for t in tradeoffs(result)]
+    if report.infeasible and not report.no_grasp_reason:
+        lines.append(f"nothing feasible: {report.infeasible}")
     if report.no_grasp_reason:
         lines.append(f"no grasp: {report.no_grasp_reason}")
+    elif report.refusal:
+        lines.append(f"refused: {report.refusal}")
     elif report.executed:
         lines.append(
             f"executed {len(report.executed)}: {report.successes} succeeded, top-1 "

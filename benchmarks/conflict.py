@@ -57,12 +57,14 @@ def measure_conflict(
 ) -> ConflictMeasure:
     """Sample `samples` grasps on `target` in `scene` (seed `seed`) and count the criteria."""
     from gracelang import sim
+    from gracelang.runner.display import Display
+    from gracelang.runner.stages import perceive_scene
 
     hierarchy = compile_file(rules)
     world_scene = sim.load_scene(scene)
     name = target or world_scene.target
     with sim.build_world(world_scene, seed=seed) as world:
-        context = sim.perceive(world, seed=seed, target=name).context(name)
+        context = perceive_scene(Display(quiet=True), world, name, seed).context
     if context.object is None:
         raise GraceRuntimeError(f"'{name}' was not seen in {world_scene.name}: no cloud to sample")
     grasps = AntipodalSampler().sample(context.object, samples, seed)

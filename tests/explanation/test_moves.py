@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from gracelang.runner.moves import grasp_moves, rotation_angles
+from gracelang.explanation.moves import grasp_moves, rotation_angles
 
 
 def _rz(angle: float) -> np.ndarray:

@@ -1,45 +1,11 @@
-"""Ranking given grasps under a hierarchy, and the table `gracec rank` prints."""
+"""The table `gracec rank` prints: ranked grasps, their probabilities and what fails first."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import numpy as np
-import torch
 
 from gracelang.compiler.evaluation import Evaluation
-from gracelang.compiler.hierarchy import Hierarchy
-from gracelang.context import Context
 from gracelang.optim.result import OptimizationResult
-
-CHUNK = 1024  # grasps per criteria call: bounds the memory of the distance computations
-
-
-@dataclass(frozen=True)
-class Ranking:
-    """Given grasps under a hierarchy, as results so that saving and executing treat them alike."""
-
-    ranked: OptimizationResult  # by U, best first (stable: ties keep the file's order)
-    in_file: OptimizationResult  # in the file's order
-    order: np.ndarray  # (N,) the file position of each ranked grasp
-
-
-def rank_grasps(hierarchy: Hierarchy, T_world_grasp: np.ndarray, context: Context) -> Ranking:
-    """Evaluate (N, 4, 4) grasps in chunks of CHUNK and sort them by U."""
-    T = torch.from_numpy(np.ascontiguousarray(T_world_grasp, dtype=np.float64))
-    with torch.no_grad():
-        logits = torch.cat(
-            [hierarchy.logits(T[i : i + CHUNK], context) for i in range(0, len(T), CHUNK)]
-        )
-    in_file = hierarchy.evaluate_logits(logits)
-    order = torch.sort(in_file.utility, descending=True, stable=True).indices
-    ranked = hierarchy.evaluate_logits(logits[order])
-    n = len(T)
-    return Ranking(
-        OptimizationResult("rank", {}, T[order], ranked, in_file, (), {}, n),
-        OptimizationResult("file", {}, T, in_file, in_file, (), {}, n),
-        order.numpy(),
-    )
 
 
 def first_failing(result: OptimizationResult) -> list[str]:

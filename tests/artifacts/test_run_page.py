@@ -7,21 +7,27 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from gracelang.artifacts import RunFolder, RunReport
+from gracelang.artifacts.page import drawn_opening, no_drawn_grasps, write_run_page
 from gracelang.compiler import compile_file
 from gracelang.report.demo import demo_cloud
 from gracelang.report.page import read_payload
-from gracelang.runner.report import RunReport
-from gracelang.runner.report_html import drawn_opening, no_grasps, write_run_html
 
 ROOT = Path(__file__).parents[2]
 
 
 def test_a_run_without_grasps_still_shows_the_cloud_and_why(tmp_path: Path) -> None:
     hierarchy = compile_file(ROOT / "rules" / "sec.grace")
-    grasps = no_grasps("grace", hierarchy)
-    report = RunReport("rules/sec.grace", hierarchy.spec_hash, "shelf", "mug", 0, "grace", {})
+    grasps = no_drawn_grasps("grace", hierarchy)
+    report = RunReport(
+        rules="rules/sec.grace", spec_hash=hierarchy.spec_hash, scene="shelf", target="mug",
+        seed=0, method="grace", params={},
+    )  # fmt: skip
     report.no_grasp_reason = "the sampler found no candidate"
-    page = write_run_html(tmp_path, report, grasps, demo_cloud(3_000), np.eye(4))
+    folder = RunFolder(tmp_path / "run")
+    write_run_page(folder, report, grasps, demo_cloud(3_000), np.eye(4))
+    assert report.files["html"] == str(tmp_path / "run" / "report.html")
+    page = folder.publish() / "report.html"
     payload = read_payload(page.read_text())
     assert payload["sets"][0]["grasps"] == []
     assert payload["sets"][0]["criteria"] == list(hierarchy.criterion_names)

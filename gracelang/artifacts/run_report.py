@@ -1,4 +1,4 @@
-"""The outcome of a run: what was asked, what was found, what happened; as JSON and a table."""
+"""`report.json`: what a run was asked, what it found and what happened, built by keyword."""
 
 from __future__ import annotations
 
@@ -6,8 +6,10 @@ import json
 import platform
 from dataclasses import asdict, dataclass, field
 from importlib import metadata
-from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from gracelang.artifacts.folder import RunFolder
 
 PACKAGES = (
     "gracelang",
@@ -43,7 +45,7 @@ class ExecutedGrasp:
     seconds: float
 
 
-@dataclass
+@dataclass(kw_only=True)
 class RunReport:
     rules: str
     spec_hash: str
@@ -59,6 +61,8 @@ class RunReport:
     best_utility: float | None = None
     executed: list[ExecutedGrasp] = field(default_factory=list)
     no_grasp_reason: str | None = None
+    infeasible: str | None = None  # which level no grasp reaches and what blocks it
+    refusal: str | None = None  # why grasps were found but not executed (`--min-level`)
     timings: dict[str, float] = field(default_factory=dict)
     versions: dict[str, str] = field(default_factory=versions)
     files: dict[str, str] = field(default_factory=dict)
@@ -68,22 +72,27 @@ class RunReport:
     def successes(self) -> int:
         return sum(g.success for g in self.executed)
 
+    @property
+    def outcome(self) -> str:
+        """no_grasp, refused, executed or not_executed."""
+        if self.no_grasp_reason:
+            return "no_grasp"
+        if self.refusal:
+            return "refused"
+        return "executed" if self.executed else "not_executed"
+
     def to_json(self) -> str:
         data = asdict(self)
         data["summary"] = {
-            "outcome": "no_grasp"
-            if self.no_grasp_reason
-            else "executed"
-            if self.executed
-            else "not_executed",
+            "outcome": self.outcome,
             "successes": self.successes,
             "executed": len(self.executed),
             "top1_success": bool(self.executed and self.executed[0].success),
         }
         return json.dumps(data, indent=2, default=float)
 
-    def write(self, folder: Path) -> Path:
-        path = folder / "report.json"
-        self.files["report"] = str(path)
+    def write(self, folder: RunFolder, name: str = "report.json") -> None:
+        """NAME in the staged run folder, listed in `files` as it will be once published."""
+        path = folder.path(name)
+        self.files["report"] = folder.published(path)
         path.write_text(self.to_json() + "\n", encoding="utf-8")
-        return path

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from gracelang.runner.compare import Comparison, Side
+    from gracelang.runner.compare_job import Comparison, Side
 
 
 def _criteria(comparison: Comparison) -> list[str]:
@@ -36,6 +36,9 @@ def _cells(side: Side, i: int, criteria: list[str]) -> list[str]:
 
 def comparison_text(comparison: Comparison) -> str:
     """Header, the top grasps of A and B side by side, what moved, trade-offs, times, files."""
+    if not comparison.sides:
+        reason = comparison.no_grasp_reason or "nothing to compare"
+        return f"compare on {comparison.scene} / {comparison.target}: no grasp ({reason})"
     req, (a, b) = comparison.request, comparison.sides
     criteria = _criteria(comparison)
     short = {c: c[:9] for c in criteria}
@@ -49,6 +52,7 @@ def comparison_text(comparison: Comparison) -> str:
     header = ["rank", *(f"A {h}" for h in per_side), *(f"B {h}" for h in per_side), "moved"]
     table = [header]
     m = comparison.moves
+    assert m is not None  # both sides were optimized
     for i in range(max(a.top(k), b.top(k))):
         moved = (
             f"{1000 * m.translation[i]:.0f} mm {math.degrees(m.rotation[i]):.0f}°"
@@ -88,7 +92,7 @@ def _means_line(side: Side, criteria: list[str], k: int) -> str:
 
 def _moves_line(comparison: Comparison) -> str:
     m = comparison.moves
-    if not len(m.translation):
+    if m is None or not len(m.translation):
         return "moved: nothing to compare"
     return (
         f"moved: i-th grasps median {1000 * np.median(m.translation):.0f} mm "
@@ -114,7 +118,9 @@ def comparison_dict(comparison: Comparison) -> dict[str, Any]:
         "seed": req.seed,
         "top": req.top,
         "sides": [_side_dict(s, req.top) for s in comparison.sides],
-        "moves": {
+        "moves": None
+        if m is None
+        else {
             "translation": m.translation.tolist(),
             "rotation": m.rotation.tolist(),
             "nearest": m.nearest.tolist(),

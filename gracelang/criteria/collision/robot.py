@@ -185,7 +185,10 @@ class ArmClearance:
         centres = _place(R[config, link], t[config, link], s.centres[k])  # (N, 3)
         point, box = measured.point[b, k], measured.box[b, k]
         on_box = box >= 0
-        to_point = (centres - self.points[point.clamp_min(0)]).norm(dim=-1).clamp_min(1e-9)
+        if len(self.points):
+            to_point = (centres - self.points[point.clamp_min(0)]).norm(dim=-1).clamp_min(1e-9)
+        else:  # no cloud: every measured distance is to a box
+            to_point = torch.full_like(centres[:, 0], torch.inf)
         gap = to_point
         if bool(on_box.any()):
             j = box.clamp_min(0)

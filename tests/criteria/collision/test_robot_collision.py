@@ -16,6 +16,7 @@ from gracelang.criteria.execution.robot import load_panda
 from gracelang.criteria.execution.warm_start import store_for
 from gracelang.geometry import se3
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from tests.criteria.gradcheck import assert_tangent_gradients
 
 T_HAND_GRASP = torch.from_numpy(np.linalg.inv(T_GRASP_PANDA_HAND))
 Q_ELBOW_OUT = (0.3, 0.2, 0.1, -2.0, 0.0, 2.2, 0.8)  # [rad] a reachable, well-conditioned pose
@@ -120,6 +121,21 @@ def test_gradient_matches_finite_differences_through_ik():
         [(d_of(eps * e) - d_of(-eps * e))[0] / (2 * eps) for e in torch.eye(6, dtype=torch.float64)]
     )
     assert torch.allclose(grad, numeric, rtol=5e-3, atol=1e-4), (grad, numeric)
+
+
+def test_gradient_of_a_scene_of_boxes_without_a_cloud():
+    """Every sphere near the arm measures to a box: there is no cloud point to differentiate."""
+    from gracelang.context import Box, SceneGeometry
+
+    q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
+    top = float((_sphere_centres(q)[0, :, 2] + arm_spheres.load().radii).max())
+    board = np.eye(4)
+    board[:3, 3] = [0.3, 0.0, top + 0.01 + 0.02]  # a 4 cm board 1 cm above the arm
+    context = _context(None, q)
+    context.scene = SceneGeometry(boxes=(Box(board, np.array([0.3, 0.3, 0.02])),))
+    criterion = RobotCollision(free_arm=False, pregrasp=0.0)
+    assert float(criterion.distances(_grasps(q), context)) < criterion.horizon - 1e-3
+    assert_tangent_gradients(criterion, _grasps(q), context)
 
 
 def test_free_arm_finds_another_configuration_for_the_same_hand_pose():

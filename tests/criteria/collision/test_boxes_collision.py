@@ -1,4 +1,4 @@
-"""collision.boxes: brute-force agreement, gradients, geometry sanity, bad input."""
+"""collision.boxes: brute-force agreement, geometry sanity, bad input."""
 
 from __future__ import annotations
 
@@ -11,7 +11,6 @@ from gracelang.context import Context
 from gracelang.criteria.collision import point_boxes
 from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.errors import BackendError
-from gracelang.geometry import se3
 
 
 @pytest.fixture(scope="module")
@@ -66,23 +65,6 @@ def test_the_target_object_counts_as_an_obstacle_unless_between_the_pads():
     hits = BoxesCollision().logits(T, ctx)
     assert hits[0] > 0 > hits[1]  # between the finger pads is free; in the palm is a hit
     assert (BoxesCollision(object=False).logits(T, ctx) > 0).all()
-
-
-def test_gradient_matches_finite_differences(shelf_context):
-    criterion = BoxesCollision(sharpness=50.0, smoothing=0.002)
-    T0 = grasps_near_object(8, seed=2)
-    delta = torch.zeros(8, 6, dtype=torch.float64, requires_grad=True)
-    criterion.logits(se3.perturb(T0, delta), shelf_context).sum().backward()
-    eps = 1e-6
-    fd = torch.zeros(8, 6, dtype=torch.float64)
-    for k in range(6):
-        step = torch.zeros(8, 6, dtype=torch.float64)
-        step[:, k] = eps
-        up = criterion.logits(se3.perturb(T0, step), shelf_context)
-        down = criterion.logits(se3.perturb(T0, -step), shelf_context)
-        fd[:, k] = (up - down) / (2 * eps)
-    assert torch.allclose(delta.grad, fd, atol=1e-4, rtol=1e-4)
-    assert delta.grad.abs().sum() > 0
 
 
 def test_empty_cloud_is_clear_and_nan_cloud_is_refused():

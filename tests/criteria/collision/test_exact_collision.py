@@ -11,7 +11,7 @@ from gracelang.context import Box, Context, Mesh, SceneGeometry
 from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.criteria.collision.exact import ExactCollision
 from gracelang.errors import BackendUnavailableError
-from gracelang.geometry import se3
+from tests.criteria.gradcheck import assert_tangent_gradients
 
 
 def _shelf_context() -> Context:
@@ -42,29 +42,14 @@ def _box_mesh(center: np.ndarray, half: np.ndarray) -> Mesh:
     return Mesh(center + signs * half, np.array(faces))
 
 
-def _finite_difference(criterion, T0, context, eps=1e-6):
-    n = T0.shape[0]
-    fd = torch.zeros(n, 6, dtype=torch.float64)
-    for k in range(6):
-        step = torch.zeros(n, 6, dtype=torch.float64)
-        step[:, k] = eps
-        up = criterion.logits(se3.perturb(T0, step), context)
-        fd[:, k] = (up - criterion.logits(se3.perturb(T0, -step), context)) / (2 * eps)
-    return fd
-
-
 @pytest.mark.parametrize("engine", ["coal", "fcl"])
-def test_gradient_from_witness_points_matches_finite_differences(engine):
+def test_witness_point_gradients_of_penetrating_and_separated_grasps(engine):
     context = _shelf_context()
-    criterion = ExactCollision(engine=engine, sharpness=20.0)
+    criterion = ExactCollision(engine=engine, sharpness=20.0)  # H = 1 m: every grasp counts
     T0 = grasps_near_object(12, seed=3)
-    delta = torch.zeros(12, 6, dtype=torch.float64, requires_grad=True)
-    logits = criterion.logits(se3.perturb(T0, delta), context)
-    logits.sum().backward()
     d = criterion.distances(T0, context)
     assert (d < 0).any() and (d > 0).any()  # both penetrating and separated grasps are checked
-    fd = _finite_difference(criterion, T0, context)
-    assert torch.allclose(delta.grad, fd, atol=1e-5, rtol=1e-5)
+    assert_tangent_gradients(criterion, T0, context, tolerance=1e-5)
 
 
 def test_coal_and_fcl_agree_on_a_shelf():

@@ -102,25 +102,16 @@ def test_distance_is_the_sphere_gap_to_the_nearest_point():
     assert float(exact) - tau * np.log(len(spheres) + 1) - 1e-9 <= float(d) <= float(exact) + 1e-9
 
 
-def test_gradient_matches_finite_differences_through_ik():
+def test_gradient_matches_finite_differences_through_ik_solved_afresh():
+    """Every evaluation solves IK from q (a fresh context, no warm start from the last one)."""
     q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
     forearm = _sphere_centres(q)[0, arm_spheres.load().link == 3].mean(0).numpy()
     cloud = _blob(forearm + np.array([0.0, 0.12, 0.0]), radius=0.005, n=20)
     criterion = RobotCollision(free_arm=False)
     T0 = _grasps(q)
-
-    def d_of(xi: torch.Tensor) -> torch.Tensor:  # the same branch of solutions every time
-        return criterion.distances(se3.perturb(T0, xi[None]), _context(cloud, q))
-
-    xi = torch.zeros(6, dtype=torch.float64, requires_grad=True)
-    d = d_of(xi)
-    assert float(d.detach()) < criterion.horizon - 1e-3, "the obstacle must be within the horizon"
-    (grad,) = torch.autograd.grad(d.sum(), xi)
-    eps = 1e-5
-    numeric = torch.stack(
-        [(d_of(eps * e) - d_of(-eps * e))[0] / (2 * eps) for e in torch.eye(6, dtype=torch.float64)]
-    )
-    assert torch.allclose(grad, numeric, rtol=5e-3, atol=1e-4), (grad, numeric)
+    d = criterion.distances(T0, _context(cloud, q))
+    assert float(d) < criterion.horizon - 1e-3, "the obstacle must be within the horizon"
+    assert_tangent_gradients(criterion, T0, lambda: _context(cloud, q), tolerance=5e-3)
 
 
 def test_gradient_of_a_scene_of_boxes_without_a_cloud():

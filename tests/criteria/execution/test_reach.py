@@ -15,6 +15,7 @@ from gracelang.criteria.logit_ops import logit_and
 from gracelang.errors import BackendError
 from gracelang.geometry import se3
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from tests.criteria.gradcheck import assert_tangent_gradients
 
 T_HAND_GRASP = torch.from_numpy(np.linalg.inv(T_GRASP_PANDA_HAND))
 
@@ -66,32 +67,11 @@ def test_reached_well_conditioned_grasp_is_likely_and_singular_one_is_not():
     assert p[0] > 0.999 and p[1] < 0.3  # σ(C (0 - ω_min)) = σ(-1) is the floor of this branch
 
 
-def _fd_check(criterion, T0, context, eps=1e-6):
-    n = T0.shape[0]
-    delta = torch.zeros(n, 6, dtype=torch.float64, requires_grad=True)
-    criterion.logits(se3.perturb(T0, delta), context).sum().backward()
-    fd = torch.zeros(n, 6, dtype=torch.float64)
-    for k in range(6):
-        step = torch.zeros(n, 6, dtype=torch.float64)
-        step[:, k] = eps
-        up = criterion.logits(se3.perturb(T0, step), context)
-        fd[:, k] = (up - criterion.logits(se3.perturb(T0, -step), context)) / (2 * eps)
-    return delta.grad, fd
-
-
-def test_gradient_through_the_ik_solution_matches_finite_differences():
+def test_gradient_through_the_ik_solution_alone_is_exact():
+    """Without a pre-grasp, whose solution follows the grasp's only to first order (the default
+    settings are checked in test_gradients.py), the implicit gradient J⁺ matches to 1e-4."""
     _, T = _reachable(6, seed=1, spread=0.4)
-    grad, fd = _fd_check(ReachCriterion(sharpness=10.0, pregrasp=0.0), T, Context())
-    assert torch.allclose(grad, fd, rtol=1e-4, atol=1e-5)
-    assert grad.abs().max() > 1e-2
-
-
-def test_gradient_with_pregrasp_matches_finite_differences_loosely():
-    # the pre-grasp IK starts from the grasp solution; the gradient follows the seed within the
-    # self-motion null space, but DLS does not land exactly on the closest solution: ~1e-3
-    _, T = _reachable(6, seed=2, spread=0.4)
-    grad, fd = _fd_check(ReachCriterion(sharpness=10.0), T, Context())
-    assert torch.allclose(grad, fd, rtol=5e-3, atol=5e-3)
+    assert_tangent_gradients(ReachCriterion(pregrasp=0.0), T, Context(), tolerance=1e-4)
 
 
 def test_gradient_on_the_failure_branch_points_back_to_reach():

@@ -77,27 +77,6 @@ def test_batched_equals_one_by_one() -> None:
     torch.testing.assert_close(batched, single)
 
 
-def test_gradient_matches_finite_differences_of_tangent_perturbation() -> None:
-    """d logit / d delta at delta = 0, for g' = g Exp(delta), against central differences."""
-    crit = RegionIntention(task="use", sharpness=200.0)
-    ctx = stick_context("knife")
-    T = top_down_grasps(np.array([-0.012, 0.004, 0.02]), height=0.01, yaw=0.2)
-    delta = torch.zeros(len(T), 6, dtype=torch.float64, requires_grad=True)
-    crit.logits(T @ se3_exp(delta), ctx).sum().backward()
-    analytic = delta.grad.clone()
-    h = 1e-6
-    numeric = torch.zeros_like(analytic)
-    with torch.no_grad():
-        for k in range(6):
-            e = torch.zeros(len(T), 6, dtype=torch.float64)
-            e[:, k] = h
-            up = crit.logits(T @ se3_exp(e), ctx)
-            down = crit.logits(T @ se3_exp(-e), ctx)
-            numeric[:, k] = (up - down) / (2 * h)
-    torch.testing.assert_close(analytic, numeric, rtol=1e-4, atol=1e-4)
-    assert analytic.abs().max() > 1.0  # the check is not vacuous
-
-
 def test_gradient_steps_move_grasp_from_avoided_to_preferred_part() -> None:
     crit = RegionIntention(task="handover")
     ctx = stick_context("scissors")  # handover: blade half preferred, handle avoided

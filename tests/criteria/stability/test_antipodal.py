@@ -1,11 +1,11 @@
-"""stability.antipodal: behaviour on a box, friction, determinism, gradients, gradient ascent."""
+"""stability.antipodal: behaviour on a box, friction, determinism, gradient ascent."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 import torch
-from gradients import ascend_log_p, tangent_gradients
+from gradients import ascend_log_p
 from stability_testkit import (
     box_cloud,
     box_context,
@@ -80,16 +80,6 @@ def test_needs_normals():
 def test_empty_batch():
     out = AntipodalStability().logits(torch.zeros(0, 4, 4, dtype=torch.float64), box_context())
     assert out.shape == (0,)
-
-
-def test_gradients_match_finite_differences():
-    ctx = box_context()
-    crit = AntipodalStability()
-    shifted = grasp([0.012, 0.004, 0.045], [0.1, 0, -1], [1, 0.2, 0])
-    T = tensor(np.stack([good_grasp(), shifted, poor_grasps()[2]]))
-    grad, fd = tangent_gradients(crit, T, ctx)
-    assert grad.abs().max() > 1e-3
-    torch.testing.assert_close(grad, fd, rtol=1e-4, atol=1e-4 * float(fd.abs().max()))
 
 
 def test_gradient_steps_on_log_p_raise_p():

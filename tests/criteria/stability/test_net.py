@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import torch
-from gradients import ascend_log_p, tangent_gradients
-from stability_testkit import box_context, good_grasp, grasp, poor_grasps, poor_start, tensor
+from gradients import ascend_log_p
+from stability_testkit import box_context, good_grasp, poor_grasps, poor_start, tensor
 
 from gracelang.criteria.stability import NetStability
 from gracelang.criteria.stability.features import (
@@ -24,7 +24,7 @@ from gracelang.geometry.se3 import perturb
 
 
 class DoubleNet(NetStability):
-    """The same criterion computed in float64, so that finite differences are meaningful."""
+    """The same criterion computed in float64: the reference for the float32 one."""
 
     double = True
 
@@ -129,16 +129,6 @@ def test_a_grasp_far_from_the_object_is_not_stable():
         p_far = torch.sigmoid(NetStability().logits(far, ctx))
         p_good = torch.sigmoid(NetStability().logits(tensor(good_grasp()[None]), ctx))
     assert float(p_far) < 1e-6 < 0.5 < float(p_good)
-
-
-def test_gradients_match_finite_differences():
-    ctx = box_context()
-    crit = DoubleNet()
-    shifted = grasp([0.012, 0.004, 0.045], [0.1, 0, -1], [1, 0.2, 0])
-    T = tensor(np.stack([good_grasp(), shifted, poor_grasps()[2]]))
-    grad, fd = tangent_gradients(crit, T, ctx, eps=1e-7)
-    assert grad.abs().max() > 1e-3
-    torch.testing.assert_close(grad, fd, rtol=1e-3, atol=1e-3 * float(fd.abs().max()))
 
 
 def test_float32_gradients_agree_with_float64():

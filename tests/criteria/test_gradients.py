@@ -113,14 +113,17 @@ def _shelf_context(robot: str) -> Context:
 
 def _smooth_for_collision(context: Context, candidates: torch.Tensor) -> torch.Tensor:
     """(B,) which candidates suit every collision backend: IK reaches the grasp and its
-    pre-grasp (the arm's solution is then an implicit function of the grasp), every distance is
-    short of its backend's horizon (beyond it the logit is capped: no gradient), and the arm is
-    clear (below its clearance collision.robot's `free_arm` may switch configurations)."""
+    pre-grasp (the arm's solution is then an implicit function of the grasp), the distance of
+    every backend with a horizon is short of it (beyond it the logit is capped: no gradient),
+    and the arm is clear (below its clearance collision.robot's `free_arm` may switch
+    configurations)."""
     with torch.no_grad():
         solved = REGISTRY.create("execution.reach").solve(candidates, context)
         keep = (solved["grasp_distance"] < 1e-4) & (solved["pregrasp_distance"] < 1e-4)
         for name in (n for n in REGISTRY.names() if n.startswith("collision.")):
             criterion = REGISTRY.create(name)
+            if not hasattr(criterion, "horizon"):
+                continue
             d = criterion.distances(candidates, context)
             keep &= d < criterion.horizon - MARGIN
             if name == "collision.robot":

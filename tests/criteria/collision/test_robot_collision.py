@@ -16,6 +16,7 @@ from gracelang.criteria.execution.robot import load_panda
 from gracelang.criteria.execution.warm_start import store_for
 from gracelang.geometry import se3
 from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from tests.criteria.gradcheck import assert_tangent_gradients
 
 T_HAND_GRASP = torch.from_numpy(np.linalg.inv(T_GRASP_PANDA_HAND))
 Q_ELBOW_OUT = (0.3, 0.2, 0.1, -2.0, 0.0, 2.2, 0.8)  # [rad] a reachable, well-conditioned pose
@@ -101,25 +102,31 @@ def test_distance_is_the_sphere_gap_to_the_nearest_point():
     assert float(exact) - tau * np.log(len(spheres) + 1) - 1e-9 <= float(d) <= float(exact) + 1e-9
 
 
-def test_gradient_matches_finite_differences_through_ik():
+def test_gradient_matches_finite_differences_through_ik_solved_afresh():
+    """Every evaluation solves IK from q (a fresh context, no warm start from the last one)."""
     q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
     forearm = _sphere_centres(q)[0, arm_spheres.load().link == 3].mean(0).numpy()
     cloud = _blob(forearm + np.array([0.0, 0.12, 0.0]), radius=0.005, n=20)
     criterion = RobotCollision(free_arm=False)
     T0 = _grasps(q)
+    d = criterion.distances(T0, _context(cloud, q))
+    assert float(d) < criterion.horizon - 1e-3, "the obstacle must be within the horizon"
+    assert_tangent_gradients(criterion, T0, lambda: _context(cloud, q), tolerance=5e-3)
 
-    def d_of(xi: torch.Tensor) -> torch.Tensor:  # the same branch of solutions every time
-        return criterion.distances(se3.perturb(T0, xi[None]), _context(cloud, q))
 
-    xi = torch.zeros(6, dtype=torch.float64, requires_grad=True)
-    d = d_of(xi)
-    assert float(d.detach()) < criterion.horizon - 1e-3, "the obstacle must be within the horizon"
-    (grad,) = torch.autograd.grad(d.sum(), xi)
-    eps = 1e-5
-    numeric = torch.stack(
-        [(d_of(eps * e) - d_of(-eps * e))[0] / (2 * eps) for e in torch.eye(6, dtype=torch.float64)]
-    )
-    assert torch.allclose(grad, numeric, rtol=5e-3, atol=1e-4), (grad, numeric)
+def test_gradient_of_a_scene_of_boxes_without_a_cloud():
+    """Every sphere near the arm measures to a box: there is no cloud point to differentiate."""
+    from gracelang.context import Box, SceneGeometry
+
+    q = torch.tensor([Q_ELBOW_OUT], dtype=torch.float64)
+    top = float((_sphere_centres(q)[0, :, 2] + arm_spheres.load().radii).max())
+    board = np.eye(4)
+    board[:3, 3] = [0.3, 0.0, top + 0.01 + 0.02]  # a 4 cm board 1 cm above the arm
+    context = _context(None, q)
+    context.scene = SceneGeometry(boxes=(Box(board, np.array([0.3, 0.3, 0.02])),))
+    criterion = RobotCollision(free_arm=False, pregrasp=0.0)
+    assert float(criterion.distances(_grasps(q), context)) < criterion.horizon - 1e-3
+    assert_tangent_gradients(criterion, _grasps(q), context)
 
 
 def test_free_arm_finds_another_configuration_for_the_same_hand_pose():

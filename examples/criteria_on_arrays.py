@@ -1,7 +1,7 @@
 """Run the execution and collision criteria on your own arrays, without any simulator.
 
 The arrays below stand in for a depth sensor: a table-top environment cloud with a box on it,
-the robot base pose, and candidate grasps (4×4 poses in the grasp frame of DESIGN.md §4).
+the robot base pose, and candidate grasps (4×4 world-frame poses, +z approach, +x closing).
 `score` takes the criterion objects directly, so it works with or without the compiler;
 `main` then evaluates the same grasps through the compiled `reach_and_clear.grace`.
 

@@ -1,8 +1,9 @@
 """`gracec`: check, explain and run `.grace` rule hierarchies.
 
-Exit codes (DESIGN.md §7): 0 ok; 1 diagnostics in a `.grace` source; 2 command-line usage or a
-bad parameter value; 3 runtime failure. The commands are the registry in `cli/registry.py`;
-`COMMAND_MODULES` lists the modules that register them, in the order `--help` shows them.
+Exit codes (docs/architecture.md): 0 ok; 1 diagnostics in a `.grace` source; 2 command-line
+usage or a bad parameter value; 3 runtime failure. The commands are the registry in
+`cli/registry.py`; `COMMAND_MODULES` lists the modules that register them, in the order `--help`
+shows them.
 """
 
 from __future__ import annotations

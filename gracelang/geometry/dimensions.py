@@ -1,4 +1,4 @@
-"""The Panda hand's dimensions in the grasp frame, as plain numbers (DESIGN.md §4).
+"""The Panda hand's dimensions in the grasp frame, as plain numbers (docs/architecture.md, Frames).
 
 `gripper.py` builds the hand's boxes and regions from these; they are kept apart only so that
 the parameter schemas of the criteria (read by `gracec check` and the language server) can use
@@ -19,6 +19,6 @@ PAD_LENGTH = 0.0185  # [m] along z, the rubber tip
 MAX_OPENING = 0.08  # [m] distance between the finger pads, fully open
 # The pre-grasp: this far back along -z from the grasp. The executor moves there first and then
 # straight in, so the reach criterion, the swept collision boxes, the sampler and the stability
-# terms all take this one number (DESIGN.md §1: "a pre-grasp pose 5 cm behind the grasp").
+# terms all take this one number (the paper's pre-grasp pose, 5 cm behind the grasp).
 PREGRASP_DISTANCE = 0.05  # [m]
 DEFAULT_PADDING = 0.002  # [m] added on every side by `collision_boxes`

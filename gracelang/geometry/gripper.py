@@ -1,4 +1,4 @@
-"""The Panda hand in the grasp frame (DESIGN.md §4): +z approach, +x finger closing direction.
+"""The Panda hand in the grasp frame: +z approach, +x finger closing (docs/architecture.md).
 
 Numbers from the example-robot-data Panda (panda.urdf, meshes/collision/hand.stl, finger.stl):
 the hand mesh spans x ∈ [-0.0316, 0.0316], y ∈ [-0.1040, 0.1004], z ∈ [-0.0259, 0.0660] in the

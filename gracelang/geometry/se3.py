@@ -1,8 +1,9 @@
 """Batched SE(3) in torch: poses as (..., 4, 4) float64 matrices, tangents as (..., 6) vectors.
 
 A tangent δ = (v, ω) is (translation part, rotation vector) in the *body* frame, so that the
-perturbed pose is g' = g · Exp(δ) (DESIGN.md §4). Every function works on any leading batch shape
-and is differentiable by autograd, including at δ = 0 and at the identity (Taylor branches).
+perturbed pose is g' = g · Exp(δ) (docs/architecture.md, Frames). Every function works on any
+leading batch shape and is differentiable by autograd, including at δ = 0 and at the identity
+(Taylor branches).
 """
 
 from __future__ import annotations
@@ -193,7 +194,7 @@ def rigidity_error(T: torch.Tensor) -> torch.Tensor:
 
 
 def perturb(T: torch.Tensor, delta: torch.Tensor) -> torch.Tensor:
-    """g' = g · Exp(δ): the optimisation step of DESIGN.md §4."""
+    """g' = g · Exp(δ): the optimizer's step in the tangent space."""
     return T @ exp(delta)
 
 

@@ -1,4 +1,4 @@
-"""Readers and writers: grasps in other tools' formats, and sensor data (DESIGN.md §2 `io/`).
+"""Readers and writers: grasps in other tools' formats, and sensor data (clouds, depth images).
 
     grasps = read_grasps("predictions.npz", trusted=True, T_world_cam=T)  # Contact-GraspNet
     write_grasps("grasps.yaml", grasps)                                    # GraspGen's YAML

@@ -16,8 +16,8 @@ EXACT_TOLERANCE = 1e-12  # rotations further off than this are projected onto SO
 
 @dataclass(frozen=True)
 class GraspSet:
-    """Grasps in gracelang's grasp frame (DESIGN.md §4: origin at the Panda hand base, +z approach,
-    +x closing, TCP 0.1034 m along z), in the file's order.
+    """Grasps in gracelang's grasp frame (origin at the Panda hand base, +z approach, +x closing,
+    TCP 0.1034 m along z; docs/architecture.md, Frames), in the file's order.
 
     `T_world_grasp` is in the world when the reader was given the camera pose of a camera-frame
     file, else in the file's own frame (ACRONYM's: the scaled mesh's; `meta["frame"]` says which).

@@ -2,8 +2,9 @@
 function that runs it. The schemas (what a method accepts) are data in `schema`, so that the
 language checks `optimize` blocks without torch; `METHODS` here is what `optimize` dispatches on.
 
-Methods (DESIGN.md §1): `grace` (GRaCE-OPT), `filter` (sample n, keep the best by U), `es`
-(evolution only, no gradient steps), `gradient` (gradient ascent on L only, no selection).
+Methods (the paper's Algorithm 1 and its baselines): `grace` (GRaCE-OPT), `filter` (sample n,
+keep the best by U), `es` (evolution only, no gradient steps), `gradient` (gradient ascent on L
+only, no selection).
 """
 
 from __future__ import annotations

@@ -1,7 +1,7 @@
 """schema: the parameter vocabulary (kinds, units, ranges) of criteria, methods and checks.
 
 Pure data and small pure functions; it imports nothing of gracelang's but `errors`, so that
-every stage may declare itself in it (DESIGN.md §2).
+every stage may declare itself in it (docs/architecture.md, The stages).
 """
 
 from gracelang.schema.check import check_value, check_values

@@ -2,8 +2,8 @@
 
 Plain data (no torch), so that the language can check an `optimize` block without loading the
 optimizers; `gracelang.optim.methods` binds each name to its implementation (a test checks that
-the two name the same methods). Defaults follow the paper (DESIGN.md §1): R = 50, T = 10,
-K = 2, steps 1e-4 / 1e-5.
+the two name the same methods). Defaults follow the paper: R = 50, T = 10, K = 2, steps
+1e-4 / 1e-5.
 The paper leaves Θ open; 2 children per parent reached nearly the U of 10 (mean U of the kept
 grasps -1.018 vs -1.011 on the shelf mug, S; E+C) in a quarter of the time.
 The paper leaves Σ open too. Ours starts at 1 cm / 0.1 rad and, by default, shrinks to a fifth of
@@ -15,8 +15,8 @@ one lineage (top-10 spread 4 mm; at 2 mm all ten grasps of one run failed togeth
 did both: over shelf and diner, seeds 0-5, the sweep's own trials held 296 of 300 executed
 grasps against 290 for the constant Σ, fork_1 60 of 60 against 54 (benchmarks/bench_sigma.py),
 for 7 % more optimization time on the shelf mug (the finer children stay near the shelf, where
-collision checks cost more).
-`grace` and `es` start from a feasible pool (issue 13, `gracelang.optim.pool`): `pool` grasps
+collision checks cost more; docs/experiments.md, "Why Σ is annealed").
+`grace` and `es` start from a feasible pool (`gracelang.optim.pool`): `pool` grasps
 drawn and scored once, the R lineages from the best of them. Fifty draws on the mug packed in
 the `box` held no grasp that meets every level at seed 0 (0 of 10 executed; filter-1000 10):
 a pool of 100 found them (10 of 10). Where even 100 hold fewer than `top` feasible grasps, the

@@ -207,9 +207,9 @@ class ArmSearch:
         return None
 
     def _reach_from(self, T_world_grasp: np.ndarray):
-        """extraction.ReachFn for this grasp: IK only for `lift` (as it always was); for
-        `extract` IK that follows the path (Panda.track), the arm against the obstacles and
-        the carried target."""
+        """extraction.ReachFn for this grasp: for `lift` IK alone (a fixed motion: nothing is
+        checked while planning it); for `extract` IK that follows the path (Panda.track), the arm
+        against the obstacles and the carried target."""
         T_world_hand = T_world_grasp @ T_GRASP_PANDA_HAND
 
         def reach(offset: np.ndarray, q_previous: np.ndarray) -> np.ndarray | None:

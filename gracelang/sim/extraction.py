@@ -21,7 +21,7 @@ ReachFn = Callable[[np.ndarray, np.ndarray], "np.ndarray | None"]
 DISTANCE = 0.15  # [m] how far the object is taken
 PROBE_STEP = 0.01  # [m] between two checked waypoints of `extract`
 CLEARANCE = 0.01  # [m] `extract` stops this far short of the first blocked probe
-LIFT_WAYPOINTS = 5  # `lift`: waypoints of the straight lift (IK only, as it always was)
+LIFT_WAYPOINTS = 5  # `lift`: waypoints of the straight lift (IK alone, nothing checked)
 EXTRACTIONS = ("extract", "lift")
 UP = np.array([0.0, 0.0, 1.0])
 

@@ -1,7 +1,7 @@
 """The Panda arm from pybullet_data: joints, forward and inverse kinematics, collision queries.
 
 The URDF's `panda_hand` link has its fingers along its y axis; our grasp frame closes along x, so
-T_world_panda_hand = T_world_grasp · T_GRASP_PANDA_HAND (Rz(-π/2), DESIGN.md §4).
+T_world_panda_hand = T_world_grasp · T_GRASP_PANDA_HAND (Rz(-π/2); docs/architecture.md, Frames).
 """
 
 from __future__ import annotations

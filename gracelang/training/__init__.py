@@ -1,6 +1,6 @@
 """Rebuilding the shipped stability network: dataset generator, dataset reader, training script.
 
-A stage of its own (DESIGN.md §2: training → sim, criteria): nothing in the criteria imports it;
-only `label.py` touches the simulator (PyBullet),
-and only inside the generator's worker processes. See docs/stability.md for the commands.
+A stage of its own (training → sim, criteria; docs/architecture.md): nothing in the criteria
+imports it; only `label.py` touches the simulator (PyBullet), and only inside the generator's
+worker processes. See docs/stability.md for the commands.
 """

@@ -1,7 +1,7 @@
 """Grasps for the stability dataset: simple antipodal pairs on the cloud and perturbations of them.
 
 The perturbed half makes failures as common as successes. Everything is numpy and seeded; grasps
-are in the object frame with the grasp convention of DESIGN.md §4 (+z approach, +x closing).
+are in the object frame with gracelang's grasp convention (+z approach, +x closing).
 """
 
 from __future__ import annotations

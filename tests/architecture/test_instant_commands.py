@@ -1,4 +1,4 @@
-"""The commands that only read text start without the numerical stack (DESIGN.md §2).
+"""The commands that only read text start without the numerical stack (docs/architecture.md).
 
 Each runs in a fresh interpreter, as `gracec` does, and must not have imported torch, numba,
 pinocchio or pybullet by the time it returns.

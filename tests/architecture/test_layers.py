@@ -1,4 +1,4 @@
-"""The layering of DESIGN.md §2 as a table of allowed arrows, checked on the real import graph.
+"""The layering of docs/architecture.md as a table of allowed arrows, checked on the real imports.
 
 A stage may import itself, the stages its row names and the shared leaf modules; nothing else.
 Adding a stage means adding its row here (and to docs/architecture.md); an arrow against the
@@ -134,7 +134,7 @@ def test_no_import_cycles() -> None:
     assert cycles(imports()) == []
 
 
-# The arrows a review found against DESIGN.md §2 (issue 16): each must be caught.
+# Arrows against the layering, each of which must be caught.
 @pytest.mark.parametrize(
     ("source", "target"),
     [

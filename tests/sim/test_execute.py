@@ -1,5 +1,5 @@
 """Arm execution: reference grasps succeed, bad ones fail with the right category, and trials are
-deterministic and isolated. The grasp-frame test checks DESIGN.md §4 on a box."""
+deterministic and isolated. The grasp-frame test checks the Panda hand's frame on a box."""
 
 from __future__ import annotations
 
@@ -113,7 +113,7 @@ BOX_ON_TABLE = {
 
 
 def test_fingers_close_along_grasp_x_on_a_box():
-    """DESIGN.md §4: T_world_panda_hand = T_world_grasp · Rz(-π/2); fingers close along +x."""
+    """T_world_panda_hand = T_world_grasp · Rz(-π/2) (docs/architecture.md); closing along +x."""
     with World(parse_scene(BOX_ON_TABLE, "test:box_on_table")) as world:
         T_object = world.object_pose("block")
         # Closing along the block's 4 cm side; along its 10 cm side the hand could not close.

@@ -1,5 +1,5 @@
 """The extraction planner on a fake `reach`: straight up in free space, up then back out under a
-board, nothing where everything is blocked, and the old fixed lift."""
+board, nothing where everything is blocked, and the fixed straight lift of `lift`."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Compile time of the shipped rules files, and U/L throughput on a batch of given logits.
 
-Targets (issue 2): under 20 ms per file after import; over 1 million grasps per second.
+Targets: under 20 ms per file after import; over 1 million grasps per second.
 Run: python benchmarks/bench_compile.py [--repeats 20] [--batch 10000]
 """
 

@@ -1,4 +1,4 @@
-"""Functional grasps (issue 7, the paper's Fig. 8): on which part do GRaCE's best grasps lie?
+"""Functional grasps (the paper's Fig. 8): on which part do GRaCE's best grasps lie?
 
     python -m benchmarks.bench_functional [--png-dir docs/img] [--top 5] [--seed 0] [--case NAME]
 

@@ -1,6 +1,6 @@
 """Reading (and writing) one million grasps with gracelang.io, as .npy and as ACRONYM HDF5.
 
-Target (issue 15): reading one million grasps from .npy or HDF5 takes ≤ 2 s. The read includes
+Target: reading one million grasps from .npy or HDF5 takes ≤ 2 s. The read includes
 the checks every reader makes (finite, rigid) and, for graspnet rows, the frame conversion.
 Run: python benchmarks/bench_io.py [--grasps 1000000] [--repeats 5]
 """

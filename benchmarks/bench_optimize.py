@@ -9,7 +9,7 @@ when there is one), the criteria's forward pass and each criterion's share of it
 since the hierarchy runs them on two threads; scoring the pool is part of it), and the rest
 (backward passes and the optimizer); then U before (of the pool) and after.
 The CPU column is the process's CPU time (both threads): on a shared machine it shows what the
-run costs when the wall clock is inflated by other load. Target (issue 19): at most 1.2 s
+run costs when the wall clock is inflated by other load. Target: at most 1.2 s
 median wall time for every shipped file. The paper: ~14 s per grasp.
 
 Run: python benchmarks/bench_optimize.py [--rules rules/sec.grace ...] [--scene shelf]

@@ -10,7 +10,7 @@ the scene, perceives it and executes its top K grasps with the Panda:
     gracec rank RULES --grasps FILE --scene S --execute                # re-ranked by U
     gracec rank RULES --grasps FILE --scene S --execute --refine       # GRaCE-OPT from them
 
-Target (issue 15): more successes re-ranked than in the file's order, and more again refined.
+Target: more successes re-ranked than in the file's order, and more again refined.
 Run: python benchmarks/bench_rank.py [--scene shelf] [--seeds 0] [--grasps 200] [--top 10]
 """
 

@@ -6,7 +6,7 @@ On the perceived target of each built-in scene (shelf mug, diner spatula; percep
 once, untimed): sampler grasps and their ES-like children (σ = 1 cm, 0.1 rad), 2,000 of them in
 calls of 100, forward only and forward + backward, with the rules' settings (handover, use).
 Prints the median rate by wall clock and by process CPU time (the machine is shared: CPU time
-is what the criterion costs when it has a core to itself). Target (issue 19): 10,000 grasps/s
+is what the criterion costs when it has a core to itself). Target: 10,000 grasps/s
 with gradients. Nothing here is asserted.
 """
 

@@ -6,7 +6,7 @@ Prints the page's size (and what it is made of), the time to build it in Python,
 to open it in headless Chromium (SwiftShader WebGL, network cut): the page's own time from
 navigation start to its first drawn frame (`data-ready-ms`), and the wall time of the whole
 browser process (start-up, load, draw, DOM dump, exit). Medians of `--repeats`. The budget
-(issue 18) is ≤ 5 MB and ≤ 2 s; nothing is asserted.
+is ≤ 5 MB and ≤ 2 s; nothing is asserted.
 """
 
 from __future__ import annotations

@@ -8,7 +8,7 @@ request (compiles, loads the backends, builds the criteria's caches) and a secon
 on the client side. Then `--requests` sequential requests with `--bad` malformed ones mixed in
 (bad JSON, unknown rules, a `use` outside the folder, bad overrides, an oversized body): each
 must get an answer, a clear error for the bad ones, and the service's resident memory
-(VmRSS) is read before and after. Targets (issue 19): second request ≤ 1.5 s; every request
+(VmRSS) is read before and after. Targets: second request ≤ 1.5 s; every request
 answered; RSS growth < 100 MB and ≤ 1.5 GB in all.
 """
 

@@ -2,7 +2,7 @@
 
     python benchmarks/bench_sim.py [--repeats 5]
 
-Prints medians over repeats (wall-clock seconds). Targets from issue 4: perception (all cameras)
+Prints medians over repeats (wall-clock seconds). Targets: perception (all cameras)
 under 1 s, an arm trial under 2 s, a floating-hand trial under 0.2 s.
 """
 

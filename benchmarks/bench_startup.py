@@ -1,6 +1,6 @@
 """Wall time of the commands that only read text, as a user runs them (a fresh process each).
 
-Target (issue 16): `gracec check rules/*.grace` and `gracec --help` within 0.3 s, median of 10.
+Target: `gracec check rules/*.grace` and `gracec --help` within 0.3 s, median of 10.
 Run: python benchmarks/bench_startup.py [--repeats 10]
 """
 

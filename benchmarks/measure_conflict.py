@@ -1,8 +1,8 @@
 """Do criteria conflict on a scene? P of each criterion and of each pair on sampled grasps.
 
-The measurement behind the conflict scenes (docs/experiments.md, `conflict_shelf`, ...): on
-`--samples` antipodal grasps per target and seed, the share satisfying each criterion, each pair
-and the pair's correlation. Cheap (no optimization, no execution): iterate layouts with it.
+The measurement behind the conflict scenes (`conflict_reach`, `conflict_tool`; docs/experiments.md):
+on `--samples` antipodal grasps per target and seed, the share satisfying each criterion, each
+pair and the pair's correlation. Cheap (no optimization, no execution): iterate layouts with it.
 
 Run: python benchmarks/measure_conflict.py SCENE [--rules rules/sec.grace] [--seeds 10 11 12]
 """

@@ -146,7 +146,7 @@ def test_no_import_cycles() -> None:
     assert cycles(imports()) == []
 
 
-# Arrows against the layering that must each be caught.
+# Arrows against the layering, each of which must be caught.
 @pytest.mark.parametrize(
     ("source", "target"),
     [

@@ -8,12 +8,14 @@ bad parameter value; 3 runtime failure. The commands are the registry in `cli/re
 from __future__ import annotations
 
 import argparse
+import difflib
 import importlib
 import os
 import sys
 from collections.abc import Sequence
 from typing import NoReturn, TextIO
 
+from gracelang import shipped_rules
 from gracelang.cli.registry import (
     COMMANDS,
     EXIT_DIAGNOSTICS,
@@ -30,6 +32,8 @@ COMMAND_MODULES = (
     "check",
     "fmt",
     "explain",
+    "rules",
+    "init",
     "backends",
     "intent",
     "scene",
@@ -38,7 +42,7 @@ COMMAND_MODULES = (
     "view",
     "serve",
 )
-DEFAULT_COMMAND = "run"  # `gracec RULES.grace --scene shelf`
+DEFAULT_COMMAND = "run"  # `gracec RULES.grace --scene shelf`, `gracec handover --scene shelf`
 EXIT_BROKEN_PIPE = 141  # 128 + SIGPIPE, as a shell reports a pipeline whose reader quit
 
 __all__ = ["EXIT_DIAGNOSTICS", "EXIT_OK", "EXIT_RUNTIME", "EXIT_USAGE", "build_parser", "main"]
@@ -47,10 +51,14 @@ DESCRIPTION = """\
 Compile ranked grasp criteria written in the .grace language and find grasps that satisfy them.
 
   gracec RULES.grace --scene NAME     perceive a scene, optimize grasps, execute them (= run)
+  gracec handover --scene NAME        the same with a shipped rules file, named (gracec rules)
 """
 
 EPILOG = """\
 examples:
+  gracec rules
+  gracec handover --scene shelf
+  gracec init my_rules
   gracec check rules/*.grace
   gracec fmt --check rules/*.grace
   gracec explain rules/handover.grace
@@ -64,7 +72,8 @@ examples:
   gracec view runs/LAST --no-browser
   gracec rank rules/sec.grace --grasps grasps.yaml --scene shelf --refine --execute
 
-Each command has its own --help.
+Each command has its own --help. Wherever a command takes a rules file, a name from
+`gracec rules` (handover, sec, ...) stands for the shipped file.
 exit codes: 0 ok, 1 problems in a .grace file, 2 bad command line or parameter value,
 3 runtime failure. The language reference is docs/language.md.
 """
@@ -118,6 +127,14 @@ def main(
     args_list = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()
     if args_list and args_list[0] not in COMMANDS and not args_list[0].startswith("-"):
+        meant = _mistyped_command(args_list[0])
+        if meant is not None:
+            print(
+                f"gracec: error: '{args_list[0]}' is no command, rules file or shipped rules "
+                f"name; did you mean '{meant}'? (gracec --help lists the commands)",
+                file=err,
+            )
+            return EXIT_USAGE
         args_list.insert(0, DEFAULT_COMMAND)
     try:
         args = parser.parse_args(args_list)
@@ -148,6 +165,15 @@ def main(
     except BrokenPipeError:  # `gracec ... | head`: the reader stopped reading; say nothing more
         _silence_stdout()
         return EXIT_BROKEN_PIPE
+
+
+def _mistyped_command(word: str) -> str | None:
+    """The command `word` is a typo of, when it names no rules file and is nearer a command
+    than any shipped rules name; None when it is for the default command to read as rules."""
+    if shipped_rules.find(word) is not None or word.endswith(shipped_rules.SUFFIX) or "/" in word:
+        return None
+    near = difflib.get_close_matches(word, [*COMMANDS, *shipped_rules.names()], n=1)
+    return near[0] if near and near[0] in COMMANDS else None
 
 
 def _silence_stdout() -> None:

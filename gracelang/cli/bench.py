@@ -6,6 +6,7 @@ import argparse
 import sys
 from typing import TextIO
 
+from gracelang import shipped_rules
 from gracelang.cli.common import one_torch_thread
 from gracelang.cli.registry import EXIT_OK, command
 from gracelang.experiments.grid import EXPERIMENTS
@@ -75,7 +76,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         workers=args.workers,
         ray=args.ray,
         out=args.out,
-        rules=args.rules,
+        rules=shipped_rules.resolve(args.rules) if args.rules else None,
         without=tuple(args.without),
         methods=args.methods,
         top=args.top,

@@ -12,12 +12,15 @@ from typing import TextIO
 
 from gracelang.cli.common import report_diagnostics
 from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, command
-from gracelang.compiler.frontend import Analysis, analyze_file
+from gracelang.cli.rules_argument import analyze_rules
+from gracelang.compiler.frontend import Analysis
 from gracelang.lang.diagnostics import diagnostics_json
 
 
 def _arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("files", nargs="+", metavar="FILE")
+    parser.add_argument(
+        "files", nargs="+", metavar="FILE", help="a .grace path, or a shipped rules name (handover)"
+    )
     parser.add_argument("--strict", action="store_true", help="treat warnings as errors")
     parser.add_argument("--quiet", "-q", action="store_true", help="print only problems")
     parser.add_argument(
@@ -31,16 +34,18 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
 @command(
     "check",
     "check .grace files",
-    "Check .grace files and report every problem, with its line, column and a hint.",
+    "Check .grace files and report every problem, with its line, column and a hint. A FILE "
+    "that is no path names a shipped rules file (`gracec rules` lists them).",
     _arguments,
     epilog="examples: gracec check rules/*.grace\n"
+    "          gracec check handover\n"
     "          gracec check --format json rules/*.grace",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Check every file; all problems of all files are printed before the exit code is set."""
     files = []
-    for path in args.files:
-        analysis = analyze_file(path)
+    for argument in args.files:
+        path, analysis = analyze_rules(argument)
         files.append((path, _passes(analysis, args.strict), analysis.diagnostics))
         if args.format == "text":
             _report_text(path, analysis, args.quiet, out, err)

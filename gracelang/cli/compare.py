@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import TextIO
 
+from gracelang import shipped_rules
 from gracelang.cli.common import one_torch_thread, report_diagnostics
 from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, command
 from gracelang.cli.run import OPTIMIZER_FLAGS
@@ -51,6 +52,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Compile both files, check the flags, then compare."""
+    args.rules_a, args.rules_b = map(shipped_rules.resolve, (args.rules_a, args.rules_b))
     analyses = [analyze_file(path) for path in (args.rules_a, args.rules_b)]
     for analysis in analyses:
         report_diagnostics(analysis, err)

@@ -7,6 +7,7 @@ import argparse
 from pathlib import Path
 from typing import TYPE_CHECKING, TextIO
 
+from gracelang import shipped_rules
 from gracelang.cli.common import one_torch_thread, report_diagnostics
 from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, EXIT_USAGE, command
 from gracelang.cli.run import OPTIMIZER_FLAGS
@@ -76,6 +77,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "--execute",
 )
 def rank(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    args.rules = shipped_rules.resolve(args.rules)  # a path, or a shipped name: `handover`
     analysis = analyze_file(args.rules)
     report_diagnostics(analysis, err)
     if analysis.spec is None:

@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 from typing import TextIO
 
+from gracelang import shipped_rules
 from gracelang.cli.common import one_torch_thread, report_diagnostics
 from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, EXIT_USAGE, command
 from gracelang.cli.sensor import add_sensor_arguments, run_sensor
@@ -87,6 +88,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Compile the rules, check the flags, then perceive, optimize and execute."""
+    args.rules = shipped_rules.resolve(args.rules)  # a path, or a shipped name: `handover`
     analysis = analyze_file(args.rules)
     report_diagnostics(analysis, err)
     if analysis.spec is None:

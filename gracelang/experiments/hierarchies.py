@@ -12,6 +12,7 @@ from dataclasses import replace
 from functools import lru_cache
 from pathlib import Path
 
+from gracelang import shipped_rules
 from gracelang.compiler import HierarchySpec, Level, analyze_file
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.errors import GraceRuntimeError
@@ -20,8 +21,8 @@ PACKAGE_ROOT = Path(__file__).resolve().parents[2]  # the source checkout holdin
 
 
 def default_rules_dir() -> Path:
-    """`rules/` beside the package (a source checkout or an editable install)."""
-    return PACKAGE_ROOT / "rules"
+    """The shipped rules: the installed package's, or `rules/` of a source checkout."""
+    return shipped_rules.folder()
 
 
 def resolve_rules(name: str, rules_dir: str | Path | None = None) -> Path:

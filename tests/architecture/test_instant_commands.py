@@ -38,15 +38,29 @@ COMMANDS = [
     ["rank", "--help"],
     ["view", "--help"],
     ["lsp", "--help"],
+    ["rules"],
+    ["check", "handover"],
+    ["init", "--help"],
 ]
 
 
-@pytest.mark.parametrize("argv", COMMANDS, ids=" ".join)
-def test_command_imports_no_numerical_stack(argv: list[str]) -> None:
+def heavy_modules_loaded(argv: list[str]) -> list[str]:
+    """The numerical modules `gracec ARGV` imported, run in a fresh interpreter; it must end
+    with exit code 0 or 1."""
     probe = f"HEAVY = {HEAVY!r}\n{PROBE}"
     done = subprocess.run(
         [sys.executable, "-c", probe, *argv], cwd=ROOT, capture_output=True, text=True, check=True
     )
     result = json.loads(done.stdout.strip().splitlines()[-1])
     assert result["code"] in (0, 1)
-    assert result["loaded"] == []
+    return result["loaded"]
+
+
+@pytest.mark.parametrize("argv", COMMANDS, ids=" ".join)
+def test_command_imports_no_numerical_stack(argv: list[str]) -> None:
+    assert heavy_modules_loaded(argv) == []
+
+
+def test_init_imports_no_numerical_stack(tmp_path: Path) -> None:
+    assert heavy_modules_loaded(["init", str(tmp_path / "rules")]) == []
+    assert (tmp_path / "rules" / "handover.grace").is_file()

@@ -32,6 +32,7 @@ ALLOWED: dict[str, set[str]] = {
         "lsp",
         "report",  # `gracec view` serves a run's report.html
         "io",
+        "shipped_rules",  # a rules argument may name a shipped file; `gracec rules`, `init`
     },
     # geometry: the cloud helpers a sensor run shares with sim's perception (voxels, normals,
     # the supporting plane) and the hand's dimensions for its picture
@@ -48,10 +49,11 @@ ALLOWED: dict[str, set[str]] = {
         "report",
         "criteria",
     },
-    "experiments": {"runner", "compiler", "scenes"},
+    "experiments": {"runner", "compiler", "scenes", "shipped_rules"},
     "training": {"sim", "scenes", "criteria", "geometry"},
     "lsp": {"gracelang", "lang", "compiler", "schema"},  # gracelang: __version__ only
     "client": set(),  # the grasp service's client: the standard library only
+    "shipped_rules": set(),  # where the shipped .grace files are, and rules names
     "optim": {"compiler", "sampling", "geometry", "schema"},
     "compiler": {"lang", "schema", "criteria"},  # criteria: the registry, when evaluating
     "criteria": {"geometry", "schema"},

@@ -1,8 +1,8 @@
 """The rules files shipped with gracelang, and rules arguments that name one of them.
 
 A wheel ships the checkout's `rules/` folder as `gracelang/rules/`; a source checkout (or an
-editable install) reads `rules/` at its top. A rules argument is a path when one exists, else the
-name of a shipped file (`handover` or `handover.grace`), so `gracec handover --scene shelf` runs
+editable install) reads `rules/` at its top. A rules argument is a path when that file exists, else
+the name of a shipped file (`handover` or `handover.grace`), so `gracec handover --scene shelf` runs
 anywhere gracelang is installed.
 """
 
@@ -51,9 +51,9 @@ def path_of(name: str) -> Path:
 
 
 def find(argument: str) -> Path | None:
-    """An existing path as given; else the shipped file the argument names; else None."""
+    """An existing file as given; else the shipped file the argument names; else None."""
     given = Path(argument)
-    if given.exists():
+    if given.is_file():
         return given
     try:
         return path_of(argument)
@@ -76,7 +76,7 @@ def resolve(argument: str) -> str:
         raise ParameterError(
             "rules",
             "gracec",
-            f"no rules file '{argument}': no such path, and no shipped rules of that name",
+            f"no rules file '{argument}': no such file here, and no shipped rules of that name",
             suggestion(argument),
         )
     return str(found)

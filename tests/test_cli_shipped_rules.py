@@ -47,9 +47,11 @@ def test_a_name_with_or_without_suffix_is_the_shipped_file() -> None:
     assert shipped_rules.find("hanover") is None
 
 
-def test_an_existing_path_wins_over_a_shipped_name(elsewhere: Path) -> None:
+def test_an_existing_file_wins_over_a_shipped_name_and_a_folder_does_not(elsewhere: Path) -> None:
     (elsewhere / "handover").write_text("priority 1: x\n")
     assert shipped_rules.find("handover") == Path("handover")
+    (elsewhere / "sec").mkdir()  # say, the runs of sec.grace
+    assert shipped_rules.find("sec") == shipped_rules.folder() / "sec.grace"
 
 
 @pytest.mark.usefixtures("elsewhere")

@@ -35,6 +35,7 @@ ALLOWED: dict[str, set[str]] = {
         "lsp",
         "report",  # `gracec view` serves a run's report.html
         "io",
+        "shipped_rules",  # a rules argument may name a shipped file; `gracec rules`, `init`
     },
     # the jobs: the one place that joins sim and optim
     # runner -> criteria: compare reports the part a grasp holds (criteria.intention.grasped_part)
@@ -60,10 +61,11 @@ ALLOWED: dict[str, set[str]] = {
     "service": {"runner", "optim", "compiler", "sim"},
     # a real sensor's cloud or depth image as a Context
     "sensor": {"io", "geometry", "sampling"},
-    "experiments": {"runner", "compiler", "scenes"},
+    "experiments": {"runner", "compiler", "scenes", "shipped_rules"},
     "training": {"sim", "scenes", "criteria", "geometry"},
     "lsp": {"gracelang", "lang", "compiler", "schema"},  # gracelang: __version__ only
     "client": set(),  # the grasp service's client: the standard library only
+    "shipped_rules": set(),  # where the shipped .grace files are, and rules names
     "optim": {"compiler", "sampling", "geometry", "schema"},
     "compiler": {"lang", "schema", "criteria"},  # criteria: the registry, when evaluating
     "criteria": {"geometry", "schema"},

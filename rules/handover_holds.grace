@@ -5,7 +5,7 @@
 # (intention.region with the "hold" task: any part, within 1 mm). Without some such criterion at
 # the top, grasps that hover a centimetre beside the object satisfy reach, clearance and even the
 # task region (its 3 cm gate), and the fingers close on air. `holds` says nothing about friction
-# or balance; swap it for `stability.net` or `stability.antipodal` once they are available.
+# or balance: rules/handover.grace puts `stability.net` at the top instead.
 # Clearance 4 mm instead of the paper's 2.5 mm: collision.boxes models the hand, not the arm, and
 # on diner_blocked a steep grasp on the fork head that passed at 2.5 mm (p = 0.76) hit the table
 # with the arm at the pre-grasp in simulation.

@@ -34,10 +34,9 @@ def default_workers(trials: int) -> int:
     """Workers for the command line: one per core while the machine is not oversubscribed, and
     only as many as `trials` keeps busy for TRIALS_PER_WORKER trials each; else 1 (here).
 
-    Oversubscribed: a 1-minute load average of cores + 0.5 or more. Measured on 2 cores with
-    rules/handover.grace on the shelf: at load 0.8-1.1, 9.0-10.2 s wall with one helper and
-    this process against 9.7-10.9 s here alone; at load 5-6, two helpers took 23-28 s against
-    18 s here alone (their start only adds CPU when no core is free).
+    Oversubscribed: a 1-minute load average of cores + 0.5 or more. A helper's start (imports,
+    a world build) only pays back when a core is free for it; on a busy machine it adds CPU time
+    and the job runs slower than here alone (docs/performance.md has the figures).
     """
     cores = os.cpu_count() or 1
     if os.getloadavg()[0] >= cores + 0.5:

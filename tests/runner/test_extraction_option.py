@@ -1,5 +1,5 @@
 """`--extraction` reaches the executor: the CLI's choices are the simulator's, and a run with
-`--extraction lift` executes the old fixed lift (its motion is in the report's details)."""
+`--extraction lift` executes the fixed 15 cm lift (its motion is in the report's details)."""
 
 from __future__ import annotations
 

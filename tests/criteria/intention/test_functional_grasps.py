@@ -1,4 +1,4 @@
-"""Issue 7: GRaCE's best grasps lie on the part the task asks for, unless a higher rule forbids it.
+"""GRaCE's best grasps lie on the part the task asks for, unless a higher rule forbids it.
 
 On `diner`, `use` puts the spatula and the pan in the hand by the handle, and `handover` holds
 the pan by its body and both forks by the head (held off the table by the handle, so the

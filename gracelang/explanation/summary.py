@@ -33,7 +33,7 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
         ]
         lines += [f"trade-off: {t}" for t in tradeoffs(result)]
     if report.infeasible and not report.no_grasp_reason:
-        lines.append(f"nothing feasible: {report.infeasible}")
+        lines.append(f"not every level holds: {report.infeasible}")
     if report.no_grasp_reason:
         lines.append(f"no grasp: {report.no_grasp_reason}")
     elif report.refusal:

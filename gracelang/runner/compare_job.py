@@ -127,7 +127,9 @@ def run_compare(request: CompareRequest, display: Display | None = None) -> Comp
             comparison.moves = grasp_moves(*_top_grasps(comparison.sides, request.top))
             if request.render:
                 with run.display.stage("render", "rendering both sets of grasps"):
-                    comparison.files["picture"] = folder.published(_render(world, comparison))
+                    comparison.files["picture"] = folder.published(
+                        _render(world, comparison, folder.path("compare.png"))
+                    )
     comparison.folder = run.published or folder.final
     return comparison
 
@@ -207,7 +209,7 @@ def _top_grasps(sides: tuple[Side, ...], k: int) -> tuple[np.ndarray, np.ndarray
     return a.result.grasps[: a.top(k)].numpy(), b.result.grasps[: b.top(k)].numpy()
 
 
-def _render(world: Any, comparison: Comparison) -> Path:
+def _render(world: Any, comparison: Comparison, png: Path) -> Path:
     from gracelang.sim.render import render_world_png, view_camera
 
     k = comparison.request.top
@@ -223,7 +225,7 @@ def _render(world: Any, comparison: Comparison) -> Path:
     }
     return render_world_png(
         world,
-        comparison.folder / "compare.png",
+        png,
         np.concatenate(grasps),
         np.concatenate(scores),
         view_camera(world, comparison.target, elevation=1.1),  # steep: over fixtures in front

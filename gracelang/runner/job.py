@@ -69,7 +69,7 @@ def run_job(
                 save_grasps(result, folder, report, export=request.export)
                 report.infeasible = infeasibility(result, perceived.cloud)
                 if report.infeasible:
-                    run.display.note(f"nothing feasible: {report.infeasible}")
+                    run.display.note(f"not every level holds: {report.infeasible}")
                 if request.execute:
                     top = request.top or int(result.params.get("top", 10))
                     chosen = stages.eligible_grasps(result, top, report, request.min_level)

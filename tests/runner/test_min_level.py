@@ -41,7 +41,7 @@ def test_min_level_refuses_to_execute_where_no_grasp_reaches_it(
     code, out, err = run(rules, "--scene", out_of_reach, "--min-level", "2", "--out", str(folder))
     assert code == EXIT_REFUSED, err
     said = err.index(
-        "nothing feasible: no grasp reaches level 2 (reach): `reach` (best p < 0.01) blocks"
+        "not every level holds: no grasp reaches level 2 (reach): `reach` (best p < 0.01) blocks"
     )
     assert "executing" not in err[said:]  # said before, and nothing was executed
     report = json.loads((folder / "report.json").read_text())
@@ -55,7 +55,7 @@ def test_the_default_gate_still_executes_level_one_grasps(
 ) -> None:
     code, _, err = run(rules, "--scene", out_of_reach, "--top", "1", "--out", str(tmp_path / "r"))
     assert code == 0, err
-    assert "nothing feasible: no grasp reaches level 2" in err
+    assert "not every level holds: no grasp reaches level 2" in err
     report = json.loads((tmp_path / "r/report.json").read_text())
     assert report["summary"]["executed"] == 1 and not report["executed"][0]["success"]
 

@@ -35,6 +35,7 @@ COMMAND_MODULES = (
     "explain",
     "rules",
     "init",
+    "test",
     "backends",
     "intent",
     "scene",

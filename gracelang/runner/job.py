@@ -20,7 +20,7 @@ from gracelang.runner import stages
 from gracelang.runner.arm_hints import pregrasp_hints
 from gracelang.runner.display import Display
 from gracelang.runner.executing import Executor
-from gracelang.runner.pipeline import Run
+from gracelang.runner.pipeline import Perceived, Run
 from gracelang.runner.request import RunRequest
 
 
@@ -29,6 +29,7 @@ class RunOutcome:
     report: RunReport
     result: OptimizationResult | None
     folder: Path
+    perceived: Perceived | None = None  # what the run perceived (None: nothing)
 
 
 def run_job(
@@ -82,4 +83,4 @@ def run_job(
                     stages.render_picture(run, world, result, target)
     finally:
         executor.close()
-    return RunOutcome(report, run.result, run.published or folder.final)
+    return RunOutcome(report, run.result, run.published or folder.final, run.perceived)

@@ -36,6 +36,7 @@ COMMANDS = [
     ["fmt", "--check", "rules/handover.grace"],
     ["check", "--format", "json", "rules/sec.grace"],
     ["rank", "--help"],
+    ["test", "--help"],
     ["view", "--help"],
     ["lsp", "--help"],
     ["rules"],

@@ -27,6 +27,7 @@ ALLOWED: dict[str, set[str]] = {
         "explanation",
         "service",
         "sensor",
+        "ruletests",
         "experiments",
         "intent",
         "lang",
@@ -62,6 +63,8 @@ ALLOWED: dict[str, set[str]] = {
     # a real sensor's cloud or depth image as a Context
     "sensor": {"io", "geometry", "sampling"},
     "experiments": {"runner", "compiler", "scenes", "shipped_rules"},
+    # rule-file tests: cases run as main jobs; criteria: the part a grasp holds
+    "ruletests": {"runner", "criteria", "shipped_rules"},
     "training": {"sim", "scenes", "criteria", "geometry"},
     "lsp": {"gracelang", "lang", "compiler", "schema"},  # gracelang: __version__ only
     "client": set(),  # the grasp service's client: the standard library only

@@ -1,18 +1,17 @@
-"""The Panda hand in the grasp frame: +z approach, +x finger closing (docs/architecture.md).
+"""A gripper in the grasp frame: +z approach, +x finger closing (docs/architecture.md).
 
-Numbers from the example-robot-data Panda (panda.urdf, meshes/collision/hand.stl, finger.stl):
-the hand mesh spans x ∈ [-0.0316, 0.0316], y ∈ [-0.1040, 0.1004], z ∈ [-0.0259, 0.0660] in the
-`panda_hand` frame; the fingers are mounted 0.0584 m along its z axis and slide along ±y by
-0..0.04 m each; the finger collision pieces span 0..0.0264 m outwards from the pad, ±0.011 m
-across and 0..0.0545 m along z; the TCP (`panda_hand_tcp`) sits 0.1034 m along z. The URDF
-`panda_hand` frame has its fingers along y: T_world_panda_hand = T_world_grasp · Rz(-π/2), so
-grasp x = hand y and grasp y = -hand x. `tests/geometry/test_gripper.py` checks that the boxes
-below enclose the URDF's collision geometry.
+`gripper_model(robot)` builds the boxes and regions of any robot description's gripper
+(gracelang/robots); the module-level names are the default robot's, the Panda with its hand,
+whose numbers (panda.toml) are measured on example-robot-data's panda.urdf, hand.stl and
+finger.stl. The URDF `panda_hand` frame has its fingers along y: T_world_panda_hand =
+T_world_grasp · Rz(-π/2), so grasp x = hand y and grasp y = -hand x.
+`tests/geometry/test_gripper.py` checks that the boxes enclose the URDF's collision geometry.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -29,8 +28,10 @@ from gracelang.geometry.dimensions import (
     PREGRASP_DISTANCE,
     TCP_OFFSET,
 )
+from gracelang.robots import DEFAULT_ROBOT, Robot, resolve_robot
 
 __all__ = [
+    "DEFAULT",
     "DEFAULT_PADDING",
     "FINGERTIP_DEPTH",
     "FINGER_LENGTH",
@@ -49,29 +50,16 @@ __all__ = [
     "T_GRASP_TCP",
     "WRIST_CENTER",
     "WRIST_HALF_EXTENTS",
+    "GripperModel",
     "HandBox",
     "box_arrays",
     "closing_region",
     "finger_joint_positions",
     "finger_region",
+    "gripper_model",
     "hand_boxes",
     "wrist_box",
 ]
-
-PALM_CENTER = np.array([-0.0018, 0.0, 0.0200])  # [m] grasp frame
-PALM_HALF_EXTENTS = np.array([0.1022, 0.0317, 0.0460])  # [m] grasp frame
-# The wrist flange (panda_link7's collision mesh) right behind the hand, in the grasp frame:
-# x ∈ [-0.054, 0.088], y ∈ [-0.044, 0.044], z ∈ [-0.055, 0]. In a shelf it is what hits the
-# board above when the hand reaches in (seen in simulation), so collision checks include it.
-WRIST_CENTER = np.array([0.0170, 0.0, -0.0275])  # [m] grasp frame
-WRIST_HALF_EXTENTS = np.array([0.0710, 0.0440, 0.0275])  # [m]
-
-# Rotation that takes the grasp frame to the URDF panda_hand frame: R_world_hand = R_world_grasp @ R
-R_GRASP_PANDA_HAND = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # Rz(-π/2)
-T_GRASP_PANDA_HAND = np.eye(4)
-T_GRASP_PANDA_HAND[:3, :3] = R_GRASP_PANDA_HAND
-T_GRASP_TCP = np.eye(4)
-T_GRASP_TCP[2, 3] = TCP_OFFSET
 
 
 @dataclass(frozen=True)
@@ -83,59 +71,187 @@ class HandBox:
     half_extents: np.ndarray  # (3,) [m]
 
 
-def hand_boxes(opening: float = MAX_OPENING, padding: float = 0.0) -> tuple[HandBox, ...]:
-    """Palm and both fingers at a given opening (distance between the finger pads) [m].
+def _inverse(T: np.ndarray) -> np.ndarray:
+    """The inverse of a rigid transform (exact for exact rotations; no -0.0 entries)."""
+    inverse = np.eye(4)
+    inverse[:3, :3] = T[:3, :3].T
+    inverse[:3, 3] = -(T[:3, :3].T @ T[:3, 3]) + 0.0
+    return inverse
 
-    These are the solid parts of the hand that must stay clear of the environment.
+
+@dataclass(frozen=True)
+class GripperModel:
+    """One robot's gripper in the grasp frame: its numbers, boxes and regions (numpy).
+
+    `wrist` is the arm's last link right behind the gripper, when the description gives it.
     """
-    if not 0.0 <= opening <= MAX_OPENING:
-        raise ValueError(f"opening must be in [0, {MAX_OPENING}] m, got {opening}")
-    z_mid = FINGER_MOUNT + FINGER_LENGTH / 2
-    finger_half = np.array([FINGER_THICKNESS / 2, FINGER_WIDTH / 2, FINGER_LENGTH / 2]) + padding
-    x_finger = opening / 2 + FINGER_THICKNESS / 2
-    return (
-        HandBox("palm", PALM_CENTER.copy(), PALM_HALF_EXTENTS + padding),
-        HandBox("finger_left", np.array([x_finger, 0.0, z_mid]), finger_half),
-        HandBox("finger_right", np.array([-x_finger, 0.0, z_mid]), finger_half.copy()),
+
+    robot: Robot
+    tcp_offset: float  # [m] gripper base to the TCP along +z
+    finger_mount: float  # [m] gripper base to where the fingers start along +z
+    fingertip_depth: float  # [m]
+    finger_length: float  # [m] along +z
+    finger_thickness: float  # [m] along x
+    finger_width: float  # [m] along y
+    pad_width: float  # [m] along y
+    pad_length: float  # [m] along z
+    max_opening: float  # [m] between the pads
+    pregrasp_distance: float  # [m]
+    default_padding: float  # [m]
+    palm_center: np.ndarray  # (3,) [m]
+    palm_half_extents: np.ndarray  # (3,) [m]
+    wrist_center: np.ndarray | None  # (3,) [m]
+    wrist_half_extents: np.ndarray | None  # (3,) [m]
+    T_grasp_base: np.ndarray  # (4, 4) the gripper base (URDF link) in the grasp frame
+    T_grasp_tcp: np.ndarray  # (4, 4)
+
+    def hand_boxes(self, opening: float | None = None, padding: float = 0.0) -> tuple[HandBox, ...]:
+        """Palm and both fingers at a given opening (distance between the finger pads) [m],
+        fully open by default. These are the solid parts of the hand that must stay clear of
+        the environment."""
+        opening = self.max_opening if opening is None else opening
+        if not 0.0 <= opening <= self.max_opening:
+            raise ValueError(f"opening must be in [0, {self.max_opening}] m, got {opening}")
+        z_mid = self.finger_mount + self.finger_length / 2
+        finger_half = (
+            np.array([self.finger_thickness / 2, self.finger_width / 2, self.finger_length / 2])
+            + padding
+        )
+        x_finger = opening / 2 + self.finger_thickness / 2
+        return (
+            HandBox("palm", self.palm_center.copy(), self.palm_half_extents + padding),
+            HandBox("finger_left", np.array([x_finger, 0.0, z_mid]), finger_half),
+            HandBox("finger_right", np.array([-x_finger, 0.0, z_mid]), finger_half.copy()),
+        )
+
+    def closing_region(self, opening: float | None = None) -> HandBox:
+        """The space between the pads (pad length and width): the object points the stability
+        network looks at (it was trained with this box; `finger_region` is the whole
+        fingers')."""
+        opening = self.max_opening if opening is None else opening
+        z_mid = self.finger_mount + self.finger_length - self.pad_length / 2
+        return HandBox(
+            "closing_region",
+            np.array([0.0, 0.0, z_mid]),
+            np.array([opening / 2, self.pad_width / 2, self.pad_length / 2]),
+        )
+
+    def finger_region(self, opening: float | None = None) -> HandBox:
+        """The box the fingers sweep when they close from `opening`, over their whole length
+        and width: where a grasp holds the object (the intention criterion's contact region,
+        the analytic stability terms' fill and opposition)."""
+        opening = self.max_opening if opening is None else opening
+        return HandBox(
+            "finger_region",
+            np.array([0.0, 0.0, self.finger_mount + self.finger_length / 2]),
+            np.array([opening / 2, self.finger_width / 2, self.finger_length / 2]),
+        )
+
+    def wrist_box(self, padding: float = 0.0) -> HandBox | None:
+        """The arm's wrist behind the hand, grown by `padding`; None if not described."""
+        if self.wrist_center is None or self.wrist_half_extents is None:
+            return None
+        return HandBox("wrist", self.wrist_center.copy(), self.wrist_half_extents + padding)
+
+    def box_arrays(
+        self, opening: float | None = None, padding: float | None = None, wrist: bool = False
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Centres (K, 3) and half extents (K, 3) [m] of `hand_boxes` (and the wrist), for
+        batched distance code."""
+        padding = self.default_padding if padding is None else padding
+        boxes = self.hand_boxes(opening, padding)
+        extra = self.wrist_box(padding) if wrist else None
+        boxes = boxes + ((extra,) if extra is not None else ())
+        return np.stack([b.center for b in boxes]), np.stack([b.half_extents for b in boxes])
+
+    def finger_joint_values(self, opening: float) -> dict[str, float]:
+        """Every finger joint's URDF value for a pad-to-pad opening [m]: the actuated joint by
+        the description's opening curve, the mimic joints from it."""
+        curve = np.array(self.robot.gripper.opening_curve)
+        o = float(np.clip(opening, 0.0, self.max_opening))
+        q = float(np.interp(o, curve[:, 0], curve[:, 1]))
+        return {
+            j.name: q if j.mimic is None else j.multiplier * q + j.offset
+            for j in self.robot.gripper.joints
+        }
+
+
+def _array(values: tuple[float, ...] | tuple[tuple[float, ...], ...]) -> np.ndarray:
+    return np.array(values, dtype=np.float64)
+
+
+def gripper_model(robot: str | Path | Robot = DEFAULT_ROBOT) -> GripperModel:
+    """The gripper model of a robot: a shipped name, a description file or a `Robot`."""
+    described = resolve_robot(robot)
+    g, wrist = described.gripper, described.arm.wrist
+    T_grasp_tcp = np.eye(4)
+    T_grasp_tcp[2, 3] = g.tcp_depth
+    return GripperModel(
+        robot=described,
+        tcp_offset=g.tcp_depth,
+        finger_mount=g.finger.mount_depth,
+        fingertip_depth=g.fingertip_depth,
+        finger_length=g.finger.length,
+        finger_thickness=g.finger.thickness,
+        finger_width=g.finger.width,
+        pad_width=g.pad.width,
+        pad_length=g.pad.length,
+        max_opening=g.max_opening,
+        pregrasp_distance=g.pregrasp_distance,
+        default_padding=g.collision_padding,
+        palm_center=_array(g.palm.center),
+        palm_half_extents=_array(g.palm.half_extents),
+        wrist_center=None if wrist is None else _array(wrist.center),
+        wrist_half_extents=None if wrist is None else _array(wrist.half_extents),
+        T_grasp_base=_inverse(_array(g.T_base_grasp)),
+        T_grasp_tcp=T_grasp_tcp,
     )
+
+
+# The default robot (the Panda): the names every caller without a robot of its own reads.
+DEFAULT = gripper_model(DEFAULT_ROBOT)
+if DEFAULT.wrist_center is None or DEFAULT.wrist_half_extents is None:
+    raise RuntimeError(f"{DEFAULT.robot.source}: arm.wrist is missing")
+PALM_CENTER = DEFAULT.palm_center  # [m] grasp frame
+PALM_HALF_EXTENTS = DEFAULT.palm_half_extents  # [m] grasp frame
+# The wrist flange (panda_link7's collision mesh) right behind the hand, in the grasp frame.
+# In a shelf it is what hits the board above when the hand reaches in (seen in simulation), so
+# collision checks include it.
+WRIST_CENTER = DEFAULT.wrist_center  # [m] grasp frame
+WRIST_HALF_EXTENTS = DEFAULT.wrist_half_extents  # [m]
+# Rotation that takes the grasp frame to the URDF panda_hand frame: R_world_hand = R_world_grasp @ R
+T_GRASP_PANDA_HAND = DEFAULT.T_grasp_base
+R_GRASP_PANDA_HAND = T_GRASP_PANDA_HAND[:3, :3]  # Rz(-π/2)
+T_GRASP_TCP = DEFAULT.T_grasp_tcp
+
+
+def hand_boxes(opening: float = MAX_OPENING, padding: float = 0.0) -> tuple[HandBox, ...]:
+    """The default gripper's `GripperModel.hand_boxes`."""
+    return DEFAULT.hand_boxes(opening, padding)
 
 
 def closing_region(opening: float = MAX_OPENING) -> HandBox:
-    """The space between the rubber pads (pad length and width): the object points the stability
-    network looks at (it was trained with this box; `finger_region` is the whole fingers')."""
-    z_mid = FINGER_MOUNT + FINGER_LENGTH - PAD_LENGTH / 2
-    return HandBox(
-        "closing_region",
-        np.array([0.0, 0.0, z_mid]),
-        np.array([opening / 2, PAD_WIDTH / 2, PAD_LENGTH / 2]),
-    )
+    """The default gripper's `GripperModel.closing_region`."""
+    return DEFAULT.closing_region(opening)
 
 
 def finger_region(opening: float = MAX_OPENING) -> HandBox:
-    """The box the fingers sweep when they close from `opening`, over their whole length and
-    width: where a grasp holds the object (the intention criterion's contact region, the
-    analytic stability terms' fill and opposition)."""
-    return HandBox(
-        "finger_region",
-        np.array([0.0, 0.0, FINGER_MOUNT + FINGER_LENGTH / 2]),
-        np.array([opening / 2, FINGER_WIDTH / 2, FINGER_LENGTH / 2]),
-    )
+    """The default gripper's `GripperModel.finger_region`."""
+    return DEFAULT.finger_region(opening)
 
 
 def wrist_box(padding: float = 0.0) -> HandBox:
-    """The wrist flange behind the hand (see WRIST_CENTER), grown by `padding`."""
+    """The default arm's wrist behind the hand (see WRIST_CENTER), grown by `padding`."""
     return HandBox("wrist", WRIST_CENTER.copy(), WRIST_HALF_EXTENTS + padding)
 
 
 def box_arrays(
     opening: float = MAX_OPENING, padding: float = DEFAULT_PADDING, wrist: bool = False
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Centres (K, 3) and half extents (K, 3) [m] of `hand_boxes` (and the wrist), for batched
-    distance code."""
-    boxes = hand_boxes(opening, padding) + ((wrist_box(padding),) if wrist else ())
-    return np.stack([b.center for b in boxes]), np.stack([b.half_extents for b in boxes])
+    """The default gripper's `GripperModel.box_arrays`."""
+    return DEFAULT.box_arrays(opening, padding, wrist)
 
 
 def finger_joint_positions(opening: float) -> float:
-    """The URDF finger joint value [m] (each finger, mimic) for a pad-to-pad opening [m]."""
-    return float(np.clip(opening / 2, 0.0, MAX_OPENING / 2))
+    """The default gripper's actuated finger joint value [m] for a pad-to-pad opening [m]."""
+    return DEFAULT.finger_joint_values(opening)[DEFAULT.robot.gripper.joints[0].name]

@@ -14,7 +14,8 @@ import pytest
 from import_graph import PACKAGE, Import, imports, stage_of
 
 # Leaf modules every stage may use: the error hierarchy, the Context data type, the lazy-export
-# helper and the torch thread setting. They import nothing of ours but `errors`.
+# helper and the torch thread setting. They import nothing of ours but `errors` (and `context`
+# the robot descriptions, a stage that imports nothing of ours but `errors`).
 SHARED = {"errors", "context", "lazy", "threads"}
 
 ALLOWED: dict[str, set[str]] = {
@@ -36,6 +37,7 @@ ALLOWED: dict[str, set[str]] = {
         "report",  # `gracec view` serves a run's report.html
         "io",
         "shipped_rules",  # a rules argument may name a shipped file; `gracec rules`, `init`
+        "robots",  # `gracec robots`
     },
     # the jobs: the one place that joins sim and optim
     # runner -> criteria: compare reports the part a grasp holds (criteria.intention.grasped_part)
@@ -77,8 +79,10 @@ ALLOWED: dict[str, set[str]] = {
     "report": {"geometry"},
     "lang": {"schema"},
     "schema": set(),
-    "geometry": set(),
+    "geometry": {"robots"},  # the gripper's numbers come from the robot's description
+    "robots": set(),  # robot descriptions: the standard library only
     **{leaf: set() for leaf in SHARED - {"errors"}},
+    "context": {"robots"},  # Context.robot_description
     "errors": set(),
 }
 
@@ -159,6 +163,7 @@ def test_no_import_cycles() -> None:
         ("gracelang.sim.execute", "gracelang.optim.optimize"),  # sim never imports the optimizer
         ("gracelang.criteria.collision.boxes", "gracelang.sim.world"),  # criteria never PyBullet
         ("gracelang.lang.checks", "gracelang.criteria.registry"),  # lang sees lookups only
+        ("gracelang.robots.load", "gracelang.geometry.se3"),  # descriptions load no numerics
     ],
 )
 def test_each_reviewed_arrow_would_fail(source: str, target: str) -> None:

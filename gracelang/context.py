@@ -8,11 +8,13 @@ from __future__ import annotations
 
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from gracelang.errors import GraceError
+from gracelang.robots import Robot, resolve_robot, robot_key
 
 
 class ContextError(GraceError):
@@ -134,14 +136,25 @@ class Context:
     scene: SceneGeometry = field(default_factory=SceneGeometry)
     task: str | None = None  # the user's intent, e.g. "handover"
     cache: dict[Hashable, Any] = field(default_factory=dict, repr=False, compare=False)
-    robot: str = "panda"  # the arm whose kinematics `execution.*` criteria use
+    # the robot the criteria model: a shipped description's name (`gracec robots`) or a
+    # description file's path, read when a criterion asks for `robot_description`; a path or a
+    # `Robot` given here is kept as its name or its file's path
+    robot: str = "panda"
 
     def __post_init__(self) -> None:
+        if not isinstance(self.robot, str):
+            self.robot = robot_key(self.robot)
         if self.environment_points is not None:
             self.environment_points = _points("environment points", self.environment_points)
         self.T_world_base = _transform("T_world_base", self.T_world_base)
         if not isinstance(self.scene, SceneGeometry):
             raise ContextError(f"scene must be a SceneGeometry, got {type(self.scene).__name__}")
+
+    @property
+    def robot_description(self) -> Robot:
+        """The checked description of `robot` (loaded once per file version); RobotError if
+        there is no such robot or its description is bad."""
+        return resolve_robot(self.robot)
 
     @classmethod
     def from_arrays(
@@ -157,12 +170,13 @@ class Context:
         task: str | None = None,
         scene_boxes: Sequence[tuple[Any, Any]] = (),
         scene_meshes: Sequence[tuple[Any, Any]] = (),
-        robot: str = "panda",
+        robot: str | Path | Robot = "panda",
     ) -> Context:
         """Build a context from numpy arrays (any array-like), validating shapes and values.
 
         `scene_boxes` are (T_world_box (4, 4), half_extents (3,)) pairs and `scene_meshes`
         (vertices (V, 3), faces (F, 3)) pairs: exact scene geometry for `collision.coal`.
+        `robot` is a shipped robot's name, a description file or a `gracelang.robots.Robot`.
         """
         obj = None
         if object_points is not None:
@@ -177,5 +191,5 @@ class Context:
             T_world_base=np.eye(4) if T_world_base is None else T_world_base,
             scene=scene,
             task=task,
-            robot=robot,
+            robot=robot if isinstance(robot, str) else robot_key(robot),
         )

@@ -35,6 +35,7 @@ COMMAND_MODULES = (
     "explain",
     "rules",
     "init",
+    "robots",
     "backends",
     "intent",
     "scene",
@@ -58,6 +59,7 @@ Compile ranked grasp criteria written in the .grace language and find grasps tha
 EPILOG = """\
 examples:
   gracec rules
+  gracec robots
   gracec handover --scene shelf
   gracec init my_rules
   gracec check rules/*.grace

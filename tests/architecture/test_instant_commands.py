@@ -39,6 +39,8 @@ COMMANDS = [
     ["view", "--help"],
     ["lsp", "--help"],
     ["rules"],
+    ["robots"],
+    ["robots", "panda", "--help"],
     ["check", "handover"],
     ["init", "--help"],
 ]

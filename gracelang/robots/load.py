@@ -263,6 +263,15 @@ def _finger_joints(t: _Table, urdf: Urdf | None) -> tuple[FingerJoint, ...]:
             if joint is None or joint.type not in MOVABLE:
                 raise j.error("name", f"no movable joint {name!r} in {urdf.path}")
             made = joints[-1]
+            if joint.mimic is not None and (joint.mimic, joint.multiplier, joint.offset) != (
+                made.mimic,
+                made.multiplier,
+                made.offset,
+            ):
+                raise j.error(
+                    "mimic",
+                    f"the URDF has {name} = {joint.multiplier} · {joint.mimic} + {joint.offset}",
+                )
             for key, value in (("open", made.open), ("closed", made.closed)):
                 if not joint.lower - 1e-6 <= value <= joint.upper + 1e-6:
                     raise j.error(
@@ -288,9 +297,10 @@ def _opening_curve(
     )
     curve = tuple(sub.numbers(str(i), 2) for i in range(len(rows)))
     openings = [c[0] for c in curve]
-    if openings != sorted(set(openings)) or openings[0] != 0.0 or openings[-1] != max_opening:
+    if openings != sorted(set(openings)) or openings[0] < 0.0 or openings[-1] != max_opening:
         raise t.error(
-            "opening_curve", f"openings must rise strictly from 0 to max_opening ({max_opening})"
+            "opening_curve",
+            f"openings must rise strictly from ≥ 0 to max_opening ({max_opening}), got {openings}",
         )
     return tuple((c[0], c[1]) for c in curve)
 

@@ -153,3 +153,11 @@ def read_urdf(path: Path, where: str) -> Urdf:
         meshes[link.get("name", "")] = tuple(files)
     joints = {j.name: j for j in (_joint(e, str(path)) for e in root.findall("joint"))}
     return Urdf(path, root.get("name", ""), frozenset(meshes), joints, meshes)
+
+
+def package_dirs(path: Path) -> list[Path]:
+    """The folders Pinocchio's `package_dirs` needs for `path`: the URDF's own folder and the
+    parent of each package its `package://NAME/...` mesh references name."""
+    text = path.read_text(encoding="utf-8", errors="replace")
+    names = sorted(set(re.findall(r"package://([^/\"']+)/", text)))
+    return [path.parent, *(package_folder(n, str(path)).parent for n in names)]

@@ -1,5 +1,5 @@
-"""The UR5e with the Robotiq 2F-85 (airo-models): the URDFs load, the chain is the arm's, and
-the gripper's boxes enclose its collision meshes over the whole travel of its linkage."""
+"""The Robotiq 2F-85 (airo-models) of ur5e_2f85 and xarm7_2f85: its boxes enclose its collision
+meshes over the whole travel of its linkage, and its opening curve is the linkage's."""
 
 from __future__ import annotations
 
@@ -10,7 +10,6 @@ import pytest
 import trimesh
 
 from gracelang.geometry.gripper import gripper_model
-from gracelang.robots import resolve_robot
 
 pin = pytest.importorskip("pinocchio")
 
@@ -21,24 +20,6 @@ def _models(urdf):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         return pin.buildModelsFromUrdf(str(urdf), str(urdf.parent))
-
-
-def test_the_arm_loads_with_pinocchio_and_its_chain_is_the_description_s() -> None:
-    robot = resolve_robot("ur5e_2f85")
-    model, collision, _ = _models(robot.arm.urdf)
-    assert model.existFrame(robot.arm.base_link) and model.existFrame(robot.arm.tip_link)
-    names = [model.names[j] for j in range(1, model.njoints)]
-    assert names == [j.name for j in robot.arm.joints]
-    assert np.allclose(model.lowerPositionLimit, [j.lower for j in robot.arm.joints])
-    assert np.allclose(model.upperPositionLimit, [j.upper for j in robot.arm.joints])
-    assert collision.ngeoms > 0
-    # the tip hangs off the last joint, and the ready pose points the tool down
-    tip = model.frames[model.getFrameId(robot.arm.tip_link)]
-    assert tip.parentJoint == model.njoints - 1
-    data = model.createData()
-    pin.framesForwardKinematics(model, data, np.array(robot.arm.ready))
-    approach = data.oMf[model.getFrameId(robot.arm.tip_link)].rotation[:, 2]
-    assert approach @ [0.0, 0.0, -1.0] > 0.99
 
 
 def _mesh_vertices_in_grasp_frame(opening: float) -> tuple[dict[str, np.ndarray], float]:

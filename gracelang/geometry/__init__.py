@@ -1,7 +1,9 @@
-"""Batched SE(3) in torch and the one Panda hand model in the grasp frame.
+"""Batched SE(3) in torch and the gripper model in the grasp frame.
 
-`dimensions` holds the hand's numbers (plain floats: the language's schemas read them without
-numpy), `gripper` its boxes and regions (numpy), `se3`, `validate` and `box_distance` are torch.
+`gripper.gripper_model(robot)` builds any described robot's gripper boxes and regions (numpy);
+`dimensions` holds the default robot's (the Panda's) numbers as plain floats, which the
+language's schemas read without numpy, and `gripper`'s module-level names are its boxes;
+`se3`, `validate` and `box_distance` are torch.
 Every name loads on first use, so importing one module of this package loads no other.
 """
 
@@ -19,10 +21,12 @@ _SOURCES = {
         (
             "T_GRASP_PANDA_HAND",
             "T_GRASP_TCP",
+            "GripperModel",
             "HandBox",
             "box_arrays",
             "closing_region",
             "finger_region",
+            "gripper_model",
             "hand_boxes",
         ),
         "gracelang.geometry.gripper",
@@ -34,10 +38,12 @@ __all__ = [
     "TCP_OFFSET",
     "T_GRASP_PANDA_HAND",
     "T_GRASP_TCP",
+    "GripperModel",
     "HandBox",
     "box_arrays",
     "closing_region",
     "finger_region",
+    "gripper_model",
     "hand_boxes",
     "require_grasps",
     "se3",
@@ -49,10 +55,12 @@ if TYPE_CHECKING:
     from gracelang.geometry.gripper import (
         T_GRASP_PANDA_HAND,
         T_GRASP_TCP,
+        GripperModel,
         HandBox,
         box_arrays,
         closing_region,
         finger_region,
+        gripper_model,
         hand_boxes,
     )
     from gracelang.geometry.validate import require_grasps

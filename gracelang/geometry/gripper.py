@@ -221,7 +221,7 @@ WRIST_CENTER = DEFAULT.wrist_center  # [m] grasp frame
 WRIST_HALF_EXTENTS = DEFAULT.wrist_half_extents  # [m]
 # Rotation that takes the grasp frame to the URDF panda_hand frame: R_world_hand = R_world_grasp @ R
 T_GRASP_PANDA_HAND = DEFAULT.T_grasp_base
-R_GRASP_PANDA_HAND = T_GRASP_PANDA_HAND[:3, :3]  # Rz(-π/2)
+R_GRASP_PANDA_HAND = T_GRASP_PANDA_HAND[:3, :3].copy()  # Rz(-π/2)
 T_GRASP_TCP = DEFAULT.T_grasp_tcp
 
 

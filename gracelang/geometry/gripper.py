@@ -96,6 +96,7 @@ class GripperModel:
     pad_width: float  # [m] along y
     pad_length: float  # [m] along z
     max_opening: float  # [m] between the pads
+    min_opening: float  # [m] between the pads fully closed (a linkage may stop short of 0)
     pregrasp_distance: float  # [m]
     default_padding: float  # [m]
     palm_center: np.ndarray  # (3,) [m]
@@ -107,8 +108,8 @@ class GripperModel:
 
     def hand_boxes(self, opening: float | None = None, padding: float = 0.0) -> tuple[HandBox, ...]:
         """Palm and both fingers at a given opening (distance between the finger pads) [m],
-        fully open by default. These are the solid parts of the hand that must stay clear of
-        the environment."""
+        fully open by default; below `min_opening` the fingers stay where they stop. These are
+        the solid parts of the hand that must stay clear of the environment."""
         opening = self.max_opening if opening is None else opening
         if not 0.0 <= opening <= self.max_opening:
             raise ValueError(f"opening must be in [0, {self.max_opening}] m, got {opening}")
@@ -117,7 +118,7 @@ class GripperModel:
             np.array([self.finger_thickness / 2, self.finger_width / 2, self.finger_length / 2])
             + padding
         )
-        x_finger = opening / 2 + self.finger_thickness / 2
+        x_finger = max(opening, self.min_opening) / 2 + self.finger_thickness / 2
         return (
             HandBox("palm", self.palm_center.copy(), self.palm_half_extents + padding),
             HandBox("finger_left", np.array([x_finger, 0.0, z_mid]), finger_half),
@@ -197,6 +198,7 @@ def gripper_model(robot: str | Path | Robot = DEFAULT_ROBOT) -> GripperModel:
         pad_width=g.pad.width,
         pad_length=g.pad.length,
         max_opening=g.max_opening,
+        min_opening=g.opening_curve[0][0],
         pregrasp_distance=g.pregrasp_distance,
         default_padding=g.collision_padding,
         palm_center=_array(g.palm.center),

@@ -36,6 +36,7 @@ COMMAND_MODULES = (
     "rules",
     "init",
     "test",
+    "robots",
     "backends",
     "intent",
     "scene",
@@ -59,6 +60,7 @@ Compile ranked grasp criteria written in the .grace language and find grasps tha
 EPILOG = """\
 examples:
   gracec rules
+  gracec robots
   gracec handover --scene shelf
   gracec init my_rules
   gracec check rules/*.grace

@@ -40,6 +40,8 @@ COMMANDS = [
     ["view", "--help"],
     ["lsp", "--help"],
     ["rules"],
+    ["robots"],
+    ["robots", "panda", "--help"],
     ["check", "handover"],
     ["init", "--help"],
 ]

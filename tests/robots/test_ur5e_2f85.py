@@ -1,0 +1,41 @@
+"""The Robotiq 2F-85 (airo-models) of ur5e_2f85 and xarm7_2f85: its opening curve is the
+linkage's, and its TCP and fingertips sit where the pads are."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from gracelang.geometry.gripper import gripper_model
+
+pytest.importorskip("pinocchio")
+from gracelang.geometry.gripper_meshes import collision_vertices
+
+
+def _pads(opening: float) -> tuple[np.ndarray, np.ndarray]:
+    vertices = collision_vertices(gripper_model("ur5e_2f85"), opening)
+    left = next(v for k, v in vertices.items() if k.startswith("left_inner_finger_pad"))
+    right = next(v for k, v in vertices.items() if k.startswith("right_inner_finger_pad"))
+    return left, right
+
+
+@pytest.mark.parametrize("point", range(9))
+def test_the_opening_curve_is_the_linkage_s(point: int) -> None:
+    opening = gripper_model("ur5e_2f85").robot.gripper.opening_curve[point][0]
+    left, right = _pads(opening)
+    assert left[:, 0].mean() > 0 > right[:, 0].mean()  # the left finger is the one on +x
+    assert left[:, 0].min() - right[:, 0].max() == pytest.approx(opening, abs=2e-4)
+
+
+def test_the_tcp_and_the_fingertips_are_the_open_pads() -> None:
+    gripper = gripper_model("ur5e_2f85")
+    pad, _ = _pads(gripper.max_opening)
+    assert pad[:, 2].mean() == pytest.approx(gripper.tcp_offset, abs=1e-3)
+    assert pad[:, 2].max() == pytest.approx(gripper.fingertip_depth, abs=1e-3)
+
+
+def test_closed_the_fingers_stop_at_the_smallest_opening() -> None:
+    gripper = gripper_model("ur5e_2f85")
+    assert gripper.min_opening == 0.0015
+    _, left, _ = gripper.hand_boxes(0.0)
+    assert left.center[0] - left.half_extents[0] == pytest.approx(0.0015 / 2)

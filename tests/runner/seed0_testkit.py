@@ -38,10 +38,12 @@ def request(out: Path, workers: int) -> RunRequest:
 def perceived() -> Context:
     """The context the job optimizes on: the scene built and perceived with the job's seed."""
     from gracelang import sim
+    from gracelang.runner.display import Display
+    from gracelang.runner.stages import perceive_scene
 
     scene = sim.load_scene(SCENE)
     with sim.build_world(scene, seed=SEED) as world:
-        return sim.perceive(world, seed=SEED, target=scene.target).context(scene.target)
+        return perceive_scene(Display(quiet=True), world, scene.target, SEED).context
 
 
 def perception_digest(context: Context) -> str:

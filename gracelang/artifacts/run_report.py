@@ -59,6 +59,8 @@ class RunReport:
     criteria: list[str] = field(default_factory=list)
     grasps_found: int = 0
     best_utility: float | None = None
+    iterations: int | None = None  # outer iterations the optimizer ran
+    deadline_cut: bool = False  # the `deadline` parameter stopped the optimizer early
     executed: list[ExecutedGrasp] = field(default_factory=list)
     no_grasp_reason: str | None = None
     infeasible: str | None = None  # which level no grasp reaches and what blocks it

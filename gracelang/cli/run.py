@@ -56,6 +56,11 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     )
     for name, help_text in OPTIMIZER_FLAGS.items():
         parser.add_argument(f"--{name.replace('_', '-')}", type=int, help=help_text)
+    parser.add_argument(
+        "--deadline",
+        type=float,
+        help="time budget [s] of the optimization: its best grasps by then",
+    )
     parser.add_argument("--top", type=int, help="best grasps to execute (default: 10)")
     parser.add_argument("--no-execute", action="store_true", help="optimize only")
     add_min_level(parser)
@@ -100,7 +105,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if analysis.spec is None:
         return EXIT_DIAGNOSTICS
     method = args.method or analysis.spec.optimize.method
-    given = {name: getattr(args, name) for name in OPTIMIZER_FLAGS}
+    given = {name: getattr(args, name) for name in (*OPTIMIZER_FLAGS, "deadline")}
     given = {k: v for k, v in given.items() if v is not None}
     if args.top is not None:
         given["top"] = args.top

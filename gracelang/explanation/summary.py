@@ -43,6 +43,10 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
             f"executed {len(report.executed)}: {report.successes} succeeded, top-1 "
             f"{'succeeded' if report.executed[0].success else 'failed'}"
         )
+    if result is not None and float(result.params.get("deadline", 0.0)) > 0:
+        ran = f"{result.iterations} of {result.params.get('steps', 0)} iterations ran"
+        cut = ", cut short" if result.deadline_cut else ""
+        lines.append(f"deadline {float(result.params['deadline']):.2f} s: {ran}{cut}")
     lines.append("time: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
     if report.files:
         lines.append("wrote: " + ", ".join(report.files.values()))

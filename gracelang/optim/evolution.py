@@ -17,6 +17,7 @@ import torch
 
 from gracelang.compiler.evaluation import Evaluation
 from gracelang.geometry import se3
+from gracelang.optim.deadline import Deadline
 from gracelang.optim.result import IterationStats
 from gracelang.optim.tangent import Evaluate, ascend
 
@@ -56,16 +57,23 @@ def evolve(
     settings: EvolutionSettings,
     generator: torch.Generator,
     progress: ProgressFn | None = None,
+    deadline: Deadline | None = None,
 ) -> tuple[Population, list[IterationStats], int]:
     """Run T iterations from the scored `start` (R grasps); returns the kept population, stats
-    and the count of grasps evaluated for the children (the start's own are the caller's)."""
+    and the count of grasps evaluated for the children (the start's own are the caller's).
+    With a `deadline`, stops before an iteration that would end past it (`optim.deadline`)."""
     population = start
     sigma = torch.tensor(
         [settings.sigma_translation] * 3 + [settings.sigma_rotation] * 3, dtype=torch.float64
     )
     history = [_stats(0, population, sigma)]
     count = 0
+    clock = deadline or Deadline()
+    cost = clock.round_cost(len(start.grasps) * settings.perturbations)
     for t in range(1, settings.steps + 1):
+        if not clock.allows(cost):
+            break
+        began = clock.now()
         sigma_t = sigma * settings.schedule(t)
         children, evaluated = _children(evaluate, population, settings, sigma_t, generator)
         count += evaluated
@@ -75,8 +83,8 @@ def evolve(
             sigma = sigma * (1.22 if from_children > 0.2 else 0.82)
         if progress is not None:
             progress(t, settings.steps, history[-1].best_utility)
+        cost = clock.now() - began
     return population, history, count
-
 
 def _children(
     evaluate: Evaluate,

@@ -17,7 +17,13 @@ import torch
 
 from gracelang.compiler.evaluation import Evaluation
 from gracelang.errors import GraceRuntimeError
-from gracelang.optim.evolution import EvolutionSettings, Population, ProgressFn, evolve
+from gracelang.optim.deadline import Deadline
+from gracelang.optim.evolution import (
+    EvolutionSettings,
+    Population,
+    ProgressFn,
+    evolve,
+)
 from gracelang.optim.pool import PoolGrowth, start_from_pool
 from gracelang.optim.result import IterationStats
 from gracelang.optim.tangent import Evaluate, ascend
@@ -41,7 +47,15 @@ class MethodRun:
 
 
 RunFn = Callable[
-    [Evaluate, torch.Tensor, Params, torch.Generator, ProgressFn | None, PoolGrowth | None],
+    [
+        Evaluate,
+        torch.Tensor,
+        Params,
+        torch.Generator,
+        ProgressFn | None,
+        PoolGrowth | None,
+        Deadline,
+    ],
     MethodRun,
 ]
 
@@ -75,6 +89,15 @@ def get_method(name: str) -> Method:
     return METHODS[name]
 
 
+def _first(evaluate: Evaluate, grasps: torch.Tensor, deadline: Deadline) -> Evaluation:
+    """The first scoring, which the deadline must leave time for (`optim.deadline`)."""
+    began = deadline.now()
+    with torch.no_grad():
+        first = evaluate(grasps)
+    deadline.scored_first(len(grasps), began)
+    return first
+
+
 def _scored(grasps: torch.Tensor, evaluation: Evaluation) -> Population:
     return Population(grasps, evaluation.logits, evaluation.utility)
 
@@ -87,6 +110,7 @@ def _evolution(
     generator: torch.Generator,
     progress: ProgressFn | None,
     grow: PoolGrowth | None,
+    deadline: Deadline,
 ) -> MethodRun:
     """From `grasps` (pool > 0: the pool, see `gracelang.optim.pool`, grown by `grow` while it
     holds too few feasible grasps; else the R samples)."""
@@ -105,13 +129,16 @@ def _evolution(
     if int(params.get("pool", 0)) > 0:
         start = time.perf_counter()
         keep, spacing = int(params["samples"]), float(params["spacing"])
-        population, first, grasps = start_from_pool(evaluate, grasps, keep, spacing, grow)
+        population, first, grasps = start_from_pool(
+            evaluate, grasps, keep, spacing, grow, deadline
+        )
         timings = {"pool": time.perf_counter() - start}
     else:
-        with torch.no_grad():
-            first = evaluate(grasps)
+        first = _first(evaluate, grasps, deadline)
         population, timings = _scored(grasps, first), {}
-    population, history, count = evolve(evaluate, population, settings, generator, progress)
+    population, history, count = evolve(
+        evaluate, population, settings, generator, progress, deadline
+    )
     return MethodRun(population, first, history, count + len(grasps), timings, grasps)
 
 
@@ -123,9 +150,9 @@ def _filter(
     generator: torch.Generator,
     progress: ProgressFn | None,
     grow: PoolGrowth | None,
+    deadline: Deadline,
 ) -> MethodRun:
-    with torch.no_grad():
-        ev = evaluate(grasps)
+    ev = _first(evaluate, grasps, deadline)
     stats = IterationStats(0, float(ev.utility.max()), float(ev.utility.mean()))
     return MethodRun(_scored(grasps, ev), ev, [stats], len(grasps))
 
@@ -138,13 +165,17 @@ def _gradient(
     generator: torch.Generator,
     progress: ProgressFn | None,
     grow: PoolGrowth | None,
+    deadline: Deadline,
 ) -> MethodRun:
-    with torch.no_grad():
-        first = evaluate(grasps)
+    first = _first(evaluate, grasps, deadline)
     history = [IterationStats(0, float(first.utility.max()), float(first.utility.mean()))]
     current, count, ev = grasps, len(grasps), first
     steps = int(params["steps"])
+    cost = deadline.round_cost(len(grasps))
     for t in range(1, steps + 1):
+        if not deadline.allows(cost):
+            break
+        began = deadline.now()
         current, n = ascend(
             evaluate,
             current,
@@ -159,4 +190,5 @@ def _gradient(
         history.append(IterationStats(t, float(ev.utility.max()), float(ev.utility.mean())))
         if progress is not None:
             progress(t, steps, history[-1].best_utility)
+        cost = deadline.now() - began
     return MethodRun(_scored(current, ev), first, history, count)

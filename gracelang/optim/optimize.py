@@ -18,6 +18,7 @@ from gracelang.compiler.evaluation import Evaluation
 from gracelang.compiler.hierarchy import Hierarchy, as_grasps
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
+from gracelang.optim.deadline import Deadline
 from gracelang.optim.evolution import ProgressFn
 from gracelang.optim.methods import get_method
 from gracelang.optim.pool import PoolGrowth, constraint_columns
@@ -58,6 +59,7 @@ def optimize(
     sampler: Sampler | None = None,
     initial: Any = None,
     progress: ProgressFn | None = None,
+    started: float | None = None,
     **overrides: Any,
 ) -> OptimizationResult:
     """Find grasps for `hierarchy` in `context`; see the module doc for methods and parameters.
@@ -66,9 +68,14 @@ def optimize(
     `samples` grasps on `context.object`, or `pool` of them for a method with a pool (`grace`,
     `es`: the population starts from the best `samples` of the pool, or of `initial`; see
     `gracelang.optim.pool`). Runs on one torch thread (see `gracelang.threads`).
+
+    `deadline` [s] (an override of every method) makes it anytime: it returns the best grasps
+    found within the budget, counted from `started` (a `time.perf_counter()` value; default:
+    now), and `DeadlineError` if the first scoring does not fit (`gracelang.optim.deadline`).
     """
+    begin = time.perf_counter() if started is None else started
     with single_thread():
-        return _optimize(hierarchy, context, method, sampler, initial, progress, overrides)
+        return _optimize(hierarchy, context, method, sampler, initial, progress, overrides, begin)
 
 
 def _optimize(
@@ -79,8 +86,11 @@ def _optimize(
     initial: Any,
     progress: ProgressFn | None,
     overrides: Mapping[str, Any],
+    begin: float,
 ) -> OptimizationResult:
     method, params = resolve_params(hierarchy, method, overrides)
+    budget = float(params.get("deadline", 0.0))
+    deadline = Deadline(budget if budget > 0 else None, begin)
     seed = int(params["seed"])
     generator = torch.Generator().manual_seed(seed)
     start = time.perf_counter()
@@ -108,7 +118,7 @@ def _optimize(
         constraints = constraint_columns([c.backend for c in hierarchy.spec.criteria])
         limit = int(params.get("pool_max", 0))
         grow = PoolGrowth(draw, int(params["top"]), limit, constraints)
-    run = get_method(method).run(evaluate, grasps, params, generator, progress, grow)
+    run = get_method(method).run(evaluate, grasps, params, generator, progress, grow, deadline)
     final, first, history, count = run.final, run.first, run.history, run.evaluations
     done = time.perf_counter()
     order = spaced_order(final.grasps, final.utility, float(params.get("top_spacing", 0.0)))
@@ -120,7 +130,17 @@ def _optimize(
     timings["optimization"] = done - sampled - sum(run.timings.values())
     drawn = run.first_grasps if run.first_grasps is not None else grasps
     return OptimizationResult(
-        method, params, final_grasps, evaluation, first, tuple(history), timings, count, drawn
+        method,
+        params,
+        final_grasps,
+        evaluation,
+        first,
+        tuple(history),
+        timings,
+        count,
+        drawn,
+        iterations=len(history) - 1,
+        deadline_cut=deadline.cut,
     )
 
 

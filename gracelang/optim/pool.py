@@ -28,6 +28,7 @@ from dataclasses import dataclass, replace
 import torch
 
 from gracelang.compiler.evaluation import Evaluation
+from gracelang.optim.deadline import Deadline
 from gracelang.optim.evolution import Population
 from gracelang.optim.spacing import spaced_best
 from gracelang.optim.tangent import Evaluate
@@ -40,17 +41,25 @@ def start_from_pool(
     keep: int,
     spacing: float,
     grow: PoolGrowth | None = None,
+    deadline: Deadline | None = None,
 ) -> tuple[Population, Evaluation, torch.Tensor]:
     """Score `pool` (P, 4, 4) once (and what `grow` adds to it); the population of its `keep`
     spaced best, the pool's evaluation and the pool (what `OptimizationResult.initial` and
-    `initial_grasps` report: the sampler's grasps, all of them)."""
+    `initial_grasps` report: the sampler's grasps, all of them). With a `deadline`, the pool
+    grows only by rounds expected to end within it (`optim.deadline`)."""
+    clock = deadline or Deadline()
+    began = clock.now()
     with torch.no_grad():
         scored = evaluate(pool)
+    clock.scored_first(len(pool), began)
     round_ = 0
     while grow is not None and len(pool) < grow.limit and grow.feasible(scored) < grow.enough:
+        count = min(len(pool), grow.limit - len(pool))
+        if not clock.allows(_growth_cost(clock, count)):
+            break
         round_ += 1
         try:
-            more = grow.draw(min(len(pool), grow.limit - len(pool)), round_)
+            more = grow.draw(count, round_)
         except SamplingError:  # q0 found nothing more: start from what there is
             break
         with torch.no_grad():
@@ -58,6 +67,12 @@ def start_from_pool(
         pool, scored = torch.cat((pool, more)), replace(scored, logits=logits)
     pick = spaced_best(pool, scored.utility, keep, spacing)
     return Population(pool[pick], scored.logits[pick], scored.utility[pick]), scored, pool
+
+
+def _growth_cost(deadline: Deadline, count: int) -> float:
+    """[s] to draw and score `count` more grasps, at the first scoring's cost per grasp
+    (drawing costs about as much again)."""
+    return 2.0 * deadline.first_cost * count
 
 
 PREFERENCES = ("intention",)  # criterion families the growth test leaves out (module doc)

@@ -39,6 +39,8 @@ class OptimizationResult:
     timings: dict[str, float] = field(default_factory=dict)  # [s] per stage
     evaluations: int = 0  # grasps passed through the criteria, all calls summed
     initial_grasps: torch.Tensor | None = None  # (P, 4, 4) what `initial` evaluates
+    iterations: int = 0  # outer iterations (gradient steps for `gradient`) that ran
+    deadline_cut: bool = False  # `deadline` stopped the pool's growth or the iterations early
 
     @property
     def utility(self) -> np.ndarray:

@@ -151,6 +151,7 @@ def optimize_grasps(
 def record_found(report: RunReport, result: OptimizationResult) -> None:
     report.grasps_found = len(result)
     report.best_utility = float(result.utility.max()) if len(result) else None
+    report.iterations, report.deadline_cut = result.iterations, result.deadline_cut
 
 
 def eligible_grasps(

@@ -91,6 +91,15 @@ BOUND = Param(
     "lower_bound", "string", "uniform", "weights of the levels in L", choices=("uniform", "rank")
 )
 SEED = Param("seed", "integer", 0, "random seed", 0, None)
+DEADLINE = Param(
+    "deadline",
+    "number",
+    0.0,
+    "time budget [s] from the call: return the best grasps found by then, the iterations "
+    "that fit (0: none, run every iteration)",
+    0.0,
+    None,
+)
 TOP = Param("top", "integer", 10, "best grasps kept for execution", 1, 100_000)
 
 METHODS: dict[str, BackendSchema] = {
@@ -117,12 +126,13 @@ METHODS: dict[str, BackendSchema] = {
                 SEED,
                 TOP,
                 TOP_SPACING,
+                DEADLINE,
             ),
             "GRaCE-OPT: evolution strategy outside, gradient ascent on L inside",
         ),
         BackendSchema(
             "filter",
-            (Param("samples", "integer", 1000, SAMPLES.doc, 1, 1_000_000), SEED, TOP),
+            (Param("samples", "integer", 1000, SAMPLES.doc, 1, 1_000_000), SEED, TOP, DEADLINE),
             "sample-and-filter: draw n grasps, keep the best by U",
         ),
         BackendSchema(
@@ -141,12 +151,13 @@ METHODS: dict[str, BackendSchema] = {
                 SEED,
                 TOP,
                 TOP_SPACING,
+                DEADLINE,
             ),
             "evolution strategy only, no gradient steps",
         ),
         BackendSchema(
             "gradient",
-            (SAMPLES, STEPS, STEP_T, STEP_R, CLIP, BOUND, SEED, TOP),
+            (SAMPLES, STEPS, STEP_T, STEP_R, CLIP, BOUND, SEED, TOP, DEADLINE),
             "gradient ascent on L only, no selection",
         ),
     )

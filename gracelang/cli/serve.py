@@ -1,9 +1,11 @@
-"""`gracec serve [--host 127.0.0.1 --port 8642]`: answer grasp requests from a warm process."""
+"""`gracec serve [--host 127.0.0.1 --port 8642 --workers N --limits ...]`: answer grasp requests
+from warm processes."""
 
 from __future__ import annotations
 
 import argparse
-from typing import TextIO
+import signal
+from typing import Any, TextIO
 
 from gracelang.cli.registry import EXIT_OK, EXIT_USAGE, command
 
@@ -20,40 +22,80 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         default="rules",
         help="the only folder requests may read rules (and their `use`d files) and scenes from",
     )
+    parser.add_argument(
+        "--workers",
+        type=int,
+        help="worker processes, each warm with its own caches, behind one listener "
+        "(default: none, one request at a time in this process)",
+    )
+    parser.add_argument(
+        "--limits",
+        default="",
+        help="the caps on a request, NAME=VALUE,...: samples (5000), pool (10000), "
+        "pool_max (10000), steps (100), deadline (30 s), batch (16); above one: 422",
+    )
     parser.add_argument("--verbose", action="store_true", help="log every request on stderr")
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt  # SIGTERM stops the service as Ctrl-C does
 
 
 @command(
     "serve",
     "serve grasp requests over HTTP",
     "Keep compiled hierarchies, backends and perceived scenes loaded and answer POST /grasps "
-    "requests (rules, context, method overrides, seed) with ranked grasps as JSON; one request "
-    "at a time. Message format: docs/service.md.",
+    "requests (rules, context or a batch of them, method overrides, seed, deadline) with ranked "
+    "grasps as JSON; one request at a time, or --workers processes side by side. Message "
+    "format: docs/service.md.",
     _arguments,
-    epilog="example: gracec serve --port 8642 --rules-dir rules",
+    epilog="example: gracec serve --port 8642 --rules-dir rules --workers 2",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    """Serve until interrupted (Ctrl-C)."""
+    """Serve until interrupted (Ctrl-C or SIGTERM)."""
     from gracelang.cli.common import one_torch_thread
-    from gracelang.service import GraspService, RequestError, make_server
+    from gracelang.service import (
+        GraspService,
+        Limits,
+        RequestError,
+        WorkerPool,
+        make_pool_server,
+        make_server,
+    )
 
+    if args.workers is not None and args.workers < 1:
+        print("gracec serve: --workers must be at least 1", file=err)
+        return EXIT_USAGE
+    pool = None
     try:
-        service = GraspService(args.rules_dir)
-        server = make_server(service, args.host, args.port)
-    except (RequestError, OSError) as e:
+        limits = Limits.parse(args.limits)
+        service = GraspService(args.rules_dir, limits)
+        if args.workers is None:
+            server: Any = make_server(service, args.host, args.port)
+        else:
+            pool = WorkerPool(service.root, limits, args.workers)
+            server = make_pool_server(pool, args.host, args.port)
+    except (RequestError, OSError, ValueError, RuntimeError) as e:
+        if pool is not None:
+            pool.close()
         print(f"gracec serve: {e}", file=err)
         return EXIT_USAGE
     one_torch_thread()
     server.verbose = args.verbose
     port = server.server_address[1]
+    how = "one request at a time" if pool is None else f"{args.workers} workers"
     print(
-        f"serving {service.root} on http://{args.host}:{port} (POST /grasps, GET /health)", file=out
+        f"serving {service.root} on http://{args.host}:{port} (POST /grasps, GET /health), {how}",
+        file=out,
     )
     out.flush()
+    signal.signal(signal.SIGTERM, _interrupt)
     try:
         server.serve_forever()
     except KeyboardInterrupt:
         pass
     finally:
         server.server_close()
+        if pool is not None:
+            pool.close()
     return EXIT_OK

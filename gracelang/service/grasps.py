@@ -3,10 +3,12 @@
 A robot that asks for grasps again and again should not pay the imports, the backends' loading
 (kernels, the stability network) and the perception of its scene on every call. The service
 keeps compiled hierarchies (by the hash of their rules text), perceived scenes and clouds
-(with the criteria's per-context caches: sphere trees, grouped part points, IK warm starts) in
-small LRU caches. A scene is perceived by the pipeline's own perception stage; the answer holds
-the ranked grasps, their probabilities and levels as `gracelang.optimize` returns them. Format:
-docs/service.md.
+(with the criteria's per-context caches: sphere trees, grouped part points, stability
+features) in small LRU caches; what the criteria learn while solving (IK warm starts) lasts one
+request, so the same request and seed give the same grasps whatever came before. A scene is
+perceived by the pipeline's own perception stage; the answer holds the ranked grasps, their
+probabilities and levels as `gracelang.optimize` returns them, for each context of a batch.
+The service's caps (`limits.py`) bound what a request may ask for. Format: docs/service.md.
 """
 
 from __future__ import annotations
@@ -14,14 +16,17 @@ from __future__ import annotations
 import time
 from collections import OrderedDict
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from gracelang.service.limits import Limits
 from gracelang.service.requests import (
     CloudSpec,
     GraspRequest,
     RequestError,
     SceneSpec,
+    context_key,
     parse_request,
 )
 
@@ -31,6 +36,10 @@ if TYPE_CHECKING:
 
 CACHED_HIERARCHIES = 16
 CACHED_CONTEXTS = 4  # a perceived scene with its criteria caches is ~10-50 MB
+# `Context.cache` entries that hold what earlier calls solved (IK warm starts, freed-arm
+# solutions): they steer later solves (gracelang/criteria/execution/warm_start.py), so each
+# request starts without them; tests/service checks the names against the criteria's
+LEARNED = ("execution.reach/warm_start", "execution.free_arm/solutions")
 
 
 class _LRU(OrderedDict):
@@ -53,32 +62,62 @@ class _LRU(OrderedDict):
 class GraspService:
     """The warm state and the answer to one checked request (no transport here)."""
 
-    def __init__(self, rules_dir: str | Path) -> None:
+    def __init__(self, rules_dir: str | Path, limits: Limits | None = None) -> None:
         self.root = Path(rules_dir).resolve()
         if not self.root.is_dir():
             raise RequestError(f"the rules folder {rules_dir} is not a folder")
+        self.limits = limits or Limits()
         self.hierarchies = _LRU(CACHED_HIERARCHIES)
         self.contexts = _LRU(CACHED_CONTEXTS)
 
-    def answer(self, body: Any) -> dict[str, Any]:
-        """The response for a decoded JSON body; raises GraceError subclasses on bad input."""
-        from gracelang.optim import optimize
+    def answer(self, body: Any, started: float | None = None) -> dict[str, Any]:
+        """The response for a decoded JSON body; raises GraceError subclasses on bad input.
+        A `deadline` counts from `started` (a `time.perf_counter()` value; default: now)."""
+        from gracelang.optim import resolve_params
 
-        start = time.perf_counter()
-        request = parse_request(body, self.root)
+        start = time.perf_counter() if started is None else started
+        request = parse_request(body, self.root, self.limits.batch)
         hierarchy, warm_rules = self.hierarchies.get_or_make(
             request.rules.key, lambda: self._compile(request)
         )
-        method, overrides = self._overrides(hierarchy, request)
-        context, warm_context = self.contexts.get_or_make(
-            request.context.key if isinstance(request.context, CloudSpec) else request.context,
-            lambda: self._context(request.context),
-        )
-        result = optimize(hierarchy, context, method, **overrides)
+        method, params = resolve_params(hierarchy, request.method, request.overrides)
+        self.limits.check(params)
+        budget, n = float(params.get("deadline", 0.0)), len(request.contexts)
+        results, warm_contexts = [], []
+        for i, spec in enumerate(request.contexts):
+            context, warm = self.contexts.get_or_make(
+                context_key(spec), partial(self._context, spec)
+            )
+            warm_contexts.append(warm)
+            overrides = dict(request.overrides)
+            slot_start = start + budget * i / n  # a batch shares the budget in equal slots
+            if budget > 0:
+                overrides["deadline"] = budget / n
+                _in_time(budget / n, time.perf_counter() - slot_start)
+            results.append(self._optimize(hierarchy, context, method, overrides, slot_start))
+        head = {"ok": True, "hierarchy": hierarchy.name, "spec_hash": hierarchy.spec_hash}
+        cached = {"rules": warm_rules, "context": all(warm_contexts)}
+        if request.batch:
+            out = {**head, "method": method, "results": results, "cached": cached}
+            out["timings"] = {"request": time.perf_counter() - start}
+            return out
+        out = {**head, **results[0], "cached": cached}
+        out["timings"] = {**out["timings"], "request": time.perf_counter() - start}
+        return out
+
+    def _optimize(
+        self,
+        hierarchy: Hierarchy,
+        context: Context,
+        method: str,
+        overrides: dict[str, Any],
+        started: float,
+    ) -> dict[str, Any]:
+        """One context's answer, from what it learnt of no earlier request (`_fresh`)."""
+        from gracelang.optim import optimize
+
+        result = optimize(hierarchy, _fresh(context), method, started=started, **overrides)
         return {
-            "ok": True,
-            "hierarchy": hierarchy.name,
-            "spec_hash": hierarchy.spec_hash,
             "method": result.method,
             "params": dict(result.params),
             "criteria": list(result.evaluation.criteria),
@@ -87,8 +126,9 @@ class GraspService:
             "level_satisfied": result.level_satisfied.tolist(),
             "level_probabilities": result.evaluation.level_probabilities.detach().tolist(),
             "probabilities": {k: v.tolist() for k, v in result.probabilities.items()},
-            "cached": {"rules": warm_rules, "context": warm_context},
-            "timings": {**result.timings, "request": time.perf_counter() - start},
+            "iterations": result.iterations,
+            "deadline_cut": result.deadline_cut,
+            "timings": dict(result.timings),
         }
 
     def _compile(self, request: GraspRequest) -> Hierarchy:
@@ -96,14 +136,6 @@ class GraspService:
 
         rules = request.rules
         return compile_source(rules.text, rules.shown, rules.base_dir)
-
-    def _overrides(self, hierarchy: Hierarchy, request: GraspRequest) -> tuple[str, dict[str, Any]]:
-        """The method and the request's overrides, checked as the command line's flags are
-        (`resolve_params`: `check_values` against the method's schema)."""
-        from gracelang.optim import resolve_params
-
-        method, _ = resolve_params(hierarchy, request.method, request.overrides)
-        return method, request.overrides
 
     def _context(self, spec: CloudSpec | SceneSpec) -> Context:
         from gracelang.context import Context
@@ -130,3 +162,21 @@ class GraspService:
             if target not in world.objects:
                 raise RequestError(f"scene {world.scene.name!r} has no object {target!r}")
             return perceive_scene(Display(quiet=True), world, target).context
+
+
+def _in_time(budget: float, elapsed: float) -> None:
+    """A `DeadlineError` when reading the request and perceiving its context used the budget."""
+    if elapsed > budget:
+        from gracelang.optim.deadline import DeadlineError
+
+        raise DeadlineError(budget, elapsed, "reading the request and perceiving its context")
+
+
+def _fresh(context: Context) -> Context:
+    """The warm context without what the criteria learnt from earlier requests (`LEARNED`), so
+    that an answer depends on the request alone, whichever requests came before it and on
+    whichever worker: the caches derived from the context itself (sphere trees, part points,
+    stability features) are kept."""
+    for key in LEARNED:
+        context.cache.pop(key, None)
+    return context

@@ -1,97 +1,63 @@
-"""`gracec serve`'s transport: the warm GraspService (service/grasps.py) over HTTP + JSON, with
-the standard library's http.server; `POST /grasps` and `GET /health`. Format: docs/service.md.
+"""`gracec serve`'s transport: HTTP + JSON with the standard library's http.server;
+`POST /grasps` and `GET /health`. Format: docs/service.md.
 
-One request at a time: the server is single-threaded, and up to `QUEUE` further connections
-wait in the listening socket's backlog (the kernel refuses the rest). Every connection gets
+In-process (`make_server`): one request at a time, the server single-threaded, and up to
+`QUEUE` further connections waiting in the listening socket's backlog (the kernel refuses the
+rest). With worker processes (`make_pool_server`): one thread per connection, each handing its
+request to the `WorkerPool` and waiting for the answer. Either way every connection gets
 `READ_TIMEOUT` seconds to deliver its request, so a client that stalls or disconnects
-mid-request costs at most that long and the next one is served.
+mid-request costs at most that long and is never answered twice.
 """
 
 from __future__ import annotations
 
 import json
+import time
 from http import HTTPStatus
-from http.server import BaseHTTPRequestHandler, HTTPServer
+from http.server import BaseHTTPRequestHandler, HTTPServer, ThreadingHTTPServer
 from typing import Any
 
-from gracelang.errors import GraceError, GraceSourceError, ParameterError
 from gracelang.service.grasps import GraspService
-from gracelang.service.requests import RequestError
+from gracelang.service.replies import bad, respond
+from gracelang.service.workers import WorkerPool, context_key
 
 MAX_BODY = 32 * 1024 * 1024  # [bytes] a 100,000-point cloud as JSON is about 7 MB
-QUEUE = 8  # connections waiting while one request is served
+QUEUE = 8  # connections waiting while one request is served (in-process)
 READ_TIMEOUT = 10.0  # [s] for a client to send its whole request
 
 
-def error_body(kind: str, error: BaseException) -> dict[str, Any]:
-    """{"ok": false, "error": {...}}: the kind, the message and, for .grace sources, the
-    diagnostics as text (they quote only the request's text and files under the folder)."""
-    from gracelang.compiler.frontend import render_error
-
-    out: dict[str, Any] = {"kind": kind, "message": str(error)}
-    if isinstance(error, GraceSourceError):
-        out["diagnostics"] = render_error(error)
-    return {"ok": False, "error": out}
-
-
-def _classify(error: Exception) -> tuple[HTTPStatus, str]:
-    if isinstance(error, RequestError):
-        return HTTPStatus.BAD_REQUEST, "bad-request"
-    if isinstance(error, GraceSourceError):
-        return HTTPStatus.UNPROCESSABLE_ENTITY, "diagnostics"
-    if isinstance(error, ParameterError):
-        return HTTPStatus.UNPROCESSABLE_ENTITY, "bad-overrides"
-    if isinstance(error, GraceError):
-        return HTTPStatus.UNPROCESSABLE_ENTITY, "grace-error"
-    return HTTPStatus.INTERNAL_SERVER_ERROR, "internal"
-
-
 class _Handler(BaseHTTPRequestHandler):
-    service: GraspService  # set on the subclass `make_server` builds
     timeout = READ_TIMEOUT
     server_version = "gracelang-serve"
 
     def do_GET(self) -> None:
         if self.path != "/health":
-            return self._send(HTTPStatus.NOT_FOUND, _bad("not-found", "GET /health only"))
+            return self._send(HTTPStatus.NOT_FOUND, bad("not-found", "GET /health only"))
         self._send(HTTPStatus.OK, {"ok": True, **self._state()})
 
     def do_POST(self) -> None:
         if self.path != "/grasps":
-            return self._send(HTTPStatus.NOT_FOUND, _bad("not-found", "POST /grasps only"))
+            return self._send(HTTPStatus.NOT_FOUND, bad("not-found", "POST /grasps only"))
         length = self.headers.get("Content-Length")
         if length is None or not length.isdigit():
-            return self._send(HTTPStatus.LENGTH_REQUIRED, _bad("bad-request", "Content-Length?"))
+            return self._send(HTTPStatus.LENGTH_REQUIRED, bad("bad-request", "Content-Length?"))
         if int(length) > MAX_BODY:
             message = f"the body has {length} bytes; the limit is {MAX_BODY}"
-            return self._send(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, _bad("too-large", message))
+            return self._send(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, bad("too-large", message))
         data = self.rfile.read(int(length))
         if len(data) < int(length):
             self.close_connection = True  # the client went away mid-request: nobody to answer
             return None
-        try:
-            body = json.loads(data)
-        except (UnicodeDecodeError, json.JSONDecodeError) as e:
-            return self._send(HTTPStatus.BAD_REQUEST, _bad("bad-json", f"not JSON: {e}"))
-        try:
-            response = self.service.answer(body)
-        except Exception as e:  # the service keeps serving whatever one request does
-            status, kind = _classify(e)
-            try:
-                body = error_body(kind, e)
-            except Exception:  # never leave a client without an answer
-                body = _bad(kind, str(e))
-            return self._send(status, body)
-        self._send(HTTPStatus.OK, response)
+        status, body = self._answer(data, time.time())
+        self._send(status, body)
+
+    def _answer(self, data: bytes, arrived: float) -> tuple[int, dict[str, Any]]:
+        raise NotImplementedError
 
     def _state(self) -> dict[str, Any]:
-        return {
-            "rules_dir": str(self.service.root),
-            "hierarchies": len(self.service.hierarchies),
-            "contexts": len(self.service.contexts),
-        }
+        raise NotImplementedError
 
-    def _send(self, status: HTTPStatus, body: dict[str, Any]) -> None:
+    def _send(self, status: int, body: dict[str, Any]) -> None:
         data = json.dumps(body).encode()
         try:
             self.send_response(status)
@@ -107,12 +73,41 @@ class _Handler(BaseHTTPRequestHandler):
             super().log_message(format, *args)
 
 
-def _bad(kind: str, message: str) -> dict[str, Any]:
-    return {"ok": False, "error": {"kind": kind, "message": message}}
+class _InProcess(_Handler):
+    service: GraspService  # set on the subclass `make_server` builds
+
+    def _answer(self, data: bytes, arrived: float) -> tuple[int, dict[str, Any]]:
+        return respond(self.service, data, arrived)
+
+    def _state(self) -> dict[str, Any]:
+        return {
+            "rules_dir": str(self.service.root),
+            "hierarchies": len(self.service.hierarchies),
+            "contexts": len(self.service.contexts),
+            "limits": self.service.limits.as_dict(),
+        }
+
+
+class _Pooled(_Handler):
+    pool: WorkerPool  # set on the subclass `make_pool_server` builds
+
+    def _answer(self, data: bytes, arrived: float) -> tuple[int, dict[str, Any]]:
+        try:
+            key = context_key(json.loads(data))
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            key = ""  # the worker answers it with `bad-json`
+        return self.pool.answer(data, arrived, key)
+
+    def _state(self) -> dict[str, Any]:
+        return {
+            "rules_dir": self.pool.rules_dir,
+            "workers": self.pool.health(),
+            "limits": self.pool.limits.as_dict(),
+        }
 
 
 class ServiceServer(HTTPServer):
-    """The HTTP server of `gracec serve`; `verbose` logs each request on stderr."""
+    """The in-process HTTP server of `gracec serve`; `verbose` logs each request on stderr."""
 
     request_queue_size = QUEUE
     verbose = False
@@ -121,7 +116,24 @@ class ServiceServer(HTTPServer):
         """A connection that broke (timeout, reset) is dropped quietly; serving goes on."""
 
 
+class PoolServer(ThreadingHTTPServer):
+    """The HTTP front of `gracec serve --workers N`: a thread per connection."""
+
+    daemon_threads = True
+    request_queue_size = 64
+    verbose = False
+
+    def handle_error(self, request: Any, client_address: Any) -> None:
+        """A connection that broke (timeout, reset) is dropped quietly; serving goes on."""
+
+
 def make_server(service: GraspService, host: str = "127.0.0.1", port: int = 8642) -> ServiceServer:
     """An HTTP server for `service` bound to host:port (port 0: any free one)."""
-    handler = type("Handler", (_Handler,), {"service": service})
+    handler = type("Handler", (_InProcess,), {"service": service})
     return ServiceServer((host, port), handler)
+
+
+def make_pool_server(pool: WorkerPool, host: str = "127.0.0.1", port: int = 8642) -> PoolServer:
+    """An HTTP server for the worker `pool` bound to host:port (port 0: any free one)."""
+    handler = type("Handler", (_Pooled,), {"pool": pool})
+    return PoolServer((host, port), handler)

@@ -27,6 +27,10 @@ class RequestError(GraceError):
     """A request the service cannot take: malformed, or naming what it may not read."""
 
 
+class LimitError(RequestError):
+    """A well-formed request that asks for more than the service's caps allow."""
+
+
 @dataclass(frozen=True)
 class RulesSource:
     """The rules text, the name diagnostics show it under and the folder its `use`s start in."""
@@ -69,32 +73,42 @@ class SceneSpec:
     target: str | None = None
 
 
+ContextSpec = CloudSpec | SceneSpec
+
+
 @dataclass(frozen=True)
 class GraspRequest:
     rules: RulesSource
-    context: CloudSpec | SceneSpec
+    contexts: tuple[ContextSpec, ...]  # one, or a batch: one answer each, in order
     method: str | None = None
-    overrides: dict[str, Any] = field(default_factory=dict)  # seed included, unchecked
+    overrides: dict[str, Any] = field(default_factory=dict)  # seed, deadline included, unchecked
+    batch: bool = False  # `targets` or `clouds`: the answer is a list of results
 
 
-def parse_request(body: Any, root: Path) -> GraspRequest:
-    """Check the decoded JSON `body` of a request against the format; files under `root`."""
+def parse_request(body: Any, root: Path, max_batch: int = 16) -> GraspRequest:
+    """Check the decoded JSON `body` of a request against the format; files under `root`; a
+    batch of at most `max_batch` targets or clouds."""
     if not isinstance(body, dict):
         raise RequestError("the request must be a JSON object")
-    unknown = set(body) - {"rules", "context", "method", "overrides", "seed"}
+    unknown = set(body) - {"rules", "context", "method", "overrides", "seed", "deadline"}
     if unknown:
         raise RequestError(f"unknown request keys {sorted(unknown)}; see docs/service.md")
     overrides = body.get("overrides", {})
     if not isinstance(overrides, dict):
         raise RequestError("'overrides' must be an object of method parameters")
-    if "seed" in body:
-        overrides = {**overrides, "seed": body["seed"]}
+    for key in ("seed", "deadline"):
+        if key in body:
+            overrides = {**overrides, key: body[key]}
     method = body.get("method")
     if method is not None and not isinstance(method, str):
         raise RequestError("'method' must be a string, e.g. \"grace\"")
-    return GraspRequest(
-        _rules(body.get("rules"), root), _context(body.get("context"), root), method, overrides
-    )
+    contexts, batch = _contexts(body.get("context"), root, max_batch)
+    return GraspRequest(_rules(body.get("rules"), root), contexts, method, overrides, batch)
+
+
+def context_key(spec: ContextSpec) -> Any:
+    """What the service caches a context under."""
+    return spec.key if isinstance(spec, CloudSpec) else spec
 
 
 def confine(root: Path, name: str, what: str) -> Path:
@@ -148,17 +162,46 @@ def _rules(value: Any, root: Path) -> RulesSource:
     return source
 
 
-def _context(value: Any, root: Path) -> CloudSpec | SceneSpec:
-    if not isinstance(value, dict) or len(set(value) & {"scene", "cloud"}) != 1:
-        raise RequestError('\'context\' must be {"scene": ...} or {"cloud": {...}}')
+CONTEXT_FORMS = (
+    '\'context\' must be {"scene": ..., ["target": ...]}, {"scene": ..., "targets": [...]}, '
+    '{"cloud": {...}} or {"clouds": [{...}, ...]}'
+)
+
+
+def _contexts(value: Any, root: Path, max_batch: int) -> tuple[tuple[ContextSpec, ...], bool]:
+    """The request's contexts and whether it is a batch (`targets`, `clouds`)."""
+    if not isinstance(value, dict) or len(set(value) & {"scene", "cloud", "clouds"}) != 1:
+        raise RequestError(CONTEXT_FORMS)
+    unknown = set(value) - {"scene", "target", "targets", "cloud", "clouds"}
+    if (
+        unknown
+        or ("target" in value and "targets" in value)
+        or ("scene" not in value and ({"target", "targets"} & set(value)))
+    ):
+        raise RequestError(CONTEXT_FORMS)
+    batch = "targets" in value or "clouds" in value
+    items: list[Any] = [value.get("target")] if "scene" in value else [value.get("cloud")]
+    if batch:
+        items = value["targets"] if "scene" in value else value["clouds"]
+        if not isinstance(items, list) or not items:
+            key = "targets" if "scene" in value else "clouds"
+            raise RequestError(f"'context.{key}' must be a non-empty list")
+        if len(items) > max_batch:
+            raise LimitError(
+                f"the batch has {len(items)} contexts; the service's cap is batch = {max_batch} "
+                "(gracec serve --limits batch=N)"
+            )
     if "scene" in value:
-        scene, target = value["scene"], value.get("target")
-        if target is not None and not isinstance(target, str):
-            raise RequestError("'context.target' must be an object name")
+        scene = value["scene"]
+        if not isinstance(scene, str):
+            raise RequestError("'context.scene' must be a scene name or file")
         if scene not in BUILTIN_SCENES:
             scene = str(confine(root, scene, "scene file"))
-        return SceneSpec(scene, target)
-    return _cloud(value["cloud"])
+        for target in items:
+            if target is not None and not isinstance(target, str):
+                raise RequestError("'context.target' and each of 'targets' must be a name")
+        return tuple(SceneSpec(scene, t) for t in items), batch
+    return tuple(_cloud(c) for c in items), batch
 
 
 def _cloud(cloud: Any) -> CloudSpec:

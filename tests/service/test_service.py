@@ -181,7 +181,7 @@ def test_client_that_disconnects_mid_request(url: str, the_cloud: dict) -> None:
 def test_client_that_stalls_is_dropped_after_the_read_timeout(
     url: str, the_cloud: dict, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(service_module._Handler, "timeout", 0.5)
+    monkeypatch.setattr(service_module._InProcess, "timeout", 0.5)
     host, port = url.removeprefix("http://").split(":")
     with socket.create_connection((host, int(port)), timeout=10) as s:
         s.sendall(post(b'{"rules": ', length=5000))  # and then nothing, connection kept open

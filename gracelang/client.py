@@ -4,6 +4,8 @@
     answer = client.grasps("handover.grace", scene="shelf", seed=0)
     answer["grasps"][0]        # best grasp, 4 x 4, world frame
     answer["probabilities"]    # per criterion, one value per grasp
+    client.grasps("handover.grace", scene="shelf", deadline=0.5)   # the best within 0.5 s
+    client.grasps("handover.grace", scene="shelf", targets=["mug", "bowl"])["results"]
 
 Every failure is a `ServiceError` that says what went wrong: the service could not be
 reached, did not answer within `timeout` seconds, or refused the request (then `kind` and
@@ -57,20 +59,35 @@ class GraspClient:
         text: str | None = None,
         scene: str | None = None,
         target: str | None = None,
+        targets: list[str] | None = None,
         cloud: dict[str, Any] | None = None,
+        clouds: list[dict[str, Any]] | None = None,
         method: str | None = None,
         overrides: dict[str, Any] | None = None,
         seed: int | None = None,
+        deadline: float | None = None,
     ) -> dict[str, Any]:
         """Ranked grasps for rules (a path under the service's rules folder, or `text`) in a
-        context (`scene` [+ `target`], or `cloud`: points, target_mask, T_world_base, ...)."""
+        context (`scene` [+ `target`], or `cloud`: points, target_mask, T_world_base, ...), or
+        for a batch (`scene` + `targets`, or `clouds`: the answer's `results`, one each, in
+        order); `deadline` [s]: the best grasps the service finds within it."""
         if (rules is None) == (text is None):
             raise ServiceError("give either a rules path or the rules text", "usage")
-        if (scene is None) == (cloud is None):
-            raise ServiceError("give either a scene or a cloud", "usage")
-        context: dict[str, Any] = {"scene": scene} if scene is not None else {"cloud": cloud}
+        if sum(x is not None for x in (scene, cloud, clouds)) != 1:
+            raise ServiceError("give one of a scene, a cloud or clouds", "usage")
+        if target is not None and targets is not None:
+            raise ServiceError("give a target or targets, not both", "usage")
+        context: dict[str, Any] = (
+            {"scene": scene}
+            if scene is not None
+            else {"cloud": cloud}
+            if cloud is not None
+            else {"clouds": clouds}
+        )
         if target is not None:
             context["target"] = target
+        if targets is not None:
+            context["targets"] = targets
         body: dict[str, Any] = {
             "rules": {"path": rules} if rules is not None else {"text": text},
             "context": context,
@@ -81,6 +98,8 @@ class GraspClient:
             body["overrides"] = overrides
         if seed is not None:
             body["seed"] = seed
+        if deadline is not None:
+            body["deadline"] = deadline
         return self._call("POST", "/grasps", body)
 
     def _call(self, verb: str, path: str, body: dict[str, Any] | None) -> dict[str, Any]:

@@ -203,3 +203,12 @@ def test_client_errors_are_clear() -> None:
         assert e.value.kind == "timeout"
     with pytest.raises(ServiceError, match="http://HOST:PORT"):
         GraspClient("ftp://x")
+
+
+def test_client_sends_batches_and_deadlines(url: str, the_cloud: dict) -> None:
+    batch = client(url).grasps("small.grace", clouds=[the_cloud, cloud(3)], seed=0, deadline=30)
+    single = client(url).grasps("small.grace", cloud=the_cloud, seed=0)
+    assert len(batch["results"]) == 2 and batch["results"][0]["grasps"] == single["grasps"]
+    assert batch["results"][0]["params"]["deadline"] == 15  # two contexts share the budget
+    with pytest.raises(ServiceError, match="one of a scene, a cloud or clouds"):
+        client(url).grasps("small.grace", scene="shelf", cloud=the_cloud)

@@ -1,0 +1,84 @@
+"""Deadlines through the service: handover requests on the shelf with a 0.5 s budget.
+
+    python benchmarks/bench_service_deadline.py [--deadline 0.5] [--seeds 10] [--repeats 2]
+
+Serves `rules/` in this process (`gracelang.service`, in-process HTTP server on a free
+loopback port) and asks through `gracelang.client` for rules/handover.grace on the built-in
+shelf: once untimed (perceives the scene, compiles, loads the backends), then for each seed
+the full run (no deadline) and `--repeats` runs with `--deadline`, timed on the client side
+(the round trip: request, optimization, answer). Reported: the deadline runs' latency p50 /
+p95 / max, the iterations they ran, and their best grasp's U against the full run's of the
+same seed. Targets (issue figure): p95 ≤ deadline + 50 ms, best U within 10 % of the full
+run's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).parent))
+from _machine import machine
+
+from gracelang.cli.common import one_torch_thread
+from gracelang.client import GraspClient
+from gracelang.service import GraspService, make_server
+
+ROOT = Path(__file__).parents[1]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--deadline", type=float, default=0.5)
+    parser.add_argument("--seeds", type=int, default=10)
+    parser.add_argument("--repeats", type=int, default=2)
+    args = parser.parse_args()
+    one_torch_thread()
+    server = make_server(GraspService(ROOT / "rules"), "127.0.0.1", 0)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    client = GraspClient(f"http://127.0.0.1:{server.server_address[1]}", timeout=300)
+    ask = {"rules": "handover.grace", "scene": "shelf"}
+    client.grasps(**ask, seed=0)  # warm: scene, rules, backends
+    latencies, ratios, iterations, full_seconds = [], [], [], []
+    for seed in range(args.seeds):
+        start = time.perf_counter()
+        full = client.grasps(**ask, seed=seed)
+        full_seconds.append(time.perf_counter() - start)
+        best = max(full["utility"])
+        for _ in range(args.repeats):
+            start = time.perf_counter()
+            timed = client.grasps(**ask, seed=seed, deadline=args.deadline)
+            latencies.append(time.perf_counter() - start)
+            iterations.append(timed["iterations"])
+            ratios.append(abs(max(timed["utility"]) - best) / abs(best))
+    server.shutdown()
+    p95 = float(np.percentile(latencies, 95))
+    within = sum(r <= 0.10 for r in ratios)
+    print(f"machine: {machine()}")
+    print(
+        f"handover.grace on the shelf, seeds 0-{args.seeds - 1}: full run median "
+        f"{statistics.median(full_seconds):.2f} s, steps {full['iterations']}"
+    )
+    print(
+        f"deadline {args.deadline} s, {len(latencies)} requests: latency p50 "
+        f"{statistics.median(latencies):.3f} s, p95 {p95:.3f} s, max {max(latencies):.3f} s; "
+        f"iterations ran: median {statistics.median(iterations):g}, "
+        f"min {min(iterations)}, max {max(iterations)}"
+    )
+    print(
+        f"best U vs the full run's: mean {100 * statistics.mean(ratios):.1f} % off, max "
+        f"{100 * max(ratios):.1f} %, {within} of {len(ratios)} within 10 %"
+    )
+    print(f"{'PASS' if p95 <= args.deadline + 0.05 else 'FAIL'} p95 <= deadline + 50 ms")
+    print(f"{'PASS' if within == len(ratios) else 'FAIL'} best U within 10 % of the full run's")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -8,7 +8,8 @@ shelf: once untimed (perceives the scene, compiles, loads the backends), then fo
 the full run (no deadline) and `--repeats` runs with `--deadline`, timed on the client side
 (the round trip: request, optimization, answer). Reported: the deadline runs' latency p50 /
 p95 / max, the iterations they ran, and their best grasp's U against the full run's of the
-same seed. Targets (issue figure): p95 ≤ deadline + 50 ms, best U within 10 % of the full
+same seed; a deadline request refused (the first scoring did not fit) counts as one that
+missed both. Targets (issue figure): p95 ≤ deadline + 50 ms, best U within 10 % of the full
 run's.
 """
 
@@ -27,7 +28,7 @@ sys.path.insert(0, str(Path(__file__).parent))
 from _machine import machine
 
 from gracelang.cli.common import one_torch_thread
-from gracelang.client import GraspClient
+from gracelang.client import GraspClient, ServiceError
 from gracelang.service import GraspService, make_server
 
 ROOT = Path(__file__).parents[1]
@@ -45,38 +46,50 @@ def main() -> int:
     client = GraspClient(f"http://127.0.0.1:{server.server_address[1]}", timeout=300)
     ask = {"rules": "handover.grace", "scene": "shelf"}
     client.grasps(**ask, seed=0)  # warm: scene, rules, backends
-    latencies, ratios, iterations, full_seconds = [], [], [], []
+    latencies, ratios, iterations, full_seconds, first, refused = [], [], [], [], [], 0
     for seed in range(args.seeds):
         start = time.perf_counter()
         full = client.grasps(**ask, seed=seed)
         full_seconds.append(time.perf_counter() - start)
+        first.append(full["timings"]["sampling"] + full["timings"]["pool"])
         best = max(full["utility"])
         for _ in range(args.repeats):
             start = time.perf_counter()
-            timed = client.grasps(**ask, seed=seed, deadline=args.deadline)
+            try:
+                timed = client.grasps(**ask, seed=seed, deadline=args.deadline)
+            except ServiceError as e:
+                if e.kind != "deadline":
+                    raise
+                latencies.append(time.perf_counter() - start)
+                refused += 1
+                continue
             latencies.append(time.perf_counter() - start)
             iterations.append(timed["iterations"])
             ratios.append(abs(max(timed["utility"]) - best) / abs(best))
     server.shutdown()
     p95 = float(np.percentile(latencies, 95))
     within = sum(r <= 0.10 for r in ratios)
+    ratios = ratios or [float("nan")]
+    iterations = iterations or [0]
     print(f"machine: {machine()}")
     print(
         f"handover.grace on the shelf, seeds 0-{args.seeds - 1}: full run median "
-        f"{statistics.median(full_seconds):.2f} s, steps {full['iterations']}"
+        f"{statistics.median(full_seconds):.2f} s, steps {full['iterations']}; its sampling "
+        f"and first scoring (what a deadline must cover) median {statistics.median(first):.3f} s"
     )
     print(
         f"deadline {args.deadline} s, {len(latencies)} requests: latency p50 "
         f"{statistics.median(latencies):.3f} s, p95 {p95:.3f} s, max {max(latencies):.3f} s; "
         f"iterations ran: median {statistics.median(iterations):g}, "
-        f"min {min(iterations)}, max {max(iterations)}"
+        f"min {min(iterations)}, max {max(iterations)}; {refused} refused (422 deadline: "
+        "the first scoring did not fit)"
     )
     print(
         f"best U vs the full run's: mean {100 * statistics.mean(ratios):.1f} % off, max "
-        f"{100 * max(ratios):.1f} %, {within} of {len(ratios)} within 10 %"
+        f"{100 * max(ratios):.1f} %, {within} of {len(latencies)} within 10 %"
     )
     print(f"{'PASS' if p95 <= args.deadline + 0.05 else 'FAIL'} p95 <= deadline + 50 ms")
-    print(f"{'PASS' if within == len(ratios) else 'FAIL'} best U within 10 % of the full run's")
+    print(f"{'PASS' if within == len(latencies) else 'FAIL'} best U within 10 % of the full run's")
     return 0
 
 

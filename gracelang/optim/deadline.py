@@ -18,8 +18,9 @@ from dataclasses import dataclass, field
 from gracelang.errors import GraceRuntimeError
 
 # A first round's cost per grasp it makes, in first-scoring costs per grasp: an outer iteration
-# of handover.grace on the shelf (children perturbed, K = 2 gradient steps, scored) took 1.0-1.3
-FIRST_ROUND = 1.5
+# of handover.grace on the shelf (children perturbed, K = 2 gradient steps, IK from a fresh
+# warm-start store, scored) took 2.6-3.9 times the first scoring's cost per child
+FIRST_ROUND = 4.0
 clock = time.perf_counter  # the deadline's clock [s]; every reading of it goes through here
 
 

@@ -60,9 +60,11 @@ def test_a_sampled_scene_gives_the_same_seed_0_grasps_with_and_without_a_deadlin
 def test_the_deadline_cuts_the_iterations_and_keeps_the_best_so_far(
     hierarchy: gracelang.Hierarchy, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    full = optimize(hierarchy, Context(), initial=start_grasps())
+    full = optimize(hierarchy, Context(), initial=start_grasps(), perturbations=1)
     monkeypatch.setattr(deadline_module, "clock", Ticks(0.1))
-    cut = optimize(hierarchy, Context(), initial=start_grasps(), deadline=1.5, started=0.0)
+    cut = optimize(
+        hierarchy, Context(), initial=start_grasps(), perturbations=1, deadline=1.5, started=0.0
+    )
     assert cut.deadline_cut and 0 < cut.iterations < full.iterations == 6
     assert len(cut.history) == cut.iterations + 1
     assert cut.utility.max() >= cut.initial.utility.max().item()

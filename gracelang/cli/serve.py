@@ -81,6 +81,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         print(f"gracec serve: {e}", file=err)
         return EXIT_USAGE
     one_torch_thread()
+    signal.signal(signal.SIGTERM, _interrupt)
     server.verbose = args.verbose
     port = server.server_address[1]
     how = "one request at a time" if pool is None else f"{args.workers} workers"
@@ -89,7 +90,6 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         file=out,
     )
     out.flush()
-    signal.signal(signal.SIGTERM, _interrupt)
     try:
         server.serve_forever()
     except KeyboardInterrupt:

@@ -70,4 +70,3 @@ class Deadline:
             return True
         self.cut = True
         return False
-

@@ -86,6 +86,7 @@ def evolve(
         cost = clock.now() - began
     return population, history, count
 
+
 def _children(
     evaluate: Evaluate,
     parents: Population,

@@ -129,9 +129,7 @@ def _evolution(
     if int(params.get("pool", 0)) > 0:
         start = time.perf_counter()
         keep, spacing = int(params["samples"]), float(params["spacing"])
-        population, first, grasps = start_from_pool(
-            evaluate, grasps, keep, spacing, grow, deadline
-        )
+        population, first, grasps = start_from_pool(evaluate, grasps, keep, spacing, grow, deadline)
         timings = {"pool": time.perf_counter() - start}
     else:
         first = _first(evaluate, grasps, deadline)

@@ -181,7 +181,7 @@ def test_client_that_disconnects_mid_request(url: str, the_cloud: dict) -> None:
 def test_client_that_stalls_is_dropped_after_the_read_timeout(
     url: str, the_cloud: dict, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setattr(service_module._Handler, "timeout", 0.5)
+    monkeypatch.setattr(service_module._InProcess, "timeout", 0.5)
     host, port = url.removeprefix("http://").split(":")
     with socket.create_connection((host, int(port)), timeout=10) as s:
         s.sendall(post(b'{"rules": ', length=5000))  # and then nothing, connection kept open
@@ -203,3 +203,12 @@ def test_client_errors_are_clear() -> None:
         assert e.value.kind == "timeout"
     with pytest.raises(ServiceError, match="http://HOST:PORT"):
         GraspClient("ftp://x")
+
+
+def test_client_sends_batches_and_deadlines(url: str, the_cloud: dict) -> None:
+    batch = client(url).grasps("small.grace", clouds=[the_cloud, cloud(3)], seed=0, deadline=30)
+    single = client(url).grasps("small.grace", cloud=the_cloud, seed=0)
+    assert len(batch["results"]) == 2 and batch["results"][0]["grasps"] == single["grasps"]
+    assert batch["results"][0]["params"]["deadline"] == 15  # two contexts share the budget
+    with pytest.raises(ServiceError, match="one of a scene, a cloud or clouds"):
+        client(url).grasps("small.grace", scene="shelf", cloud=the_cloud)

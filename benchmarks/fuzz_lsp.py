@@ -3,7 +3,7 @@
 Each document is a didChange (whole text) followed by three requests at random positions (hover,
 completion or definition); any internal error, error message or missing answer stops the run.
 `use` of special files (/dev/zero, /dev/urandom, a FIFO) is mixed in when the loader refuses
-them (issue 16), else reported as skipped.
+them, else reported as skipped.
 Run: python benchmarks/fuzz_lsp.py [--documents 10000] [--seed 0]
 """
 

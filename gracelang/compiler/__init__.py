@@ -1,4 +1,4 @@
-"""compiler stage: checked AST → Hierarchy, and the utility maths (DESIGN.md §1, §2)."""
+"""compiler stage: checked AST → Hierarchy, and the utility maths (docs/language.md)."""
 
 from gracelang.compiler.frontend import (
     Analysis,
@@ -7,15 +7,26 @@ from gracelang.compiler.frontend import (
     compile_file,
     compile_source,
 )
-from gracelang.compiler.ir import CriterionNode, HierarchySpec, Level, OptimizeSpec
+from gracelang.compiler.ir import (
+    CriterionNode,
+    EmptySpecialization,
+    HierarchySpec,
+    Level,
+    OptimizeSpec,
+    SpecializationNeeded,
+)
 from gracelang.compiler.lower import optimizer_defaults
+from gracelang.lang.conditions import Situation
 
 __all__ = [
     "Analysis",
     "CriterionNode",
+    "EmptySpecialization",
     "HierarchySpec",
     "Level",
     "OptimizeSpec",
+    "Situation",
+    "SpecializationNeeded",
     "analyze_file",
     "analyze_source",
     "compile_file",

@@ -4,7 +4,8 @@
 raises `GraceSyntaxError` / `GraceSemanticError` carrying all of them, and warnings ride along on
 the result. The checker is given its schemas as lookups: `registry` for criterion backends
 (default: the criteria registry, whose built-in schemas are data) and `methods` for `optimize`
-(default: `gracelang.schema.methods`); neither imports a backend's libraries.
+(default: `gracelang.schema.methods`); neither imports a backend's libraries. The tasks, kinds
+and parts that conditions may test come as `vocabulary` (default: the task table's, as data).
 """
 
 from __future__ import annotations
@@ -15,8 +16,10 @@ from typing import TYPE_CHECKING
 
 from gracelang.compiler.ir import HierarchySpec
 from gracelang.compiler.lower import lower
+from gracelang.compiler.vocabulary import default_vocabulary
 from gracelang.errors import GraceSemanticError, GraceSourceError, GraceSyntaxError
 from gracelang.lang.checks import CHECKS, CheckState
+from gracelang.lang.conditions import Vocabulary
 from gracelang.lang.diagnostics import Diagnostic, DiagnosticSink
 from gracelang.lang.loader import Program, load_file, load_source
 from gracelang.schema.methods import METHOD_LOOKUP
@@ -62,12 +65,19 @@ def _analyze(
     sources: dict[str, str],
     registry: SchemaLookup | None,
     methods: SchemaLookup | None,
+    vocabulary: Vocabulary | None = None,
 ) -> Analysis:
     if program is None or (sink.has_errors and not program.main.items):
         return Analysis(None, tuple(sink.sorted()), sources, syntax_failed=True)
     if sink.has_errors:  # a used file failed to load or parse: report that alone
         return Analysis(None, tuple(sink.sorted()), sources, syntax_failed=True)
-    state = CheckState(program, default_backends(registry), methods or METHOD_LOOKUP, sink)
+    state = CheckState(
+        program,
+        default_backends(registry),
+        methods or METHOD_LOOKUP,
+        sink,
+        vocabulary or default_vocabulary(),
+    )
     for check in CHECKS:
         check(state)
     diagnostics = tuple(sink.sorted())
@@ -82,20 +92,24 @@ def analyze_source(
     base_dir: str | Path | None = None,
     registry: SchemaLookup | None = None,
     methods: SchemaLookup | None = None,
+    vocabulary: Vocabulary | None = None,
 ) -> Analysis:
     """Check `text`; `use` paths resolve against `base_dir` (default: the current folder)."""
     sink = DiagnosticSink()
     program = load_source(text, path, sink, Path(base_dir or "."))
     sources = program.sources if program else {path: text}
-    return _analyze(program, sink, sources, registry, methods)
+    return _analyze(program, sink, sources, registry, methods, vocabulary)
 
 
 def analyze_file(
-    path: str | Path, registry: SchemaLookup | None = None, methods: SchemaLookup | None = None
+    path: str | Path,
+    registry: SchemaLookup | None = None,
+    methods: SchemaLookup | None = None,
+    vocabulary: Vocabulary | None = None,
 ) -> Analysis:
     sink = DiagnosticSink()
     program, sources = load_file(path, sink)
-    return _analyze(program, sink, sources, registry, methods)
+    return _analyze(program, sink, sources, registry, methods, vocabulary)
 
 
 def compile_source(

@@ -10,9 +10,10 @@ import numpy as np
 import torch
 
 from gracelang.compiler.evaluation import Evaluation
-from gracelang.compiler.ir import HierarchySpec
+from gracelang.compiler.ir import DEFAULT_THRESHOLD, HierarchySpec, SpecializationNeeded
 from gracelang.compiler.parallel import criteria_in_parallel
 from gracelang.errors import BackendError
+from gracelang.lang.conditions import Situation
 
 if TYPE_CHECKING:
     from gracelang.context import Context
@@ -20,17 +21,36 @@ if TYPE_CHECKING:
     from gracelang.criteria.registry import Registry
 
 
-class Hierarchy:
-    """Levels of criteria and the utility over them (DESIGN.md §1).
+class _Backends:
+    """Criterion objects and their measured costs by criterion name, shared by a hierarchy and
+    its specializations (so a backend loads its weights or robot model once)."""
 
-    Backends are created on first evaluation, so compiling never needs Pinocchio or weights.
+    def __init__(self) -> None:
+        self.instances: dict[str, Criterion] = {}
+        self.costs: dict[str, float] = {}  # [s] per criterion call, a running average
+
+
+class Hierarchy:
+    """Levels of criteria and the utility over them (docs/language.md, "Meaning").
+
+    Backends are created on first evaluation, so compiling never needs Pinocchio or weights. A
+    hierarchy with conditions (`when ...`) evaluates through its specialization to the
+    context's situation (`specialize`), made once per situation.
     """
 
-    def __init__(self, spec: HierarchySpec, registry: Registry | None = None) -> None:
+    def __init__(
+        self,
+        spec: HierarchySpec,
+        registry: Registry | None = None,
+        *,
+        _shared: _Backends | None = None,
+    ) -> None:
         self.spec = spec
         self._registry = registry
+        self._shared = _shared or _Backends()
+        self._costs = self._shared.costs
         self._instances: dict[str, Criterion] | None = None
-        self._costs: dict[str, float] = {}  # [s] per criterion call, a running average
+        self._specialized: dict[Situation, Hierarchy] = {}
 
     def __getattr__(self, name: str) -> Any:  # name, levels, criteria, spec_hash, ...
         if name.startswith("_"):
@@ -39,27 +59,51 @@ class Hierarchy:
 
     def __repr__(self) -> str:
         levels = " > ".join(" & ".join(level.names) for level in self.spec.levels)
-        return f"Hierarchy({self.spec.name!r}: {levels})"
+        if self.spec.requirements:
+            levels += "; requires " + " & ".join(self.spec.requirement_names)
+        when = " (conditional)" if self.spec.conditional else ""
+        return f"Hierarchy({self.spec.name!r}: {levels}{when})"
+
+    def specialize(self, where: Context | Situation) -> Hierarchy:
+        """This hierarchy in the situation of a context (its task, its object's kind and part
+        names) or in a given `Situation`: itself when it has no conditions, else the hierarchy
+        of `HierarchySpec.specialize`, made once per situation. Raises
+        `gracelang.compiler.ir.EmptySpecialization` when no priority applies there."""
+        if not self.spec.conditional:
+            return self
+        situation = where if isinstance(where, Situation) else Situation.of(where)
+        found = self._specialized.get(situation)
+        if found is None:
+            spec = self.spec.specialize(situation)
+            found = Hierarchy(spec, self._registry, _shared=self._shared)
+            self._specialized[situation] = found
+        return found
 
     def backends(self) -> dict[str, Criterion]:
-        """The criterion objects, by criterion name, created once."""
+        """The criterion objects of the columns (ranked criteria, then requirements), by
+        criterion name, created once."""
         if self._instances is None:
             from gracelang.criteria.registry import REGISTRY
 
             registry = self._registry or REGISTRY
-            self._instances = {
-                c.name: registry.create(c.backend, **c.params) for c in self.spec.criteria
-            }
+            made = self._shared.instances
+            for c in self.spec.columns:
+                if c.name not in made:
+                    made[c.name] = registry.create(c.backend, **c.params)
+            self._instances = {c.name: made[c.name] for c in self.spec.columns}
         return self._instances
 
     def logits(self, T_world_grasp: Any, context: Context) -> torch.Tensor:
-        """(B, C) logits of every criterion, in `criteria` order.
+        """(B, C + R) logits of every criterion, then of every requirement (`spec.columns`);
+        of the specialization to `context` when the hierarchy has conditions.
 
         The criteria run on this thread and one helper thread (`criteria_in_parallel`): their
         torch operations and the compiled kernels release the GIL, which on this project's
         2-core machine cut GRaCE-OPT's wall time by about 15 %. The lanes are balanced by each
         criterion's measured CPU time per call (a running average), so that they end together.
         """
+        if self.spec.conditional:
+            return self.specialize(context).logits(T_world_grasp, context)
         grasps = as_grasps(T_world_grasp)
         backends = self.backends()
         outputs = criteria_in_parallel(
@@ -96,20 +140,40 @@ class Hierarchy:
     def evaluate(
         self, T_world_grasp: Any, context: Context, weighting: str | None = None
     ) -> Evaluation:
+        """Evaluation of grasps in `context` (of its specialization, with conditions)."""
+        if self.spec.conditional:
+            return self.specialize(context).evaluate(T_world_grasp, context, weighting)
         return self.evaluate_logits(self.logits(T_world_grasp, context), weighting)
 
     def evaluate_logits(self, logits: Any, weighting: str | None = None) -> Evaluation:
-        """Evaluation from given logits (B, C), e.g. criteria computed elsewhere."""
+        """Evaluation from given logits (B, C + R), e.g. criteria computed elsewhere; the
+        hierarchy must be unconditional (or specialized: `specialize`)."""
+        if self.spec.conditional:
+            raise SpecializationNeeded(self.spec, "an evaluation of logits")
         logits = torch.as_tensor(logits, dtype=torch.float64)
-        if logits.ndim != 2 or logits.shape[1] != len(self.spec.criteria):
+        columns = self.spec.columns
+        if logits.ndim != 2 or logits.shape[1] != len(columns):
             raise ValueError(
-                f"logits must have shape (B, {len(self.spec.criteria)}) for "
-                f"criteria {self.spec.criterion_names}, got {tuple(logits.shape)}"
+                f"logits must have shape (B, {len(columns)}) for criteria "
+                f"{self.spec.criterion_names}"
+                + (
+                    f" and requirements {self.spec.requirement_names}"
+                    if self.spec.requirements
+                    else ""
+                )
+                + f", got {tuple(logits.shape)}"
             )
         if weighting is None:
             weighting = str(self.spec.optimize.params.get("lower_bound", "uniform"))
+        thresholds = self.spec.thresholds
         return Evaluation(
-            self.spec.criterion_names, logits, self.spec.level_of, self.spec.n_levels, weighting
+            self.spec.criterion_names,
+            logits,
+            self.spec.level_of,
+            self.spec.n_levels,
+            weighting,
+            thresholds if any(t != DEFAULT_THRESHOLD for t in thresholds) else (),
+            self.spec.requirement_names,
         )
 
     def utility(self, T_world_grasp: Any, context: Context) -> torch.Tensor:

@@ -1,4 +1,4 @@
-"""The utility maths of DESIGN.md §1, batched in torch from criterion logits.
+"""The utility maths of the GRaCE method, batched in torch from criterion logits.
 
 With N levels, level i (1 = most important) has weight w_i = 2^(N-i) and probability
 P_i = prod_j p_ij, p = sigmoid(logit):
@@ -10,6 +10,8 @@ L is Jensen's bound on log(U + 2^N) = log sum_i (1/N)(N w_i P_i), so L <= log(U 
 The "rank" variant weights level i by alpha_i = w_i / W (W = 2^N - 1):
     L_rank(g) = log W + sum_i alpha_i log P_i <= log(U + 2^N).
 Log-probabilities come from logsigmoid (never log(sigmoid)), so steep criteria keep gradients.
+A threshold θ moves a criterion's logit by logit(θ) (`threshold_offsets`) before any of this; a
+grasp failing a requirement has 2^N taken off its U (`gated_utility`).
 Everything is float64: U must tell ranks apart exactly up to the deepest allowed hierarchy.
 """
 
@@ -64,6 +66,20 @@ def lower_bound_from_levels(log_levels: torch.Tensor, weighting: str = "uniform"
         total = weights.sum()
         return torch.log(total) + log_levels @ (weights / total)
     raise ValueError(f"weighting must be 'uniform' or 'rank', not {weighting!r}")
+
+
+def threshold_offsets(thresholds: tuple[float, ...]) -> torch.Tensor:
+    """(C,) float64 logit(θ) = log θ - log(1 - θ) of each threshold in (0, 1); 0 at θ = 1/2."""
+    return torch.tensor(
+        [0.0 if t == 0.5 else math.log(t) - math.log1p(-t) for t in thresholds],
+        dtype=torch.float64,
+    )
+
+
+def gated_utility(utility: torch.Tensor, met: torch.Tensor, n_levels: int) -> torch.Tensor:
+    """(B,) U of N levels, less 2^N where `met` (B,) is False: below every grasp that meets
+    the requirements (U >= -2^N), in the same order among the grasps that fail them."""
+    return utility - 2.0**n_levels * (~met).to(utility.dtype)
 
 
 def utility(logits: torch.Tensor, level_of: torch.Tensor, n_levels: int) -> torch.Tensor:

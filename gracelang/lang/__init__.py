@@ -1,1 +1,2 @@
-"""lang stage of gracelang (see DESIGN.md §2)."""
+"""lang stage of gracelang: parser, AST, semantic checks, diagnostics, formatter
+(docs/language.md, docs/architecture.md)."""

@@ -60,6 +60,51 @@ class Argument:
 
 
 @dataclass(frozen=True)
+class Threshold:
+    """`>= 0.9`: the probability at which a criterion counts as met."""
+
+    value: Number
+    span: Span  # from `>=` to the end of the number
+
+
+@dataclass(frozen=True)
+class Member:
+    """A criterion named in a priority or a `require`, with its threshold if one is written."""
+
+    name: Name
+    threshold: Threshold | None
+    span: Span
+
+
+@dataclass(frozen=True)
+class Equals:
+    """`task = "handover"`: the subject (task, kind or part) and the value it is tested for."""
+
+    subject: Name
+    value: String
+    span: Span
+
+
+@dataclass(frozen=True)
+class AllOf:
+    """`a and b and ...`: two or more terms, none of them an `AllOf`."""
+
+    terms: tuple[Condition, ...]
+    span: Span
+
+
+@dataclass(frozen=True)
+class AnyOf:
+    """`a or b or ...`: two or more terms, none of them an `AnyOf`."""
+
+    terms: tuple[Condition, ...]
+    span: Span
+
+
+Condition = Equals | AllOf | AnyOf
+
+
+@dataclass(frozen=True)
 class HierarchyDecl:
     name: Name
     span: Span
@@ -77,14 +122,30 @@ class CriterionDecl:
     backend: Name  # dotted, e.g. "collision.boxes"
     arguments: tuple[Argument, ...]
     span: Span
+    threshold: Threshold | None = None
+    condition: Condition | None = None  # after `when`
 
 
 @dataclass(frozen=True)
 class PriorityDecl:
     level: int
     level_span: Span
-    names: tuple[Name, ...]
+    members: tuple[Member, ...]
     span: Span
+    condition: Condition | None = None  # after `when`
+
+    @property
+    def names(self) -> tuple[Name, ...]:
+        return tuple(m.name for m in self.members)
+
+
+@dataclass(frozen=True)
+class RequireDecl:
+    """`require NAME [>= θ] [when ...]`: a criterion every returned grasp must meet."""
+
+    member: Member
+    span: Span
+    condition: Condition | None = None
 
 
 @dataclass(frozen=True)
@@ -102,7 +163,7 @@ class Comment:
     span: Span
 
 
-Item = HierarchyDecl | UseDecl | CriterionDecl | PriorityDecl | OptimizeDecl
+Item = HierarchyDecl | UseDecl | CriterionDecl | PriorityDecl | RequireDecl | OptimizeDecl
 
 
 @dataclass(frozen=True)

@@ -7,44 +7,26 @@ state for the checks after it. All run, so that every problem in a file is repor
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import TypeAlias
 
 from gracelang.lang import ast
-from gracelang.lang.diagnostics import DiagnosticSink
-from gracelang.lang.loader import Program
-from gracelang.lang.values import ResolvedArguments, resolve_arguments, suggest
+from gracelang.lang.check_state import CheckState, Declared
+from gracelang.lang.context_checks import (
+    check_conditions,
+    check_conditions_can_hold,
+    check_criteria_used_once,
+    check_priority_numbers,
+    check_requirements_declared,
+    check_some_level_applies,
+    check_thresholds,
+    check_uses_can_apply,
+)
+from gracelang.lang.values import resolve_arguments, suggest
 from gracelang.schema.methods import method_owner
-from gracelang.schema.params import SchemaLookup
 
 # The deepest hierarchy whose utility stays rank preserving in float64: the sum of N weights up
 # to 2^(N-1) must keep a difference of 1 exact, i.e. N * 2^N * 2^-52 < 1/2.
 MAX_LEVELS = 45
-
-
-@dataclass(frozen=True)
-class Declared:
-    decl: ast.CriterionDecl
-    path: str
-
-
-@dataclass
-class CheckState:
-    program: Program
-    backends: SchemaLookup
-    optimizers: SchemaLookup
-    sink: DiagnosticSink
-    criteria: dict[str, Declared] = field(default_factory=dict)
-    arguments: dict[str, ResolvedArguments] = field(default_factory=dict)
-    levels: dict[int, ast.PriorityDecl] = field(default_factory=dict)
-    optimize: tuple[ast.OptimizeDecl, ResolvedArguments] | None = None
-
-    @property
-    def path(self) -> str:
-        return self.program.main.path
-
-    def items(self, kind: type) -> list:
-        return self.program.main.of_type(kind)
 
 
 Check: TypeAlias = Callable[[CheckState], None]
@@ -129,42 +111,6 @@ def check_arguments(state: CheckState) -> None:
             )
 
 
-def check_priority_numbers(state: CheckState) -> None:
-    """Priorities are numbered 1..N, each number once, no gaps."""
-    for decl in state.items(ast.PriorityDecl):
-        first = state.levels.get(decl.level)
-        if first is not None:
-            state.sink.error(
-                state.path,
-                decl.level_span,
-                "duplicate-priority",
-                f"priority {decl.level} is declared twice",
-                f"first at line {first.span.line}; join all its criteria with 'and' on one line",
-            )
-        elif decl.level < 1:
-            state.sink.error(
-                state.path,
-                decl.level_span,
-                "priority-number",
-                "priorities start at 1",
-                "1 is the most important",
-            )
-        else:
-            state.levels[decl.level] = decl
-    present = sorted(state.levels)
-    for expected, decl_level in enumerate(present, start=1):
-        if decl_level != expected:
-            decl = state.levels[decl_level]
-            state.sink.error(
-                state.path,
-                decl.level_span,
-                "priority-gap",
-                f"priority {decl_level} has no priority {expected} before it",
-                f"priorities run 1..N without gaps; renumber it as {expected}",
-            )
-            break
-
-
 def check_priority_names(state: CheckState) -> None:
     """Every name in a priority is a declared criterion."""
     declared = list(state.criteria)
@@ -191,30 +137,9 @@ def check_priority_names(state: CheckState) -> None:
             )
 
 
-def check_criteria_used_once(state: CheckState) -> None:
-    """A criterion stands in at most one priority, once."""
-    first_use: dict[str, tuple[int, ast.Name]] = {}
-    for decl in state.items(ast.PriorityDecl):
-        for name in decl.names:
-            if name.text not in state.criteria:
-                continue
-            if name.text in first_use:
-                level, where = first_use[name.text]
-                place = "this priority" if level == decl.level else f"priority {level}"
-                state.sink.error(
-                    state.path,
-                    name.span,
-                    "criterion-reused",
-                    f"criterion '{name.text}' is already used in {place}",
-                    f"first used at line {where.span.line}; a criterion belongs to one priority",
-                )
-            else:
-                first_use[name.text] = (decl.level, name)
-
-
 def check_unused_criteria(state: CheckState) -> None:
-    """Warn about criteria declared in this file that no priority uses."""
-    used = {n.text for d in state.items(ast.PriorityDecl) for n in d.names}
+    """Warn about criteria declared in this file that no priority or requirement uses."""
+    used = {member.name.text for member, _, _ in state.uses()}
     for name, declared in state.criteria.items():
         if name not in used and declared.path == state.path:
             state.sink.warning(
@@ -222,7 +147,7 @@ def check_unused_criteria(state: CheckState) -> None:
                 declared.decl.name.span,
                 "unused-criterion",
                 f"criterion '{name}' is declared but no priority uses it",
-                "add it to a priority or remove it",
+                "add it to a priority or a 'require', or remove it",
             )
 
 
@@ -241,7 +166,7 @@ def check_not_empty(state: CheckState) -> None:
 def check_depth(state: CheckState) -> None:
     """No more levels than float64 can rank exactly."""
     if len(state.levels) > MAX_LEVELS:
-        decl = state.levels[sorted(state.levels)[MAX_LEVELS]]
+        decl = state.levels[sorted(state.levels)[MAX_LEVELS]][0]
         state.sink.error(
             state.path,
             decl.level_span,
@@ -287,11 +212,18 @@ CHECKS: tuple[Check, ...] = (
     check_duplicate_criteria,
     check_backends,
     check_arguments,
+    check_thresholds,
+    check_conditions,
+    check_conditions_can_hold,
     check_priority_numbers,
     check_priority_names,
+    check_requirements_declared,
+    check_uses_can_apply,
     check_criteria_used_once,
     check_unused_criteria,
     check_not_empty,
+    check_some_level_applies,
     check_depth,
     check_optimize,
 )
+__all__ = ["CHECKS", "MAX_LEVELS", "Check", "CheckState", "Declared"]

@@ -24,7 +24,7 @@ from gracelang.errors import GraceSyntaxError
 from gracelang.lang import ast
 from gracelang.lang.comments import Attached, arguments_of, place_comments
 from gracelang.lang.parser import parse_with_comments
-from gracelang.lang.printer import format_value
+from gracelang.lang.printer import format_tail, format_value
 
 WIDTH = 100  # columns an argument list may fill; a single argument may run past it
 _GROUP = {
@@ -32,6 +32,7 @@ _GROUP = {
     ast.UseDecl: 0,
     ast.CriterionDecl: 1,
     ast.PriorityDecl: 2,
+    ast.RequireDecl: 2,
     ast.OptimizeDecl: 3,
 }
 
@@ -188,12 +189,14 @@ def _code_lines(item: ast.Item, source: _Source, pad: int, exploded: bool) -> li
     if isinstance(item, ast.UseDecl):
         return [f"use {source.raw(item.path.span)}"]
     if isinstance(item, ast.PriorityDecl):
-        names = " and ".join(n.text for n in item.names)
-        return [f"priority {source.raw(item.level_span)}: {names}"]
+        members = " and ".join(_member(m) for m in item.members)
+        return [f"priority {source.raw(item.level_span)}: {members}{_tail(item, source)}"]
+    if isinstance(item, ast.RequireDecl):
+        return [f"require {_member(item.member)}{_tail(item, source)}"]
     header = _header(item, pad)
     args = [f"{a.name.text} = {_value(a.value, source)}" for a in item.arguments]
     if not args:
-        return [header + ")"]
+        return [header + ")" + _tail(item, source)]
     lines = [header + args[0]]
     for arg in args[1:]:
         if not exploded and len(lines[-1]) + len(", ") + len(arg) + len(")") <= WIDTH:
@@ -201,8 +204,19 @@ def _code_lines(item: ast.Item, source: _Source, pad: int, exploded: bool) -> li
         else:
             lines[-1] += ","
             lines.append(" " * len(header) + arg)
-    lines[-1] += ")"
+    lines[-1] += ")" + _tail(item, source)
     return lines
+
+
+def _member(member: ast.Member) -> str:
+    return member.name.text + format_tail(member.threshold, None)
+
+
+def _tail(item: ast.Item, source: _Source) -> str:
+    """A declaration's threshold and a statement's `when`, strings as written."""
+    threshold = item.threshold if isinstance(item, ast.CriterionDecl) else None
+    condition = getattr(item, "condition", None)
+    return format_tail(threshold, condition, lambda s: source.raw(s.span))
 
 
 def _value(value: ast.Value, source: _Source) -> str:

@@ -24,7 +24,7 @@ from gracelang.lang.diagnostics import Diagnostic, DiagnosticSink
 from gracelang.lang.grammar import grammar_text
 from gracelang.lang.syntax_messages import describe_error
 
-_STATEMENT_START = re.compile(r"^[ \t]*(hierarchy|use|criterion|priority|optimize)\b", re.M)
+_STATEMENT_START = re.compile(r"^[ \t]*(hierarchy|use|criterion|priority|require|optimize)\b", re.M)
 _MAX_SYNTAX_ERRORS = 50
 _MAX_LEVEL_DIGITS = 9  # a priority needs at most 2 (there are at most 45); int() fails past 4300
 _comments: ContextVar[list[Token] | None] = ContextVar("grace_comments", default=None)
@@ -185,6 +185,40 @@ def _arguments(tree: Tree | None) -> tuple[ast.Argument, ...]:
     return tuple(args)
 
 
+def _threshold(tree: Tree | None) -> ast.Threshold | None:
+    if tree is None:
+        return None
+    number: Token = tree.children[0]  # type: ignore[assignment]
+    value = ast.Number(float(number), str(number), None, _span(number))
+    return ast.Threshold(value, _span(tree.meta))
+
+
+def _member(tree: Tree) -> ast.Member:
+    name, threshold = list[Any](tree.children)
+    return ast.Member(_name(name), _threshold(threshold), _span(tree.meta))
+
+
+def _condition(tree: Tree) -> ast.Condition:
+    """An `equals`, `all_of` or `any_of` tree; a group of the same kind inside (`a and (b and
+    c)`) joins its parent, so that printing without the parentheses parses back the same."""
+    kids = list[Any](tree.children)
+    if tree.data == "equals":
+        subject, value = kids
+        return ast.Equals(
+            _name(subject), ast.String(_unquote(str(value)), _span(value)), _span(tree.meta)
+        )
+    kind = ast.AllOf if tree.data == "all_of" else ast.AnyOf
+    terms: list[ast.Condition] = []
+    for kid in kids:
+        term = _condition(kid)
+        terms.extend(term.terms if isinstance(term, kind) else (term,))
+    return kind(tuple(terms), _span(tree.meta))
+
+
+def _when(tree: Tree | None) -> ast.Condition | None:
+    return None if tree is None else _condition(tree.children[0])
+
+
 def _item(tree: Tree) -> ast.Item:
     span, kids = _span(tree.meta), list[Any](tree.children)
     if tree.data == "hierarchy_decl":
@@ -192,19 +226,26 @@ def _item(tree: Tree) -> ast.Item:
     if tree.data == "use_decl":
         return ast.UseDecl(ast.String(_unquote(str(kids[0])), _span(kids[0])), span)
     if tree.data == "criterion_decl":
-        name, backend, arguments = kids
+        name, backend, arguments, threshold, when = kids
         parts = backend.children
         backend_span = ast.Span(
             parts[0].line, parts[0].column, parts[-1].end_line, parts[-1].end_column
         )
         dotted = ast.Name(".".join(str(p) for p in parts), backend_span)
-        return ast.CriterionDecl(_name(name), dotted, _arguments(arguments), span)
+        return ast.CriterionDecl(
+            _name(name), dotted, _arguments(arguments), span, _threshold(threshold), _when(when)
+        )
     if tree.data == "priority_decl":
-        level, *names = kids
+        level, *members, when = kids
         digits = len(str(level).lstrip("0"))
         if digits > _MAX_LEVEL_DIGITS:
             raise _LiteralTooLarge(_span(level), digits)
-        return ast.PriorityDecl(int(level), _span(level), tuple(_name(n) for n in names), span)
+        return ast.PriorityDecl(
+            int(level), _span(level), tuple(_member(m) for m in members), span, _when(when)
+        )
+    if tree.data == "require_decl":
+        member, when = kids
+        return ast.RequireDecl(_member(member), span, _when(when))
     if tree.data == "optimize_decl":
         method, arguments = kids
         return ast.OptimizeDecl(_name(method), _arguments(arguments), span)

@@ -4,6 +4,8 @@ see, with comments, alignment and wrapping, is `formatter.py` (`gracec fmt`)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 from gracelang.lang import ast
 
 
@@ -21,6 +23,35 @@ def format_value(value: ast.Value) -> str:
     return "true" if value.value else "false"
 
 
+def format_condition(
+    condition: ast.Condition,
+    string: Callable[[ast.String], str] = lambda s: quote(s.value),
+    inner: bool = False,
+) -> str:
+    """`task = "a" and (kind = "b" or kind = "c")`: parentheses only where `or` sits inside
+    `and`; `string` prints a value (the formatter keeps it as written)."""
+    if isinstance(condition, ast.Equals):
+        return f"{condition.subject.text} = {string(condition.value)}"
+    if isinstance(condition, ast.AllOf):
+        return " and ".join(format_condition(t, string, inner=True) for t in condition.terms)
+    joined = " or ".join(format_condition(t, string) for t in condition.terms)
+    return f"({joined})" if inner else joined
+
+
+def format_tail(
+    threshold: ast.Threshold | None,
+    condition: ast.Condition | None,
+    string: Callable[[ast.String], str] = lambda s: quote(s.value),
+) -> str:
+    """` >= 0.9 when task = "x"`: what may follow a criterion's name or declaration."""
+    text = f" >= {threshold.value.text}" if threshold is not None else ""
+    return text + (f" when {format_condition(condition, string)}" if condition else "")
+
+
+def format_member(member: ast.Member) -> str:
+    return member.name.text + format_tail(member.threshold, None)
+
+
 def _arguments(arguments: tuple[ast.Argument, ...]) -> str:
     return ", ".join(f"{a.name.text} = {format_value(a.value)}" for a in arguments)
 
@@ -31,9 +62,13 @@ def format_item(item: ast.Item) -> str:
     if isinstance(item, ast.UseDecl):
         return f"use {quote(item.path.value)}"
     if isinstance(item, ast.CriterionDecl):
-        return f"criterion {item.name.text} = {item.backend.text}({_arguments(item.arguments)})"
+        call = f"{item.backend.text}({_arguments(item.arguments)})"
+        return f"criterion {item.name.text} = {call}{format_tail(item.threshold, item.condition)}"
     if isinstance(item, ast.PriorityDecl):
-        return f"priority {item.level}: {' and '.join(n.text for n in item.names)}"
+        members = " and ".join(format_member(m) for m in item.members)
+        return f"priority {item.level}: {members}{format_tail(None, item.condition)}"
+    if isinstance(item, ast.RequireDecl):
+        return f"require {format_member(item.member)}{format_tail(None, item.condition)}"
     return f"optimize {item.method.text}({_arguments(item.arguments)})"
 
 

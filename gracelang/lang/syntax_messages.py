@@ -23,13 +23,17 @@ LABELS: dict[str, str] = {
     "USE": "'use'",
     "CRITERION": "'criterion'",
     "PRIORITY": "'priority'",
+    "REQUIRE": "'require'",
     "OPTIMIZE": "'optimize'",
     "AND": "'and'",
+    "OR": "'or'",
+    "WHEN": "'when'",
+    "_AT_LEAST": "'>='",
     "TRUE": "'true'",
     "FALSE": "'false'",
     "$END": "end of file",
 }
-STATEMENTS = {"HIERARCHY", "USE", "CRITERION", "PRIORITY", "OPTIMIZE"}
+STATEMENTS = {"HIERARCHY", "USE", "CRITERION", "PRIORITY", "REQUIRE", "OPTIMIZE"}
 
 
 def expected_labels(expected: Iterable[str]) -> str:
@@ -38,7 +42,7 @@ def expected_labels(expected: Iterable[str]) -> str:
     labels = []
     if names >= STATEMENTS:
         names -= STATEMENTS
-        labels.append("a statement (hierarchy, use, criterion, priority, optimize)")
+        labels.append("a statement (hierarchy, use, criterion, priority, require, optimize)")
     if {"TRUE", "FALSE", "NUMBER", "STRING"} <= names:
         names -= {"TRUE", "FALSE", "NUMBER", "STRING"}
         labels.append("a value (number, string, true or false)")
@@ -83,12 +87,22 @@ def _token_hint(e: UnexpectedToken, expected: set[str]) -> str:
     kind = "NAME" if e.token.type == "UNIT" else e.token.type
     if kind == "NAME" and "STRING" in expected and "NUMBER" in expected:
         return f'strings are written in double quotes: "{e.token}"'
+    if kind == "NAME" and expected == {"STRING"}:
+        return f'a condition tests a value in double quotes: task = "{e.token}"'
+    if kind == "EQUAL" and expected == {"STRING"}:
+        return "a condition is written with one '=': task = \"handover\""
+    if kind in ("NAME", "INT") and expected == {"NUMBER"}:
+        return "a threshold is a probability between 0 and 1: clear >= 0.9"
     if kind == "NAME" and "AND" in expected:
         return "criteria of one priority are joined with 'and': priority 2: a and b"
     if kind == "NAME" and expected >= STATEMENTS:
         return "every statement starts with a keyword, e.g. 'criterion NAME = BACKEND(...)'"
     if kind == "NUMBER" and ("INT" in expected or "COLON" in expected):
         return "priorities are whole numbers 1, 2, 3, ..."
+    if kind == "OR" and "WHEN" in expected:
+        return (
+            "'or' joins conditions after 'when'; the criteria of a priority are joined with 'and'"
+        )
     if kind == "$END" and "RPAR" in expected:
         return "an argument list is missing its closing ')'"
     if kind == "EQUAL" and "COLON" in expected:
@@ -102,9 +116,17 @@ def _char_hint(char: str, allowed: set[str]) -> str:
     if char == "'":
         return 'strings are written in double quotes: "like this"'
     if char == "&":
-        return "join criteria with 'and'"
+        return "join criteria, or conditions, with 'and'"
+    if char == "|":
+        return "join conditions with 'or'"
+    if char == "%":
+        return "a threshold is a probability between 0 and 1: write 0.9, not 90%"
+    if char in "><!" and "_AT_LEAST" in allowed:
+        return "a threshold is written NAME >= 0.9"
     if char == '"' and "STRING" not in allowed:
-        return "a string may only stand after 'use' or as a parameter value"
+        return (
+            "a string stands after 'use', as a parameter value or in a condition (task = \"use\")"
+        )
     if char == "-" and allowed and "INT" in allowed:
         return "priorities are whole numbers 1, 2, 3, ..."
     return ""

@@ -91,7 +91,7 @@ def test_reordering_priorities_is_an_edit_of_the_priority_lines(test_registry: R
     )
     h = gracelang.compile_source(swapped, registry=test_registry)
     ev = h.evaluate(grasps([0.5, 0.0], [False, True]), Context())
-    assert ev.utility[0] > ev.utility[1]  # now height outranks orientation
+    assert ev.utility[0] > ev.utility[1]  # height outranks orientation
 
 
 def test_errors_raise_with_all_diagnostics(test_registry: Registry) -> None:

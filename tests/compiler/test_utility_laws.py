@@ -1,10 +1,13 @@
-"""The laws of the utility (DESIGN.md §1), as property tests over random hierarchies.
+"""The laws of the utility (docs/language.md, "Meaning"), as property tests over random hierarchies.
 
 - rank preservation: with the levels above i equal, a grasp whose level i holds (P_i = 1) beats
   one whose level i fails (P_i = 0), whatever happens below;
 - monotonicity: U never decreases when any one probability increases;
 - range: U in [-2^N, -1], and exactly -1 / -2^N at all-ones / all-zeros;
-- bound: L <= log(U + 2^N) for both weightings.
+- bound: L <= log(U + 2^N) for both weightings;
+- thresholds: the same laws on thresholded probabilities; raising a threshold acts on its own
+  level only; a grasp better on every criterion is never ranked below another;
+- requirements: U kept where they are met, 2^N below every meeting grasp where not.
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from gracelang.compiler import utility as maths
+from gracelang.compiler.evaluation import Evaluation
 from gracelang.lang.checks import MAX_LEVELS
 
 settings.register_profile("utility", max_examples=150, deadline=None)
@@ -145,3 +149,105 @@ def test_satisfied_levels_and_hard_rank() -> None:
     )
     assert maths.satisfied_levels(level_probs).tolist() == [3, 1, 0]
     assert maths.hard_rank(level_probs).tolist() == [1.0, 3.0, 5.0]
+
+
+# Thresholds and requirements (docs/language.md, "Thresholds", "Requirements"): the laws above
+# hold for p' = σ(logit p − logit θ), and a threshold acts on its own level only.
+
+thresholds = st.floats(0.01, 0.99)
+
+
+def evaluation(
+    logits: torch.Tensor, level_of: torch.Tensor, n: int, theta: list[float], requirements: int = 0
+) -> Evaluation:
+    c = len(level_of)
+    return Evaluation(
+        tuple(f"c{k}" for k in range(c)),
+        logits,
+        tuple(level_of.tolist()),
+        n,
+        thresholds=tuple(theta),
+        requirements=tuple(f"r{k}" for k in range(requirements)),
+    )
+
+
+@given(hierarchy(), st.data())
+def test_rank_preservation_on_thresholded_probabilities(
+    h: tuple[torch.Tensor, int], data: st.DataObject
+) -> None:
+    """Holding a level (p' ~ 1 on each of its criteria) beats failing it (p' ~ 0 on one),
+    whatever the thresholds and the levels below."""
+    level_of, n = h
+    c = len(level_of)
+    theta = data.draw(st.lists(thresholds, min_size=c, max_size=c))
+    shift = torch.tensor([math.log(t / (1 - t)) for t in theta], dtype=torch.float64)
+    level = data.draw(st.integers(0, n - 1))
+    margins = st.lists(st.floats(-30, 30), min_size=c, max_size=c)
+    above, winner, loser = (data.draw(margins) for _ in range(3))
+    for k in range(c):
+        if level_of[k] < level:
+            winner[k] = loser[k] = above[k]
+        elif level_of[k] == level:
+            winner[k] = 50.0
+    loser[next(k for k in range(c) if level_of[k] == level)] = -50.0
+    z = torch.tensor([winner, loser], dtype=torch.float64) + shift
+    u = evaluation(z, level_of, n, theta).utility
+    assert u[0] > u[1]
+
+
+@given(hierarchy(), st.data())
+def test_raising_a_threshold_acts_on_its_own_level_only(
+    h: tuple[torch.Tensor, int], data: st.DataObject
+) -> None:
+    level_of, n = h
+    c = len(level_of)
+    z = torch.tensor(
+        data.draw(st.lists(st.lists(st.floats(-20, 20), min_size=c, max_size=c), min_size=1)),
+        dtype=torch.float64,
+    )
+    theta = data.draw(st.lists(thresholds, min_size=c, max_size=c))
+    k = data.draw(st.integers(0, c - 1))
+    raised = list(theta)
+    raised[k] = data.draw(st.floats(theta[k], 0.999))
+    before = evaluation(z, level_of, n, theta).level_probabilities > 0.5  # (B, N)
+    after = evaluation(z, level_of, n, raised).level_probabilities > 0.5
+    others = [i for i in range(n) if i != int(level_of[k])]
+    assert torch.equal(before[:, others], after[:, others])
+    assert not (after[:, int(level_of[k])] & ~before[:, int(level_of[k])]).any()
+
+
+@given(hierarchy(), st.data())
+def test_a_grasp_better_on_every_criterion_is_never_ranked_below(
+    h: tuple[torch.Tensor, int], data: st.DataObject
+) -> None:
+    level_of, n = h
+    c = len(level_of)
+    worse = data.draw(st.lists(st.floats(-20, 20), min_size=c, max_size=c))
+    better = [w + data.draw(st.floats(0, 20)) for w in worse]
+    theta = data.draw(st.lists(thresholds, min_size=c, max_size=c))
+    u = evaluation(torch.tensor([better, worse], dtype=torch.float64), level_of, n, theta).utility
+    assert u[0] >= u[1]
+
+
+@given(hierarchy(), st.data())
+def test_meeting_the_requirements_outranks_failing_them_and_keeps_u(
+    h: tuple[torch.Tensor, int], data: st.DataObject
+) -> None:
+    level_of, n = h
+    c = len(level_of)
+    r = data.draw(st.integers(1, 3))
+    rows = data.draw(
+        st.lists(st.lists(st.floats(-30, 30), min_size=c + r, max_size=c + r), min_size=2)
+    )
+    z = torch.tensor(rows, dtype=torch.float64)
+    theta = data.draw(st.lists(thresholds, min_size=c + r, max_size=c + r))
+    ev = evaluation(z, level_of, n, theta, requirements=r)
+    ranked = evaluation(z[:, :c], level_of, n, theta[:c])
+    met = ev.requirements_met
+    assert torch.equal(ev.utility[met], ranked.utility[met])
+    assert torch.equal(ev.utility[~met], ranked.utility[~met] - 2.0**n)
+    if met.any() and (~met).any():
+        assert ev.utility[met].min() > ev.utility[~met].max()
+    expected = ranked.lower_bound + ev.requirement_log_probabilities.sum(-1)
+    assert torch.allclose(ev.lower_bound, expected, rtol=0, atol=1e-12)
+    assert torch.equal(ev.rank[~met], ranked.rank[~met] + 2.0**n)

@@ -1,9 +1,10 @@
 """The fixed schemas that the golden fixtures are rendered against.
 
-A frozen copy (Dec 2026) of the built-in backends and optimizer methods the fixtures name, so
-that adding a backend or changing one's parameters rewrites no language fixture: the fixtures
-specify the language, `gracec backends` and the criteria tests specify the backends. Plus
-`vision.depth`, a backend whose library is missing, for the `unavailable-backend` fixture.
+A frozen copy of the built-in backends, optimizer methods and context vocabulary (tasks, object
+kinds, part names) the fixtures name, so that adding a backend, a task or a kind rewrites no
+language fixture: the fixtures specify the language, `gracec backends`, the task table and the
+criteria tests specify the rest. Plus `vision.depth`, a backend whose library is missing, for the
+`unavailable-backend` fixture.
 Only `schema`, `names` and `unavailable_reason` are used: these backends are checked, never run.
 """
 
@@ -13,6 +14,7 @@ from collections.abc import Sequence
 
 from gracelang.criteria.catalog import Builtin
 from gracelang.criteria.registry import Registry
+from gracelang.lang.conditions import Vocabulary
 from gracelang.schema.params import BackendSchema, Param
 
 MISSING_MODULE = "grace_fixture_library_that_is_not_installed"
@@ -116,6 +118,13 @@ METHODS = {
         BackendSchema("filter", (_GRACE[0], _GRACE[-1]), "sample-and-filter."),
     )
 }
+
+
+VOCABULARY = Vocabulary(
+    tasks=("handover", "hold", "use"),
+    kinds=("bottle", "bowl", "box", "can", "fork", "knife", "mug", "pan", "scissors"),
+    parts=("blade", "body", "handle", "head", "neck", "rim", "shaft"),
+)
 
 
 class FixtureMethods:

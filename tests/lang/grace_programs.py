@@ -1,8 +1,9 @@
 """Random `.grace` programs for the formatter's property tests and `benchmarks/fuzz_language.py`.
 
 `program(rng)` writes a mostly valid file over the built-in backends and methods (data only, no
-torch), with random names, parameters, units, comments, whitespace and line breaks between any two
-tokens; `mutate(rng, text)` breaks a text in small random ways. Both take a `random.Random`, so
+torch), with random names, parameters, units, thresholds, conditions, requirements, comments,
+whitespace and line breaks between any two tokens; `mutate(rng, text)` breaks a text in small
+random ways. Both take a `random.Random`, so
 hypothesis (`st.randoms()`) and a plain seeded loop can drive them alike.
 """
 
@@ -23,7 +24,11 @@ from gracelang.schema.params import Param
 ROOT = Path(__file__).parents[2]
 RULES = ROOT / "rules"
 KEYWORDS = {"hierarchy", "use", "criterion", "priority", "optimize", "and", "true", "false"}
+KEYWORDS |= {"require", "when", "or"}
 _PUNCTUATION = set("()=,:.")
+_TASKS = ["handover", "use", "hold"]
+_KINDS = ["knife", "scissors", "mug", "fork"]
+_PARTS = ["handle", "blade", "body"]
 _COMMENT_CHARS = "abc xyz#\"'()=,:.\\\t\r\x00\x0cé µ→\u2028"
 _UNITS = ["", "m", "cm", "mm", "rad", "deg"]
 
@@ -115,6 +120,41 @@ def arguments(rng: random.Random, params: tuple[Param, ...], sloppy: bool) -> li
     return [*tokens, ")"]
 
 
+def threshold(rng: random.Random, sloppy: bool) -> list[str]:
+    """`>= θ` (sometimes), a probability; when `sloppy`, sometimes any number."""
+    if rng.random() < 0.7:
+        return []
+    theta = number(rng) if sloppy and rng.random() < 0.3 else f"{rng.uniform(0.01, 0.99):.2f}"
+    return [">=", theta]
+
+
+def equals_tokens(rng: random.Random, sloppy: bool) -> list[str]:
+    subject = rng.choice(["task", "kind", "part"])
+    values = {"task": _TASKS, "kind": _KINDS, "part": _PARTS}[subject]
+    if sloppy and rng.random() < 0.1:
+        subject = rng.choice([name(rng), "tusk"])
+    value = rng.choice(values) if not sloppy or rng.random() < 0.9 else name(rng)
+    return [subject, "=", f'"{value}"']
+
+
+def condition(rng: random.Random, sloppy: bool, depth: int = 0) -> list[str]:
+    """A condition's tokens: tests joined by `and` / `or`, groups in parentheses."""
+    if depth > 1 or rng.random() < 0.5:
+        return equals_tokens(rng, sloppy)
+    joiner = rng.choice(["and", "or"])
+    out: list[str] = []
+    for k in range(rng.randint(2, 3)):
+        part = condition(rng, sloppy, depth + 1)
+        if rng.random() < 0.3 or (joiner == "and" and "or" in part):
+            part = ["(", *part, ")"]
+        out += ([joiner] if k else []) + part
+    return out
+
+
+def when(rng: random.Random, sloppy: bool, chance: float = 0.2) -> list[str]:
+    return ["when", *condition(rng, sloppy)] if rng.random() < chance else []
+
+
 def statements(rng: random.Random) -> list[list[str]]:
     """The statements of one program, each as its tokens; about a third has mistakes."""
     sloppy = rng.random() < 0.3
@@ -131,19 +171,30 @@ def statements(rng: random.Random) -> list[list[str]]:
         unknown = sloppy and rng.random() < 0.1
         backend = name(rng) + "." + name(rng) if unknown else rng.choice(backends)
         params = BUILTINS[backend].schema.params if backend in BUILTINS else ()
-        criteria.append(
-            ["criterion", n, "=", *re.split(r"(\.)", backend), *arguments(rng, params, sloppy)]
-        )
-    used = [n for n in names if not sloppy or rng.random() < 0.9] or names[:1]
+        tail = threshold(rng, sloppy) + when(rng, sloppy, 0.1 if not sloppy else 0.2)
+        call = [*re.split(r"(\.)", backend), *arguments(rng, params, sloppy)]
+        criteria.append(["criterion", n, "=", *call, *tail])
+    required = [n for n in names[1:] if rng.random() < 0.15]
+    used = [n for n in names if n not in required and (not sloppy or rng.random() < 0.9)]
+    used = used or names[:1]
     rng.shuffle(used)
     cuts = sorted(rng.sample(range(1, len(used)), rng.randint(0, len(used) - 1)))
     levels = [used[a:b] for a, b in pairwise([0, *cuts, len(used)])]
     priorities = []
     for k, level in enumerate(levels, start=1):
-        tokens = ["priority", str(k), ":"]
-        for j, n in enumerate(level):
-            tokens += (["and"] if j else []) + [n]
-        priorities.append(tokens)
+        split = len(level) > 1 and rng.random() < 0.2  # one number, two disjoint tasks
+        groups = [level[:1], level[1:]] if split else [level]
+        for g, group in enumerate(groups):
+            tokens = ["priority", str(k), ":"]
+            for j, n in enumerate(group):
+                tokens += (["and"] if j else []) + [n] + threshold(rng, sloppy)
+            if split:
+                tokens += ["when", "task", "=", f'"{_TASKS[g]}"']
+            else:
+                tokens += when(rng, sloppy, 0.15)
+            priorities.append(tokens)
+    for n in required:
+        priorities.append(["require", n, *threshold(rng, sloppy), *when(rng, sloppy, 0.5)])
     rng.shuffle(priorities)
     tail = []
     if rng.random() < 0.6:
@@ -199,6 +250,7 @@ def program(rng: random.Random) -> str:
 
 
 _PIECES = ["criterion", "priority", "use", "optimize", "hierarchy", "and", "=", "(", ")", ",", ":"]
+_PIECES += ["require", "when", "or", ">=", "0.9", 'task = "use"', 'kind = "knife"', "part"]
 _PIECES += [".", '"', "#", "\n", "1", "-2.5e3", "mm", "deg", "true", "\\", "é", "\x00", "9" * 30]
 
 

@@ -17,7 +17,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-from fixture_registry import FixtureMethods, fixture_registry
+from fixture_registry import VOCABULARY, FixtureMethods, fixture_registry
 
 import gracelang.lang
 from gracelang.compiler import analyze_file
@@ -42,7 +42,7 @@ POSIX_ONLY = {"special_device__invalid.grace", "use_pipe__invalid.grace"}
 
 def analyze(name: str, folder: Path, monkeypatch: pytest.MonkeyPatch):
     monkeypatch.chdir(folder)
-    return analyze_file(name, fixture_registry(), FixtureMethods())
+    return analyze_file(name, fixture_registry(), FixtureMethods(), VOCABULARY)
 
 
 def render(name: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> tuple[str, bool]:
@@ -90,7 +90,10 @@ def test_cycle_b_alone_closes_the_cycle_through_cycle_a(monkeypatch: pytest.Monk
 
 
 # Codes written as templates in gracelang/lang, with every value the template takes.
-TEMPLATES = {"duplicate-{word}": {"duplicate-hierarchy", "duplicate-optimize"}}
+TEMPLATES = {
+    "duplicate-{word}": {"duplicate-hierarchy", "duplicate-optimize"},
+    "unknown-{subject}": {"unknown-kind", "unknown-part"},
+}
 
 
 def emitted_codes() -> set[str]:

@@ -72,11 +72,9 @@ def test_shipped_rules_round_trip() -> None:
         assert strip_spans(again) == strip_spans(module), path
 
 
-names = st.from_regex(r"[a-z_][a-z0-9_]{0,8}", fullmatch=True).filter(
-    lambda s: (
-        s not in {"and", "use", "true", "false", "hierarchy", "criterion", "priority", "optimize"}
-    )
-)
+KEYWORDS = {"and", "or", "use", "true", "false", "hierarchy", "criterion", "priority", "optimize"}
+KEYWORDS |= {"require", "when"}
+names = st.from_regex(r"[a-z_][a-z0-9_]{0,8}", fullmatch=True).filter(lambda s: s not in KEYWORDS)
 numbers = st.one_of(
     st.integers(-(10**6), 10**6).map(str),
     st.floats(-1e6, 1e6, allow_nan=False).map(lambda f: repr(float(f))),
@@ -93,15 +91,35 @@ values = st.one_of(
 arguments = st.lists(st.tuples(names, values), max_size=4).map(
     lambda args: ", ".join(f"{k} = {v}" for k, v in args)
 )
-criteria = st.tuples(names, st.lists(names, min_size=1, max_size=3), arguments).map(
-    lambda t: f"criterion {t[0]} = {'.'.join(t[1])}({t[2]})"
+strings = st.text(st.characters(blacklist_categories=("Cs", "Cc")), max_size=8).map(
+    lambda s: '"' + s.replace("\\", "\\\\").replace('"', '\\"') + '"'
 )
-priorities = st.tuples(st.integers(0, 99), st.lists(names, min_size=1, max_size=4)).map(
-    lambda t: f"priority {t[0]}: {' and '.join(t[1])}"
+tests = st.tuples(st.sampled_from(["task", "kind", "part", "colour"]), strings).map(
+    lambda t: f"{t[0]} = {t[1]}"
 )
+conditions = st.recursive(
+    tests,
+    lambda inner: st.one_of(
+        st.lists(inner, min_size=2, max_size=3).map(lambda c: " and ".join(c)),
+        st.lists(inner, min_size=2, max_size=3).map(lambda c: " or ".join(c)),
+        inner.map(lambda c: f"({c})"),
+    ),
+    max_leaves=6,
+)
+when = st.one_of(st.just(""), conditions.map(lambda c: f" when {c}"))
+thresholds = st.one_of(st.just(""), numbers.map(lambda n: f" >= {n}"))
+members = st.tuples(names, thresholds).map("".join)
+criteria = st.tuples(
+    names, st.lists(names, min_size=1, max_size=3), arguments, thresholds, when
+).map(lambda t: f"criterion {t[0]} = {'.'.join(t[1])}({t[2]}){t[3]}{t[4]}")
+priorities = st.tuples(st.integers(0, 99), st.lists(members, min_size=1, max_size=4), when).map(
+    lambda t: f"priority {t[0]}: {' and '.join(t[1])}{t[2]}"
+)
+requires = st.tuples(members, when).map(lambda t: f"require {t[0]}{t[1]}")
 statements = st.one_of(
     criteria,
     priorities,
+    requires,
     names.map(lambda n: f"hierarchy {n}"),
     st.tuples(names, arguments).map(lambda t: f"optimize {t[0]}({t[1]})"),
 )
@@ -138,3 +156,41 @@ def test_a_huge_priority_number_is_a_syntax_error_not_a_crash() -> None:
         ("syntax", 10, "priority number too large (5000 digits)")
     ]
     assert parse("priority 000000000001: s\n")[0] is not None  # leading zeros are not digits
+
+
+def test_thresholds_conditions_and_requirements_parse_to_their_nodes() -> None:
+    text = (
+        'criterion c = b.c() >= 0.8 when kind = "knife"\n'
+        'priority 2: a >= .9 and c when task = "use" or (kind = "k" and part = "p")\n'
+        "require r >= 0.95\n"
+    )
+    module, diagnostics = parse(text)
+    assert diagnostics == [] and module is not None
+    decl, priority, require = module.items
+    assert isinstance(decl, ast.CriterionDecl) and decl.threshold is not None
+    assert decl.threshold.value.text == "0.8" and isinstance(decl.condition, ast.Equals)
+    assert isinstance(priority, ast.PriorityDecl)
+    assert [(m.name.text, m.threshold and m.threshold.value.value) for m in priority.members] == [
+        ("a", 0.9),
+        ("c", None),
+    ]
+    assert priority.names == tuple(m.name for m in priority.members)
+    either = priority.condition
+    assert isinstance(either, ast.AnyOf) and isinstance(either.terms[1], ast.AllOf)
+    assert [t.subject.text for t in either.terms[1].terms] == ["kind", "part"]
+    assert isinstance(require, ast.RequireDecl) and require.condition is None
+    assert require.member.threshold is not None and require.member.threshold.span.column == 11
+
+
+def test_nested_groups_of_one_kind_join_their_parent() -> None:
+    module, _ = parse('priority 1: a when task = "x" and (kind = "y" and (part = "z"))\n')
+    assert module is not None
+    condition = module.items[0].condition
+    assert isinstance(condition, ast.AllOf) and len(condition.terms) == 3
+    assert format_module(module) == 'priority 1: a when task = "x" and kind = "y" and part = "z"\n'
+
+
+def test_or_inside_and_keeps_its_parentheses() -> None:
+    text = 'require r when task = "x" and (kind = "y" or kind = "z")\n'
+    module, _ = parse(text)
+    assert module is not None and format_module(module) == text

@@ -117,8 +117,8 @@ def test_saving_a_used_file_checks_the_files_that_use_it_again(
 def test_a_lone_surrogate_in_a_use_path_is_reported_not_crashed_on(
     session: Session, workspace: Path
 ) -> None:
-    """JSON may carry a lone surrogate ("\\udecb") that no file name can hold; the loader once
-    crashed on it (found by benchmarks/fuzz_lsp.py). Now it is a bad path like any other."""
+    """JSON may carry a lone surrogate ("\\udecb") that no file name can hold (a case
+    benchmarks/fuzz_lsp.py finds): it is a bad path like any other."""
     uri = (workspace / "surrogate.grace").as_uri()
     text = 'use "x\udecb.grace"\ncriterion a = stability.net()\npriority 1: a\n'
     published = session.open(uri, text)

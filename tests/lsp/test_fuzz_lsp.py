@@ -26,7 +26,7 @@ def test_special_files_in_use_never_crash_the_server(
     session: Session, workspace: Path, special: bool
 ) -> None:
     if not special:
-        pytest.skip("the loader still reads special files without bound (issue 16)")
+        pytest.skip("this loader reads special files without bound")
     counts = lsp_fuzz.run(session, workspace, 100, seed=1, special=True)
     assert counts["documents"] == 100
 

@@ -98,7 +98,7 @@ def test_hover_while_the_file_does_not_parse_uses_the_last_good_parse(
     answer = session.hover(opened, *position_of(broken, "radius", 1))
     assert answer is not None and isinstance(answer.contents, types.MarkupContent)
     assert "length [m]" in answer.contents.value
-    moved = "# a new first line\n" + broken  # the old parse no longer matches the text here
+    moved = "# a new first line\n" + broken  # the last good parse no longer matches the text here
     session.change(opened, moved, 3)
     assert session.hover(opened, *position_of(broken, "radius", 1)) is None
 

@@ -2,12 +2,13 @@
 
     PYTHONPATH=. python benchmarks/fuzz_language.py [--inputs 10000] [--seed 0]
 
-Inputs: generated programs (random names, backends, parameters, units, comments, whitespace and
-line breaks), mutations of them and of the shipped rules and fixtures, and special inputs (empty,
-only comments, NUL bytes, very long lines, deep parentheses, huge numbers). Special files go
-through `gracec fmt` and `gracec check` (`main(argv)`): non-UTF-8 files, a folder, `/dev/zero`;
-`use "/dev/zero"` and `use "/"` run in a child process with 1 GiB of address space and a time
-limit, because an unbounded read would take the machine's memory.
+Inputs: generated programs (random names, backends, parameters, units, thresholds, conditions,
+requirements, comments, whitespace and line breaks), mutations of them and of the shipped rules
+and fixtures, and special inputs (empty, only comments, NUL bytes, very long lines, deep
+parentheses, huge numbers, thousands of lines of one priority number under conditions). Special
+files go through `gracec fmt` and `gracec check` (`main(argv)`): non-UTF-8 files, a folder,
+`/dev/zero`; `use "/dev/zero"` and `use "/"` run in a child process with 1 GiB of address space
+and a time limit, because an unbounded read would take the machine's memory.
 
 For each input: check gives a spec ("ok"), diagnostics, or a traceback; fmt gives text, a
 GraceSyntaxError, or a traceback, and its text must be a fixed point (idempotent), keep every
@@ -78,6 +79,12 @@ def special_texts() -> list[str]:
         s.replace("\n", "\r"),
         "\ufeff" + s,
         "criterion s = stability.net()\u2028priority 1: s\n",
+        "priority 1: s when " + "(" * 20_000 + 'task = "use"' + ")" * 20_000 + "\n" + s,
+        "priority 1: s when " + " or ".join(f'kind = "k{i}"' for i in range(5000)) + "\n" + s,
+        s + 'priority 2: s when task = "use"\n' * 3000,
+        s + "".join(f'priority 2: s when kind = "k{i}"\n' for i in range(3000)),
+        s + "priority 2: s >= 1e999 and s >= -0 and s >= " + "9" * 400 + "\n",
+        s + 'require s when task = "a" and task = "b"\n' * 2000,
     ]
 
 

@@ -8,7 +8,16 @@ from dataclasses import dataclass, field
 from typing import NamedTuple
 
 from gracelang.lang import ast
-from gracelang.lang.conditions import Condition, Conjunction, Disjunction, Is, Vocabulary
+from gracelang.lang.conditions import (
+    Cells,
+    Condition,
+    Conjunction,
+    Disjunction,
+    Is,
+    Vocabulary,
+    conjoin,
+    values_of,
+)
 from gracelang.lang.diagnostics import DiagnosticSink
 from gracelang.lang.loader import Program
 from gracelang.lang.values import ResolvedArguments
@@ -27,6 +36,7 @@ class Use(NamedTuple):
     name: ast.Name
     level: int | None
     condition: Condition | None  # where it applies: the priority's or require's and its own
+    cells: int  # the same, as `CheckState.mask`s
 
     @property
     def place(self) -> str:
@@ -44,7 +54,10 @@ class CheckState:
     arguments: dict[str, ResolvedArguments] = field(default_factory=dict)
     levels: dict[int, list[ast.PriorityDecl]] = field(default_factory=dict)
     optimize: tuple[ast.OptimizeDecl, ResolvedArguments] | None = None
-    invalid: set[int] = field(default_factory=set)  # ids of conditions with unknown subjects
+    invalid: set[int] = field(default_factory=set)  # ids of conditions not reasoned about
+    conditions: list[ast.Condition] = field(default_factory=list)  # every one, checked or not
+    _cells: Cells | None = None
+    _masks: dict[int, int] = field(default_factory=dict)
 
     @property
     def path(self) -> str:
@@ -62,6 +75,21 @@ class CheckState:
         terms = tuple(self.plain(t) for t in condition.terms)
         kind = Conjunction if isinstance(condition, ast.AllOf) else Disjunction
         return kind(tuple(t for t in terms if t is not None))
+
+    def mask(self, condition: ast.Condition | None) -> int:
+        """Where `condition` holds, as bits of the file's `Cells`: the tasks and kinds of the
+        vocabulary and of every condition that is reasoned about (not `invalid`)."""
+        if self._cells is None:
+            every = conjoin(*(self.plain(c) for c in self.conditions if id(c) not in self.invalid))
+            tasks = dict.fromkeys((*self.vocabulary.tasks, *values_of(every, "task")))
+            kinds = dict.fromkeys((*self.vocabulary.kinds, *values_of(every, "kind")))
+            self._cells = Cells(tuple(tasks), tuple(kinds))
+        if condition is None:
+            return self._cells.everywhere
+        found = self._masks.get(id(condition))
+        if found is None:
+            found = self._masks[id(condition)] = self._cells.mask(self.plain(condition))
+        return found
 
     def analysable(self, *conditions: ast.Condition | None) -> bool:
         """Whether the conditions are free of errors, so that reasoning about them is sound."""

@@ -7,9 +7,10 @@ given, every `task = ...` test fails (likewise for kind and parts).
 
 Conditions have no negation, so each is monotone in its tests. A situation has one task and one
 kind, but any number of parts. Hence a condition can hold at all exactly when it holds for some
-choice of one task and one kind among the values it names (or none of them) with every part it
-names present: `satisfiable` tries those choices, (T + 1)(K + 1) of them. Two conditions are
-disjoint when their conjunction cannot hold.
+choice of one task and one kind among the values it names (or none of them) with every part
+present. `Cells` numbers those choices, (T + 1)(K + 1) of them, and gives each condition the bit
+mask of the choices where it holds, built test by test (`and` is &, `or` is |): a condition can
+hold when its mask is not 0, and two are disjoint when their masks share no bit.
 """
 
 from __future__ import annotations
@@ -140,25 +141,59 @@ def values_of(condition: Condition | None, subject: str) -> tuple[str, ...]:
     return tuple(dict.fromkeys(t.value for t in tests_of(condition) if t.subject == subject))
 
 
-def _choices(conditions: Iterable[Condition | None]) -> Iterator[Situation]:
-    """One task and one kind among those named (or none of them), every named part present."""
-    both = conjoin(*conditions)
-    tasks = (*values_of(both, "task"), None)
-    kinds = (*values_of(both, "kind"), None)
-    parts = frozenset(values_of(both, "part"))
-    for task, kind in product(tasks, kinds):
-        yield Situation(task, kind, parts)
+@dataclass(frozen=True)
+class Cells:
+    """The choices of one task among `tasks` (or none) and one kind among `kinds` (or none),
+    every part present, as bits: bit t·(K + 1) + k for task t and kind k, none last."""
+
+    tasks: tuple[str, ...]
+    kinds: tuple[str, ...]
+
+    @staticmethod
+    def of(*conditions: Condition | None) -> Cells:
+        both = conjoin(*conditions)
+        return Cells(values_of(both, "task"), values_of(both, "kind"))
+
+    @property
+    def everywhere(self) -> int:
+        return (1 << ((len(self.tasks) + 1) * (len(self.kinds) + 1))) - 1
+
+    def mask(self, condition: Condition | None) -> int:
+        """The choices where `condition` holds (all of them for no condition)."""
+        if condition is None:
+            return self.everywhere
+        if isinstance(condition, Is):
+            return self._test(condition)
+        masks = [self.mask(t) for t in condition.terms]
+        found = masks[0]
+        for m in masks[1:]:
+            found = found & m if isinstance(condition, Conjunction) else found | m
+        return found
+
+    def _test(self, test: Is) -> int:
+        width = len(self.kinds) + 1
+        if test.subject == "task":
+            if test.value not in self.tasks:
+                return 0
+            return ((1 << width) - 1) << (self.tasks.index(test.value) * width)
+        if test.subject == "kind":
+            if test.value not in self.kinds:
+                return 0
+            column = self.kinds.index(test.value)
+            return sum(1 << (t * width + column) for t in range(len(self.tasks) + 1))
+        return self.everywhere if test.subject == "part" else 0
 
 
 def satisfiable(*conditions: Condition | None) -> bool:
     """Whether some situation meets all of `conditions` at once (module doc)."""
     both = conjoin(*conditions)
-    return both is None or any(both.holds(s) for s in _choices([both]))
+    return Cells.of(both).mask(both) != 0
 
 
 def disjoint(a: Condition | None, b: Condition | None) -> bool:
     """Whether no situation meets both `a` and `b`."""
-    return not satisfiable(a, b)
+    cells = Cells.of(a, b)
+    return cells.mask(a) & cells.mask(b) == 0
 
 
 def situations(conditions: Iterable[Condition | None], max_parts: int = 4) -> list[Situation]:

@@ -17,9 +17,7 @@ from gracelang.lang.conditions import (
     SUBJECTS,
     Situation,
     conjoin,
-    disjoint,
     holds,
-    satisfiable,
 )
 from gracelang.lang.values import suggest
 
@@ -73,6 +71,7 @@ def check_conditions(state: CheckState) -> None:
     """Conditions test task, kind or part, against values the task table knows, and not too
     many of them."""
     for condition, path in _written_conditions(state):
+        state.conditions.append(condition)
         tests = list(_equals(condition))
         values = {(t.subject.text, t.value.value) for t in tests}
         if len(values) > MAX_TESTS:
@@ -89,8 +88,8 @@ def check_conditions(state: CheckState) -> None:
             if test.subject.text not in SUBJECTS:
                 _unknown_subject(state, test, path)
                 state.invalid.add(id(condition))
-            else:
-                _check_value(state, test, path)
+            elif not _check_value(state, test, path):
+                state.invalid.add(id(condition))  # not reasoned about: its value is unknown
 
 
 def _unknown_subject(state: CheckState, test: ast.Equals, path: str) -> None:
@@ -106,11 +105,12 @@ def _unknown_subject(state: CheckState, test: ast.Equals, path: str) -> None:
     )
 
 
-def _check_value(state: CheckState, test: ast.Equals, path: str) -> None:
+def _check_value(state: CheckState, test: ast.Equals, path: str) -> bool:
+    """Whether the value is known (or there is no list to know it by); reports it if not."""
     subject, value = test.subject.text, test.value.value
     known = state.vocabulary.of(subject)
     if not known or value in known:
-        return
+        return True
     guess = suggest(value, list(known))
     lead = f'did you mean "{guess}"? ' if guess else ""
     listing = f"{_PLURAL[subject]}: {', '.join(known)}"
@@ -122,7 +122,7 @@ def _check_value(state: CheckState, test: ast.Equals, path: str) -> None:
             f'unknown task "{value}"',
             lead + f"the task table defines {listing.removeprefix('tasks: ')}",
         )
-        return
+        return False
     where = "object kind" if subject == "kind" else "part name"
     state.sink.warning(
         path,
@@ -131,12 +131,13 @@ def _check_value(state: CheckState, test: ast.Equals, path: str) -> None:
         f'"{value}" is not a known {where}',
         lead + f"known {listing}; an object of your own may name others",
     )
+    return False
 
 
 def check_conditions_can_hold(state: CheckState) -> None:
     """Every condition can hold in some situation."""
     for condition, path in _written_conditions(state):
-        if state.analysable(condition) and not satisfiable(state.plain(condition)):
+        if state.analysable(condition) and not state.mask(condition):
             state.sink.error(
                 path,
                 condition.span,
@@ -154,10 +155,10 @@ def check_uses_can_apply(state: CheckState) -> None:
         own = state.declaration_condition(member.name.text)
         if written is None or own is None or not state.analysable(written, own):
             continue
-        statement, declaration = state.plain(written), state.plain(own)
-        if not satisfiable(statement) or not satisfiable(declaration):
+        if not state.mask(written) or not state.mask(own):
             continue  # reported by check_conditions_can_hold
-        if not satisfiable(statement, declaration):
+        if not state.mask(written) & state.mask(own):
+            declaration = state.plain(own)
             place = "this requirement" if level is None else f"priority {level}"
             state.sink.error(
                 state.path,
@@ -170,7 +171,10 @@ def check_uses_can_apply(state: CheckState) -> None:
 
 def check_priority_numbers(state: CheckState) -> None:
     """Priorities are numbered 1..N, no gaps; a number stands on two lines only when their
-    conditions can never hold together."""
+    conditions can never hold together. Lines whose conditions are not reasoned about (an
+    error, an unknown value) are not compared: pairwise disjoint lines of known values are few
+    (one task and one kind each at most), so the comparisons stay few."""
+    compared: dict[int, list[tuple[ast.PriorityDecl, int]]] = {}  # number -> (line, mask)
     for decl in state.items(ast.PriorityDecl):
         if decl.level < 1:
             state.sink.error(
@@ -181,12 +185,15 @@ def check_priority_numbers(state: CheckState) -> None:
                 "1 is the most important",
             )
             continue
-        others = state.levels.setdefault(decl.level, [])
-        clash = next((o for o in others if not _apart(state, o, decl)), None)
+        others = compared.setdefault(decl.level, [])
+        mask = state.mask(decl.condition) if state.analysable(decl.condition) else 0
+        clash = next((o for o, m in others if m & mask), None)
         if clash is not None:
             _duplicate_priority(state, clash, decl)
-        else:
-            others.append(decl)
+            continue
+        state.levels.setdefault(decl.level, []).append(decl)
+        if mask:
+            others.append((decl, mask))
     present = sorted(state.levels)
     for expected, decl_level in enumerate(present, start=1):
         if decl_level != expected:
@@ -199,12 +206,6 @@ def check_priority_numbers(state: CheckState) -> None:
                 f"priorities run 1..N without gaps; renumber it as {expected}",
             )
             break
-
-
-def _apart(state: CheckState, a: ast.PriorityDecl, b: ast.PriorityDecl) -> bool:
-    if not state.analysable(a.condition, b.condition):
-        return True  # the conditions have errors of their own; no second one here
-    return disjoint(state.plain(a.condition), state.plain(b.condition))
 
 
 def _duplicate_priority(state: CheckState, first: ast.PriorityDecl, decl: ast.PriorityDecl) -> None:
@@ -228,7 +229,8 @@ def _applying(state: CheckState) -> Iterator[Use]:
         own = state.declaration_condition(member.name.text)
         if not state.analysable(written, own):
             continue
-        yield Use(member.name, level, conjoin(state.plain(written), state.plain(own)))
+        where = conjoin(state.plain(written), state.plain(own))
+        yield Use(member.name, level, where, state.mask(written) & state.mask(own))
 
 
 def check_criteria_used_once(state: CheckState) -> None:
@@ -236,7 +238,7 @@ def check_criteria_used_once(state: CheckState) -> None:
     seen: dict[str, list[Use]] = {}
     for use in _applying(state):
         earlier = seen.setdefault(use.name.text, [])
-        first = next((e for e in earlier if not disjoint(e.condition, use.condition)), None)
+        first = next((e for e in earlier if e.cells & use.cells), None)
         if first is None:
             earlier.append(use)
             continue

@@ -4,9 +4,12 @@ The statement under the cursor (from the last keyword at a line start) is read w
 regexes, strings and comments blanked first: backend names after `criterion NAME =`, parameter
 names (those not given yet) inside the argument list of a known backend or method, units after a
 number given to a length or angle, values of booleans and of strings with choices, criterion
-names after `priority K:` and after `and`, methods after `optimize`, files after `use "`,
-keywords at a line start. Criterion names come from the text and from the last good parse (so
-the criteria of used files are offered too).
+names after `priority K:`, after `and` and after `require`, methods after `optimize`, files after
+`use "`, keywords at a line start, `and` and `when` after a criterion of a priority, `when` after
+a declaration or a requirement; in a condition (after `when`): `task`, `kind` and `part`, the
+known tasks, kinds or parts after `task = ` (and the others), `and` and `or` after a test.
+Criterion names come from the text and from the last good parse (so the criteria of used files
+are offered too).
 """
 
 from __future__ import annotations
@@ -16,6 +19,8 @@ from collections.abc import Iterable
 
 from lsprotocol import types
 
+from gracelang.lsp.context import KEYWORDS as CONTEXT_DOCS
+from gracelang.lsp.context import SUBJECTS, subject_markdown, value_markdown, values_of
 from gracelang.lsp.documents import Documents, Snapshot, uri_to_path
 from gracelang.lsp.schemas import (
     backends,
@@ -30,10 +35,10 @@ from gracelang.lsp.schemas import (
 from gracelang.schema.params import Param
 from gracelang.schema.units import units_of
 
-KEYWORDS = ("hierarchy", "use", "criterion", "priority", "optimize")
+KEYWORDS = ("hierarchy", "use", "criterion", "priority", "require", "optimize")
 TRIGGERS = [".", "=", "(", ",", ":", " ", '"']
 
-_STATEMENT = re.compile(r"^[ \t]*(?:hierarchy|use|criterion|priority|optimize)\b", re.M)
+_STATEMENT = re.compile(r"^[ \t]*(?:hierarchy|use|criterion|priority|require|optimize)\b", re.M)
 _STRING_OR_COMMENT = re.compile(r'"(?:[^"\\\n]|\\.)*("?)|#[^\n]*')
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 _BACKEND = re.compile(r"^\s*criterion\s+\w+\s*=\s*(?P<word>[\w.]*)$")
@@ -46,12 +51,27 @@ _PARAM_NAME = re.compile(r"^\s*(?P<word>\w*)$")
 _UNIT = re.compile(rf"^\s*(?P<name>\w+)\s*=\s*{_NUMBER}\s*(?P<word>[A-Za-z_]*)$")
 _VALUE = re.compile(r"^\s*(?P<name>\w+)\s*=\s*(?P<word>\w*)$")
 _GIVEN = re.compile(r"(\w+)\s*=")
-_PRIORITY_NAME = re.compile(r"^\s*priority\s+\d+\s*:\s*(?:\w+\s+and\s+)*(?P<word>\w*)$")
-_PRIORITY_AND = re.compile(r"^\s*priority\s+\d+\s*:\s*\w+(?:\s+and\s+\w+)*\s+(?P<word>\w*)$")
+_MEMBER = rf"\w+(?:\s*>=\s*{_NUMBER})?"
+_PRIORITY_NAME = re.compile(
+    rf"^\s*(?:priority\s+\d+\s*:\s*(?:{_MEMBER}\s+and\s+)*|require\s+)(?P<word>\w*)$"
+)
+_PRIORITY_AND = re.compile(
+    rf"^\s*priority\s+\d+\s*:\s*{_MEMBER}(?:\s+and\s+{_MEMBER})*\s+(?P<word>\w*)$"
+)
+_WHEN_ONLY = re.compile(
+    rf"^\s*(?:require\s+{_MEMBER}|criterion\s+\w+\s*=\s*[\w.]+\s*\([^()]*\)(?:\s*>=\s*{_NUMBER})?)"
+    r"\s+(?P<word>\w*)$"
+)
+_CONDITION = re.compile(r"\bwhen\b(?P<condition>[^#]*)$")
+_SUBJECT = re.compile(r"(?:^|\band|\bor|\()\s*(?P<word>\w*)$")
+_CONDITION_VALUE = re.compile(r"\b(?P<subject>\w+)\s*=\s*$")
+_JOIN = re.compile(r'""\s*\)*\s+(?P<word>\w*)$')
 _USE = re.compile(r'^\s*use\s+"(?P<word>[^"\n]*)$')
 _LINE_START = re.compile(r"^[ \t]*(?P<word>\w*)$")
 _DECLARED = re.compile(r"^[ \t]*criterion\s+(\w+)", re.M)
-_PRIORITY_LINE = re.compile(r"^[ \t]*priority\s+\d+\s*:([^\n#]*)", re.M)
+_PRIORITY_LINE = re.compile(
+    r"^[ \t]*(?:priority\s+\d+\s*:|require\b)((?:(?!\bwhen\b)[^\n#])*)", re.M
+)
 
 Kind = types.CompletionItemKind
 
@@ -105,6 +125,8 @@ def _items(
     documents: Documents, current: Snapshot, clean: str, line: str, after: str
 ) -> tuple[str, list[types.CompletionItem]]:
     """The word being completed and the candidates, for the statement text before the cursor."""
+    if (condition := _CONDITION.search(clean)) is not None:
+        return _in_condition(condition["condition"])
     call = _CALL.match(clean)
     if call is not None:
         owner, in_optimize = call["method"] or call["backend"], call["method"] is not None
@@ -116,10 +138,43 @@ def _items(
     if (m := _PRIORITY_NAME.match(clean)) is not None:
         return m["word"], _criteria(documents, current, clean, m["word"])
     if (m := _LINE_START.match(line)) is not None:
-        extra = ["and"] if _PRIORITY_AND.match(clean) else []
+        extra = ["and", "when"] if _PRIORITY_AND.match(clean) else []
+        extra += ["when"] if _WHEN_ONLY.match(clean) else []
         return m["word"], [_keyword(k) for k in (*KEYWORDS, *extra)]
     if (m := _PRIORITY_AND.match(clean)) is not None:
-        return m["word"], [_keyword("and")]
+        return m["word"], [_keyword("and"), _keyword("when")]
+    if (m := _WHEN_ONLY.match(clean)) is not None:
+        return m["word"], [_keyword("when")]
+    return "", []
+
+
+def _in_condition(condition: str) -> tuple[str, list[types.CompletionItem]]:
+    """Candidates after `when`: subjects, the values of a subject, or `and` / `or`."""
+    if (m := _CONDITION_VALUE.search(condition)) is not None:
+        subject = m["subject"]
+        return "", [
+            types.CompletionItem(
+                label=f'"{v}"',
+                kind=Kind.EnumMember,
+                detail=f"{subject}",
+                documentation=_markdown(value_markdown(subject, v) or ""),
+            )
+            for v in values_of(subject)
+        ]
+    if (m := _JOIN.search(condition)) is not None:
+        return m["word"], [_keyword("and"), _keyword("or", CONTEXT_DOCS["or"])]
+    if (m := _SUBJECT.search(condition)) is not None:
+        return m["word"], [
+            types.CompletionItem(
+                label=subject,
+                kind=Kind.Field,
+                detail="condition",
+                documentation=_markdown(subject_markdown(subject) or ""),
+                insert_text=f"{subject} = ",
+                filter_text=subject,
+            )
+            for subject in SUBJECTS
+        ]
     return "", []
 
 
@@ -227,8 +282,12 @@ def _files(uri: str, typed: str) -> list[types.CompletionItem]:
     return [types.CompletionItem(label=prefix + p.name, kind=Kind.File) for p in found[:200]]
 
 
-def _keyword(word: str) -> types.CompletionItem:
-    return types.CompletionItem(label=word, kind=Kind.Keyword)
+def _keyword(word: str, doc: str | None = None) -> types.CompletionItem:
+    doc = doc or CONTEXT_DOCS.get(word)
+    item = types.CompletionItem(label=word, kind=Kind.Keyword)
+    if doc:
+        item.documentation = _markdown(doc)
+    return item
 
 
 def _markdown(text: str) -> types.MarkupContent:

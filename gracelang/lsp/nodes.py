@@ -19,8 +19,10 @@ class Target:
 
     `kind` is `backend` (a criterion's backend name), `method` (the optimizer after `optimize`),
     `parameter` (an argument's name; `owner` is the backend or method, `in_optimize` says
-    which), `reference` (a criterion name in a priority), `criterion` (a declared name) or
-    `use` (the path of a `use`).
+    which), `reference` (a criterion name in a priority or a `require`), `criterion` (a
+    declared name), `use` (the path of a `use`), `threshold` (the number after `>=`; `owner`
+    is the criterion), `subject` (`task`, `kind` or `part` in a condition) or `value` (the
+    string a condition tests; `owner` is its subject).
     """
 
     kind: str
@@ -49,16 +51,44 @@ def _in_item(item: ast.Item, index: LineIndex, offset: int) -> Target | None:
             return Target("backend", item.backend)
         if on(item.name):
             return Target("criterion", item.name)
-        return _in_arguments(item.arguments, item.backend.text, False, on)
+        found = _in_arguments(item.arguments, item.backend.text, False, on)
+        found = found or _in_threshold(item.threshold, item.name.text, on)
+        return found or _in_condition(item.condition, on)
     if isinstance(item, ast.OptimizeDecl):
         if on(item.method):
             return Target("method", item.method)
         return _in_arguments(item.arguments, item.method.text, True, on)
-    if isinstance(item, ast.PriorityDecl):
-        return next((Target("reference", n) for n in item.names if on(n)), None)
+    if isinstance(item, ast.PriorityDecl | ast.RequireDecl):
+        members = item.members if isinstance(item, ast.PriorityDecl) else (item.member,)
+        for member in members:
+            if on(member.name):
+                return Target("reference", member.name)
+            if (found := _in_threshold(member.threshold, member.name.text, on)) is not None:
+                return found
+        return _in_condition(item.condition, on)
     if isinstance(item, ast.UseDecl) and index.contains(item.path.span, offset):
         return Target("use", ast.Name(item.path.value, item.path.span))
     return None
+
+
+def _in_threshold(
+    threshold: ast.Threshold | None, owner: str, on: Callable[[ast.Name], bool]
+) -> Target | None:
+    if threshold is None:
+        return None
+    number = ast.Name(threshold.value.text, threshold.value.span)
+    return Target("threshold", number, owner) if on(number) else None
+
+
+def _in_condition(condition: ast.Condition | None, on: Callable[[ast.Name], bool]) -> Target | None:
+    if condition is None:
+        return None
+    if isinstance(condition, ast.Equals):
+        if on(condition.subject):
+            return Target("subject", condition.subject)
+        value = ast.Name(condition.value.value, condition.value.span)
+        return Target("value", value, condition.subject.text) if on(value) else None
+    return next((t for term in condition.terms if (t := _in_condition(term, on))), None)
 
 
 def _in_arguments(

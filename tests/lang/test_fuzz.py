@@ -62,6 +62,15 @@ TOKENS = [
     "1e999",
     "\u2028",
     "\r",
+    "require",
+    "when",
+    "or",
+    ">=",
+    ">= 0.9",
+    'task = "use"',
+    'kind = "knife"',
+    'part = "handle"',
+    ' when task = "handover"',
 ]
 # `use` lines inserted between statements: the special files of `base_dir`, and a real one.
 USES = [

@@ -30,7 +30,8 @@ TOKENS = [
     "true", '"x.grace"', "\\", "é", "𝄞", "\x00", "priority 1:", "stability.net()",
     "collision.boxes(clearance = ", "optimize grace(", "9" * 30, "1e999", 'use "common.grace"\n',
     'use "use.grace"\n', 'use "."\n', 'use "/"\n', 'use "/dev/null"\n', 'use ""\n',
-    'use "', 'use "../',
+    'use "', 'use "../', "require ", " when ", "task = ", 'kind = "knife"', " or ", " >= ",
+    "0.95", "(", 'priority 3: a when task = "use"\n',
 ]  # fmt: skip
 SPECIAL = ['use "/dev/zero"\n', 'use "/dev/urandom"\n', 'use "fifo.grace"\n']
 

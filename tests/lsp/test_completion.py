@@ -98,7 +98,7 @@ def test_criterion_names_after_priority_and_after_and(session: Session, workspac
 
 def test_and_after_a_criterion_name(session: Session, workspace: Path) -> None:
     head = "criterion near = intention.region()\n"
-    assert labels(complete_end(session, workspace, head + "priority 1: near ")) == ["and"]
+    assert labels(complete_end(session, workspace, head + "priority 1: near ")) == ["and", "when"]
 
 
 def test_keywords_at_a_line_start(session: Session, workspace: Path) -> None:

@@ -108,6 +108,22 @@ def test_a_rule_file_gets_the_expected_scopes() -> None:
     assert found["true"] == "constant.language.boolean.grace"
 
 
+def test_thresholds_conditions_and_requirements_get_their_scopes() -> None:
+    text = (
+        'priority 2: reach >= 0.9 and clear when task = "use" or kind = "knife"\n'
+        'require handle_free >= 0.98 when part = "handle"\n'
+    )
+    found = scopes(text)
+    assert found[">="] == "keyword.operator.comparison.grace"
+    assert found["0.9"] == found["0.98"] == "constant.numeric.threshold.grace"
+    assert found["when"] == "keyword.control.grace"
+    assert found["task"] == found["kind"] == found["part"] == "variable.language.context.grace"
+    assert found["or"] == "keyword.operator.logical.or.grace"
+    assert found["require"] == "keyword.control.require.grace"
+    assert found["handle_free"] == "variable.other.criterion.grace"
+    assert found['"use"'] == "string.quoted.double.grace"
+
+
 def test_the_extension_points_at_files_that_exist() -> None:
     assert (VSCODE / MANIFEST["main"]).is_file()
     (language,) = MANIFEST["contributes"]["languages"]

@@ -67,6 +67,7 @@ def measure_conflict(
         context = perceive_scene(Display(quiet=True), world, name, seed).context
     if context.object is None:
         raise GraceRuntimeError(f"'{name}' was not seen in {world_scene.name}: no cloud to sample")
+    hierarchy = hierarchy.specialize(context)
     grasps = AntipodalSampler().sample(context.object, samples, seed)
     logits = torch.cat([hierarchy.logits(g, context) for g in grasps.split(chunk)])
     held = (logits > 0).double()  # (n, C): p > 0.5

@@ -1,6 +1,6 @@
 # rules/use_handle_first.grace — rules/use.grace with the intention raised above feasibility:
 # a what-if for `gracec compare rules/use.grace rules/use_handle_first.grace --scene conflict_tool`.
-# Holding the tool by its handle now outranks reaching it and staying clear.
+# Holding the tool by its handle outranks reaching it and staying clear.
 hierarchy use_handle_first
 use "common.grace"
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 
-from gracelang.compiler.evaluation import Evaluation
 from gracelang.optim.result import OptimizationResult
 
 
@@ -55,12 +54,5 @@ def ranked_table(
 
 def _head(result: OptimizationResult, n: int) -> OptimizationResult:
     """The first n grasps of a result (their evaluation recomputed from the logits)."""
-    evaluation = result.evaluation
-    head = Evaluation(
-        evaluation.criteria,
-        evaluation.logits[:n],
-        evaluation.level_of,
-        evaluation.n_levels,
-        evaluation.weighting,
-    )
+    head = result.evaluation.with_logits(result.evaluation.logits[:n])
     return OptimizationResult(result.method, result.params, result.grasps[:n], head, head, ())

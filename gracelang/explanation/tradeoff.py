@@ -34,12 +34,7 @@ def tradeoffs(result: OptimizationResult) -> list[Tradeoff]:
     if not len(result):
         return []
     final, initial = result.evaluation, result.initial
-    pool = Evaluation(
-        final.criteria,
-        torch.cat([initial.logits, final.logits]).detach(),
-        final.level_of,
-        final.n_levels,
-    )
+    pool = final.with_logits(torch.cat([initial.logits, final.logits]).detach())
     held = final.level_probabilities[0] > 0.5  # (N,) levels the best grasp keeps
     found = []
     for level in range(final.n_levels):

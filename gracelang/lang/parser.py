@@ -1,7 +1,7 @@
 """Parsing: text → `Module` AST, with every syntax error in the file reported at once.
 
 Lark's LALR parser stops at the first error. To report the others, a file that fails is cut into
-statements (a keyword at the start of a line begins one) and each is parsed alone, with the rest
+statements (a keyword beginning a line starts one) and each is parsed alone, with the rest
 of the text blanked so that lines and columns stay true. The grammar ignores comments; the lexer
 hands them to `_collect_comment`, so `parse_with_comments` (for the formatter) gets them from the
 same single parse.

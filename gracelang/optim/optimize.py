@@ -88,6 +88,7 @@ def _optimize(
     overrides: Mapping[str, Any],
     begin: float,
 ) -> OptimizationResult:
+    hierarchy = hierarchy.specialize(context)  # the levels that apply to its task and object
     method, params = resolve_params(hierarchy, method, overrides)
     budget = float(params.get("deadline", 0.0))
     deadline = Deadline(budget if budget > 0 else None, begin)

@@ -90,8 +90,9 @@ class PoolGrowth:
     constraints: tuple[int, ...]
 
     def feasible(self, scored: Evaluation) -> int:
+        """Grasps above their thresholds on every constraint and meeting every requirement."""
         p = scored.probability_matrix[:, list(self.constraints)]
-        return int((p > 0.5).all(dim=1).sum())
+        return int(((p > 0.5).all(dim=1) & scored.requirements_met).sum())
 
 
 def constraint_columns(backends: Sequence[str]) -> tuple[int, ...]:

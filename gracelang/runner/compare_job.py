@@ -174,6 +174,7 @@ def _side(
     from gracelang.criteria.intention import grasped_part
 
     fresh = replace(context, cache={})  # no warm starts carried over from the other side
+    hierarchy = stages.specialize(hierarchy, context, report)
     result = stages.optimize_grasps(
         run.display, report, hierarchy, fresh, request.method, request.overrides,
         stage=f"optimization {label}",

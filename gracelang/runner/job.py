@@ -63,8 +63,9 @@ def run_job(
                 run.perceived = perceived = stages.perceive_scene(
                     run.display, world, target, request.seed, report.task
                 )
+                here = stages.specialize(hierarchy, perceived.context, report)
                 run.result = result = stages.optimize_grasps(
-                    run.display, report, hierarchy, perceived.context, request.method,
+                    run.display, report, here, perceived.context, request.method,
                     request.overrides,
                 )  # fmt: skip
                 save_grasps(result, folder, report, export=request.export)
@@ -74,7 +75,7 @@ def run_job(
                 if request.execute:
                     top = request.top or int(result.params.get("top", 10))
                     chosen = stages.eligible_grasps(result, top, report, request.min_level)
-                    hints = pregrasp_hints(hierarchy, perceived.context)
+                    hints = pregrasp_hints(here, perceived.context)
                     stages.execute_grasps(
                         run.display, report, world, result, chosen, request.seed, target,
                         executor, hints,

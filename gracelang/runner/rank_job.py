@@ -122,6 +122,7 @@ def run_rank(
             world = sim.build_world(scene, seed=request.seed)
         with world:
             context = stages.perceive_scene(run.display, world, target, request.seed).context
+            hierarchy = stages.specialize(hierarchy, context, report)
             with run.display.stage("ranking", f"evaluating {len(grasps)} grasps"):
                 ranking = rank_grasps(hierarchy, grasps.T_world_grasp, context)
             order = {"source_index": ranking.order.astype(np.float64)}

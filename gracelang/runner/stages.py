@@ -148,6 +148,14 @@ def optimize_grasps(
     return result
 
 
+def specialize(hierarchy: Hierarchy, context: Context, report: RunReport) -> Hierarchy:
+    """The hierarchy in the perceived situation (its `when` conditions decided by the task,
+    the target's kind and parts); the report lists the criteria that apply there."""
+    here = hierarchy.specialize(context)
+    report.criteria = list(here.criterion_names)
+    return here
+
+
 def record_found(report: RunReport, result: OptimizationResult) -> None:
     report.grasps_found = len(result)
     report.best_utility = float(result.utility.max()) if len(result) else None
@@ -157,14 +165,20 @@ def record_found(report: RunReport, result: OptimizationResult) -> None:
 def eligible_grasps(
     result: OptimizationResult, top: int, report: RunReport, min_level: int = 1
 ) -> list[int]:
-    """The indices among the `top` best whose first `min_level` levels hold.
+    """The indices among the `top` best that meet every requirement (`require`) and whose first
+    `min_level` levels hold.
 
-    None such: with `min_level` 1 the run has no grasp (`NoGrasp`); above 1 the run refuses to
-    execute the grasps it found (`report.refusal`) and returns no index."""
+    None such: where no grasp meets the requirements, or with `min_level` 1, the run has no
+    grasp (`NoGrasp`, naming the requirement); above 1 the run refuses to execute the grasps
+    it found (`report.refusal`) and returns no index."""
     top_ones = range(min(top, len(result)))
-    eligible = [i for i in top_ones if result.level_satisfied[i] >= min_level]
+    met = result.evaluation.requirements_met
+    eligible = [i for i in top_ones if result.level_satisfied[i] >= min_level and bool(met[i])]
     if eligible:
         return eligible
+    if len(result) and not bool(met.any()):
+        unmet = ", ".join(f"`{name}`" for name in result.evaluation.unmet_requirements(0))
+        raise NoGrasp(f"no grasp meets the requirement {unmet}: nothing is executed")
     if min_level <= 1:
         best = result.evaluation.level_probabilities[0, 0].item()
         raise NoGrasp(
@@ -244,10 +258,11 @@ def page_at_close(run: Run, hierarchy: Hierarchy) -> None:
         if perceived is None or perceived.cloud is None:
             return
         report, result = run.report, run.result
+        here = hierarchy.specialize(perceived.context)
         grasps = (
-            drawn_grasps(report.method, result, report.executed, drawn_opening(hierarchy))
+            drawn_grasps(report.method, result, report.executed, drawn_opening(here))
             if result is not None
-            else no_drawn_grasps(report.method, hierarchy)
+            else no_drawn_grasps(report.method, here)
         )
         with run.display.stage("report", "writing report.html"):
             write_run_page(

@@ -139,8 +139,10 @@ def test_init_copies_every_shipped_file_and_never_overwrites_unasked(elsewhere: 
     target = elsewhere / "mine"
     code, out, err = run("init", str(target))
     assert code == 0, err
-    copies = sorted(p.name for p in target.iterdir())
-    assert copies == CHECKOUT_RULES and f"wrote {len(copies)} files into {target}" in out
+    copies = sorted(p.name for p in target.iterdir() if p.is_file())
+    written = sorted(p.relative_to(target) for p in target.rglob("*") if p.is_file())
+    assert copies == CHECKOUT_RULES and f"wrote {len(written)} files into {target}" in out
+    assert (target / "tests" / "use.toml").is_file()  # the rules' tests come with them
     for name in copies:
         assert (target / name).read_bytes() == (shipped_rules.folder() / name).read_bytes()
     assert run("check", *(str(target / name) for name in copies))[0] == 0  # `use` finds common

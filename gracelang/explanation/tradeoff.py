@@ -65,7 +65,13 @@ def _reason(pool: Evaluation, held: torch.Tensor, level: int) -> str:
         kept = " or ".join(f"`{c}` (best p {_p(b)})" for c, b in never)
         return f"{among}, {none} {kept}"
     fails = (p <= 0.5).sum(dim=0)  # (A,) grasps failing each criterion
-    if int((p > 0.5).all(dim=1).sum()) > 0:
+    keep_all = (p > 0.5).all(dim=1)  # (n,) these keep every level above as well
+    if int(keep_all.sum()) > 0:
+        met = pool.requirements_met[meets][keep_all]
+        if pool.requirements and not bool(met.any()):
+            first = int(torch.nonzero(meets)[int(torch.nonzero(keep_all)[0])])
+            broken = " and ".join(f"`{r}`" for r in pool.unmet_requirements(first))
+            return f"{among}, those that keep every level above break the requirement {broken}"
         return f"{among}, some keep every level above but have a lower utility"
     worst = ", ".join(
         f"`{pool.criteria[k]}` fails on {int(f)}"

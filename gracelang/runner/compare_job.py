@@ -195,7 +195,7 @@ def _execute(
     top = request.top or int(side.result.params.get("top", 10))
     hints = pregrasp_hints(side.hierarchy, replace(context, cache={}))
     try:
-        indices = stages.eligible_grasps(side.result, top, side.report)
+        indices = stages.eligible_grasps(side.result, top, side.report, hierarchy=side.hierarchy)
     except NoGrasp as e:  # this side has nothing to execute; the other side may
         side.report.no_grasp_reason = str(e)
         return

@@ -74,7 +74,7 @@ def run_job(
                     run.display.note(f"not every level holds: {report.infeasible}")
                 if request.execute:
                     top = request.top or int(result.params.get("top", 10))
-                    chosen = stages.eligible_grasps(result, top, report, request.min_level)
+                    chosen = stages.eligible_grasps(result, top, report, request.min_level, here)
                     hints = pregrasp_hints(here, perceived.context)
                     stages.execute_grasps(
                         run.display, report, world, result, chosen, request.seed, target,

@@ -159,7 +159,9 @@ def _execute(
     if chosen is ranking.in_file:
         indices = list(range(min(request.top, len(chosen))))
     else:
-        indices = stages.eligible_grasps(chosen, request.top, run.report, request.min_level)
+        indices = stages.eligible_grasps(
+            chosen, request.top, run.report, request.min_level, hierarchy
+        )
     hints = pregrasp_hints(hierarchy, context)
     stages.execute_grasps(
         run.display, run.report, world, chosen, indices, request.seed, run.report.target,

@@ -12,6 +12,8 @@ from collections.abc import Mapping
 from functools import partial
 from typing import TYPE_CHECKING, Any
 
+import torch
+
 from gracelang.artifacts import ExecutedGrasp, RunReport
 from gracelang.artifacts.page import (
     drawn_grasps,
@@ -24,6 +26,7 @@ from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
+from gracelang.optim.pool import constraint_columns
 from gracelang.report import MAX_GRASPS
 from gracelang.runner.arm_hints import HintFn
 from gracelang.runner.display import Display
@@ -163,14 +166,22 @@ def record_found(report: RunReport, result: OptimizationResult) -> None:
 
 
 def eligible_grasps(
-    result: OptimizationResult, top: int, report: RunReport, min_level: int = 1
+    result: OptimizationResult,
+    top: int,
+    report: RunReport,
+    min_level: int = 1,
+    hierarchy: Hierarchy | None = None,
 ) -> list[int]:
     """The indices among the `top` best that meet every requirement (`require`) and whose first
     `min_level` levels hold.
 
     None such: where no grasp meets the requirements, or with `min_level` 1, the run has no
     grasp (`NoGrasp`, naming the requirement); above 1 the run refuses to execute the grasps
-    it found (`report.refusal`) and returns no index."""
+    it found (`report.refusal`) and returns no index. With the (specialized) `hierarchy`, a
+    requirement that only infeasible grasps meet is `NoGrasp` too (see `requirement_blocks`)."""
+    blocked = requirement_blocks(result, hierarchy) if hierarchy is not None else None
+    if blocked:
+        raise NoGrasp(blocked)
     top_ones = range(min(top, len(result)))
     met = result.evaluation.requirements_met
     eligible = [i for i in top_ones if result.level_satisfied[i] >= min_level and bool(met[i])]
@@ -191,6 +202,31 @@ def eligible_grasps(
         f"level {reached}: nothing executed"
     )
     return []
+
+
+def requirement_blocks(result: OptimizationResult, hierarchy: Hierarchy) -> str | None:
+    """Why no grasp may be executed although some meet the requirements, or None.
+
+    A requirement (`require`) is a hard constraint: executing a grasp that meets it but fails a
+    constraint criterion (every criterion but the task preferences, as for the feasible pool),
+    where grasps that break the requirement would hold every constraint, is trying the
+    infeasible to keep the rule. Among every grasp the optimizer scored (its pool and its final
+    population), if some hold every constraint but none of those meets the requirements, the
+    run has no grasp, and the message names the requirement."""
+    final = result.evaluation
+    if not final.requirements or not len(result):
+        return None
+    scored = final.with_logits(torch.cat([result.initial.logits, final.logits]).detach())
+    columns = list(constraint_columns([c.backend for c in hierarchy.spec.criteria]))
+    feasible = (scored.probability_matrix[:, columns] > 0.5).all(dim=1)
+    if not bool(feasible.any()) or bool((feasible & scored.requirements_met).any()):
+        return None
+    first = int(torch.nonzero(feasible)[0])
+    names = ", ".join(f"`{n}`" for n in scored.unmet_requirements(first))
+    return (
+        f"no feasible grasp meets the requirement {names}: the {int(feasible.sum())} scored "
+        "grasps that hold every constraint all break it; nothing is executed"
+    )
 
 
 def execute_grasps(

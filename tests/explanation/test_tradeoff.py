@@ -67,3 +67,17 @@ def test_the_run_summary_names_what_blocked_a_level() -> None:
     )
     assert "trade-off: level 3 (clear) given up: one grasp satisfies it, but does not keep" in text
     assert "does not keep `reachable` (best p 0.20)" in text
+
+
+def test_a_level_given_up_for_a_requirement_names_it() -> None:
+    """The clear grasps keep every level above but touch the handle: the requirement blocks."""
+    names = ("stable", "clear", "handle_free")
+    final = torch.logit(torch.tensor([[0.9, 0.1, 0.99]], dtype=torch.float64))
+    initial = torch.logit(torch.tensor([[0.9, 0.9, 0.2]], dtype=torch.float64))
+    evaluation = Evaluation(names[:2], final, (0, 1), 2, requirements=names[2:])
+    result = OptimizationResult(
+        "grace", {}, torch.eye(4, dtype=torch.float64)[None], evaluation,
+        evaluation.with_logits(initial), (),
+    )  # fmt: skip
+    (found,) = tradeoffs(result)
+    assert "those that keep every level above break the requirement `handle_free`" in str(found)

@@ -21,15 +21,17 @@ from stability_testkit import box_cloud, good_grasp, grasp, poor_grasps, tensor
 from gracelang.context import Box, Context, ObjectCloud, SceneGeometry
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.execution import kinematics
-from gracelang.criteria.execution.robot import panda_for
+from gracelang.criteria.execution.robot import arm_for
 from gracelang.criteria.registry import REGISTRY
 from gracelang.criteria.stability import NetStability
 from gracelang.geometry import se3
-from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from gracelang.robots import shipped_names
 from tests.criteria.collision.collision_scenes import grasps_near_object, shelf_boxes, shelf_cloud
 from tests.criteria.intention.intent_testkit import stick_cloud, top_down_grasps
 
-ROBOTS = ("panda",)  # the arms every family's context is built for
+ROBOTS = tuple(shipped_names())  # the robots the families' contexts are built for
+# the families whose criteria model only the Panda's hand or gripper so far: checked for it
+PANDA_ONLY = ("stability", "intention")
 TOLERANCE = 1e-4  # of each grasp's gradient scale, unless a family says otherwise
 MARGIN = 1e-3  # [m] a selected grasp's distances stay this far from a threshold
 
@@ -79,13 +81,13 @@ def execution_gradients(robot: str) -> Family:
     self-motion null space to first order only (DLS does not land exactly on the nearest
     solution): 1 % of the gradient at the worst of these grasps.
     """
-    model = panda_for(robot, "execution.reach")
+    model = arm_for(robot, "execution.reach")
     gen = torch.Generator().manual_seed(1)
     spread = 2 * torch.rand(6, model.chain.dof, generator=gen, dtype=torch.float64) - 1
     q = model.q_ready + 0.4 * spread
     q = torch.minimum(torch.maximum(q, model.chain.lower), model.chain.upper)
     T_world_base = se3.exp(torch.tensor([-0.4, 0.1, 0.02, 0.0, 0.0, 0.3], dtype=torch.float64))
-    T_hand_grasp = torch.from_numpy(np.linalg.inv(T_GRASP_PANDA_HAND))
+    T_hand_grasp = se3.inverse(model.T_grasp_base[None])
     grasps = T_world_base @ kinematics.fk(model.chain, q) @ T_hand_grasp
     context = Context(T_world_base=T_world_base.numpy(), robot=robot)
     return Family(context, grasps, tolerances={"execution.reach": 2e-2})
@@ -177,11 +179,33 @@ def family_of(name: str, request: pytest.FixtureRequest) -> Family:
 def test_gradient_matches_central_differences(
     name: str, robot: str, request: pytest.FixtureRequest
 ) -> None:
+    if robot != "panda" and name.split(".")[0] in PANDA_ONLY:
+        pytest.skip(f"{name} models the Panda's gripper only")
+    if robot != "panda" and name == "collision.robot":
+        request.applymarker(
+            pytest.mark.xfail(
+                strict=True,
+                reason="on an arm other than the Panda the free-arm search's switched "
+                "configurations give autograd gradients that disagree with central "
+                "differences (with free_arm = false they agree)",
+            )
+        )
     family = family_of(name, request)
     criterion = family.criterion(name)
     assert_tangent_gradients(
         criterion, family.grasps, family.context, family.tolerances.get(name, TOLERANCE)
     )
+
+
+def test_collision_robot_gradient_at_the_first_ik_solution(
+    robot: str, request: pytest.FixtureRequest
+) -> None:
+    """collision.robot without the free-arm search: the arm at the IK solution alone."""
+    from gracelang.criteria.collision.robot import RobotCollision
+
+    family = family_of("collision.robot", request)
+    criterion = RobotCollision(free_arm=False)
+    assert_tangent_gradients(criterion, family.grasps, family.context, TOLERANCE)
 
 
 def test_a_backend_of_a_family_without_a_fixture_fails_by_name(

@@ -101,11 +101,12 @@ def test_the_description_agrees_with_the_urdf() -> None:
 
 
 def test_the_ready_pose_and_the_closing_force_are_the_executor_s() -> None:
-    from gracelang.criteria.execution.robot import Q_READY
+    from gracelang.criteria.execution.robot import load_panda
     from gracelang.sim.execute import CLOSE_FORCE
 
     robot = resolve_robot("panda")
-    assert robot.arm.ready == Q_READY
+    assert robot.arm.ready == (0.0, -0.785398, 0.0, -2.356194, 0.0, 1.570796, 0.785398)
+    assert load_panda().ready == robot.arm.ready
     assert robot.gripper.closing_force == CLOSE_FORCE
 
 

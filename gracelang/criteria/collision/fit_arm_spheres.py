@@ -1,6 +1,9 @@
-"""Fit spheres that enclose the Panda's collision meshes, link by link, and write them as data.
+"""Fit spheres that enclose an arm's collision meshes, link by link, and write them as data.
 
     python -m gracelang.criteria.collision.fit_arm_spheres [--per-link 10] [--out FILE]
+
+writes the Panda's shipped `arm_spheres.json`; `fit_robot` fits another robot description's
+chain the same way (`arm_spheres.for_robot` calls it once per arm and caches the result).
 
 The example-robot-data Panda's links are capsule-like, near-convex meshes (each within 0.1 % of
 its convex hull's volume); the hull is fitted, so whatever encloses it encloses the mesh. Its
@@ -16,12 +19,15 @@ from __future__ import annotations
 
 import argparse
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
 from scipy.cluster.vq import kmeans2
 
 from gracelang.criteria.collision.arm_spheres import ARM_LINKS, SPHERES_FILE
+from gracelang.robots import Robot
+from gracelang.robots.urdf import package_dirs, read_urdf
 
 MARGIN = 0.002  # [m] added to every radius: covers the surface between samples
 SURFACE_SAMPLES = 20_000
@@ -97,6 +103,62 @@ def fit(per_link: int) -> dict:
         "per_link": per_link,
         "margin": MARGIN,
         "links": links,  # link -> [[x, y, z, radius], ...] in the link frame [m]
+    }
+
+
+def chain_meshes(robot: Robot) -> dict[str, list[np.ndarray]]:
+    """Vertices (V, 3) of the collision meshes each of the chain's joints moves, in the joint's
+    frame: every mesh Pinocchio attaches to the joint (its child link and the links fixed below
+    it; the gripper's own links are `collision.boxes`' job), posed by its placement and scale."""
+    import pinocchio as pin
+    import trimesh
+
+    arm, gripper = robot.arm, robot.gripper
+    with warnings.catch_warnings():  # pinocchio warns about every mesh it cannot simplify
+        warnings.simplefilter("ignore")
+        dirs = [str(d) for d in package_dirs(arm.urdf)]
+        model, collision, _ = pin.buildModelsFromUrdf(str(arm.urdf), dirs)
+    gripper_links: set[str] = set()
+    if gripper.urdf == arm.urdf and gripper.base_link is not None:
+        parsed = read_urdf(arm.urdf, str(arm.urdf))
+        gripper_links = {gripper.base_link} | {
+            j.child for j in parsed.joints.values() if parsed.chain(gripper.base_link, j.child)
+        }
+    order = [j.name for j in arm.joints]
+    pieces: dict[str, list[np.ndarray]] = {name: [] for name in order}
+    for geometry in collision.geometryObjects:
+        joint = model.names[geometry.parentJoint]
+        link = model.frames[geometry.parentFrame].name
+        if joint not in pieces or link in gripper_links or not geometry.meshPath:
+            continue
+        mesh = trimesh.load(geometry.meshPath, force="mesh")
+        vertices = np.asarray(mesh.vertices) * np.asarray(geometry.meshScale)
+        T = np.asarray(geometry.placement.homogeneous)
+        pieces[joint].append(vertices @ T[:3, :3].T + T[:3, 3])
+    return pieces
+
+
+def fit_robot(robot: Robot, per_link: int = 10) -> dict:
+    """Spheres enclosing the meshes of `chain_meshes`, per joint, in the joint's frame."""
+    import trimesh
+
+    arm = robot.arm
+    order = [j.name for j in arm.joints]
+    links = {}
+    for joint, points in chain_meshes(robot).items():
+        if not points:
+            links[joint] = []
+            continue
+        hull = trimesh.Trimesh(np.concatenate(points)).convex_hull
+        centres, radii = fit_link(hull, per_link)
+        links[joint] = np.column_stack([centres, radii]).round(5).tolist()
+    return {
+        "source": f"{robot.source}: the collision meshes of {arm.urdf.name}'s chain",
+        "fitted_by": "gracelang.criteria.collision.fit_arm_spheres.fit_robot",
+        "per_link": per_link,
+        "margin": MARGIN,
+        "order": order,  # the joints, base to tip: link k moves with joint k
+        "links": links,  # joint -> [[x, y, z, radius], ...] in the joint's frame [m]
     }
 
 

@@ -27,7 +27,7 @@ from gracelang.criteria.collision import arm_kernel, arm_spheres
 from gracelang.criteria.collision.culling import KEEP
 from gracelang.criteria.execution import arm, free_arm, ik_dls, kinematics
 from gracelang.criteria.execution.arm import PoseSolution
-from gracelang.criteria.execution.robot import PandaModel, panda_for
+from gracelang.criteria.execution.robot import ArmModel, arm_for
 from gracelang.criteria.registry import register
 from gracelang.geometry import distance_bound, se3
 from gracelang.geometry.box_distance import box_signed_distance
@@ -112,9 +112,10 @@ class ArmClearance:
         smoothing: float,
         T_base_boxes: torch.Tensor | None = None,  # (K, 4, 4)
         box_halves: torch.Tensor | None = None,  # (K, 3) [m]
+        spheres: arm_spheres.ArmSpheres | None = None,  # the Panda's without
     ):
         self.horizon, self.smoothing = horizon, smoothing
-        self.spheres = arm_spheres.load()
+        self.spheres = arm_spheres.load() if spheres is None else spheres
         if T_base_boxes is None or box_halves is None:
             T_base_boxes, box_halves = torch.zeros((0, 4, 4)), torch.zeros((0, 3))
         self.T_base_boxes: torch.Tensor = T_base_boxes
@@ -128,7 +129,7 @@ class ArmClearance:
         kernel_order = (s.link, s.centres, s.radii, s.group, s.group_link, s.group_centres)
         self._kernel_spheres = tuple(a.numpy() for a in (*kernel_order, s.group_radii))
 
-    def measure(self, panda: PandaModel, q: torch.Tensor) -> ArmDistances:
+    def measure(self, arm_model: ArmModel, q: torch.Tensor) -> ArmDistances:
         """The spheres' distances at configurations q (B, n), without autograd.
 
         The spheres that may come within the horizon (`arm_kernel.near_spheres` on the
@@ -138,7 +139,7 @@ class ArmClearance:
         B, S = q.shape[0], len(self.spheres)
         d = np.full(B * S, self.horizon)  # flat (B·S,): one index per sphere, b·S + k
         point, box = np.full(B * S, -1), np.full(B * S, -1)
-        R, t = ik_dls.link_frames(panda.chain, q)
+        R, t = ik_dls.link_frames(arm_model.chain, q)
         bound = self.bound
         b, k, centres = arm_kernel.near_spheres(
             R, t, self._kernel_spheres,
@@ -165,7 +166,7 @@ class ArmClearance:
         return ArmDistances(*shaped)
 
     def differentiable(
-        self, panda: PandaModel, q: torch.Tensor, measured: ArmDistances
+        self, arm_model: ArmModel, q: torch.Tensor, measured: ArmDistances
     ) -> torch.Tensor:
         """(B, S) the measured distances, differentiable in q (B, n) for the spheres that matter
         to the smooth minimum: within KEEP·τ of their row's least (the others weigh less than
@@ -179,7 +180,7 @@ class ArmClearance:
         if len(b) == 0:
             return d + 0 * q.sum()
         rows, config = torch.unique(b, return_inverse=True)
-        R, t = kinematics.link_frames(panda.chain, q[rows])  # (M, n, 3, 3), (M, n, 3)
+        R, t = kinematics.link_frames(arm_model.chain, q[rows])  # (M, n, 3, 3), (M, n, 3)
         s = self.spheres
         link = s.link[k]
         centres = _place(R[config, link], t[config, link], s.centres[k])  # (N, 3)
@@ -212,12 +213,14 @@ class RobotCollision(Criterion):
     """Arm clearance: p = σ(C (d_min - clearance)), d_min over the links at both configurations.
 
     d_min is a smooth minimum (temperature `smoothing`, a lower bound of the hard minimum) of
-    the signed distances from the spheres enclosing `panda_link1` .. `panda_link7` to the
-    nearest environment point, or to the context's scene geometry where it has some (boxes
-    exactly, meshes by points on their faces), at the IK solutions of the grasp and of the
+    the signed distances from the spheres enclosing the arm's links (`arm_spheres.for_robot`:
+    the Panda's ship, another arm's are fitted to its collision meshes once) to the nearest
+    environment point, or to the context's scene geometry where it has some (boxes exactly,
+    meshes by points on their faces), at the IK solutions of the grasp and of the
     pre-grasp (`pregrasp` back along the approach). With `free_arm`, a pose whose arm is not
     clear is solved again (`execution.free_arm`: the self-motion and restarts) and the clearest
-    converged solution kept: the 7-DoF arm often has a free elbow for the same hand pose.
+    converged solution kept: a 7-DoF arm often has a free elbow for the same hand pose, and
+    every arm has other branches.
     Gradient: through the spheres' forward kinematics and the implicit IK solution q*(g)
     (`execution.arm`), nearest points held fixed, for the spheres within KEEP·τ of their
     configuration's least distance (the others weigh less than e^-KEEP in the minimum).
@@ -239,25 +242,25 @@ class RobotCollision(Criterion):
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], differentiable w.r.t. the grasps."""
         require_grasps(T_world_grasp, self.name)
-        panda = panda_for(context.robot, self.name)
+        arm_model = arm_for(context.robot, self.name)
         s = self.settings
         solution = arm.solve_arm(
-            panda, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
+            arm_model, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
         )
         clearance = self._clearance(context)
         B = len(T_world_grasp)
         poses = solution.poses()
         q_all = torch.cat([pose.q_star for pose in poses])  # both poses in one pass
-        measured = clearance.measure(panda, q_all)
+        measured = clearance.measure(arm_model, q_all)
         if s["free_arm"]:
             freed = [
-                self._freed(panda, pose, part, clearance, context)
+                self._freed(arm_model, pose, part, clearance, context)
                 for pose, part in zip(poses, measured.split(B), strict=True)
             ]
             poses = tuple(pose for pose, _ in freed)
             measured = ArmDistances.cat([m for _, m in freed])
             q_all = torch.cat([pose.q_star for pose in poses])
-        d = clearance.differentiable(panda, q_all, measured)
+        d = clearance.differentiable(arm_model, q_all, measured)
         return clearance.smooth_min(torch.cat(d.split(B), 1))
 
     def pregrasp_configurations(
@@ -266,23 +269,23 @@ class RobotCollision(Criterion):
         """(B, n) [rad] the pre-grasp configurations this criterion judged (the free arm where
         it found one), for an executor to start from; None without a pre-grasp."""
         with torch.no_grad():
-            panda = panda_for(context.robot, self.name)
+            arm_model = arm_for(context.robot, self.name)
             s = self.settings
             solution = arm.solve_arm(
-                panda, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
+                arm_model, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
             )
             pose = solution.pregrasp
             if pose is None:
                 return None
             if s["free_arm"]:
                 clearance = self._clearance(context)
-                measured = clearance.measure(panda, pose.q_star)
-                pose = self._freed(panda, pose, measured, clearance, context)[0]
+                measured = clearance.measure(arm_model, pose.q_star)
+                pose = self._freed(arm_model, pose, measured, clearance, context)[0]
             return pose.result.q.numpy()
 
     def _freed(
         self,
-        panda: PandaModel,
+        arm_model: ArmModel,
         pose: PoseSolution,
         measured: ArmDistances,
         clearance: ArmClearance,
@@ -294,11 +297,11 @@ class RobotCollision(Criterion):
         candidates: list[ArmDistances] = []  # what `search` measured, to keep the chosen
 
         def clear_of(q: torch.Tensor) -> torch.Tensor:
-            candidates.append(clearance.measure(panda, q))
+            candidates.append(clearance.measure(arm_model, q))
             return clearance.smooth_min(candidates[-1].d)
 
         freed, changed, picked = free_arm.search(
-            panda,
+            arm_model,
             pose,
             clearance.smooth_min(measured.d),
             clear_of,
@@ -314,12 +317,17 @@ class RobotCollision(Criterion):
         """The obstacles in the base frame, once per context: the environment cloud with
         points on the scene's meshes (`MESH_SPACING` apart) and its KD-tree, and the scene's
         boxes, whose distances are exact."""
-        key = (context.environment_points, context.scene, context.T_world_base.tobytes())
+        key = (
+            context.environment_points,
+            context.scene,
+            context.T_world_base.tobytes(),
+            context.robot,
+        )
         cached = context.cache.get(CACHE_KEY)
         if (
             cached is not None
             and all(a is b for a, b in zip(cached[0][:2], key[:2], strict=True))
-            and cached[0][2:] == (key[2], self.horizon)
+            and cached[0][2:] == (*key[2:], self.horizon)
         ):
             return cached[1]
         parts = [p for p in (context.environment_points,) if p is not None]
@@ -341,6 +349,9 @@ class RobotCollision(Criterion):
             gap = to_boxes(torch.from_numpy(points_base), T_base_boxes, halves)
             points_base = points_base[(gap >= ON_BOX).numpy()]
         smoothing = float(self.settings["smoothing"])
-        clearance = ArmClearance(points_base, self.horizon, smoothing, T_base_boxes, halves)
+        spheres = arm_spheres.for_robot(context.robot_description)
+        clearance = ArmClearance(
+            points_base, self.horizon, smoothing, T_base_boxes, halves, spheres
+        )
         context.cache[CACHE_KEY] = ((*key, self.horizon), clearance)
         return clearance

@@ -17,10 +17,9 @@ import torch
 
 from gracelang.criteria.execution import ik, ik_dls
 from gracelang.criteria.execution.ik_dls import IKResult, PoseTerms
-from gracelang.criteria.execution.robot import PandaModel
+from gracelang.criteria.execution.robot import ArmModel
 from gracelang.criteria.execution.warm_start import store_for
 from gracelang.geometry import se3
-from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
 
 if TYPE_CHECKING:
     from gracelang.context import Context
@@ -37,7 +36,7 @@ class PoseSolution:
 
     result: IKResult  # q (B, n) and body error (B, 6), no autograd
     terms: PoseTerms
-    T_base_target: torch.Tensor  # (B, 4, 4) panda_hand target, differentiable in the grasp
+    T_base_target: torch.Tensor  # (B, 4, 4) gripper-base target, differentiable in the grasp
     q_star: torch.Tensor  # (B, n) [rad], value result.q, derivative J⁺ dξ (+ null-space motion)
 
     @property
@@ -93,7 +92,7 @@ def implicit_solution(
 
 
 def solve_pose(
-    panda: PandaModel,
+    arm_model: ArmModel,
     T_base_target: torch.Tensor,
     seeds: torch.Tensor,
     solver: str,
@@ -103,26 +102,26 @@ def solve_pose(
     """IK (restarts for failures outside `no_retry`), the kernel's terms and the differentiable
     solution at targets (B, 4, 4) from `seeds` (B, n)."""
     with torch.no_grad():
-        result = ik.solve(panda, T_base_target.detach(), seeds, solver, no_retry=no_retry)
-    terms = ik_dls.pose_terms(panda.chain, result.q, PSEUDO_INVERSE_DAMPING)
+        result = ik.solve(arm_model, T_base_target.detach(), seeds, solver, no_retry=no_retry)
+    terms = ik_dls.pose_terms(arm_model.chain, result.q, PSEUDO_INVERSE_DAMPING)
     q_star = implicit_solution(result, terms, T_base_target, q_seed)
     return PoseSolution(result, terms, T_base_target, q_star)
 
 
 def hand_targets(
-    T_world_grasp: torch.Tensor, context: Context, pregrasp: float
+    arm_model: ArmModel, T_world_grasp: torch.Tensor, context: Context, pregrasp: float
 ) -> tuple[torch.Tensor, torch.Tensor | None]:
-    """panda_hand targets (B, 4, 4) in the base frame at the grasp and the pre-grasp (None if
-    `pregrasp` is 0), `pregrasp` [m] back along the grasp frame's -z."""
+    """Gripper-base targets (B, 4, 4) in the arm's base frame at the grasp and the pre-grasp
+    (None if `pregrasp` is 0), `pregrasp` [m] back along the grasp frame's -z."""
     T_base_world = se3.inverse(torch.as_tensor(context.T_world_base, dtype=torch.float64))
-    T_hand = torch.from_numpy(T_GRASP_PANDA_HAND)
+    T_hand = arm_model.T_grasp_base
     T_base_grasp = T_base_world @ T_world_grasp
     pre = T_base_grasp @ translation_z(-pregrasp) @ T_hand if pregrasp > 0 else None
     return T_base_grasp @ T_hand, pre
 
 
 def solve_arm(
-    panda: PandaModel, T_world_grasp: torch.Tensor, context: Context, pregrasp: float, solver: str
+    arm_model: ArmModel, T_world_grasp: torch.Tensor, context: Context, pregrasp: float, solver: str
 ) -> ArmSolution:
     """The arm's solutions at the grasps (B, 4, 4) and their pre-grasps, once per batch.
 
@@ -138,19 +137,19 @@ def solve_arm(
             and cached[1] == (key, T_world_grasp._version)
         ):
             return cached[2]
-        solution = _solve_arm(panda, T_world_grasp, context, pregrasp, solver)
+        solution = _solve_arm(arm_model, T_world_grasp, context, pregrasp, solver)
         context.cache[CACHE_KEY] = (T_world_grasp, (key, T_world_grasp._version), solution)
         return solution
 
 
 def _solve_arm(
-    panda: PandaModel, T_world_grasp: torch.Tensor, context: Context, pregrasp: float, solver: str
+    arm_model: ArmModel, T_world_grasp: torch.Tensor, context: Context, pregrasp: float, solver: str
 ) -> ArmSolution:
-    T_base_hand, T_base_pre = hand_targets(T_world_grasp, context, pregrasp)
-    store = store_for(context.cache, panda.chain.dof)
+    T_base_hand, T_base_pre = hand_targets(arm_model, T_world_grasp, context, pregrasp)
+    store = store_for(context.cache, arm_model.chain.dof)
     with torch.no_grad():
-        seeds, hard = store.seeds(T_base_hand, panda.q_ready)
-    grasp = solve_pose(panda, T_base_hand, seeds, solver, no_retry=hard)
+        seeds, hard = store.seeds(T_base_hand, arm_model.q_ready)
+    grasp = solve_pose(arm_model, T_base_hand, seeds, solver, no_retry=hard)
     store.add(T_base_hand, grasp.result.q, grasp.converged)
     if T_base_pre is None:
         return ArmSolution(grasp, None)
@@ -159,6 +158,6 @@ def _solve_arm(
     seeds = grasp.result.q + grasp.terms.pinv @ back
     # a pre-grasp whose grasp failed is not worth restarts
     pre = solve_pose(
-        panda, T_base_pre, seeds, solver, no_retry=~grasp.converged, q_seed=grasp.q_star
+        arm_model, T_base_pre, seeds, solver, no_retry=~grasp.converged, q_seed=grasp.q_star
     )
     return ArmSolution(grasp, pre)

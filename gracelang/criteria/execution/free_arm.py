@@ -1,8 +1,9 @@
 """A free arm for the same hand pose: where the arm's IK solution collides, solve again from other
 seeds and keep the clearest converged solution.
 
-The Panda has one redundant joint, so a hand pose is reached by a one-parameter family of
-configurations (and several branches: elbow up or down, wrist flipped). The first solution the
+A 7-joint arm such as the Panda has one redundant joint, so a hand pose is reached by a
+one-parameter family of configurations; every arm has several branches (elbow up or down, wrist
+flipped). The first solution the
 warm-started DLS finds is the one nearest its seed, not the one that keeps the forearm out of a
 shelf board. Rows whose clearance is short get candidates: a walk along the self-motion from the
 first solution both ways (the elbow's swivel), the nearest remembered *free* configuration and
@@ -24,7 +25,7 @@ import torch
 from gracelang.criteria.execution import arm, ik, ik_dls
 from gracelang.criteria.execution.arm import PoseSolution
 from gracelang.criteria.execution.ik_dls import IKResult, PoseTerms
-from gracelang.criteria.execution.robot import PandaModel
+from gracelang.criteria.execution.robot import ArmModel
 from gracelang.criteria.execution.warm_start import WarmStartStore, store_for
 
 STORE_KEY = "execution.free_arm/solutions"
@@ -45,7 +46,7 @@ def free_store(cache: dict, dof: int) -> WarmStartStore:
 
 
 def self_motion_walk(
-    panda: PandaModel, T_base_target: torch.Tensor, q_first: torch.Tensor
+    arm_model: ArmModel, T_base_target: torch.Tensor, q_first: torch.Tensor
 ) -> torch.Tensor:
     """(M, 2 · WALK_STEPS, n) configurations along the self-motion through q_first (M, n), both
     ways: a step along the null space of J (rank 1 for the 7-DoF arm, so its largest column is
@@ -55,20 +56,22 @@ def self_motion_walk(
     for sign in (1.0, -1.0):
         q, heading = q_first, None
         for _ in range(WALK_STEPS):
-            N = ik_dls.pose_terms(panda.chain, q, arm.PSEUDO_INVERSE_DAMPING).null_space()
+            N = ik_dls.pose_terms(arm_model.chain, q, arm.PSEUDO_INVERSE_DAMPING).null_space()
             if heading is None:
                 column = N.norm(dim=1).argmax(1)  # (M,) N's largest column: the null direction
                 heading = sign * N[torch.arange(len(q)), :, column]
             direction = (N @ heading[:, :, None])[:, :, 0]
             direction = direction / direction.norm(dim=1, keepdim=True).clamp_min(1e-12)
-            q = ik_dls.solve(panda.chain, T_base_target, q + WALK_STEP * direction, WALK_OPTIONS).q
+            q = ik_dls.solve(
+                arm_model.chain, T_base_target, q + WALK_STEP * direction, WALK_OPTIONS
+            ).q
             heading = direction
             out.append(q)
     return torch.stack(out, 1)
 
 
 def search(
-    panda: PandaModel,
+    arm_model: ArmModel,
     pose: PoseSolution,
     d_first: torch.Tensor,
     clearance_of: ClearanceFn,
@@ -87,24 +90,24 @@ def search(
     """
     no_change = torch.zeros(0, dtype=torch.int64)
     with torch.no_grad():
-        store = free_store(cache, panda.chain.dof)
+        store = free_store(cache, arm_model.chain.dof)
         targets = pose.T_base_target.detach()
         short = torch.nonzero(pose.converged & (d_first < clearance))[:, 0]
-        remembered, near, was_free = store.neighbours(targets[short], panda.q_ready)
+        remembered, near, was_free = store.neighbours(targets[short], arm_model.q_ready)
         quick = short[near & was_free]
         full = short[~near][:SEARCH_BUDGET]
         seeds = [remembered[near & was_free, None]]
         if full.numel():
             M = full.numel()
-            walk = self_motion_walk(panda, targets[full], pose.result.q[full])
-            restarts = ik.restart_seeds(panda, M, RESTARTS).reshape(M, RESTARTS, -1)
+            walk = self_motion_walk(arm_model, targets[full], pose.result.q[full])
+            restarts = ik.restart_seeds(arm_model, M, RESTARTS).reshape(M, RESTARTS, -1)
             seeds.append(torch.cat((walk, restarts), 1))
         groups = [(r, c) for r, c in zip((quick, full), seeds, strict=False) if r.numel()]
         q, error = pose.result.q.clone(), pose.result.error.clone()
         d_final = d_first.clone()
         changed_rows, picked = no_change, no_change
         if groups:
-            rows, chosen, again, d_best = _clearest(panda, targets, groups, clearance_of)
+            rows, chosen, again, d_best = _clearest(arm_model, targets, groups, clearance_of)
             better = d_best > d_first[rows]
             changed_rows, picked = rows[better], chosen[better]
             q[changed_rows], error[changed_rows] = again.q[picked], again.error[picked]
@@ -116,15 +119,19 @@ def search(
         store.add(targets[kept], q[kept], free[kept])
     if changed_rows.numel() == 0:
         return pose, no_change, no_change
-    return _with_rows(panda, pose, changed_rows, q, error), changed_rows, picked
+    return _with_rows(arm_model, pose, changed_rows, q, error), changed_rows, picked
 
 
 def _with_rows(
-    panda: PandaModel, pose: PoseSolution, rows: torch.Tensor, q: torch.Tensor, error: torch.Tensor
+    arm_model: ArmModel,
+    pose: PoseSolution,
+    rows: torch.Tensor,
+    q: torch.Tensor,
+    error: torch.Tensor,
 ) -> PoseSolution:
     """`pose` with the solutions (q, error) (B, ...) of `rows`: their kernel terms and their
     differentiable solutions made afresh, the other rows' kept."""
-    terms = ik_dls.pose_terms(panda.chain, q[rows], arm.PSEUDO_INVERSE_DAMPING)
+    terms = ik_dls.pose_terms(arm_model.chain, q[rows], arm.PSEUDO_INVERSE_DAMPING)
     T_rows = pose.T_base_target[rows]
     result = IKResult(q[rows], error[rows], pose.result.iterations[rows])
     q_star = pose.q_star.index_put((rows,), arm.implicit_solution(result, terms, T_rows))
@@ -140,7 +147,7 @@ def _with_rows(
 
 
 def _clearest(
-    panda: PandaModel,
+    arm_model: ArmModel,
     targets: torch.Tensor,
     groups: list[tuple[torch.Tensor, torch.Tensor]],
     clearance_of: ClearanceFn,
@@ -153,7 +160,7 @@ def _clearest(
     k_of = torch.cat([torch.full((len(r),), c.shape[1]) for r, c in groups])
     owner = torch.repeat_interleave(torch.arange(len(rows)), k_of)  # (N,) candidate -> row
     seeds = torch.cat([c.reshape(-1, c.shape[-1]) for _, c in groups])
-    again = ik_dls.solve(panda.chain, targets[rows][owner], seeds, OPTIONS)
+    again = ik_dls.solve(arm_model.chain, targets[rows][owner], seeds, OPTIONS)
     d = torch.where(ik.converged(again), clearance_of(again.q), -torch.inf)  # (N,)
     best_d = torch.full((len(rows),), -torch.inf, dtype=d.dtype).scatter_reduce(0, owner, d, "amax")
     first = torch.arange(len(d))

@@ -10,7 +10,7 @@ from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.execution import ik, kinematics
 from gracelang.criteria.execution.arm import PoseSolution, hand_targets, residual, solve_arm
-from gracelang.criteria.execution.robot import panda_for
+from gracelang.criteria.execution.robot import arm_for
 from gracelang.criteria.execution.warm_start import store_for
 from gracelang.criteria.logit_ops import logit_and
 from gracelang.criteria.registry import register
@@ -26,9 +26,11 @@ class ReachCriterion(Criterion):
     """Reachability: p = σ(-C d) if IK fails (d ≥ ik_tolerance), else σ(C (ω - ω_min)).
 
     d is the SE(3) distance (‖Δt‖ + w·∠ΔR, the paper's ref. [32]) between the target and FK of
-    the IK solution q*, ω = sqrt(det(J Jᵀ)) the manipulability at q*. The target is `panda_hand`
-    at T_base_world · T_world_grasp · Rz(-π/2). The pre-grasp (`pregrasp` back along -z of the
-    grasp frame) must pass the same test; the two probabilities multiply (a conjunction).
+    the IK solution q*, ω = sqrt(det(J Jᵀ)) the manipulability at q*. The target is the gripper's
+    base at T_base_world · T_world_grasp · T_grasp_base (the robot description's mount and
+    grasp frame; for the Panda `panda_hand`, T_grasp_base = Rz(-π/2)). The pre-grasp
+    (`pregrasp` back along -z of the grasp frame) must pass the same test; the two
+    probabilities multiply (a conjunction).
 
     Gradient: q*(g) is differentiated as an implicit function, dq* = J⁺ dξ with dξ the body-frame
     change of the target, implemented as one autograd-visible Newton step
@@ -44,7 +46,7 @@ class ReachCriterion(Criterion):
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         require_grasps(T_world_grasp, self.name)
         arm = solve_arm(
-            panda_for(context.robot, self.name),
+            arm_for(context.robot, self.name),
             T_world_grasp,
             context,
             float(self.settings["pregrasp"]),
@@ -75,19 +77,20 @@ class ReachCriterion(Criterion):
     def solve(self, T_world_grasp: torch.Tensor, context: Context) -> dict[str, torch.Tensor]:
         """Diagnostics without gradients: q, d, ω for the grasp (and the pre-grasp if any)."""
         require_grasps(T_world_grasp, self.name)
-        panda = panda_for(context.robot, self.name)
+        arm_model = arm_for(context.robot, self.name)
         with torch.no_grad():
             T_base_hand, T_base_pre = hand_targets(
-                T_world_grasp, context, float(self.settings["pregrasp"])
+                arm_model, T_world_grasp, context, float(self.settings["pregrasp"])
             )
             out: dict[str, torch.Tensor] = {}
             targets = {"grasp": T_base_hand}
             if T_base_pre is not None:
                 targets["pregrasp"] = T_base_pre
-            q0, _ = store_for(context.cache, panda.chain.dof).seeds(targets["grasp"], panda.q_ready)
+            store = store_for(context.cache, arm_model.chain.dof)
+            q0, _ = store.seeds(targets["grasp"], arm_model.q_ready)
             for name, T in targets.items():
-                result = ik.solve(panda, T, q0, self.settings["solver"])
-                T_sol, J = kinematics.fk_and_local_jacobian(panda.chain, result.q)
+                result = ik.solve(arm_model, T, q0, self.settings["solver"])
+                T_sol, J = kinematics.fk_and_local_jacobian(arm_model.chain, result.q)
                 out[f"{name}_q"] = result.q
                 out[f"{name}_distance"] = se3.distance(T_sol, T, self.settings["rotation_weight"])
                 out[f"{name}_omega"] = kinematics.manipulability(J)

@@ -10,7 +10,7 @@ from gracelang.context import Context, ContextError
 from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.criteria.collision.exact import ExactCollision
 from gracelang.criteria.execution.reach import ReachCriterion
-from gracelang.errors import BackendUnavailableError
+from gracelang.errors import BackendError
 from gracelang.geometry.gripper import DEFAULT_PADDING, FINGER_LENGTH, FINGER_MOUNT
 
 
@@ -48,7 +48,7 @@ def test_bad_arrays_are_refused_with_a_reason(kwargs, message):
 
 def test_unknown_robot_is_a_clear_error():
     T = torch.eye(4, dtype=torch.float64)[None]
-    with pytest.raises(BackendUnavailableError, match="robot"):
+    with pytest.raises(BackendError, match=r"execution\.reach: unknown robot 'ur5'"):
         ReachCriterion().logits(T, Context.from_arrays(robot="ur5"))
 
 

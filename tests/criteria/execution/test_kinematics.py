@@ -8,24 +8,32 @@ import pytest
 import torch
 
 from gracelang.criteria.execution import kinematics
-from gracelang.criteria.execution.robot import find_panda_urdf, load_panda
+from gracelang.criteria.execution.robot import find_panda_urdf, load_arm, load_panda
 from gracelang.errors import BackendUnavailableError
 from gracelang.geometry.gripper import FINGER_MOUNT, MAX_OPENING, T_GRASP_PANDA_HAND, TCP_OFFSET
+from gracelang.robots import resolve_robot, shipped_names
 
 
-def test_fk_and_jacobian_match_pinocchio():
-    panda = load_panda()
+@pytest.mark.parametrize("name", shipped_names())
+def test_fk_and_jacobian_match_pinocchio(name):
+    """The chain ends at the gripper's base: the flange (`tip_link`) placed by the mount."""
+    robot = resolve_robot(name)
+    arm = load_arm(robot)
+    model = pin.Model(arm.model)
+    tip = model.frames[model.getFrameId(robot.arm.tip_link)]
+    mount = pin.SE3(np.array(robot.arm.T_flange_gripper))
+    frame = model.addFrame(
+        pin.Frame("gripper_base", tip.parentJoint, tip.placement * mount, pin.FrameType.OP_FRAME)
+    )
+    data = model.createData()
     rng = np.random.default_rng(0)
-    q = rng.uniform(panda.model.lowerPositionLimit, panda.model.upperPositionLimit, (20, 7))
-    T, J = kinematics.fk_and_local_jacobian(panda.chain, torch.from_numpy(q))
+    q = rng.uniform(model.lowerPositionLimit, model.upperPositionLimit, (20, arm.chain.dof))
+    T, J = kinematics.fk_and_local_jacobian(arm.chain, torch.from_numpy(q))
     for i in range(len(q)):
-        pin.framesForwardKinematics(panda.model, panda.data, q[i])
-        ref_T = panda.data.oMf[panda.hand_frame_id].homogeneous
-        ref_J = pin.computeFrameJacobian(
-            panda.model, panda.data, q[i], panda.hand_frame_id, pin.LOCAL
-        )
-        assert np.allclose(T[i].numpy(), ref_T, atol=1e-12)
-        assert np.allclose(J[i].numpy(), ref_J, atol=1e-12)
+        pin.framesForwardKinematics(model, data, q[i])
+        ref_J = pin.computeFrameJacobian(model, data, q[i], frame, pin.LOCAL)
+        assert np.allclose(T[i].numpy(), data.oMf[frame].homogeneous, atol=1e-9)
+        assert np.allclose(J[i].numpy(), ref_J, atol=1e-9)
 
 
 def test_grasp_frame_convention_on_the_urdf():

@@ -1,0 +1,66 @@
+"""collision.robot for every shipped robot: spheres fitted to the chain's collision meshes,
+cached by the arm's content hash, enclosing the meshes; an obstacle on the arm is seen."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from gracelang.context import Context
+from gracelang.criteria.collision import arm_spheres
+from gracelang.criteria.collision.robot import RobotCollision
+from gracelang.criteria.execution import kinematics
+from gracelang.criteria.execution.robot import load_arm
+from gracelang.criteria.execution.warm_start import store_for
+from gracelang.geometry import se3
+from gracelang.robots import file_hash, resolve_robot
+
+OTHERS = ("ur5e_2f85", "xarm7_2f85")  # the Panda's spheres ship (test_robot_collision.py)
+
+
+@pytest.mark.parametrize("name", OTHERS)
+def test_fitted_spheres_enclose_the_chain_s_meshes_and_are_cached_by_hash(name):
+    from gracelang.criteria.collision.fit_arm_spheres import chain_meshes
+
+    robot = resolve_robot(name)
+    spheres = arm_spheres.for_robot(robot)
+    cached = arm_spheres.cache_dir() / f"{file_hash(robot, 'arm')}.json"
+    assert json.loads(cached.read_text())["order"] == [j.name for j in robot.arm.joints]
+    meshes = chain_meshes(robot)
+    assert sum(len(v) for v in meshes.values()) >= robot.arm.dof - 1  # meshes were found
+    for k, pieces in enumerate(meshes.values()):
+        if not pieces:
+            continue
+        points = torch.from_numpy(np.concatenate(pieces))
+        mine = spheres.link == k
+        gap = (points[:, None] - spheres.centres[mine][None]).norm(dim=-1) - spheres.radii[mine]
+        assert gap.min(1).values.max() <= 0.0, f"{name} link {k}: a vertex outside the spheres"
+
+
+@pytest.mark.parametrize("name", OTHERS)
+def test_an_obstacle_on_the_arm_is_seen_and_an_empty_scene_is_clear(name):
+    """And with `free_arm`, another branch of the IK keeps the arm clear of the one point."""
+    robot = resolve_robot(name)
+    arm = load_arm(robot)
+    q = arm.q_ready[None]
+    T_hand = kinematics.fk(arm.chain, q)
+    grasps = T_hand @ se3.inverse(arm.T_grasp_base[None])
+    spheres = arm_spheres.for_robot(robot)
+    R, t = kinematics.link_frames(arm.chain, q)
+    middle = spheres.link == arm.chain.dof // 2  # a sphere on the arm's middle link
+    centre = (R[0, spheres.link[middle][0]] @ spheres.centres[middle][0]) + t[
+        0, spheres.link[middle][0]
+    ]
+    criterion = RobotCollision(free_arm=False, pregrasp=0.0)  # the arm at q itself
+    logits = []
+    for cloud in (None, centre.numpy()[None] + np.zeros((10, 3))):
+        context = Context(environment_points=cloud, robot=name)
+        store_for(context.cache, arm.chain.dof).add(T_hand, q, torch.ones(1, dtype=torch.bool))
+        logits.append(float(criterion.logits(grasps, context)[0]))
+        if cloud is not None:
+            free = RobotCollision(pregrasp=0.0).logits(grasps, context)
+    assert logits[0] > 0 > logits[1]
+    assert float(free[0]) > 0

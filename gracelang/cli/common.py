@@ -1,4 +1,5 @@
-"""What several commands share: printing diagnostics, the torch thread setting, --min-level."""
+"""What several commands share: printing diagnostics, the torch thread setting, --min-level,
+--robot."""
 
 from __future__ import annotations
 
@@ -37,6 +38,45 @@ def add_min_level(parser: argparse.ArgumentParser) -> None:
         help="execute only grasps whose priorities 1..N all hold; if none does, execute nothing "
         "and exit 4 (default: 1, the first priority)",
     )
+
+
+EXECUTING_ROBOT = "panda"  # the arm the simulated executor drives
+
+
+def _robot(value: str) -> str:
+    """--robot's value as the context names it (a shipped name, else the file's path), its
+    description checked at argument time: a bad one is a usage error with the loader's message."""
+    from gracelang.robots import RobotError, robot_key
+
+    try:
+        return robot_key(value)
+    except RobotError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+
+
+def add_robot(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument(
+        "--robot",
+        type=_robot,
+        default=EXECUTING_ROBOT,
+        metavar="NAME|FILE",
+        help="the robot the criteria model: a shipped one (gracec robots) or a description "
+        "file (docs/own-robot.md); default: panda. The simulator executes with the Panda only: "
+        "with another robot the run optimizes and does not execute",
+    )
+
+
+def executes(robot: str, execute: bool, err: TextIO) -> bool:
+    """Whether a run asked to `execute` does: the simulated executor drives the Panda only, so
+    with another robot it optimizes alone, and says so on `err`."""
+    if execute and robot != EXECUTING_ROBOT:
+        print(
+            f"gracec: note: execution supports the Panda only for now; with --robot {robot} "
+            "the grasps are optimized and not executed (as with --no-execute)",
+            file=err,
+        )
+        return False
+    return execute
 
 
 def check_min_level(args: argparse.Namespace, spec: HierarchySpec, err: TextIO) -> bool:

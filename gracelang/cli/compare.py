@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import TextIO
 
 from gracelang import shipped_rules
-from gracelang.cli.common import one_torch_thread, report_diagnostics
+from gracelang.cli.common import add_robot, executes, one_torch_thread, report_diagnostics
 from gracelang.cli.registry import EXIT_DIAGNOSTICS, EXIT_OK, command
 from gracelang.cli.run import OPTIMIZER_FLAGS
 from gracelang.compiler.frontend import analyze_file
@@ -35,6 +35,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         help="execute the top grasps of both sides in the same world",
     )
     parser.add_argument("--no-render", action="store_true", help="skip compare.png")
+    add_robot(parser)
     parser.add_argument("--emit", choices=("text", "json"), default="text", help="output format")
     parser.add_argument("--out", help="folder (default: a new folder under runs/)")
 
@@ -76,9 +77,10 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         method=args.method,
         overrides=given,
         top=args.top,
-        execute=args.execute,
+        execute=executes(args.robot, args.execute, err),
         out=Path(args.out) if args.out else None,
         render=not args.no_render,
+        robot=args.robot,
     )
     comparison = run_compare(request, Display(err))
     print(comparison.to_json() if args.emit == "json" else comparison_text(comparison), file=out)

@@ -10,7 +10,9 @@ from typing import TYPE_CHECKING, TextIO
 from gracelang import shipped_rules
 from gracelang.cli.common import (
     add_min_level,
+    add_robot,
     check_min_level,
+    executes,
     one_torch_thread,
     report_diagnostics,
 )
@@ -64,6 +66,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         parser.add_argument(f"--{name.replace('_', '-')}", type=int, help=help_text)
     parser.add_argument("--execute", action="store_true", help="execute the top grasps")
     add_min_level(parser)
+    add_robot(parser)
     parser.add_argument(
         "--keep-order",
         action="store_true",
@@ -117,12 +120,13 @@ def rank(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         top=args.top,
         keep_order=args.keep_order,
         refine=args.refine,
-        execute=args.execute,
+        execute=executes(args.robot, args.execute, err),
         export=args.export,
         out=Path(args.out) if args.out else None,
         method=args.method,
         overrides=overrides,
         min_level=args.min_level,
+        robot=args.robot,
     )
     outcome = run_rank(request, Display(err))
     print(_summary(outcome, args.top), file=out)

@@ -9,7 +9,9 @@ from typing import TextIO
 from gracelang import shipped_rules
 from gracelang.cli.common import (
     add_min_level,
+    add_robot,
     check_min_level,
+    executes,
     one_torch_thread,
     report_diagnostics,
 )
@@ -59,6 +61,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--top", type=int, help="best grasps to execute (default: 10)")
     parser.add_argument("--no-execute", action="store_true", help="optimize only")
     add_min_level(parser)
+    add_robot(parser)
     parser.add_argument(
         "--workers",
         type=int,
@@ -139,12 +142,13 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         method=args.method,
         overrides=overrides,
         top=args.top,
-        execute=not args.no_execute,
+        execute=executes(args.robot, not args.no_execute, err),
         out=Path(args.out) if args.out else None,
         export=args.export,
         workers=args.workers or default_workers(args.top or 10),  # the default `top` is 10
         extraction=args.extraction,
         min_level=args.min_level,
+        robot=args.robot,
     )
     outcome = run_job(request, Display(err))
     print(summary_table(outcome.report, outcome.result), file=out)

@@ -44,6 +44,7 @@ class CompareRequest:
     execute: bool = True
     out: Path | None = None  # default: a new folder under runs/
     render: bool = True
+    robot: str = "panda"  # the robot the criteria model: a shipped name or a description file
 
     @property
     def seed(self) -> int:
@@ -113,7 +114,9 @@ def run_compare(request: CompareRequest, display: Display | None = None) -> Comp
         with run.display.stage("world", f"building {scene.name}"):
             world = sim.build_world(scene, seed=request.seed)
         with world:
-            context = stages.perceive_scene(run.display, world, target, request.seed).context
+            context = stages.perceive_scene(
+                run.display, world, target, request.seed, robot=request.robot
+            ).context
             _, params = resolve_params(hierarchies[0], request.method, request.overrides)
             samples = _sample(run, context, drawn_count(params), request.seed)  # with the pool
             comparison.sides = tuple(

@@ -61,7 +61,7 @@ def run_job(
                 world = sim.build_world(scene, seed=request.seed)
             with world:
                 run.perceived = perceived = stages.perceive_scene(
-                    run.display, world, target, request.seed, report.task
+                    run.display, world, target, request.seed, report.task, request.robot
                 )
                 run.result = result = stages.optimize_grasps(
                     run.display, report, hierarchy, perceived.context, request.method,

@@ -49,6 +49,7 @@ class RankRequest:
     method: str | None = None  # the refining optimizer; default: the file's, else grace
     overrides: dict[str, Any] = field(default_factory=dict)  # seed, samples, steps, ...
     min_level: int = 1  # execute only grasps whose levels 1..min_level hold
+    robot: str = "panda"  # the robot the criteria model: a shipped name or a description file
 
     @property
     def seed(self) -> int:
@@ -121,7 +122,9 @@ def run_rank(
         with run.display.stage("world", f"building {scene.name}"):
             world = sim.build_world(scene, seed=request.seed)
         with world:
-            context = stages.perceive_scene(run.display, world, target, request.seed).context
+            context = stages.perceive_scene(
+                run.display, world, target, request.seed, robot=request.robot
+            ).context
             with run.display.stage("ranking", f"evaluating {len(grasps)} grasps"):
                 ranking = rank_grasps(hierarchy, grasps.T_world_grasp, context)
             order = {"source_index": ranking.order.astype(np.float64)}

@@ -23,6 +23,7 @@ class RunRequest:
     workers: int = 1  # processes that execute the grasps (1: in this one; same outcomes)
     extraction: str = "extract"  # how executed grasps take the object away (sim.extraction)
     min_level: int = 1  # execute only grasps whose levels 1..min_level hold; none: refuse
+    robot: str = "panda"  # the robot the criteria model: a shipped name or a description file
 
     @property
     def seed(self) -> int:

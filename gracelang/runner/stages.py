@@ -108,16 +108,22 @@ def new_report(
 
 
 def perceive_scene(
-    display: Display, world: World, target: str, seed: int = 0, task: str | None = None
+    display: Display,
+    world: World,
+    target: str,
+    seed: int = 0,
+    task: str | None = None,
+    robot: str = "panda",
 ) -> Perceived:
-    """The simulated cameras' view of `target`: the criteria's context and the page's cloud."""
+    """The simulated cameras' view of `target`: the criteria's context (for `robot`, a shipped
+    name or a description file) and the page's cloud."""
     from gracelang import sim
 
     try:
         with display.stage("perception", f"perceiving {target}"):
             cameras = partial(display.progress, "  cameras")
             perception = sim.perceive(world, seed=seed, target=target, progress=cameras)
-            context = perception.context(target, task=task)
+            context = perception.context(target, task=task, robot=robot)
             cloud = scene_cloud(perception, context, target)
     except GraceError as e:
         raise NoGrasp(f"perception of '{target}' failed: {e}") from e

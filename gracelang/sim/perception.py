@@ -98,9 +98,14 @@ class Perception:
         return SceneGeometry(scene_boxes(self.world.scene), meshes)
 
     def context(
-        self, target: str | None = None, task: str | None = None, margin: float = CROP_MARGIN
+        self,
+        target: str | None = None,
+        task: str | None = None,
+        margin: float = CROP_MARGIN,
+        robot: str = "panda",
     ) -> Context:
-        """The criteria Context for one target object (default: the scene's first target)."""
+        """The criteria Context for one target object (default: the scene's first target), for
+        `robot` (a shipped name or a description file)."""
         name = target or self.world.scene.target
         return Context(
             object=self.object_cloud(name),
@@ -108,6 +113,7 @@ class Perception:
             T_world_base=self.world.scene.robot.T_world_base,
             scene=self.scene_geometry(name),
             task=task,
+            robot=robot,
         )
 
 

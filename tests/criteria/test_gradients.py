@@ -30,8 +30,6 @@ from tests.criteria.collision.collision_scenes import grasps_near_object, shelf_
 from tests.criteria.intention.intent_testkit import stick_cloud, top_down_grasps
 
 ROBOTS = tuple(shipped_names())  # the robots the families' contexts are built for
-# the families whose criteria model only the Panda's hand or gripper so far: checked for it
-PANDA_ONLY = ("stability", "intention")
 TOLERANCE = 1e-4  # of each grasp's gradient scale, unless a family says otherwise
 MARGIN = 1e-3  # [m] a selected grasp's distances stay this far from a threshold
 
@@ -117,8 +115,8 @@ def _smooth_for_collision(context: Context, candidates: torch.Tensor) -> torch.T
     """(B,) which candidates suit every collision backend: IK reaches the grasp and its
     pre-grasp (the arm's solution is then an implicit function of the grasp), the distance of
     every backend with a horizon is short of it (beyond it the logit is capped: no gradient),
-    and the arm is clear (below its clearance collision.robot's `free_arm` may switch
-    configurations)."""
+    and the arm is clear at the first IK solution (below its clearance collision.robot's
+    `free_arm` may switch configurations)."""
     with torch.no_grad():
         solved = REGISTRY.create("execution.reach").solve(candidates, context)
         keep = (solved["grasp_distance"] < 1e-4) & (solved["pregrasp_distance"] < 1e-4)
@@ -129,7 +127,12 @@ def _smooth_for_collision(context: Context, candidates: torch.Tensor) -> torch.T
             d = criterion.distances(candidates, context)
             keep &= d < criterion.horizon - MARGIN
             if name == "collision.robot":
-                keep &= d > criterion.settings["clearance"] + MARGIN
+                # clear at the first IK solution: the free-arm search keeps it, and the
+                # context's memory of searches cannot switch it between the differences
+                first = type(criterion)(free_arm=False).distances(candidates, context)
+                keep &= (d > criterion.settings["clearance"] + MARGIN) & (
+                    first > criterion.settings["clearance"] + MARGIN
+                )
     return keep
 
 
@@ -179,33 +182,11 @@ def family_of(name: str, request: pytest.FixtureRequest) -> Family:
 def test_gradient_matches_central_differences(
     name: str, robot: str, request: pytest.FixtureRequest
 ) -> None:
-    if robot != "panda" and name.split(".")[0] in PANDA_ONLY:
-        pytest.skip(f"{name} models the Panda's gripper only")
-    if robot != "panda" and name == "collision.robot":
-        request.applymarker(
-            pytest.mark.xfail(
-                strict=True,
-                reason="on an arm other than the Panda the free-arm search's switched "
-                "configurations give autograd gradients that disagree with central "
-                "differences (with free_arm = false they agree)",
-            )
-        )
     family = family_of(name, request)
     criterion = family.criterion(name)
     assert_tangent_gradients(
         criterion, family.grasps, family.context, family.tolerances.get(name, TOLERANCE)
     )
-
-
-def test_collision_robot_gradient_at_the_first_ik_solution(
-    robot: str, request: pytest.FixtureRequest
-) -> None:
-    """collision.robot without the free-arm search: the arm at the IK solution alone."""
-    from gracelang.criteria.collision.robot import RobotCollision
-
-    family = family_of("collision.robot", request)
-    criterion = RobotCollision(free_arm=False)
-    assert_tangent_gradients(criterion, family.grasps, family.context, TOLERANCE)
 
 
 def test_a_backend_of_a_family_without_a_fixture_fails_by_name(

@@ -132,7 +132,7 @@ def chain_meshes(robot: Robot) -> dict[str, list[np.ndarray]]:
         if joint not in pieces or link in gripper_links or not geometry.meshPath:
             continue
         mesh = trimesh.load(geometry.meshPath, force="mesh")
-        vertices = np.asarray(mesh.vertices) * np.asarray(geometry.meshScale)
+        vertices = np.asarray(mesh.vertices) * np.asarray(geometry.meshScale)  # type: ignore[attr-defined]
         T = np.asarray(geometry.placement.homogeneous)
         pieces[joint].append(vertices @ T[:3, :3].T + T[:3, 3])
     return pieces
@@ -144,7 +144,7 @@ def fit_robot(robot: Robot, per_link: int = 10) -> dict:
 
     arm = robot.arm
     order = [j.name for j in arm.joints]
-    links = {}
+    links: dict[str, list[list[float]]] = {}
     for joint, points in chain_meshes(robot).items():
         if not points:
             links[joint] = []

@@ -3,16 +3,15 @@ seeds and keep the clearest converged solution.
 
 A 7-joint arm such as the Panda has one redundant joint, so a hand pose is reached by a
 one-parameter family of configurations; every arm has several branches (elbow up or down, wrist
-flipped). The first solution the
-warm-started DLS finds is the one nearest its seed, not the one that keeps the forearm out of a
-shelf board. Rows whose clearance is short get candidates: a walk along the self-motion from the
-first solution both ways (the elbow's swivel), the nearest remembered *free* configuration and
-`ik`'s restart seeds (the ready pose and seeded random poses, for the other branches), solved in
-one batch; the clearest converged candidate replaces the first solution when it is clearer. Free
-solutions are remembered in `Context.cache`, so a child of a freed parent starts from its
-parent's free arm and is usually clear at once; so are searches that found nothing free, and a
-pose next to one of those (`warm_start.FAILURE_RADIUS`) is not searched again, as `ik` does not
-restart next to a remembered IK failure.
+flipped). The first solution the warm-started DLS finds is the one nearest its seed, not the one
+that keeps the forearm out of a shelf board. Rows whose clearance is short get candidates: a walk
+along the self-motion from the first solution both ways (the elbow's swivel; a 6-joint arm has
+none), the nearest remembered *free* configuration and `ik`'s restart seeds (the ready pose and
+seeded random poses, for the other branches), solved in one batch; the clearest converged candidate
+replaces the first solution when it is clearer. Free solutions are remembered in `Context.cache`,
+so a child of a freed parent starts from its parent's free arm and is usually clear at once; so are
+searches that found nothing free, and a pose next to one of those (`warm_start.FAILURE_RADIUS`) is
+not searched again, as `ik` does not restart next to a remembered IK failure.
 """
 
 from __future__ import annotations
@@ -99,9 +98,11 @@ def search(
         seeds = [remembered[near & was_free, None]]
         if full.numel():
             M = full.numel()
-            walk = self_motion_walk(arm_model, targets[full], pose.result.q[full])
             restarts = ik.restart_seeds(arm_model, M, RESTARTS).reshape(M, RESTARTS, -1)
-            seeds.append(torch.cat((walk, restarts), 1))
+            if arm_model.chain.dof > 6:  # a redundant arm: its self-motion first
+                walk = self_motion_walk(arm_model, targets[full], pose.result.q[full])
+                restarts = torch.cat((walk, restarts), 1)
+            seeds.append(restarts)
         groups = [(r, c) for r, c in zip((quick, full), seeds, strict=False) if r.numel()]
         q, error = pose.result.q.clone(), pose.result.error.clone()
         d_final = d_first.clone()

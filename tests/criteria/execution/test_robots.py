@@ -78,3 +78,11 @@ def test_targets_are_the_gripper_base_in_the_grasp_frame():
         assert np.array_equal(
             load_arm(resolve_robot(name)).T_grasp_base.numpy(), gripper_model(name).T_grasp_base
         )
+
+
+def test_a_context_from_arrays_takes_a_robot_object():
+    robot = resolve_robot("ur5e_2f85")
+    context = Context.from_arrays(robot=robot)
+    assert context.robot == "ur5e_2f85" and context.robot_description is robot
+    p = torch.sigmoid(ReachCriterion().logits(_grasps_near_ready("ur5e_2f85", 5, 1), context))
+    assert p.shape == (5,)

@@ -21,15 +21,15 @@ from stability_testkit import box_cloud, good_grasp, grasp, poor_grasps, tensor
 from gracelang.context import Box, Context, ObjectCloud, SceneGeometry
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.execution import kinematics
-from gracelang.criteria.execution.robot import panda_for
+from gracelang.criteria.execution.robot import arm_for
 from gracelang.criteria.registry import REGISTRY
 from gracelang.criteria.stability import NetStability
 from gracelang.geometry import se3
-from gracelang.geometry.gripper import T_GRASP_PANDA_HAND
+from gracelang.robots import shipped_names
 from tests.criteria.collision.collision_scenes import grasps_near_object, shelf_boxes, shelf_cloud
 from tests.criteria.intention.intent_testkit import stick_cloud, top_down_grasps
 
-ROBOTS = ("panda",)  # the arms every family's context is built for
+ROBOTS = tuple(shipped_names())  # the robots the families' contexts are built for
 TOLERANCE = 1e-4  # of each grasp's gradient scale, unless a family says otherwise
 MARGIN = 1e-3  # [m] a selected grasp's distances stay this far from a threshold
 
@@ -79,13 +79,13 @@ def execution_gradients(robot: str) -> Family:
     self-motion null space to first order only (DLS does not land exactly on the nearest
     solution): 1 % of the gradient at the worst of these grasps.
     """
-    model = panda_for(robot, "execution.reach")
+    model = arm_for(robot, "execution.reach")
     gen = torch.Generator().manual_seed(1)
     spread = 2 * torch.rand(6, model.chain.dof, generator=gen, dtype=torch.float64) - 1
     q = model.q_ready + 0.4 * spread
     q = torch.minimum(torch.maximum(q, model.chain.lower), model.chain.upper)
     T_world_base = se3.exp(torch.tensor([-0.4, 0.1, 0.02, 0.0, 0.0, 0.3], dtype=torch.float64))
-    T_hand_grasp = torch.from_numpy(np.linalg.inv(T_GRASP_PANDA_HAND))
+    T_hand_grasp = se3.inverse(model.T_grasp_base[None])
     grasps = T_world_base @ kinematics.fk(model.chain, q) @ T_hand_grasp
     context = Context(T_world_base=T_world_base.numpy(), robot=robot)
     return Family(context, grasps, tolerances={"execution.reach": 2e-2})
@@ -115,8 +115,8 @@ def _smooth_for_collision(context: Context, candidates: torch.Tensor) -> torch.T
     """(B,) which candidates suit every collision backend: IK reaches the grasp and its
     pre-grasp (the arm's solution is then an implicit function of the grasp), the distance of
     every backend with a horizon is short of it (beyond it the logit is capped: no gradient),
-    and the arm is clear (below its clearance collision.robot's `free_arm` may switch
-    configurations)."""
+    and the arm is clear at the first IK solution (below its clearance collision.robot's
+    `free_arm` may switch configurations)."""
     with torch.no_grad():
         solved = REGISTRY.create("execution.reach").solve(candidates, context)
         keep = (solved["grasp_distance"] < 1e-4) & (solved["pregrasp_distance"] < 1e-4)
@@ -127,7 +127,12 @@ def _smooth_for_collision(context: Context, candidates: torch.Tensor) -> torch.T
             d = criterion.distances(candidates, context)
             keep &= d < criterion.horizon - MARGIN
             if name == "collision.robot":
-                keep &= d > criterion.settings["clearance"] + MARGIN
+                # clear at the first IK solution: the free-arm search keeps it, and the
+                # context's memory of searches cannot switch it between the differences
+                first = type(criterion)(free_arm=False).distances(candidates, context)
+                keep &= (d > criterion.settings["clearance"] + MARGIN) & (
+                    first > criterion.settings["clearance"] + MARGIN
+                )
     return keep
 
 

@@ -73,7 +73,7 @@ ALLOWED: dict[str, set[str]] = {
     "shipped_rules": set(),  # where the shipped .grace files are, and rules names
     "optim": {"compiler", "sampling", "geometry", "schema"},
     "compiler": {"lang", "schema", "criteria"},  # criteria: the registry, when evaluating
-    "criteria": {"geometry", "schema"},
+    "criteria": {"geometry", "schema", "robots"},  # robots: the arm and gripper modelled
     "intent": {"criteria"},  # the task table: the tasks the criteria support
     "sampling": {"geometry"},
     "sim": {"scenes", "geometry"},

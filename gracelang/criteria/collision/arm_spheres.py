@@ -3,7 +3,7 @@
 The Panda's spheres (`arm_spheres.json`, made by `fit_arm_spheres`) ship: they enclose the
 example-robot-data collision meshes of `panda_link1` .. `panda_link7`. Another robot's are
 fitted the same way to the meshes of its chain's links on first use and cached by the arm's
-content hash (`for_robot`). The base (`panda_link0`) never moves and
+content hash (`robot_spheres.for_robot`). The base (`panda_link0`) never moves and
 stands on its support, so it is left out, as the simulator's collision queries leave it out; the
 hand is `collision.boxes`' job (its boxes model the palm, fingers and wrist flange exactly).
 """
@@ -12,13 +12,10 @@ from __future__ import annotations
 
 import functools
 import json
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 import torch
-
-from gracelang.robots import Robot, file_hash, resolve_robot
 
 SPHERES_FILE = Path(__file__).with_name("arm_spheres.json")
 ARM_LINKS = tuple(f"panda_link{k}" for k in range(1, 8))  # link k moves with joint k
@@ -49,38 +46,6 @@ def load() -> ArmSpheres:
     """The shipped Panda's spheres, read once per process, grouped for culling."""
     data = json.loads(SPHERES_FILE.read_text())
     return grouped([data["links"][name] for name in ARM_LINKS])
-
-
-def cache_dir() -> Path:
-    """Where spheres fitted to a robot's meshes are kept: `$GRACELANG_CACHE/arm_spheres`, else
-    `$XDG_CACHE_HOME/gracelang/arm_spheres` (`~/.cache` without it)."""
-    root = os.environ.get("GRACELANG_CACHE")
-    if root:
-        return Path(root) / "arm_spheres"
-    xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(xdg) / "gracelang" / "arm_spheres"
-
-
-@functools.lru_cache(maxsize=8)
-def for_robot(robot: Robot) -> ArmSpheres:
-    """The arm spheres of a robot description: the shipped ones for the Panda's arm, else
-    spheres fitted to the chain's collision meshes (`fit_arm_spheres.fit_robot`, seconds),
-    kept in `cache_dir()` under the arm's `file_hash` so that they are fitted once."""
-    digest = file_hash(robot, "arm")
-    if digest == file_hash(resolve_robot("panda"), "arm"):
-        return load()
-    path = cache_dir() / f"{digest}.json"
-    if path.is_file():
-        data = json.loads(path.read_text())
-    else:
-        from gracelang.criteria.collision.fit_arm_spheres import fit_robot
-
-        data = fit_robot(robot)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        partial = path.with_suffix(f".{os.getpid()}.tmp")
-        partial.write_text(json.dumps(data, indent=1) + "\n")
-        partial.replace(path)  # whole or not at all, when processes fit at once
-    return grouped([data["links"][name] for name in data["order"]])
 
 
 def grouped(links: list[list[list[float]]]) -> ArmSpheres:

@@ -3,7 +3,7 @@
     python -m gracelang.criteria.collision.fit_arm_spheres [--per-link 10] [--out FILE]
 
 writes the Panda's shipped `arm_spheres.json`; `fit_robot` fits another robot description's
-chain the same way (`arm_spheres.for_robot` calls it once per arm and caches the result).
+chain the same way (`robot_spheres.for_robot` calls it once per arm and caches the result).
 
 The example-robot-data Panda's links are capsule-like, near-convex meshes (each within 0.1 % of
 its convex hull's volume); the hull is fitted, so whatever encloses it encloses the mesh. Its

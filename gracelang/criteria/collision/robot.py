@@ -23,7 +23,7 @@ from scipy.spatial import cKDTree
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
-from gracelang.criteria.collision import arm_kernel, arm_spheres
+from gracelang.criteria.collision import arm_kernel, arm_spheres, robot_spheres
 from gracelang.criteria.collision.culling import KEEP
 from gracelang.criteria.execution import arm, free_arm, ik_dls, kinematics
 from gracelang.criteria.execution.arm import PoseSolution
@@ -213,7 +213,7 @@ class RobotCollision(Criterion):
     """Arm clearance: p = σ(C (d_min - clearance)), d_min over the links at both configurations.
 
     d_min is a smooth minimum (temperature `smoothing`, a lower bound of the hard minimum) of
-    the signed distances from the spheres enclosing the arm's links (`arm_spheres.for_robot`:
+    the signed distances from the spheres enclosing the arm's links (`robot_spheres.for_robot`:
     the Panda's ship, another arm's are fitted to its collision meshes once) to the nearest
     environment point, or to the context's scene geometry where it has some (boxes exactly,
     meshes by points on their faces), at the IK solutions of the grasp and of the
@@ -349,7 +349,7 @@ class RobotCollision(Criterion):
             gap = to_boxes(torch.from_numpy(points_base), T_base_boxes, halves)
             points_base = points_base[(gap >= ON_BOX).numpy()]
         smoothing = float(self.settings["smoothing"])
-        spheres = arm_spheres.for_robot(context.robot_description)
+        spheres = robot_spheres.for_robot(context.robot_description)
         clearance = ArmClearance(
             points_base, self.horizon, smoothing, T_base_boxes, halves, spheres
         )

@@ -17,7 +17,7 @@ import numpy as np
 import torch
 
 from gracelang.criteria.execution import ik_kernel
-from gracelang.criteria.execution.robot import SerialChain
+from gracelang.criteria.execution.chain import SerialChain
 from gracelang.geometry import se3
 
 LIMIT_MARGIN = 1e-9  # [rad] a joint this close to a limit counts as sitting on it

@@ -16,9 +16,10 @@ from typing import Any
 import numpy as np
 import torch
 
+from gracelang.criteria.execution.chain import SerialChain
 from gracelang.criteria.execution.ik_dls import IKResult, pose_error
 from gracelang.criteria.execution.kinematics import fk
-from gracelang.criteria.execution.robot import BACKEND, SerialChain
+from gracelang.criteria.execution.robot import BACKEND
 from gracelang.criteria.requires import require_module
 
 REGULARISATION = 1e-9  # μ: picks one solution of the redundant arm without moving the optimum

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import torch
 
-from gracelang.criteria.execution.robot import SerialChain
+from gracelang.criteria.execution.chain import SerialChain
 
 _EPS = 1e-12  # regularisation of J Jᵀ in `manipulability`
 

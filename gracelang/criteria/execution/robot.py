@@ -19,6 +19,8 @@ from typing import Any
 import numpy as np
 import torch
 
+from gracelang.criteria.execution import kinematics
+from gracelang.criteria.execution.chain import SerialChain
 from gracelang.criteria.requires import require_module
 from gracelang.errors import BackendError, BackendUnavailableError
 from gracelang.geometry.gripper import gripper_model
@@ -65,21 +67,6 @@ def find_panda_urdf() -> Path:
         "the Panda URDF of example-robot-data was not found",
         "pip install example-robot-data pin",
     )
-
-
-@dataclass(frozen=True)
-class SerialChain:
-    """A chain of revolute joints: placements (n, 4, 4) relative to the parent joint, axes (n,)."""
-
-    placements: torch.Tensor  # (n, 4, 4) parent joint frame -> joint frame at q = 0
-    axes: tuple[int, ...]  # joint axis index (0 x, 1 y, 2 z) in its own frame
-    T_last_frame: torch.Tensor  # (4, 4) last joint -> target frame (the gripper's base)
-    lower: torch.Tensor  # (n,) [rad]
-    upper: torch.Tensor  # (n,) [rad]
-
-    @property
-    def dof(self) -> int:
-        return len(self.axes)
 
 
 @dataclass(frozen=True)
@@ -190,8 +177,6 @@ def _gripper_base(robot: Robot, model: Any) -> np.ndarray:
 def _max_reach(chain: SerialChain, shoulder: np.ndarray) -> float:
     """[m] How far the gripper's base gets from the shoulder, at the farthest of seeded samples
     plus `REACH_MARGIN`, rounded up to `REACH_ROUNDING`: targets beyond are not retried."""
-    from gracelang.criteria.execution import kinematics
-
     gen = torch.Generator().manual_seed(0)
     u = torch.rand(REACH_SAMPLES, chain.dof, generator=gen, dtype=torch.float64)
     q = chain.lower + (chain.upper - chain.lower) * u

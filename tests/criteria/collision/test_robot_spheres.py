@@ -10,7 +10,7 @@ import pytest
 import torch
 
 from gracelang.context import Context
-from gracelang.criteria.collision import arm_spheres
+from gracelang.criteria.collision import robot_spheres
 from gracelang.criteria.collision.robot import RobotCollision
 from gracelang.criteria.execution import kinematics
 from gracelang.criteria.execution.robot import load_arm
@@ -26,8 +26,8 @@ def test_fitted_spheres_enclose_the_chain_s_meshes_and_are_cached_by_hash(name):
     from gracelang.criteria.collision.fit_arm_spheres import chain_meshes
 
     robot = resolve_robot(name)
-    spheres = arm_spheres.for_robot(robot)
-    cached = arm_spheres.cache_dir() / f"{file_hash(robot, 'arm')}.json"
+    spheres = robot_spheres.for_robot(robot)
+    cached = robot_spheres.cache_dir() / f"{file_hash(robot, 'arm')}.json"
     assert json.loads(cached.read_text())["order"] == [j.name for j in robot.arm.joints]
     meshes = chain_meshes(robot)
     assert sum(len(v) for v in meshes.values()) >= robot.arm.dof - 1  # meshes were found
@@ -48,7 +48,7 @@ def test_an_obstacle_on_the_arm_is_seen_and_an_empty_scene_is_clear(name):
     q = arm.q_ready[None]
     T_hand = kinematics.fk(arm.chain, q)
     grasps = T_hand @ se3.inverse(arm.T_grasp_base[None])
-    spheres = arm_spheres.for_robot(robot)
+    spheres = robot_spheres.for_robot(robot)
     R, t = kinematics.link_frames(arm.chain, q)
     middle = spheres.link == arm.chain.dof // 2  # a sphere on the arm's middle link
     centre = (R[0, spheres.link[middle][0]] @ spheres.centres[middle][0]) + t[

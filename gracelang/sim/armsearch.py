@@ -79,15 +79,23 @@ class ArmSearch:
     # -- checks at the robot's current q --------------------------------------------------
     def collision(self, allow_target: float | None) -> str | None:
         """What the robot penetrates at its current q (the target allowed that deep), e.g.
-        "shelf (panda_link5, panda_hand)": the bodies, then the robot's links that hit them."""
+        "shelf (panda_link5, panda_hand)": the bodies, then the robot's links that hit them;
+        "itself (panda_link1, panda_hand)" where two links of a self-collision pair overlap."""
         hits = self.robot.contacts(self.others, 0.0)
         hits = [h for h in hits if h[2] < -OBSTACLE_PENETRATION]
         if allow_target is not None:
             hits += [h for h in self.robot.contacts([self.target], 0.0) if h[2] < -allow_target]
-        if not hits:
-            return None
-        links = sorted({h[1] for h in hits})
-        return f"{self._names(h[0] for h in hits)} ({', '.join(self._links[k] for k in links)})"
+        if hits:
+            links = sorted({h[1] for h in hits})
+            return f"{self._names(h[0] for h in hits)} ({', '.join(self._link(k) for k in links)})"
+        own = [h for h in self.robot.self_contacts(0.0) if h[2] < -OBSTACLE_PENETRATION]
+        if own:
+            links = sorted({k for h in own for k in h[:2]})
+            return f"itself ({', '.join(self._link(k) for k in links)})"
+        return None
+
+    def _link(self, index: int) -> str:
+        return self._links.get(index, "panda_link0")
 
     def is_free(self, q: np.ndarray) -> bool:
         self.robot.set_arm(q)

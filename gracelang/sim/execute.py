@@ -1,7 +1,8 @@
 """Executing a grasp with the Panda: IK, planned motion to the pre-grasp, approach, close, extract.
 
 The arm is chosen by gracelang.sim.armsearch (IK restarts until the pre-grasp, approach and
-extraction are free), the extraction by gracelang.sim.extraction. Transit and approach are
+extraction are free), the extraction by gracelang.sim.extraction, the way from home to the
+pre-grasp by OMPL (gracelang.sim.motion.joint_planner). Transit and approach are
 kinematic (teleported along collision-checked paths, so nothing is pushed on the way in);
 closing, the extraction and holding are simulated dynamics. Each trial starts from the
 world's saved state and cannot take a batch down: PyBullet errors become `sim_error` outcomes.
@@ -17,9 +18,9 @@ from dataclasses import replace
 import numpy as np
 import pybullet as pb
 
-from gracelang.sim import planner
 from gracelang.sim.armsearch import FREE, NO_EXTRACTION, PREGRASP_HIT, ArmSearch, Choice
 from gracelang.sim.extraction import DISTANCE, EXTRACTIONS, Extraction
+from gracelang.sim.motion import joint_planner
 from gracelang.sim.outcome import GRASP_FAILURE, ROBOT_ERROR, SIM_ERROR, SUCCESS, TrialOutcome
 from gracelang.sim.robot import FINGER_LINKS
 from gracelang.sim.world import SimError, World
@@ -35,7 +36,13 @@ class _Trial:
     """One grasp trial's state; methods are its phases, each returning a failure or None."""
 
     def __init__(
-        self, world: World, target: str, seed: int, mode: str, q_pre_hint: np.ndarray | None
+        self,
+        world: World,
+        target: str,
+        seed: int,
+        mode: str,
+        q_pre_hint: np.ndarray | None,
+        planner: str = joint_planner.PLANNERS[0],
     ):
         if world.robot is None:
             raise SimError("execute_grasp needs a world built with the robot (with_robot=True)")
@@ -46,13 +53,17 @@ class _Trial:
             )
         if mode not in EXTRACTIONS:
             raise SimError(f"extraction must be one of {', '.join(EXTRACTIONS)}, not '{mode}'")
+        if planner not in joint_planner.PLANNERS:
+            names = ", ".join(joint_planner.PLANNERS)
+            raise SimError(f"planner must be one of {names}, not '{planner}'")
         self.world, self.robot = world, world.robot
         self.client = world.client
         self.target_name = target
         self.target = world.objects[target].body
         self.rng = np.random.default_rng([world.seed, seed])  # IK restarts and the planner
         self.search = ArmSearch(world, self.target, self.rng, mode, q_pre_hint)
-        self.mode = mode
+        self.mode, self.planner = mode, planner
+        self.path: list[np.ndarray] = []  # home -> pre-grasp, once transit() found it
         self.timings: dict[str, float] = {}
         self.choice: Choice  # filled in by kinematics(), with the free ones still to try
         self.free: Iterator[Choice] = iter(())
@@ -75,10 +86,17 @@ class _Trial:
             return GRASP_FAILURE, f"collision at the pre-grasp with {hit}"
         robot = self.robot
         for _ in range(PLANS):
-            path = planner.plan(
-                robot.home, q_pre, self.search.is_free, robot.lower, robot.upper, self.rng
+            path = joint_planner.plan(
+                robot.home,
+                q_pre,
+                self.search.is_free,
+                robot.lower,
+                robot.upper,
+                seed=int(self.rng.integers(2**31)),
+                planner=self.planner,
             )
             if path is not None:
+                self.path = path
                 return None
             choice = next(self.free, None) if self.choice.stage == FREE else None
             if choice is None:
@@ -157,6 +175,7 @@ def execute_grasp(
     keep_final_state: bool = False,
     extraction: str = "extract",
     q_pre_hint: np.ndarray | None = None,
+    planner: str = joint_planner.PLANNERS[0],
 ) -> TrialOutcome:
     """Run one grasp (4, 4) in the grasp frame on `target` (default: the scene's first target).
 
@@ -167,12 +186,14 @@ def execute_grasp(
     and the planner; the same world, grasp and seed give the same outcome. `q_pre_hint` (7,)
     [rad] is tried first as the pre-grasp's IK seed: the configuration the criteria judged
     (`collision.robot`), so that the executor uses the arm they scored when it is free.
+    `planner` is the OMPL planner for the way from home to the pre-grasp (`RRTConnect`, or
+    another of gracelang.sim.motion.joint_planner.PLANNERS).
     """
     start = time.perf_counter()
     trial = None
     try:
         world.reset()
-        trial = _Trial(world, target or world.scene.target, seed, extraction, q_pre_hint)
+        trial = _Trial(world, target or world.scene.target, seed, extraction, q_pre_hint, planner)
         outcome = _run(trial, np.asarray(T_world_grasp, dtype=float))
     except pb.error as e:
         timings = trial.timings if trial else {}

@@ -13,6 +13,8 @@ from scipy.spatial.transform import Rotation
 from gracelang.geometry.gripper import MAX_OPENING, T_GRASP_PANDA_HAND
 from gracelang.sim.assets import PANDA_URDF
 from gracelang.sim.bodies import pose_to_pq, pq_to_pose
+from gracelang.sim.motion.limits import JointLimits, arm_limits
+from gracelang.sim.motion.selfcollision import find_panda_srdf, link_pairs
 
 ARM_JOINTS = tuple(range(7))
 FINGER_JOINTS = (9, 10)
@@ -47,6 +49,8 @@ class Panda:
         info = [pb.getJointInfo(self.body, j, physicsClientId=client) for j in ARM_JOINTS]
         self.lower = np.array([i[8] for i in info])
         self.upper = np.array([i[9] for i in info])
+        self.limits: JointLimits = arm_limits(self.body, ARM_JOINTS, client)
+        self.self_pairs = link_pairs(self.body, client, find_panda_srdf())
         for link in FINGER_LINKS:
             pb.changeDynamics(
                 self.body,
@@ -206,3 +210,14 @@ class Panda:
                 if c[3] >= 0:
                     hits.append((body, c[3], c[8]))
         return hits
+
+    def self_contacts(self, margin: float = 0.0) -> list[tuple[int, int, float]]:
+        """(link, link, distance) of the self-collision pairs (the SRDF's, `self_pairs`) closer
+        than `margin` at the current q."""
+        return [
+            (a, b, c[8])
+            for a, b in self.self_pairs
+            for c in pb.getClosestPoints(
+                self.body, self.body, margin, a, b, physicsClientId=self.client
+            )
+        ]

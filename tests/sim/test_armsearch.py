@@ -146,3 +146,17 @@ def test_a_can_under_a_board_is_lifted_short_of_it_and_retreated_not_lifted_stra
         # out of the shelf, in the hand, touching nothing else
         assert world.object_pose("can")[0, 3] < T_world_can[0, 3] - 0.1
         assert new.detail.startswith("lifted and held: moved")
+
+
+def test_self_collision_is_a_collision(worlds):
+    world = worlds("diner")
+    search = ArmSearch(
+        world, world.objects[world.scene.target].body, np.random.default_rng(0), "lift"
+    )
+    robot = world.robot
+    assert search.is_free(robot.home)
+    folded = robot.home.copy()
+    folded[3], folded[5] = -3.1, 0.0  # the elbow folded fully, the wrist straight: the forearm
+    robot.set_arm(folded)  # (panda_link5, panda_link6) lies on the upper arm (panda_link1)
+    hit = search.collision(allow_target=0.0)
+    assert hit is not None and hit.startswith("itself (")

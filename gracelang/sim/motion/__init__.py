@@ -1,0 +1,2 @@
+"""Motions a controller can run: joint paths planned with OMPL, checked against the scene and the
+arm itself, timed within the joint limits (TOPP-RA), as `Trajectory` records."""

@@ -76,7 +76,7 @@ def run_job(
                     hints = pregrasp_hints(hierarchy, perceived.context)
                     stages.execute_grasps(
                         run.display, report, world, result, chosen, request.seed, target,
-                        executor, hints,
+                        executor, hints, folder=folder,
                     )  # fmt: skip
                 if request.render:
                     stages.render_picture(run, world, result, target)

@@ -162,7 +162,7 @@ def _execute(
     hints = pregrasp_hints(hierarchy, context)
     stages.execute_grasps(
         run.display, run.report, world, chosen, indices, request.seed, run.report.target,
-        hints=hints,
+        hints=hints, folder=run.folder,
     )  # fmt: skip
 
 

@@ -13,6 +13,7 @@ from functools import partial
 from typing import TYPE_CHECKING, Any
 
 from gracelang.artifacts import ExecutedGrasp, RunReport
+from gracelang.artifacts.folder import RunFolder
 from gracelang.artifacts.page import (
     drawn_grasps,
     drawn_opening,
@@ -20,6 +21,7 @@ from gracelang.artifacts.page import (
     scene_cloud,
     write_run_page,
 )
+from gracelang.artifacts.trajectories import save_trajectory
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceError, GraceRuntimeError
@@ -189,11 +191,13 @@ def execute_grasps(
     executor: Executor | None = None,
     hints: HintFn | None = None,
     stage: str = "execution",
+    folder: RunFolder | None = None,
 ) -> None:
     """Execute the grasps at `indices` (in that order) and record each outcome in `report`.
 
     `executor` may run them in worker processes (the same outcomes); default: here, one after
-    the other. `hints` gives each grasp's pre-grasp arm as the criteria judged it."""
+    the other. `hints` gives each grasp's pre-grasp arm as the criteria judged it. With
+    `folder`, each trial that closed the hand writes its arm trajectory there."""
     if not indices:
         return
     executor = executor or Executor(world.scene, world.seed)
@@ -210,6 +214,8 @@ def execute_grasps(
                 seconds=sum(outcome.timings.values()),
             )
         )
+        if folder is not None and outcome.trajectory is not None:
+            save_trajectory(folder, report, i + 1, outcome.trajectory)
         display.trial(n, len(indices), outcome.category)
 
     with display.stage(stage, f"executing {len(indices)} grasps"):

@@ -10,7 +10,6 @@ world's saved state and cannot take a batch down: PyBullet errors become `sim_er
 
 from __future__ import annotations
 
-import itertools
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import replace
@@ -18,15 +17,18 @@ from dataclasses import replace
 import numpy as np
 import pybullet as pb
 
+from gracelang.geometry.gripper import PREGRASP_DISTANCE
 from gracelang.sim.armsearch import FREE, NO_EXTRACTION, PREGRASP_HIT, ArmSearch, Choice
 from gracelang.sim.extraction import DISTANCE, EXTRACTIONS, Extraction
 from gracelang.sim.motion import joint_planner
+from gracelang.sim.motion.assemble import grasp_trajectory
+from gracelang.sim.motion.trajectory import Trajectory
 from gracelang.sim.outcome import GRASP_FAILURE, ROBOT_ERROR, SIM_ERROR, SUCCESS, TrialOutcome
 from gracelang.sim.robot import FINGER_LINKS
-from gracelang.sim.world import SimError, World
+from gracelang.sim.world import TIME_STEP, SimError, World
 
 CLOSE_FORCE = 40.0  # [N] per finger
-CLOSE_STEPS, LIFT_STEPS, HOLD_STEPS = 60, 180, 60  # at 240 Hz; LIFT_STEPS for DISTANCE
+CLOSE_STEPS, HOLD_STEPS = 60, 60  # at 240 Hz
 HELD_DISTANCE = 0.005  # [m] object within this of both fingers counts as held
 TOUCH_DISTANCE = 0.001  # [m] the held object closer than this to another body touches it
 PLANS = 3  # free arm configurations the planner may try to reach, one after the other
@@ -64,6 +66,7 @@ class _Trial:
         self.search = ArmSearch(world, self.target, self.rng, mode, q_pre_hint)
         self.mode, self.planner = mode, planner
         self.path: list[np.ndarray] = []  # home -> pre-grasp, once transit() found it
+        self.trajectory: Trajectory | None = None  # the timed motion, once timing() made it
         self.timings: dict[str, float] = {}
         self.choice: Choice  # filled in by kinematics(), with the free ones still to try
         self.free: Iterator[Choice] = iter(())
@@ -105,6 +108,22 @@ class _Trial:
             assert q_pre is not None
         return ROBOT_ERROR, "no collision-free motion to the pre-grasp"
 
+    def timing(self) -> None:
+        """The trial's Trajectory: the planned transit, the approach, close, extract, hold."""
+        motion, q_pre = self.choice.extraction, self.choice.q_pre
+        assert motion is not None and q_pre is not None
+        q_grasp = self.choice.approach[-1]
+        self.trajectory = grasp_trajectory(
+            self.robot.limits,
+            self.path,
+            [q_pre, *self.choice.approach],
+            PREGRASP_DISTANCE,
+            [q_grasp, *motion.qs],
+            motion.offsets,
+            CLOSE_STEPS * TIME_STEP,
+            HOLD_STEPS * TIME_STEP,
+        )
+
     def approach_line(self) -> str | None:
         assert self.choice.q_pre is not None
         hit = self.search.approach_hit(self.choice.q_pre, self.choice.approach)
@@ -118,13 +137,11 @@ class _Trial:
         self.robot.command_fingers(0.0, CLOSE_FORCE)
         self._step(CLOSE_STEPS)
         p0 = self.world.object_pose(self.target_name)[:3, 3]
-        offsets = np.vstack([np.zeros(3), motion.offsets])  # (N + 1, 3) [m]
-        waypoints = [q_grasp, *motion.qs]
-        for k, (a, b) in enumerate(itertools.pairwise(waypoints)):
-            length = float(np.linalg.norm(offsets[k + 1] - offsets[k]))
-            steps = max(1, round(LIFT_STEPS * length / DISTANCE))  # the same speed everywhere
-            for i in range(1, steps + 1):
-                self.robot.hold_arm(a + (b - a) * (i / steps))
+        if self.trajectory is not None and len(motion.qs):
+            extract = self.trajectory.segment("extract")
+            steps = round((extract.end - extract.start) / TIME_STEP)
+            for i in range(1, steps + 1):  # the timed extraction, one target per physics step
+                self.robot.hold_arm(self.trajectory.at(extract.start + i * TIME_STEP))
                 pb.stepSimulation(physicsClientId=self.client)
         self._step(HOLD_STEPS)
         moved = self.world.object_pose(self.target_name)[:3, 3] - p0
@@ -214,6 +231,7 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
     failure = trial.timed("approach", trial.approach_line)
     if failure:
         return TrialOutcome.failed(GRASP_FAILURE, failure, trial.timings)
+    trial.timed("time", trial.timing)
     failure = trial.timed("close_lift", trial.close_and_extract)
     assert trial.choice.extraction is not None
     motion = trial.choice.extraction.describe()
@@ -222,7 +240,7 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
         outcome = TrialOutcome.failed(GRASP_FAILURE, f"{failure}; {moved}", trial.timings)
     else:
         outcome = TrialOutcome(True, SUCCESS, f"lifted and held: {moved}", dict(trial.timings))
-    return replace(outcome, moved=trial.moved, motion=motion)
+    return replace(outcome, moved=trial.moved, motion=motion, trajectory=trial.trajectory)
 
 
 def execute_grasps(

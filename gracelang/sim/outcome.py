@@ -3,6 +3,10 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from gracelang.sim.motion.trajectory import Trajectory
 
 SUCCESS = "success"
 ROBOT_ERROR = "robot_error"  # no IK solution or no collision-free plan to the pre-grasp
@@ -22,6 +26,7 @@ class TrialOutcome:
     timings: dict[str, float] = field(default_factory=dict)  # [s] wall time per phase
     moved: float = 0.0  # [m] how far the object went during the extraction (0: not closed)
     motion: str = ""  # the extraction that ran, e.g. "lift 3.0 cm + retreat 12.0 cm"
+    trajectory: Trajectory | None = None  # the timed arm motion, where the hand closed
 
     @classmethod
     def failed(cls, category: str, detail: str, timings: dict[str, float]) -> TrialOutcome:

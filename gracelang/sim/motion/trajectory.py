@@ -70,7 +70,12 @@ class Trajectory:
             "version": VERSION,
             "joint_names": list(self.joint_names),
             "segments": [
-                {"name": s.name, "start": s.start, "end": s.end, "gripper": s.gripper}
+                {
+                    "name": s.name,
+                    "start": round(s.start, 6),
+                    "end": round(s.end, 6),
+                    "gripper": s.gripper,
+                }
                 for s in self.segments
             ],
             "times": [round(float(t), 6) for t in self.times],
@@ -95,12 +100,12 @@ class Trajectory:
         .msg definition; `rosidl_runtime_py.set_message_fields` fills a message from it)."""
         points = []
         for t, q, qd in zip(self.times, self.q, self.qd, strict=True):
-            sec = int(np.floor(t))
+            sec = int(t)
             points.append(
                 {
                     "positions": [round(float(x), 7) for x in q],
                     "velocities": [round(float(x), 7) for x in qd],
-                    "time_from_start": {"sec": sec, "nanosec": int(round((t - sec) * 1e9))},
+                    "time_from_start": {"sec": sec, "nanosec": round(float(t - sec) * 1e9)},
                 }
             )
         return {"joint_names": list(self.joint_names), "points": points}

@@ -26,7 +26,8 @@ def save_trajectory(
     path = folder.path(f"{stem}.json")
     path.write_text(json.dumps(trajectory.to_json()) + "\n", encoding="utf-8")
     ros = folder.path(f"{stem}-ros.yaml")
-    ros.write_text(yaml.safe_dump(trajectory.joint_trajectory(), sort_keys=False), "utf-8")
+    text = yaml.safe_dump(trajectory.joint_trajectory(), sort_keys=False, default_flow_style=None)
+    ros.write_text(text, "utf-8")
     report.files[f"trajectory {rank}"] = folder.published(path)
     report.files[f"trajectory {rank} (ros)"] = folder.published(ros)
     return path

@@ -1,6 +1,6 @@
 """Execution outcomes of one checkout against another's, on the same grasps and seeds.
 
-    python benchmarks/bench_motion.py run OUT.json [--per-target 8]
+    python benchmarks/bench_motion.py run OUT.json [--per-target 8] [--motion tracked]
     python benchmarks/bench_motion.py compare A.json B.json
 
 `run` executes, on every built-in scene's targets that have reference grasps, the reference
@@ -35,7 +35,7 @@ def perturbed(T: np.ndarray, rng: np.random.Generator, count: int) -> list[np.nd
     return out
 
 
-def run(out: Path, per_target: int) -> None:
+def run(out: Path, per_target: int, motion: str | None) -> None:
     import gracelang
     from gracelang.sim import build_world, execute_grasp, reference_grasps
     from gracelang.sim.handgrasps import REFERENCE_GRASPS
@@ -49,7 +49,8 @@ def run(out: Path, per_target: int) -> None:
                 rng = np.random.default_rng(0)
                 T0 = reference_grasps(scene, target, world.object_pose(target))[0]
                 for k, T in enumerate(perturbed(T0, rng, per_target)):
-                    o = execute_grasp(world, T, target, seed=k)
+                    extra = {"motion": motion} if motion else {}  # a checkout that has it
+                    o = execute_grasp(world, T, target, seed=k, **extra)
                     rows.append(
                         {
                             "scene": scene,
@@ -100,12 +101,13 @@ def main() -> None:
     p = sub.add_parser("run")
     p.add_argument("out", type=Path)
     p.add_argument("--per-target", type=int, default=8)
+    p.add_argument("--motion", help="execute_grasp's motion (kinematic, tracked)")
     c = sub.add_parser("compare")
     c.add_argument("a", type=Path)
     c.add_argument("b", type=Path)
     args = parser.parse_args()
     if args.command == "run":
-        run(args.out, args.per_target)
+        run(args.out, args.per_target, args.motion)
     else:
         compare(args.a, args.b)
 

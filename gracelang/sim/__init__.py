@@ -15,6 +15,7 @@ from gracelang.sim.floating import FloatingHand, floating_hand_trial
 from gracelang.sim.handgrasps import reference_grasps
 from gracelang.sim.outcome import (
     CATEGORIES,
+    DISTURBED,
     GRASP_FAILURE,
     NO_GRASP,
     ROBOT_ERROR,
@@ -39,6 +40,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "CATEGORIES",
+    "DISTURBED",
     "GRASP_FAILURE",
     "NO_GRASP",
     "ROBOT_ERROR",

@@ -10,6 +10,7 @@ world's saved state and cannot take a batch down: PyBullet errors become `sim_er
 
 from __future__ import annotations
 
+import itertools
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import replace
@@ -23,8 +24,16 @@ from gracelang.sim.extraction import DISTANCE, EXTRACTIONS, Extraction
 from gracelang.sim.motion import joint_planner
 from gracelang.sim.motion.assemble import grasp_trajectory
 from gracelang.sim.motion.trajectory import Trajectory
-from gracelang.sim.outcome import GRASP_FAILURE, ROBOT_ERROR, SIM_ERROR, SUCCESS, TrialOutcome
-from gracelang.sim.robot import FINGER_LINKS
+from gracelang.sim.motion.verify import line_hit
+from gracelang.sim.outcome import (
+    DISTURBED,
+    GRASP_FAILURE,
+    ROBOT_ERROR,
+    SIM_ERROR,
+    SUCCESS,
+    TrialOutcome,
+)
+from gracelang.sim.robot import FINGER_LINKS, rotation_angle
 from gracelang.sim.world import TIME_STEP, SimError, World
 
 CLOSE_FORCE = 40.0  # [N] per finger
@@ -32,6 +41,10 @@ CLOSE_STEPS, HOLD_STEPS = 60, 60  # at 240 Hz
 HELD_DISTANCE = 0.005  # [m] object within this of both fingers counts as held
 TOUCH_DISTANCE = 0.001  # [m] the held object closer than this to another body touches it
 PLANS = 3  # free arm configurations the planner may try to reach, one after the other
+FINE_RESOLUTION = 0.005  # [m] the transit's re-check: link frames move at most this between checks
+MOTIONS = ("kinematic", "tracked")  # how the arm goes to the grasp
+MOVED_DISTANCE = 0.01  # [m] tracked: an object displaced this far before closing is disturbed
+MOVED_ANGLE = np.radians(10.0)  # [rad] or turned this far
 
 
 class _Trial:
@@ -45,6 +58,7 @@ class _Trial:
         mode: str,
         q_pre_hint: np.ndarray | None,
         planner: str = joint_planner.PLANNERS[0],
+        motion: str = MOTIONS[0],
     ):
         if world.robot is None:
             raise SimError("execute_grasp needs a world built with the robot (with_robot=True)")
@@ -55,6 +69,8 @@ class _Trial:
             )
         if mode not in EXTRACTIONS:
             raise SimError(f"extraction must be one of {', '.join(EXTRACTIONS)}, not '{mode}'")
+        if motion not in MOTIONS:
+            raise SimError(f"motion must be one of {', '.join(MOTIONS)}, not '{motion}'")
         if planner not in joint_planner.PLANNERS:
             names = ", ".join(joint_planner.PLANNERS)
             raise SimError(f"planner must be one of {names}, not '{planner}'")
@@ -64,7 +80,7 @@ class _Trial:
         self.target = world.objects[target].body
         self.rng = np.random.default_rng([world.seed, seed])  # IK restarts and the planner
         self.search = ArmSearch(world, self.target, self.rng, mode, q_pre_hint)
-        self.mode, self.planner = mode, planner
+        self.mode, self.planner, self.motion = mode, planner, motion
         self.path: list[np.ndarray] = []  # home -> pre-grasp, once transit() found it
         self.trajectory: Trajectory | None = None  # the timed motion, once timing() made it
         self.timings: dict[str, float] = {}
@@ -98,7 +114,7 @@ class _Trial:
                 seed=int(self.rng.integers(2**31)),
                 planner=self.planner,
             )
-            if path is not None:
+            if path is not None and self._fine(path):
                 self.path = path
                 return None
             choice = next(self.free, None) if self.choice.stage == FREE else None
@@ -107,6 +123,15 @@ class _Trial:
             self.choice, q_pre = choice, choice.q_pre
             assert q_pre is not None
         return ROBOT_ERROR, "no collision-free motion to the pre-grasp"
+
+    def _fine(self, path: list[np.ndarray]) -> bool:
+        """The path re-checked so that no link frame moves more than FINE_RESOLUTION between
+        two checked states (the planner checks every joint_planner.STEP rad, which can step
+        over a thin object)."""
+        return all(
+            line_hit(a, b, self.search.is_free, self.robot.link_origins, FINE_RESOLUTION) is None
+            for a, b in itertools.pairwise(path)
+        )
 
     def timing(self) -> None:
         """The trial's Trajectory: the planned transit, the approach, close, extract, hold."""
@@ -128,6 +153,18 @@ class _Trial:
         assert self.choice.q_pre is not None
         hit = self.search.approach_hit(self.choice.q_pre, self.choice.approach)
         return f"collision on the approach with {hit}" if hit else None
+
+    def track_in(self) -> str | None:
+        """Tracked motion: follow transit and approach with the joint motors, one target per
+        physics step, from home; None, or what was knocked or pushed on the way."""
+        assert self.trajectory is not None
+        self.robot.set_arm(self.robot.home)  # the arm search left it elsewhere, at rest
+        before = self.world.object_poses()
+        end = self.trajectory.segment("approach").end
+        for i in range(1, round(end / TIME_STEP) + 1):
+            self.robot.track_arm(*self.trajectory.state(i * TIME_STEP))
+            pb.stepSimulation(physicsClientId=self.client)
+        return _disturbed(before, self.world.object_poses(), self.target_name)
 
     def close_and_extract(self) -> str | None:
         motion = self.choice.extraction
@@ -193,6 +230,7 @@ def execute_grasp(
     extraction: str = "extract",
     q_pre_hint: np.ndarray | None = None,
     planner: str = joint_planner.PLANNERS[0],
+    motion: str = MOTIONS[0],
 ) -> TrialOutcome:
     """Run one grasp (4, 4) in the grasp frame on `target` (default: the scene's first target).
 
@@ -204,13 +242,17 @@ def execute_grasp(
     [rad] is tried first as the pre-grasp's IK seed: the configuration the criteria judged
     (`collision.robot`), so that the executor uses the arm they scored when it is free.
     `planner` is the OMPL planner for the way from home to the pre-grasp (`RRTConnect`, or
-    another of gracelang.sim.motion.joint_planner.PLANNERS).
+    another of gracelang.sim.motion.joint_planner.PLANNERS). `motion`: `kinematic` sets the arm
+    along the checked transit and approach; `tracked` follows them with the joint motors at the
+    physics rate, and an object moved 1 cm or turned 10° before the close is `disturbed`.
     """
     start = time.perf_counter()
     trial = None
     try:
         world.reset()
-        trial = _Trial(world, target or world.scene.target, seed, extraction, q_pre_hint, planner)
+        trial = _Trial(
+            world, target or world.scene.target, seed, extraction, q_pre_hint, planner, motion
+        )
         outcome = _run(trial, np.asarray(T_world_grasp, dtype=float))
     except pb.error as e:
         timings = trial.timings if trial else {}
@@ -232,6 +274,11 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
     if failure:
         return TrialOutcome.failed(GRASP_FAILURE, failure, trial.timings)
     trial.timed("time", trial.timing)
+    if trial.motion == "tracked":
+        disturbed = trial.timed("track", trial.track_in)
+        if disturbed:
+            outcome = TrialOutcome.failed(DISTURBED, disturbed, trial.timings)
+            return replace(outcome, trajectory=trial.trajectory)
     failure = trial.timed("close_lift", trial.close_and_extract)
     assert trial.choice.extraction is not None
     motion = trial.choice.extraction.describe()
@@ -241,6 +288,20 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
     else:
         outcome = TrialOutcome(True, SUCCESS, f"lifted and held: {moved}", dict(trial.timings))
     return replace(outcome, moved=trial.moved, motion=motion, trajectory=trial.trajectory)
+
+
+def _disturbed(before: dict, after: dict, target: str) -> str | None:
+    """What moved MOVED_DISTANCE or turned MOVED_ANGLE between the two pose maps, e.g. "pushed
+    the mug 2.1 cm" or "knocked the bowl (turned 35°)"."""
+    found = []
+    for name, T0 in before.items():
+        T1 = after[name]
+        distance = float(np.linalg.norm(T1[:3, 3] - T0[:3, 3]))
+        angle = rotation_angle(T1[:3, :3] @ T0[:3, :3].T)
+        if distance >= MOVED_DISTANCE or angle >= MOVED_ANGLE:
+            verb = "pushed the target" if name == target else "knocked"
+            found.append(f"{verb} {name} ({distance * 100:.1f} cm, {np.degrees(angle):.0f}°)")
+    return "on the way in: " + ", ".join(found) if found else None
 
 
 def execute_grasps(

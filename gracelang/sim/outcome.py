@@ -13,7 +13,8 @@ ROBOT_ERROR = "robot_error"  # no IK solution or no collision-free plan to the p
 GRASP_FAILURE = "grasp_failure"  # collision on the way in, or the object was dropped
 NO_GRASP = "no_grasp"  # no grasp above the utility threshold (decided by the caller)
 SIM_ERROR = "sim_error"  # PyBullet itself failed during the trial (not a paper category)
-CATEGORIES = (SUCCESS, ROBOT_ERROR, GRASP_FAILURE, NO_GRASP, SIM_ERROR)
+DISTURBED = "disturbed"  # tracked motion: a neighbour knocked or the target pushed before closing
+CATEGORIES = (SUCCESS, ROBOT_ERROR, GRASP_FAILURE, NO_GRASP, SIM_ERROR, DISTURBED)
 
 
 @dataclass(frozen=True)

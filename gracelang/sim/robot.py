@@ -100,6 +100,18 @@ class Panda:
             physicsClientId=self.client,
         )
 
+    def track_arm(self, q: np.ndarray, qd: np.ndarray) -> None:
+        """Motor targets for a trajectory's state: position q and velocity qd."""
+        pb.setJointMotorControlArray(
+            self.body,
+            ARM_JOINTS,
+            pb.POSITION_CONTROL,
+            targetPositions=list(q),
+            targetVelocities=list(qd),
+            forces=[ARM_FORCE] * 7,
+            physicsClientId=self.client,
+        )
+
     def command_fingers(self, per_finger: float, force: float) -> None:
         pb.setJointMotorControlArray(
             self.body,
@@ -118,6 +130,15 @@ class Panda:
             self.body, HAND_LINK, computeForwardKinematics=True, physicsClientId=self.client
         )
         return pq_to_pose(state[4], state[5])
+
+    def link_origins(self, q: np.ndarray) -> np.ndarray:
+        """(L, 3) world positions of every link frame at q (the arm is left there)."""
+        self.set_arm(q)
+        n = pb.getNumJoints(self.body, physicsClientId=self.client)
+        states = pb.getLinkStates(
+            self.body, list(range(n)), computeForwardKinematics=True, physicsClientId=self.client
+        )
+        return np.array([state[4] for state in states])
 
     def grasp_pose(self) -> np.ndarray:
         """(4, 4) current pose of the hand in our grasp frame convention."""

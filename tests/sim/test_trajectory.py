@@ -10,7 +10,14 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from gracelang.sim import SUCCESS, execute_grasp, reference_grasps
+from gracelang.sim import (
+    CATEGORIES,
+    DISTURBED,
+    SUCCESS,
+    SimError,
+    execute_grasp,
+    reference_grasps,
+)
 from gracelang.sim.armsearch import TARGET_PENETRATION, ArmSearch
 from gracelang.sim.motion.assemble import EXTRACT_SPEED
 from gracelang.sim.motion.limits import PANDA_ACCELERATION, SCALE, JointLimits
@@ -123,3 +130,26 @@ def test_trajectories_on_the_other_scenes_pass_every_check(worlds, scene, target
     world = worlds(scene)
     for T in reference_grasps(scene, target, world.object_pose(target))[:2]:
         check_trial(world, T, target)
+
+
+def test_tracked_motion_follows_the_trajectory_to_the_grasp(worlds):
+    world = worlds("diner")
+    T = reference_grasps("diner", "spatula", world.object_pose("spatula"))[0]
+    outcome = execute_grasp(world, T, "spatula", motion="tracked")
+    assert outcome.category == SUCCESS, outcome.detail
+    assert "track" in outcome.timings
+    with pytest.raises(SimError, match="kinematic, tracked"):
+        execute_grasp(world, T, "spatula", motion="teleported")
+
+
+def test_an_object_moved_before_the_close_is_disturbed():
+    from gracelang.sim.execute import _disturbed
+
+    still = {"mug": np.eye(4), "bowl": np.eye(4)}
+    pushed = {"mug": np.eye(4), "bowl": np.eye(4)}
+    pushed["mug"][:3, 3] = [0.02, 0.0, 0.0]
+    turned = {"mug": np.eye(4), "bowl": np.diag([1.0, -1.0, -1.0, 1.0])}
+    assert _disturbed(still, still, "mug") is None
+    assert "pushed the target mug (2.0 cm" in _disturbed(still, pushed, "mug")
+    assert "knocked bowl (0.0 cm, 180°)" in _disturbed(still, turned, "mug")
+    assert DISTURBED in CATEGORIES

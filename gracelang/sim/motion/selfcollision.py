@@ -8,6 +8,7 @@ those of pybullet_data's Panda URDF.
 from __future__ import annotations
 
 import itertools
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -17,13 +18,12 @@ PANDA_SRDF = "example-robot-data/robots/panda_description/srdf/panda.srdf"
 
 
 def find_panda_srdf() -> Path | None:
-    """The example-robot-data Panda SRDF, or None where it is not installed."""
-    from gracelang.criteria.execution.robot import _share_dirs
-
-    for share in _share_dirs():
-        candidate = share / PANDA_SRDF
-        if candidate.is_file():
-            return candidate
+    """The example-robot-data Panda SRDF (its wheel installs it under `cmeel.prefix/share` in
+    site-packages), or None where it is not installed."""
+    for base in (sys.prefix, *sys.path):
+        for share in (Path(base) / "cmeel.prefix" / "share", Path(base) / "share"):
+            if (share / PANDA_SRDF).is_file():
+                return share / PANDA_SRDF
     return None
 
 

@@ -63,6 +63,12 @@ class Trajectory:
             h00 * self.q[k] + h10 * h * self.qd[k] + h01 * self.q[k + 1] + h11 * h * self.qd[k + 1]
         )
 
+    def state(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """(q, qd) at time t [s]: `at(t)`, and qd interpolated linearly between samples."""
+        t = float(np.clip(t, 0.0, self.duration))
+        qd = np.array([np.interp(t, self.times, self.qd[:, j]) for j in range(self.qd.shape[1])])
+        return self.at(t), qd
+
     def to_json(self) -> dict[str, Any]:
         """The `trajectory.json` record (docs/trajectories.md)."""
         return {

@@ -91,3 +91,27 @@ def first_collision(
             t, here = t_next, there
             step *= 2
     return None
+
+
+def line_hit(
+    a: np.ndarray,
+    b: np.ndarray,
+    is_free: Callable[[np.ndarray], bool],
+    points: Callable[[np.ndarray], np.ndarray],
+    resolution: float = 0.005,
+) -> np.ndarray | None:
+    """The first state on the joint line a→b that `is_free` rejects, walking it so that
+    `points(q)` move at most `resolution` [m] between checked states; None if all are free."""
+    s, here, step = 0.0, points(a), 1.0 / 16
+    while s < 1.0:
+        s_next = min(s + step, 1.0)
+        q = a + (b - a) * s_next
+        there = points(q)
+        if np.linalg.norm(there - here, axis=1).max() > resolution and step > 1e-5:
+            step /= 2
+            continue
+        if not is_free(q):
+            return q
+        s, here = s_next, there
+        step *= 2
+    return None

@@ -153,3 +153,30 @@ def test_an_object_moved_before_the_close_is_disturbed():
     assert "pushed the target mug (2.0 cm" in _disturbed(still, pushed, "mug")
     assert "knocked bowl (0.0 cm, 180°)" in _disturbed(still, turned, "mug")
     assert DISTURBED in CATEGORIES
+
+
+def test_the_run_folder_lists_each_trajectory_and_its_ros_export(tmp_path):
+    import yaml
+
+    from gracelang.artifacts import RunReport
+    from gracelang.artifacts.folder import RunFolder
+    from gracelang.artifacts.trajectories import save_trajectory
+    from gracelang.sim.motion.trajectory import Segment
+
+    times, q, qd = time_line(np.zeros(7), np.full(7, 0.3), LIMITS, rate=100.0)
+    trajectory = Trajectory(LIMITS.names, times, q, qd, (Segment("transit", 0.0, times[-1]),))
+    report = RunReport(
+        rules="r.grace", spec_hash="0", scene="shelf", target="mug", seed=0, method="grace",
+        params={},
+    )  # fmt: skip
+    folder = RunFolder(tmp_path / "run")
+    save_trajectory(folder, report, 3, trajectory)
+    report.write(folder)
+    final = folder.publish()
+    files = json.loads((final / "report.json").read_text())["files"]
+    assert files["trajectory 3"] == str(final / "trajectories" / "rank-003.json")
+    record = json.loads((final / "trajectories" / "rank-003.json").read_text())
+    assert Trajectory.from_json(record).joint_names == LIMITS.names
+    ros = yaml.safe_load((final / "trajectories" / "rank-003-ros.yaml").read_text())
+    assert len(ros["points"]) == len(times) and ros["joint_names"] == list(LIMITS.names)
+    assert files["trajectory 3 (ros)"].endswith("rank-003-ros.yaml")

@@ -78,7 +78,7 @@ def run_job(
                     hints = pregrasp_hints(here, perceived.context)
                     stages.execute_grasps(
                         run.display, report, world, result, chosen, request.seed, target,
-                        executor, hints,
+                        executor, hints, folder=folder,
                     )  # fmt: skip
                 if request.render:
                     stages.render_picture(run, world, result, target)

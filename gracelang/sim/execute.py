@@ -1,7 +1,8 @@
 """Executing a grasp with the Panda: IK, planned motion to the pre-grasp, approach, close, extract.
 
 The arm is chosen by gracelang.sim.armsearch (IK restarts until the pre-grasp, approach and
-extraction are free), the extraction by gracelang.sim.extraction. Transit and approach are
+extraction are free), the extraction by gracelang.sim.extraction, the way from home to the
+pre-grasp by OMPL (gracelang.sim.motion.joint_planner). Transit and approach are
 kinematic (teleported along collision-checked paths, so nothing is pushed on the way in);
 closing, the extraction and holding are simulated dynamics. Each trial starts from the
 world's saved state and cannot take a batch down: PyBullet errors become `sim_error` outcomes.
@@ -17,25 +18,47 @@ from dataclasses import replace
 import numpy as np
 import pybullet as pb
 
-from gracelang.sim import planner
+from gracelang.geometry.gripper import PREGRASP_DISTANCE
 from gracelang.sim.armsearch import FREE, NO_EXTRACTION, PREGRASP_HIT, ArmSearch, Choice
 from gracelang.sim.extraction import DISTANCE, EXTRACTIONS, Extraction
-from gracelang.sim.outcome import GRASP_FAILURE, ROBOT_ERROR, SIM_ERROR, SUCCESS, TrialOutcome
-from gracelang.sim.robot import FINGER_LINKS
-from gracelang.sim.world import SimError, World
+from gracelang.sim.motion import joint_planner
+from gracelang.sim.motion.assemble import grasp_trajectory
+from gracelang.sim.motion.trajectory import Trajectory
+from gracelang.sim.motion.verify import line_hit
+from gracelang.sim.outcome import (
+    DISTURBED,
+    GRASP_FAILURE,
+    ROBOT_ERROR,
+    SIM_ERROR,
+    SUCCESS,
+    TrialOutcome,
+)
+from gracelang.sim.robot import FINGER_LINKS, rotation_angle
+from gracelang.sim.world import TIME_STEP, SimError, World
 
 CLOSE_FORCE = 40.0  # [N] per finger
-CLOSE_STEPS, LIFT_STEPS, HOLD_STEPS = 60, 180, 60  # at 240 Hz; LIFT_STEPS for DISTANCE
+CLOSE_STEPS, HOLD_STEPS = 60, 60  # at 240 Hz
 HELD_DISTANCE = 0.005  # [m] object within this of both fingers counts as held
 TOUCH_DISTANCE = 0.001  # [m] the held object closer than this to another body touches it
 PLANS = 3  # free arm configurations the planner may try to reach, one after the other
+FINE_RESOLUTION = 0.005  # [m] the transit's re-check: link frames move at most this between checks
+MOTIONS = ("kinematic", "tracked")  # how the arm goes to the grasp
+MOVED_DISTANCE = 0.01  # [m] tracked: an object displaced this far before closing is disturbed
+MOVED_ANGLE = np.radians(10.0)  # [rad] or turned this far
 
 
 class _Trial:
     """One grasp trial's state; methods are its phases, each returning a failure or None."""
 
     def __init__(
-        self, world: World, target: str, seed: int, mode: str, q_pre_hint: np.ndarray | None
+        self,
+        world: World,
+        target: str,
+        seed: int,
+        mode: str,
+        q_pre_hint: np.ndarray | None,
+        planner: str = joint_planner.PLANNERS[0],
+        motion: str = MOTIONS[0],
     ):
         if world.robot is None:
             raise SimError("execute_grasp needs a world built with the robot (with_robot=True)")
@@ -46,13 +69,20 @@ class _Trial:
             )
         if mode not in EXTRACTIONS:
             raise SimError(f"extraction must be one of {', '.join(EXTRACTIONS)}, not '{mode}'")
+        if motion not in MOTIONS:
+            raise SimError(f"motion must be one of {', '.join(MOTIONS)}, not '{motion}'")
+        if planner not in joint_planner.PLANNERS:
+            names = ", ".join(joint_planner.PLANNERS)
+            raise SimError(f"planner must be one of {names}, not '{planner}'")
         self.world, self.robot = world, world.robot
         self.client = world.client
         self.target_name = target
         self.target = world.objects[target].body
         self.rng = np.random.default_rng([world.seed, seed])  # IK restarts and the planner
         self.search = ArmSearch(world, self.target, self.rng, mode, q_pre_hint)
-        self.mode = mode
+        self.mode, self.planner, self.motion = mode, planner, motion
+        self.path: list[np.ndarray] = []  # home -> pre-grasp, once transit() found it
+        self.trajectory: Trajectory | None = None  # the timed motion, once timing() made it
         self.timings: dict[str, float] = {}
         self.choice: Choice  # filled in by kinematics(), with the free ones still to try
         self.free: Iterator[Choice] = iter(())
@@ -75,10 +105,17 @@ class _Trial:
             return GRASP_FAILURE, f"collision at the pre-grasp with {hit}"
         robot = self.robot
         for _ in range(PLANS):
-            path = planner.plan(
-                robot.home, q_pre, self.search.is_free, robot.lower, robot.upper, self.rng
+            path = joint_planner.plan(
+                robot.home,
+                q_pre,
+                self.search.is_free,
+                robot.lower,
+                robot.upper,
+                seed=int(self.rng.integers(2**31)),
+                planner=self.planner,
             )
-            if path is not None:
+            if path is not None and self._fine(path):
+                self.path = path
                 return None
             choice = next(self.free, None) if self.choice.stage == FREE else None
             if choice is None:
@@ -87,10 +124,47 @@ class _Trial:
             assert q_pre is not None
         return ROBOT_ERROR, "no collision-free motion to the pre-grasp"
 
+    def _fine(self, path: list[np.ndarray]) -> bool:
+        """The path re-checked so that no link frame moves more than FINE_RESOLUTION between
+        two checked states (the planner checks every joint_planner.STEP rad, which can step
+        over a thin object)."""
+        return all(
+            line_hit(a, b, self.search.is_free, self.robot.link_origins, FINE_RESOLUTION) is None
+            for a, b in itertools.pairwise(path)
+        )
+
+    def timing(self) -> None:
+        """The trial's Trajectory: the planned transit, the approach, close, extract, hold."""
+        motion, q_pre = self.choice.extraction, self.choice.q_pre
+        assert motion is not None and q_pre is not None
+        q_grasp = self.choice.approach[-1]
+        self.trajectory = grasp_trajectory(
+            self.robot.limits,
+            self.path,
+            [q_pre, *self.choice.approach],
+            PREGRASP_DISTANCE,
+            [q_grasp, *motion.qs],
+            motion.offsets,
+            CLOSE_STEPS * TIME_STEP,
+            HOLD_STEPS * TIME_STEP,
+        )
+
     def approach_line(self) -> str | None:
         assert self.choice.q_pre is not None
         hit = self.search.approach_hit(self.choice.q_pre, self.choice.approach)
         return f"collision on the approach with {hit}" if hit else None
+
+    def track_in(self) -> str | None:
+        """Tracked motion: follow transit and approach with the joint motors, one target per
+        physics step, from home; None, or what was knocked or pushed on the way."""
+        assert self.trajectory is not None
+        self.robot.set_arm(self.robot.home)  # the arm search left it elsewhere, at rest
+        before = self.world.object_poses()
+        end = self.trajectory.segment("approach").end
+        for i in range(1, round(end / TIME_STEP) + 1):
+            self.robot.track_arm(*self.trajectory.state(i * TIME_STEP))
+            pb.stepSimulation(physicsClientId=self.client)
+        return _disturbed(before, self.world.object_poses(), self.target_name)
 
     def close_and_extract(self) -> str | None:
         motion = self.choice.extraction
@@ -100,13 +174,11 @@ class _Trial:
         self.robot.command_fingers(0.0, CLOSE_FORCE)
         self._step(CLOSE_STEPS)
         p0 = self.world.object_pose(self.target_name)[:3, 3]
-        offsets = np.vstack([np.zeros(3), motion.offsets])  # (N + 1, 3) [m]
-        waypoints = [q_grasp, *motion.qs]
-        for k, (a, b) in enumerate(itertools.pairwise(waypoints)):
-            length = float(np.linalg.norm(offsets[k + 1] - offsets[k]))
-            steps = max(1, round(LIFT_STEPS * length / DISTANCE))  # the same speed everywhere
-            for i in range(1, steps + 1):
-                self.robot.hold_arm(a + (b - a) * (i / steps))
+        if self.trajectory is not None and len(motion.qs):
+            extract = self.trajectory.segment("extract")
+            steps = round((extract.end - extract.start) / TIME_STEP)
+            for i in range(1, steps + 1):  # the timed extraction, one target per physics step
+                self.robot.hold_arm(self.trajectory.at(extract.start + i * TIME_STEP))
                 pb.stepSimulation(physicsClientId=self.client)
         self._step(HOLD_STEPS)
         moved = self.world.object_pose(self.target_name)[:3, 3] - p0
@@ -157,6 +229,8 @@ def execute_grasp(
     keep_final_state: bool = False,
     extraction: str = "extract",
     q_pre_hint: np.ndarray | None = None,
+    planner: str = joint_planner.PLANNERS[0],
+    motion: str = MOTIONS[0],
 ) -> TrialOutcome:
     """Run one grasp (4, 4) in the grasp frame on `target` (default: the scene's first target).
 
@@ -167,12 +241,18 @@ def execute_grasp(
     and the planner; the same world, grasp and seed give the same outcome. `q_pre_hint` (7,)
     [rad] is tried first as the pre-grasp's IK seed: the configuration the criteria judged
     (`collision.robot`), so that the executor uses the arm they scored when it is free.
+    `planner` is the OMPL planner for the way from home to the pre-grasp (`RRTConnect`, or
+    another of gracelang.sim.motion.joint_planner.PLANNERS). `motion`: `kinematic` sets the arm
+    along the checked transit and approach; `tracked` follows them with the joint motors at the
+    physics rate, and an object moved 1 cm or turned 10° before the close is `disturbed`.
     """
     start = time.perf_counter()
     trial = None
     try:
         world.reset()
-        trial = _Trial(world, target or world.scene.target, seed, extraction, q_pre_hint)
+        trial = _Trial(
+            world, target or world.scene.target, seed, extraction, q_pre_hint, planner, motion
+        )
         outcome = _run(trial, np.asarray(T_world_grasp, dtype=float))
     except pb.error as e:
         timings = trial.timings if trial else {}
@@ -193,6 +273,12 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
     failure = trial.timed("approach", trial.approach_line)
     if failure:
         return TrialOutcome.failed(GRASP_FAILURE, failure, trial.timings)
+    trial.timed("time", trial.timing)
+    if trial.motion == "tracked":
+        disturbed = trial.timed("track", trial.track_in)
+        if disturbed:
+            outcome = TrialOutcome.failed(DISTURBED, disturbed, trial.timings)
+            return replace(outcome, trajectory=trial.trajectory)
     failure = trial.timed("close_lift", trial.close_and_extract)
     assert trial.choice.extraction is not None
     motion = trial.choice.extraction.describe()
@@ -201,7 +287,21 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
         outcome = TrialOutcome.failed(GRASP_FAILURE, f"{failure}; {moved}", trial.timings)
     else:
         outcome = TrialOutcome(True, SUCCESS, f"lifted and held: {moved}", dict(trial.timings))
-    return replace(outcome, moved=trial.moved, motion=motion)
+    return replace(outcome, moved=trial.moved, motion=motion, trajectory=trial.trajectory)
+
+
+def _disturbed(before: dict, after: dict, target: str) -> str | None:
+    """What moved MOVED_DISTANCE or turned MOVED_ANGLE between the two pose maps, e.g. "pushed
+    the mug 2.1 cm" or "knocked the bowl (turned 35°)"."""
+    found = []
+    for name, T0 in before.items():
+        T1 = after[name]
+        distance = float(np.linalg.norm(T1[:3, 3] - T0[:3, 3]))
+        angle = rotation_angle(T1[:3, :3] @ T0[:3, :3].T)
+        if distance >= MOVED_DISTANCE or angle >= MOVED_ANGLE:
+            verb = "pushed the target" if name == target else "knocked"
+            found.append(f"{verb} {name} ({distance * 100:.1f} cm, {np.degrees(angle):.0f}°)")
+    return "on the way in: " + ", ".join(found) if found else None
 
 
 def execute_grasps(

@@ -13,6 +13,8 @@ from scipy.spatial.transform import Rotation
 from gracelang.geometry.gripper import MAX_OPENING, T_GRASP_PANDA_HAND
 from gracelang.sim.assets import PANDA_URDF
 from gracelang.sim.bodies import pose_to_pq, pq_to_pose
+from gracelang.sim.motion.limits import JointLimits, arm_limits
+from gracelang.sim.motion.selfcollision import find_panda_srdf, link_pairs
 
 ARM_JOINTS = tuple(range(7))
 FINGER_JOINTS = (9, 10)
@@ -47,6 +49,8 @@ class Panda:
         info = [pb.getJointInfo(self.body, j, physicsClientId=client) for j in ARM_JOINTS]
         self.lower = np.array([i[8] for i in info])
         self.upper = np.array([i[9] for i in info])
+        self.limits: JointLimits = arm_limits(self.body, ARM_JOINTS, client)
+        self.self_pairs = link_pairs(self.body, client, find_panda_srdf())
         for link in FINGER_LINKS:
             pb.changeDynamics(
                 self.body,
@@ -96,6 +100,18 @@ class Panda:
             physicsClientId=self.client,
         )
 
+    def track_arm(self, q: np.ndarray, qd: np.ndarray) -> None:
+        """Motor targets for a trajectory's state: position q and velocity qd."""
+        pb.setJointMotorControlArray(
+            self.body,
+            ARM_JOINTS,
+            pb.POSITION_CONTROL,
+            targetPositions=list(q),
+            targetVelocities=list(qd),
+            forces=[ARM_FORCE] * 7,
+            physicsClientId=self.client,
+        )
+
     def command_fingers(self, per_finger: float, force: float) -> None:
         pb.setJointMotorControlArray(
             self.body,
@@ -114,6 +130,15 @@ class Panda:
             self.body, HAND_LINK, computeForwardKinematics=True, physicsClientId=self.client
         )
         return pq_to_pose(state[4], state[5])
+
+    def link_origins(self, q: np.ndarray) -> np.ndarray:
+        """(L, 3) world positions of every link frame at q (the arm is left there)."""
+        self.set_arm(q)
+        n = pb.getNumJoints(self.body, physicsClientId=self.client)
+        states = pb.getLinkStates(
+            self.body, list(range(n)), computeForwardKinematics=True, physicsClientId=self.client
+        )
+        return np.array([state[4] for state in states])
 
     def grasp_pose(self) -> np.ndarray:
         """(4, 4) current pose of the hand in our grasp frame convention."""
@@ -206,3 +231,14 @@ class Panda:
                 if c[3] >= 0:
                     hits.append((body, c[3], c[8]))
         return hits
+
+    def self_contacts(self, margin: float = 0.0) -> list[tuple[int, int, float]]:
+        """(link, link, distance) of the self-collision pairs (the SRDF's, `self_pairs`) closer
+        than `margin` at the current q."""
+        return [
+            (a, b, c[8])
+            for a, b in self.self_pairs
+            for c in pb.getClosestPoints(
+                self.body, self.body, margin, a, b, physicsClientId=self.client
+            )
+        ]

@@ -62,6 +62,7 @@ class RunReport:
     iterations: int | None = None  # outer iterations the optimizer ran
     deadline_cut: bool = False  # the `deadline` parameter stopped the optimizer early
     executed: list[ExecutedGrasp] = field(default_factory=list)
+    execution: dict[str, str] | None = None  # how they were executed: motion, extraction
     no_grasp_reason: str | None = None
     infeasible: str | None = None  # which level no grasp reaches and what blocks it
     refusal: str | None = None  # why grasps were found but not executed (`--min-level`)

@@ -34,9 +34,10 @@ OPTIMIZER_FLAGS = {
 }
 
 
-# gracelang.sim.extraction.EXTRACTIONS, spelled out so that `run --help` starts without
-# pybullet (tests/runner/test_extraction_option.py checks they agree)
+# gracelang.sim.extraction.EXTRACTIONS and sim.execute.MOTIONS, spelled out so that `run --help`
+# starts without pybullet (tests/runner/test_extraction_option.py checks they agree)
 EXTRACTIONS = ("extract", "lift")
+MOTIONS = ("kinematic", "tracked")
 
 # a run has no camera pose to write camera-frame formats (Contact-GraspNet) in
 EXPORTS = tuple(name for name in WRITABLE if not FORMATS[name].camera_frame)
@@ -81,6 +82,15 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         help="how an executed grasp takes the object away: extract (default: lift as far as the "
         "space above allows, then retreat along the approach, 15 cm in all) or lift (15 cm "
         "straight up)",
+    )
+    parser.add_argument(
+        "--motion",
+        choices=MOTIONS,
+        default="kinematic",
+        help="how the arm goes to each grasp: kinematic (default: set along the collision-checked "
+        "path, so nothing is pushed on the way in) or tracked (the joint motors follow the timed "
+        "trajectory from home; a neighbour knocked or the target pushed before the close is "
+        "`disturbed`)",
     )
     parser.add_argument("--out", help="run folder (default: a new folder under runs/)")
     parser.add_argument(
@@ -152,6 +162,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         export=args.export,
         workers=args.workers or default_workers(args.top or 10),  # the default `top` is 10
         extraction=args.extraction,
+        motion=args.motion,
         min_level=args.min_level,
         robot=args.robot,
     )

@@ -53,18 +53,26 @@ class Executor:
     seed: int
     pool: ProcessPoolExecutor | None = None
     extraction: str = "extract"  # how the object is taken away (gracelang.sim.extraction)
+    motion: str = "kinematic"  # set along the checked path, or tracked by the motors
 
     @classmethod
-    def start(cls, scene: Scene, seed: int, workers: int, extraction: str = "extract") -> Executor:
+    def start(
+        cls,
+        scene: Scene,
+        seed: int,
+        workers: int,
+        extraction: str = "extract",
+        motion: str = "kinematic",
+    ) -> Executor:
         """With workers > 1, start workers - 1 helper processes now (this process is the
         last worker) and have each build its world."""
         if workers <= 1:
-            return cls(scene, seed, extraction=extraction)
+            return cls(scene, seed, extraction=extraction, motion=motion)
         context = multiprocessing.get_context("spawn")
         pool = ProcessPoolExecutor(workers - 1, mp_context=context)
         for _ in range(workers - 1):
             pool.submit(_warm, scene, seed)
-        return cls(scene, seed, pool, extraction)
+        return cls(scene, seed, pool, extraction, motion)
 
     def run(
         self,
@@ -87,7 +95,13 @@ class Executor:
         def here_now(j: int) -> TrialOutcome:
             T, seed, hint = trials[j]
             return execute_grasp(
-                world, T, target, seed=seed, extraction=self.extraction, q_pre_hint=hint
+                world,
+                T,
+                target,
+                seed=seed,
+                extraction=self.extraction,
+                q_pre_hint=hint,
+                motion=self.motion,
             )
 
         if self.pool is None:
@@ -98,7 +112,15 @@ class Executor:
             return outcomes
         futures: list[Future] = [
             self.pool.submit(
-                _execute, self.scene, self.seed, np.asarray(T), target, seed, self.extraction, hint
+                _execute,
+                self.scene,
+                self.seed,
+                np.asarray(T),
+                target,
+                seed,
+                self.extraction,
+                hint,
+                self.motion,
             )
             for T, seed, hint in trials
         ]
@@ -133,7 +155,10 @@ def _world(scene: Scene, seed: int) -> World:
 
 
 def _warm(scene: Scene, seed: int) -> None:
+    from gracelang.sim.motion.timing import warm
+
     _world(scene, seed)
+    warm()  # the trajectories' timing library, before the first trial needs it
 
 
 def _execute(
@@ -144,9 +169,16 @@ def _execute(
     trial_seed: int,
     extraction: str,
     hint: np.ndarray | None,
+    motion: str,
 ) -> TrialOutcome:
     from gracelang.sim import execute_grasp
 
     return execute_grasp(
-        _world(scene, seed), T, target, seed=trial_seed, extraction=extraction, q_pre_hint=hint
+        _world(scene, seed),
+        T,
+        target,
+        seed=trial_seed,
+        extraction=extraction,
+        q_pre_hint=hint,
+        motion=motion,
     )

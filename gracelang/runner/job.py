@@ -52,7 +52,7 @@ def run_job(
     )  # fmt: skip
     folder = RunFolder.create(request.out, request.rules, request.scene)
     workers = request.workers if request.execute else 1
-    executor = Executor.start(scene, request.seed, workers, request.extraction)
+    executor = Executor.start(scene, request.seed, workers, request.extraction, request.motion)
     run = Run(folder, {"report.json": report}, display)
     try:
         with run:

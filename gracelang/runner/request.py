@@ -22,6 +22,7 @@ class RunRequest:
     export: str | None = None  # also write the grasps in this gracelang.io format
     workers: int = 1  # processes that execute the grasps (1: in this one; same outcomes)
     extraction: str = "extract"  # how executed grasps take the object away (sim.extraction)
+    motion: str = "kinematic"  # how the arm goes to the grasp: kinematic or tracked (sim.execute)
     min_level: int = 1  # execute only grasps whose levels 1..min_level hold; none: refuse
     robot: str = "panda"  # the robot the criteria model: a shipped name or a description file
 

@@ -258,6 +258,7 @@ def execute_grasps(
     if not indices:
         return
     executor = executor or Executor(world.scene, world.seed)
+    report.execution = {"motion": executor.motion, "extraction": executor.extraction}
 
     def done(n: int, outcome: TrialOutcome) -> None:
         i = indices[n - 1]

@@ -65,7 +65,8 @@ def test_seed0_shelf_handover_same_grasps_and_outcomes(shelf: Context, tmp_path:
 
 
 @pytest.mark.slow
-def test_workers_give_the_outcomes_of_this_process() -> None:
+@pytest.mark.parametrize("motion", ["kinematic", "tracked"])
+def test_workers_give_the_outcomes_of_this_process(motion: str) -> None:
     from gracelang import sim
 
     scene = sim.load_scene("shelf")
@@ -77,8 +78,8 @@ def test_workers_give_the_outcomes_of_this_process() -> None:
             T[:3, :3] = [[0, 0, 1], [1, 0, 0], [0, 1, 0]]  # approach along world +x
             T[:3, 3] = centre + np.array([-0.1, 0.0, dz])
             grasps.append(T)
-        serial = Executor.start(scene, 0, workers=1)
-        parallel = Executor.start(scene, 0, workers=2)
+        serial = Executor.start(scene, 0, workers=1, motion=motion)
+        parallel = Executor.start(scene, 0, workers=2, motion=motion)
         try:
             seeds = [3, 4, 5]
             here = serial.run(world, grasps, scene.target, seeds, lambda n, o: None)
@@ -86,3 +87,6 @@ def test_workers_give_the_outcomes_of_this_process() -> None:
         finally:
             parallel.close()
     assert [(o.category, o.detail) for o in here] == [(o.category, o.detail) for o in there]
+    # the motors followed the way in ("track") exactly when asked to, in both processes
+    for o in here + there:
+        assert ("track" in o.timings) == (motion == "tracked" and o.trajectory is not None)

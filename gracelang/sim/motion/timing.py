@@ -20,6 +20,12 @@ HAND_ACCELERATION = 1.0  # [m/s²] for the extra coordinate of a hand line
 GRID = 100  # TOPP-RA grid points per piece
 
 
+def warm() -> None:
+    """Import toppra now (about 1 s: it loads scipy.interpolate and matplotlib), e.g. in a
+    trial worker while the job is still optimizing."""
+    import toppra  # noqa: F401
+
+
 def time_line(
     a: np.ndarray, b: np.ndarray, limits: JointLimits, rate: float
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

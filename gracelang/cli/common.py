@@ -61,18 +61,20 @@ def add_robot(parser: argparse.ArgumentParser) -> None:
         default=EXECUTING_ROBOT,
         metavar="NAME|FILE",
         help="the robot the criteria model: a shipped one (gracec robots) or a description "
-        "file (docs/own-robot.md); default: panda. The simulator executes with the Panda only: "
-        "with another robot the run optimizes and does not execute",
+        "file (docs/own-robot.md); default: panda. The simulator executes with the same robot",
     )
 
 
 def executes(robot: str, execute: bool, err: TextIO) -> bool:
-    """Whether a run asked to `execute` does: the simulated executor drives the Panda only, so
-    with another robot it optimizes alone, and says so on `err`."""
-    if execute and robot != EXECUTING_ROBOT:
+    """Whether a run asked to `execute` does: the simulator builds the robot from its
+    description's URDFs, so a gripper described by its boxes alone (no `gripper.urdf`) is
+    optimized for and not executed, which is said on `err`."""
+    from gracelang.robots import resolve_robot
+
+    if execute and resolve_robot(robot).gripper.urdf is None:
         print(
-            f"gracec: note: execution supports the Panda only for now; with --robot {robot} "
-            "the grasps are optimized and not executed (as with --no-execute)",
+            f"gracec: note: --robot {robot}: the gripper has no URDF for the simulator; the "
+            "grasps are optimized and not executed (as with --no-execute)",
             file=err,
         )
         return False

@@ -112,7 +112,7 @@ def run_compare(request: CompareRequest, display: Display | None = None) -> Comp
     run.at_close(lambda: _write_json(run, comparison))
     with run:
         with run.display.stage("world", f"building {scene.name}"):
-            world = sim.build_world(scene, seed=request.seed)
+            world = sim.build_world(scene, seed=request.seed, robot=request.robot)
         with world:
             context = stages.perceive_scene(
                 run.display, world, target, request.seed, robot=request.robot

@@ -24,7 +24,7 @@ if TYPE_CHECKING:
     from gracelang.scenes import Scene
     from gracelang.sim import TrialOutcome, World
 
-_WORLDS: dict[tuple[str, int], World] = {}  # a worker's built worlds, by (scene, seed)
+_WORLDS: dict[tuple[str, int, str], World] = {}  # a worker's built worlds: (scene, seed, robot)
 
 
 TRIALS_PER_WORKER = 3  # a worker's start (imports, world build: ~1.2 s CPU) ≈ 3 trials
@@ -47,13 +47,15 @@ def default_workers(trials: int) -> int:
 
 @dataclass
 class Executor:
-    """Runs trials on `scene` built with `seed`: in `world` here, or on a pool if started."""
+    """Runs trials on `scene` built with `seed` and `robot`: in `world` here, or on a pool if
+    started."""
 
     scene: Scene
     seed: int
     pool: ProcessPoolExecutor | None = None
     extraction: str = "extract"  # how the object is taken away (gracelang.sim.extraction)
     motion: str = "kinematic"  # set along the checked path, or tracked by the motors
+    robot: str = "panda"  # a shipped robot's name or a description file (gracelang.robots)
 
     @classmethod
     def start(
@@ -63,16 +65,17 @@ class Executor:
         workers: int,
         extraction: str = "extract",
         motion: str = "kinematic",
+        robot: str = "panda",
     ) -> Executor:
         """With workers > 1, start workers - 1 helper processes now (this process is the
         last worker) and have each build its world."""
         if workers <= 1:
-            return cls(scene, seed, extraction=extraction, motion=motion)
+            return cls(scene, seed, extraction=extraction, motion=motion, robot=robot)
         context = multiprocessing.get_context("spawn")
         pool = ProcessPoolExecutor(workers - 1, mp_context=context)
         for _ in range(workers - 1):
-            pool.submit(_warm, scene, seed)
-        return cls(scene, seed, pool, extraction, motion)
+            pool.submit(_warm, scene, seed, robot)
+        return cls(scene, seed, pool, extraction, motion, robot)
 
     def run(
         self,
@@ -115,6 +118,7 @@ class Executor:
                 _execute,
                 self.scene,
                 self.seed,
+                self.robot,
                 np.asarray(T),
                 target,
                 seed,
@@ -145,25 +149,26 @@ class Executor:
             self.pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _world(scene: Scene, seed: int) -> World:
+def _world(scene: Scene, seed: int, robot: str) -> World:
     from gracelang.sim import build_world
 
-    key = (scene.name, seed)
+    key = (scene.name, seed, robot)
     if key not in _WORLDS or not _WORLDS[key].is_open:
-        _WORLDS[key] = build_world(scene, seed=seed)
+        _WORLDS[key] = build_world(scene, seed=seed, robot=robot)
     return _WORLDS[key]
 
 
-def _warm(scene: Scene, seed: int) -> None:
+def _warm(scene: Scene, seed: int, robot: str) -> None:
     from gracelang.sim.motion.timing import warm
 
-    _world(scene, seed)
+    _world(scene, seed, robot)
     warm()  # the trajectories' timing library, before the first trial needs it
 
 
 def _execute(
     scene: Scene,
     seed: int,
+    robot: str,
     T: np.ndarray,
     target: str,
     trial_seed: int,
@@ -174,7 +179,7 @@ def _execute(
     from gracelang.sim import execute_grasp
 
     return execute_grasp(
-        _world(scene, seed),
+        _world(scene, seed, robot),
         T,
         target,
         seed=trial_seed,

@@ -52,13 +52,15 @@ def run_job(
     )  # fmt: skip
     folder = RunFolder.create(request.out, request.rules, request.scene)
     workers = request.workers if request.execute else 1
-    executor = Executor.start(scene, request.seed, workers, request.extraction, request.motion)
+    executor = Executor.start(
+        scene, request.seed, workers, request.extraction, request.motion, request.robot
+    )
     run = Run(folder, {"report.json": report}, display)
     try:
         with run:
             stages.page_at_close(run, hierarchy)
             with run.display.stage("world", f"building {scene.name}"):
-                world = sim.build_world(scene, seed=request.seed)
+                world = sim.build_world(scene, seed=request.seed, robot=request.robot)
             with world:
                 run.perceived = perceived = stages.perceive_scene(
                     run.display, world, target, request.seed, report.task, request.robot

@@ -120,7 +120,7 @@ def run_rank(
     ranking, refined, chosen = None, None, None
     with Run(folder, {"report.json": report}, display) as run:
         with run.display.stage("world", f"building {scene.name}"):
-            world = sim.build_world(scene, seed=request.seed)
+            world = sim.build_world(scene, seed=request.seed, robot=request.robot)
         with world:
             context = stages.perceive_scene(
                 run.display, world, target, request.seed, robot=request.robot

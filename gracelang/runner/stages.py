@@ -257,7 +257,7 @@ def execute_grasps(
     `folder`, each trial that closed the hand writes its arm trajectory there."""
     if not indices:
         return
-    executor = executor or Executor(world.scene, world.seed)
+    executor = executor or Executor(world.scene, world.seed, robot=world.robot_name)
     report.execution = {"motion": executor.motion, "extraction": executor.extraction}
 
     def done(n: int, outcome: TrialOutcome) -> None:

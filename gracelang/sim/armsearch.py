@@ -19,7 +19,6 @@ from dataclasses import dataclass, field
 import numpy as np
 import pybullet as pb
 
-from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_PANDA_HAND
 from gracelang.sim import extraction
 from gracelang.sim.extraction import Extraction
 from gracelang.sim.world import World
@@ -95,7 +94,7 @@ class ArmSearch:
         return None
 
     def _link(self, index: int) -> str:
-        return self._links.get(index, "panda_link0")
+        return self._links.get(index, self.robot.base_name)
 
     def is_free(self, q: np.ndarray) -> bool:
         self.robot.set_arm(q)
@@ -167,12 +166,13 @@ class ArmSearch:
 
     def _try(self, T_world_grasp: np.ndarray, seed: np.ndarray) -> Choice:
         choice = Choice(T_world_grasp)
-        T_pre = translate(T_world_grasp, (0, 0, -PREGRASP_DISTANCE)) @ T_GRASP_PANDA_HAND
+        pregrasp, T_grasp_hand = self.robot.pregrasp_distance, self.robot.T_grasp_hand
+        T_pre = translate(T_world_grasp, (0, 0, -pregrasp)) @ T_grasp_hand
         choice.q_pre = self.robot.ik(T_pre, [seed])
         if choice.q_pre is None:
             return choice
         poses = [
-            translate(T_world_grasp, (0, 0, -PREGRASP_DISTANCE * (1 - s))) @ T_GRASP_PANDA_HAND
+            translate(T_world_grasp, (0, 0, -pregrasp * (1 - s))) @ T_grasp_hand
             for s in np.linspace(0, 1, APPROACH_STEPS + 1)[1:]
         ]
         approach = self._line(choice.q_pre, poses)
@@ -218,7 +218,7 @@ class ArmSearch:
         """extraction.ReachFn for this grasp: for `lift` IK alone (a fixed motion: nothing is
         checked while planning it); for `extract` IK that follows the path (Panda.track), the arm
         against the obstacles and the carried target."""
-        T_world_hand = T_world_grasp @ T_GRASP_PANDA_HAND
+        T_world_hand = T_world_grasp @ self.robot.T_grasp_hand
 
         def reach(offset: np.ndarray, q_previous: np.ndarray) -> np.ndarray | None:
             T = T_world_hand.copy()

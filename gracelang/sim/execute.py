@@ -1,4 +1,5 @@
-"""Executing a grasp with the Panda: IK, planned motion to the pre-grasp, approach, close, extract.
+"""Executing a grasp with the world's robot: IK, planned motion to the pre-grasp, approach,
+close, extract.
 
 The arm is chosen by gracelang.sim.armsearch (IK restarts until the pre-grasp, approach and
 extraction are free), the extraction by gracelang.sim.extraction, the way from home to the
@@ -18,7 +19,6 @@ from dataclasses import replace
 import numpy as np
 import pybullet as pb
 
-from gracelang.geometry.gripper import PREGRASP_DISTANCE
 from gracelang.sim.armsearch import FREE, NO_EXTRACTION, PREGRASP_HIT, ArmSearch, Choice
 from gracelang.sim.extraction import DISTANCE, EXTRACTIONS, Extraction
 from gracelang.sim.motion import joint_planner
@@ -33,10 +33,10 @@ from gracelang.sim.outcome import (
     SUCCESS,
     TrialOutcome,
 )
-from gracelang.sim.robot import FINGER_LINKS, rotation_angle
+from gracelang.sim.robot import rotation_angle
 from gracelang.sim.world import TIME_STEP, SimError, World
 
-CLOSE_FORCE = 40.0  # [N] per finger
+CLOSE_FORCE = 40.0  # [N] per finger: the Panda hand's (the robot's own: `closing_force`)
 CLOSE_STEPS, HOLD_STEPS = 60, 60  # at 240 Hz
 HELD_DISTANCE = 0.005  # [m] object within this of both fingers counts as held
 TOUCH_DISTANCE = 0.001  # [m] the held object closer than this to another body touches it
@@ -142,7 +142,7 @@ class _Trial:
             self.robot.limits,
             self.path,
             [q_pre, *self.choice.approach],
-            PREGRASP_DISTANCE,
+            self.robot.pregrasp_distance,
             [q_grasp, *motion.qs],
             motion.offsets,
             CLOSE_STEPS * TIME_STEP,
@@ -171,7 +171,7 @@ class _Trial:
         assert motion is not None
         q_grasp = self.choice.approach[-1]
         self.robot.hold_arm(q_grasp)
-        self.robot.command_fingers(0.0, CLOSE_FORCE)
+        self.robot.command_fingers(0.0, self.robot.closing_force)
         self._step(CLOSE_STEPS)
         p0 = self.world.object_pose(self.target_name)[:3, 3]
         if self.trajectory is not None and len(motion.qs):
@@ -189,7 +189,7 @@ class _Trial:
         """Held: both fingers within HELD_DISTANCE of the object, and it left its support:
         `lift` as always, risen at least half the lift; `extract`, touching nothing but the
         robot and moved at least half as far as the hand (from the grasp to the end)."""
-        for link in FINGER_LINKS:
+        for link in self.robot.finger_links:
             near = pb.getClosestPoints(
                 self.robot.body, self.target, HELD_DISTANCE, link, physicsClientId=self.client
             )

@@ -10,7 +10,7 @@ import numpy as np
 import pybullet as pb
 from scipy.spatial.transform import Rotation
 
-from gracelang.geometry.gripper import MAX_OPENING, T_GRASP_PANDA_HAND
+from gracelang.geometry.gripper import MAX_OPENING, PREGRASP_DISTANCE, T_GRASP_PANDA_HAND
 from gracelang.sim.assets import PANDA_URDF
 from gracelang.sim.bodies import pose_to_pq, pq_to_pose
 from gracelang.sim.motion.limits import JointLimits, arm_limits
@@ -23,6 +23,7 @@ FINGER_LINKS = (9, 10)
 FINGER_FRICTION = 1.5
 FINGER_OPEN = MAX_OPENING / 2  # [m] per finger, fully open
 ARM_FORCE = 240.0  # [N m] position-control effort while holding a pose
+CLOSING_FORCE = 40.0  # [N] per finger, panda.toml's closing_force
 IK_POSITION_TOLERANCE = 0.002  # [m]
 IK_ANGLE_TOLERANCE = 0.02  # [rad]
 
@@ -33,7 +34,19 @@ def rotation_angle(R: np.ndarray) -> float:
 
 
 class Panda:
-    """A fixed-base Panda in a PyBullet client, with its fingers open at home."""
+    """A fixed-base Panda in a PyBullet client, with its fingers open at home.
+
+    The executor reads a robot through the attributes below and the methods of this class;
+    `gracelang.sim.described.DescribedRobot` gives the same for any robot description.
+    """
+
+    arm_joints: tuple[int, ...] = ARM_JOINTS
+    hand_link = HAND_LINK  # the gripper's base link: IK targets T_world_grasp · T_grasp_hand
+    finger_links: tuple[int, ...] = FINGER_LINKS  # the links that hold the object
+    base_name = "panda_link0"  # the fixed base link (index -1), for messages
+    closing_force = CLOSING_FORCE  # [N] per finger
+    pregrasp_distance = PREGRASP_DISTANCE  # [m] behind the grasp, where the approach starts
+    T_grasp_hand: np.ndarray = T_GRASP_PANDA_HAND  # (4, 4) the hand link in the grasp frame
 
     def __init__(self, client: int, T_world_base: np.ndarray, home: tuple[float, ...]):
         self.client, self.home = client, np.asarray(home, dtype=float)
@@ -62,12 +75,40 @@ class Panda:
         # calculateJacobian takes points relative to the link's centre of mass, not its frame.
         inertial = pb.getLinkState(self.body, HAND_LINK, physicsClientId=client)[2]
         self._frame_in_com = [-x for x in inertial]
+        self.arm_forces = [ARM_FORCE] * 7
+        self._index_dofs({j: (0.0, FINGER_OPEN, FINGER_OPEN) for j in FINGER_JOINTS})
         self.reset_controls()
+
+    def _index_dofs(self, others: dict[int, tuple[float, float, float]]) -> None:
+        """Where the arm's joints sit among the body's degrees of freedom (PyBullet's IK and
+        Jacobians take every movable joint in index order), and (lower, upper, rest) of the
+        others (the fingers), which the IK keeps at rest."""
+        n = pb.getNumJoints(self.body, physicsClientId=self.client)
+        movable = [
+            j
+            for j in range(n)
+            if pb.getJointInfo(self.body, j, physicsClientId=self.client)[2] != pb.JOINT_FIXED
+        ]
+        self._dof_joints = movable
+        self._arm_dofs = [movable.index(j) for j in self.arm_joints]
+        rest = [others.get(j, (0.0, 0.0, 0.0)) for j in movable if j not in self.arm_joints]
+        self._other_dofs = (
+            [r[0] for r in rest],
+            [r[1] for r in rest],
+            [r[2] for r in rest],
+        )
+
+    def _all_dofs(self, q: np.ndarray, rest: list[float]) -> list[float]:
+        """Every degree of freedom's value: the arm's q and the others' `rest`."""
+        values = list(rest)
+        for dof, value in zip(self._arm_dofs, q, strict=True):
+            values.insert(dof, value)
+        return values
 
     # -- joint state ----------------------------------------------------------------------
     def set_arm(self, q: np.ndarray) -> None:
         """Teleport the arm joints (no dynamics), e.g. along a collision-checked path."""
-        for j, value in zip(ARM_JOINTS, q, strict=True):
+        for j, value in zip(self.arm_joints, q, strict=True):
             pb.resetJointState(self.body, j, float(value), physicsClientId=self.client)
 
     def set_fingers(self, per_finger: float) -> None:
@@ -75,7 +116,7 @@ class Panda:
             pb.resetJointState(self.body, j, per_finger, physicsClientId=self.client)
 
     def arm_q(self) -> np.ndarray:
-        states = pb.getJointStates(self.body, ARM_JOINTS, physicsClientId=self.client)
+        states = pb.getJointStates(self.body, self.arm_joints, physicsClientId=self.client)
         return np.array([s[0] for s in states])
 
     def opening(self) -> float:
@@ -93,10 +134,10 @@ class Panda:
     def hold_arm(self, q: np.ndarray) -> None:
         pb.setJointMotorControlArray(
             self.body,
-            ARM_JOINTS,
+            self.arm_joints,
             pb.POSITION_CONTROL,
             targetPositions=list(q),
-            forces=[ARM_FORCE] * 7,
+            forces=self.arm_forces,
             physicsClientId=self.client,
         )
 
@@ -104,11 +145,11 @@ class Panda:
         """Motor targets for a trajectory's state: position q and velocity qd."""
         pb.setJointMotorControlArray(
             self.body,
-            ARM_JOINTS,
+            self.arm_joints,
             pb.POSITION_CONTROL,
             targetPositions=list(q),
             targetVelocities=list(qd),
-            forces=[ARM_FORCE] * 7,
+            forces=self.arm_forces,
             physicsClientId=self.client,
         )
 
@@ -127,7 +168,7 @@ class Panda:
     def hand_pose(self) -> np.ndarray:
         """(4, 4) current pose of the `panda_hand` link."""
         state = pb.getLinkState(
-            self.body, HAND_LINK, computeForwardKinematics=True, physicsClientId=self.client
+            self.body, self.hand_link, computeForwardKinematics=True, physicsClientId=self.client
         )
         return pq_to_pose(state[4], state[5])
 
@@ -142,7 +183,7 @@ class Panda:
 
     def grasp_pose(self) -> np.ndarray:
         """(4, 4) current pose of the hand in our grasp frame convention."""
-        return self.hand_pose() @ np.linalg.inv(T_GRASP_PANDA_HAND)
+        return self.hand_pose() @ np.linalg.inv(self.T_grasp_hand)
 
     def ik(self, T_world_hand: np.ndarray, seeds: list[np.ndarray]) -> np.ndarray | None:
         """Joint angles putting `panda_hand` at the pose, trying each seed; None if none works."""
@@ -173,26 +214,28 @@ class Panda:
     def _ik_from(self, seed, position, quaternion, T_target) -> np.ndarray | None:
         """PyBullet's IK for a first guess, then damped least squares with joint limits."""
         self.set_arm(seed)
+        lower, upper, rest = self._other_dofs
         solution = pb.calculateInverseKinematics(
             self.body,
-            HAND_LINK,
+            self.hand_link,
             position,
             quaternion,
-            lowerLimits=[*self.lower, 0.0, 0.0],
-            upperLimits=[*self.upper, FINGER_OPEN, FINGER_OPEN],
-            jointRanges=[*(self.upper - self.lower), FINGER_OPEN, FINGER_OPEN],
-            restPoses=[*seed, FINGER_OPEN, FINGER_OPEN],
+            lowerLimits=[*self.lower, *lower],
+            upperLimits=[*self.upper, *upper],
+            jointRanges=[*(self.upper - self.lower), *np.subtract(upper, lower).tolist()],
+            restPoses=[*seed, *rest],
             maxNumIterations=50,
             residualThreshold=1e-5,
             physicsClientId=self.client,
         )
-        q = np.clip(np.array(solution[:7]), self.lower, self.upper)
+        q = np.clip(np.array(solution)[self._arm_dofs], self.lower, self.upper)
         return self._dls(q, T_target)
 
     def _dls(
         self, q: np.ndarray, T_target: np.ndarray, iterations: int = 60, damping: float = 0.05
     ) -> np.ndarray | None:
-        zeros = [0.0] * 9
+        zeros = [0.0] * len(self._dof_joints)
+        rest = self._other_dofs[2]
         for _ in range(iterations):
             self.set_arm(q)
             T = self.hand_pose()
@@ -203,17 +246,18 @@ class Panda:
                 and np.linalg.norm(dr) < IK_ANGLE_TOLERANCE
             ):
                 return q
-            q_all = [*q, FINGER_OPEN, FINGER_OPEN]
+            q_all = self._all_dofs(q, rest)
             linear, angular = pb.calculateJacobian(
                 self.body,
-                HAND_LINK,
+                self.hand_link,
                 self._frame_in_com,
                 q_all,
                 zeros,
                 zeros,
                 physicsClientId=self.client,
             )
-            J = np.vstack([np.asarray(linear)[:, :7], np.asarray(angular)[:, :7]])  # (6, 7)
+            arm = self._arm_dofs
+            J = np.vstack([np.asarray(linear)[:, arm], np.asarray(angular)[:, arm]])  # (6, n)
             error = np.concatenate([dp, dr])
             step = J.T @ np.linalg.solve(J @ J.T + damping**2 * np.eye(6), error)
             q = np.clip(q + np.clip(step, -0.3, 0.3), self.lower, self.upper)

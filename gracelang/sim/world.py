@@ -18,6 +18,7 @@ import numpy as np
 import pybullet as pb
 
 from gracelang.errors import GraceRuntimeError
+from gracelang.robots import DEFAULT_ROBOT, Robot, resolve_robot, robot_key
 from gracelang.scenes import Scene, load_scene
 from gracelang.scenes.fixtures import fixture_boxes
 from gracelang.scenes.objects import PartedObject, make_object
@@ -45,10 +46,24 @@ class ObjectBody:
 
 
 class World:
-    """The simulated scene: fixtures, objects and (optionally) the Panda, in one DIRECT client."""
+    """The simulated scene: fixtures, objects and (optionally) the robot, in one DIRECT client.
 
-    def __init__(self, scene: Scene, seed: int = 0, with_robot: bool = True):
+    `robot` is a shipped robot's name, a description file or a `Robot` (gracelang/robots):
+    the shipped Panda is pybullet_data's Panda (gracelang.sim.robot) at the scene's base and
+    home; any other description is its own URDFs (gracelang.sim.described) at the scene's base,
+    at home in its `ready` pose (a scene's `home` is the Panda's).
+    """
+
+    def __init__(
+        self,
+        scene: Scene,
+        seed: int = 0,
+        with_robot: bool = True,
+        robot: str | Path | Robot = DEFAULT_ROBOT,
+    ):
         self.scene, self.seed, self.with_robot = scene, seed, with_robot
+        self.description = resolve_robot(robot)
+        self.robot_name = robot_key(self.description)
         self.client = pb.connect(pb.DIRECT)
         if self.client < 0:
             raise SimError("could not start a PyBullet DIRECT client")
@@ -100,7 +115,15 @@ class World:
             )
             self.objects[spec.name] = ObjectBody(spec.name, body, model)
         if self.with_robot:
-            self.robot = Panda(c, self.scene.robot.T_world_base, self.scene.robot.home)
+            self.robot = self._robot()
+
+    def _robot(self) -> Panda:
+        T_world_base = self.scene.robot.T_world_base
+        if self.robot_name == DEFAULT_ROBOT:
+            return Panda(self.client, T_world_base, self.scene.robot.home)
+        from gracelang.sim.described import DescribedRobot
+
+        return DescribedRobot(self.client, T_world_base, self.description, self._folder)
 
     # -- state ----------------------------------------------------------------------------
     def settle(self, steps: int = SETTLE_STEPS) -> None:
@@ -236,8 +259,14 @@ def reset_physics(client: int) -> None:
     )
 
 
-def build_world(scene: Scene | str | Path, seed: int = 0, with_robot: bool = True) -> World:
-    """Build and settle a world from a Scene, a built-in scene name or a scene file path."""
+def build_world(
+    scene: Scene | str | Path,
+    seed: int = 0,
+    with_robot: bool = True,
+    robot: str | Path | Robot = DEFAULT_ROBOT,
+) -> World:
+    """Build and settle a world from a Scene, a built-in scene name or a scene file path, with
+    `robot` (a shipped name, a description file or a `Robot`; default the Panda)."""
     if not isinstance(scene, Scene):
         scene = load_scene(scene)
-    return World(scene, seed, with_robot)
+    return World(scene, seed, with_robot, robot)

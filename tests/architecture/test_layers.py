@@ -76,7 +76,7 @@ ALLOWED: dict[str, set[str]] = {
     "criteria": {"geometry", "schema", "robots"},  # robots: the arm and gripper modelled
     "intent": {"criteria"},  # the task table: the tasks the criteria support
     "sampling": {"geometry"},
-    "sim": {"scenes", "geometry"},
+    "sim": {"scenes", "geometry", "robots"},  # robots: the executed robot from its description
     "scenes": {"geometry"},
     "io": {"geometry"},
     "report": {"geometry"},

@@ -1,16 +1,39 @@
-"""`--robot NAME|FILE`: checked when the arguments are read, carried to the criteria's context;
-execution is the Panda's only, so another robot's run optimizes and says it does not execute."""
+"""`--robot NAME|FILE`: checked when the arguments are read, carried to the criteria's context
+and to the simulated executor, which builds that robot; a gripper of boxes alone (no URDF) is
+optimized for and not executed, which the run says."""
 
 from __future__ import annotations
 
+import io
 import json
 from pathlib import Path
 
 import pytest
 from cli_testkit import run, small_rules
 
+from gracelang.cli.common import executes
 from gracelang.cli.registry import EXIT_USAGE
+from gracelang.robots.shipped import path_of
 from gracelang.runner import stages
+
+# A gripper no URDF knows (tests/robots/test_load.py has the same): boxes only.
+BOX_GRIPPER = """
+[gripper]
+tcp_depth = 0.15
+fingertip_depth = 0.16
+max_opening = 0.14
+pregrasp_distance = 0.06
+collision_padding = 0.002
+closing_force = 60.0
+finger = { mount_depth = 0.06, length = 0.10, thickness = 0.02, width = 0.03 }
+pad = { length = 0.03, width = 0.03 }
+palm = { center = [0.0, 0.0, 0.03], half_extents = [0.11, 0.04, 0.03] }
+
+[[gripper.joints]]
+name = "stroke"
+open = 0.07
+closed = 0.0
+"""
 
 
 @pytest.fixture
@@ -37,21 +60,35 @@ def test_an_unknown_name_lists_the_shipped_robots(rules: str) -> None:
     assert code == EXIT_USAGE and "unknown robot 'r2d2'" in err and "ur5e_2f85" in err
 
 
-def test_the_robot_reaches_the_context_and_the_run_does_not_execute(
+def test_the_robot_reaches_the_context_and_the_executor(
     rules: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     seen = []
     perceive = stages.perceive_scene
 
-    def spy(*args, **kwargs):
-        perceived = perceive(*args, **kwargs)
-        seen.append(perceived.context.robot)
+    def spy(display, world, *args, **kwargs):
+        perceived = perceive(display, world, *args, **kwargs)
+        seen.append((perceived.context.robot, type(world.robot).__name__))
         return perceived
 
     monkeypatch.setattr(stages, "perceive_scene", spy)
     folder = tmp_path / "run"
-    code, _, err = run(rules, "--scene", "bowl", "--robot", "ur5e_2f85", "--out", str(folder))
+    argv = ["--scene", "bowl", "--robot", "ur5e_2f85", "--top", "1", "--out", str(folder)]
+    code, _, err = run(rules, *argv)
     assert code == 0, err
-    assert seen == ["ur5e_2f85"]
-    assert "execution supports the Panda only for now" in err
-    assert json.loads((folder / "report.json").read_text())["executed"] == []
+    assert seen == [("ur5e_2f85", "DescribedRobot")]
+    assert "not executed" not in err
+    executed = json.loads((folder / "report.json").read_text())["executed"]
+    assert len(executed) == 1 and executed[0]["category"] != "sim_error"
+
+
+def test_a_gripper_without_a_urdf_is_not_executed(tmp_path: Path) -> None:
+    panda = path_of("panda").read_text(encoding="utf-8")
+    boxes = panda[: panda.index("[gripper]")] + BOX_GRIPPER
+    path = tmp_path / "boxes.toml"
+    path.write_text(boxes.replace('name = "panda"', 'name = "boxes"'), encoding="utf-8")
+    err = io.StringIO()
+    assert executes(str(path), True, err) is False
+    assert "the gripper has no URDF for the simulator" in err.getvalue()
+    assert executes("ur5e_2f85", True, io.StringIO()) is True
+    assert executes(str(path), False, io.StringIO()) is False

@@ -1,0 +1,83 @@
+"""A robot description in the simulator: the UR5e with the Robotiq 2F-85 of `ur5e_2f85`.
+
+Its body, home, limits and fingers come from the description; the linkage closes as one; a
+reference grasp with the 2F-85's fingertips where the Panda's would be lifts the diner's spatula.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as pb
+import pytest
+
+from gracelang.geometry.gripper import FINGERTIP_DEPTH, gripper_model
+from gracelang.robots import resolve_robot
+from gracelang.sim import SUCCESS, build_world, execute_grasp, reference_grasps
+from gracelang.sim.described import DescribedRobot
+from gracelang.sim.robot import Panda
+
+ROBOT = "ur5e_2f85"
+
+
+@pytest.fixture(scope="module")
+def diner():
+    with build_world("diner", seed=0, robot=ROBOT) as world:
+        yield world
+
+
+def _link_name(world, link: int) -> str:
+    return pb.getJointInfo(world.robot.body, link, physicsClientId=world.client)[12].decode()
+
+
+def test_the_world_builds_the_described_robot_at_its_ready_pose(diner) -> None:
+    robot, description = diner.robot, resolve_robot(ROBOT)
+    assert isinstance(robot, DescribedRobot)
+    np.testing.assert_allclose(robot.arm_q(), description.arm.ready, atol=1e-9)
+    assert robot.limits.names == tuple(j.name for j in description.arm.joints)
+    np.testing.assert_allclose(robot.limits.acceleration, 0.5 * 2.5)  # drake:acceleration
+    assert robot.self_pairs == []  # no SRDF
+    assert robot.opening() == pytest.approx(description.gripper.max_opening, abs=1e-9)
+    assert [_link_name(diner, k) for k in robot.finger_links] == [
+        "left_inner_finger_pad",
+        "right_inner_finger_pad",
+    ]
+    assert robot.closing_force == description.gripper.closing_force
+
+
+def test_the_gripper_sits_where_the_description_puts_it(diner) -> None:
+    """The hand link is the gripper's base: at home, the grasp frame it gives is the flange's
+    pose times the mount and the description's grasp frame."""
+    robot = diner.robot
+    T_base_grasp = np.linalg.inv(gripper_model(ROBOT).T_grasp_base)
+    np.testing.assert_allclose(robot.hand_pose() @ T_base_grasp, robot.grasp_pose(), atol=1e-9)
+    assert robot.grasp_pose()[2, 2] == pytest.approx(-1.0, abs=1e-3)  # ready: tool down
+
+
+def test_the_linkage_closes_as_one(diner) -> None:
+    diner.reset()
+    robot = diner.robot
+    robot.command_fingers(0.0, robot.closing_force)
+    for _ in range(60):
+        pb.stepSimulation(physicsClientId=diner.client)
+    assert robot.opening() < 0.005
+    q = pb.getJointState(robot.body, robot._actuated, physicsClientId=diner.client)[0]
+    for joint, multiplier, offset in robot._mimics:
+        value = pb.getJointState(robot.body, joint, physicsClientId=diner.client)[0]
+        assert value == pytest.approx(multiplier * q + offset, abs=0.01)
+    diner.mark_dirty()
+
+
+def test_a_grasp_with_the_fingertips_where_the_panda_s_are_lifts_the_spatula(diner) -> None:
+    """The diner's reference grasp (made for the Panda hand) moved back along its approach
+    until the 2F-85's fingertips are where the Panda's would be (a 2F-85 grasp at the Panda's
+    TCP would put its longer fingers 7 mm into the table)."""
+    G = reference_grasps("diner", "spatula", diner.object_pose("spatula"))[0]
+    back = np.eye(4)
+    back[2, 3] = -(gripper_model(ROBOT).fingertip_depth - FINGERTIP_DEPTH)
+    outcome = execute_grasp(diner, G @ back, "spatula")
+    assert outcome.success and outcome.category == SUCCESS, outcome.detail
+
+
+def test_the_shipped_panda_is_pybullet_data_s() -> None:
+    with build_world("bowl", seed=0) as world:
+        assert type(world.robot) is Panda

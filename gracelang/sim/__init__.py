@@ -1,4 +1,6 @@
-"""Simulation: PyBullet worlds from scenes, perception, Panda and floating-hand grasp trials.
+"""Simulation: PyBullet worlds from scenes, perception, arm and floating-hand grasp trials.
+
+The arm is the Panda, or any robot description's (`build_world(scene, robot="ur5e_2f85")`).
 
 with build_world("shelf", seed=0) as world:
     context = perceive(world).context()          # what criteria see

@@ -85,6 +85,7 @@ class DescribedRobot(Panda):
             if a in arm_links and b in arm_links
         ]
         self.arm_forces = [j.effort for j in arm.joints]
+        self.static_links = self._welded_to_base()
         self._fingers(robot, joints, combined.names)
         self.finger_links = self._pad_links(model)
         for link in self.finger_links:
@@ -108,6 +109,16 @@ class DescribedRobot(Panda):
             joints[info[1].decode()] = j
             links[info[12].decode()] = j
         return joints, links
+
+    def _welded_to_base(self) -> frozenset[int]:
+        """The base (-1) and every link joined to it by fixed joints only (the UR5e's
+        `base_link_inertia` carries its base mesh): they stand where the base stands."""
+        welded = {-1}
+        for j in range(pb.getNumJoints(self.body, physicsClientId=self.client)):
+            info = pb.getJointInfo(self.body, j, physicsClientId=self.client)
+            if info[2] == pb.JOINT_FIXED and info[16] in welded:
+                welded.add(j)
+        return frozenset(welded)
 
     # -- fingers --------------------------------------------------------------------------
     def _fingers(self, robot: Robot, joints: dict[str, int], names: dict[str, str]) -> None:

@@ -104,6 +104,10 @@ class _Trial:
         if hit:
             return GRASP_FAILURE, f"collision at the pre-grasp with {hit}"
         robot = self.robot
+        robot.set_arm(robot.home)
+        hit = self.search.collision(allow_target=0.0)
+        if hit:  # the planner cannot start there (a robot's ready pose may reach into a shelf)
+            return ROBOT_ERROR, f"home collides with {hit}: no motion to the pre-grasp"
         for _ in range(PLANS):
             path = joint_planner.plan(
                 robot.home,

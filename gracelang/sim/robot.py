@@ -44,6 +44,7 @@ class Panda:
     hand_link = HAND_LINK  # the gripper's base link: IK targets T_world_grasp · T_grasp_hand
     finger_links: tuple[int, ...] = FINGER_LINKS  # the links that hold the object
     base_name = "panda_link0"  # the fixed base link (index -1), for messages
+    static_links: frozenset[int] = frozenset({-1})  # the base and what is welded to it
     closing_force = CLOSING_FORCE  # [N] per finger
     pregrasp_distance = PREGRASP_DISTANCE  # [m] behind the grasp, where the approach starts
     T_grasp_hand: np.ndarray = T_GRASP_PANDA_HAND  # (4, 4) the hand link in the grasp frame
@@ -267,12 +268,13 @@ class Panda:
     def contacts(self, bodies: list[int], margin: float = 0.0) -> list[tuple[int, int, float]]:
         """(body, robot link, distance) of every obstacle closer than `margin` at the current q.
 
-        The fixed base link (-1) is left out: it stands on the floor and never moves.
+        The fixed base link (-1) and the links welded to it (`static_links`) are left out: they
+        stand on the floor and never move.
         """
         hits = []
         for body in bodies:
             for c in pb.getClosestPoints(self.body, body, margin, physicsClientId=self.client):
-                if c[3] >= 0:
+                if c[3] not in self.static_links:
                     hits.append((body, c[3], c[8]))
         return hits
 

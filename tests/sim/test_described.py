@@ -12,7 +12,7 @@ import pytest
 
 from gracelang.geometry.gripper import FINGERTIP_DEPTH, gripper_model
 from gracelang.robots import resolve_robot
-from gracelang.sim import SUCCESS, build_world, execute_grasp, reference_grasps
+from gracelang.sim import ROBOT_ERROR, SUCCESS, build_world, execute_grasp, reference_grasps
 from gracelang.sim.described import DescribedRobot
 from gracelang.sim.robot import Panda
 
@@ -42,6 +42,11 @@ def test_the_world_builds_the_described_robot_at_its_ready_pose(diner) -> None:
         "right_inner_finger_pad",
     ]
     assert robot.closing_force == description.gripper.closing_force
+    # the base mesh hangs on a fixed joint below base_link: it stands on the floor, no obstacle
+    assert {_link_name(diner, k) for k in robot.static_links - {-1}} == {
+        "base_link_inertia",
+        "base",
+    }
 
 
 def test_the_gripper_sits_where_the_description_puts_it(diner) -> None:
@@ -81,3 +86,13 @@ def test_a_grasp_with_the_fingertips_where_the_panda_s_are_lifts_the_spatula(din
 def test_the_shipped_panda_is_pybullet_data_s() -> None:
     with build_world("bowl", seed=0) as world:
         assert type(world.robot) is Panda
+
+
+def test_a_home_inside_the_scene_is_the_failure_it_is() -> None:
+    """The UR5e's ready pose reaches into the shelf's front (its wrist_2_link): no motion can
+    start there, and the outcome says so rather than that no path was found."""
+    with build_world("shelf", seed=0, robot=ROBOT) as world:
+        G = reference_grasps("shelf", "mug", world.object_pose("mug"))[0]
+        outcome = execute_grasp(world, G, "mug")
+    assert outcome.category == ROBOT_ERROR
+    assert outcome.detail.startswith("home collides with shelf (wrist_2_link)"), outcome.detail

@@ -31,7 +31,7 @@ import pybullet as pb
 from gracelang.geometry.gripper import gripper_model
 from gracelang.robots import Robot
 from gracelang.sim._quiet import quiet_stdout
-from gracelang.sim.bodies import pose_to_pq
+from gracelang.sim.bodies import pose_to_pq, pq_to_pose
 from gracelang.sim.motion.limits import JointLimits, arm_limits
 from gracelang.sim.motion.selfcollision import link_pairs
 from gracelang.sim.robot import FINGER_FRICTION, Panda
@@ -68,26 +68,12 @@ class DescribedRobot(Panda):
                 physicsClientId=client,
             )
         joints, links = self._names()
-        arm = robot.arm
-        self.arm_joints = tuple(joints[j.name] for j in arm.joints)
+        if robot.arm.base_link in links:  # below the URDF's root: the base pose places it
+            self._place_root(T_world_base, links[robot.arm.base_link])
         self.hand_link = links[combined.names.get(robot.gripper.base_link or "", "")]
-        self.lower = np.array([j.lower for j in arm.joints])
-        self.upper = np.array([j.upper for j in arm.joints])
-        acceleration = [
-            combined.accelerations.get(j.name, DEFAULT_ACCELERATION) for j in arm.joints
-        ]
-        self.limits: JointLimits = arm_limits(self.body, self.arm_joints, client, acceleration)
-        hand = set(combined.names.values())
-        arm_links = {-1, *(k for name, k in links.items() if name not in hand)}
-        self.self_pairs = [
-            (a, b)
-            for a, b in link_pairs(self.body, client, arm.srdf)
-            if a in arm_links and b in arm_links
-        ]
-        self.arm_forces = [j.effort for j in arm.joints]
-        self.static_links = self._welded_to_base()
+        self._arm(joints, combined.accelerations)
         self._fingers(robot, joints, combined.names)
-        self.finger_links = self._pad_links(model)
+        self.finger_links = self._pad_links()
         for link in self.finger_links:
             pb.changeDynamics(
                 self.body,
@@ -100,6 +86,54 @@ class DescribedRobot(Panda):
         self._frame_in_com = [-x for x in inertial]
         self._index_dofs(self._finger_rest())
         self.reset_controls()
+
+    def _place_root(self, T_world_base: np.ndarray, base_link: int) -> None:
+        """Move the root so that `base_link` (a link below it) is at T_world_base, as the
+        criteria's arm puts it."""
+        state = pb.getLinkState(
+            self.body, base_link, computeForwardKinematics=True, physicsClientId=self.client
+        )
+        position, quaternion = pb.getBasePositionAndOrientation(
+            self.body, physicsClientId=self.client
+        )
+        T_root_link = np.linalg.inv(pq_to_pose(position, quaternion)) @ pq_to_pose(
+            state[4], state[5]
+        )
+        root = pose_to_pq(T_world_base @ np.linalg.inv(T_root_link))
+        pb.resetBasePositionAndOrientation(self.body, *root, physicsClientId=self.client)
+
+    def _arm(self, joints: dict[str, int], accelerations: dict[str, float]) -> None:
+        """The arm's joints, bounds, limits, motor efforts, self-collision pairs and the links
+        that never move."""
+        arm = self.description.arm
+        self.arm_joints = tuple(joints[j.name] for j in arm.joints)
+        self.lower = np.array([j.lower for j in arm.joints])
+        self.upper = np.array([j.upper for j in arm.joints])
+        acceleration = [accelerations.get(j.name, DEFAULT_ACCELERATION) for j in arm.joints]
+        self.limits: JointLimits = arm_limits(self.body, self.arm_joints, self.client, acceleration)
+        self.arm_forces = [j.effort for j in arm.joints]
+        hand = set(self._below(self.hand_link))
+        self.self_pairs = [
+            (a, b)
+            for a, b in link_pairs(self.body, self.client, arm.srdf)
+            if a not in hand and b not in hand
+        ]
+        self.static_links = self._welded_to_base()
+
+    def _below(self, link: int) -> list[int]:
+        """`link` and every link that hangs below it."""
+        n = pb.getNumJoints(self.body, physicsClientId=self.client)
+        parent = {
+            j: pb.getJointInfo(self.body, j, physicsClientId=self.client)[16] for j in range(n)
+        }
+        out = []
+        for j in range(n):
+            k = j
+            while k >= 0 and k != link:
+                k = parent[k]
+            if k == link:
+                out.append(j)
+        return out
 
     def _names(self) -> tuple[dict[str, int], dict[str, int]]:
         """Joint name -> index and link name -> index (a link's index is its parent joint's)."""
@@ -205,7 +239,7 @@ class DescribedRobot(Panda):
             physicsClientId=self.client,
         )
 
-    def _pad_links(self, model) -> tuple[int, int]:
+    def _pad_links(self) -> tuple[int, int]:
         """The finger link on each side nearest the pad centre, fully open (grasp frame)."""
         self.set_arm(self.home)
         self.set_opening(self.description.gripper.max_opening)
@@ -227,16 +261,8 @@ class DescribedRobot(Panda):
 
     def _finger_descendants(self) -> list[int]:
         """Links below a finger joint that have collision geometry."""
-        n = pb.getNumJoints(self.body, physicsClientId=self.client)
-        parent = {
-            j: pb.getJointInfo(self.body, j, physicsClientId=self.client)[16] for j in range(n)
-        }
-        roots = {self._actuated, *(j for j, _, _ in self._mimics)}
-        out = []
-        for link in range(n):
-            k = link
-            while k >= 0 and k not in roots:
-                k = parent[k]
-            if k >= 0 and pb.getCollisionShapeData(self.body, link, physicsClientId=self.client):
-                out.append(link)
-        return out
+        roots = [self._actuated, *(j for j, _, _ in self._mimics)]
+        below = sorted({k for root in roots for k in self._below(root)})
+        return [
+            k for k in below if pb.getCollisionShapeData(self.body, k, physicsClientId=self.client)
+        ]

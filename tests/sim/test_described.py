@@ -13,7 +13,7 @@ import pytest
 from gracelang.geometry.gripper import FINGERTIP_DEPTH, gripper_model
 from gracelang.robots import resolve_robot
 from gracelang.sim import ROBOT_ERROR, SUCCESS, build_world, execute_grasp, reference_grasps
-from gracelang.sim.described import DescribedRobot
+from gracelang.sim.described import DEFAULT_ACCELERATION, DescribedRobot
 from gracelang.sim.robot import Panda
 
 ROBOT = "ur5e_2f85"
@@ -96,3 +96,29 @@ def test_a_home_inside_the_scene_is_the_failure_it_is() -> None:
         outcome = execute_grasp(world, G, "mug")
     assert outcome.category == ROBOT_ERROR
     assert outcome.detail.startswith("home collides with shelf (wrist_2_link)"), outcome.detail
+
+
+def test_an_arm_with_an_srdf_checks_its_own_links_and_not_the_gripper_s() -> None:
+    """The xArm7's SRDF gives its self-collision pairs; its URDF no accelerations."""
+    with build_world("bowl", seed=0, robot="xarm7_2f85") as world:
+        robot = world.robot
+        assert isinstance(robot, DescribedRobot) and len(robot.arm_joints) == 7
+        np.testing.assert_allclose(robot.limits.acceleration, 0.5 * DEFAULT_ACCELERATION)
+        hand = set(robot._below(robot.hand_link))
+        assert robot.self_pairs and not hand & {k for pair in robot.self_pairs for k in pair}
+
+
+def test_a_base_link_below_the_root_is_placed_at_the_base(diner) -> None:
+    """(The shipped arms stand on their URDF's root; the UR5e's `base` link, turned π about z
+    below it, stands in for an arm whose base link is not the root.)"""
+    robot = diner.robot
+    _, links = robot._names()
+    T_world_base = np.eye(4)
+    T_world_base[:3, 3] = (0.1, -0.2, 0.3)
+    robot._place_root(T_world_base, links["base"])
+    state = pb.getLinkState(robot.body, links["base"], 1, physicsClientId=diner.client)
+    np.testing.assert_allclose(state[4], (0.1, -0.2, 0.3), atol=1e-9)
+    np.testing.assert_allclose(
+        np.abs(pb.getMatrixFromQuaternion(state[5])), np.eye(3).ravel(), atol=1e-9
+    )
+    diner.reset()

@@ -153,7 +153,7 @@ def fit_robot(robot: Robot, per_link: int = 10) -> dict:
         centres, radii = fit_link(hull, per_link)
         links[joint] = np.column_stack([centres, radii]).round(5).tolist()
     return {
-        "source": f"{robot.source}: the collision meshes of {arm.urdf.name}'s chain",
+        "source": f"{robot.name}: the collision meshes of {arm.urdf.name}'s chain",
         "fitted_by": "gracelang.criteria.collision.fit_arm_spheres.fit_robot",
         "per_link": per_link,
         "margin": MARGIN,

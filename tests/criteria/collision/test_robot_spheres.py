@@ -21,14 +21,20 @@ from gracelang.robots import file_hash, resolve_robot
 OTHERS = ("ur5e_2f85", "xarm7_2f85")  # the Panda's spheres ship (test_robot_collision.py)
 
 
+def no_fitting(robot):
+    raise AssertionError(f"{robot.name}'s spheres were fitted, not read")
+
+
 @pytest.mark.parametrize("name", OTHERS)
-def test_fitted_spheres_enclose_the_chain_s_meshes_and_are_cached_by_hash(name):
+def test_shipped_robots_spheres_ship_and_enclose_the_chain_s_meshes(name, monkeypatch):
     from gracelang.criteria.collision.fit_arm_spheres import chain_meshes
 
     robot = resolve_robot(name)
+    monkeypatch.setattr(robot_spheres, "fit_robot", no_fitting)
+    robot_spheres.for_robot.cache_clear()
     spheres = robot_spheres.for_robot(robot)
-    cached = robot_spheres.cache_dir() / f"{file_hash(robot, 'arm')}.json"
-    assert json.loads(cached.read_text())["order"] == [j.name for j in robot.arm.joints]
+    shipped = robot_spheres.FITTED / f"{file_hash(robot, 'arm')}.json"
+    assert json.loads(shipped.read_text())["order"] == [j.name for j in robot.arm.joints]
     meshes = chain_meshes(robot)
     assert sum(len(v) for v in meshes.values()) >= robot.arm.dof - 1  # meshes were found
     for k, pieces in enumerate(meshes.values()):
@@ -38,6 +44,26 @@ def test_fitted_spheres_enclose_the_chain_s_meshes_and_are_cached_by_hash(name):
         mine = spheres.link == k
         gap = (points[:, None] - spheres.centres[mine][None]).norm(dim=-1) - spheres.radii[mine]
         assert gap.min(1).values.max() <= 0.0, f"{name} link {k}: a vertex outside the spheres"
+
+
+@pytest.mark.slow
+def test_an_arm_without_shipped_spheres_is_fitted_once_and_cached(tmp_path, monkeypatch):
+    """The fitter remakes the shipped spheres, so they are what it fits for these models."""
+    robot = resolve_robot("ur5e_2f85")
+    shipped = json.loads((robot_spheres.FITTED / f"{file_hash(robot, 'arm')}.json").read_text())
+    monkeypatch.setattr(robot_spheres, "FITTED", tmp_path / "none")
+    monkeypatch.setenv("GRACELANG_CACHE", str(tmp_path / "cache"))
+    robot_spheres.for_robot.cache_clear()
+    try:
+        fitted = robot_spheres.for_robot(robot)
+        cached = robot_spheres.cache_dir() / f"{file_hash(robot, 'arm')}.json"
+        assert json.loads(cached.read_text())["links"] == shipped["links"]
+        monkeypatch.setattr(robot_spheres, "fit_robot", no_fitting)
+        robot_spheres.for_robot.cache_clear()
+        again = robot_spheres.for_robot(robot)  # read from the cache
+        assert torch.equal(again.centres, fitted.centres)
+    finally:
+        robot_spheres.for_robot.cache_clear()
 
 
 @pytest.mark.parametrize("name", OTHERS)

@@ -6,6 +6,8 @@
     answer["probabilities"]    # per criterion, one value per grasp
     client.grasps("handover.grace", scene="shelf", deadline=0.5)   # the best within 0.5 s
     client.grasps("handover.grace", scene="shelf", targets=["mug", "bowl"])["results"]
+    client.grasps("handover.grace", scene="shelf", trajectories=1)["trajectories"][0]
+    # {"rank": 1, "trajectory": {"format": "gracelang.trajectory", "joint_names": ..., ...}}
 
 Every failure is a `ServiceError` that says what went wrong: the service could not be
 reached, did not answer within `timeout` seconds, or refused the request (then `kind` and
@@ -66,11 +68,13 @@ class GraspClient:
         overrides: dict[str, Any] | None = None,
         seed: int | None = None,
         deadline: float | None = None,
+        trajectories: int | None = None,
     ) -> dict[str, Any]:
         """Ranked grasps for rules (a path under the service's rules folder, or `text`) in a
         context (`scene` [+ `target`], or `cloud`: points, target_mask, T_world_base, ...), or
         for a batch (`scene` + `targets`, or `clouds`: the answer's `results`, one each, in
-        order); `deadline` [s]: the best grasps the service finds within it."""
+        order); `deadline` [s]: the best grasps the service finds within it; `trajectories`:
+        the arm motions of that many best grasps of a scene (docs/trajectories.md's record)."""
         if (rules is None) == (text is None):
             raise ServiceError("give either a rules path or the rules text", "usage")
         if sum(x is not None for x in (scene, cloud, clouds)) != 1:
@@ -100,6 +104,8 @@ class GraspClient:
             body["seed"] = seed
         if deadline is not None:
             body["deadline"] = deadline
+        if trajectories is not None:
+            body["trajectories"] = trajectories
         return self._call("POST", "/grasps", body)
 
     def _call(self, verb: str, path: str, body: dict[str, Any] | None) -> dict[str, Any]:

@@ -32,7 +32,8 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         "--limits",
         default="",
         help="the caps on a request, NAME=VALUE,...: samples (5000), pool (10000), "
-        "pool_max (10000), steps (100), deadline (30 s), batch (16); above one: 422",
+        "pool_max (10000), steps (100), deadline (30 s), batch (16), trajectories (10); above "
+        "one: 422",
     )
     parser.add_argument("--verbose", action="store_true", help="log every request on stderr")
 

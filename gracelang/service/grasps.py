@@ -7,7 +7,9 @@ keeps compiled hierarchies (by the hash of their rules text), perceived scenes a
 features) in small LRU caches; what the criteria learn while solving (IK warm starts) lasts one
 request, so the same request and seed give the same grasps whatever came before. A scene is
 perceived by the pipeline's own perception stage; the answer holds the ranked grasps, their
-probabilities and levels as `gracelang.optimize` returns them, for each context of a batch.
+probabilities and levels as `gracelang.optimize` returns them, for each context of a batch,
+and, when asked (`trajectories`), the arm motion of the best grasps: planned and timed in the
+scene's world as the simulated executor would run it (`sim.plan_grasp`), for a real arm.
 The service's caps (`limits.py`) bound what a request may ask for. Format: docs/service.md.
 """
 
@@ -43,9 +45,10 @@ LEARNED = ("execution.reach/warm_start", "execution.free_arm/solutions")
 
 
 class _LRU(OrderedDict):
-    def __init__(self, size: int) -> None:
+    def __init__(self, size: int, evicted: Callable[[Any], None] | None = None) -> None:
         super().__init__()
         self.size = size
+        self.evicted = evicted  # called with each value pushed out
 
     def get_or_make(self, key: Any, make: Callable[[], Any]) -> tuple[Any, bool]:
         """The cached value (and True), or a new one made now (and False)."""
@@ -55,7 +58,9 @@ class _LRU(OrderedDict):
         value = make()
         self[key] = value
         while len(self) > self.size:
-            self.popitem(last=False)
+            _, old = self.popitem(last=False)
+            if self.evicted is not None:
+                self.evicted(old)
         return value, False
 
 
@@ -69,6 +74,7 @@ class GraspService:
         self.limits = limits or Limits()
         self.hierarchies = _LRU(CACHED_HIERARCHIES)
         self.contexts = _LRU(CACHED_CONTEXTS)
+        self.worlds = _LRU(CACHED_CONTEXTS, lambda world: world.close())  # to plan motions in
 
     def answer(self, body: Any, started: float | None = None) -> dict[str, Any]:
         """The response for a decoded JSON body; raises GraceError subclasses on bad input.
@@ -76,7 +82,7 @@ class GraspService:
         from gracelang.optim import resolve_params
 
         start = time.perf_counter() if started is None else started
-        request = parse_request(body, self.root, self.limits.batch)
+        request = parse_request(body, self.root, self.limits.batch, self.limits.trajectories)
         hierarchy, warm_rules = self.hierarchies.get_or_make(
             request.rules.key, lambda: self._compile(request)
         )
@@ -95,6 +101,9 @@ class GraspService:
                 overrides["deadline"] = budget / n
                 _in_time(budget / n, time.perf_counter() - slot_start)
             results.append(self._optimize(hierarchy, context, method, overrides, slot_start))
+            if request.trajectories:
+                assert isinstance(spec, SceneSpec)  # parse_request allows scenes only
+                results[-1].update(self._motions(spec, hierarchy, context, results[-1], request))
         head = {"ok": True, "hierarchy": hierarchy.name, "spec_hash": hierarchy.spec_hash}
         cached = {"rules": warm_rules, "context": all(warm_contexts)}
         if request.batch:
@@ -130,6 +139,40 @@ class GraspService:
             "deadline_cut": result.deadline_cut,
             "timings": dict(result.timings),
         }
+
+    def _motions(
+        self,
+        spec: SceneSpec,
+        hierarchy: Hierarchy,
+        context: Context,
+        result: dict[str, Any],
+        request: GraspRequest,
+    ) -> dict[str, Any]:
+        """`trajectories`: the best grasps' motions (gracelang.trajectory records) or why a
+        grasp has none, in rank order, seeded as a run seeds its trials (seed + rank - 1)."""
+        import torch
+
+        from gracelang import sim
+        from gracelang.runner.arm_hints import pregrasp_hints
+
+        start = time.perf_counter()
+        world, _ = self.worlds.get_or_make(spec.scene, lambda: sim.build_world(spec.scene))
+        target = spec.target or world.scene.target
+        grasps = torch.tensor(result["grasps"][: request.trajectories], dtype=torch.float64)
+        judged = pregrasp_hints(hierarchy, context)
+        hints = judged(grasps) if judged is not None and len(grasps) else [None] * len(grasps)
+        seed = int(request.overrides.get("seed") or 0)
+        motions = []
+        for i, (T, hint) in enumerate(zip(grasps.numpy(), hints, strict=True)):
+            planned = sim.plan_grasp(world, T, target, seed=seed + i, q_pre_hint=hint)
+            entry: dict[str, Any] = {"rank": i + 1}
+            if planned.trajectory is None:
+                entry["failure"] = {"category": planned.category, "detail": planned.detail}
+            else:
+                entry["trajectory"] = planned.trajectory.to_json()
+            motions.append(entry)
+        timings = {**result["timings"], "trajectories": time.perf_counter() - start}
+        return {"trajectories": motions, "timings": timings}
 
     def _compile(self, request: GraspRequest) -> Hierarchy:
         from gracelang.compiler import compile_source

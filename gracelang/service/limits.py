@@ -16,10 +16,13 @@ from typing import Any
 
 from gracelang.service.requests import LimitError
 
+REQUEST_CAPS = ("batch", "trajectories")  # caps on the request itself, not on parameters
+
 
 @dataclass(frozen=True)
 class Limits:
-    """The caps; each bounds the method parameter of its name (`batch`: contexts a request)."""
+    """The caps; each bounds the method parameter of its name (`batch`: contexts a request,
+    `trajectories`: planned motions per context; both checked as the request is read)."""
 
     samples: int = 5_000  # grasps drawn (R; filter's n): grace's default is 50, filter's 1,000
     pool: int = 10_000  # the feasible pool's first draw (default 100)
@@ -27,12 +30,15 @@ class Limits:
     steps: int = 100  # outer iterations T (default 10)
     deadline: float = 30.0  # [s] the longest time budget a request may ask for
     batch: int = 16  # targets or clouds in one request
+    trajectories: int = 10  # best grasps per context whose arm motion is planned (~0.5-2 s each)
 
     def check(self, params: Mapping[str, Any]) -> None:
         """Raise `LimitError` for the first parameter above its cap."""
         for f in fields(self):
             cap, value = getattr(self, f.name), params.get(f.name)
-            if f.name != "batch" and isinstance(value, int | float) and value > cap:
+            if f.name in REQUEST_CAPS or not isinstance(value, int | float):
+                continue
+            if value > cap:
                 raise LimitError(
                     f"{f.name} = {value:g} is over the service's cap of {cap:g} "
                     f"(gracec serve --limits {f.name}=N)"

@@ -83,14 +83,18 @@ class GraspRequest:
     method: str | None = None
     overrides: dict[str, Any] = field(default_factory=dict)  # seed, deadline included, unchecked
     batch: bool = False  # `targets` or `clouds`: the answer is a list of results
+    trajectories: int = 0  # the best N grasps' arm motions, planned in the scene's world
 
 
-def parse_request(body: Any, root: Path, max_batch: int = 16) -> GraspRequest:
+def parse_request(
+    body: Any, root: Path, max_batch: int = 16, max_trajectories: int = 10
+) -> GraspRequest:
     """Check the decoded JSON `body` of a request against the format; files under `root`; a
-    batch of at most `max_batch` targets or clouds."""
+    batch of at most `max_batch` targets or clouds; at most `max_trajectories` motions."""
     if not isinstance(body, dict):
         raise RequestError("the request must be a JSON object")
-    unknown = set(body) - {"rules", "context", "method", "overrides", "seed", "deadline"}
+    keys = {"rules", "context", "method", "overrides", "seed", "deadline", "trajectories"}
+    unknown = set(body) - keys
     if unknown:
         raise RequestError(f"unknown request keys {sorted(unknown)}; see docs/service.md")
     overrides = body.get("overrides", {})
@@ -103,7 +107,26 @@ def parse_request(body: Any, root: Path, max_batch: int = 16) -> GraspRequest:
     if method is not None and not isinstance(method, str):
         raise RequestError("'method' must be a string, e.g. \"grace\"")
     contexts, batch = _contexts(body.get("context"), root, max_batch)
-    return GraspRequest(_rules(body.get("rules"), root), contexts, method, overrides, batch)
+    trajectories = _trajectories(body.get("trajectories", 0), contexts, max_trajectories)
+    rules = _rules(body.get("rules"), root)
+    return GraspRequest(rules, contexts, method, overrides, batch, trajectories)
+
+
+def _trajectories(value: Any, contexts: tuple[ContextSpec, ...], cap: int) -> int:
+    """How many of each context's best grasps get a planned motion: scenes only (a cloud has
+    no world to plan in), at most `cap`."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+        raise RequestError("'trajectories' must be a whole number >= 0 (best grasps to plan)")
+    if value and any(isinstance(c, CloudSpec) for c in contexts):
+        raise RequestError(
+            "'trajectories' needs a scene context: a cloud has no world to plan the arm in"
+        )
+    if value > cap:
+        raise LimitError(
+            f"trajectories = {value} is over the service's cap of {cap} "
+            "(gracec serve --limits trajectories=N)"
+        )
+    return value
 
 
 def context_key(spec: ContextSpec) -> Any:

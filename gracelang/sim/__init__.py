@@ -3,6 +3,7 @@
 with build_world("shelf", seed=0) as world:
     context = perceive(world).context()          # what criteria see
     outcome = execute_grasp(world, T_world_grasp)  # TrialOutcome(success, category, ...)
+    motion = plan_grasp(world, T_world_grasp).trajectory  # the same motion, not run
 """
 
 from typing import TYPE_CHECKING
@@ -10,7 +11,7 @@ from typing import TYPE_CHECKING
 from gracelang.lazy import lazy_exports
 from gracelang.scenes import Scene, SceneError, builtin_scenes, describe_scene, load_scene
 from gracelang.sim import _quiet  # noqa: F401  (first: silences the pybullet banner)
-from gracelang.sim.execute import execute_grasp, execute_grasps
+from gracelang.sim.execute import execute_grasp, execute_grasps, plan_grasp
 from gracelang.sim.floating import FloatingHand, floating_hand_trial
 from gracelang.sim.handgrasps import reference_grasps
 from gracelang.sim.outcome import (
@@ -18,6 +19,7 @@ from gracelang.sim.outcome import (
     DISTURBED,
     GRASP_FAILURE,
     NO_GRASP,
+    PLANNED,
     ROBOT_ERROR,
     SIM_ERROR,
     SUCCESS,
@@ -43,6 +45,7 @@ __all__ = [
     "DISTURBED",
     "GRASP_FAILURE",
     "NO_GRASP",
+    "PLANNED",
     "ROBOT_ERROR",
     "SIM_ERROR",
     "SUCCESS",
@@ -64,6 +67,7 @@ __all__ = [
     "load_grasps_npz",
     "load_scene",
     "perceive",
+    "plan_grasp",
     "reference_grasps",
     "render_scene_png",
     "render_world_png",

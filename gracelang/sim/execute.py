@@ -28,6 +28,7 @@ from gracelang.sim.motion.verify import line_hit
 from gracelang.sim.outcome import (
     DISTURBED,
     GRASP_FAILURE,
+    PLANNED,
     ROBOT_ERROR,
     SIM_ERROR,
     SUCCESS,
@@ -263,7 +264,32 @@ def execute_grasp(
     return outcome
 
 
-def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
+def plan_grasp(
+    world: World,
+    T_world_grasp: np.ndarray,
+    target: str | None = None,
+    seed: int = 0,
+    extraction: str = "extract",
+    q_pre_hint: np.ndarray | None = None,
+    planner: str = joint_planner.PLANNERS[0],
+) -> TrialOutcome:
+    """The motion `execute_grasp` would run for the grasp, planned and timed but not run: an
+    outcome whose `trajectory` is the motion (category `planned`), or the failure that leaves
+    none (no IK, no path, a collision on the way in). For a real arm: the same arm search,
+    planner, checks and timing as a simulated trial with the same world, grasp and seed."""
+    start = time.perf_counter()
+    world.reset()
+    trial = _Trial(world, target or world.scene.target, seed, extraction, q_pre_hint, planner)
+    outcome = _plan(trial, np.asarray(T_world_grasp, dtype=float)) or TrialOutcome(
+        False, PLANNED, "planned, not executed", dict(trial.timings), trajectory=trial.trajectory
+    )
+    world.mark_dirty()
+    outcome.timings["total"] = time.perf_counter() - start
+    return outcome
+
+
+def _plan(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome | None:
+    """Arm, transit, approach and timing: the failure, or None with `trial.trajectory` made."""
     failure = trial.timed("ik", trial.kinematics, T_world_grasp)
     if failure:
         return TrialOutcome.failed(ROBOT_ERROR, failure, trial.timings)
@@ -274,6 +300,13 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
     if failure:
         return TrialOutcome.failed(GRASP_FAILURE, failure, trial.timings)
     trial.timed("time", trial.timing)
+    return None
+
+
+def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
+    failed = _plan(trial, T_world_grasp)
+    if failed:
+        return failed
     if trial.motion == "tracked":
         disturbed = trial.timed("track", trial.track_in)
         if disturbed:

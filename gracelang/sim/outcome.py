@@ -15,6 +15,7 @@ NO_GRASP = "no_grasp"  # no grasp above the utility threshold (decided by the ca
 SIM_ERROR = "sim_error"  # PyBullet itself failed during the trial (not a paper category)
 DISTURBED = "disturbed"  # tracked motion: a neighbour knocked or the target pushed before closing
 CATEGORIES = (SUCCESS, ROBOT_ERROR, GRASP_FAILURE, NO_GRASP, SIM_ERROR, DISTURBED)
+PLANNED = "planned"  # plan_grasp: the motion was made and nothing run (not a trial's category)
 
 
 @dataclass(frozen=True)

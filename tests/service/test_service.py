@@ -212,3 +212,27 @@ def test_client_sends_batches_and_deadlines(url: str, the_cloud: dict) -> None:
     assert batch["results"][0]["params"]["deadline"] == 15  # two contexts share the budget
     with pytest.raises(ServiceError, match="one of a scene, a cloud or clouds"):
         client(url).grasps("small.grace", scene="shelf", cloud=the_cloud)
+
+
+def test_a_scene_request_gets_the_best_grasps_arm_motions(url: str, the_cloud: dict) -> None:
+    from gracelang.sim.motion.trajectory import Trajectory
+
+    answer = client(url).grasps("small.grace", scene="diner", seed=0, trajectories=3)
+    motions = answer["trajectories"]
+    assert [m["rank"] for m in motions] == [1, 2, 3]
+    planned = [Trajectory.from_json(m["trajectory"]) for m in motions if "trajectory" in m]
+    assert planned, [m.get("failure") for m in motions]  # the spatula has reachable grasps
+    for trajectory in planned:
+        assert trajectory.joint_names[0] == "panda_joint1"
+        assert [s.name for s in trajectory.segments][:2] == ["transit", "approach"]
+    for m in motions:
+        assert set(m) in ({"rank", "trajectory"}, {"rank", "failure"})
+    assert answer["timings"]["trajectories"] > 0
+    with pytest.raises(ServiceError, match="a cloud has no world") as e:
+        client(url).grasps("small.grace", cloud=the_cloud, trajectories=1)
+    assert e.value.kind == "bad-request"
+    with pytest.raises(ServiceError, match="cap of 10") as e:
+        client(url).grasps("small.grace", scene="diner", trajectories=11)
+    assert e.value.kind == "over-limit"
+    with pytest.raises(ServiceError, match="whole number"):
+        client(url).grasps("small.grace", scene="diner", trajectories=-1)

@@ -13,9 +13,11 @@ import pytest
 from gracelang.sim import (
     CATEGORIES,
     DISTURBED,
+    PLANNED,
     SUCCESS,
     SimError,
     execute_grasp,
+    plan_grasp,
     reference_grasps,
 )
 from gracelang.sim.armsearch import TARGET_PENETRATION, ArmSearch
@@ -140,6 +142,20 @@ def test_tracked_motion_follows_the_trajectory_to_the_grasp(worlds):
     assert "track" in outcome.timings
     with pytest.raises(SimError, match="kinematic, tracked"):
         execute_grasp(world, T, "spatula", motion="teleported")
+
+
+def test_a_planned_motion_is_the_one_a_trial_runs(worlds):
+    world = worlds("diner")
+    T = reference_grasps("diner", "spatula", world.object_pose("spatula"))[0]
+    planned = plan_grasp(world, T, "spatula", seed=3)
+    assert planned.category == PLANNED and not planned.success
+    executed = execute_grasp(world, T, "spatula", seed=3)
+    assert planned.trajectory is not None and executed.trajectory is not None
+    assert planned.trajectory.to_json() == executed.trajectory.to_json()
+    below = T.copy()
+    below[2, 3] -= 0.5  # inside the table: no IK to a free arm, so no motion
+    failed = plan_grasp(world, below, "spatula")
+    assert failed.trajectory is None and failed.category != PLANNED
 
 
 def test_an_object_moved_before_the_close_is_disturbed():

@@ -111,3 +111,11 @@ def test_binary_files_are_skipped(tmp_path: Path) -> None:
     latin = tmp_path / "latin.txt"
     latin.write_bytes("caf\xe9 DESIGN.md".encode("latin-1"))
     assert text_of(latin) is None
+
+
+def test_the_readme_is_short_and_reads_from_quickstart_to_reference() -> None:
+    lines = (ROOT / "README.md").read_text(encoding="utf-8").splitlines()
+    assert len(lines) <= 200, f"README.md has {len(lines)} lines; results and detail go to docs/"
+    headings = [line[3:] for line in lines if line.startswith("## ")]
+    order = ["Quickstart", "Concepts", "Commands", "Documentation"]
+    assert [h for h in headings if h in order] == order, headings

@@ -18,7 +18,8 @@ from dataclasses import replace
 import numpy as np
 import pybullet as pb
 
-from gracelang.geometry.gripper import PREGRASP_DISTANCE
+from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_TCP
+from gracelang.sim import grip
 from gracelang.sim.armsearch import FREE, NO_EXTRACTION, PREGRASP_HIT, ArmSearch, Choice
 from gracelang.sim.extraction import DISTANCE, EXTRACTIONS, Extraction
 from gracelang.sim.motion import joint_planner
@@ -87,6 +88,7 @@ class _Trial:
         self.choice: Choice  # filled in by kinematics(), with the free ones still to try
         self.free: Iterator[Choice] = iter(())
         self.moved = 0.0  # [m] how far the object went during the extraction
+        self.grip: grip.Grip | None = None  # the object in the hand, once the hand closed
 
     def kinematics(self, T_world_grasp: np.ndarray) -> str | None:
         """Choose the arm (armsearch): None, or the IK failure of the best candidate."""
@@ -173,7 +175,8 @@ class _Trial:
         self.robot.hold_arm(q_grasp)
         self.robot.command_fingers(0.0, CLOSE_FORCE)
         self._step(CLOSE_STEPS)
-        p0 = self.world.object_pose(self.target_name)[:3, 3]
+        closed = self._in_hand()
+        p0 = closed[1][:3, 3]
         if self.trajectory is not None and len(motion.qs):
             extract = self.trajectory.segment("extract")
             steps = round((extract.end - extract.start) / TIME_STEP)
@@ -181,9 +184,21 @@ class _Trial:
                 self.robot.hold_arm(self.trajectory.at(extract.start + i * TIME_STEP))
                 pb.stepSimulation(physicsClientId=self.client)
         self._step(HOLD_STEPS)
-        moved = self.world.object_pose(self.target_name)[:3, 3] - p0
+        end = self._in_hand()
+        lift = float(motion.offsets[-1][2]) if len(motion.offsets) else 0.0
+        self.grip = grip.in_hand(*closed, *end, lift)
+        moved = end[1][:3, 3] - p0
         self.moved = float(np.linalg.norm(moved))
         return self._held(motion, float(moved[2]))
+
+    def _in_hand(self) -> tuple[np.ndarray, np.ndarray]:
+        """(T_world_grip, T_world_object), each (4, 4): what gracelang.sim.grip compares."""
+        fingers = [
+            pb.getLinkState(self.robot.body, link, physicsClientId=self.client)[4]
+            for link in FINGER_LINKS
+        ]
+        T_world_grip = grip.grip_frame(self.robot.grasp_pose() @ T_GRASP_TCP, np.array(fingers))
+        return T_world_grip, self.world.object_pose(self.target_name)
 
     def _held(self, motion: Extraction, rise: float) -> str | None:
         """Held: both fingers within HELD_DISTANCE of the object, and it left its support:
@@ -287,7 +302,9 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
         outcome = TrialOutcome.failed(GRASP_FAILURE, f"{failure}; {moved}", trial.timings)
     else:
         outcome = TrialOutcome(True, SUCCESS, f"lifted and held: {moved}", dict(trial.timings))
-    return replace(outcome, moved=trial.moved, motion=motion, trajectory=trial.trajectory)
+    return replace(
+        outcome, moved=trial.moved, motion=motion, trajectory=trial.trajectory, grip=trial.grip
+    )
 
 
 def _disturbed(before: dict, after: dict, target: str) -> str | None:

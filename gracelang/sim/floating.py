@@ -2,7 +2,9 @@
 
 The Panda hand alone, held by a constraint, is put at the pre-grasp, moved straight in, closed
 on the object floating in zero gravity, then gravity comes on and the hand shakes; the grasp is
-stable if the object is still between the fingers afterwards.
+stable if the object is still between the fingers afterwards. The outcome's `grip` is how the
+object moved in the grip from the end of closing to the end of the shake (gracelang.sim.grip;
+no rise: the shake lifts nothing), so a label can also ask for a firm success.
 """
 
 from __future__ import annotations
@@ -11,14 +13,15 @@ import shutil
 import tempfile
 import time
 import weakref
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
 import pybullet as pb
 
-from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_PANDA_HAND
+from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_PANDA_HAND, T_GRASP_TCP
 from gracelang.scenes.objects import PartedObject, make_object
-from gracelang.sim import bodies
+from gracelang.sim import bodies, grip
 from gracelang.sim.armsearch import translate
 from gracelang.sim.assets import write_hand_urdf
 from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE
@@ -123,11 +126,20 @@ class FloatingHand:
         )
         for _ in range(CLOSE_STEPS):
             pb.stepSimulation(physicsClientId=c)
+        closed = self._in_hand()
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
         for k in range(SHAKE_STEPS):
             self._place(self._shaken(T_hand, k * TIME_STEP), teleport=False)
             pb.stepSimulation(physicsClientId=c)
-        return self._verdict()
+        return replace(self._verdict(), grip=grip.in_hand(*closed, *self._in_hand(), 0.0))
+
+    def _in_hand(self) -> tuple[np.ndarray, np.ndarray]:
+        """(T_world_grip, T_world_object), each (4, 4): what gracelang.sim.grip compares."""
+        c = self.client
+        T_world_hand = bodies.body_pose(c, self.hand)  # the hand URDF's base is its link origin
+        T_world_tcp = T_world_hand @ np.linalg.inv(T_GRASP_PANDA_HAND) @ T_GRASP_TCP
+        fingers = [pb.getLinkState(self.hand, link, physicsClientId=c)[4] for link in FINGERS]
+        return grip.grip_frame(T_world_tcp, np.array(fingers)), bodies.body_pose(c, self.object)
 
     def _shaken(self, T_hand: np.ndarray, t: float) -> np.ndarray:
         phase = np.sin(2 * np.pi * SHAKE_FREQUENCY * t)

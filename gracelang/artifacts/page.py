@@ -79,9 +79,13 @@ def drawn_grasps(
         tuple(evaluation.level_of),
         evaluation.probability_matrix[:n].detach().numpy(),
         result.level_satisfied[:n],
-        {g.rank - 1: Outcome(g.success, g.category, g.detail) for g in executed if g.rank <= n},
+        {g.rank - 1: _outcome(g) for g in executed if g.rank <= n},
     )
     return drawn if opening is None else replace(drawn, opening=opening)
+
+
+def _outcome(g: ExecutedGrasp) -> Outcome:
+    return Outcome(g.success, g.category, g.detail, g.firm, g.grip_text())
 
 
 def no_drawn_grasps(name: str, hierarchy: Hierarchy) -> DrawnGrasps:

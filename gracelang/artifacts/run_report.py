@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import platform
 from dataclasses import asdict, dataclass, field
 from importlib import metadata
@@ -37,12 +38,34 @@ def versions() -> dict[str, str]:
 
 @dataclass(frozen=True)
 class ExecutedGrasp:
+    """One executed grasp. `firm`: a success whose grip was firm (gracelang.sim.grip: rose
+    ≥ 90 % of the lift, turned < 15° and slid < 1 cm in the hand from the end of closing to the
+    end of the hold); `rise`, `rotation` and `slip` are those measurements, None where the hand
+    never closed (and `rise` also where the extraction lifted nothing)."""
+
     rank: int  # 1 = highest utility
     utility: float
     success: bool
     category: str
     detail: str
     seconds: float
+    firm: bool = False
+    rise: float | None = None  # object height gain / the hand's commanded one
+    rotation: float | None = None  # [rad] turned in the hand
+    slip: float | None = None  # [m] slid in the hand, at the TCP
+
+    def grip_text(self) -> str:
+        """E.g. "rose 99 % of the lift, turned 3°, slid 0.2 cm in the hand" ("" unmeasured)."""
+        if self.rotation is None or self.slip is None:
+            return ""
+        rise = "" if self.rise is None else f"rose {self.rise:.0%} of the lift, "
+        turned = f"turned {math.degrees(self.rotation):.0f}°"
+        return f"{rise}{turned}, slid {self.slip * 100:.1f} cm in the hand"
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ExecutedGrasp:
+        """From report.json's `executed` entry (one written without the grip reads as not firm)."""
+        return cls(**data)
 
 
 @dataclass(kw_only=True)
@@ -76,6 +99,10 @@ class RunReport:
         return sum(g.success for g in self.executed)
 
     @property
+    def firm_successes(self) -> int:
+        return sum(g.firm for g in self.executed)
+
+    @property
     def outcome(self) -> str:
         """no_grasp, refused, executed or not_executed."""
         if self.no_grasp_reason:
@@ -89,6 +116,7 @@ class RunReport:
         data["summary"] = {
             "outcome": self.outcome,
             "successes": self.successes,
+            "firm_successes": self.firm_successes,
             "executed": len(self.executed),
             "top1_success": bool(self.executed and self.executed[0].success),
         }

@@ -53,8 +53,9 @@ def _points(a: float | None, b: float | None) -> str:
 def method_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
     """Per method over every trial: executed success, executed of the top k, optimize time."""
     top = experiment.top
-    header = ["method", "hierarchy", "runs (failed)", "success / executed", f"executed / {top}"]
-    header += [f"successes / {top} per run", "top-1", "optimize [s]"]
+    header = ["method", "hierarchy", "runs (failed)", "success / executed", "firm / executed"]
+    header += [f"executed / {top}", f"successes / {top} per run", f"firm / {top} per run"]
+    header += ["top-1", "optimize [s]"]
     body = []
     for label in _labels(experiment, rows):
         mine = [r for r in rows if r.method == label]
@@ -66,8 +67,10 @@ def method_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
                 good[0].hierarchy if good else "",
                 f"{len(mine)} ({len(mine) - len(good)})",
                 s,
+                s.firm_text(),
                 f"{s.executed} / {s.slots}",
                 stat(r.successes for r in good),
+                stat(r.firm_successes for r in good),
                 f"{100 * top1.mean:.0f} %" if top1.n else "–",
                 stat(r.optimize_seconds or 0.0 for r in good),
             ]
@@ -79,6 +82,7 @@ def family_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
     """Executed success of every method side by side, over all scenes and per family."""
     labels, pair = _labels(experiment, rows), _pair(experiment, rows)
     header = ["scenes", "runs per method", *(f"{m}: success / executed" for m in labels)]
+    header += [f"{m}: firm / executed" for m in labels]
     header += [f"{pair[0]} − {pair[1]}"] if pair else []
     body = []
     for name, mine in _groups(ok_rows(rows)):
@@ -86,6 +90,7 @@ def family_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
         figures = {m: success(runs.get(m, [])) for m in labels}
         line: list[object] = [name, len({(r.scene, r.target, r.seed) for r in mine})]
         line += [figures[m] for m in labels]
+        line += [figures[m].firm_text() for m in labels]
         if pair:
             line.append(_points(figures[pair[0]].rate, figures[pair[1]].rate))
         body.append(line)

@@ -104,6 +104,7 @@ class Success:
     successes: int
     executed: int
     slots: int  # top k of every trial that ran: the denominator of "successes / 10"
+    firm: int = 0  # firm successes (gracelang.sim.grip)
 
     @property
     def rate(self) -> float | None:
@@ -112,13 +113,22 @@ class Success:
     def __str__(self) -> str:
         if not self.executed:
             return "–"
-        return f"{self.successes} / {self.executed} ({100 * self.successes / self.executed:.0f} %)"
+        return _fraction(self.successes, self.executed)
+
+    def firm_text(self) -> str:
+        """Firm successes over executed grasps, e.g. "2 / 7 (29 %)"."""
+        return _fraction(self.firm, self.executed)
+
+
+def _fraction(n: int, of: int) -> str:
+    return f"{n} / {of} ({100 * n / of:.0f} %)" if of else "–"
 
 
 def success(rows: Iterable[TrialRow]) -> Success:
     good = ok_rows(rows)
     done = [g for r in good for g in r.grasps if g.executed]
-    return Success(sum(g.success for g in done), len(done), sum(r.top for r in good))
+    firm = sum(g.firm for g in done)
+    return Success(sum(g.success for g in done), len(done), sum(r.top for r in good), firm)
 
 
 def failure_reason(detail: str) -> str:

@@ -263,7 +263,8 @@ class ProgressPrinter:
         what = (
             f"FAILED after {row.attempts} attempts: {(row.error or '').splitlines()[0]}"
             if row.status == FAILED
-            else f"{row.successes}/{row.top} succeeded, optimize {row.optimize_seconds or 0:.1f} s"
+            else f"{row.successes}/{row.top} succeeded ({row.firm_successes} firm), "
+            f"optimize {row.optimize_seconds or 0:.1f} s"
         )
         self.display.note(
             f"[{done}/{total}] {row.method} {row.scene}/{row.target} seed {row.seed}: {what}; "

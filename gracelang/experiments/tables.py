@@ -1,7 +1,8 @@
 """Markdown tables of an experiment's rows, laid out as the paper's figures and tables.
 
 Success tables give, per method, the successes among the `top` executed grasps (mean ± standard
-deviation over the runs: objects × seeds), the top-1 success rate and the optimization wall time
+deviation over the runs: objects × seeds) and the firm ones among them (gracelang.sim.grip:
+held without turning or sliding in the hand), the top-1 success rate and the optimization wall time
 (sampling + optimizing); a per-object table and a failure-category table (paper Table IV) follow.
 The priorities table gives mean criterion probabilities of the initial samples and of the
 returned grasps (paper Table V). `generalize` and `targets` compare two methods on executed
@@ -32,7 +33,8 @@ def success_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
     scenes = list(dict.fromkeys(r.scene for r in rows))
     header = ["method", "hierarchy"]
     for s in scenes:
-        header += [f"{s}: successes / {experiment.top}", f"{s}: top-1", f"{s}: time [s]"]
+        header += [f"{s}: successes / {experiment.top}", f"{s}: firm / {experiment.top}"]
+        header += [f"{s}: top-1", f"{s}: time [s]"]
     header.append("runs (failed)")
     groups = by(rows, lambda r: r.method)
     body = []
@@ -45,6 +47,7 @@ def success_table(experiment: Experiment, rows: Sequence[TrialRow]) -> str:
             top1 = stat(r.top1 for r in runs)
             line += [
                 stat(r.successes for r in runs),
+                stat(r.firm_successes for r in runs),
                 f"{100 * top1.mean:.0f} %" if top1.n else "–",
                 stat(r.optimize_seconds or 0.0 for r in runs),
             ]

@@ -36,6 +36,10 @@ class GraspRecord:
     detail: str
     seconds: float  # [s] simulated trial wall time
     T_world_grasp: list[list[float]]  # (4, 4)
+    firm: bool = False  # a success whose grip stayed firm (gracelang.sim.grip)
+    rise: float | None = None  # the grip's measurements, as in report.json
+    rotation: float | None = None  # [rad]
+    slip: float | None = None  # [m]
 
 
 @dataclass(frozen=True)
@@ -68,6 +72,10 @@ class TrialRow:
     @property
     def successes(self) -> int:
         return sum(g.success for g in self.grasps)
+
+    @property
+    def firm_successes(self) -> int:
+        return sum(g.firm for g in self.grasps)
 
     @property
     def top1(self) -> bool:
@@ -204,9 +212,17 @@ def _grasps(result: Any, report: Any, top: int) -> tuple[GraspRecord, ...]:
                 detail=g.detail if g else "its first priority does not hold",
                 seconds=float(g.seconds) if g else 0.0,
                 T_world_grasp=result.grasps[i].tolist(),
+                **_grip(g),
             )
         )
     return tuple(records)
+
+
+def _grip(g: Any) -> dict[str, Any]:
+    """A GraspRecord's firm-success fields from report.json's executed entry (or None)."""
+    if g is None:
+        return {}
+    return {"firm": g.firm, "rise": g.rise, "rotation": g.rotation, "slip": g.slip}
 
 
 def _means(probabilities: Any) -> dict[str, float]:

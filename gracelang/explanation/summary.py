@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-from gracelang.artifacts.run_report import RunReport
+from gracelang.artifacts.run_report import ExecutedGrasp, RunReport
 from gracelang.explanation.tradeoff import tradeoffs
 from gracelang.optim.result import OptimizationResult
 
 
 def summary_table(report: RunReport, result: OptimizationResult | None, rows: int = 10) -> str:
-    """Best grasps (U, p per criterion, level, outcome), the levels the best one gives up and
+    """Best grasps (U, p per criterion, level, outcome, firm), the levels the best one gives up and
     why, then times per stage and the folder."""
     lines = [
         f"{report.rules} on {report.scene} / {report.target}"
@@ -18,6 +18,8 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
     if result is not None and len(result):
         names = list(result.evaluation.criteria)
         header = ["rank", "U"] + [f"p({n})" for n in names] + ["levels", "outcome"]
+        executed = {g.rank: g for g in report.executed}
+        header += ["firm"] if executed else []
         table = [header]
         outcomes = {g.rank: g.category for g in report.executed}
         probs = result.probabilities
@@ -26,6 +28,7 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
                 [str(i + 1), f"{result.utility[i]:.4f}"]
                 + [f"{probs[n][i]:.3f}" for n in names]
                 + [str(int(result.level_satisfied[i])), outcomes.get(i + 1, "-")]
+                + ([_firm(executed.get(i + 1))] if executed else [])
             )
         widths = [max(len(row[c]) for row in table) for c in range(len(header))]
         lines += [
@@ -40,8 +43,10 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
         lines.append(f"refused: {report.refusal}")
     elif report.executed:
         lines.append(
-            f"executed {len(report.executed)}: {report.successes} succeeded, top-1 "
+            f"executed {len(report.executed)}: {report.successes} succeeded "
+            f"({report.firm_successes} firm), top-1 "
             f"{'succeeded' if report.executed[0].success else 'failed'}"
+            + (" firmly" if report.executed[0].firm else "")
         )
     if result is not None and float(result.params.get("deadline", 0.0)) > 0:
         ran = f"{result.iterations} of {result.params.get('steps', 0)} iterations ran"
@@ -51,3 +56,10 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
     if report.files:
         lines.append("wrote: " + ", ".join(report.files.values()))
     return "\n".join(lines)
+
+
+def _firm(g: ExecutedGrasp | None) -> str:
+    """ "yes" for a firm success, "no" for another success, "-" otherwise."""
+    if g is None or not g.success:
+        return "-"
+    return "yes" if g.firm else "no"

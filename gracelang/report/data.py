@@ -75,6 +75,8 @@ class Outcome:
     success: bool
     category: str  # e.g. "success", "drop", "collision", "robot_error"
     detail: str = ""
+    firm: bool = False  # a success whose grip stayed firm (docs/scenes.md, Execution)
+    grip: str = ""  # how the object sat in the hand, e.g. "turned 3°, slid 0.2 cm in the hand"
 
 
 @dataclass(frozen=True)
@@ -213,6 +215,7 @@ def pack_grasps(grasps: DrawnGrasps, max_grasps: int = MAX_GRASPS) -> dict[str, 
         "total": len(grasps.T_world_grasp),
         "executed": len(grasps.outcomes),
         "successes": sum(o.success for o in grasps.outcomes.values()),
+        "firm": sum(o.firm for o in grasps.outcomes.values()),
         "hand": hand_json(grasps.opening),
         "grasps": entries,
     }
@@ -221,7 +224,13 @@ def pack_grasps(grasps: DrawnGrasps, max_grasps: int = MAX_GRASPS) -> dict[str, 
 def _outcome_json(outcome: Outcome | None) -> dict[str, Any] | None:
     if outcome is None:
         return None
-    return {"success": outcome.success, "category": outcome.category, "detail": outcome.detail}
+    return {
+        "success": outcome.success,
+        "category": outcome.category,
+        "detail": outcome.detail,
+        "firm": outcome.firm,
+        "grip": outcome.grip,
+    }
 
 
 def hand_json(opening: float = MAX_OPENING) -> dict[str, Any]:

@@ -270,6 +270,7 @@ def execute_grasps(
                 category=outcome.category,
                 detail=outcome.detail,
                 seconds=sum(outcome.timings.values()),
+                **_grip(outcome),
             )
         )
         if folder is not None and outcome.trajectory is not None:
@@ -280,6 +281,14 @@ def execute_grasps(
         grasps = [result.grasps[i].numpy() for i in indices]
         arms = hints(result.grasps[indices]) if hints is not None else None
         executor.run(world, grasps, target, [seed + i for i in indices], done, arms)
+
+
+def _grip(outcome: TrialOutcome) -> dict[str, Any]:
+    """ExecutedGrasp's firm-success fields from a trial's outcome."""
+    grip = outcome.grip
+    if grip is None:
+        return {"firm": False}
+    return {"firm": outcome.firm, "rise": grip.rise, "rotation": grip.rotation, "slip": grip.slip}
 
 
 def render_picture(run: Run, world: World, result: OptimizationResult, target: str) -> None:

@@ -27,10 +27,14 @@ SURE = {"stable": 0.9, "clear": 0.8}
 UNSURE = {"stable": 0.9, "clear": 0.4}
 
 
-def grasp(rank: int, outcome: str, detail: str = "", p: dict | None = None) -> GraspRecord:
+def grasp(
+    rank: int, outcome: str, detail: str = "", p: dict | None = None, firm: bool = False
+) -> GraspRecord:
     executed = outcome != NOT_EXECUTED
     success = outcome == "success"
-    return GraspRecord(rank, -1.0, dict(p or SURE), 1, executed, success, outcome, detail, 0.1, EYE)
+    return GraspRecord(
+        rank, -1.0, dict(p or SURE), 1, executed, success, outcome, detail, 0.1, EYE, firm
+    )
 
 
 def row(method: str, scene: str, target: str, grasps: list[GraspRecord], seed: int = 0):
@@ -46,7 +50,7 @@ def rows() -> list[TrialRow]:
         grasp(4, "grasp_failure", "the object rose only 0.2 cm during a 15 cm lift"),
     ]
     a_box = [
-        grasp(1, "success"),
+        grasp(1, "success", firm=True),
         grasp(2, "success"),
         grasp(3, "robot_error", "no collision-free motion to the pre-grasp", UNSURE),
         grasp(4, NOT_EXECUTED, "its first priority does not hold"),
@@ -99,11 +103,16 @@ def test_success_is_over_executed_grasps_and_skips_failed_trials() -> None:
 def test_family_table_puts_methods_side_by_side_per_family() -> None:
     lines = family_table(EXP, rows()).splitlines()
     assert lines[0] == (
-        "| scenes | runs per method | A: success / executed | B: success / executed | A − B |"
+        "| scenes | runs per method | A: success / executed | B: success / executed "
+        "| A: firm / executed | B: firm / executed | A − B |"
     )
-    assert lines[2] == "| all | 2 | 3 / 7 (43 %) | 5 / 8 (62 %) | -20 points |"
-    assert "| gen-shelf | 1 | 1 / 4 (25 %) | 4 / 4 (100 %) | -75 points |" in lines
-    assert "| gen-box | 1 | 2 / 3 (67 %) | 1 / 4 (25 %) | +42 points |" in lines
+    assert lines[2] == (
+        "| all | 2 | 3 / 7 (43 %) | 5 / 8 (62 %) | 1 / 7 (14 %) | 0 / 8 (0 %) | -20 points |"
+    )
+    shelf = "| gen-shelf | 1 | 1 / 4 (25 %) | 4 / 4 (100 %) | 0 / 4 (0 %) | 0 / 4 (0 %) |"
+    assert f"{shelf} -75 points |" in lines
+    box = "| gen-box | 1 | 2 / 3 (67 %) | 1 / 4 (25 %) | 1 / 3 (33 %) | 0 / 4 (0 %) |"
+    assert f"{box} +42 points |" in lines
 
 
 def test_versus_table_flags_targets_where_the_method_is_below() -> None:
@@ -133,7 +142,7 @@ def test_generalize_markdown_has_every_section() -> None:
     for heading in ("per method", "per scene family", "A vs B per scene", "Agreement", "Why"):
         assert heading in text
     method_a = next(line for line in text.splitlines() if line.startswith("| A |"))
-    assert "| 3 (1) | 3 / 7 (43 %) | 7 / 8 |" in method_a
+    assert "| 3 (1) | 3 / 7 (43 %) | 1 / 7 (14 %) | 7 / 8 |" in method_a
     agree_a = next(line for line in text.splitlines() if line.startswith("| A | all | 6 |"))
     assert "| 2 | 33.3 % | 1 | 1 | 0 | 0 |" in agree_a
 

@@ -79,7 +79,13 @@ def test_one_entry_per_grasp_with_the_first_failing_criterion() -> None:
     entries = packed["grasps"]
     assert [g["rank"] for g in entries] == [1, 2, 3, 4]
     assert [g["fails"] for g in entries] == [None, "e", "s", "e"]  # 0.6 * 0.6 fails as a level
-    assert entries[0]["outcome"] == {"success": True, "category": "success", "detail": ""}
+    assert entries[0]["outcome"] == {
+        "success": True,
+        "category": "success",
+        "detail": "",
+        "firm": False,
+        "grip": "",
+    }
     assert entries[1]["outcome"] is None
     assert packed["levels"] == [["s"], ["e", "c"]]
     assert np.allclose(np.reshape(entries[2]["T"], (4, 4)), np.eye(4))

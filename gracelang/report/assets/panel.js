@@ -3,7 +3,9 @@
 (function () {
   "use strict";
   const esc = (s) => String(s).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" }[c]));
-  const outcomeText = (o) => (o ? (o.success ? "✔ " : "✘ ") + o.category : "not executed");
+  const outcomeText = (o) => (o ? (o.success ? "✔ " : "✘ ") + o.category +
+    (o.success ? (o.firm ? ", firm" : ", not firm") : "") : "not executed");
+  const firmText = (o) => (o && o.success ? (o.firm ? "yes" : "no") : "–");
   const HINT = '<p class="hint">hover a grasp; click it (or a row) for its criteria</p>';
 
   function summary(set, i) {
@@ -23,7 +25,8 @@
     return `<h3>${esc(set.name)} grasp #${g.rank}</h3>` +
       `<p>U = ${g.U.toFixed(4)}; levels satisfied from the top: ${g.level} of ${set.levels.length}</p>` +
       `<table><tr><th>level</th><th>criterion</th><th>p</th><th></th></tr>${rows}</table>` +
-      `<p>executed: <b>${esc(outcomeText(o))}</b>${o && o.detail ? "<br><small>" + esc(o.detail) + "</small>" : ""}</p>`;
+      `<p>executed: <b>${esc(outcomeText(o))}</b>${o && o.detail ? "<br><small>" + esc(o.detail) + "</small>" : ""}` +
+      `${o && o.grip ? "<br><small>" + esc(o.grip) + "</small>" : ""}</p>`;
   }
 
   // scale: {mode: "U" | "level" | "p:NAME", ramp: [css colours], low, high, levels: [css per level],
@@ -49,10 +52,10 @@
   function graspTable(set, s) {
     const rows = set.grasps.map((g, i) =>
       `<tr data-set="${s}" data-index="${i}"><td>${g.rank}</td><td>${g.U.toFixed(3)}</td>` +
-      `<td>${g.level}</td><td>${esc(g.fails || "–")}</td><td>${esc(g.outcome ? g.outcome.category : "–")}</td></tr>`).join("");
+      `<td>${g.level}</td><td>${esc(g.fails || "–")}</td><td>${esc(g.outcome ? g.outcome.category : "–")}</td><td>${firmText(g.outcome)}</td></tr>`).join("");
     return `<h3>${esc(set.name)}: ${set.grasps.length} of ${set.total} grasps` +
-      (set.executed ? `, ${set.successes}/${set.executed} executed succeeded` : "") + "</h3>" +
-      `<table class="grasps"><tr><th>#</th><th>U</th><th>level</th><th>fails first</th><th>outcome</th></tr>${rows}</table>`;
+      (set.executed ? `, ${set.successes}/${set.executed} executed succeeded (${set.firm} firm)` : "") + "</h3>" +
+      `<table class="grasps"><tr><th>#</th><th>U</th><th>level</th><th>fails first</th><th>outcome</th><th>firm</th></tr>${rows}</table>`;
   }
 
   // The whole panel: title, run facts, the controls (ids colour, level, top, topn), legend,

@@ -1,0 +1,93 @@
+"""Firm success beside success on the executed top grasps of runs, and why a success is not firm.
+
+    python benchmarks/bench_firm.py                     # handover on shelf, diner, box, bowl
+    python benchmarks/bench_firm.py --rules rules/sec.grace \
+        --scenes gen-shelf:500-504 gen-table:500-504 gen-box:500-504
+
+Each scene is one run of the main job (`gracec RULES --scene S --seed 0`, top 10 executed, no
+pictures). Prints a table of successes and firm successes per scene, then every success that is
+not firm with its rise, rotation and slip in the hand (gracelang.sim.grip) and what fails.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import tempfile
+import time
+from pathlib import Path
+
+from gracelang.runner import RunRequest, run_job
+from gracelang.runner.display import Display
+from gracelang.sim.grip import Grip
+
+SCENES = ("shelf", "diner", "box", "bowl")
+
+
+def expand(names: list[str]) -> list[str]:
+    """Scene names, with FAMILY:FIRST-LAST for a seed range of a generated family."""
+    out = []
+    for name in names:
+        family, _, span = name.partition(":")
+        if not span:
+            out.append(name)
+            continue
+        first, _, last = span.partition("-")
+        out += [f"{family}:{s}" for s in range(int(first), int(last or first) + 1)]
+    return out
+
+
+def run_scene(rules: Path, scene: str, top: int, seed: int, out: Path):
+    request = RunRequest(
+        rules, scene, overrides={"seed": seed}, top=top, out=out / scene.replace(":", "_"),
+        render=False,
+    )  # fmt: skip
+    return run_job(request, Display(quiet=True)).report
+
+
+def describe(g) -> str:
+    if g.rotation is None:
+        return "not measured"
+    grip = Grip(g.rise, g.rotation, g.slip)
+    rise = "–" if g.rise is None else f"{g.rise:.0%}"
+    fails = ", ".join(grip.failures()) or "firm"
+    return f"rise {rise}, {math.degrees(g.rotation):.1f}°, {g.slip * 100:.2f} cm: {fails}"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rules", type=Path, default=Path("rules/handover.grace"))
+    parser.add_argument("--scenes", nargs="+", default=list(SCENES))
+    parser.add_argument("--top", type=int, default=10)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--all", action="store_true", help="list the firm successes too")
+    args = parser.parse_args()
+    rows, notes = [], []
+    with tempfile.TemporaryDirectory(prefix="bench_firm_") as tmp:
+        for scene in expand(args.scenes):
+            start = time.perf_counter()
+            report = run_scene(args.rules, scene, args.top, args.seed, Path(tmp))
+            seconds = time.perf_counter() - start
+            rows.append(
+                (scene, report.target, len(report.executed), report.successes,
+                 report.firm_successes, seconds)
+            )  # fmt: skip
+            for g in report.executed:
+                if g.success and (args.all or not g.firm):
+                    notes.append(f"{scene} #{g.rank}: {describe(g)}")
+            print(f"{scene}: done in {seconds:.0f} s", flush=True)
+    print(f"\n{args.rules}, seed {args.seed}, top {args.top}\n")
+    print("| scene | target | executed | success | firm | run [s] |")
+    print("|---|---|---|---|---|---|")
+    for scene, target, n, s, f, sec in rows:
+        print(f"| {scene} | {target} | {n} | {s} | {f} | {sec:.0f} |")
+    total = [sum(r[i] for r in rows) for i in (2, 3, 4)]
+    print(f"| all | | {total[0]} | {total[1]} | {total[2]} | |")
+    which = "every success" if args.all else "successes that are not firm"
+    print(f"\n{which} (rise, rotation, slip in the hand):")
+    for line in notes or ["none"]:
+        print(f"  {line}")
+
+
+if __name__ == "__main__":
+    main()

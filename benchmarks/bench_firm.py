@@ -3,10 +3,13 @@
     python benchmarks/bench_firm.py                     # handover on shelf, diner, box, bowl
     python benchmarks/bench_firm.py --rules rules/sec.grace \
         --scenes gen-shelf:500-504 gen-table:500-504 gen-box:500-504
+    python benchmarks/bench_firm.py --floating 10   # the stability dataset's labels instead
 
 Each scene is one run of the main job (`gracec RULES --scene S --seed 0`, top 10 executed, no
 pictures). Prints a table of successes and firm successes per scene, then every success that is
 not firm with its rise, rotation and slip in the hand (gracelang.sim.grip) and what fails.
+`--floating N` labels the first N training objects of the shipped weights' dataset (seed 0,
+40 grasps each) in the floating hand and counts the held and the firm labels per object kind.
 """
 
 from __future__ import annotations
@@ -54,6 +57,22 @@ def describe(g) -> str:
     return f"rise {rise}, {math.degrees(g.rotation):.1f}°, {g.slip * 100:.2f} cm: {fails}"
 
 
+def floating(count: int) -> None:
+    from gracelang.training.label import ChunkSpec, make_chunk
+
+    kinds: dict[str, list[int]] = {}
+    for i in range(count):
+        chunk = make_chunk(ChunkSpec(0, "train", i, 40, 2048))
+        counts = kinds.setdefault(str(chunk["kind"]), [0, 0, 0])
+        counts[0] += len(chunk["labels"])
+        counts[1] += int(chunk["held"].sum())
+        counts[2] += int((chunk["labels"] == 1).sum())
+    print("| kind | grasps | held | firm |\n|---|---|---|---|")
+    total = [sum(counts[j] for counts in kinds.values()) for j in range(3)]
+    for kind, (n, held, firm) in [*kinds.items(), ("all", total)]:
+        print(f"| {kind} | {n} | {held} | {firm} |")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rules", type=Path, default=Path("rules/handover.grace"))
@@ -61,7 +80,11 @@ def main() -> None:
     parser.add_argument("--top", type=int, default=10)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--all", action="store_true", help="list the firm successes too")
+    parser.add_argument("--floating", type=int, default=0, help="label N dataset objects instead")
     args = parser.parse_args()
+    if args.floating:
+        floating(args.floating)
+        return
     rows, notes = [], []
     with tempfile.TemporaryDirectory(prefix="bench_firm_") as tmp:
         for scene in expand(args.scenes):

@@ -1,12 +1,13 @@
 """The shipped stability network on meshes it never saw: floating-hand labels, ROC AUC.
 
-    python benchmarks/bench_stability_meshes.py [--count 20] [--grasps 40]
+    python benchmarks/bench_stability_meshes.py [--count 20] [--grasps 40] [--label held|firm]
 
 Objects: the evaluation set of bench_own_objects.py (shape i with seed 100 + i, trimesh shapes
 that are not the procedural library's), each decomposed as a scene would do it. Each gets a
 surface cloud, grasps (half antipodal, half perturbed) and floating-hand labels by the same code
-that labels the training set (gracelang.training.label.label_object). Prints per object and the
-pooled ROC AUC of `stability.net` (and of `stability.antipodal` for comparison).
+that labels the training set (gracelang.training.label.label_object; `held` by default, the
+labelling the shipped weights were trained on; `firm` asks for a firm hold). Prints per object
+and the pooled ROC AUC of `stability.net` (and of `stability.antipodal` for comparison).
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ from gracelang.criteria.stability import AntipodalStability, NetStability
 from gracelang.scenes.mesh_shapes import make_shape
 from gracelang.scenes.model import MeshSource
 from gracelang.sim.decompose import mesh_model
-from gracelang.training.label import HELD, SIM_FAILED, label_object
+from gracelang.training.label import HELD, LABELS, SIM_FAILED, label_object
 from gracelang.training.metrics import roc_auc
 
 sys.path.insert(0, str(Path(__file__).parent))
@@ -37,6 +38,7 @@ def main() -> None:
     parser.add_argument("--count", type=int, default=20)
     parser.add_argument("--grasps", type=int, default=40)
     parser.add_argument("--cloud-points", type=int, default=2048)
+    parser.add_argument("--label", choices=LABELS, default="held")
     args = parser.parse_args()
     print(f"machine: {machine()}")
     critics = (NetStability(), AntipodalStability())
@@ -50,7 +52,7 @@ def main() -> None:
             shape.mesh.export(path)
             obj = mesh_model(MeshSource(str(path)), shape.kind)
             rng = np.random.default_rng([100 + i, 14])
-            data = label_object(obj, args.grasps, args.cloud_points, rng)
+            data = label_object(obj, args.grasps, args.cloud_points, rng, args.label)
             valid = data["labels"] != SIM_FAILED
             y = (data["labels"][valid] == HELD).astype(int)
             context = Context.from_arrays(

@@ -1,7 +1,11 @@
 """Generate (or resume) the stability dataset: one .npz chunk per object instance.
 
     python -m gracelang.training.generate data/stability --train 400 \
-        --heldout 60 --grasps 40 --workers 2 --seed 0
+        --heldout 60 --grasps 40 --workers 2 --seed 0 [--label firm|held]
+
+`--label firm` (the default) labels a grasp 1 when the floating hand holds it firmly (no 15°
+turn or 1 cm slide in the grip, gracelang.sim.grip); `--label held` when it holds it at all,
+the labelling behind the shipped weights.
 
 A chunk is written atomically (temporary file, then rename) as soon as it is labelled, so an
 interrupted run loses at most the chunks in flight; rerunning the same command skips the chunks
@@ -23,7 +27,13 @@ import numpy as np
 
 from gracelang.training import grasps as grasp_module
 from gracelang.training import objects as object_module
-from gracelang.training.label import ChunkSpec, make_chunk
+from gracelang.training.label import LABELS, ChunkSpec, make_chunk
+
+LABELLERS = {
+    "held": "gracelang.sim.floating.FloatingHand (close, then shake)",
+    "firm": "gracelang.sim.floating.FloatingHand (close, then shake; firm: turned < 15°, "
+    "slid < 1 cm in the grip)",
+}
 
 
 def chunk_path(folder: Path, spec: ChunkSpec) -> Path:
@@ -65,7 +75,7 @@ def manifest(args: argparse.Namespace) -> dict:
         "depth_range": list(grasp_module.DEPTH_RANGE),
         "perturb_translation": grasp_module.PERTURB_TRANSLATION,
         "perturb_rotation": grasp_module.PERTURB_ROTATION,
-        "labeller": "gracelang.sim.floating.FloatingHand (close, then shake)",
+        "labeller": LABELLERS[args.label],
     }
 
 
@@ -82,7 +92,7 @@ def check_manifest(folder: Path, wanted: dict) -> None:
 
 def pending(folder: Path, args: argparse.Namespace) -> list[ChunkSpec]:
     specs = [
-        ChunkSpec(args.seed, split, i, args.grasps, args.cloud_points)
+        ChunkSpec(args.seed, split, i, args.grasps, args.cloud_points, args.label)
         for split, count in (("heldout", args.heldout), ("train", args.train))
         for i in range(count)
     ]
@@ -130,6 +140,12 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--cloud-points", type=int, default=2048, help="cloud points per instance")
     p.add_argument("--workers", type=int, default=2, help="labelling processes (0: in this one)")
     p.add_argument("--seed", type=int, default=0, help="seed of every random choice")
+    p.add_argument(
+        "--label",
+        choices=LABELS,
+        default=LABELS[0],
+        help="1 for a firm success (default) or for any held grasp (the shipped weights')",
+    )
     return p.parse_args(argv)
 
 

@@ -2,6 +2,12 @@
 
 The only module of the training package that imports the simulator; it runs in worker processes.
 Every chunk is fully determined by (seed, split, index), so chunks can be made in any order.
+
+A label is 1 for a firm success (`firm`, the default: held through the shake without turning
+15° or sliding 1 cm in the grip, gracelang.sim.grip) or for any success (`held`: the object
+still between the fingers, the labels behind the shipped weights). Every chunk also keeps each
+trial's `held` flag and its in-grip `rotation` [rad] and `slip` [m] (NaN where the hand never
+closed), so either labelling can be read from it without simulating again.
 """
 
 from __future__ import annotations
@@ -20,8 +26,9 @@ from gracelang.training.objects import (
 )
 
 SPLITS = {"train": 0, "heldout": 1}
-# Label codes stored per grasp: 1 held, 0 dropped or collided on the way in, -1 the sim failed.
+# Label codes stored per grasp: 1 held (firmly, for `firm`), 0 not, -1 the sim failed.
 HELD, FAILED, SIM_FAILED = 1, 0, -1
+LABELS = ("firm", "held")  # what a label of 1 asks of the floating-hand trial
 
 
 @dataclass(frozen=True)
@@ -33,6 +40,7 @@ class ChunkSpec:
     index: int
     grasps: int
     cloud_points: int
+    label: str = LABELS[0]
 
     @property
     def kinds(self) -> tuple[str, ...]:
@@ -47,7 +55,7 @@ def make_chunk(spec: ChunkSpec) -> dict[str, np.ndarray]:
     rng = spec.rng()
     kind = spec.kinds[spec.index % len(spec.kinds)]
     instance = random_instance(kind, rng)
-    labelled = label_object(instance.build(), spec.grasps, spec.cloud_points, rng)
+    labelled = label_object(instance.build(), spec.grasps, spec.cloud_points, rng, spec.label)
     return {
         "kind": np.array(kind),
         "params": np.array(repr(sorted(instance.params.items()))),
@@ -56,23 +64,34 @@ def make_chunk(spec: ChunkSpec) -> dict[str, np.ndarray]:
 
 
 def label_object(
-    obj: PartedObject, grasps: int, cloud_points: int, rng: np.random.Generator
+    obj: PartedObject,
+    grasps: int,
+    cloud_points: int,
+    rng: np.random.Generator,
+    label: str = LABELS[0],
 ) -> dict[str, np.ndarray]:
-    """Cloud, grasps and floating-hand labels of any part-labelled object (library or mesh)."""
+    """Cloud, grasps and floating-hand labels (`label`: one of LABELS) of any part-labelled
+    object (library or mesh)."""
     from gracelang.sim.floating import FloatingHand  # the simulator only in the workers
 
+    if label not in LABELS:
+        raise ValueError(f"label must be one of {', '.join(LABELS)}, not '{label}'")
     points, normals = surface_cloud(obj, cloud_points, rng)
     T_object_grasp, perturbed = sample_grasps(points, normals, grasps, rng)
-    labels = np.empty(len(T_object_grasp), np.int8)
+    n = len(T_object_grasp)
+    labels, held = np.empty(n, np.int8), np.zeros(n, bool)
+    rotation, slip = np.full(n, np.nan, np.float32), np.full(n, np.nan, np.float32)
     details = []
     with FloatingHand(obj) as hand:
         for k, T in enumerate(T_object_grasp):
             outcome = hand.trial(T)
+            good = outcome.firm if label == "firm" else outcome.success
             labels[k] = (
-                HELD
-                if outcome.success
-                else (FAILED if outcome.category != "sim_error" else SIM_FAILED)
+                HELD if good else (FAILED if outcome.category != "sim_error" else SIM_FAILED)
             )
+            held[k] = outcome.success
+            if outcome.grip is not None:
+                rotation[k], slip[k] = outcome.grip.rotation, outcome.grip.slip
             details.append(outcome.detail)
     return {
         "points": points.astype(np.float32),
@@ -80,5 +99,8 @@ def label_object(
         "T_object_grasp": T_object_grasp.astype(np.float32),
         "perturbed": perturbed,
         "labels": labels,
+        "held": held,
+        "rotation": rotation,
+        "slip": slip,
         "details": np.array(details),
     }

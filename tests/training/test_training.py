@@ -82,3 +82,29 @@ def test_auc_matches_pair_counting():
     pairs = (pos[:, None] > neg[None]).mean() + 0.5 * (pos[:, None] == neg[None]).mean()
     assert roc_auc(scores, labels) == pytest.approx(pairs)
     assert accuracy(np.array([1.0, -1.0]), np.array([1, 1])) == 0.5
+
+
+def test_firm_labels_are_held_grasps_that_neither_turned_nor_slid(tiny_dataset, tmp_path):
+    from gracelang.sim.grip import FIRM_ROTATION, FIRM_SLIP
+
+    with np.load(tiny_dataset / "train_00001.npz") as z:
+        labels, held, rotation, slip = z["labels"], z["held"], z["rotation"], z["slip"]
+    closed = ~np.isnan(rotation)
+    firm = held & closed & (np.nan_to_num(rotation) < FIRM_ROTATION)
+    firm &= np.nan_to_num(slip) < FIRM_SLIP
+    np.testing.assert_array_equal(labels == 1, firm)
+    spec = generate.ChunkSpec(5, "train", 1, 3, 256, "held")
+    generate.write_chunk(tmp_path, spec)
+    with np.load(tmp_path / "train_00001.npz") as z:
+        np.testing.assert_array_equal(z["labels"] == 1, held)
+
+
+def test_held_labelling_reads_as_the_shipped_weights_dataset():
+    from pathlib import Path
+
+    import gracelang.criteria.stability as stability
+
+    card = Path(stability.__file__).parent / "weights" / train.CARD_FILE
+    shipped = json.loads(card.read_text())["dataset"]
+    assert shipped == generate.manifest(generate.parse(["x", "--label", "held", "--train", "400"]))
+    assert generate.manifest(generate.parse(["x"]))["labeller"] == generate.LABELLERS["firm"]

@@ -46,7 +46,19 @@ def test_grip_text_gives_each_measurement() -> None:
 
 
 def test_the_run_summary_shows_firm_beside_the_outcome() -> None:
-    from gracelang.explanation.summary import summary_table
+    import torch
 
-    text = summary_table(report_with(FIRM, LOOSE, DROPPED), None)
-    assert "executed 3: 2 succeeded (1 firm), top-1 succeeded firmly" in text
+    from gracelang.compiler.evaluation import Evaluation
+    from gracelang.explanation.summary import summary_table
+    from gracelang.optim.result import OptimizationResult
+
+    logits = torch.logit(torch.full((4, 1), 0.9, dtype=torch.float64))
+    evaluation = Evaluation(("stable",), logits, (0,), 1)
+    grasps = torch.eye(4, dtype=torch.float64).expand(4, 4, 4)
+    result = OptimizationResult("grace", {}, grasps, evaluation, evaluation, ())
+    lines = summary_table(report_with(FIRM, LOOSE, DROPPED), result).splitlines()
+    assert lines[1].split() == ["rank", "U", "p(stable)", "levels", "outcome", "firm"]
+    assert [line.split()[-2:] for line in lines[2:6]] == [
+        ["success", "yes"], ["success", "no"], ["grasp_failure", "-"], ["-", "-"]
+    ]  # fmt: skip
+    assert "executed 3: 2 succeeded (1 firm), top-1 succeeded firmly" in "\n".join(lines)

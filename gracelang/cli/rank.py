@@ -158,7 +158,8 @@ def _summary(outcome: RankOutcome, top: int) -> str:
     elif report.refusal:
         lines.append(f"refused: {report.refusal}")
     elif report.executed:
-        lines.append(f"executed {len(report.executed)} ({ran}): {report.successes} succeeded")
+        done = f"{report.successes} succeeded ({report.firm_successes} firm)"
+        lines.append(f"executed {len(report.executed)} ({ran}): {done}")
     lines.append("time: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
     lines.append("wrote: " + ", ".join(v for k, v in report.files.items() if k != "source"))
     return "\n".join(lines)

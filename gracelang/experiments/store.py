@@ -87,8 +87,12 @@ GRASP_COLUMNS = (
     "level_satisfied",
     "executed",
     "success",
+    "firm",
     "category",
     "detail",
+    "rise",
+    "rotation",  # [rad] in the grip (gracelang.sim.grip)
+    "slip",  # [m] in the grip
     "optimize_s",
     "trial_s",
 )
@@ -110,7 +114,10 @@ def write_grasps_csv(rows: Iterable[TrialRow], path: str | Path) -> Path:
             if not r.grasps:
                 category = FAILED if r.status == FAILED else NOT_EXECUTED
                 detail = r.error or r.no_grasp_reason or ""
-                writer.writerow([*head, "", "", "", False, False, category, detail, *times])
+                blank = ["", "", ""]
+                writer.writerow(
+                    [*head, *blank, False, False, False, category, detail, *blank, *times]
+                )
             for g in r.grasps:
                 writer.writerow(
                     [
@@ -120,8 +127,10 @@ def write_grasps_csv(rows: Iterable[TrialRow], path: str | Path) -> Path:
                         g.level_satisfied,
                         g.executed,
                         g.success,
+                        g.firm,
                         g.category,
                         g.detail,
+                        *("" if v is None else v for v in (g.rise, g.rotation, g.slip)),
                         *times,
                         *(g.probabilities.get(c, "") for c in criteria),
                     ]

@@ -77,6 +77,7 @@ def comparison_text(comparison: Comparison) -> str:
         elif s.report.executed:
             lines.append(
                 f"executed {s.label}: {s.report.successes} of {len(s.report.executed)} succeeded"
+                f" ({s.report.firm_successes} firm)"
             )
     lines.append("time: " + ", ".join(f"{n} {t:.2f} s" for n, t in comparison.timings.items()))
     if comparison.files:
@@ -148,6 +149,7 @@ def _side_dict(side: Side, k: int) -> dict[str, Any]:
                 "part": side.parts[i] if i < len(side.parts) else None,
                 "outcome": g.category if g else None,
                 "success": g.success if g else None,
+                "firm": g.firm if g else None,
                 "T_world_grasp": r.grasps[i].tolist(),
             }
         )
@@ -162,6 +164,7 @@ def _side_dict(side: Side, k: int) -> dict[str, Any]:
         "tradeoffs": [str(t) for t in side.tradeoffs],
         "executed": len(side.report.executed),
         "successes": side.report.successes,
+        "firm_successes": side.report.firm_successes,
         "no_grasp_reason": side.report.no_grasp_reason,
         "grasps": grasps,
     }

@@ -99,7 +99,7 @@ def _run(case: RuleCase, seed: int) -> tuple[list[str], str]:
                 f"≥ {expect.part_share:.0%} of the top {n} on '{expect.part}', got {share:.0%}"
             )
     summary = f"level {level}, " + (
-        f"{report.successes}/{len(report.executed)} succeeded"
+        f"{report.successes}/{len(report.executed)} succeeded ({report.firm_successes} firm)"
         if report.executed
         else report.outcome
     )

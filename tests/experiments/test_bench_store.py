@@ -54,4 +54,5 @@ def test_grasps_csv_has_a_line_per_ranked_grasp(tmp_path: Path) -> None:
     lines = list(csv.DictReader(path.open()))
     assert len(lines) == rows[0].top + 1
     assert [line["success"] for line in lines[:2]] == ["True", "False"]
+    assert lines[0]["firm"] == "False" and lines[0]["slip"] == "" and lines[-1]["firm"] == "False"
     assert lines[0]["p_clear"] == "0.9" and lines[-1]["category"] == FAILED

@@ -123,6 +123,7 @@ def write_run_page(
         "seed": report.seed,
         "spec": report.spec_hash[:12],
         "outcome": f"{report.successes}/{len(report.executed)} executed succeeded"
+        f" ({report.firm_successes} firm)"
         if report.executed
         else report.no_grasp_reason or report.refusal or "not executed",
     }

@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import os
+from collections.abc import Mapping
+from pathlib import Path
+
 from gracelang.artifacts.run_report import ExecutedGrasp, RunReport
 from gracelang.explanation.tradeoff import tradeoffs
 from gracelang.optim.result import OptimizationResult
@@ -54,8 +58,23 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
         lines.append(f"deadline {float(result.params['deadline']):.2f} s: {ran}{cut}")
     lines.append("time: " + ", ".join(f"{k} {v:.2f} s" for k, v in report.timings.items()))
     if report.files:
-        lines.append("wrote: " + ", ".join(report.files.values()))
+        lines.append("wrote: " + ", ".join(written(report.files)))
     return "\n".join(lines)
+
+
+def written(files: Mapping[str, str]) -> list[str]:
+    """The files of `report.files` to name, in order, with the trajectories (two files per
+    executed grasp, `trajectory N` and `trajectory N (ros)`) as one entry for their folder."""
+    shown: list[str] = []
+    motions = [k for k in files if k.startswith("trajectory ") and not k.endswith("(ros)")]
+    for key, path in files.items():
+        if not key.startswith("trajectory "):
+            shown.append(path)
+        elif motions and key == motions[0]:
+            ros = "its ROS export" if len(motions) == 1 else "their ROS exports"
+            n = f"{len(motions)} trajector{'y' if len(motions) == 1 else 'ies'}"
+            shown.append(f"{Path(path).parent}{os.sep} ({n} and {ros})")
+    return shown
 
 
 def _firm(g: ExecutedGrasp | None) -> str:

@@ -52,7 +52,7 @@ class DescribedRobot(Panda):
         self.client, self.description = client, robot
         self.home = np.asarray(robot.arm.ready, dtype=float)
         model = gripper_model(robot)
-        self.T_grasp_hand = model.T_grasp_base
+        self.T_grasp_hand, self.T_grasp_tcp = model.T_grasp_base, model.T_grasp_tcp
         self.pregrasp_distance = robot.gripper.pregrasp_distance
         self.closing_force = robot.gripper.closing_force
         self.base_name = robot.arm.base_link

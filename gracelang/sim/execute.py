@@ -19,6 +19,7 @@ from dataclasses import replace
 import numpy as np
 import pybullet as pb
 
+from gracelang.sim import grip
 from gracelang.sim.armsearch import FREE, NO_EXTRACTION, PREGRASP_HIT, ArmSearch, Choice
 from gracelang.sim.extraction import DISTANCE, EXTRACTIONS, Extraction
 from gracelang.sim.motion import joint_planner
@@ -28,6 +29,7 @@ from gracelang.sim.motion.verify import line_hit
 from gracelang.sim.outcome import (
     DISTURBED,
     GRASP_FAILURE,
+    PLANNED,
     ROBOT_ERROR,
     SIM_ERROR,
     SUCCESS,
@@ -87,6 +89,7 @@ class _Trial:
         self.choice: Choice  # filled in by kinematics(), with the free ones still to try
         self.free: Iterator[Choice] = iter(())
         self.moved = 0.0  # [m] how far the object went during the extraction
+        self.grip: grip.Grip | None = None  # the object in the hand, once the hand closed
 
     def kinematics(self, T_world_grasp: np.ndarray) -> str | None:
         """Choose the arm (armsearch): None, or the IK failure of the best candidate."""
@@ -177,7 +180,8 @@ class _Trial:
         self.robot.hold_arm(q_grasp)
         self.robot.command_fingers(0.0, self.robot.closing_force)
         self._step(CLOSE_STEPS)
-        p0 = self.world.object_pose(self.target_name)[:3, 3]
+        closed = self._in_hand()
+        p0 = closed[1][:3, 3]
         if self.trajectory is not None and len(motion.qs):
             extract = self.trajectory.segment("extract")
             steps = round((extract.end - extract.start) / TIME_STEP)
@@ -185,9 +189,22 @@ class _Trial:
                 self.robot.hold_arm(self.trajectory.at(extract.start + i * TIME_STEP))
                 pb.stepSimulation(physicsClientId=self.client)
         self._step(HOLD_STEPS)
-        moved = self.world.object_pose(self.target_name)[:3, 3] - p0
+        end = self._in_hand()
+        lift = float(motion.offsets[-1][2]) if len(motion.offsets) else 0.0
+        self.grip = grip.in_hand(*closed, *end, lift)
+        moved = end[1][:3, 3] - p0
         self.moved = float(np.linalg.norm(moved))
         return self._held(motion, float(moved[2]))
+
+    def _in_hand(self) -> tuple[np.ndarray, np.ndarray]:
+        """(T_world_grip, T_world_object), each (4, 4): what gracelang.sim.grip compares."""
+        fingers = [
+            pb.getLinkState(self.robot.body, link, physicsClientId=self.client)[4]
+            for link in self.robot.finger_links
+        ]
+        T_world_tcp = self.robot.grasp_pose() @ self.robot.T_grasp_tcp
+        T_world_grip = grip.grip_frame(T_world_tcp, np.array(fingers))
+        return T_world_grip, self.world.object_pose(self.target_name)
 
     def _held(self, motion: Extraction, rise: float) -> str | None:
         """Held: both fingers within HELD_DISTANCE of the object, and it left its support:
@@ -267,7 +284,32 @@ def execute_grasp(
     return outcome
 
 
-def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
+def plan_grasp(
+    world: World,
+    T_world_grasp: np.ndarray,
+    target: str | None = None,
+    seed: int = 0,
+    extraction: str = "extract",
+    q_pre_hint: np.ndarray | None = None,
+    planner: str = joint_planner.PLANNERS[0],
+) -> TrialOutcome:
+    """The motion `execute_grasp` would run for the grasp, planned and timed but not run: an
+    outcome whose `trajectory` is the motion (category `planned`), or the failure that leaves
+    none (no IK, no path, a collision on the way in). For a real arm: the same arm search,
+    planner, checks and timing as a simulated trial with the same world, grasp and seed."""
+    start = time.perf_counter()
+    world.reset()
+    trial = _Trial(world, target or world.scene.target, seed, extraction, q_pre_hint, planner)
+    outcome = _plan(trial, np.asarray(T_world_grasp, dtype=float)) or TrialOutcome(
+        False, PLANNED, "planned, not executed", dict(trial.timings), trajectory=trial.trajectory
+    )
+    world.mark_dirty()
+    outcome.timings["total"] = time.perf_counter() - start
+    return outcome
+
+
+def _plan(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome | None:
+    """Arm, transit, approach and timing: the failure, or None with `trial.trajectory` made."""
     failure = trial.timed("ik", trial.kinematics, T_world_grasp)
     if failure:
         return TrialOutcome.failed(ROBOT_ERROR, failure, trial.timings)
@@ -278,6 +320,13 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
     if failure:
         return TrialOutcome.failed(GRASP_FAILURE, failure, trial.timings)
     trial.timed("time", trial.timing)
+    return None
+
+
+def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
+    failed = _plan(trial, T_world_grasp)
+    if failed:
+        return failed
     if trial.motion == "tracked":
         disturbed = trial.timed("track", trial.track_in)
         if disturbed:
@@ -291,7 +340,9 @@ def _run(trial: _Trial, T_world_grasp: np.ndarray) -> TrialOutcome:
         outcome = TrialOutcome.failed(GRASP_FAILURE, f"{failure}; {moved}", trial.timings)
     else:
         outcome = TrialOutcome(True, SUCCESS, f"lifted and held: {moved}", dict(trial.timings))
-    return replace(outcome, moved=trial.moved, motion=motion, trajectory=trial.trajectory)
+    return replace(
+        outcome, moved=trial.moved, motion=motion, trajectory=trial.trajectory, grip=trial.grip
+    )
 
 
 def _disturbed(before: dict, after: dict, target: str) -> str | None:

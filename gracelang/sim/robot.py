@@ -10,7 +10,12 @@ import numpy as np
 import pybullet as pb
 from scipy.spatial.transform import Rotation
 
-from gracelang.geometry.gripper import MAX_OPENING, PREGRASP_DISTANCE, T_GRASP_PANDA_HAND
+from gracelang.geometry.gripper import (
+    MAX_OPENING,
+    PREGRASP_DISTANCE,
+    T_GRASP_PANDA_HAND,
+    T_GRASP_TCP,
+)
 from gracelang.sim.assets import PANDA_URDF
 from gracelang.sim.bodies import pose_to_pq, pq_to_pose
 from gracelang.sim.motion.limits import JointLimits, arm_limits
@@ -48,6 +53,7 @@ class Panda:
     closing_force = CLOSING_FORCE  # [N] per finger
     pregrasp_distance = PREGRASP_DISTANCE  # [m] behind the grasp, where the approach starts
     T_grasp_hand: np.ndarray = T_GRASP_PANDA_HAND  # (4, 4) the hand link in the grasp frame
+    T_grasp_tcp: np.ndarray = T_GRASP_TCP  # (4, 4) the TCP (between the pads) in the grasp frame
 
     def __init__(self, client: int, T_world_base: np.ndarray, home: tuple[float, ...]):
         self.client, self.home = client, np.asarray(home, dtype=float)

@@ -81,6 +81,7 @@ def test_a_grasp_with_the_fingertips_where_the_panda_s_are_lifts_the_spatula(din
     back[2, 3] = -(gripper_model(ROBOT).fingertip_depth - FINGERTIP_DEPTH)
     outcome = execute_grasp(diner, G @ back, "spatula")
     assert outcome.success and outcome.category == SUCCESS, outcome.detail
+    assert outcome.grip is not None  # measured in the grip frame between the 2F-85's pads
 
 
 def test_the_shipped_panda_is_pybullet_data_s() -> None:

@@ -14,6 +14,9 @@ from gracelang.geometry.dimensions import DEFAULT_PADDING, MAX_OPENING, PREGRASP
 from gracelang.schema.params import BackendSchema, Param
 
 AUTO_TASK = "auto"  # intention.region: take the task from the context's intent
+# execution.plan's logistic in the path clearance, fitted to the planner (benchmarks/bench_plan.py)
+PLAN_CLEARANCE = 0.0  # [m]
+PLAN_SHARPNESS = 300.0  # [1/m]
 
 
 @dataclass(frozen=True)
@@ -123,6 +126,61 @@ BUILTINS: dict[str, Builtin] = {
                 "metres of SE(3) distance per radian [m/rad]",
                 0.0,
                 None,
+            ),
+        ),
+        _builtin(
+            "execution.plan",
+            (
+                "A path from the ready pose to the pre-grasp: the arm's clearance (spheres) "
+                "along a straight joint path and two with a raised or lowered via, at "
+                "execution.reach's IK solution; p = σ(C (d_path - clearance)), calibrated "
+                "against the executor's planner (docs/plan.md)."
+            ),
+            "gracelang.criteria.execution.plan",
+            ("torch", "pinocchio", "numba"),
+            Param(
+                "clearance",
+                "length",
+                PLAN_CLEARANCE,
+                "path clearance at which p = 0.5 (calibrated)",
+                -0.05,
+                0.1,
+            ),
+            Param(
+                "sharpness",
+                "number",
+                PLAN_SHARPNESS,
+                "slope C of the logit (calibrated)",
+                0.0,
+                None,
+                low_open=True,
+            ),
+            Param(
+                "smoothing",
+                "length",
+                0.002,
+                "temperature τ of the smooth minimum along a path and maximum over paths",
+                0.0,
+                0.01,
+                low_open=True,
+            ),
+            Param(
+                "pregrasp",
+                "length",
+                PREGRASP_DISTANCE,
+                "pre-grasp offset; equal to execution.reach's, the IK solutions are shared",
+                0.0,
+                0.5,
+            ),
+            Param("solver", "string", "dls", "IK solver", choices=("dls", "ipopt")),
+            Param("states", "integer", 4, "arm states checked per path segment", 1, 32),
+            Param(
+                "lift",
+                "length",
+                0.2,
+                "how far the via configurations move the hand up and down; 0: straight only",
+                0.0,
+                0.5,
             ),
         ),
         _builtin(

@@ -73,11 +73,12 @@ def stability_gradients(robot: str) -> Family:
 @pytest.fixture(scope="module")
 def execution_gradients(robot: str) -> Family:
     """Grasps the arm reaches at configurations around its ready pose (IK converges: the
-    solution is an implicit function of the grasp), on a base turned and moved in the world.
+    solution is an implicit function of the grasp), on a base turned and moved in the world,
+    with a wall beyond them that the arm's paths to some of them pass near (execution.plan).
 
-    execution.reach: the pre-grasp's solution, found from the grasp's, follows it in the
-    self-motion null space to first order only (DLS does not land exactly on the nearest
-    solution): 1 % of the gradient at the worst of these grasps.
+    execution.reach and execution.plan: the pre-grasp's solution, found from the grasp's,
+    follows it in the self-motion null space to first order only (DLS does not land exactly on
+    the nearest solution): 1 % and 0.2 % of the gradient at the worst of these grasps.
     """
     model = arm_for(robot, "execution.reach")
     gen = torch.Generator().manual_seed(1)
@@ -86,9 +87,20 @@ def execution_gradients(robot: str) -> Family:
     q = torch.minimum(torch.maximum(q, model.chain.lower), model.chain.upper)
     T_world_base = se3.exp(torch.tensor([-0.4, 0.1, 0.02, 0.0, 0.0, 0.3], dtype=torch.float64))
     T_hand_grasp = se3.inverse(model.T_grasp_base[None])
-    grasps = T_world_base @ kinematics.fk(model.chain, q) @ T_hand_grasp
-    context = Context(T_world_base=T_world_base.numpy(), robot=robot)
-    return Family(context, grasps, tolerances={"execution.reach": 2e-2})
+    T_base_hand = kinematics.fk(model.chain, q)
+    grasps = T_world_base @ T_base_hand @ T_hand_grasp
+    wall = _wall_beyond(T_base_hand[:, :3, 3], T_world_base)
+    context = Context(T_world_base=T_world_base.numpy(), environment_points=wall, robot=robot)
+    return Family(context, grasps, tolerances={"execution.reach": 2e-2, "execution.plan": 1e-2})
+
+
+def _wall_beyond(hands_base: torch.Tensor, T_world_base: torch.Tensor) -> np.ndarray:
+    """(N, 3) [m] world points of a wall 1 cm apart, across the base frame's x 12 cm beyond the
+    farthest hand (B, 3): execution.plan's paths pass within its horizon of it."""
+    y, z = np.mgrid[-0.6:0.6:0.01, -0.2:1.2:0.01].reshape(2, -1)
+    wall_base = np.stack((np.full_like(y, float(hands_base[:, 0].max()) + 0.12), y, z), 1)
+    T = T_world_base.numpy()
+    return wall_base @ T[:3, :3].T + T[:3, 3]
 
 
 def _shelf_context(robot: str) -> Context:

@@ -4,7 +4,8 @@
 
 Prints, for this machine: `execution.reach` warm-started (pre-grasp included) on ES-like batches
 (children next to their parents), `collision.robot` (the whole arm at the grasp and the
-pre-grasp, in batches of 500 and in the optimizer's calls of 100), `collision.boxes` against a
+pre-grasp, in batches of 500 and in the optimizer's calls of 100), `execution.plan` (the arm
+along its paths from the ready pose, in calls of 100), `collision.boxes` against a
 20,000-point shelf cloud (in large batches, and in calls of 100), `collision.coal` (and
 python-fcl) against a shelf of six boxes, and Ipopt vs damped least squares on the same IK
 targets. Figures are medians of repeats; nothing here is asserted.
@@ -29,6 +30,7 @@ from gracelang.criteria.collision.boxes import BoxesCollision
 from gracelang.criteria.collision.exact import ExactCollision
 from gracelang.criteria.collision.robot import RobotCollision
 from gracelang.criteria.execution import ik, ik_dls, ik_ipopt, kinematics
+from gracelang.criteria.execution.plan import PlanCriterion
 from gracelang.criteria.execution.reach import ReachCriterion
 from gracelang.criteria.execution.robot import load_panda
 from gracelang.geometry import se3
@@ -147,6 +149,27 @@ def bench_robot(repeats: int, batch: int, profile: bool, free_arm: bool = True) 
         _profile(lambda: (reach.logits(T, context) + robot.logits(T, context)).sum().backward())
 
 
+def bench_plan(repeats: int, batch: int, profile: bool) -> None:
+    """execution.plan on the same children as `bench_robot`, in the optimizer's calls of 100,
+    with the IK solution shared with execution.reach: its own cost is the difference."""
+    context = Context(environment_points=shelf_cloud(20000), scene=shelf_boxes())
+    reach, plan = ReachCriterion(), PlanCriterion()
+    parents = grasps_near_object(batch, seed=0)
+    p = torch.sigmoid(plan.logits(parents, context))  # warms the IK store, builds the grid
+    calls = [T for seed in range(repeats) for T in children(parents, 50 + seed).split(100)]
+    both = rate(lambda T: reach.logits(T, context) + plan.logits(T, context), calls)
+    alone = rate(lambda T: reach.logits(T, context), calls)
+    print(
+        f"execution.plan   calls of 100, gradients        {1 / (1 / both - 1 / alone):9.0f} "
+        f"grasps/s  (target 2000; shelf cloud and boxes, B={batch}, "
+        f"p>0.5: {float((p > 0.5).double().mean()):.2f}, IK shared with reach)"
+    )
+    print(f"execution.reach + execution.plan together      {both:9.0f} grasps/s")
+    if profile:
+        T = children(parents, 99)[:100].requires_grad_(True)
+        _profile(lambda: (reach.logits(T, context) + plan.logits(T, context)).sum().backward())
+
+
 def bench_boxes(repeats: int, batch: int, profile: bool) -> None:
     context = Context(environment_points=shelf_cloud(20000))
     criterion = BoxesCollision()
@@ -234,6 +257,7 @@ BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "reach": lambda args: bench_reach(args.repeats, 2000, args.profile),
     "boxes": lambda args: bench_boxes(args.repeats, 10000, args.profile),
     "robot": lambda args: [bench_robot(args.repeats, 500, args.profile, f) for f in (False, True)],
+    "plan": lambda args: bench_plan(args.repeats, 500, args.profile),
     "exact": lambda args: bench_exact(args.repeats, 5000, args.profile),
     "ik": lambda args: bench_ik_solvers(40, 2000),
 }

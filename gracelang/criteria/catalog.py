@@ -158,7 +158,7 @@ BUILTINS: dict[str, Builtin] = {
             Param(
                 "smoothing",
                 "length",
-                0.002,
+                0.001,
                 "temperature τ of the smooth minimum along a path and maximum over paths",
                 0.0,
                 0.01,

@@ -156,15 +156,21 @@ class ArmClearance:
         return ArmDistances(*shaped)
 
     def differentiable(
-        self, arm_model: ArmModel, q: torch.Tensor, measured: ArmDistances
+        self,
+        arm_model: ArmModel,
+        q: torch.Tensor,
+        measured: ArmDistances,
+        least: torch.Tensor | None = None,
     ) -> torch.Tensor:
         """(B, S) the measured distances, differentiable in q (B, n) for the spheres that matter
-        to the smooth minimum: within KEEP·τ of their row's least (the others weigh less than
-        e^-KEEP of it) and short of the horizon. The nearest points and boxes are held fixed."""
+        to the smooth minimum: within KEEP·τ of their row's least, or of `least` (B, 1) where
+        the minimum runs over several rows (the others weigh less than e^-KEEP of it; -inf:
+        none of the row matters), and short of the horizon. The nearest points and boxes are
+        held fixed."""
         if not (torch.is_grad_enabled() and q.requires_grad):
             return measured.d
         d = measured.d
-        row_min = d.min(1, keepdim=True).values
+        row_min = d.min(1, keepdim=True).values if least is None else least
         active = (d < self.horizon) & (d <= row_min + KEEP * self.smoothing)
         b, k = torch.nonzero(active, as_tuple=True)
         if len(b) == 0:

@@ -20,6 +20,7 @@ import torch
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.collision import arm_clearance
+from gracelang.criteria.collision.culling import KEEP
 from gracelang.criteria.execution import arm, kinematics
 from gracelang.criteria.execution.robot import ArmModel, arm_for
 from gracelang.criteria.registry import register
@@ -77,7 +78,8 @@ class PlanCriterion(Criterion):
         tau = float(s["smoothing"])
         clearance = arm_clearance.for_context(context, self.horizon, tau)
         q = paths.reshape(-1, n)
-        d = clearance.differentiable(arm_model, q, clearance.measure(arm_model, q))
+        measured = clearance.measure(arm_model, q)
+        d = clearance.differentiable(arm_model, q, measured, _least(measured.d, P, B, tau))
         d_path = clearance.smooth_min(d.reshape(P * B, -1)).reshape(P, B)
         return tau * (torch.logsumexp(d_path / tau, 0) - math.log(P))
 
@@ -95,6 +97,18 @@ class PlanCriterion(Criterion):
             q_via = _moved_up(arm_model, q_mid, sign * lift)
             out.append(torch.cat((_segment(q_ready, q_via, m), _segment(q_via, q_goal, m)), 1))
         return torch.stack(out)
+
+
+def _least(d: torch.Tensor, P: int, B: int, tau: float) -> torch.Tensor:
+    """(P·B·M, 1) [m] what each state's spheres (P·B·M, S) are compared with to be
+    differentiated: its path's least distance, or -inf on a path that falls KEEP·τ short of
+    the best path's smooth minimum (it weighs less than e^-KEEP in the maximum). A path's
+    smooth minimum lies within τ log(M·S + 1) below its least distance."""
+    per_path = d.numel() // (P * B)  # M·S
+    path_min = d.reshape(P, B, -1).amin(-1)  # (P, B)
+    behind = path_min < path_min.amax(0) - tau * (KEEP + math.log(per_path + 1))
+    least = torch.where(behind, -torch.inf, path_min)
+    return least[:, :, None].expand(P, B, d.shape[0] // (P * B)).reshape(-1, 1)
 
 
 def _segment(a: torch.Tensor, b: torch.Tensor, states: int) -> torch.Tensor:

@@ -15,8 +15,8 @@ from gracelang.schema.params import BackendSchema, Param
 
 AUTO_TASK = "auto"  # intention.region: take the task from the context's intent
 # execution.plan's logistic in the path clearance, fitted to the planner (benchmarks/bench_plan.py)
-PLAN_CLEARANCE = 0.0  # [m]
-PLAN_SHARPNESS = 300.0  # [1/m]
+PLAN_CLEARANCE = 0.002  # [m]
+PLAN_SHARPNESS = 200.0  # [1/m]
 
 
 @dataclass(frozen=True)

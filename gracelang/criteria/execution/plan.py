@@ -30,6 +30,7 @@ if TYPE_CHECKING:
     from gracelang.context import Context
 
 SATURATION = 20.0  # logit at which the horizon sits (as `collision.robot`)
+VIAS = ("up", "down")  # the via configurations (`_via`)
 VIA_DAMPING = 0.05  # λ of the damped pseudo-inverse that moves the hand to the via [m]
 
 
@@ -84,19 +85,25 @@ class PlanCriterion(Criterion):
         return tau * (torch.logsumexp(d_path / tau, 0) - math.log(P))
 
     def paths(self, arm_model: ArmModel, q_goal: torch.Tensor) -> torch.Tensor:
-        """(P, B, M, n) [rad] the states of each path to q_goal (B, n), M = 2 `states`."""
+        """(P, B, M, n) [rad] the states of each path to q_goal (B, n), M = 2 `states`: the
+        straight line, then one path through each of VIAS (none when `lift` is 0)."""
         m = int(self.settings["states"])
         q_ready = arm_model.q_ready.expand_as(q_goal)
-        straight = _segment(q_ready, q_goal, 2 * m)
+        out = [_segment(q_ready, q_goal, 2 * m)]
         lift = float(self.settings["lift"])
-        if lift <= 0:
-            return straight[None]
-        q_mid = 0.5 * (q_ready + q_goal)
-        out = [straight]
-        for sign in (1.0, -1.0):
-            q_via = _moved_up(arm_model, q_mid, sign * lift)
-            out.append(torch.cat((_segment(q_ready, q_via, m), _segment(q_via, q_goal, m)), 1))
+        if lift > 0:
+            for via in VIAS:
+                q_via = _via(via, arm_model, q_ready, q_goal, lift)
+                out.append(torch.cat((_segment(q_ready, q_via, m), _segment(q_via, q_goal, m)), 1))
         return torch.stack(out)
+
+
+def _via(
+    name: str, arm_model: ArmModel, q_ready: torch.Tensor, q_goal: torch.Tensor, lift: float
+) -> torch.Tensor:
+    """(B, n) the via configuration `name` (VIAS) between q_ready and q_goal (B, n): the
+    straight line's middle with the hand `lift` higher ("up") or lower ("down")."""
+    return _moved_up(arm_model, 0.5 * (q_ready + q_goal), lift if name == "up" else -lift)
 
 
 def _least(d: torch.Tensor, P: int, B: int, tau: float) -> torch.Tensor:

@@ -11,7 +11,8 @@ those whose pre-grasp is free in the simulator (there the start and goal are not
 
 `--fit` fits p = σ(C (d_path - c)) to the planner's answers on the scenes given (maximum
 likelihood over a grid of c and C) and prints c and C: the criterion's defaults come from such a
-fit on the tuning scenes; run the held-out scenes without it.
+fit on the tuning scenes; run the held-out scenes without it. `--rate` also times the criterion
+(gradients, calls of 100, IK shared with execution.reach) on each scene's samples.
 
     python benchmarks/bench_plan.py --fit gen-shelf:0 gen-shelf:1 gen-table:0 gen-table:1 shelf
     python benchmarks/bench_plan.py gen-shelf:10 gen-shelf:11 gen-table:10 gen-table:11 diner
@@ -60,7 +61,26 @@ class Case:
 HAND_LINKS = {"panda_hand", "panda_leftfinger", "panda_rightfinger"}
 
 
-def cases(scene: str, samples: int, grasps: int, seed: int) -> list[Case]:
+def rate(T: torch.Tensor, context) -> float:
+    """Grasps per second of execution.plan's own logits and backward in calls of 100 over the
+    grasps T (N, 4, 4), the IK shared with execution.reach: both together less reach alone."""
+    reach, plan = ReachCriterion(), PlanCriterion()
+    calls = list(T.split(100))
+
+    def seconds(fn) -> float:
+        start = time.perf_counter()
+        for G in calls:
+            G = G.clone().requires_grad_(True)
+            fn(G).sum().backward()
+        return time.perf_counter() - start
+
+    seconds(lambda G: reach.logits(G, context) + plan.logits(G, context))  # warm
+    both = seconds(lambda G: reach.logits(G, context) + plan.logits(G, context))
+    alone = seconds(lambda G: reach.logits(G, context))
+    return len(T) / (both - alone)
+
+
+def cases(scene: str, samples: int, grasps: int, seed: int, speed: bool = False) -> list[Case]:
     """The kept grasps of one scene, each with the criterion's answer and the planner's."""
     from gracelang import sim
     from gracelang.runner.display import Display
@@ -75,6 +95,8 @@ def cases(scene: str, samples: int, grasps: int, seed: int) -> list[Case]:
         context = perceive_scene(Display(quiet=True), world, world_scene.target, seed).context
         assert context.object is not None
         T = AntipodalSampler().sample(context.object, samples, seed)
+        if speed:
+            print(f"{scene}: {rate(T, context):.0f} grasps/s in calls of 100 ({len(T)} samples)")
         reach, plan = ReachCriterion(), PlanCriterion()
         with torch.no_grad():
             solved = reach.solve(T, context)
@@ -142,6 +164,7 @@ def main() -> None:
     parser.add_argument("--grasps", type=int, default=30, help="kept per scene, at most")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--fit", action="store_true", help="fit the logistic to these scenes")
+    parser.add_argument("--rate", action="store_true", help="also time it on each scene")
     parser.add_argument("--hits", action="store_true", help="list what the missed pre-grasps hit")
     args = parser.parse_args()
     torch.set_num_threads(1)
@@ -149,7 +172,7 @@ def main() -> None:
     rows: list[Case] = []
     for scene in args.scenes:
         start = time.perf_counter()
-        mine = cases(scene, args.samples, args.grasps, args.seed)
+        mine = cases(scene, args.samples, args.grasps, args.seed, args.rate)
         rows += mine
         planner = sum(c.seconds for c in mine)
         took = time.perf_counter() - start

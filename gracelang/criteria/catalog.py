@@ -173,7 +173,7 @@ BUILTINS: dict[str, Builtin] = {
                 0.5,
             ),
             Param("solver", "string", "dls", "IK solver", choices=("dls", "ipopt")),
-            Param("states", "integer", 4, "arm states checked per path segment", 1, 32),
+            Param("states", "integer", 3, "arm states checked per path segment", 1, 32),
             Param(
                 "lift",
                 "length",

@@ -29,7 +29,7 @@ from gracelang.geometry.validate import require_grasps
 if TYPE_CHECKING:
     from gracelang.context import Context
 
-SATURATION = 20.0  # logit at which the horizon sits (as `collision.robot`)
+SATURATION = 10.0  # logit at which the horizon sits: p = 0.99995, where a path is sure
 VIAS = ("up", "down")  # the via configurations (`_via`)
 VIA_DAMPING = 0.05  # λ of the damped pseudo-inverse that moves the hand to the via [m]
 

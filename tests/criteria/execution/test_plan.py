@@ -56,7 +56,7 @@ def test_paths_start_after_the_ready_pose_and_end_at_the_solution():
     up, down = (kinematics.fk(panda.chain, paths[k, :, 3])[0, 2, 3] for k in (1, 2))
     middle = kinematics.fk(panda.chain, straight[3:4])[0, 2, 3]
     assert float(up - middle) > 0.1 and float(middle - down) > 0.1  # lift 0.2 m, damped
-    assert PlanCriterion(lift=0.0).paths(panda, q).shape == (1, 1, 8, 7)
+    assert PlanCriterion(states=4, lift=0.0).paths(panda, q).shape == (1, 1, 8, 7)
 
 
 def test_nothing_in_the_way_is_the_horizon_and_an_obstacle_on_every_path_blocks():

@@ -62,7 +62,7 @@ priority 2: clear
 optimize grace(samples = 16, steps = 3, inner_steps = 1, perturbations = 2, pool = 32)
 """
 SEEDS = 4
-MAX_BODY = 32 * 1024 * 1024  # gracelang.service.http.MAX_BODY
+MAX_BODY = 32 * 1024 * 1024  # gracelang.service.replies.MAX_BODY
 
 
 def cup_cloud(seed: int = 0) -> dict:

@@ -18,10 +18,9 @@ from http.server import BaseHTTPRequestHandler, HTTPServer, ThreadingHTTPServer
 from typing import Any
 
 from gracelang.service.grasps import GraspService
-from gracelang.service.replies import bad, respond
+from gracelang.service.replies import bad, health, refuse_post, respond
 from gracelang.service.workers import WorkerPool, context_key
 
-MAX_BODY = 32 * 1024 * 1024  # [bytes] a 100,000-point cloud as JSON is about 7 MB
 QUEUE = 8  # connections waiting while one request is served (in-process)
 READ_TIMEOUT = 10.0  # [s] for a client to send its whole request
 
@@ -33,17 +32,14 @@ class _Handler(BaseHTTPRequestHandler):
     def do_GET(self) -> None:
         if self.path != "/health":
             return self._send(HTTPStatus.NOT_FOUND, bad("not-found", "GET /health only"))
-        self._send(HTTPStatus.OK, {"ok": True, **self._state()})
+        self._send(HTTPStatus.OK, self._state())
 
     def do_POST(self) -> None:
-        if self.path != "/grasps":
-            return self._send(HTTPStatus.NOT_FOUND, bad("not-found", "POST /grasps only"))
         length = self.headers.get("Content-Length")
-        if length is None or not length.isdigit():
-            return self._send(HTTPStatus.LENGTH_REQUIRED, bad("bad-request", "Content-Length?"))
-        if int(length) > MAX_BODY:
-            message = f"the body has {length} bytes; the limit is {MAX_BODY}"
-            return self._send(HTTPStatus.REQUEST_ENTITY_TOO_LARGE, bad("too-large", message))
+        refused = refuse_post(self.path, length)
+        if refused is not None:
+            return self._send(*refused)
+        assert length is not None
         data = self.rfile.read(int(length))
         if len(data) < int(length):
             self.close_connection = True  # the client went away mid-request: nobody to answer
@@ -80,12 +76,7 @@ class _InProcess(_Handler):
         return respond(self.service, data, arrived)
 
     def _state(self) -> dict[str, Any]:
-        return {
-            "rules_dir": str(self.service.root),
-            "hierarchies": len(self.service.hierarchies),
-            "contexts": len(self.service.contexts),
-            "limits": self.service.limits.as_dict(),
-        }
+        return health(self.service)
 
 
 class _Pooled(_Handler):
@@ -100,6 +91,7 @@ class _Pooled(_Handler):
 
     def _state(self) -> dict[str, Any]:
         return {
+            "ok": True,
             "rules_dir": self.pool.rules_dir,
             "workers": self.pool.health(),
             "limits": self.pool.limits.as_dict(),

@@ -1,6 +1,9 @@
-"""One request's reply, status and JSON body, whoever serves it: the in-process server or a
-worker process (`workers.py`). Every failure becomes `{"ok": false, "error": {...}}` with the
-kind and status of docs/service.md's table; nothing a request does stops the service."""
+"""One request's reply, status and JSON body, whoever serves it: the in-process server, a
+worker process (`workers.py`) or a Ray Serve replica (`ray_serve.py`). Every failure becomes
+`{"ok": false, "error": {...}}` with the kind and status of docs/service.md's table; nothing a
+request does stops the service. The checks a front makes before reading a body
+(`refuse_post`) and the state `GET /health` reports (`health`) are here too, so that every
+front answers alike."""
 
 from __future__ import annotations
 
@@ -12,6 +15,32 @@ from typing import Any
 from gracelang.errors import GraceError, GraceSourceError, ParameterError
 from gracelang.service.grasps import GraspService
 from gracelang.service.requests import LimitError, RequestError
+
+MAX_BODY = 32 * 1024 * 1024  # [bytes] a 100,000-point cloud as JSON is about 7 MB
+
+
+def refuse_post(path: str, length: str | None) -> tuple[int, dict[str, Any]] | None:
+    """The reply to a POST to `path` with header Content-Length `length` that is refused
+    before its body is read (not /grasps, no length, over `MAX_BODY`); None to read it."""
+    if path != "/grasps":
+        return HTTPStatus.NOT_FOUND, bad("not-found", "POST /grasps only")
+    if length is None or not length.isdigit():
+        return HTTPStatus.LENGTH_REQUIRED, bad("bad-request", "Content-Length?")
+    if int(length) > MAX_BODY:
+        message = f"the body has {length} bytes; the limit is {MAX_BODY}"
+        return HTTPStatus.REQUEST_ENTITY_TOO_LARGE, bad("too-large", message)
+    return None
+
+
+def health(service: GraspService) -> dict[str, Any]:
+    """`GET /health`'s body for one warm service: its folder, cache sizes and caps."""
+    return {
+        "ok": True,
+        "rules_dir": str(service.root),
+        "hierarchies": len(service.hierarchies),
+        "contexts": len(service.contexts),
+        "limits": service.limits.as_dict(),
+    }
 
 
 def respond(service: GraspService, data: bytes, arrived: float) -> tuple[int, dict[str, Any]]:

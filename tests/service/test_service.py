@@ -15,6 +15,7 @@ import pytest
 from gracelang.client import GraspClient, ServiceError
 from gracelang.service import GraspService, make_server
 from gracelang.service import http as service_module
+from gracelang.service.replies import MAX_BODY
 
 RULES = """
 criterion clear = collision.boxes(clearance = 2.5 mm)
@@ -166,7 +167,7 @@ def test_bad_context_is_refused(url: str, the_cloud: dict) -> None:
 
 
 def test_oversized_body_is_refused_unread(url: str, the_cloud: dict) -> None:
-    status, answer = raw(url, post(b"{}", length=service_module.MAX_BODY + 1))
+    status, answer = raw(url, post(b"{}", length=MAX_BODY + 1))
     assert status == 413 and answer["error"]["kind"] == "too-large"
     still_answers(url, the_cloud)
 

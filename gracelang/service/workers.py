@@ -128,18 +128,7 @@ class WorkerPool:
                 w.process.join()
 
     def _route(self, key: str) -> int | None:
-        """The worker that holds `key`'s context unless another has fewer requests in hand;
-        else the least busy; None when every worker's hands are full."""
-        least = min(self.workers, key=lambda w: (w.busy, w.index))
-        if least.busy >= QUEUE_PER_WORKER:
-            return None
-        held = self._affinity.get(key)
-        index = held if held is not None and self.workers[held].busy <= least.busy else least.index
-        self._affinity[key] = index
-        self._affinity.move_to_end(key)
-        while len(self._affinity) > AFFINITY_KEYS:
-            self._affinity.popitem(last=False)
-        return index
+        return route([w.busy for w in self.workers], self._affinity, key)
 
     def _finish(self, rid: int, reply: tuple[int, dict[str, Any]]) -> None:
         """Answer request `rid` once (under the lock); later replies for it are dropped."""
@@ -215,6 +204,23 @@ class WorkerPool:
                 continue
             if rid is None:
                 ready.add(index)
+
+
+def route(busy: list[int], affinity: OrderedDict[str, int], key: str) -> int | None:
+    """Which server takes a request for context `key`, given each one's requests in hand
+    (`busy`) and which last served each context (`affinity`, updated): the one that holds
+    `key`'s context unless another has fewer in hand; else the least busy; None when every
+    server has `QUEUE_PER_WORKER` in hand."""
+    least = min(range(len(busy)), key=lambda i: (busy[i], i))
+    if busy[least] >= QUEUE_PER_WORKER:
+        return None
+    held = affinity.get(key)
+    index = held if held is not None and busy[held] <= busy[least] else least
+    affinity[key] = index
+    affinity.move_to_end(key)
+    while len(affinity) > AFFINITY_KEYS:
+        affinity.popitem(last=False)
+    return index
 
 
 def context_key(body: Any) -> str:

@@ -1,13 +1,14 @@
-"""`gracec serve [--host 127.0.0.1 --port 8642 --workers N --limits ...]`: answer grasp requests
-from warm processes."""
+"""`gracec serve [--host 127.0.0.1 --port 8642 --workers N --ray local|ADDRESS --limits ...]`:
+answer grasp requests from warm processes, on this machine or as replicas on a Ray cluster."""
 
 from __future__ import annotations
 
 import argparse
 import signal
+from pathlib import Path
 from typing import Any, TextIO
 
-from gracelang.cli.registry import EXIT_OK, EXIT_USAGE, command
+from gracelang.cli.registry import EXIT_OK, EXIT_RUNTIME, EXIT_USAGE, command
 
 DEFAULT_PORT = 8642
 
@@ -26,7 +27,14 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         "--workers",
         type=int,
         help="worker processes, each warm with its own caches, behind one listener "
-        "(default: none, one request at a time in this process)",
+        "(default: none, one request at a time in this process); with --ray, the replicas "
+        "(default 1)",
+    )
+    parser.add_argument(
+        "--ray",
+        metavar="local|ADDRESS",
+        help="serve from Ray Serve replicas on the cluster at ADDRESS (`ray start --head`'s "
+        "address), or on a Ray instance started here (local); pip install 'gracelang[serve]'",
     )
     parser.add_argument(
         "--limits",
@@ -47,10 +55,11 @@ def _interrupt(signum: int, frame: Any) -> None:
     "serve grasp requests over HTTP",
     "Keep compiled hierarchies, backends and perceived scenes loaded and answer POST /grasps "
     "requests (rules, context or a batch of them, method overrides, seed, deadline) with ranked "
-    "grasps as JSON; one request at a time, or --workers processes side by side. Message "
-    "format: docs/service.md.",
+    "grasps as JSON; one request at a time, --workers processes side by side, or --ray "
+    "replicas across a cluster's machines. Message format: docs/service.md.",
     _arguments,
-    epilog="example: gracec serve --port 8642 --rules-dir rules --workers 2",
+    epilog="examples: gracec serve --port 8642 --rules-dir rules --workers 2; "
+    "gracec serve --ray 10.0.0.1:6379 --host 0.0.0.0 --workers 4",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Serve until interrupted (Ctrl-C or SIGTERM)."""
@@ -67,6 +76,8 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if args.workers is not None and args.workers < 1:
         print("gracec serve: --workers must be at least 1", file=err)
         return EXIT_USAGE
+    if args.ray:
+        return _serve_on_ray(args, out, err)
     pool = None
     try:
         limits = Limits.parse(args.limits)
@@ -99,4 +110,42 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         server.server_close()
         if pool is not None:
             pool.close()
+    return EXIT_OK
+
+
+def _serve_on_ray(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    """`--ray`: deploy the replicas, print the serving line once they are ready, and take the
+    deployment down (and a local Ray instance) on Ctrl-C or SIGTERM."""
+    from gracelang.errors import BackendUnavailableError
+    from gracelang.service import Limits, RequestError
+    from gracelang.service.ray_serve import start
+
+    replicas = args.workers or 1
+    root = Path(args.rules_dir).resolve()
+    if not root.is_dir():
+        print(f"gracec serve: the rules folder {args.rules_dir} is not a folder", file=err)
+        return EXIT_USAGE
+    try:
+        limits = Limits.parse(args.limits)
+        deployed = start(args.ray, root, limits, replicas, args.host, args.port)
+    except BackendUnavailableError as e:
+        print(f"gracec serve: {e}", file=err)
+        return EXIT_RUNTIME
+    except (RequestError, OSError, ValueError, RuntimeError, ConnectionError) as e:
+        print(f"gracec serve: {e}", file=err)
+        return EXIT_USAGE
+    signal.signal(signal.SIGTERM, _interrupt)
+    where = "a local Ray instance" if args.ray == "local" else f"the Ray cluster at {args.ray}"
+    print(
+        f"serving {root} on {deployed.url} (POST /grasps, GET /health), {replicas} replicas "
+        f"on {where}",
+        file=out,
+    )
+    out.flush()
+    try:
+        signal.pause()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        deployed.close()
     return EXIT_OK

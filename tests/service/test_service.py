@@ -1,5 +1,7 @@
 """`gracec serve` on the loopback address: good and bad requests, a client that goes away, and
-the service still answering after each."""
+the service still answering after each; every test that takes `url` runs against the
+in-process server and against the Ray Serve deployment (2 replicas, a local Ray instance,
+`-m slow`)."""
 
 from __future__ import annotations
 
@@ -45,21 +47,12 @@ def cloud(seed: int = 0) -> dict:
     }
 
 
-@pytest.fixture(scope="module")
-def folders(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
-    base = tmp_path_factory.mktemp("service")
-    rules, outside = base / "rules", base / "outside"
-    rules.mkdir()
-    outside.mkdir()
-    (rules / "small.grace").write_text(RULES)
-    (rules / "shared.grace").write_text("criterion clear = collision.boxes()\n")
-    (outside / "secret.grace").write_text(SECRET + "\n")
-    (rules / "link.grace").symlink_to(outside / "secret.grace")
-    return rules, outside
-
-
-@pytest.fixture(scope="module")
-def url(folders: tuple[Path, Path]) -> Iterator[str]:
+@pytest.fixture(scope="module", params=["in-process", pytest.param("ray", marks=pytest.mark.slow)])
+def url(request: pytest.FixtureRequest, folders: tuple[Path, Path]) -> Iterator[str]:
+    """The service's URL: the standard library's server in this process, or Ray Serve's."""
+    if request.param == "ray":
+        yield request.getfixturevalue("ray_url")
+        return
     server = make_server(GraspService(folders[0]), "127.0.0.1", 0)
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()

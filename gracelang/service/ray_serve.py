@@ -1,0 +1,239 @@
+"""`gracec serve --ray local|ADDRESS`: the grasp service as a Ray Serve application.
+
+Behind Ray Serve's HTTP proxy, `GraspFront` (one replica, no CPU of its own) checks and reads
+each request as `http.py` does and hands its bytes to one of N `GraspReplica` deployments of
+one replica each (one CPU each, placed by Ray on whichever machines of the cluster have one).
+Every replica holds a warm `GraspService` of its own: compiled rules, perceived contexts and the
+criteria's caches, nothing shared. The statuses and bodies are those of the standard-library
+server (`replies.py`: the checks before a body is read, `respond`, `health`), so
+`gracelang.client.GraspClient` talks to it unchanged.
+
+The front routes as `--workers` does (`workers.route`): a request goes to the replica that last
+served its context unless another has fewer requests in hand, then to the least busy one; with
+`QUEUE_PER_WORKER` in hand everywhere the answer is 503 `busy`. Routing changes only the speed:
+an answer depends on the request alone, so every replica gives the same grasps for the same
+request and seed. A replica that dies is started again by Serve; the requests it held are
+answered with 500 `worker-crashed`. Ray is imported only here, when `--ray` asks for it
+(`pip install 'gracelang[serve]'`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+import os
+import socket
+import time
+from collections import OrderedDict
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from gracelang.errors import BackendUnavailableError
+from gracelang.service.http import READ_TIMEOUT
+from gracelang.service.limits import Limits
+from gracelang.service.replies import bad, health, refuse_post, respond
+from gracelang.service.workers import QUEUE_PER_WORKER, context_key, route
+
+APP = "gracelang"  # the Serve application's name on the cluster
+FRONT_REQUESTS = 256  # requests the front holds at once (reading, waiting for a replica)
+REPLICA_HEADER = "X-Gracelang-Replica"  # which replica answered: host:pid
+INSTALL = "pip install 'gracelang[serve]'"
+
+
+class GraspReplica:
+    """One replica: a warm service answering one grasp request at a time (in a thread, so that
+    its health is answered while it works)."""
+
+    def __init__(self, rules_dir: str, limits: Limits) -> None:
+        import torch
+
+        from gracelang.service.grasps import GraspService
+
+        torch.set_num_threads(int(os.environ.get("GRACE_THREADS", "1")))
+        import gracelang.optim  # noqa: F401  (warm: the optimizer and torch loaded before serving)
+
+        self.service = GraspService(rules_dir, limits)
+        self.name = f"{socket.gethostname()}:{os.getpid()}"
+        self.served = 0
+        self._turn = asyncio.Lock()
+
+    async def answer(self, data: bytes, arrived: float) -> tuple[int, dict[str, Any], str]:
+        """`respond`'s status and body for the request bytes `data`, and this replica's name."""
+        async with self._turn:
+            status, body = await asyncio.to_thread(respond, self.service, data, arrived)
+            self.served += 1
+        return int(status), body, self.name
+
+    async def health(self) -> dict[str, Any]:
+        state = health(self.service)
+        return {"replica": self.name, "served": self.served, "contexts": state["contexts"]}
+
+
+class GraspFront:
+    """The ingress: `GET /health` and `POST /grasps` as Starlette requests, each answered by
+    one of the `replicas` (deployment handles), routed by context."""
+
+    def __init__(self, rules_dir: str, limits: Limits, *replicas: Any) -> None:
+        self.rules_dir, self.limits, self.replicas = rules_dir, limits, replicas
+        self.busy = [0] * len(replicas)
+        self.affinity: OrderedDict[str, int] = OrderedDict()
+
+    async def __call__(self, request: Any) -> Any:
+        arrived = time.time()  # the deadline counts from here, waiting for a replica included
+        path, method = request.url.path, request.method
+        if method == "GET":
+            if path != "/health":
+                return _reply(404, bad("not-found", "GET /health only"))
+            return _reply(200, await self._health())
+        if method != "POST":
+            return _reply(501, bad("bad-request", "GET /health or POST /grasps"))
+        length = request.headers.get("content-length")
+        refused = refuse_post(path, length)
+        if refused is not None:
+            return _reply(*refused)
+        try:
+            data = await asyncio.wait_for(request.body(), READ_TIMEOUT)
+        except Exception:  # the client stalled or went away mid-request: nobody to answer
+            return _reply(400, bad("bad-request", "the body did not arrive"))
+        try:
+            key = context_key(json.loads(data))
+        except (UnicodeDecodeError, json.JSONDecodeError):
+            key = ""  # the replica answers it with `bad-json`
+        index = route(self.busy, self.affinity, key)
+        if index is None:
+            limit = QUEUE_PER_WORKER * len(self.busy)
+            message = f"all replicas have {QUEUE_PER_WORKER} requests in hand ({limit} in all)"
+            return _reply(503, bad("busy", message + "; retry later"))
+        self.busy[index] += 1
+        try:
+            status, body, replica = await self.replicas[index].answer.remote(data, arrived)
+        except Exception as e:  # RayActorError and kin: Serve starts the replica again
+            for held in [k for k, i in self.affinity.items() if i == index]:
+                del self.affinity[held]
+            message = f"replica {index} stopped while it held this request ({type(e).__name__}); "
+            message += "it is being restarted: the request may be sent again"
+            return _reply(500, bad("worker-crashed", message))
+        finally:
+            self.busy[index] -= 1
+        return _reply(status, body, replica)
+
+    async def _health(self) -> dict[str, Any]:
+        """`http.py`'s pooled health: the folder, each replica's state, the caps."""
+        states = await asyncio.gather(
+            *(r.health.remote() for r in self.replicas), return_exceptions=True
+        )
+        replicas = []
+        for index, state in enumerate(states):
+            alive = isinstance(state, dict)
+            replicas.append(
+                {"index": index, "alive": alive, "busy": self.busy[index]}
+                | (state if isinstance(state, dict) else {})
+            )
+        return {
+            "ok": True,
+            "rules_dir": self.rules_dir,
+            "replicas": replicas,
+            "limits": self.limits.as_dict(),
+        }
+
+
+def _reply(status: int, body: dict[str, Any], replica: str = "") -> Any:
+    from starlette.responses import Response
+
+    headers = {"Connection": "close"}  # one request a connection, as the standard library's
+    if replica:
+        headers[REPLICA_HEADER] = replica
+    content = json.dumps(body).encode()
+    return Response(content, int(status), headers, media_type="application/json")
+
+
+@dataclass
+class RayService:
+    """A running deployment: its URL, and `close` to take it down (and a local Ray with it)."""
+
+    url: str
+    replicas: int
+    local: bool
+
+    def close(self) -> None:
+        import ray
+        from ray import serve
+
+        if self.local:
+            serve.shutdown()
+        else:
+            serve.delete(APP)
+        ray.shutdown()
+
+
+def import_serve() -> Any:
+    """Ray Serve, or a BackendUnavailableError with the install line."""
+    try:
+        from ray import serve
+    except ImportError as e:
+        raise BackendUnavailableError("ray", "Ray Serve is not installed", INSTALL) from e
+    return serve
+
+
+def start(
+    address: str,
+    rules_dir: str | Path,
+    limits: Limits,
+    replicas: int = 1,
+    host: str = "127.0.0.1",
+    port: int = 8642,
+    cpus: int | None = None,
+) -> RayService:
+    """Deploy `replicas` warm services reading `rules_dir` on Ray (`address`, or "local": a
+    Ray instance started here with `cpus` CPUs), behind Serve's proxy on host:port (port 0:
+    a free one); returns once every replica is ready."""
+    serve = import_serve()
+    import ray
+
+    local = address == "local"
+    folder = str(Path(rules_dir).resolve())
+    if not ray.is_initialized():
+        ray.init(**_init_args(address, cpus))
+    if port == 0:
+        port = _free_port(host)
+    serve.start(http_options={"host": host, "port": port})
+    grasps = serve.deployment(
+        GraspReplica,
+        num_replicas=1,
+        max_ongoing_requests=QUEUE_PER_WORKER + 1,  # the front's requests and a health call
+        ray_actor_options={"num_cpus": 1},
+    )
+    front = serve.deployment(
+        GraspFront,
+        name="front",
+        num_replicas=1,
+        max_ongoing_requests=FRONT_REQUESTS,
+        ray_actor_options={"num_cpus": 0},
+    )
+    workers = [grasps.options(name=f"grasps-{i}").bind(folder, limits) for i in range(replicas)]
+    app = front.bind(folder, limits, *workers)
+    serve.run(app, name=APP, route_prefix="/")
+    return RayService(f"http://{host}:{port}", replicas, local)
+
+
+def _init_args(address: str, cpus: int | None) -> dict[str, Any]:
+    """`ray.init`'s arguments: connect to `address`, or start a quiet local instance whose
+    workers import this very gracelang."""
+    if address != "local":
+        return {"address": address, "log_to_driver": False}
+    os.environ.setdefault("RAY_worker_niceness", "0")  # Ray nices workers to 15 by default
+    root = str(Path(__file__).resolve().parents[2])
+    path = os.pathsep.join(p for p in (root, os.environ.get("PYTHONPATH")) if p)
+    return {
+        "num_cpus": cpus or os.cpu_count(),
+        "include_dashboard": False,
+        "log_to_driver": False,
+        "runtime_env": {"env_vars": {"PYTHONPATH": path}},
+    }
+
+
+def _free_port(host: str) -> int:
+    with socket.socket() as s:
+        s.bind((host, 0))
+        return int(s.getsockname()[1])

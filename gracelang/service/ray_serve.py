@@ -20,6 +20,7 @@ answered with 500 `worker-crashed`. Ray is imported only here, when `--ray` asks
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import json
 import os
 import socket
@@ -106,8 +107,12 @@ class GraspFront:
             message = f"all replicas have {QUEUE_PER_WORKER} requests in hand ({limit} in all)"
             return _reply(503, bad("busy", message + "; retry later"))
         self.busy[index] += 1
+        from ray.exceptions import RayTaskError
+
         try:
             status, body, replica = await self.replicas[index].answer.remote(data, arrived)
+        except RayTaskError as e:  # a bug in the replica's code: `respond` itself never raises
+            return _reply(500, bad("internal", str(e.cause if e.cause is not None else e)))
         except Exception as e:  # RayActorError and kin: Serve starts the replica again
             for held in [k for k, i in self.affinity.items() if i == index]:
                 del self.affinity[held]
@@ -160,11 +165,13 @@ class RayService:
         import ray
         from ray import serve
 
-        if self.local:
-            serve.shutdown()
-        else:
-            serve.delete(APP)
-        ray.shutdown()
+        try:
+            if self.local:
+                serve.shutdown()
+            else:
+                serve.delete(APP)
+        finally:
+            ray.shutdown()
 
 
 def import_serve() -> Any:
@@ -187,17 +194,29 @@ def start(
 ) -> RayService:
     """Deploy `replicas` warm services reading `rules_dir` on Ray (`address`, or "local": a
     Ray instance started here with `cpus` CPUs), behind Serve's proxy on host:port (port 0:
-    a free one); returns once every replica is ready."""
+    a free one); returns once every replica is ready. A deployment that fails is taken down
+    (and a local Ray with it) before the error is raised."""
     serve = import_serve()
     import ray
 
-    local = address == "local"
-    folder = str(Path(rules_dir).resolve())
     if not ray.is_initialized():
         ray.init(**_init_args(address, cpus))
-    if port == 0:
-        port = _free_port(host)
-    serve.start(http_options={"host": host, "port": port})
+    port = _free_port(host) if port == 0 else port
+    deployed = RayService(f"http://{host}:{port}", replicas, address == "local")
+    try:
+        serve.start(http_options={"host": host, "port": port})
+        serve.run(_application(Path(rules_dir).resolve(), limits, replicas), name=APP)
+    except BaseException:
+        with contextlib.suppress(Exception):  # the deployment's own error is the one to see
+            deployed.close()
+        raise
+    return deployed
+
+
+def _application(folder: Path, limits: Limits, replicas: int) -> Any:
+    """The front bound to `replicas` deployments of one `GraspReplica` each."""
+    from ray import serve
+
     grasps = serve.deployment(
         GraspReplica,
         num_replicas=1,
@@ -211,10 +230,8 @@ def start(
         max_ongoing_requests=FRONT_REQUESTS,
         ray_actor_options={"num_cpus": 0},
     )
-    workers = [grasps.options(name=f"grasps-{i}").bind(folder, limits) for i in range(replicas)]
-    app = front.bind(folder, limits, *workers)
-    serve.run(app, name=APP, route_prefix="/")
-    return RayService(f"http://{host}:{port}", replicas, local)
+    bound = [grasps.options(name=f"grasps-{i}").bind(str(folder), limits) for i in range(replicas)]
+    return front.bind(str(folder), limits, *bound)
 
 
 def _init_args(address: str, cpus: int | None) -> dict[str, Any]:

@@ -12,9 +12,9 @@ The front routes as `--workers` does (`workers.route`): a request goes to the re
 served its context unless another has fewer requests in hand, then to the least busy one; with
 `QUEUE_PER_WORKER` in hand everywhere the answer is 503 `busy`. Routing changes only the speed:
 an answer depends on the request alone, so every replica gives the same grasps for the same
-request and seed. A replica that dies is started again by Serve; the requests it held are
-answered with 500 `worker-crashed`. Ray is imported only here, when `--ray` asks for it
-(`pip install 'gracelang[serve]'`).
+request and seed. A replica that dies is started again by Serve, which sends the requests it
+held to it again; where Serve gives up, they are answered with 500 `worker-crashed`. Ray is
+imported only here, when `--ray` asks for it (`pip install 'gracelang[serve]'`).
 """
 
 from __future__ import annotations
@@ -37,6 +37,7 @@ from gracelang.service.replies import bad, health, refuse_post, respond
 from gracelang.service.workers import QUEUE_PER_WORKER, context_key, route
 
 APP = "gracelang"  # the Serve application's name on the cluster
+HEALTH_TIMEOUT = 5.0  # [s] for a replica to tell its state; else it is reported not alive
 FRONT_REQUESTS = 256  # requests the front holds at once (reading, waiting for a replica)
 REPLICA_HEADER = "X-Gracelang-Replica"  # which replica answered: host:pid
 INSTALL = "pip install 'gracelang[serve]'"
@@ -125,9 +126,10 @@ class GraspFront:
 
     async def _health(self) -> dict[str, Any]:
         """`http.py`'s pooled health: the folder, each replica's state, the caps."""
-        states = await asyncio.gather(
-            *(r.health.remote() for r in self.replicas), return_exceptions=True
+        asked = (
+            asyncio.wait_for(_awaited(r.health.remote()), HEALTH_TIMEOUT) for r in self.replicas
         )
+        states = await asyncio.gather(*asked, return_exceptions=True)
         replicas = []
         for index, state in enumerate(states):
             alive = isinstance(state, dict)
@@ -141,6 +143,10 @@ class GraspFront:
             "replicas": replicas,
             "limits": self.limits.as_dict(),
         }
+
+
+async def _awaited(response: Any) -> Any:
+    return await response
 
 
 def _reply(status: int, body: dict[str, Any], replica: str = "") -> Any:

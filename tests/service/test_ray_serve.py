@@ -8,8 +8,11 @@ from __future__ import annotations
 import http.client
 import io
 import json
+import os
 import signal
 import sys
+import threading
+import time
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
@@ -58,6 +61,40 @@ def test_every_replica_gives_the_grasps_of_the_service_in_process(
     assert [r["index"] for r in health["replicas"]] == list(range(RAY_REPLICAS))
     assert {r["replica"] for r in health["replicas"]} == set(answers)
     assert all(r["alive"] and r["served"] >= 1 for r in health["replicas"])
+
+
+@pytest.mark.slow
+def test_a_replica_that_dies_is_restarted_and_its_request_answered(
+    ray_url: str, folders: tuple[Path, Path]
+) -> None:
+    client = GraspClient(ray_url, timeout=120)
+    victim = client.health()["replicas"][0]
+    pid = int(victim["replica"].rsplit(":", 1)[1])
+    os.kill(pid, signal.SIGSTOP)  # holds the request without answering it
+    replies: list[Any] = []
+    body = {"rules": "small.grace", "context": {"cloud": cloud(11)}, "seed": 0}
+    asking = threading.Thread(target=lambda: replies.append(raw_post(ray_url, body)))
+    asking.start()  # a context no replica holds goes to the least busy, the first of equals
+    while client.health()["replicas"][0]["busy"] == 0:
+        time.sleep(0.05)
+    os.kill(pid, signal.SIGKILL)
+    asking.join(120)
+    status, answer = replies[0]  # Serve sent it again, to the restarted replica
+    assert status == 200, answer
+    assert answer["grasps"] == GraspService(folders[0]).answer(body)["grasps"]
+    after = client.health()["replicas"]
+    assert all(r["alive"] for r in after) and after[0]["replica"] != victim["replica"]
+
+
+def raw_post(url: str, body: dict) -> tuple[int, dict]:
+    host, port = url.removeprefix("http://").split(":")
+    connection = http.client.HTTPConnection(host, int(port), timeout=120)
+    try:
+        connection.request("POST", "/grasps", json.dumps(body))
+        response = connection.getresponse()
+        return response.status, json.loads(response.read())
+    finally:
+        connection.close()
 
 
 class _Deployed:

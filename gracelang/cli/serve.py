@@ -131,14 +131,14 @@ def _serve_on_ray(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     except BackendUnavailableError as e:
         print(f"gracec serve: {e}", file=err)
         return EXIT_RUNTIME
-    except (RequestError, OSError, ValueError, RuntimeError, ConnectionError) as e:
+    except (RequestError, OSError, ValueError, RuntimeError) as e:
         print(f"gracec serve: {e}", file=err)
         return EXIT_USAGE
-    signal.signal(signal.SIGTERM, _interrupt)
+    signal.signal(signal.SIGTERM, _interrupt)  # after ray.init, which sets its own handler
     where = "a local Ray instance" if args.ray == "local" else f"the Ray cluster at {args.ray}"
     print(
-        f"serving {root} on {deployed.url} (POST /grasps, GET /health), {replicas} replicas "
-        f"on {where}",
+        f"serving {root} on {deployed.url} (POST /grasps, GET /health), {replicas} "
+        f"replica{'s' if replicas > 1 else ''} on {where}",
         file=out,
     )
     out.flush()

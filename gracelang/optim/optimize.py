@@ -64,7 +64,8 @@ def optimize(
 ) -> OptimizationResult:
     """Find grasps for `hierarchy` in `context`; see the module doc for methods and parameters.
 
-    `initial` (n, 4, 4) replaces sampling; otherwise `sampler` (default: antipodal) draws
+    `initial` (n, 4, 4) replaces sampling; otherwise `sampler` (default: antipodal, for the
+    context's robot's gripper) draws
     `samples` grasps on `context.object`, or `pool` of them for a method with a pool (`grace`,
     `es`: the population starts from the best `samples` of the pool, or of `initial`; see
     `gracelang.optim.pool`). Runs on one torch thread (see `gracelang.threads`).
@@ -93,6 +94,7 @@ def _optimize(
     budget = float(params.get("deadline", 0.0))
     deadline = Deadline(budget if budget > 0 else None, begin)
     seed = int(params["seed"])
+    sampler = sampler or AntipodalSampler.for_robot(context.robot_description)
     generator = torch.Generator().manual_seed(seed)
     start = time.perf_counter()
     grasps = _initial(context, initial, sampler, drawn_count(params), seed)
@@ -108,9 +110,7 @@ def _optimize(
     def draw(count: int, round_: int) -> torch.Tensor:
         assert cloud is not None  # `_initial` sampled on it
         begin = time.perf_counter()
-        more = (sampler or AntipodalSampler()).sample(
-            cloud, count, seed + round_ * ROUND_SEED_STRIDE
-        )
+        more = sampler.sample(cloud, count, seed + round_ * ROUND_SEED_STRIDE)
         drawing[0] += time.perf_counter() - begin
         return more
 
@@ -151,9 +151,7 @@ def drawn_count(params: Mapping[str, ParamValue]) -> int:
     return max(pool, samples) if pool > 0 else samples
 
 
-def _initial(
-    context: Context, initial: Any, sampler: Sampler | None, n: int, seed: int
-) -> torch.Tensor:
+def _initial(context: Context, initial: Any, sampler: Sampler, n: int, seed: int) -> torch.Tensor:
     if initial is not None:
         return as_grasps(initial)
     if context.object is None:
@@ -161,4 +159,4 @@ def _initial(
             "the context has no object cloud to sample grasps on; pass "
             "`initial` grasps or build the context with object points"
         )
-    return (sampler or AntipodalSampler()).sample(context.object, n, seed)
+    return sampler.sample(context.object, n, seed)

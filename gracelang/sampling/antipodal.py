@@ -13,37 +13,60 @@ There the sampler pinches across the part instead: it draws a closing axis in th
 of p1, spans the cloud's extent along that line (within the ray radius) and, if the span fits
 the hand, closes on its midpoint with the surface just behind the fingertips, so the finger
 pads take the part's edges and the tips do not reach far past it (into the table it lies on).
+
+The hand is a robot's gripper (`AntipodalSampler.for_robot`, the Panda's by default): its
+opening bounds the widths, its fingertips place the contacts (`CONTACT_BEHIND_TIP`,
+`PINCH_BEHIND_TIP`), its palm, fingers and wrist are the boxes the object must stay out of.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import torch
 
 from gracelang.context import ObjectCloud
 from gracelang.geometry import gripper
+from gracelang.geometry.gripper import GripperModel
+from gracelang.robots import Robot
 from gracelang.sampling import kernels
 from gracelang.sampling.base import SamplingError
 from gracelang.sampling.normals import estimate_normals
 
 SCREEN_STRIDE = 8  # the coarse collision pass of `_hand_clear` uses every 8th object point
+WIDTH_MARGIN = 0.008  # [m] the widest span taken is the gripper's max opening less this
+# [m] how far behind the fingertips (along -z) a contact midpoint lies, and a pinched surface
+# (the fingertips end 1-4 mm past it); tuned on the Panda, whose fingertips are 0.1122 m from
+# its hand base, as those depths: 0.092 .. 0.104 m and 0.108 .. 0.111 m
+_PANDA_TIP = 0.1122
+CONTACT_BEHIND_TIP = (_PANDA_TIP - 0.092, _PANDA_TIP - 0.104)
+PINCH_BEHIND_TIP = (_PANDA_TIP - 0.108, _PANDA_TIP - 0.111)
+
+
+def _behind(tip: float, behind: tuple[float, float]) -> tuple[float, float]:
+    return (tip - behind[0], tip - behind[1])
 
 
 @dataclass(frozen=True)
 class AntipodalSampler:
-    """Antipodal grasps on an object cloud (see module doc). Lengths in m, angles in rad."""
+    """Antipodal grasps on an object cloud (see module doc). Lengths in m, angles in rad.
 
-    max_width: float = gripper.MAX_OPENING - 0.008  # widest object span the hand takes
+    `max_width`, `depth` and `pinch_depth` left None come from `hand`: its max opening less
+    `WIDTH_MARGIN`, and its fingertip depth less `CONTACT_BEHIND_TIP` / `PINCH_BEHIND_TIP`.
+    """
+
+    hand: GripperModel = field(default=gripper.DEFAULT, repr=False, compare=False)
+    # None below: from `hand` (see the class doc)
+    max_width: float = None  # type: ignore[assignment]  # widest object span taken
     min_width: float = 0.002
     ray_radius: float = 0.004  # radius of the cylinder that finds p2
     cone: float = math.radians(25.0)  # how far n2 may deviate from the closing axis
     approaches: int = 8  # approach directions per contact pair
-    depth: tuple[float, float] = (0.092, 0.104)  # hand base to contact midpoint, along +z
-    # hand base to a pinched surface: the fingertips (0.1129) end 2-5 mm past it
-    pinch_depth: tuple[float, float] = (0.108, 0.111)
+    depth: tuple[float, float] = None  # type: ignore[assignment]  # base to contact midpoint
+    pinch_depth: tuple[float, float] = None  # type: ignore[assignment]  # base to pinched surface
     pinch_thickness: float = 0.015  # thickest part pinched across (thicker: sides are seen)
     pinch_tilt: float = math.radians(10.0)  # largest tilt of a pinch's approach off the face
     pinch_approaches: int = 2  # tilts per pinch: it has one way in, onto its face
@@ -52,6 +75,21 @@ class AntipodalSampler:
     max_points: int = 2048  # object points used (a seeded subsample)
     rounds: int = 6  # candidate rounds (doubling) before giving up on reaching n
     chunk: int = 128  # pinch points handled at once
+
+    def __post_init__(self) -> None:
+        tip = self.hand.fingertip_depth
+        if self.max_width is None:
+            object.__setattr__(self, "max_width", self.hand.max_opening - WIDTH_MARGIN)
+        if self.depth is None:
+            object.__setattr__(self, "depth", _behind(tip, CONTACT_BEHIND_TIP))
+        if self.pinch_depth is None:
+            object.__setattr__(self, "pinch_depth", _behind(tip, PINCH_BEHIND_TIP))
+
+    @classmethod
+    def for_robot(cls, robot: str | Path | Robot, **values: object) -> AntipodalSampler:
+        """The sampler for a robot's gripper (a shipped name, a description file or a
+        `Robot`); `values` set the other fields."""
+        return cls(hand=gripper.gripper_model(robot), **values)  # type: ignore[arg-type]
 
     def sample(self, cloud: ObjectCloud, n: int, seed: int) -> torch.Tensor:
         """Up to `n` grasps (n', 4, 4) float64 in the world frame; raises SamplingError if none."""
@@ -199,7 +237,7 @@ class AntipodalSampler:
             torch.from_numpy(a)
             for a in kernels.spans(
                 pts.numpy(), p1c.numpy(), n1.contiguous().numpy(), x.contiguous().numpy(),
-                self.ray_radius, gripper.FINGER_WIDTH / 2, self.pinch_thickness,
+                self.ray_radius, self.hand.finger_width / 2, self.pinch_thickness,
             )
         )  # fmt: skip
         width = high - low
@@ -235,7 +273,7 @@ class AntipodalSampler:
         them cheaply first; the survivors are checked against all points (the same answer as a
         single full pass).
         """
-        centers, halves = gripper.box_arrays(gripper.MAX_OPENING, padding=0.0, wrist=True)
+        centers, halves = self.hand.box_arrays(None, padding=0.0, wrist=True)
         R = grasps[:, :3, :3].contiguous().numpy()
         t = grasps[:, :3, 3].contiguous().numpy()
         pts = points.numpy()

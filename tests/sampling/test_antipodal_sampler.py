@@ -186,3 +186,29 @@ def test_rounds_grow_by_the_yield_so_far_within_a_doubling() -> None:
     assert _next_round(50, 10, 0.5) == 40  # 10 missing at 0.5 a point: 20, twice for safety
     assert _next_round(50, 1, 0.9) == 32  # never a tiny round
     assert _next_round(50, 500, 0.1) == 100  # never more than a doubling
+
+
+def test_the_default_hand_is_the_pandas_at_its_measured_depths() -> None:
+    s = AntipodalSampler()
+    assert s.max_width == gripper.MAX_OPENING - 0.008
+    assert s.depth == (0.092, 0.104) and s.pinch_depth == (0.108, 0.111)
+    assert AntipodalSampler.for_robot("panda") == s
+
+
+@pytest.mark.parametrize("robot", ["ur5e_2f85", "xarm7_2f85"])
+def test_another_gripper_grasps_between_its_own_pads(robot: str) -> None:
+    s = AntipodalSampler.for_robot(robot)
+    hand = gripper.gripper_model(robot)
+    assert s.max_width == hand.max_opening - 0.008
+    pad_back = hand.fingertip_depth - hand.pad_length
+    assert pad_back < s.depth[0] < s.depth[1] < hand.fingertip_depth
+    cloud = box_cloud((0.015, 0.015, 0.06))
+    T = s.sample(cloud, 40, seed=3)
+    local = se3.transform_points(se3.inverse(T)[:, None], torch.as_tensor(cloud.points)[None])
+    between = (local[..., 0].abs() < 0.02) & (local[..., 1].abs() < 0.01)  # (K, N)
+    # each grasp's contacts lie on the pads: object points between them at the pads' depths
+    on_pads = between & (local[..., 2] > pad_back) & (local[..., 2] < hand.fingertip_depth)
+    assert on_pads.any(-1).all()
+    for box in hand.hand_boxes()[:1]:
+        inside = torch.as_tensor(box.half_extents) - (local - torch.as_tensor(box.center)).abs()
+        assert not (inside > 0.002).all(-1).any()

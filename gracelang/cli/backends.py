@@ -41,6 +41,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         for p in schema.params:
             unit = {"length": " [m]", "angle": " [rad]"}.get(p.kind, "")
             default = "required" if p.required else f"default {p.default!r}"
+            default = f"default: {p.unset}" if p.default is None and p.unset else default
             print(
                 f"  {p.name:<16} {p.kind}{unit}, {default}, {p.describe_range()}: {p.doc}", file=out
             )

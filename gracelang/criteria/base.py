@@ -33,7 +33,7 @@ class Criterion(ABC):
             raise BackendError(self.name, f"unknown parameters {unknown}; valid: {sorted(known)}")
         settings = {p.name: p.default for p in self.params}
         settings.update(values)
-        missing = [k for k, v in settings.items() if v is None]
+        missing = [p.name for p in self.params if p.required and settings[p.name] is None]
         if missing:
             raise BackendError(self.name, f"missing required parameters {missing}")
         self.settings: Mapping[str, Any] = MappingProxyType(settings)

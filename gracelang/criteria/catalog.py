@@ -17,6 +17,8 @@ AUTO_TASK = "auto"  # intention.region: take the task from the context's intent
 # execution.plan's logistic in the path clearance, fitted to the planner (benchmarks/bench_plan.py)
 PLAN_CLEARANCE = 0.002  # [m]
 PLAN_SHARPNESS = 200.0  # [1/m]
+WIDEST_OPENING = 0.2  # [m] any gripper's; the criterion checks the context robot's own
+ROBOT_OPENING = "the robot's max opening (0.08 m on the Panda)"
 
 
 @dataclass(frozen=True)
@@ -205,7 +207,13 @@ BUILTINS: dict[str, Builtin] = {
                 low_open=True,
             ),
             Param(
-                "opening", "length", MAX_OPENING, "finger opening (pad to pad)", 0.0, MAX_OPENING
+                "opening",
+                "length",
+                None,
+                "finger opening (pad to pad)",
+                0.0,
+                WIDEST_OPENING,
+                unset=ROBOT_OPENING,
             ),
             Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
             Param("object", "boolean", True, "the hand must not hit the target object either"),
@@ -231,7 +239,13 @@ BUILTINS: dict[str, Builtin] = {
             Param("engine", "string", "coal", "distance engine", choices=("coal", "fcl")),
             Param("resolution", "length", 0.01, "octree voxel size for a cloud scene", 0.001, 0.1),
             Param(
-                "opening", "length", MAX_OPENING, "finger opening (pad to pad)", 0.0, MAX_OPENING
+                "opening",
+                "length",
+                None,
+                "finger opening (pad to pad)",
+                0.0,
+                WIDEST_OPENING,
+                unset=ROBOT_OPENING,
             ),
             Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
         ),

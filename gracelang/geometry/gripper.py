@@ -30,6 +30,8 @@ from gracelang.geometry.dimensions import (
 )
 from gracelang.robots import DEFAULT_ROBOT, Robot, resolve_robot
 
+RobotLike = str | Path | Robot  # a shipped robot's name, a description file, a description
+
 __all__ = [
     "DEFAULT",
     "DEFAULT_PADDING",
@@ -52,6 +54,7 @@ __all__ = [
     "WRIST_HALF_EXTENTS",
     "GripperModel",
     "HandBox",
+    "RobotLike",
     "box_arrays",
     "closing_region",
     "finger_joint_positions",
@@ -181,7 +184,7 @@ def _array(values: tuple[float, ...] | tuple[tuple[float, ...], ...]) -> np.ndar
     return np.array(values, dtype=np.float64)
 
 
-def gripper_model(robot: str | Path | Robot = DEFAULT_ROBOT) -> GripperModel:
+def gripper_model(robot: RobotLike = DEFAULT_ROBOT) -> GripperModel:
     """The gripper model of a robot: a shipped name, a description file or a `Robot`."""
     described = resolve_robot(robot)
     g, wrist = described.gripper, described.arm.wrist

@@ -63,7 +63,7 @@ def resolve_arguments(
     for param in schema.params:
         if param.name in values or param.name in seen:
             continue
-        if param.default is None:  # required
+        if param.required:
             sink.error(
                 path,
                 at or ast.Span.point(),
@@ -71,7 +71,7 @@ def resolve_arguments(
                 f"{owner} needs parameter '{param.name}'",
                 f"{param.name}: {param.doc}",
             )
-        else:
+        elif param.default is not None:  # an `unset` one stays out
             values[param.name] = param.default
     return ResolvedArguments(values, frozenset(seen))
 

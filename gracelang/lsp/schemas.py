@@ -34,6 +34,8 @@ def kind_text(param: Param) -> str:
 def default_text(param: Param) -> str:
     if param.required:
         return "required"
+    if param.default is None:
+        return param.unset
     if isinstance(param.default, bool):
         return "true" if param.default else "false"
     if isinstance(param.default, str):

@@ -23,15 +23,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from pathlib import Path
 
 import numpy as np
 import torch
 
 from gracelang.context import ObjectCloud
 from gracelang.geometry import gripper
-from gracelang.geometry.gripper import GripperModel
-from gracelang.robots import Robot
+from gracelang.geometry.gripper import GripperModel, RobotLike
 from gracelang.sampling import kernels
 from gracelang.sampling.base import SamplingError
 from gracelang.sampling.normals import estimate_normals
@@ -86,7 +84,7 @@ class AntipodalSampler:
             object.__setattr__(self, "pinch_depth", _behind(tip, PINCH_BEHIND_TIP))
 
     @classmethod
-    def for_robot(cls, robot: str | Path | Robot, **values: object) -> AntipodalSampler:
+    def for_robot(cls, robot: RobotLike, **values: object) -> AntipodalSampler:
         """The sampler for a robot's gripper (a shipped name, a description file or a
         `Robot`); `values` set the other fields."""
         return cls(hand=gripper.gripper_model(robot), **values)  # type: ignore[arg-type]

@@ -17,7 +17,9 @@ ParamValue = float | int | str | bool  # a parameter's value, in SI
 
 @dataclass(frozen=True)
 class Param:
-    """One parameter: `default` and the range are in SI; `None` default means required."""
+    """One parameter: `default` and the range are in SI; a `None` default means required,
+    unless `unset` says what leaving it out means (the criterion then gets None and decides,
+    e.g. from the context's robot)."""
 
     name: str
     kind: str
@@ -27,6 +29,7 @@ class Param:
     high: float | None = None
     choices: tuple[str, ...] = ()
     low_open: bool = False  # True: value must be > low rather than >= low
+    unset: str = ""  # with a None default: what leaving it out means ("the gripper's ...")
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
@@ -38,7 +41,7 @@ class Param:
 
     @property
     def required(self) -> bool:
-        return self.default is None
+        return self.default is None and not self.unset
 
     def accepts(self, si: float) -> bool:
         """Whether the SI value `si` lies in the declared range."""

@@ -11,8 +11,9 @@ from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.collision import point_boxes, sphere_tree
 from gracelang.criteria.collision.sphere_tree import SphereTree
+from gracelang.criteria.hand import context_hand, hand_opening
 from gracelang.criteria.registry import register
-from gracelang.geometry.gripper import box_arrays
+from gracelang.geometry.gripper import DEFAULT, GripperModel
 from gracelang.geometry.validate import require_grasps
 
 if TYPE_CHECKING:
@@ -60,8 +61,9 @@ def swept_boxes(
 class BoxesCollision(Criterion):
     """Clearance: p = σ(C_c (d_min - clearance)), d_min over points and gripper boxes.
 
-    The paper's formulation: the hand as boxes in the grasp frame (palm and two fingers at
-    `opening`, and the wrist flange behind the palm, grown by `padding`), the signed distance of
+    The paper's formulation: the hand as boxes in the grasp frame (the context robot's palm
+    and two fingers at `opening`, its max opening by default, and the wrist behind the palm
+    where the description gives one, grown by `padding`), the signed distance of
     every obstacle point to every box, and a smooth minimum d_min = -τ log Σ exp(-sd/τ) with
     τ = `smoothing` (a lower bound of the hard minimum by at most τ ln n, so it errs towards
     "in collision"). The sum also holds one term at the horizon
@@ -80,10 +82,12 @@ class BoxesCollision(Criterion):
         s = self.settings
         return float(s["clearance"] + SATURATION / s["sharpness"] + SATURATION * s["smoothing"])
 
-    def boxes(self) -> tuple[np.ndarray, np.ndarray]:
-        """Centres and half extents (K, 3) [m] in the grasp frame: hand, wrist, swept back."""
+    def boxes(self, hand: GripperModel = DEFAULT) -> tuple[np.ndarray, np.ndarray]:
+        """Centres and half extents (K, 3) [m] in the grasp frame of `hand` (the default
+        robot's unless given): palm, fingers, wrist, swept back."""
         s = self.settings
-        return swept_boxes(*box_arrays(s["opening"], s["padding"], wrist=True), s["approach"])
+        opening = hand_opening(self.name, s["opening"], hand)
+        return swept_boxes(*hand.box_arrays(opening, s["padding"], wrist=True), s["approach"])
 
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], differentiable w.r.t. the grasps."""
@@ -92,7 +96,7 @@ class BoxesCollision(Criterion):
         B = T_world_grasp.shape[0]
         if tree is None or B == 0:
             return torch.full((B,), self.horizon, dtype=torch.float64) + 0 * T_world_grasp.sum()
-        centers, halves = self.boxes()
+        centers, halves = self.boxes(context_hand(context))
         return point_boxes.smooth_min_distance(
             T_world_grasp, tree, centers, halves, self.settings["smoothing"], self.horizon
         )

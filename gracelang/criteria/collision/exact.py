@@ -16,8 +16,9 @@ from gracelang.criteria.collision.scene_objects import (
     cloud_lower_bounds,
     lower_bounds,
 )
+from gracelang.criteria.hand import context_hand, hand_opening
 from gracelang.criteria.registry import register
-from gracelang.geometry.gripper import box_arrays
+from gracelang.geometry.gripper import GripperModel
 from gracelang.geometry.validate import require_grasps
 
 if TYPE_CHECKING:
@@ -30,10 +31,12 @@ SATURATION = 20.0  # logit at the horizon; pairs farther than that are not compu
 class ExactCollision(Criterion):
     """Exact clearance with coal (or python-fcl): p = σ(C (d_min - clearance)).
 
-    d_min is the smallest signed distance between the gripper's convex pieces (palm and fingers,
-    the boxes of `gracelang.geometry.gripper`) and the scene's collision geometry: the context's
-    scene boxes and meshes, or, when it has none, an octree (`resolution`) of the environment
-    cloud. d_min is capped at the horizon H = clearance + SATURATION / C.
+    d_min is the smallest signed distance between the gripper's convex pieces (the context
+    robot's palm, fingers at `opening`, its max opening by default, and wrist: the boxes of
+    `gracelang.geometry.gripper.gripper_model`, grown by `padding`) and the scene's collision
+    geometry: the context's scene boxes and meshes, or, when it has none, an octree
+    (`resolution`) of the environment cloud. d_min is capped at the horizon
+    H = clearance + SATURATION / C.
 
     Broad phase: a vectorised lower bound (piece bounding sphere vs object OBB) orders the pairs of
     each grasp and skips those that cannot beat the best distance so far or H.
@@ -46,10 +49,17 @@ class ExactCollision(Criterion):
     def __init__(self, **values: object) -> None:
         super().__init__(**values)
         self._engine = make_engine(self.settings["engine"])
-        self._centers, self._halves = box_arrays(
-            self.settings["opening"], self.settings["padding"], wrist=True
-        )
+        self._hand: GripperModel | None = None  # the gripper the pieces below are of
+        self._centers, self._halves, self._pieces = np.zeros((0, 3)), np.zeros((0, 3)), ()
+
+    def _pose_hand(self, hand: GripperModel) -> None:
+        """The gripper's boxes (K, 3) [m] and engine pieces, rebuilt when the robot changes."""
+        if hand is self._hand:
+            return
+        opening = hand_opening(self.name, self.settings["opening"], hand)
+        self._centers, self._halves = hand.box_arrays(opening, self.settings["padding"], True)
         self._pieces = tuple(self._engine.box(h) for h in self._halves)
+        self._hand = hand
 
     @property
     def horizon(self) -> float:
@@ -67,6 +77,7 @@ class ExactCollision(Criterion):
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], capped at the horizon, differentiable w.r.t. the grasps."""
         require_grasps(T_world_grasp, self.name)
+        self._pose_hand(context_hand(context))
         scene = self._scene(context)
         T = T_world_grasp.detach().numpy()
         d, local, normal = self._exact(T, scene)  # (B,), (B, 3) grasp frame, (B, 3) world

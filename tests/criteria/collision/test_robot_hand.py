@@ -1,0 +1,53 @@
+"""The hand criteria check the context robot's gripper: its boxes, its max opening."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import torch
+
+from gracelang.context import Box, Context, SceneGeometry
+from gracelang.criteria.collision.boxes import BoxesCollision
+from gracelang.criteria.collision.exact import ExactCollision
+from gracelang.errors import BackendError
+from gracelang.geometry.gripper import DEFAULT, gripper_model
+
+# In the grasp frame: on the 2F-85's open left finger, 4 cm past the Panda's fingertips and
+# beside them, so clear of every Panda box.
+ON_2F85_FINGER = np.array([0.0588, 0.0, 0.155])
+
+
+def _context(robot: str, scene: bool) -> Context:
+    if not scene:
+        return Context(environment_points=ON_2F85_FINGER[None], robot=robot)
+    T = np.eye(4)
+    T[:3, 3] = ON_2F85_FINGER
+    return Context(scene=SceneGeometry(boxes=(Box(T, np.full(3, 0.002)),)), robot=robot)
+
+
+@pytest.mark.parametrize("criterion", [BoxesCollision, ExactCollision])
+def test_a_point_on_the_2f85_finger_hits_it_and_not_the_panda(criterion) -> None:
+    c = criterion(approach=0.0) if criterion is BoxesCollision else criterion()
+    T = torch.eye(4, dtype=torch.float64)[None]
+    scene = criterion is ExactCollision
+    assert c.logits(T, _context("panda", scene)).item() > 0
+    assert c.logits(T, _context("ur5e_2f85", scene)).item() < 0
+
+
+def test_the_default_opening_is_the_robots_max_opening() -> None:
+    c = BoxesCollision()
+    assert c.settings["opening"] is None
+    for a, b in zip(c.boxes(), BoxesCollision(opening=DEFAULT.max_opening).boxes(), strict=True):
+        assert np.array_equal(a, b)
+    hand = gripper_model("ur5e_2f85")
+    wide = hand.box_arrays(hand.max_opening, c.settings["padding"], wrist=True)
+    assert np.array_equal(c.boxes(hand)[0][1:3, 0], wide[0][1:3, 0])  # the fingers, wide open
+
+
+@pytest.mark.parametrize("criterion", [BoxesCollision, ExactCollision])
+def test_an_opening_wider_than_the_gripper_is_a_clear_error(criterion) -> None:
+    T = torch.eye(4, dtype=torch.float64)[None]
+    c = criterion(opening=0.085)
+    with pytest.raises(BackendError, match=r"opens \(0\.08 m\)"):
+        c.logits(T, _context("panda", criterion is ExactCollision))
+    assert torch.isfinite(c.logits(T, _context("ur5e_2f85", criterion is ExactCollision))).all()

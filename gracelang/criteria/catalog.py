@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from gracelang.geometry.dimensions import DEFAULT_PADDING, MAX_OPENING, PREGRASP_DISTANCE
+from gracelang.geometry.dimensions import MAX_OPENING, PREGRASP_DISTANCE
 from gracelang.schema.params import BackendSchema, Param
 
 AUTO_TASK = "auto"  # intention.region: take the task from the context's intent
@@ -19,6 +19,8 @@ PLAN_CLEARANCE = 0.002  # [m]
 PLAN_SHARPNESS = 200.0  # [1/m]
 WIDEST_OPENING = 0.2  # [m] any gripper's; the criterion checks the context robot's own
 ROBOT_OPENING = "the robot's max opening (0.08 m on the Panda)"
+ROBOT_PADDING = "the robot's collision padding (2 mm on the Panda)"
+ROBOT_PREGRASP = "the robot's pre-grasp distance (5 cm on the Panda)"
 
 
 @dataclass(frozen=True)
@@ -215,15 +217,24 @@ BUILTINS: dict[str, Builtin] = {
                 WIDEST_OPENING,
                 unset=ROBOT_OPENING,
             ),
-            Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
+            Param(
+                "padding",
+                "length",
+                None,
+                "margin added to every box",
+                0.0,
+                0.05,
+                unset=ROBOT_PADDING,
+            ),
             Param("object", "boolean", True, "the hand must not hit the target object either"),
             Param(
                 "approach",
                 "length",
-                PREGRASP_DISTANCE,
+                None,
                 "the straight path in from the pre-grasp this far back must be clear too",
                 0.0,
                 0.3,
+                unset=ROBOT_PREGRASP,
             ),
         ),
         _builtin(
@@ -247,7 +258,15 @@ BUILTINS: dict[str, Builtin] = {
                 WIDEST_OPENING,
                 unset=ROBOT_OPENING,
             ),
-            Param("padding", "length", DEFAULT_PADDING, "margin added to every box", 0.0, 0.05),
+            Param(
+                "padding",
+                "length",
+                None,
+                "margin added to every box",
+                0.0,
+                0.05,
+                unset=ROBOT_PADDING,
+            ),
         ),
         _builtin(
             "collision.robot",

@@ -35,3 +35,8 @@ def hand_opening(backend: str, opening: float | None, hand: GripperModel) -> flo
             f"({hand.max_opening:g} m); leave it out for the gripper's max opening",
         )
     return float(opening)
+
+
+def or_hand(value: float | None, hand_value: float) -> float:
+    """A length parameter [m] as given, or the gripper's own when it was left out (None)."""
+    return hand_value if value is None else float(value)

@@ -11,7 +11,7 @@ from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.collision import point_boxes, sphere_tree
 from gracelang.criteria.collision.sphere_tree import SphereTree
-from gracelang.criteria.hand import context_hand, hand_opening
+from gracelang.criteria.hand import context_hand, hand_opening, or_hand
 from gracelang.criteria.registry import register
 from gracelang.geometry.gripper import DEFAULT, GripperModel
 from gracelang.geometry.validate import require_grasps
@@ -63,15 +63,16 @@ class BoxesCollision(Criterion):
 
     The paper's formulation: the hand as boxes in the grasp frame (the context robot's palm
     and two fingers at `opening`, its max opening by default, and the wrist behind the palm
-    where the description gives one, grown by `padding`), the signed distance of
-    every obstacle point to every box, and a smooth minimum d_min = -τ log Σ exp(-sd/τ) with
-    τ = `smoothing` (a lower bound of the hard minimum by at most τ ln n, so it errs towards
-    "in collision"). The sum also holds one term at the horizon
+    where the description gives one, grown by `padding`, the gripper's by default), the signed
+    distance of every obstacle point to every box, and a smooth minimum
+    d_min = -τ log Σ exp(-sd/τ) with τ = `smoothing` (a lower bound of the hard minimum by at
+    most τ ln n, so it errs towards "in collision"). The sum also holds one term at the horizon
     H = clearance + SATURATION/C + SATURATION·τ, so points beyond H are not needed and the logit
     saturates smoothly near +SATURATION. Gradients by autograd.
     Obstacles: the environment cloud and, with `object`, the target's own points. An empty
     cloud means nothing to hit: d_min = H.
-    With `approach` > 0 each box is swept back along -z by that length: the hand's straight path
+    With `approach` > 0 (by default the gripper's pre-grasp distance) each box is swept back
+    along -z by that length: the hand's straight path
     in from the pre-grasp must be clear as well as its final pose (the executor moves that way).
     """
 
@@ -84,10 +85,13 @@ class BoxesCollision(Criterion):
 
     def boxes(self, hand: GripperModel = DEFAULT) -> tuple[np.ndarray, np.ndarray]:
         """Centres and half extents (K, 3) [m] in the grasp frame of `hand` (the default
-        robot's unless given): palm, fingers, wrist, swept back."""
+        robot's unless given): palm, fingers, wrist, swept back. `opening`, `padding` and
+        `approach` left out are the gripper's max opening, padding and pre-grasp distance."""
         s = self.settings
         opening = hand_opening(self.name, s["opening"], hand)
-        return swept_boxes(*hand.box_arrays(opening, s["padding"], wrist=True), s["approach"])
+        padding = or_hand(s["padding"], hand.default_padding)
+        boxes = hand.box_arrays(opening, padding, wrist=True)
+        return swept_boxes(*boxes, or_hand(s["approach"], hand.pregrasp_distance))
 
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], differentiable w.r.t. the grasps."""

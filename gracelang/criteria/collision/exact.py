@@ -16,7 +16,7 @@ from gracelang.criteria.collision.scene_objects import (
     cloud_lower_bounds,
     lower_bounds,
 )
-from gracelang.criteria.hand import context_hand, hand_opening
+from gracelang.criteria.hand import context_hand, hand_opening, or_hand
 from gracelang.criteria.registry import register
 from gracelang.geometry.gripper import GripperModel
 from gracelang.geometry.validate import require_grasps
@@ -33,9 +33,9 @@ class ExactCollision(Criterion):
 
     d_min is the smallest signed distance between the gripper's convex pieces (the context
     robot's palm, fingers at `opening`, its max opening by default, and wrist: the boxes of
-    `gracelang.geometry.gripper.gripper_model`, grown by `padding`) and the scene's collision
-    geometry: the context's scene boxes and meshes, or, when it has none, an octree
-    (`resolution`) of the environment cloud. d_min is capped at the horizon
+    `gracelang.geometry.gripper.gripper_model`, grown by `padding`, the gripper's by default)
+    and the scene's collision geometry: the context's scene boxes and meshes, or, when it has
+    none, an octree (`resolution`) of the environment cloud. d_min is capped at the horizon
     H = clearance + SATURATION / C.
 
     Broad phase: a vectorised lower bound (piece bounding sphere vs object OBB) orders the pairs of
@@ -57,7 +57,8 @@ class ExactCollision(Criterion):
         if hand is self._hand:
             return
         opening = hand_opening(self.name, self.settings["opening"], hand)
-        self._centers, self._halves = hand.box_arrays(opening, self.settings["padding"], True)
+        padding = or_hand(self.settings["padding"], hand.default_padding)
+        self._centers, self._halves = hand.box_arrays(opening, padding, wrist=True)
         self._pieces = tuple(self._engine.box(h) for h in self._halves)
         self._hand = hand
 

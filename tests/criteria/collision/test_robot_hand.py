@@ -34,13 +34,18 @@ def test_a_point_on_the_2f85_finger_hits_it_and_not_the_panda(criterion) -> None
     assert c.logits(T, _context("ur5e_2f85", scene)).item() < 0
 
 
-def test_the_default_opening_is_the_robots_max_opening() -> None:
+def test_left_out_the_opening_padding_and_approach_are_the_robots() -> None:
     c = BoxesCollision()
-    assert c.settings["opening"] is None
-    for a, b in zip(c.boxes(), BoxesCollision(opening=DEFAULT.max_opening).boxes(), strict=True):
+    assert c.settings["opening"] is c.settings["padding"] is c.settings["approach"] is None
+    panda = BoxesCollision(
+        opening=DEFAULT.max_opening,
+        padding=DEFAULT.default_padding,
+        approach=DEFAULT.pregrasp_distance,
+    )
+    for a, b in zip(c.boxes(), panda.boxes(), strict=True):
         assert np.array_equal(a, b)
     hand = gripper_model("ur5e_2f85")
-    wide = hand.box_arrays(hand.max_opening, c.settings["padding"], wrist=True)
+    wide = hand.box_arrays(hand.max_opening, hand.default_padding, wrist=True)
     assert np.array_equal(c.boxes(hand)[0][1:3, 0], wide[0][1:3, 0])  # the fingers, wide open
 
 

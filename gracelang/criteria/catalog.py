@@ -108,10 +108,11 @@ BUILTINS: dict[str, Builtin] = {
             Param(
                 "pregrasp",
                 "length",
-                PREGRASP_DISTANCE,
+                None,
                 "pre-grasp offset back along the approach axis",
                 0.0,
                 0.5,
+                unset=ROBOT_PREGRASP,
             ),
             Param(
                 "sharpness",
@@ -291,10 +292,11 @@ BUILTINS: dict[str, Builtin] = {
             Param(
                 "pregrasp",
                 "length",
-                PREGRASP_DISTANCE,
+                None,
                 "pre-grasp offset; equal to execution.reach's, the IK solutions are shared",
                 0.0,
                 0.5,
+                unset=ROBOT_PREGRASP,
             ),
             Param("solver", "string", "dls", "IK solver", choices=("dls", "ipopt")),
             Param(

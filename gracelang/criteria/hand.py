@@ -40,3 +40,9 @@ def hand_opening(backend: str, opening: float | None, hand: GripperModel) -> flo
 def or_hand(value: float | None, hand_value: float) -> float:
     """A length parameter [m] as given, or the gripper's own when it was left out (None)."""
     return hand_value if value is None else float(value)
+
+
+def pregrasp_distance(value: float | None, context: Context) -> float:
+    """[m] the pre-grasp offset back along the approach: `value`, or the context robot's
+    (the distance its executor starts the approach from) when it was left out."""
+    return or_hand(value, context_hand(context).pregrasp_distance)

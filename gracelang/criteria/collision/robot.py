@@ -25,6 +25,7 @@ from gracelang.criteria.collision.arm_clearance import ArmClearance, ArmDistance
 from gracelang.criteria.execution import arm, free_arm
 from gracelang.criteria.execution.arm import PoseSolution
 from gracelang.criteria.execution.robot import ArmModel, arm_for
+from gracelang.criteria.hand import pregrasp_distance
 from gracelang.criteria.registry import register
 from gracelang.geometry.validate import require_grasps
 
@@ -73,7 +74,11 @@ class RobotCollision(Criterion):
         arm_model = arm_for(context.robot, self.name)
         s = self.settings
         solution = arm.solve_arm(
-            arm_model, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
+            arm_model,
+            T_world_grasp,
+            context,
+            pregrasp_distance(s["pregrasp"], context),
+            str(s["solver"]),
         )
         clearance = self._clearance(context)
         B = len(T_world_grasp)
@@ -100,7 +105,11 @@ class RobotCollision(Criterion):
             arm_model = arm_for(context.robot, self.name)
             s = self.settings
             solution = arm.solve_arm(
-                arm_model, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
+                arm_model,
+                T_world_grasp,
+                context,
+                pregrasp_distance(s["pregrasp"], context),
+                str(s["solver"]),
             )
             pose = solution.pregrasp
             if pose is None:

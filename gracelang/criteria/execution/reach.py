@@ -12,6 +12,7 @@ from gracelang.criteria.execution import ik, kinematics
 from gracelang.criteria.execution.arm import PoseSolution, hand_targets, residual, solve_arm
 from gracelang.criteria.execution.robot import arm_for
 from gracelang.criteria.execution.warm_start import store_for
+from gracelang.criteria.hand import pregrasp_distance
 from gracelang.criteria.logit_ops import logit_and
 from gracelang.criteria.registry import register
 from gracelang.geometry import se3
@@ -49,7 +50,7 @@ class ReachCriterion(Criterion):
             arm_for(context.robot, self.name),
             T_world_grasp,
             context,
-            float(self.settings["pregrasp"]),
+            pregrasp_distance(self.settings["pregrasp"], context),
             str(self.settings["solver"]),
         )
         logit = self._pose_logit(arm.grasp)
@@ -80,7 +81,10 @@ class ReachCriterion(Criterion):
         arm_model = arm_for(context.robot, self.name)
         with torch.no_grad():
             T_base_hand, T_base_pre = hand_targets(
-                arm_model, T_world_grasp, context, float(self.settings["pregrasp"])
+                arm_model,
+                T_world_grasp,
+                context,
+                pregrasp_distance(self.settings["pregrasp"], context),
             )
             out: dict[str, torch.Tensor] = {}
             targets = {"grasp": T_base_hand}

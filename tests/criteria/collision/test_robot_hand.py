@@ -56,3 +56,13 @@ def test_an_opening_wider_than_the_gripper_is_a_clear_error(criterion) -> None:
     with pytest.raises(BackendError, match=r"opens \(0\.08 m\)"):
         c.logits(T, _context("panda", criterion is ExactCollision))
     assert torch.isfinite(c.logits(T, _context("ur5e_2f85", criterion is ExactCollision))).all()
+
+
+def test_a_left_out_pregrasp_is_the_robots_pregrasp_distance() -> None:
+    from gracelang.criteria.hand import pregrasp_distance
+
+    for robot in ("panda", "ur5e_2f85"):
+        context = Context(robot=robot)
+        expected = gripper_model(robot).pregrasp_distance
+        assert pregrasp_distance(None, context) == expected
+        assert pregrasp_distance(0.08, context) == 0.08

@@ -172,10 +172,11 @@ BUILTINS: dict[str, Builtin] = {
             Param(
                 "pregrasp",
                 "length",
-                PREGRASP_DISTANCE,
+                None,
                 "pre-grasp offset; equal to execution.reach's, the IK solutions are shared",
                 0.0,
                 0.5,
+                unset=ROBOT_PREGRASP,
             ),
             Param("solver", "string", "dls", "IK solver", choices=("dls", "ipopt")),
             Param("states", "integer", 3, "arm states checked per path segment", 1, 32),

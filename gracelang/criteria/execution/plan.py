@@ -23,6 +23,7 @@ from gracelang.criteria.collision import arm_clearance
 from gracelang.criteria.collision.culling import KEEP
 from gracelang.criteria.execution import arm, kinematics
 from gracelang.criteria.execution.robot import ArmModel, arm_for
+from gracelang.criteria.hand import pregrasp_distance
 from gracelang.criteria.registry import register
 from gracelang.geometry.validate import require_grasps
 
@@ -71,7 +72,11 @@ class PlanCriterion(Criterion):
         arm_model = arm_for(context.robot, self.name)
         s = self.settings
         solution = arm.solve_arm(
-            arm_model, T_world_grasp, context, float(s["pregrasp"]), str(s["solver"])
+            arm_model,
+            T_world_grasp,
+            context,
+            pregrasp_distance(s["pregrasp"], context),
+            str(s["solver"]),
         )
         goal = solution.pregrasp if solution.pregrasp is not None else solution.grasp
         paths = self.paths(arm_model, goal.q_star)  # (P, B, M, n)

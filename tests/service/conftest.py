@@ -1,5 +1,7 @@
 """The service's fixtures: the rules folder every front serves, and the Ray Serve deployment
-of it (2 replicas on a local Ray instance), started once for the session."""
+of it (2 replicas on a local Ray instance), started for each test module that uses it and
+stopped after it: its replicas hold every CPU of that instance, so the Ray tasks of a later
+test (`gracec bench --ray local` reuses a running instance) would wait for them forever."""
 
 from __future__ import annotations
 
@@ -29,7 +31,7 @@ def folders(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     return rules, outside
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def ray_url(folders: tuple[Path, Path]) -> Iterator[str]:
     """`gracec serve --ray local --workers 2`'s deployment of the rules folder."""
     pytest.importorskip("ray.serve", reason="Ray Serve: pip install 'gracelang[serve]'")

@@ -4,29 +4,68 @@ differentiable for the spheres that matter to a smooth minimum.
 
 `collision.robot` measures it at the IK solutions of the grasp and the pre-grasp,
 `execution.plan` along joint paths from the ready pose to the pre-grasp; both take the
-obstacles of a context from `for_context`, built once per context and horizon.
+obstacles of a context from `for_context`, built once per context and horizon, and share the
+logistic, the horizon and the IK solve of `ArmClearanceCriterion`.
 """
 
 from __future__ import annotations
 
+from abc import abstractmethod
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, ClassVar
 
 import numpy as np
 import torch
 from scipy.spatial import cKDTree
 
+from gracelang.criteria.base import Criterion
 from gracelang.criteria.collision import arm_kernel, arm_spheres, robot_spheres
 from gracelang.criteria.collision.culling import KEEP
-from gracelang.criteria.execution import ik_dls, kinematics
-from gracelang.criteria.execution.robot import ArmModel
+from gracelang.criteria.execution import arm, ik_dls, kinematics
+from gracelang.criteria.execution.arm import ArmSolution
+from gracelang.criteria.execution.robot import ArmModel, arm_for
+from gracelang.criteria.hand import pregrasp_distance
 from gracelang.geometry import distance_bound, se3
 from gracelang.geometry.box_distance import box_signed_distance
 from gracelang.geometry.clouds import mesh_points, voxel_keep
 
 if TYPE_CHECKING:
     from gracelang.context import Context
+
+
+class ArmClearanceCriterion(Criterion):
+    """p = σ(C (d - clearance)) on an arm clearance d [m] (`distances`), measured at or from
+    the IK solutions that `execution.arm` solves once per batch for every arm criterion."""
+
+    saturation: ClassVar[float]  # the logit at which `horizon` sits
+
+    @property
+    def horizon(self) -> float:
+        """[m] where the logit reaches `saturation`: farther obstacles need no exact distance."""
+        s = self.settings
+        return float(
+            s["clearance"] + self.saturation / s["sharpness"] + self.saturation * s["smoothing"]
+        )
+
+    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        return self.settings["sharpness"] * (
+            self.distances(T_world_grasp, context) - self.settings["clearance"]
+        )
+
+    @abstractmethod
+    def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
+        """d (B,) [m], differentiable w.r.t. the grasps (B, 4, 4)."""
+
+    def solve(self, T_world_grasp: torch.Tensor, context: Context) -> tuple[ArmModel, ArmSolution]:
+        """The context's arm and its solutions at the grasps and their pre-grasps (`pregrasp`
+        back along the approach, `solver`), shared with the other arm criteria."""
+        arm_model = arm_for(context.robot, self.name)
+        s = self.settings
+        pregrasp = pregrasp_distance(s["pregrasp"], context)
+        return arm_model, arm.solve_arm(
+            arm_model, T_world_grasp, context, pregrasp, str(s["solver"])
+        )
 
 
 def _place(R: torch.Tensor, t: torch.Tensor, local: torch.Tensor) -> torch.Tensor:

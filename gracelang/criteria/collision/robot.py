@@ -18,14 +18,17 @@ from typing import TYPE_CHECKING
 import numpy as np
 import torch
 
-from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.collision import arm_clearance
-from gracelang.criteria.collision.arm_clearance import ArmClearance, ArmDistances, to_boxes
-from gracelang.criteria.execution import arm, free_arm
+from gracelang.criteria.collision.arm_clearance import (
+    ArmClearance,
+    ArmClearanceCriterion,
+    ArmDistances,
+    to_boxes,
+)
+from gracelang.criteria.execution import free_arm
 from gracelang.criteria.execution.arm import PoseSolution
-from gracelang.criteria.execution.robot import ArmModel, arm_for
-from gracelang.criteria.hand import pregrasp_distance
+from gracelang.criteria.execution.robot import ArmModel
 from gracelang.criteria.registry import register
 from gracelang.geometry.validate import require_grasps
 
@@ -38,7 +41,7 @@ __all__ = ["ArmClearance", "ArmDistances", "RobotCollision", "to_boxes"]
 
 
 @register("collision.robot")
-class RobotCollision(Criterion):
+class RobotCollision(ArmClearanceCriterion):
     """Arm clearance: p = σ(C (d_min - clearance)), d_min over the links at both configurations.
 
     d_min is a smooth minimum (temperature `smoothing`, a lower bound of the hard minimum) of
@@ -57,29 +60,13 @@ class RobotCollision(Criterion):
     """
 
     params = builtin_params("collision.robot")
-
-    @property
-    def horizon(self) -> float:
-        s = self.settings
-        return float(s["clearance"] + SATURATION / s["sharpness"] + SATURATION * s["smoothing"])
-
-    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
-        return self.settings["sharpness"] * (
-            self.distances(T_world_grasp, context) - self.settings["clearance"]
-        )
+    saturation = SATURATION
 
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], differentiable w.r.t. the grasps."""
         require_grasps(T_world_grasp, self.name)
-        arm_model = arm_for(context.robot, self.name)
+        arm_model, solution = self.solve(T_world_grasp, context)
         s = self.settings
-        solution = arm.solve_arm(
-            arm_model,
-            T_world_grasp,
-            context,
-            pregrasp_distance(s["pregrasp"], context),
-            str(s["solver"]),
-        )
         clearance = self._clearance(context)
         B = len(T_world_grasp)
         poses = solution.poses()
@@ -102,15 +89,8 @@ class RobotCollision(Criterion):
         """(B, n) [rad] the pre-grasp configurations this criterion judged (the free arm where
         it found one), for an executor to start from; None without a pre-grasp."""
         with torch.no_grad():
-            arm_model = arm_for(context.robot, self.name)
+            arm_model, solution = self.solve(T_world_grasp, context)
             s = self.settings
-            solution = arm.solve_arm(
-                arm_model,
-                T_world_grasp,
-                context,
-                pregrasp_distance(s["pregrasp"], context),
-                str(s["solver"]),
-            )
             pose = solution.pregrasp
             if pose is None:
                 return None

@@ -17,13 +17,11 @@ from typing import TYPE_CHECKING
 
 import torch
 
-from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.collision import arm_clearance
 from gracelang.criteria.collision.culling import KEEP
-from gracelang.criteria.execution import arm, kinematics
-from gracelang.criteria.execution.robot import ArmModel, arm_for
-from gracelang.criteria.hand import pregrasp_distance
+from gracelang.criteria.execution import kinematics
+from gracelang.criteria.execution.robot import ArmModel
 from gracelang.criteria.registry import register
 from gracelang.geometry.validate import require_grasps
 
@@ -36,7 +34,7 @@ VIA_DAMPING = 0.05  # λ of the damped pseudo-inverse that moves the hand to the
 
 
 @register("execution.plan")
-class PlanCriterion(Criterion):
+class PlanCriterion(arm_clearance.ArmClearanceCriterion):
     """Path existence: p = σ(C (d_path - clearance)), d_path the clearance of the best path.
 
     Paths run from the ready pose q_r to the pre-grasp's IK solution q* (the grasp's when
@@ -55,29 +53,13 @@ class PlanCriterion(Criterion):
     """
 
     params = builtin_params("execution.plan")
-
-    @property
-    def horizon(self) -> float:
-        s = self.settings
-        return float(s["clearance"] + SATURATION / s["sharpness"] + SATURATION * s["smoothing"])
-
-    def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
-        return self.settings["sharpness"] * (
-            self.distances(T_world_grasp, context) - self.settings["clearance"]
-        )
+    saturation = SATURATION
 
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_path (B,) [m], differentiable w.r.t. the grasps."""
         require_grasps(T_world_grasp, self.name)
-        arm_model = arm_for(context.robot, self.name)
+        arm_model, solution = self.solve(T_world_grasp, context)
         s = self.settings
-        solution = arm.solve_arm(
-            arm_model,
-            T_world_grasp,
-            context,
-            pregrasp_distance(s["pregrasp"], context),
-            str(s["solver"]),
-        )
         goal = solution.pregrasp if solution.pregrasp is not None else solution.grasp
         paths = self.paths(arm_model, goal.q_star)  # (P, B, M, n)
         P, B, _, n = paths.shape

@@ -277,3 +277,14 @@ def test_view_without_a_report_is_a_usage_error(tmp_path: Path) -> None:
     assert code == 2 and "no report.html" in err
     code, _, err = run("view", str(tmp_path), "--port", "70000")
     assert code == 2 and "--port" in err
+
+
+def test_serve_defaults_to_the_project_s_rules_else_the_shipped_ones(tmp_path, monkeypatch):
+    from gracelang import shipped_rules
+    from gracelang.cli.serve import rules_dir
+
+    monkeypatch.chdir(tmp_path)
+    assert rules_dir(None) == str(shipped_rules.folder())
+    (tmp_path / "rules").mkdir()
+    assert rules_dir(None) == "rules"
+    assert rules_dir("elsewhere") == "elsewhere"

@@ -20,8 +20,8 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--port", type=int, default=DEFAULT_PORT, help="TCP port (0: any free)")
     parser.add_argument(
         "--rules-dir",
-        default="rules",
-        help="the only folder requests may read rules (and their `use`d files) and scenes from",
+        help="the only folder requests may read rules (and their `use`d files) and scenes from "
+        "(default: ./rules where there is one, as `gracec init` makes it, else the shipped rules)",
     )
     parser.add_argument(
         "--workers",
@@ -44,6 +44,16 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         "one: 422",
     )
     parser.add_argument("--verbose", action="store_true", help="log every request on stderr")
+
+
+def rules_dir(given: str | None) -> str:
+    """The folder to serve: `given`, else ./rules where there is one, else the shipped rules
+    (so that `gracec serve` answers outside a project too)."""
+    if given is not None:
+        return given
+    from gracelang import shipped_rules
+
+    return "rules" if Path("rules").is_dir() else str(shipped_rules.folder())
 
 
 def _interrupt(signum: int, frame: Any) -> None:
@@ -76,6 +86,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     if args.workers is not None and args.workers < 1:
         print("gracec serve: --workers must be at least 1", file=err)
         return EXIT_USAGE
+    args.rules_dir = rules_dir(args.rules_dir)
     if args.ray:
         return _serve_on_ray(args, out, err)
     pool = None

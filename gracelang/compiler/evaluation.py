@@ -1,10 +1,12 @@
 """What a hierarchy says about a batch of grasps: U, L, probabilities, levels, ranks.
 
-Thresholds: a criterion with threshold θ counts as met when its probability p > θ. Its logit z
-is shifted by logit(θ), so that p' = σ(z - logit θ) is 1/2 exactly at p = θ and p' > 1/2 ⇔
-p > θ; U, L, the levels satisfied and the rank all use p'. At θ = 1/2 the shift is 0 and p' = p.
-`probability_matrix` holds p' (what every "is it met" test compares with 1/2), and
-`raw_probability_matrix` the backends' own p.
+Thresholds: a criterion with threshold θ counts as met when its probability p > θ. Its margin
+z - logit(θ) is > 0 exactly then, and p' = σ(z - logit θ) is 1/2 exactly at p = θ. A threshold
+says when a criterion is met and nothing else: the levels satisfied, the rank and every "is it
+met" test use p', while U and L are the expected rank of the backends' own p, the same whatever
+the thresholds. Raising a threshold so changes which grasps satisfy a level and never the order
+of two grasps by U. At θ = 1/2, p' = p. `probability_matrix` holds p' (what every "is it met"
+test compares with 1/2), and `raw_probability_matrix` the backends' own p.
 
 Requirements: criteria outside the ranking that a returned grasp must meet (p' > 1/2 on each).
 A grasp that meets them keeps its U; one that fails any ranks below every grasp that meets
@@ -89,7 +91,15 @@ class Evaluation:
 
     @cached_property
     def log_level_probabilities(self) -> torch.Tensor:
-        """(B, N) log P_i, shared by U and L."""
+        """(B, N) log P_i of the backends' p, shared by U and L (thresholds do not enter)."""
+        ranked = self.logits[:, : len(self.criteria)] if self.requirements else self.logits
+        return maths.level_log_probs(ranked, self._level_index, self.n_levels)
+
+    @cached_property
+    def _met_log_level_probabilities(self) -> torch.Tensor:
+        """(B, N) log P'_i, the product of each level's p': > log 1/2 where the level holds."""
+        if self.margins is self.logits:
+            return self.log_level_probabilities
         return maths.level_log_probs(self._ranked, self._level_index, self.n_levels)
 
     @cached_property
@@ -166,8 +176,8 @@ class Evaluation:
 
     @cached_property
     def level_probabilities(self) -> torch.Tensor:
-        """(B, N) P_i = prod_j p'_ij."""
-        return torch.exp(self.log_level_probabilities)
+        """(B, N) P'_i = prod_j p'_ij: level i holds where P'_i > 1/2 (P_i without thresholds)."""
+        return torch.exp(self._met_log_level_probabilities)
 
     @cached_property
     def level_satisfied(self) -> torch.Tensor:
@@ -185,6 +195,13 @@ class Evaluation:
 
     def threshold_of(self, column: int) -> float:
         return self.thresholds[column] if self.thresholds else DEFAULT_THRESHOLD
+
+    def probability_label(self, column: int) -> str:
+        """A table's heading for ranked criterion `column`: p(name), and the bar it must pass
+        where that is not 1/2 (p(clear)>0.95)."""
+        threshold = self.threshold_of(column)
+        bar = "" if threshold == DEFAULT_THRESHOLD else f">{threshold:g}"
+        return f"p({self.criteria[column]}){bar}"
 
     def unmet_requirements(self, index: int) -> tuple[str, ...]:
         """The requirements grasp `index` fails, in order."""

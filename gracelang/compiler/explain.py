@@ -89,11 +89,11 @@ def _thresholds_lines(spec: HierarchySpec) -> list[str]:
     width = max(len(name) for name in shown)
     lines = [
         "",
-        "thresholds (met when p > θ; in U and L each p(c) is σ(logit p − logit θ), 1/2 at θ):",
+        "thresholds (met when p > θ, so the levels held; U and L use p as it is):",
     ]
     for name, theta in shown.items():
-        shift = math.log(theta) - math.log1p(-theta)
-        lines.append(f"  {name:<{width}}  θ = {theta:g}  (logit shifted by {shift:.4g})")
+        logit = math.log(theta) - math.log1p(-theta)
+        lines.append(f"  {name:<{width}}  θ = {theta:g}  (met where its logit > {logit:.4g})")
     return lines
 
 

@@ -10,8 +10,9 @@ L is Jensen's bound on log(U + 2^N) = log sum_i (1/N)(N w_i P_i), so L <= log(U 
 The "rank" variant weights level i by alpha_i = w_i / W (W = 2^N - 1):
     L_rank(g) = log W + sum_i alpha_i log P_i <= log(U + 2^N).
 Log-probabilities come from logsigmoid (never log(sigmoid)), so steep criteria keep gradients.
-A threshold θ moves a criterion's logit by logit(θ) (`threshold_offsets`) before any of this; a
-grasp failing a requirement has 2^N taken off its U (`gated_utility`).
+A threshold θ decides when a criterion is met (its logit against logit(θ), `threshold_offsets`)
+and does not enter U or L; a grasp failing a requirement has 2^N taken off its U
+(`gated_utility`).
 Everything is float64: U must tell ranks apart exactly up to the deepest allowed hierarchy.
 """
 

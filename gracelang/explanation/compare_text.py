@@ -24,7 +24,7 @@ def _outcomes(side: Side) -> dict[int, str]:
 def _cells(side: Side, i: int, criteria: list[str]) -> list[str]:
     if i >= side.top(side.report.grasps_found):
         return ["", *("" for _ in criteria), "", "", ""]
-    p = side.result.probabilities
+    p = side.result.raw_probabilities
     return [
         f"{side.result.utility[i]:.3f}",
         *(f"{p[c][i]:.2f}" if c in p else "-" for c in criteria),

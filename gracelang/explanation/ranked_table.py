@@ -35,8 +35,9 @@ def ranked_table(
     shown = min(rows, len(ranked))
     head = _head(ranked, shown)
     names = list(ranked.evaluation.criteria)
-    header = ["rank", "file #", "U"] + [f"p({n})" for n in names] + ["levels", "fails", "outcome"]
-    probs = ranked.probabilities
+    labels = [ranked.evaluation.probability_label(k) for k in range(len(names))]
+    header = ["rank", "file #", "U", *labels, "levels", "fails", "outcome"]
+    probs = ranked.raw_probabilities
     fails = first_failing(head)
     table = [header]
     for i in range(shown):

@@ -12,8 +12,8 @@ from gracelang.optim.result import OptimizationResult
 
 
 def summary_table(report: RunReport, result: OptimizationResult | None, rows: int = 10) -> str:
-    """Best grasps (U, p per criterion, level, outcome, firm), the levels the best one gives up and
-    why, then times per stage and the folder."""
+    """Best grasps (U, p per criterion with its threshold where it has one, levels held, outcome,
+    firm), the levels the best one gives up and why, then times per stage and the folder."""
     lines = [
         f"{report.rules} on {report.scene} / {report.target}"
         + (f" (task {report.task})" if report.task else "")
@@ -21,12 +21,13 @@ def summary_table(report: RunReport, result: OptimizationResult | None, rows: in
     ]
     if result is not None and len(result):
         names = list(result.evaluation.criteria)
-        header = ["rank", "U"] + [f"p({n})" for n in names] + ["levels", "outcome"]
+        labels = [result.evaluation.probability_label(k) for k in range(len(names))]
+        header = ["rank", "U", *labels, "levels", "outcome"]
         executed = {g.rank: g for g in report.executed}
         header += ["firm"] if executed else []
         table = [header]
         outcomes = {g.rank: g.category for g in report.executed}
-        probs = result.probabilities
+        probs = result.raw_probabilities
         for i in range(min(rows, len(result))):
             table.append(
                 [str(i + 1), f"{result.utility[i]:.4f}"]

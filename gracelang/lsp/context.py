@@ -65,9 +65,9 @@ def threshold_markdown(owner: str, text: str) -> str | None:
         return None
     if not (0.0 < theta < 1.0):
         return f"**{owner} >= {text}**: a threshold lies strictly between 0 and 1"
-    shift = math.log(theta) - math.log1p(-theta)
+    logit = math.log(theta) - math.log1p(-theta)
     return (
-        f"**{owner} >= {text}**: `{owner}` counts as met when its probability p > {text}. Its "
-        f"logit is shifted by logit({text}) = {shift:.4g}, so p' = σ(z − {shift:.4g}) is 1/2 at "
-        "the threshold; U, L and the levels a grasp satisfies use p'."
+        f"**{owner} >= {text}**: `{owner}` counts as met when its probability p > {text} (its "
+        f"logit z > logit({text}) = {logit:.4g}). It decides the levels a grasp satisfies; U and "
+        "L use p as it is, so a threshold never reorders grasps."
     )

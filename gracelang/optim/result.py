@@ -51,6 +51,11 @@ class OptimizationResult:
         return {k: v.detach().numpy() for k, v in self.evaluation.probabilities.items()}
 
     @property
+    def raw_probabilities(self) -> dict[str, np.ndarray]:
+        """p of each ranked criterion as its backend gives it (what U is made of)."""
+        return {k: v.detach().numpy() for k, v in self.evaluation.raw_probabilities.items()}
+
+    @property
     def level_satisfied(self) -> np.ndarray:
         return self.evaluation.level_satisfied.numpy()
 

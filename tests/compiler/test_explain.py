@@ -37,7 +37,7 @@ def test_thresholds_and_requirements_are_shown() -> None:
     )
     spec = analyze_source(text).raise_for_errors()
     shown = explain(spec)
-    assert "c  θ = 0.9  (logit shifted by 2.197)" in shown
+    assert "c  θ = 0.9  (met where its logit > 2.197)" in shown
     assert 'require h >= 0.98 when kind = "knife"' in shown
     assert 'kind "knife": s > c; requires h' in shown
     assert "(− 4 more for a grasp that fails a requirement)" in shown

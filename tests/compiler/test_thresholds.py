@@ -1,5 +1,6 @@
-"""Thresholds: p' = σ(z − logit θ), so that a criterion is met exactly when p > θ; at θ = 1/2
-everything is what it is without thresholds, bit for bit."""
+"""Thresholds: a criterion is met exactly when p > θ (p' = σ(z − logit θ) > 1/2); they decide
+which levels hold and never enter U or L; at θ = 1/2 everything is what it is without
+thresholds, bit for bit."""
 
 from __future__ import annotations
 
@@ -96,4 +97,18 @@ def test_raising_clear_to_095_changes_which_grasps_satisfy_level_2() -> None:
     assert strict.level_satisfied.tolist() == [2, 1, 1, 0]
     assert strict.rank.tolist() == [1.0, 2.0, 2.0, 3.0]
     assert torch.equal(strict.level_probabilities[:, 0], plain.level_probabilities[:, 0])
-    assert strict.utility[1] < plain.utility[1]  # U of the grasp that lost level 2 drops
+    assert torch.equal(strict.utility, plain.utility)  # the order by U stays
+    assert torch.equal(strict.lower_bound, plain.lower_bound)
+
+
+def test_raising_clear_never_reorders_two_grasps_that_satisfy_the_same_levels() -> None:
+    """(p_reach 0.6, p_clear 0.99) is below (0.99, 0.91) by U; both satisfy level 2 at θ_clear
+    0.5 and 0.9, and a transform of p inside U (a logit shift) would swap them."""
+    z = logits_of([[0.99, 0.6, 0.99], [0.99, 0.99, 0.91]])
+    plain, strict = hierarchy().evaluate_logits(z), hierarchy(level=" >= 0.9").evaluate_logits(z)
+    assert plain.level_satisfied.tolist() == strict.level_satisfied.tolist() == [2, 2]
+    assert plain.utility[0] < plain.utility[1] and strict.utility[0] < strict.utility[1]
+    shifted = z - torch.tensor([0.0, 0.0, math.log(0.9 / 0.1)], dtype=torch.float64)
+    level_of = torch.tensor([0, 1, 1])
+    u_shifted = maths.utility(shifted, level_of, 2)
+    assert u_shifted[0] > u_shifted[1]  # what the definition rules out

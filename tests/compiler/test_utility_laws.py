@@ -5,8 +5,9 @@
 - monotonicity: U never decreases when any one probability increases;
 - range: U in [-2^N, -1], and exactly -1 / -2^N at all-ones / all-zeros;
 - bound: L <= log(U + 2^N) for both weightings;
-- thresholds: the same laws on thresholded probabilities; raising a threshold acts on its own
-  level only; a grasp better on every criterion is never ranked below another;
+- thresholds: they decide which levels hold, never U or L; raising a threshold acts on its own
+  level only and reorders no two grasps; a grasp better on every criterion is never ranked
+  below another;
 - requirements: U kept where they are met, 2^N below every meeting grasp where not.
 """
 
@@ -151,8 +152,8 @@ def test_satisfied_levels_and_hard_rank() -> None:
     assert maths.hard_rank(level_probs).tolist() == [1.0, 3.0, 5.0]
 
 
-# Thresholds and requirements (docs/language.md, "Thresholds", "Requirements"): the laws above
-# hold for p' = σ(logit p − logit θ), and a threshold acts on its own level only.
+# Thresholds and requirements (docs/language.md, "Thresholds", "Requirements"): a threshold
+# decides which levels hold (p' = σ(logit p − logit θ) > 1/2) and acts on its own level only.
 
 thresholds = st.floats(0.01, 0.99)
 
@@ -214,6 +215,27 @@ def test_raising_a_threshold_acts_on_its_own_level_only(
     others = [i for i in range(n) if i != int(level_of[k])]
     assert torch.equal(before[:, others], after[:, others])
     assert not (after[:, int(level_of[k])] & ~before[:, int(level_of[k])]).any()
+
+
+@given(hierarchy(), st.data())
+def test_raising_a_threshold_never_reorders_two_grasps(
+    h: tuple[torch.Tensor, int], data: st.DataObject
+) -> None:
+    """U and L are those of the backends' p whatever the thresholds, so no pair changes order,
+    in particular no pair that satisfies the same levels at both thresholds."""
+    level_of, n = h
+    c = len(level_of)
+    rows = data.draw(st.lists(st.lists(st.floats(-20, 20), min_size=c, max_size=c), min_size=2))
+    z = torch.tensor(rows, dtype=torch.float64)
+    theta = data.draw(st.lists(thresholds, min_size=c, max_size=c))
+    k = data.draw(st.integers(0, c - 1))
+    raised = list(theta)
+    raised[k] = data.draw(st.floats(theta[k], 0.999))
+    before, after = evaluation(z, level_of, n, theta), evaluation(z, level_of, n, raised)
+    assert torch.equal(before.utility, after.utility)
+    assert torch.equal(before.lower_bound, after.lower_bound)
+    assert torch.equal(before.utility, maths.utility(z, level_of, n))
+    assert (after.level_satisfied <= before.level_satisfied).all()
 
 
 @given(hierarchy(), st.data())

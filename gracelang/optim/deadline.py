@@ -4,7 +4,10 @@ With `deadline` [s] set, a method checks the clock between its rounds of work (t
 growth rounds, the outer iterations, the gradient steps) and stops before a round that would
 end past the budget, returning the best grasps found so far. A round's cost is estimated from
 the round before it (the first outer iteration from the first scoring's cost per grasp),
-so that the answer comes at the budget, not one round after it. The budget counts from the
+so that the answer comes at the budget, not one round after it. GRaCE-OPT's outer iterations
+spend what is left on the best lineages: an iteration that cannot afford all R perturbs the
+best r it can afford (`affordable`), so a short budget still refines the grasps that will be
+returned first. The budget counts from the
 call (or from `started`: the service counts from the request's arrival) and includes
 sampling. A budget that does not even cover the first scoring is a `DeadlineError`: there is
 no grasp to return. Without a deadline nothing is checked and the results are unchanged.
@@ -13,6 +16,7 @@ no grasp to return. Without a deadline nothing is checked and the results are un
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from gracelang.errors import GraceRuntimeError
@@ -21,6 +25,11 @@ from gracelang.errors import GraceRuntimeError
 # of handover.grace on the shelf (children perturbed, K = 2 gradient steps, IK from a fresh
 # warm-start store, scored) took 2.6-3.9 times the first scoring's cost per child
 FIRST_ROUND = 4.0
+# The share of an outer iteration's cost that does not shrink with the lineages it perturbs
+# (each evaluation's fixed work): handover.grace on the shelf took 0.07-0.09 s for 6 lineages
+# and 0.16-0.20 s for 47-50, about 0.3-0.45 fixed; taken high so that a small last round
+# does not overrun
+FIXED_SHARE = 0.5
 clock = time.perf_counter  # the deadline's clock [s]; every reading of it goes through here
 
 
@@ -63,6 +72,20 @@ class Deadline:
         """[s] expected for a first round of work on `grasps` grasps (`FIRST_ROUND`)."""
         return FIRST_ROUND * self.first_cost * grasps
 
+    def affordable(self, cost: Callable[[int], float], most: int) -> int:
+        """The largest count up to `most` whose round, expected to take `cost(count)` [s] (not
+        decreasing in count), ends within the budget (`most` without a deadline); fewer than
+        `most` marks the run as cut."""
+        if self.budget is None:
+            return most
+        left = self.budget - self.elapsed()
+        low, high = 0, most  # cost(low) fits (or low = 0); find the last count that fits
+        while low < high:
+            mid = (low + high + 1) // 2
+            low, high = (mid, high) if cost(mid) <= left else (low, mid - 1)
+        self.cut = self.cut or low < most
+        return low
+
     def allows(self, cost: float) -> bool:
         """Whether a round expected to take `cost` [s] ends within the budget; if not, the
         deadline is marked as having cut the run."""
@@ -70,3 +93,21 @@ class Deadline:
             return True
         self.cut = True
         return False
+
+
+@dataclass
+class RoundCost:
+    """[s] a round of work on `count` units is expected to take: the last round's cost, of which
+    FIXED_SHARE does not shrink with the count (before any round, `first_estimate` per unit)."""
+
+    first_estimate: float  # [s] per unit before any round is seen
+    last: tuple[int, float] | None = None  # (count, seconds) of the last round
+
+    def observe(self, count: int, seconds: float) -> None:
+        self.last = (count, seconds)
+
+    def __call__(self, count: int) -> float:
+        if self.last is None:
+            return self.first_estimate * count
+        seen, seconds = self.last
+        return seconds * (FIXED_SHARE + (1 - FIXED_SHARE) * count / seen)

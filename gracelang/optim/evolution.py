@@ -17,7 +17,7 @@ import torch
 
 from gracelang.compiler.evaluation import Evaluation
 from gracelang.geometry import se3
-from gracelang.optim.deadline import Deadline
+from gracelang.optim.deadline import Deadline, RoundCost
 from gracelang.optim.result import IterationStats
 from gracelang.optim.tangent import Evaluate, ascend
 
@@ -61,7 +61,8 @@ def evolve(
 ) -> tuple[Population, list[IterationStats], int]:
     """Run T iterations from the scored `start` (R grasps); returns the kept population, stats
     and the count of grasps evaluated for the children (the start's own are the caller's).
-    With a `deadline`, stops before an iteration that would end past it (`optim.deadline`)."""
+    With a `deadline`, an iteration perturbs only the best lineages it can afford and none runs
+    that cannot afford one (`optim.deadline`)."""
     population = start
     sigma = torch.tensor(
         [settings.sigma_translation] * 3 + [settings.sigma_rotation] * 3, dtype=torch.float64
@@ -69,22 +70,34 @@ def evolve(
     history = [_stats(0, population, sigma)]
     count = 0
     clock = deadline or Deadline()
-    cost = clock.round_cost(len(start.grasps) * settings.perturbations)
+    keep = len(start.grasps)
+    cost = RoundCost(clock.round_cost(settings.perturbations))  # by the parents perturbed
     for t in range(1, settings.steps + 1):
-        if not clock.allows(cost):
+        parents = clock.affordable(cost, keep)
+        if parents == 0:
             break
         began = clock.now()
         sigma_t = sigma * settings.schedule(t)
-        children, evaluated = _children(evaluate, population, settings, sigma_t, generator)
+        children, evaluated = _children(
+            evaluate, _best(population, parents), settings, sigma_t, generator
+        )
         count += evaluated
-        population, from_children = _select(population, children, len(start.grasps))
+        population, from_children = _select(population, children, keep)
         history.append(_stats(t, population, sigma_t))
         if settings.adaptive:
             sigma = sigma * (1.22 if from_children > 0.2 else 0.82)
         if progress is not None:
             progress(t, settings.steps, history[-1].best_utility)
-        cost = clock.now() - began
+        cost.observe(parents, clock.now() - began)
     return population, history, count
+
+
+def _best(population: Population, count: int) -> Population:
+    """The `count` grasps of highest U (ties: earlier first); the population itself if all."""
+    if count >= len(population.utility):
+        return population
+    order = torch.sort(population.utility, descending=True, stable=True).indices[:count]
+    return Population(population.grasps[order], population.logits[order], population.utility[order])
 
 
 def _children(

@@ -84,3 +84,53 @@ def test_a_budget_too_short_for_the_first_scoring_is_an_error(
 def test_a_deadline_is_checked_like_every_parameter(hierarchy: gracelang.Hierarchy) -> None:
     with pytest.raises(ParameterError, match="deadline"):
         optimize(hierarchy, Context(), initial=start_grasps(), deadline=-1.0)
+
+
+def test_affordable_counts_the_rounds_that_end_within_the_budget(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """A round of n units costing 1 + n/10 s with 4 s left affords 30 units; none with 0.5 s."""
+    monkeypatch.setattr(deadline_module, "clock", lambda: 6.0)
+    deadline = deadline_module.Deadline(10.0, start=0.0)
+    assert deadline.affordable(lambda n: 1 + n / 10, 50) == 30 and deadline.cut
+    assert deadline_module.Deadline(10.0, start=-3.5).affordable(lambda n: 1 + n / 10, 50) == 0
+    ample = deadline_module.Deadline(100.0, start=0.0)
+    assert ample.affordable(lambda n: 1 + n / 10, 50) == 50 and not ample.cut
+    assert deadline_module.Deadline().affordable(lambda n: 1e9, 50) == 50
+
+
+def test_a_round_cost_keeps_its_fixed_share_when_the_count_shrinks() -> None:
+    cost = deadline_module.RoundCost(first_estimate=0.01)
+    assert cost(50) == pytest.approx(0.5)
+    cost.observe(50, 0.2)
+    share = deadline_module.FIXED_SHARE
+    assert cost(50) == pytest.approx(0.2)
+    assert cost(10) == pytest.approx(0.2 * (share + (1 - share) * 10 / 50))
+    assert cost(10) > 0.2 * 10 / 50  # never the linear share alone
+
+
+def test_a_short_budget_refines_the_best_lineages_it_can_afford(
+    hierarchy: gracelang.Hierarchy, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Where a whole iteration does not fit, an iteration on the best lineages runs."""
+    import gracelang.optim.evolution as evolution
+
+    perturbed: list[int] = []
+    children = evolution._children
+
+    def counting(evaluate, parents, *rest):  # type: ignore[no-untyped-def]
+        perturbed.append(len(parents.utility))
+        return children(evaluate, parents, *rest)
+
+    class Linear(deadline_module.RoundCost):
+        def __call__(self, count: int) -> float:
+            return 0.2 * count  # a whole iteration of 12 lineages: 2.4 s, more than the budget
+
+    monkeypatch.setattr(evolution, "_children", counting)
+    monkeypatch.setattr(evolution, "RoundCost", Linear)
+    monkeypatch.setattr(deadline_module, "clock", Ticks(0.01))
+    grasps = start_grasps()
+    cut = optimize(hierarchy, Context(), initial=grasps, deadline=1.0, started=0.0)
+    kept = int(cut.params["samples"])
+    assert cut.deadline_cut and perturbed and all(0 < n < kept for n in perturbed)
+    assert cut.utility.max() >= cut.initial.utility.max().item()

@@ -6,97 +6,79 @@ feasible, and how many of them get a planned path and execute without a collisio
         --scenes gen-shelf:700-702 gen-table:700-702 gen-box:700-702 --json agreement.json
 
 Each scene is one run of the main job (`gracec RULES --scene S --seed 0`, top 10 executed, no
-pictures, one process). A grasp is *feasible* where every ranked criterion and every
-requirement is met at the grasp the run executed (p' > 1/2: p above the criterion's
-threshold, the run's own scores). Each feasible grasp's outcome is then one of (`classify`):
+pictures, one process), its executed grasps read as `gracec bench` reads them (GraspRecord:
+the run's own p' of each ranked criterion, 1/2 at its threshold). Of those the criteria call
+feasible (every p' > 1/2: `gracelang.experiments.metrics.confident`), each outcome is one of
+(`classify`):
 
-- **agree**: the executor found the arm, planned the way from home to the pre-grasp and went
-  in without a collision: `success`, and a `grasp_failure` after the hand closed (dropped, not
-  risen, still touching, not moved away). Those are failures of the grasp's quality, which
-  `stability.net` judges, not of the motion.
-- **disagree**: the motion failed, by cause: `robot_error` with no IK solution (for the
-  pre-grasp, along the approach), no way to take the object away (the extraction's IK or room),
-  home in collision or no collision-free path to the pre-grasp; `grasp_failure` with a
-  collision at the pre-grasp or on the approach (split by whether only the hand and fingers hit,
-  which `collision.boxes` judges, or a link of the arm, which `collision.robot` and
-  `execution.plan` judge); `disturbed` (tracked motion: something knocked on the way in).
-- **not a motion case**: `sim_error` (PyBullet failed) and anything not executed; left out.
+- **disagree**: what the agreement metric of `gracec bench` counts
+  (`metrics.arm_failure`: no IK for the pre-grasp, along the approach or for the lift, the
+  pre-grasp in collision, no collision-free path from home, an arm link hit on the approach,
+  any other `robot_error` such as no room to take the object away or home in collision), and
+  `disturbed` (tracked motion only: something knocked on the way in). The arm got no planned
+  path, or hit something getting there.
+- **agree**: the executor planned the way and went in without the arm hitting anything:
+  `success`; a `grasp_failure` after the hand closed (dropped, not risen, still touching, not
+  moved away), which is the grasp's quality, `stability.net`'s question, not the motion's; and
+  a collision of the hand or fingers alone on the last 5 cm of the approach, which is
+  `collision.boxes`' question (listed beside, as `gracec bench` lists it).
+- **not a motion case**: `sim_error` (PyBullet failed); left out of the share.
 
 Prints a table per scene, the share that agree, the disagreements grouped by cause and each
-one with its detail and the lowest p' among its criteria; `--json OUT` writes every record.
+one with its detail and the lowest p' among its criteria, then what was listed beside;
+`--json OUT` writes every record.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import re
 import tempfile
 import time
 from collections import Counter
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+from gracelang.experiments.metrics import APPROACH, arm_failure, confident
+from gracelang.experiments.trial import GraspRecord
+
 AGREE, DISAGREE, EXCLUDED = "agree", "disagree", "not a motion case"
 SCENES = ("shelf", "diner", "box", "bowl")
-HAND_WORDS = ("hand", "finger", "gripper")  # a robot link with one of these in its name
+QUALITY = "grasp_failure: after closing (grasp quality)"
+HAND_ON_APPROACH = "grasp_failure: the hand alone hit on the approach"
+
+
+def classify(g: GraspRecord) -> tuple[str, str]:
+    """(verdict, cause) of one executed grasp's outcome: AGREE, DISAGREE or EXCLUDED (see the
+    module doc), and the cause, e.g. "robot_error: no free motion"."""
+    if not g.executed or g.category in ("sim_error", "no_grasp"):
+        return EXCLUDED, g.category
+    kind = arm_failure(g)
+    if kind is not None:
+        return DISAGREE, f"{g.category}: {kind}"
+    if g.category == "disturbed":
+        return DISAGREE, "disturbed: knocked on the way in"
+    if g.success:
+        return AGREE, "success"
+    if g.detail.startswith(APPROACH):
+        return AGREE, HAND_ON_APPROACH
+    return AGREE, QUALITY
 
 
 @dataclass(frozen=True)
 class Record:
-    """One executed grasp: its run's scene, rank, outcome and the criteria's p' there."""
+    """One executed grasp of a scene's run."""
 
     scene: str
-    rank: int
-    category: str
-    detail: str
-    p: dict[str, float]  # p' of each ranked criterion and requirement (> 1/2: met)
+    grasp: GraspRecord
 
     @property
     def feasible(self) -> bool:
-        return all(v > 0.5 for v in self.p.values())
+        return confident(self.grasp)
 
     @property
     def verdict(self) -> tuple[str, str]:
-        return classify(self.category, self.detail)
-
-
-def _hit_part(detail: str) -> str:
-    """`hand` where every robot link named in a collision detail ("shelf (panda_link7,
-    panda_hand)") is the hand or a finger, else `arm`."""
-    found = re.search(r"\(([^()]*)\)\s*$", detail)
-    links = [s.strip() for s in found.group(1).split(",")] if found else []
-    if links and all(any(w in link for w in HAND_WORDS) for link in links):
-        return "hand"
-    return "arm"
-
-
-def classify(category: str, detail: str) -> tuple[str, str]:
-    """(verdict, cause) of one outcome: AGREE, DISAGREE or EXCLUDED (see the module doc), and
-    the cause, e.g. "robot_error: no path to the pre-grasp" or "grasp_failure: collision on the
-    approach (arm)"."""
-    if category == "success":
-        return AGREE, "success"
-    if category == "grasp_failure":
-        for where in ("at the pre-grasp", "on the approach"):
-            if detail.startswith(f"collision {where}"):
-                return DISAGREE, f"grasp_failure: collision {where} ({_hit_part(detail)})"
-        return AGREE, "grasp_failure: grasp quality (after closing)"
-    if category == "robot_error":
-        if "no collision-free motion" in detail:
-            return DISAGREE, "robot_error: no path to the pre-grasp"
-        if detail.startswith("home collides"):
-            return DISAGREE, "robot_error: home in collision"
-        if "for the lift" in detail or "take the object away" in detail:
-            return DISAGREE, "robot_error: no extraction"
-        if "along the approach" in detail:
-            return DISAGREE, "robot_error: no IK along the approach"
-        if "no IK solution" in detail:
-            return DISAGREE, "robot_error: no IK for the pre-grasp"
-        return DISAGREE, f"robot_error: {detail}"
-    if category == "disturbed":
-        return DISAGREE, "disturbed: knocked on the way in"
-    return EXCLUDED, category
+        return classify(self.grasp)
 
 
 def expand(names: list[str]) -> list[str]:
@@ -125,14 +107,17 @@ def run_scene(rules: Path, scene: str, top: int, seed: int, out: Path) -> list[R
     result = outcome.result
     if result is None or not outcome.report.executed:
         return []
-    scored = result.evaluation
-    names = list(scored.criteria) + list(scored.requirements)
+    p = result.probabilities  # name -> (R,) p'
     records = []
     for g in outcome.report.executed:
         i = g.rank - 1
-        values = scored.probability_matrix[i].tolist() + scored.requirement_matrix[i].tolist()
-        p = dict(zip(names, (float(v) for v in values), strict=True))
-        records.append(Record(scene, g.rank, g.category, g.detail, p))
+        record = GraspRecord(
+            rank=g.rank, utility=g.utility, probabilities={k: float(v[i]) for k, v in p.items()},
+            level_satisfied=int(result.level_satisfied[i]), executed=True, success=g.success,
+            category=g.category, detail=g.detail, seconds=g.seconds,
+            T_world_grasp=result.grasps[i].tolist(), firm=g.firm,
+        )  # fmt: skip
+        records.append(Record(scene, record))
     return records
 
 
@@ -160,7 +145,7 @@ def tally(records: list[Record]) -> Tally:
 
 
 def print_tables(rules: Path, rows: list[tuple[str, list[Record], float]]) -> None:
-    print(f"\n{rules}, feasible = every ranked criterion and requirement met (p' > 1/2)\n")
+    print(f"\n{rules}, feasible = every ranked criterion met (p' > 1/2)\n")
     print("| scene | executed | feasible | agree | disagree | not a motion case | run [s] |")
     print("|---|---|---|---|---|---|---|")
     for scene, records, seconds in rows:
@@ -178,18 +163,24 @@ def print_tables(rules: Path, rows: list[tuple[str, list[Record], float]]) -> No
         print(f"  {n:3d}  {cause}")
     for r in every:
         if r.feasible and r.verdict[0] == DISAGREE:
-            name, low = min(r.p.items(), key=lambda kv: kv[1])
-            print(f"  - {r.scene} #{r.rank}: {r.category}: {r.detail} (lowest p' {name} {low:.3f})")
-    quality = [r for r in every if r.feasible and r.verdict[1].startswith("grasp_failure")]
-    if quality:
-        print("\ngrasp-quality failures (counted as agreeing):")
-        for r in quality:
-            print(f"  - {r.scene} #{r.rank}: {r.detail}")
+            print(f"  - {_line(r)}")
+    beside = [r for r in every if r.feasible and r.verdict[1] in (QUALITY, HAND_ON_APPROACH)]
+    if beside:
+        print("\ncounted as agreeing, not a success (the grasp's quality, the hand's approach):")
+        for r in beside:
+            print(f"  - {_line(r)}")
     infeasible = Counter(r.verdict[1] for r in every if not r.feasible)
     if infeasible:
-        print("\nexecuted but not feasible (not counted), by outcome:")
+        print("\nexecuted but not feasible (left out), by outcome:")
         for cause, n in infeasible.most_common():
             print(f"  {n:3d}  {cause}")
+
+
+def _line(r: Record) -> str:
+    """One grasp's line: scene, rank, category, detail and its lowest p'."""
+    g = r.grasp
+    name, low = min(g.probabilities.items(), key=lambda kv: kv[1])
+    return f"{r.scene} #{g.rank}: {g.category}: {g.detail} (lowest p' {name} {low:.3f})"
 
 
 def main() -> None:

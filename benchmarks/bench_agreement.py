@@ -6,10 +6,10 @@ feasible, and how many of them get a planned path and execute without a collisio
         --scenes gen-shelf:700-702 gen-table:700-702 gen-box:700-702 --json agreement.json
 
 Each scene is one run of the main job (`gracec RULES --scene S --seed 0`, top 10 executed, no
-pictures, one process), its executed grasps read as `gracec bench` reads them (GraspRecord:
-the run's own p' of each ranked criterion, 1/2 at its threshold). Of those the criteria call
-feasible (every p' > 1/2: `gracelang.experiments.metrics.confident`), each outcome is one of
-(`classify`):
+pictures, one process; `--motion tracked` for the executor's tracked motion), its executed
+grasps read as `gracec bench` reads them (GraspRecord: the run's own p' of each ranked
+criterion, 1/2 at its threshold). Of those the criteria call feasible (every p' > 1/2:
+`gracelang.experiments.metrics.confident`), each outcome is one of (`classify`):
 
 - **disagree**: what the agreement metric of `gracec bench` counts
   (`metrics.arm_failure`: no IK for the pre-grasp, along the approach or for the lift, the
@@ -94,14 +94,16 @@ def expand(names: list[str]) -> list[str]:
     return out
 
 
-def run_scene(rules: Path, scene: str, top: int, seed: int, out: Path) -> list[Record]:
+def run_scene(
+    rules: Path, scene: str, top: int, seed: int, out: Path, motion: str = "kinematic"
+) -> list[Record]:
     """The records of one run of the main job on `scene` (its top `top` grasps executed)."""
     from gracelang.runner import RunRequest, run_job
     from gracelang.runner.display import Display
 
     request = RunRequest(
         rules, scene, overrides={"seed": seed}, top=top, out=out / scene.replace(":", "_"),
-        render=False, workers=1,
+        render=False, workers=1, motion=motion,
     )  # fmt: skip
     outcome = run_job(request, Display(quiet=True))
     result = outcome.result
@@ -144,8 +146,8 @@ def tally(records: list[Record]) -> Tally:
     return Tally(len(feasible), count[AGREE], count[DISAGREE], count[EXCLUDED], causes)
 
 
-def print_tables(rules: Path, rows: list[tuple[str, list[Record], float]]) -> None:
-    print(f"\n{rules}, feasible = every ranked criterion met (p' > 1/2)\n")
+def print_tables(rules: Path, motion: str, rows: list[tuple[str, list[Record], float]]) -> None:
+    print(f"\n{rules}, {motion} motion, feasible = every ranked criterion met (p' > 1/2)\n")
     print("| scene | executed | feasible | agree | disagree | not a motion case | run [s] |")
     print("|---|---|---|---|---|---|---|")
     for scene, records, seconds in rows:
@@ -189,13 +191,14 @@ def main() -> None:
     parser.add_argument("--scenes", nargs="+", default=list(SCENES))
     parser.add_argument("--top", type=int, default=10)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--motion", default="kinematic", help="the executor's: kinematic, tracked")
     parser.add_argument("--json", type=Path, help="write every executed grasp's record here")
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory(prefix="bench_agreement_") as tmp:
         for scene in expand(args.scenes):
             start = time.perf_counter()
-            records = run_scene(args.rules, scene, args.top, args.seed, Path(tmp))
+            records = run_scene(args.rules, scene, args.top, args.seed, Path(tmp), args.motion)
             seconds = time.perf_counter() - start
             rows.append((scene, records, seconds))
             t = tally(records)
@@ -204,7 +207,7 @@ def main() -> None:
                 f"{t.disagree} disagree in {seconds:.0f} s",
                 flush=True,
             )
-    print_tables(args.rules, rows)
+    print_tables(args.rules, args.motion, rows)
     if args.json:
         data = [
             {**asdict(r), "feasible": r.feasible, "verdict": r.verdict[0], "cause": r.verdict[1]}

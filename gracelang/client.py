@@ -69,12 +69,15 @@ class GraspClient:
         seed: int | None = None,
         deadline: float | None = None,
         trajectories: int | None = None,
+        robot: str | None = None,
     ) -> dict[str, Any]:
         """Ranked grasps for rules (a path under the service's rules folder, or `text`) in a
         context (`scene` [+ `target`], or `cloud`: points, target_mask, T_world_base, ...), or
         for a batch (`scene` + `targets`, or `clouds`: the answer's `results`, one each, in
         order); `deadline` [s]: the best grasps the service finds within it; `trajectories`:
-        the arm motions of that many best grasps of a scene (docs/trajectories.md's record)."""
+        the arm motions of that many best grasps of a scene (docs/trajectories.md's record);
+        `robot`: a shipped robot's name (`gracec robots`; default the Panda) that the criteria
+        model and the motions are planned for."""
         if (rules is None) == (text is None):
             raise ServiceError("give either a rules path or the rules text", "usage")
         if sum(x is not None for x in (scene, cloud, clouds)) != 1:
@@ -92,6 +95,8 @@ class GraspClient:
             context["target"] = target
         if targets is not None:
             context["targets"] = targets
+        if robot is not None:
+            context["robot"] = robot
         body: dict[str, Any] = {
             "rules": {"path": rules} if rules is not None else {"text": text},
             "context": context,

@@ -156,7 +156,9 @@ class GraspService:
         from gracelang.runner.arm_hints import pregrasp_hints
 
         start = time.perf_counter()
-        world, _ = self.worlds.get_or_make(spec.scene, lambda: sim.build_world(spec.scene))
+        world, _ = self.worlds.get_or_make(
+            (spec.scene, spec.robot), lambda: sim.build_world(spec.scene, robot=spec.robot)
+        )
         target = spec.target or world.scene.target
         grasps = torch.tensor(result["grasps"][: request.trajectories], dtype=torch.float64)
         judged = pregrasp_hints(hierarchy, context)
@@ -195,16 +197,17 @@ class GraspService:
                 environment_points=spec.points[~mask],
                 T_world_base=spec.T_world_base,
                 task=spec.task,
+                robot=spec.robot,
             )
         from gracelang import sim
         from gracelang.runner.display import Display
         from gracelang.runner.stages import perceive_scene
 
-        with sim.build_world(spec.scene) as world:
+        with sim.build_world(spec.scene, robot=spec.robot) as world:
             target = spec.target or world.scene.target
             if target not in world.objects:
                 raise RequestError(f"scene {world.scene.name!r} has no object {target!r}")
-            return perceive_scene(Display(quiet=True), world, target).context
+            return perceive_scene(Display(quiet=True), world, target, robot=spec.robot).context
 
 
 def _in_time(budget: float, elapsed: float) -> None:

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import hashlib
 import os
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +21,7 @@ from gracelang.compiler.frontend import use_paths
 from gracelang.errors import GraceError
 
 BUILTIN_SCENES = ("shelf", "diner", "box", "bowl")
+DEFAULT_ROBOT = "panda"
 
 
 class RequestError(GraceError):
@@ -57,13 +58,14 @@ class CloudSpec:
     part_names: tuple[str, ...] = ()
     object_kind: str | None = None
     task: str | None = None
+    robot: str = DEFAULT_ROBOT  # a shipped robot's name: the arm and hand the criteria model
 
     @property
     def key(self) -> str:
         h = hashlib.sha256()
         for a in (self.points, self.target_mask, self.T_world_base, self.normals, self.part_labels):
             h.update(b"-" if a is None else np.ascontiguousarray(a).tobytes())
-        h.update(repr((self.part_names, self.object_kind, self.task)).encode())
+        h.update(repr((self.part_names, self.object_kind, self.task, self.robot)).encode())
         return h.hexdigest()
 
 
@@ -71,6 +73,7 @@ class CloudSpec:
 class SceneSpec:
     scene: str  # built-in name, or a resolved path inside the rules folder
     target: str | None = None
+    robot: str = DEFAULT_ROBOT  # a shipped robot's name: perceived, judged and planned for
 
 
 ContextSpec = CloudSpec | SceneSpec
@@ -187,7 +190,7 @@ def _rules(value: Any, root: Path) -> RulesSource:
 
 CONTEXT_FORMS = (
     '\'context\' must be {"scene": ..., ["target": ...]}, {"scene": ..., "targets": [...]}, '
-    '{"cloud": {...}} or {"clouds": [{...}, ...]}'
+    '{"cloud": {...}} or {"clouds": [{...}, ...]}, each with an optional "robot"'
 )
 
 
@@ -195,7 +198,7 @@ def _contexts(value: Any, root: Path, max_batch: int) -> tuple[tuple[ContextSpec
     """The request's contexts and whether it is a batch (`targets`, `clouds`)."""
     if not isinstance(value, dict) or len(set(value) & {"scene", "cloud", "clouds"}) != 1:
         raise RequestError(CONTEXT_FORMS)
-    unknown = set(value) - {"scene", "target", "targets", "cloud", "clouds"}
+    unknown = set(value) - {"scene", "target", "targets", "cloud", "clouds", "robot"}
     if (
         unknown
         or ("target" in value and "targets" in value)
@@ -203,6 +206,7 @@ def _contexts(value: Any, root: Path, max_batch: int) -> tuple[tuple[ContextSpec
     ):
         raise RequestError(CONTEXT_FORMS)
     batch = "targets" in value or "clouds" in value
+    robot = _robot(value.get("robot"))
     items: list[Any] = [value.get("target")] if "scene" in value else [value.get("cloud")]
     if batch:
         items = value["targets"] if "scene" in value else value["clouds"]
@@ -223,8 +227,23 @@ def _contexts(value: Any, root: Path, max_batch: int) -> tuple[tuple[ContextSpec
         for target in items:
             if target is not None and not isinstance(target, str):
                 raise RequestError("'context.target' and each of 'targets' must be a name")
-        return tuple(SceneSpec(scene, t) for t in items), batch
-    return tuple(_cloud(c) for c in items), batch
+        return tuple(SceneSpec(scene, t, robot) for t in items), batch
+    return tuple(replace(_cloud(c), robot=robot) for c in items), batch
+
+
+def _robot(value: Any) -> str:
+    """`context.robot`: a shipped robot's name (a description file would be a path on the
+    service's machine, which a request may not name)."""
+    from gracelang.robots import shipped_names
+
+    if value is None:
+        return DEFAULT_ROBOT
+    names = shipped_names()
+    if not isinstance(value, str) or value not in names:
+        raise RequestError(
+            f"'context.robot' must be one of the shipped robots {names}, not {value!r}"
+        )
+    return value
 
 
 def _cloud(cloud: Any) -> CloudSpec:

@@ -225,7 +225,7 @@ def route(busy: list[int], affinity: OrderedDict[str, int], key: str) -> int | N
 
 def context_key(body: Any) -> str:
     """What routing keys a decoded request body by: its scene and targets, or a fingerprint of
-    its clouds (their sizes and first and last points); "" for anything else."""
+    its clouds (their sizes and first and last points), and its robot; "" for anything else."""
     context = body.get("context") if isinstance(body, dict) else None
     if not isinstance(context, dict):
         return ""
@@ -234,6 +234,7 @@ def context_key(body: Any) -> str:
     else:
         clouds = context.get("clouds") or [context.get("cloud")]
         shown = [_fingerprint(c) for c in clouds if isinstance(c, dict)]
+    shown.append(context.get("robot"))
     return hashlib.sha256(json.dumps(shown, default=str).encode()).hexdigest()
 
 

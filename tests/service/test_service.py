@@ -230,3 +230,36 @@ def test_a_scene_request_gets_the_best_grasps_arm_motions(url: str, the_cloud: d
     assert e.value.kind == "over-limit"
     with pytest.raises(ServiceError, match="whole number"):
         client(url).grasps("small.grace", scene="diner", trajectories=-1)
+
+
+def test_a_request_names_the_robot_its_grasps_are_for(url: str, the_cloud: dict) -> None:
+    """The 2F-85's hand boxes are not the Panda hand's: the same request and seed judge the
+    same grasps differently; a robot that is not shipped is refused with the names."""
+    panda = client(url).grasps("small.grace", cloud=the_cloud, seed=0)
+    ur5e = client(url).grasps("small.grace", cloud=the_cloud, seed=0, robot="ur5e_2f85")
+    assert ur5e["ok"] and np.asarray(ur5e["grasps"]).shape == (8, 4, 4)
+    assert ur5e["grasps"] != panda["grasps"] or ur5e["probabilities"] != panda["probabilities"]
+    again = client(url).grasps("small.grace", cloud=the_cloud, seed=0, robot="panda")
+    assert again["grasps"] == panda["grasps"]  # "panda" is the default
+    with pytest.raises(ServiceError, match=r"shipped robots \[.*'ur5e_2f85'.*not 'r2d2'") as e:
+        client(url).grasps("small.grace", cloud=the_cloud, robot="r2d2")
+    assert e.value.kind == "bad-request"
+    with pytest.raises(ServiceError, match="shipped robots"):
+        client(url).grasps("small.grace", cloud=the_cloud, robot="../robots/panda.toml")
+
+
+@pytest.mark.slow
+def test_a_scene_request_plans_the_motions_of_the_robot_it_names(url: str) -> None:
+    from gracelang.robots import resolve_robot
+    from gracelang.sim.motion.trajectory import Trajectory
+
+    answer = client(url).grasps(
+        "small.grace", scene="bowl", seed=0, trajectories=2, robot="ur5e_2f85"
+    )
+    planned = [
+        Trajectory.from_json(m["trajectory"]) for m in answer["trajectories"] if "trajectory" in m
+    ]
+    assert planned, [m.get("failure") for m in answer["trajectories"]]
+    arm = [j.name for j in resolve_robot("ur5e_2f85").arm.joints]
+    for trajectory in planned:
+        assert list(trajectory.joint_names) == arm

@@ -34,7 +34,7 @@ from gracelang.sim._quiet import quiet_stdout
 from gracelang.sim.bodies import pose_to_pq, pq_to_pose
 from gracelang.sim.motion.limits import JointLimits, arm_limits
 from gracelang.sim.motion.selfcollision import link_pairs
-from gracelang.sim.robot import FINGER_FRICTION, Panda
+from gracelang.sim.robot import Panda, grip_pads
 from gracelang.sim.robot_urdf import write_combined_urdf
 
 DEFAULT_ACCELERATION = 5.0  # [rad/s²] per joint where the URDF gives none (before SCALE)
@@ -74,14 +74,7 @@ class DescribedRobot(Panda):
         self._arm(joints, combined.accelerations)
         self._fingers(robot, joints, combined.names)
         self.finger_links = self._pad_links()
-        for link in self.finger_links:
-            pb.changeDynamics(
-                self.body,
-                link,
-                lateralFriction=FINGER_FRICTION,
-                spinningFriction=0.05,
-                physicsClientId=client,
-            )
+        grip_pads(self.body, self.finger_links, client)
         inertial = pb.getLinkState(self.body, self.hand_link, physicsClientId=client)[2]
         self._frame_in_com = [-x for x in inertial]
         self._index_dofs(self._finger_rest())

@@ -26,7 +26,7 @@ from gracelang.sim.armsearch import translate
 from gracelang.sim.assets import write_hand_urdf
 from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE
 from gracelang.sim.outcome import GRASP_FAILURE, SIM_ERROR, SUCCESS, TrialOutcome
-from gracelang.sim.robot import FINGER_FRICTION, FINGER_OPEN
+from gracelang.sim.robot import FINGER_OPEN, grip_pads
 from gracelang.sim.world import TIME_STEP, reset_physics
 
 FINGERS = (0, 1)  # joint and link indices in the hand-only URDF
@@ -58,14 +58,7 @@ class FloatingHand:
             self.object, -1, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c
         )
         self.hand = pb.loadURDF(self._hand_urdf, [0, 0, 1], physicsClientId=c)
-        for link in FINGERS:
-            pb.changeDynamics(
-                self.hand,
-                link,
-                lateralFriction=FINGER_FRICTION,
-                spinningFriction=0.05,
-                physicsClientId=c,
-            )
+        grip_pads(self.hand, FINGERS, c)
         self.constraint = pb.createConstraint(
             self.hand,
             -1,

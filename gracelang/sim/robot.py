@@ -26,6 +26,7 @@ FINGER_JOINTS = (9, 10)
 HAND_LINK = 8
 FINGER_LINKS = (9, 10)
 FINGER_FRICTION = 1.5
+FINGER_SPINNING_FRICTION = 0.05  # resists the object turning about the closing axis in the grip
 FINGER_OPEN = MAX_OPENING / 2  # [m] per finger, fully open
 ARM_FORCE = 240.0  # [N m] position-control effort while holding a pose
 CLOSING_FORCE = 40.0  # [N] per finger, panda.toml's closing_force
@@ -36,6 +37,18 @@ IK_ANGLE_TOLERANCE = 0.02  # [rad]
 def rotation_angle(R: np.ndarray) -> float:
     """Angle of a rotation matrix [rad]."""
     return float(np.arccos(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)))
+
+
+def grip_pads(body: int, links: tuple[int, ...] | list[int], client: int) -> None:
+    """The finger pads' friction, the same for every hand the executor simulates."""
+    for link in links:
+        pb.changeDynamics(
+            body,
+            link,
+            lateralFriction=FINGER_FRICTION,
+            spinningFriction=FINGER_SPINNING_FRICTION,
+            physicsClientId=client,
+        )
 
 
 class Panda:
@@ -71,14 +84,7 @@ class Panda:
         self.upper = np.array([i[9] for i in info])
         self.limits: JointLimits = arm_limits(self.body, ARM_JOINTS, client)
         self.self_pairs = link_pairs(self.body, client, find_panda_srdf())
-        for link in FINGER_LINKS:
-            pb.changeDynamics(
-                self.body,
-                link,
-                lateralFriction=FINGER_FRICTION,
-                spinningFriction=0.05,
-                physicsClientId=client,
-            )
+        grip_pads(self.body, FINGER_LINKS, client)
         # calculateJacobian takes points relative to the link's centre of mass, not its frame.
         inertial = pb.getLinkState(self.body, HAND_LINK, physicsClientId=client)[2]
         self._frame_in_com = [-x for x in inertial]

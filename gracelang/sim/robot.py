@@ -39,6 +39,12 @@ def rotation_angle(R: np.ndarray) -> float:
     return float(np.arccos(np.clip((np.trace(R) - 1) / 2, -1.0, 1.0)))
 
 
+def _boxes_overlap(a: tuple, b: tuple, margin: float) -> bool:
+    """Whether two axis-aligned boxes ((min xyz), (max xyz)) come within `margin` of each other."""
+    (a_low, a_high), (b_low, b_high) = a, b
+    return all(a_low[i] - margin <= b_high[i] and b_low[i] - margin <= a_high[i] for i in range(3))
+
+
 def grip_pads(body: int, links: tuple[int, ...] | list[int], client: int) -> None:
     """The finger pads' friction, the same for every hand the executor simulates."""
     for link in links:
@@ -292,10 +298,14 @@ class Panda:
 
     def self_contacts(self, margin: float = 0.0) -> list[tuple[int, int, float]]:
         """(link, link, distance) of the self-collision pairs (the SRDF's, `self_pairs`) closer
-        than `margin` at the current q."""
+        than `margin` at the current q. Only pairs whose bounding boxes (grown by `margin`)
+        overlap are measured: two links farther apart than that have no point closer."""
+        links = {k for pair in self.self_pairs for k in pair}
+        boxes = {k: pb.getAABB(self.body, k, physicsClientId=self.client) for k in links}
         return [
             (a, b, c[8])
             for a, b in self.self_pairs
+            if _boxes_overlap(boxes[a], boxes[b], margin)
             for c in pb.getClosestPoints(
                 self.body, self.body, margin, a, b, physicsClientId=self.client
             )

@@ -40,6 +40,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 from gracelang.experiments.metrics import APPROACH, arm_failure, confident
+from gracelang.experiments.scenesets import expand_scenes
 from gracelang.experiments.trial import GraspRecord
 
 AGREE, DISAGREE, EXCLUDED = "agree", "disagree", "not a motion case"
@@ -79,19 +80,6 @@ class Record:
     @property
     def verdict(self) -> tuple[str, str]:
         return classify(self.grasp)
-
-
-def expand(names: list[str]) -> list[str]:
-    """Scene names, with FAMILY:FIRST-LAST for a seed range of a generated family."""
-    out = []
-    for name in names:
-        family, _, span = name.partition(":")
-        if not span:
-            out.append(name)
-            continue
-        first, _, last = span.partition("-")
-        out += [f"{family}:{s}" for s in range(int(first), int(last or first) + 1)]
-    return out
 
 
 def run_scene(
@@ -196,7 +184,7 @@ def main() -> None:
     args = parser.parse_args()
     rows = []
     with tempfile.TemporaryDirectory(prefix="bench_agreement_") as tmp:
-        for scene in expand(args.scenes):
+        for scene in expand_scenes(args.scenes):
             start = time.perf_counter()
             records = run_scene(args.rules, scene, args.top, args.seed, Path(tmp), args.motion)
             seconds = time.perf_counter() - start

@@ -20,24 +20,12 @@ import tempfile
 import time
 from pathlib import Path
 
+from gracelang.experiments.scenesets import expand_scenes
 from gracelang.runner import RunRequest, run_job
 from gracelang.runner.display import Display
 from gracelang.sim.grip import Grip
 
 SCENES = ("shelf", "diner", "box", "bowl")
-
-
-def expand(names: list[str]) -> list[str]:
-    """Scene names, with FAMILY:FIRST-LAST for a seed range of a generated family."""
-    out = []
-    for name in names:
-        family, _, span = name.partition(":")
-        if not span:
-            out.append(name)
-            continue
-        first, _, last = span.partition("-")
-        out += [f"{family}:{s}" for s in range(int(first), int(last or first) + 1)]
-    return out
 
 
 def run_scene(rules: Path, scene: str, top: int, seed: int, out: Path):
@@ -87,7 +75,7 @@ def main() -> None:
         return
     rows, notes = [], []
     with tempfile.TemporaryDirectory(prefix="bench_firm_") as tmp:
-        for scene in expand(args.scenes):
+        for scene in expand_scenes(args.scenes):
             start = time.perf_counter()
             report = run_scene(args.rules, scene, args.top, args.seed, Path(tmp))
             seconds = time.perf_counter() - start

@@ -17,7 +17,6 @@ from bench_agreement import (
     QUALITY,
     Record,
     classify,
-    expand,
     tally,
 )
 
@@ -105,9 +104,3 @@ def test_tally_counts_feasible_grasps_only() -> None:
     assert t.causes == {"robot_error: no free motion": 1}
     assert t.share == pytest.approx(2 / 3)
     assert math.isnan(tally(records[4:]).share)
-
-
-def test_expand_seed_ranges() -> None:
-    assert expand(["shelf", "gen-box:7-9", "gen-table:3"]) == [
-        "shelf", "gen-box:7", "gen-box:8", "gen-box:9", "gen-table:3",
-    ]  # fmt: skip

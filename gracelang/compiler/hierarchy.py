@@ -97,19 +97,24 @@ class Hierarchy:
         """(B, C + R) logits of every criterion, then of every requirement (`spec.columns`);
         of the specialization to `context` when the hierarchy has conditions.
 
-        The criteria run on this thread and one helper thread (`criteria_in_parallel`): their
-        torch operations and the compiled kernels release the GIL, which on this project's
-        2-core machine cut GRaCE-OPT's wall time by about 15 %. The lanes are balanced by each
-        criterion's measured CPU time per call (a running average), so that they end together.
+        Without gradients the criteria run on this thread and one helper thread
+        (`criteria_in_parallel`): their torch operations and the compiled kernels release the
+        GIL, so two overlap on two cores. The lanes are balanced by each criterion's measured
+        CPU time per call (a running average), so that they end together. Where the grasps
+        require a gradient the criteria run here one after another: autograd orders a backward
+        pass by counters kept per thread, so graphs built on two threads (sharing the arm's IK
+        solution) would sum their gradients in an order that depends on what each thread ran
+        before, and the same request would give grasps differing in the last bits.
         """
         if self.spec.conditional:
             return self.specialize(context).logits(T_world_grasp, context)
         grasps = as_grasps(T_world_grasp)
         backends = self.backends()
-        outputs = criteria_in_parallel(
-            [self._timed(name, b, grasps, context) for name, b in backends.items()],
-            [self._costs.get(name, 0.0) for name in backends],
-        )
+        calls = [self._timed(name, b, grasps, context) for name, b in backends.items()]
+        if torch.is_grad_enabled() and grasps.requires_grad:
+            outputs = [call() for call in calls]
+        else:
+            outputs = criteria_in_parallel(calls, [self._costs.get(name, 0.0) for name in backends])
         columns = []
         for (name, backend), out in zip(backends.items(), outputs, strict=True):
             if out.shape != (grasps.shape[0],):

@@ -57,3 +57,23 @@ def test_lanes_balance_the_measured_costs_and_results_keep_their_order() -> None
     calls = [lambda k=k: torch.full((2,), float(k)) for k in range(4)]
     out = criteria_in_parallel(calls, [0.4, 0.3, 0.2, 0.2])
     assert [float(o[0]) for o in out] == [0.0, 1.0, 2.0, 3.0]
+
+
+@pytest.mark.slow
+def test_gradient_steps_give_the_same_grasps_whatever_ran_before() -> None:
+    """Criteria that share an autograd graph (the arm's IK solution of execution.reach and
+    collision.robot) differentiate on one thread: autograd orders a backward pass by per-thread
+    creation counters, so graphs built on two threads summed their gradients in an order that
+    depended on what those threads had run before (answers differing by 1e-16 .. 1e-14)."""
+    from pathlib import Path
+
+    from gracelang.service import GraspService
+
+    service = GraspService(Path(__file__).parents[2] / "rules")
+
+    def grasps(seed: int) -> list:
+        request = {"rules": "handover.grace", "context": {"scene": "shelf"}, "seed": seed}
+        return service.answer(request)["grasps"]
+
+    first = [grasps(seed) for seed in (0, 1)]
+    assert [grasps(seed) for seed in (0, 1)] == first

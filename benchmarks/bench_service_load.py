@@ -3,6 +3,7 @@
     python benchmarks/bench_service_load.py [--workers 2] [--requests 500] [--clients 8]
         [--bad 0.2] [--max-seconds 900]
     python benchmarks/bench_service_load.py --compare-workers [--requests 64] [--clients 8]
+        [--shelf]
 
 Starts `gracec serve --workers N` as a subprocess on a free 127.0.0.1 port with a temporary
 rules folder holding one small rules file (a 7 cm cup on a table, as a cloud: collision.boxes
@@ -27,7 +28,10 @@ once, so that every worker holds its caches). Reported: throughput, p50/p95/p99 
 and good), errors by kind, unanswered, answered twice, RSS over time. Acceptance: no request
 unanswered or answered twice, every bad one a 4xx with a message, RSS growth < 100 MB, and a
 good request answered correctly at the end. `--compare-workers` runs only good requests (no
-deadline, no stall) against 1 and then 2 workers and prints the requests per second of each.
+deadline, no stall) against 1 and then 2 workers and prints the requests per second of each;
+with `--shelf` they are the shipped rules/handover.grace on the built-in shelf (about 1.5 s of
+optimization each), so that the figure is that of the work a robot asks for rather than of the
+small cup requests, whose parsing and answering weigh as much as their optimization.
 """
 
 from __future__ import annotations
@@ -45,7 +49,9 @@ import tempfile
 import threading
 import time
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -253,15 +259,15 @@ def start_service(rules: Path, workers: int) -> tuple[subprocess.Popen, int]:
     return process, port
 
 
-def warm_up(port: int, cloud: dict, clients: int) -> dict[int, list]:
-    """The answer for each seed; then 2 x `clients` good requests at once, so that every
-    worker has built its caches before memory is first read."""
+def warm_up(port: int, make: Callable[[int], bytes], clients: int) -> dict[int, list]:
+    """The answer for each seed (`make(seed)`: a good request's body); then 2 x `clients` good
+    requests at once, so that every worker has built its caches before memory is first read."""
     reference = {}
     for seed in range(SEEDS):
-        reply = send(port, Job("good", good(cloud, seed), 200))
+        reply = send(port, Job("good", make(seed), 200))
         assert reply.status == 200 and reply.body, reply
         reference[seed] = reply.body["grasps"]
-    todo = [Job("good", good(cloud, i % SEEDS), 200) for i in range(2 * clients)]
+    todo = [Job("good", make(i % SEEDS), 200) for i in range(2 * clients)]
     threads = [threading.Thread(target=send, args=(port, job)) for job in todo]
     for t in threads:
         t.start()
@@ -316,7 +322,7 @@ def percentile(values: list[float], q: float) -> float:
 def mixed(args: argparse.Namespace, rules: Path, cloud: dict) -> int:
     process, port = start_service(rules, args.workers)
     try:
-        reference = warm_up(port, cloud, args.clients)
+        reference = warm_up(port, partial(good, cloud), args.clients)
         before = rss_mb(process.pid)
         todo = jobs(args.requests, args.bad, cloud, random.Random(0))
         replies, wall, rss, unsent = run_load(
@@ -372,17 +378,23 @@ def mixed(args: argparse.Namespace, rules: Path, cloud: dict) -> int:
     return 0 if all(checks.values()) else 1
 
 
+def shelf_request(seed: int) -> bytes:
+    """rules/handover.grace on the built-in shelf (the shipped rules folder)."""
+    request = {"rules": "handover.grace", "context": {"scene": "shelf"}, "seed": seed}
+    return json.dumps(request).encode()
+
+
 def compare(args: argparse.Namespace, rules: Path, cloud: dict) -> int:
     print(f"machine: {machine()}")
+    make = shelf_request if args.shelf else partial(good, cloud)
+    rules = ROOT / "rules" if args.shelf else rules
+    print("requests: " + ("handover.grace on the shelf" if args.shelf else "the cup cloud"))
     rates = {}
     for workers in (1, 2):
         process, port = start_service(rules, workers)
         try:
-            reference = warm_up(port, cloud, args.clients)
-            todo = [
-                Job("good", good(cloud, i % SEEDS), 200, seed=i % SEEDS)
-                for i in range(args.requests)
-            ]
+            reference = warm_up(port, make, args.clients)
+            todo = [Job("good", make(i % SEEDS), 200, seed=i % SEEDS) for i in range(args.requests)]
             replies, wall, _, _ = run_load(
                 port, process.pid, todo, args.clients, args.max_seconds, reference
             )
@@ -408,6 +420,7 @@ def main() -> int:
     parser.add_argument("--bad", type=float, default=0.2, help="share of bad requests")
     parser.add_argument("--max-seconds", type=float, default=900.0)
     parser.add_argument("--compare-workers", action="store_true")
+    parser.add_argument("--shelf", action="store_true", help="compare on handover.grace requests")
     args = parser.parse_args()
     cloud = cup_cloud()
     with tempfile.TemporaryDirectory() as folder:

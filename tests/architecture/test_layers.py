@@ -61,7 +61,7 @@ ALLOWED: dict[str, set[str]] = {
     # what results say: tables, trade-offs, infeasibility, moves (reads results, runs nothing)
     "explanation": {"optim", "compiler", "artifacts", "report", "geometry"},
     # the warm grasp service: perceives and optimizes through the pipeline's stages
-    "service": {"runner", "optim", "compiler", "sim"},
+    "service": {"runner", "optim", "compiler", "sim", "robots"},
     # a real sensor's cloud or depth image as a Context
     "sensor": {"io", "geometry", "sampling"},
     "experiments": {"runner", "compiler", "scenes", "shipped_rules"},

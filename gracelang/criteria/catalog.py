@@ -10,7 +10,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from gracelang.geometry.dimensions import MAX_OPENING, PREGRASP_DISTANCE
 from gracelang.schema.params import BackendSchema, Param
 
 AUTO_TASK = "auto"  # intention.region: take the task from the context's intent
@@ -73,17 +72,26 @@ BUILTINS: dict[str, Builtin] = {
             Param("sharpness", "number", 100.0, "slope of the logit", 0.0, None, low_open=True),
             Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
             Param("threshold", "number", 0.03, "score at which p = 1/2", 0.0, 1.0),
-            Param("opening", "length", MAX_OPENING, "finger opening before closing", 0.01, 0.08),
+            Param(
+                "opening",
+                "length",
+                None,
+                "finger opening before closing",
+                0.01,
+                WIDEST_OPENING,
+                unset=ROBOT_OPENING,
+            ),
             Param(
                 "softness", "length", 0.002, "width of the soft box edges", 0.0, 0.02, low_open=True
             ),
             Param(
                 "approach",
                 "length",
-                PREGRASP_DISTANCE,
+                None,
                 "hand swept back this far for collision",
                 0.0,
                 0.2,
+                unset=ROBOT_PREGRASP,
             ),
             Param("seed", "integer", 0, "seed of the deterministic point pool", 0, None),
         ),

@@ -54,6 +54,7 @@ def run_case(case: RuleCase, seed: int) -> CaseOutcome:
 
 def _run(case: RuleCase, seed: int) -> tuple[list[str], str]:
     from gracelang import shipped_rules
+    from gracelang.criteria.hand import context_hand
     from gracelang.criteria.intention import grasped_part
     from gracelang.runner import Display, RunRequest, run_job
 
@@ -78,7 +79,8 @@ def _run(case: RuleCase, seed: int) -> tuple[list[str], str]:
     if result is not None and n and seen is not None and seen.context.object is not None:
         cloud = seen.context.object
         if cloud.part_labels is not None and cloud.part_names:
-            parts = grasped_part(result.grasps[:n], cloud)
+            region = context_hand(seen.context).finger_region()
+            parts = grasped_part(result.grasps[:n], cloud, region=region)
     failures = []
     if expect.no_grasp is not None and (report.outcome == "no_grasp") != expect.no_grasp:
         said = report.no_grasp_reason or f"{report.outcome}"

@@ -175,6 +175,7 @@ def _side(
     context: Any,
     samples: Any,
 ) -> Side:
+    from gracelang.criteria.hand import context_hand
     from gracelang.criteria.intention import grasped_part
 
     fresh = replace(context, cache={})  # no warm starts carried over from the other side
@@ -187,8 +188,9 @@ def _side(
     )  # fmt: skip
     n = min(request.top, len(result))
     labelled = n and context.object.part_labels is not None and context.object.part_names
+    region = context_hand(context).finger_region()
     parts: list[str | None] = (
-        grasped_part(result.grasps[:n], context.object) if labelled else [None] * n
+        grasped_part(result.grasps[:n], context.object, region=region) if labelled else [None] * n
     )
     return Side(label, hierarchy, report, result, parts, tradeoffs(result))
 

@@ -13,16 +13,24 @@ import numpy as np
 import torch
 
 from gracelang.criteria.intention import region_kernel
-from gracelang.criteria.intention.contact import REGION
 from gracelang.criteria.intention.parts import PartPoints
+from gracelang.geometry.gripper import HandBox
 
-BOX = np.array([REGION.center, REGION.half_extents])  # (2, 3) [m] grasp frame: finger_region()
+
+def kernel_box(region: HandBox) -> np.ndarray:
+    """(2, 3) [m] a contact region as the kernel takes it: centre, half extents (grasp frame)."""
+    return np.ascontiguousarray([region.center, region.half_extents], dtype=np.float64)
 
 
 class _RegionDistances(torch.autograd.Function):
     @staticmethod
     def forward(
-        ctx: Any, T_world_grasp: torch.Tensor, parts: PartPoints, tau: float, absent: float
+        ctx: Any,
+        T_world_grasp: torch.Tensor,
+        parts: PartPoints,
+        tau: float,
+        absent: float,
+        box: np.ndarray,
     ) -> torch.Tensor:
         T = np.ascontiguousarray(T_world_grasp.detach().cpu().numpy(), dtype=np.float64)
         B = T.shape[0]
@@ -31,7 +39,7 @@ class _RegionDistances(torch.autograd.Function):
         jac = np.zeros((B, 3, 12) if want_grad else (1, 3, 12))
         if B and len(parts.points):
             arrays = (parts.points, parts.cells, parts.cell_group, parts.reps, parts.present)
-            region_kernel.distances(T, arrays, BOX, tau, want_grad, out, jac)
+            region_kernel.distances(T, arrays, box, tau, want_grad, out, jac)
         ctx.save_for_backward(torch.from_numpy(jac).to(T_world_grasp))
         return torch.from_numpy(out).to(T_world_grasp)
 
@@ -42,11 +50,11 @@ class _RegionDistances(torch.autograd.Function):
         grad = grad_out.new_zeros(grad_out.shape[0], 4, 4)
         grad[:, :3, :3] = g[:, :9].reshape(-1, 3, 3)
         grad[:, :3, 3] = g[:, 9:]
-        return grad, None, None, None
+        return grad, None, None, None, None
 
 
 def region_distances(
-    T_world_grasp: torch.Tensor, parts: PartPoints, tau: float, absent: float
+    T_world_grasp: torch.Tensor, parts: PartPoints, tau: float, absent: float, region: HandBox
 ) -> torch.Tensor:
     """(B, 3) [m]: soft minimum over the preferred points, over the avoided points (`absent`
     for a group the object lacks) and hard minimum over all, differentiable in the grasps.
@@ -56,5 +64,6 @@ def region_distances(
         parts: the object's grouped points (`parts.group_points`).
         tau: [m] temperature of the soft minima.
         absent: [m] the distance of a group with no points.
+        region: the gripper's contact region (`GripperModel.finger_region`).
     """
-    return _RegionDistances.apply(T_world_grasp, parts, tau, absent)
+    return _RegionDistances.apply(T_world_grasp, parts, tau, absent, kernel_box(region))

@@ -9,6 +9,7 @@ import torch
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
+from gracelang.criteria.hand import context_hand
 from gracelang.criteria.intention.distance import region_distances
 from gracelang.criteria.intention.parts import PartPoints, group_points
 from gracelang.criteria.intention.table import TaskRow, TaskTable, task_table
@@ -111,7 +112,10 @@ class RegionIntention(Criterion):
         """
         parts = self._parts(context)
         s = self.settings
-        d = region_distances(T_world_grasp, parts.grouped, float(s["smoothing"]), s["radius"])
+        region = context_hand(context).finger_region()
+        d = region_distances(
+            T_world_grasp, parts.grouped, float(s["smoothing"]), s["radius"], region
+        )
         return RegionDistances(d[:, 0], d[:, 1], d[:, 2])
 
     def _parts(self, context: Context) -> _Parts:

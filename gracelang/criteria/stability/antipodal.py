@@ -8,6 +8,7 @@ import torch
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
+from gracelang.criteria.hand import context_hand, hand_opening, or_hand
 from gracelang.criteria.registry import register
 from gracelang.criteria.stability.features import object_pool, select_in_grasp_frame
 from gracelang.criteria.stability.terms import NAMES, TermSettings, grasp_terms
@@ -39,13 +40,17 @@ class AntipodalStability(Criterion):
 
     params = builtin_params("stability.antipodal")
 
-    def term_settings(self) -> TermSettings:
+    def term_settings(self, context: Context) -> TermSettings:
+        """The terms' settings for the context robot's gripper (its max opening and pre-grasp
+        distance where `opening` and `approach` are left out)."""
         s = self.settings
+        hand = context_hand(context)
         return TermSettings(
             friction=s["friction"],
-            opening=s["opening"],
+            opening=hand_opening(self.name, s["opening"], hand),
             softness=s["softness"],
-            approach=s["approach"],
+            approach=or_hand(s["approach"], hand.pregrasp_distance),
+            hand=hand,
         )
 
     def terms(self, T_world_grasp: torch.Tensor, context: Context) -> dict[str, torch.Tensor]:
@@ -54,10 +59,11 @@ class AntipodalStability(Criterion):
         pool_p, pool_n = object_pool(
             context, self.settings["points"], self.settings["seed"], self.name
         )
-        cfg = self.term_settings()
+        cfg = self.term_settings(context)
+        centre = torch.from_numpy(cfg.hand.closing_region(cfg.width).center)
         parts = {k: [T_world_grasp.new_zeros(0)] for k in NAMES}
         for T in T_world_grasp.split(CHUNK):
-            p, n = select_in_grasp_frame(T, pool_p, pool_n, self.settings["points"])
+            p, n = select_in_grasp_frame(T, pool_p, pool_n, self.settings["points"], centre)
             for k, v in grasp_terms(p, n, cfg).items():
                 parts[k].append(v)
         return {k: torch.cat(v) for k, v in parts.items()}

@@ -51,13 +51,22 @@ def object_pool(
     return pool
 
 
-def nearest_indices(T_world_grasp: torch.Tensor, pool_points: torch.Tensor, k: int) -> torch.Tensor:
-    """(B, k') indices of the k pool points (M, 3) nearest each grasp's closing region, k' ≤ M."""
-    return nearest_and_indices(T_world_grasp, pool_points, k)[0]
+def nearest_indices(
+    T_world_grasp: torch.Tensor,
+    pool_points: torch.Tensor,
+    k: int,
+    centre: torch.Tensor = REGION_CENTER,
+) -> torch.Tensor:
+    """(B, k') indices of the k pool points (M, 3) nearest each grasp's closing region (its
+    centre `centre` (3,) in the grasp frame, the shipped weights' gripper's by default), k' ≤ M."""
+    return nearest_and_indices(T_world_grasp, pool_points, k, centre)[0]
 
 
 def nearest_and_indices(
-    T_world_grasp: torch.Tensor, pool_points: torch.Tensor, k: int
+    T_world_grasp: torch.Tensor,
+    pool_points: torch.Tensor,
+    k: int,
+    centre: torch.Tensor = REGION_CENTER,
 ) -> tuple[torch.Tensor, torch.Tensor]:
     """(indices (B, k') of the k pool points nearest each closing region's centre, the nearest
     one of all (B,)).
@@ -68,7 +77,7 @@ def nearest_and_indices(
     of `torch.topk`.
     """
     with torch.no_grad():
-        centre_world = region_centre(T_world_grasp)
+        centre_world = region_centre(T_world_grasp, centre)
         pool = pool_points.to(centre_world.dtype)
         d2 = (pool * pool).sum(-1) - 2.0 * centre_world @ pool.T  # (B, M)
         kk = min(k, pool_points.shape[0])
@@ -93,16 +102,24 @@ def contact_gate(
     return (GATE_RADIUS - d) / GATE_SOFTNESS
 
 
-def region_centre(T_world_grasp: torch.Tensor) -> torch.Tensor:
-    """(B, 3) [m] the closing region's centre in the world frame, for grasps (B, 4, 4)."""
+def region_centre(
+    T_world_grasp: torch.Tensor, centre: torch.Tensor = REGION_CENTER
+) -> torch.Tensor:
+    """(B, 3) [m] the closing region's centre (`centre` (3,) in the grasp frame) in the world
+    frame, for grasps (B, 4, 4)."""
     R, t = T_world_grasp[:, :3, :3], T_world_grasp[:, :3, 3]
-    return t + R @ REGION_CENTER.to(R.dtype)
+    return t + R @ centre.to(R.dtype)
 
 
 def select_in_grasp_frame(
-    T_world_grasp: torch.Tensor, pool_points: torch.Tensor, pool_normals: torch.Tensor, k: int
+    T_world_grasp: torch.Tensor,
+    pool_points: torch.Tensor,
+    pool_normals: torch.Tensor,
+    k: int,
+    centre: torch.Tensor = REGION_CENTER,
 ) -> tuple[torch.Tensor, torch.Tensor]:
-    """The k pool points nearest the closing region, in each grasp's frame.
+    """The k pool points nearest the closing region (centred at `centre` in the grasp frame),
+    in each grasp's frame.
 
     Args:
         T_world_grasp: (B, 4, 4) grasps.
@@ -114,7 +131,7 @@ def select_in_grasp_frame(
         points_grasp (B, k', 3) [m] and normals_grasp (B, k', 3), k' = min(k, M).
     """
     R, t = T_world_grasp[:, :3, :3], T_world_grasp[:, :3, 3]
-    index = nearest_indices(T_world_grasp, pool_points, k)  # (B, k')
+    index = nearest_indices(T_world_grasp, pool_points, k, centre)  # (B, k')
     picked = pool_points[index].to(R.dtype)  # (B, k, 3) world
     normals = pool_normals[index].to(R.dtype)
     points_grasp = (picked - t[:, None]) @ R  # Rᵀ (p - t), row vectors

@@ -7,36 +7,39 @@ grasp frame: +z approach, +x closing; the left finger sits at +x.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import torch
 
-from gracelang.geometry.gripper import (
-    FINGER_LENGTH,
-    FINGER_MOUNT,
-    MAX_OPENING,
-    PAD_LENGTH,
-    PREGRASP_DISTANCE,
-    finger_region,
-    hand_boxes,
-)
+from gracelang.geometry.gripper import DEFAULT, GripperModel
 
 FILL_POINTS = 3.0  # soft count of points in the region at which fill reaches 1 - 1/e
 COLLISION_POINTS = 2.0  # soft count of points inside the hand at which collision reaches 1 - 1/e
-Z_TIP = FINGER_MOUNT + FINGER_LENGTH  # [m] fingertips along +z
 CONTACT_SOFTNESS = 0.002  # [m] temperature of the soft arg-max that finds each side's contact
 NAMES = ("fill", "opposition", "centring", "depth", "collision")
 
 
 @dataclass(frozen=True)
 class TermSettings:
-    """Parameters of the terms (the criterion's schema values, SI)."""
+    """Parameters of the terms (the criterion's schema values, SI) and the gripper they model;
+    `opening` and `approach` left None are the gripper's max opening and pre-grasp distance."""
 
     friction: float = 0.5  # Coulomb μ of the friction-cone test
-    opening: float = MAX_OPENING  # [m] pad-to-pad opening before closing
+    opening: float | None = None  # [m] pad-to-pad opening before closing
     softness: float = 0.002  # [m] width of the soft box boundaries
     cone_softness: float = 0.05  # width of the soft friction-cone test, in cosine units
-    approach: float = PREGRASP_DISTANCE  # [m] the hand's boxes are swept back (0: hand only)
+    approach: float | None = None  # [m] the hand's boxes are swept back (0: hand only)
+    hand: GripperModel = field(default=DEFAULT, compare=False)
+
+    @property
+    def width(self) -> float:
+        """[m] the opening the hand closes from."""
+        return self.hand.max_opening if self.opening is None else self.opening
+
+    @property
+    def sweep(self) -> float:
+        """[m] how far back the hand's boxes are swept."""
+        return self.hand.pregrasp_distance if self.approach is None else self.approach
 
 
 def soft_inside(
@@ -50,7 +53,7 @@ def soft_inside(
 
 def region_weights(p: torch.Tensor, cfg: TermSettings) -> torch.Tensor:
     """(B, K) membership of the closing region: between the finger pads' inner faces."""
-    region = finger_region(cfg.opening)
+    region = cfg.hand.finger_region(cfg.width)
     center, half = p.new_tensor(region.center), p.new_tensor(region.half_extents)
     return soft_inside(p, center, half, cfg.softness)
 
@@ -58,8 +61,8 @@ def region_weights(p: torch.Tensor, cfg: TermSettings) -> torch.Tensor:
 def collision_count(p: torch.Tensor, cfg: TermSettings) -> torch.Tensor:
     """(B,) soft count of points inside the palm and fingers, swept back by `approach`."""
     total = p.new_zeros(p.shape[:-1])
-    back = p.new_tensor([0.0, 0.0, cfg.approach / 2])
-    for box in hand_boxes(cfg.opening):  # three boxes, not a loop over grasps
+    back = p.new_tensor([0.0, 0.0, cfg.sweep / 2])
+    for box in cfg.hand.hand_boxes(cfg.width):  # three boxes, not a loop over grasps
         center = p.new_tensor(box.center) - back
         half = p.new_tensor(box.half_extents) + back
         total = total + soft_inside(p, center, half, cfg.softness)
@@ -86,11 +89,13 @@ def grasp_terms(p: torch.Tensor, n: torch.Tensor, cfg: TermSettings) -> dict[str
     q_left, q_right = (left * in_cone).sum(-1), (right * in_cone).sum(-1)
     mid = 0.5 * ((left * x).sum(-1) + (right * x).sum(-1))
     z_mean = (w * p[..., 2]).sum(-1) / (mass + 1e-9)
+    hand = cfg.hand
+    z_tip = hand.finger_mount + hand.finger_length  # [m] the fingertips along +z
     return {
         "fill": 1.0 - torch.exp(-mass / FILL_POINTS),
         "opposition": q_left * q_right,
-        "centring": torch.exp(-((mid / (0.25 * cfg.opening)) ** 2)),
-        "depth": torch.sigmoid((Z_TIP - 0.5 * PAD_LENGTH - z_mean) / 0.004),
+        "centring": torch.exp(-((mid / (0.25 * cfg.width)) ** 2)),
+        "depth": torch.sigmoid((z_tip - 0.5 * hand.pad_length - z_mean) / 0.004),
         "collision": 1.0 - torch.exp(-collision_count(p, cfg) / COLLISION_POINTS),
     }
 

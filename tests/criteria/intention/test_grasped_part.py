@@ -82,3 +82,28 @@ def test_hold_task_asks_only_that_the_fingers_close_on_the_object() -> None:
     p = torch.sigmoid(holds.logits(T, context))
     assert p[0] > 0.99 and p[1] > 0.99
     assert p[2] < 0.01
+
+
+def test_the_region_is_the_grippers_the_criterion_models() -> None:
+    """The 2F-85's fingers reach 4.8 cm deeper than the Panda's: a grasp with the rod in the
+    middle of the Panda's fingers (8.6 cm along the approach) holds nothing with the 2F-85's
+    region (10.3 .. 16.4 cm), and intention.region on a UR5e context measures from it."""
+    from gracelang.context import Context
+    from gracelang.criteria.intention.region import RegionIntention
+    from gracelang.geometry.gripper import gripper_model
+
+    cloud = _rod_cloud()
+    T = _top_down(-0.05, z_tcp=-0.0177)[None]  # the rod 8.57 cm along the approach
+    deep = gripper_model("ur5e_2f85").finger_region()
+    assert grasped_part(T, cloud) == ["handle"]
+    assert grasped_part(T, cloud, region=deep) == [None]
+    criterion = RegionIntention(task="handover")
+    d = {}
+    for robot in ("panda", "ur5e_2f85"):
+        context = Context.from_arrays(
+            cloud.points, part_labels=cloud.part_labels, part_names=cloud.part_names,
+            object_kind="knife", robot=robot,
+        )  # fmt: skip
+        with torch.no_grad():
+            d[robot] = float(criterion.distances(torch.as_tensor(T), context).object[0])
+    assert d["panda"] < 0.0 and d["ur5e_2f85"] > 0.015

@@ -90,3 +90,22 @@ def test_gradient_steps_on_log_p_raise_p():
     before, after = probabilities(crit, T0.numpy(), ctx), probabilities(crit, T.numpy(), ctx)
     assert before[0] < 0.5
     assert after[0] > before[0] + 0.3
+
+
+def test_the_terms_model_the_context_robots_gripper():
+    """A 2 cm slab 14 cm along the approach is between the 2F-85's pads, which reach deeper
+    than the Panda's fingers: fill and opposition hold for the UR5e's gripper only."""
+    rng = np.random.default_rng(0)
+    faces = rng.uniform([-1, -0.008, 0.128], [1, 0.008, 0.152], size=(600, 3))
+    faces[:, 0] = np.where(faces[:, 0] > 0, 0.01, -0.01)
+    normals = np.zeros_like(faces)
+    normals[:, 0] = np.sign(faces[:, 0])
+    T = torch.eye(4, dtype=torch.float64)[None]
+    crit = AntipodalStability()
+    terms = {}
+    for robot in ("panda", "ur5e_2f85"):
+        context = Context.from_arrays(faces, object_normals=normals, robot=robot)
+        with torch.no_grad():
+            terms[robot] = {k: float(v[0]) for k, v in crit.terms(T, context).items()}
+    assert terms["ur5e_2f85"]["fill"] > 0.9 and terms["ur5e_2f85"]["opposition"] > 0.5
+    assert terms["panda"]["fill"] < 0.1

@@ -7,7 +7,6 @@ grasps, probabilities and levels are the optimizer's result; outcomes are the ex
 
 from __future__ import annotations
 
-from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -18,6 +17,7 @@ from gracelang.artifacts.run_report import ExecutedGrasp, RunReport
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
+from gracelang.geometry.gripper import DEFAULT, GripperModel
 from gracelang.optim import OptimizationResult
 from gracelang.report import MAX_GRASPS, DrawnGrasps, Outcome, SceneCloud, write_report_html
 
@@ -67,9 +67,11 @@ def drawn_grasps(
     result: OptimizationResult,
     executed: list[ExecutedGrasp],
     opening: float | None = None,
+    hand: GripperModel = DEFAULT,
 ) -> DrawnGrasps:
     """The best MAX_GRASPS of the result (it is sorted by U) as one side of a report, with the
-    outcomes of the grasps that were executed."""
+    outcomes of the grasps that were executed, drawn with `hand` (the context robot's gripper)
+    at `opening` (fully open when None)."""
     evaluation, n = result.evaluation, min(len(result), MAX_GRASPS)
     drawn = DrawnGrasps(
         name,
@@ -80,8 +82,10 @@ def drawn_grasps(
         evaluation.probability_matrix[:n].detach().numpy(),
         result.level_satisfied[:n],
         {g.rank - 1: _outcome(g) for g in executed if g.rank <= n},
+        opening,
+        hand,
     )
-    return drawn if opening is None else replace(drawn, opening=opening)
+    return drawn
 
 
 def _outcome(g: ExecutedGrasp) -> Outcome:

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from gracelang.errors import GraceError
-from gracelang.geometry.gripper import MAX_OPENING, TCP_OFFSET, hand_boxes
+from gracelang.geometry.gripper import DEFAULT, GripperModel
 
 MAX_POINTS = 30_000  # points kept in a page: 30k * 12 B = 360 kB of positions before base64
 MAX_GRASPS = 100  # grasps drawn per set, in the page and in a run's picture: the best ones
@@ -91,7 +91,8 @@ class DrawnGrasps:
     probabilities: np.ndarray  # (R, C)
     level_satisfied: np.ndarray  # (R,) levels that hold from the top, 0..N
     outcomes: dict[int, Outcome] = field(default_factory=dict)  # 0-based index -> outcome
-    opening: float = MAX_OPENING  # [m] the hand drawn open as it approaches (as executed)
+    opening: float | None = None  # [m] the hand drawn open as it approaches; None: fully open
+    hand: GripperModel = field(default=DEFAULT, compare=False)  # the robot's gripper, drawn
 
     def __post_init__(self) -> None:
         T = np.asarray(self.T_world_grasp, dtype=np.float64).reshape(-1, 4, 4)
@@ -216,7 +217,7 @@ def pack_grasps(grasps: DrawnGrasps, max_grasps: int = MAX_GRASPS) -> dict[str, 
         "executed": len(grasps.outcomes),
         "successes": sum(o.success for o in grasps.outcomes.values()),
         "firm": sum(o.firm for o in grasps.outcomes.values()),
-        "hand": hand_json(grasps.opening),
+        "hand": hand_json(grasps.hand, grasps.opening),
         "grasps": entries,
     }
 
@@ -233,14 +234,16 @@ def _outcome_json(outcome: Outcome | None) -> dict[str, Any] | None:
     }
 
 
-def hand_json(opening: float = MAX_OPENING) -> dict[str, Any]:
-    """The hand's boxes (palm, fingers) in the grasp frame at `opening`, and the TCP offset."""
+def hand_json(hand: GripperModel = DEFAULT, opening: float | None = None) -> dict[str, Any]:
+    """A gripper's boxes (palm, fingers) in the grasp frame at `opening` (fully open when None),
+    and its TCP offset."""
+    opening = hand.max_opening if opening is None else opening
     return {
         "opening": opening,
-        "tcp": TCP_OFFSET,
+        "tcp": hand.tcp_offset,
         "boxes": [
             {"name": b.name, "center": b.center.tolist(), "half": b.half_extents.tolist()}
-            for b in hand_boxes(opening)
+            for b in hand.hand_boxes(opening)
         ],
     }
 
@@ -252,7 +255,7 @@ def default_view(
     seen from `toward` (a world direction, e.g. to the robot) turned 35° about z and raised 35°
     (as the PNG's camera is), at a distance that frames the grasps."""
     tcp = np.concatenate(
-        [(s.T_world_grasp[:10] @ np.array([0.0, 0.0, TCP_OFFSET, 1.0]))[:, :3] for s in sets]
+        [(s.T_world_grasp[:10] @ np.array([0.0, 0.0, s.hand.tcp_offset, 1.0]))[:, :3] for s in sets]
         or [np.zeros((0, 3))]
     )
     anchor = tcp if len(tcp) else cloud.points_world  # (M, 3) [m]

@@ -26,6 +26,7 @@ from gracelang.artifacts.page import (
 from gracelang.artifacts.trajectories import save_trajectory
 from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
+from gracelang.criteria.hand import context_hand
 from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
 from gracelang.optim.pool import constraint_columns
@@ -317,8 +318,9 @@ def page_at_close(run: Run, hierarchy: Hierarchy) -> None:
             return
         report, result = run.report, run.result
         here = hierarchy.specialize(perceived.context)
+        hand = context_hand(perceived.context)
         grasps = (
-            drawn_grasps(report.method, result, report.executed, drawn_opening(here))
+            drawn_grasps(report.method, result, report.executed, drawn_opening(here), hand)
             if result is not None
             else no_drawn_grasps(report.method, here)
         )

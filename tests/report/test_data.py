@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 
-from gracelang.geometry.gripper import MAX_OPENING, hand_boxes
+from gracelang.geometry.gripper import MAX_OPENING, TCP_OFFSET, hand_boxes
 from gracelang.report import DrawnGrasps, Outcome, ReportError, SceneCloud
 from gracelang.report.data import downsample, first_failing, pack_cloud, pack_grasps
 from gracelang.report.demo import demo_cloud, demo_grasps
@@ -103,6 +103,22 @@ def test_pack_grasps_caps_the_count_and_draws_the_gripper_model() -> None:
         assert np.allclose(packed_box["center"], box.center)
         assert np.allclose(packed_box["half"], box.half_extents)
     json.dumps(packed, allow_nan=False)  # valid JSON, no NaN
+
+
+def test_the_page_draws_the_robots_own_gripper() -> None:
+    """A UR5e run's page draws the 2F-85 (its boxes, 8.6 cm open, TCP 13 cm out), not the Panda
+    hand."""
+    from dataclasses import replace
+
+    from gracelang.geometry.gripper import gripper_model
+
+    hand = gripper_model("ur5e_2f85")
+    packed = pack_grasps(replace(demo_grasps(5), hand=hand))["hand"]
+    assert packed["tcp"] == hand.tcp_offset != TCP_OFFSET
+    assert packed["opening"] == hand.max_opening
+    for packed_box, box in zip(packed["boxes"], hand.hand_boxes(), strict=True):
+        assert np.allclose(packed_box["center"], box.center)
+        assert np.allclose(packed_box["half"], box.half_extents)
 
 
 def test_mismatched_inputs_name_what_is_wrong() -> None:

@@ -14,22 +14,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-from gracelang.geometry.gripper import FINGER_LENGTH, FINGER_MOUNT, MAX_OPENING
+from gracelang.geometry.gripper import DEFAULT, GripperModel
 
 MAX_DRAWN = 40_000  # points
-
-
-def _outline() -> np.ndarray:
-    """(S, 2, 3) hand segments in the grasp frame: stem, palm bar, two fingers."""
-    x, z0, z1 = MAX_OPENING / 2, FINGER_MOUNT, FINGER_MOUNT + FINGER_LENGTH
-    return np.array(
-        [
-            [[0, 0, 0], [0, 0, z0]],
-            [[-x, 0, z0], [x, 0, z0]],
-            [[-x, 0, z0], [-x, 0, z1]],
-            [[x, 0, z0], [x, 0, z1]],
-        ]
-    )
 
 
 def _view_axes(target: np.ndarray, viewpoint: np.ndarray) -> np.ndarray:
@@ -51,6 +38,7 @@ def cloud_picture(
     viewpoint: np.ndarray,  # (3,) [m]
     colors: np.ndarray | None = None,  # (P, 3)
     best: int = 20,
+    hand: GripperModel = DEFAULT,  # the gripper drawn at each grasp
 ) -> Path:
     """Write the PNG and return its path."""
     centre = points[target].mean(axis=0)
@@ -64,7 +52,7 @@ def cloud_picture(
     fig, ax = plt.subplots(figsize=(8, 6), dpi=100)
     ax.scatter(uv[order, 0], uv[order, 1], s=1.5, c=rgb[order], linewidths=0)
     top = np.argsort(-utility)[:best][::-1]  # best drawn last
-    segments = np.einsum("rij,skj->rski", T_world_grasp[top, :3, :3], _outline())
+    segments = np.einsum("rij,skj->rski", T_world_grasp[top, :3, :3], hand.outline())
     segments = segments + T_world_grasp[top, None, None, :3, 3] - centre
     flat = segments @ axes[:2].T  # (R, S, 2, 2)
     cmap = plt.get_cmap("RdYlBu")

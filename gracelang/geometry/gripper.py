@@ -151,6 +151,21 @@ class GripperModel:
             np.array([opening / 2, self.finger_width / 2, self.finger_length / 2]),
         )
 
+    def outline(self, opening: float | None = None) -> np.ndarray:
+        """(4, 2, 3) [m] line segments that draw the hand in the grasp frame: the stem from the
+        gripper base, the palm bar and the two fingers at `opening` (fully open by default)."""
+        x = (self.max_opening if opening is None else opening) / 2
+        z0, z1 = self.finger_mount, self.finger_mount + self.finger_length
+        return np.array(
+            [
+                [[0, 0, 0], [0, 0, z0]],
+                [[-x, 0, z0], [x, 0, z0]],
+                [[-x, 0, z0], [-x, 0, z1]],
+                [[x, 0, z0], [x, 0, z1]],
+            ],
+            dtype=float,
+        )
+
     def wrist_box(self, padding: float = 0.0) -> HandBox | None:
         """The arm's wrist behind the hand, grown by `padding`; None if not described."""
         if self.wrist_center is None or self.wrist_half_extents is None:

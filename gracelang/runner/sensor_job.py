@@ -17,6 +17,7 @@ from gracelang.artifacts import RunFolder
 from gracelang.artifacts.cloud_picture import cloud_picture
 from gracelang.artifacts.grasp_files import save_grasps
 from gracelang.compiler import compile_file
+from gracelang.criteria.hand import context_hand
 from gracelang.optim import OptimizationResult
 from gracelang.report import MAX_GRASPS
 from gracelang.runner import stages
@@ -77,6 +78,7 @@ def run_sensor_job(request: SensorRequest, display: Display | None = None) -> Ru
                     result.utility[:n],
                     _viewpoint(seen, sensor),
                     seen.colors,
+                    hand=context_hand(seen.context),
                 )
             report.files["picture"] = folder.published(png)
     return RunOutcome(report, run.result, run.published or folder.final)

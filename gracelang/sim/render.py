@@ -18,27 +18,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 from matplotlib.collections import LineCollection
 
-from gracelang.geometry.gripper import FINGER_LENGTH, FINGER_MOUNT, MAX_OPENING
+from gracelang.geometry.gripper import GripperModel, gripper_model
 from gracelang.scenes import Scene
 from gracelang.scenes.model import CameraSpec
 from gracelang.sim.cameras import look_from, picture
 from gracelang.sim.world import SimError, World, build_world
 
 VIEW_SIZE = (1000, 750)  # pixels
-
-
-def gripper_outline(opening: float = MAX_OPENING) -> np.ndarray:
-    """(S, 2, 3) line segments of the hand in the grasp frame: stem, palm bar, two fingers."""
-    x, z0, z1 = opening / 2, FINGER_MOUNT, FINGER_MOUNT + FINGER_LENGTH
-    return np.array(
-        [
-            [[0, 0, 0], [0, 0, z0]],
-            [[-x, 0, z0], [x, 0, z0]],
-            [[-x, 0, z0], [-x, 0, z1]],
-            [[x, 0, z0], [x, 0, z1]],
-        ],
-        dtype=float,
-    )
 
 
 def view_camera(
@@ -81,11 +67,13 @@ def render_world_png(
     score_range: tuple[float, float] | None = None,
     colors: Sequence[Any] | None = None,
     legend: Mapping[str, Any] | None = None,
+    hand: GripperModel | None = None,
 ) -> Path:
     """Render a built world, with grasps (R, 4, 4) coloured by scores (R,), to a PNG.
 
     `colors` (R matplotlib colours) replaces the score colours, e.g. one per set of grasps that
-    `legend` (label -> colour) names; scores then only order the drawing (best on top).
+    `legend` (label -> colour) names; scores then only order the drawing (best on top). The
+    grasps are drawn as `hand` (by default the gripper of the world's robot).
     """
     camera = camera or view_camera(world)
     image = _capture_without_robot(world, camera)
@@ -94,7 +82,8 @@ def render_world_png(
     ax.set_axis_off()
     if grasps is not None and len(grasps):
         grasps = np.asarray(grasps, float).reshape(-1, 4, 4)
-        _draw_grasps(fig, ax, grasps, scores, image, score_range, colors)
+        outline = (hand or gripper_model(world.robot_name)).outline()
+        _draw_grasps(fig, ax, grasps, scores, image, outline, score_range, colors)
     if legend:
         handles = [plt.Line2D([], [], color=c, linewidth=3, label=k) for k, c in legend.items()]
         ax.legend(handles=handles, loc="lower right", fontsize=9)
@@ -113,8 +102,10 @@ def _capture_without_robot(world: World, camera: CameraSpec):
         return picture(world.client, camera)
 
 
-def _draw_grasps(fig, ax, grasps, scores, image, score_range=None, fixed_colors=None) -> None:
-    segments = gripper_outline()  # (S, 2, 3)
+def _draw_grasps(
+    fig, ax, grasps, scores, image, segments, score_range=None, fixed_colors=None
+) -> None:
+    """Each grasp (R, 4, 4) as the hand's `segments` (S, 2, 3, grasp frame), coloured by score."""
     world_segments = (
         np.einsum("rij,skj->rski", grasps[:, :3, :3], segments) + grasps[:, None, None, :3, 3]
     )  # (R, S, 2, 3)

@@ -6,18 +6,21 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
+from gracelang.geometry.gripper import DEFAULT, gripper_model
 from gracelang.scenes import SceneError
 from gracelang.sim import reference_grasps, render_scene_png
-from gracelang.sim.render import gripper_outline
 
 
 def test_gripper_outline_matches_the_grasp_frame():
-    segments = gripper_outline()
+    segments = DEFAULT.outline()
     fingers = segments[2:]
     # the two fingers sit at ±x (closing axis) and extend along +z (approach) to the fingertips
     assert sorted(fingers[:, 0, 0]) == pytest.approx([-0.04, 0.04])
     assert fingers[:, 1, 2] == pytest.approx([0.1122, 0.1122], abs=2e-3)
     assert np.all(segments[:, :, 1] == 0)
+    wide = gripper_model("ur5e_2f85").outline()  # the 2F-85: 8.6 cm open, fingers to 16.4 cm
+    assert sorted(wide[2:, 0, 0]) == pytest.approx([-0.043, 0.043])
+    assert wide[2:, 1, 2] == pytest.approx([0.1635, 0.1635], abs=1e-3)
 
 
 def test_render_with_grasps_draws_them(tmp_path, worlds):

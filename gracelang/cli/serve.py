@@ -37,6 +37,14 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         "address), or on a Ray instance started here (local); pip install 'gracelang[serve]'",
     )
     parser.add_argument(
+        "--autoscale",
+        type=int,
+        metavar="MAX",
+        default=1,
+        help="with --ray: each replica's deployment grows to MAX replicas while requests queue "
+        "for it and shrinks back to one when idle (Ray Serve's autoscaler; default 1: fixed)",
+    )
+    parser.add_argument(
         "--limits",
         default="",
         help="the caps on a request, NAME=VALUE,...: samples (5000), pool (10000), "
@@ -87,6 +95,9 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         print("gracec serve: --workers must be at least 1", file=err)
         return EXIT_USAGE
     args.rules_dir = rules_dir(args.rules_dir)
+    if args.autoscale < 1 or (args.autoscale > 1 and not args.ray):
+        print("gracec serve: --autoscale MAX needs --ray and MAX >= 1", file=err)
+        return EXIT_USAGE
     if args.ray:
         return _serve_on_ray(args, out, err)
     pool = None
@@ -138,7 +149,9 @@ def _serve_on_ray(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         return EXIT_USAGE
     try:
         limits = Limits.parse(args.limits)
-        deployed = start(args.ray, root, limits, replicas, args.host, args.port)
+        deployed = start(
+            args.ray, root, limits, replicas, args.host, args.port, autoscale=args.autoscale
+        )
     except BackendUnavailableError as e:
         print(f"gracec serve: {e}", file=err)
         return EXIT_RUNTIME
@@ -147,9 +160,10 @@ def _serve_on_ray(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         return EXIT_USAGE
     signal.signal(signal.SIGTERM, _interrupt)  # after ray.init, which sets its own handler
     where = "a local Ray instance" if args.ray == "local" else f"the Ray cluster at {args.ray}"
+    grows = f" (each growing to {args.autoscale} under load)" if args.autoscale > 1 else ""
     print(
         f"serving {root} on {deployed.url} (POST /grasps, GET /health), {replicas} "
-        f"replica{'s' if replicas > 1 else ''} on {where}",
+        f"replica{'s' if replicas > 1 else ''}{grows} on {where}",
         file=out,
     )
     out.flush()

@@ -10,7 +10,10 @@ server (`replies.py`: the checks before a body is read, `respond`, `health`), so
 
 The front routes as `--workers` does (`workers.route`): a request goes to the replica that last
 served its context unless another has fewer requests in hand, then to the least busy one; with
-`QUEUE_PER_WORKER` in hand everywhere the answer is 503 `busy`. Routing changes only the speed:
+`QUEUE_PER_WORKER` in hand everywhere the answer is 503 `busy`. With `autoscale` > 1 each of the
+N deployments scales out: Serve's autoscaler starts more replicas of it (up to `autoscale`)
+while its requests queue and stops them when it is idle, and the front lets it hold
+`QUEUE_PER_WORKER` requests per replica it may grow to. Routing changes only the speed:
 an answer depends on the request alone, so every replica gives the same grasps for the same
 request and seed. A replica that dies is started again by Serve, which sends the requests it
 held to it again; where Serve gives up, they are answered with 500 `worker-crashed`. Ray is
@@ -41,6 +44,11 @@ HEALTH_TIMEOUT = 5.0  # [s] for a replica to tell its state; else it is reported
 FRONT_REQUESTS = 256  # requests the front holds at once (reading, waiting for a replica)
 REPLICA_HEADER = "X-Gracelang-Replica"  # which replica answered: host:pid
 INSTALL = "pip install 'gracelang[serve]'"
+# Serve's autoscaler (`autoscale` > 1): a replica per request in hand, decided on the last
+# seconds' load, so that a burst gets replicas while it lasts; idle replicas stop after a minute
+UPSCALE_DELAY = 1.0  # [s]
+DOWNSCALE_DELAY = 60.0  # [s]
+LOOK_BACK = 2.0  # [s]
 
 
 class GraspReplica:
@@ -76,8 +84,9 @@ class GraspFront:
     """The ingress: `GET /health` and `POST /grasps` as Starlette requests, each answered by
     one of the `replicas` (deployment handles), routed by context."""
 
-    def __init__(self, rules_dir: str, limits: Limits, *replicas: Any) -> None:
+    def __init__(self, rules_dir: str, limits: Limits, autoscale: int, *replicas: Any) -> None:
         self.rules_dir, self.limits, self.replicas = rules_dir, limits, replicas
+        self.queue = QUEUE_PER_WORKER * autoscale  # requests a deployment may hold
         self.busy = [0] * len(replicas)
         self.affinity: OrderedDict[str, int] = OrderedDict()
 
@@ -102,10 +111,10 @@ class GraspFront:
             key = context_key(json.loads(data))
         except (UnicodeDecodeError, json.JSONDecodeError):
             key = ""  # the replica answers it with `bad-json`
-        index = route(self.busy, self.affinity, key)
+        index = route(self.busy, self.affinity, key, self.queue)
         if index is None:
-            limit = QUEUE_PER_WORKER * len(self.busy)
-            message = f"all replicas have {QUEUE_PER_WORKER} requests in hand ({limit} in all)"
+            limit = self.queue * len(self.busy)
+            message = f"all replicas have {self.queue} requests in hand ({limit} in all)"
             return _reply(503, bad("busy", message + "; retry later"))
         self.busy[index] += 1
         from ray.exceptions import RayTaskError
@@ -166,6 +175,7 @@ class RayService:
     url: str
     replicas: int
     local: bool
+    autoscale: int = 1  # the most replicas each of the `replicas` deployments may grow to
 
     def close(self) -> None:
         import ray
@@ -197,21 +207,25 @@ def start(
     host: str = "127.0.0.1",
     port: int = 8642,
     cpus: int | None = None,
+    autoscale: int = 1,
 ) -> RayService:
     """Deploy `replicas` warm services reading `rules_dir` on Ray (`address`, or "local": a
     Ray instance started here with `cpus` CPUs), behind Serve's proxy on host:port (port 0:
-    a free one); returns once every replica is ready. A deployment that fails is taken down
-    (and a local Ray with it) before the error is raised."""
+    a free one); returns once every replica is ready. With `autoscale` > 1 each deployment
+    grows to that many replicas under load. A deployment that fails is taken down (and a
+    local Ray with it) before the error is raised."""
+    if autoscale < 1:
+        raise ValueError(f"autoscale must be at least 1, got {autoscale}")
     serve = import_serve()
     import ray
 
     if not ray.is_initialized():
         ray.init(**_init_args(address, cpus))
     port = _free_port(host) if port == 0 else port
-    deployed = RayService(f"http://{host}:{port}", replicas, address == "local")
+    deployed = RayService(f"http://{host}:{port}", replicas, address == "local", autoscale)
     try:
         serve.start(http_options={"host": host, "port": port})
-        serve.run(_application(Path(rules_dir).resolve(), limits, replicas), name=APP)
+        serve.run(_application(Path(rules_dir).resolve(), limits, replicas, autoscale), name=APP)
     except BaseException:
         with contextlib.suppress(Exception):  # the deployment's own error is the one to see
             deployed.close()
@@ -219,15 +233,29 @@ def start(
     return deployed
 
 
-def _application(folder: Path, limits: Limits, replicas: int) -> Any:
-    """The front bound to `replicas` deployments of one `GraspReplica` each."""
+def _application(folder: Path, limits: Limits, replicas: int, autoscale: int = 1) -> Any:
+    """The front bound to `replicas` deployments of `GraspReplica`: one replica each, or
+    1 .. `autoscale` by Serve's autoscaler."""
     from ray import serve
 
+    scaling: dict[str, Any] = {"num_replicas": 1}
+    if autoscale > 1:
+        scaling = {
+            "autoscaling_config": {
+                "min_replicas": 1,
+                "initial_replicas": 1,
+                "max_replicas": autoscale,
+                "target_ongoing_requests": 1,
+                "upscale_delay_s": UPSCALE_DELAY,
+                "downscale_delay_s": DOWNSCALE_DELAY,
+                "look_back_period_s": LOOK_BACK,
+            }
+        }
     grasps = serve.deployment(
         GraspReplica,
-        num_replicas=1,
         max_ongoing_requests=QUEUE_PER_WORKER + 1,  # the front's requests and a health call
         ray_actor_options={"num_cpus": 1},
+        **scaling,
     )
     front = serve.deployment(
         GraspFront,
@@ -237,7 +265,7 @@ def _application(folder: Path, limits: Limits, replicas: int) -> Any:
         ray_actor_options={"num_cpus": 0},
     )
     bound = [grasps.options(name=f"grasps-{i}").bind(str(folder), limits) for i in range(replicas)]
-    return front.bind(str(folder), limits, *bound)
+    return front.bind(str(folder), limits, autoscale, *bound)
 
 
 def _init_args(address: str, cpus: int | None) -> dict[str, Any]:

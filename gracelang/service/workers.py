@@ -206,13 +206,15 @@ class WorkerPool:
                 ready.add(index)
 
 
-def route(busy: list[int], affinity: OrderedDict[str, int], key: str) -> int | None:
+def route(
+    busy: list[int], affinity: OrderedDict[str, int], key: str, limit: int = QUEUE_PER_WORKER
+) -> int | None:
     """Which server takes a request for context `key`, given each one's requests in hand
     (`busy`) and which last served each context (`affinity`, updated): the one that holds
     `key`'s context unless another has fewer in hand; else the least busy; None when every
-    server has `QUEUE_PER_WORKER` in hand."""
+    server has `limit` in hand."""
     least = min(range(len(busy)), key=lambda i: (busy[i], i))
-    if busy[least] >= QUEUE_PER_WORKER:
+    if busy[least] >= limit:
         return None
     held = affinity.get(key)
     index = held if held is not None and busy[held] <= busy[least] else least

@@ -109,7 +109,7 @@ def test_serve_ray_deploys_the_replicas_and_takes_them_down(
     monkeypatch: pytest.MonkeyPatch, folders: tuple[Path, Path]
 ) -> None:
     calls, deployed = [], _Deployed()
-    monkeypatch.setattr(ray_module, "start", lambda *a: calls.append(a) or deployed)
+    monkeypatch.setattr(ray_module, "start", lambda *a, **k: calls.append((a, k)) or deployed)
 
     def interrupted() -> None:
         raise KeyboardInterrupt
@@ -119,8 +119,20 @@ def test_serve_ray_deploys_the_replicas_and_takes_them_down(
     out = io.StringIO()
     argv = ["serve", "--ray", "local", "--workers", "2", "--rules-dir", str(folders[0])]
     assert main(argv, stdout=out, stderr=io.StringIO()) == 0
-    assert calls[0][0] == "local" and calls[0][3] == 2
+    ((args, keywords),) = calls
+    assert args[0] == "local" and args[3] == 2 and keywords == {"autoscale": 1}
     assert "2 replicas on a local Ray instance" in out.getvalue() and deployed.closed
+    out = io.StringIO()
+    assert main([*argv, "--autoscale", "3"], stdout=out, stderr=io.StringIO()) == 0
+    assert calls[1][1] == {"autoscale": 3}
+    assert "2 replicas (each growing to 3 under load) on a local Ray" in out.getvalue()
+
+
+def test_autoscale_needs_ray(folders: tuple[Path, Path]) -> None:
+    err = io.StringIO()
+    argv = ["serve", "--autoscale", "2", "--rules-dir", str(folders[0])]
+    assert main(argv, stdout=io.StringIO(), stderr=err) == 2
+    assert "--autoscale MAX needs --ray" in err.getvalue()
 
 
 def test_serve_ray_without_ray_serve_names_the_extra(

@@ -14,6 +14,10 @@ of p1, spans the cloud's extent along that line (within the ray radius) and, if 
 the hand, closes on its midpoint with the surface just behind the fingertips, so the finger
 pads take the part's edges and the tips do not reach far past it (into the table it lies on).
 
+Contact pairs low on the object (a rod or a bottle lying on a table) also get one grasp straight
+down, along world -z, its fingertips kept above the object's lowest point: the spun approaches
+put the fingertips or the lower open finger into the support there (`_from_above`).
+
 The hand is a robot's gripper (`AntipodalSampler.for_robot`, the Panda's by default): its
 opening bounds the widths, its fingertips place the contacts (`CONTACT_BEHIND_TIP`,
 `PINCH_BEHIND_TIP`), its palm, fingers and wrist are the boxes the object must stay out of.
@@ -42,6 +46,11 @@ WIDTH_MARGIN = 0.008  # [m] the widest span taken is the gripper's max opening l
 _PANDA_TIP = 0.1122
 CONTACT_BEHIND_TIP = (_PANDA_TIP - 0.092, _PANDA_TIP - 0.104)
 PINCH_BEHIND_TIP = (_PANDA_TIP - 0.108, _PANDA_TIP - 0.111)
+# [m] a pinch from above keeps its fingertips this far above the object's lowest seen point
+# (at or above its support), and its contacts at least ON_PAD behind them
+TIP_ABOVE_LOWEST = 0.006
+ON_PAD = 0.003
+LEVEL_AXIS = 0.5  # the largest |z| of a closing axis levelled for a pinch from above
 
 
 def _behind(tip: float, behind: tuple[float, float]) -> tuple[float, float]:
@@ -132,10 +141,12 @@ class AntipodalSampler:
             for p, n in zip(p1[~ok].split(self.chunk), n1[~ok].split(self.chunk), strict=True)
         ]  # chunks bound memory at (chunk · pinch_lines, N, 3)
         center, x, face, pinched = (torch.cat(t) for t in zip(*pinches, strict=True))
+        mid, axis = (p1[ok] + p2[ok]) / 2, _unit(p2[ok] - p1[ok])
         grasps = torch.cat(
             [
-                self._spun((p1[ok] + p2[ok]) / 2, _unit(p2[ok] - p1[ok]), gen),
+                self._spun(mid, axis, gen),
                 self._face_on(center[pinched], x[pinched], face[pinched], gen),
+                self._from_above(mid, axis, float(points[:, 2].min())),
             ]
         )
         return grasps[self._hand_clear(grasps, points)]
@@ -161,6 +172,33 @@ class AntipodalSampler:
             torch.rand(m, 1, generator=gen, dtype=x.dtype) * 2 * math.pi / k
         )  # (m, k)
         return self._frames(center, x, *_tangents(x), theta, self.depth, gen)
+
+    def _from_above(self, center: torch.Tensor, x: torch.Tensor, lowest: float) -> torch.Tensor:
+        """Grasps straight down (m', 4, 4) on contact pairs low on the object, the way a
+        person takes a rod or a bottle lying on a table: the closing axis levelled, the approach
+        along world -z, the contacts behind the fingertips by what keeps the tips
+        `TIP_ABOVE_LOWEST` above the object's lowest point (its support lies at or below it).
+
+        Only pairs where that is less than the spun grasps' mean contact distance behind the
+        tips get one: there the spun grasps, which come straight down only by chance (a few
+        degrees off vertical puts the lower open finger into the support), put the fingertips
+        into the support at most of the depths they draw. Pairs with a steep axis, or too low
+        for the contacts to stay `ON_PAD` behind the tips, give none. No random draw is made.
+        """
+        tip = self.hand.fingertip_depth
+        behind = center[:, 2] - lowest - TIP_ABOVE_LOWEST  # contacts behind the fingertips
+        usual = tip - (self.depth[0] + self.depth[1]) / 2  # the spun grasps' mean of it
+        keep = (x[:, 2].abs() < LEVEL_AXIS) & (behind >= ON_PAD) & (behind < usual)
+        x = x[keep].clone()
+        x[:, 2] = 0.0
+        x = _unit(x)
+        z = torch.zeros_like(x)
+        z[:, 2] = -1.0
+        T = torch.zeros(len(x), 4, 4, dtype=x.dtype)
+        T[:, :3, 0], T[:, :3, 1], T[:, :3, 2] = x, torch.linalg.cross(z, x, dim=-1), z
+        T[:, :3, 3] = center[keep] - (tip - behind[keep])[:, None] * z
+        T[:, 3, 3] = 1.0
+        return T
 
     def _face_on(
         self, center: torch.Tensor, x: torch.Tensor, n1: torch.Tensor, gen: torch.Generator

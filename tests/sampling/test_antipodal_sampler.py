@@ -215,8 +215,8 @@ def test_another_gripper_grasps_between_its_own_pads(robot: str) -> None:
 
 
 def lying_capsule_cloud(radius: float = 0.0125, half_length: float = 0.05, n: int = 3000):
-    """Points and outward normals of a capsule lying along x on a table at z = 0, seen from
-    above: only the part higher than 4 mm (the cameras never see its underside)."""
+    """Points and outward normals of a capsule lying along x on a table at z = 0, as cameras
+    above and to one side see it: nothing lower than 4 mm, nor the -y flank below its middle."""
     rng = np.random.default_rng(0)
     u = rng.uniform(-half_length - radius, half_length + radius, 4 * n)
     angle = rng.uniform(0, 2 * np.pi, 4 * n)
@@ -226,21 +226,30 @@ def lying_capsule_cloud(radius: float = 0.0125, half_length: float = 0.05, n: in
     ring[cap, 0] = np.sign(u[cap]) * rng.uniform(0, 1, cap.sum())
     ring = ring / np.linalg.norm(ring, axis=1, keepdims=True)
     points = np.column_stack([along, np.zeros(4 * n), np.full(4 * n, radius)]) + radius * ring
-    seen = points[:, 2] > 0.004
+    seen = (points[:, 2] > 0.004) & ~((points[:, 1] < 0) & (points[:, 2] < radius))
     return points[seen][:n] + np.array([0.5, 0.0, 0.0]), ring[seen][:n]
 
 
-def test_a_thin_capsule_lying_on_a_table_is_pinched_from_above_fingertips_clear() -> None:
-    """A 2.5 cm thick capsule lying down: the sampler proposes pinches straight down across it
-    whose contacts sit on the pads and whose padded finger boxes stay clear of the table, and
-    `collision.boxes` finds those clear of a table cloud at z = 0."""
+def test_a_thin_capsule_lying_on_a_table_is_grasped_from_above_fingertips_clear() -> None:
+    """A 2.5 cm thick capsule lying down, one flank hidden (no antipodal pair there): the
+    sampler, given the table as the support, proposes grasps straight down across it whose
+    pads straddle it below its top and whose padded finger boxes stay above the table, and
+    `collision.boxes` finds most of those clear of the table cloud."""
     from gracelang.context import Context
     from gracelang.criteria.registry import REGISTRY
 
     points, normals = lying_capsule_cloud()
-    T = AntipodalSampler().sample(ObjectCloud(points, normals), 200, seed=0)
+    table = np.mgrid[0.3:0.7:0.005, -0.2:0.2:0.005].reshape(2, -1).T
+    context = Context(
+        object=ObjectCloud(points, normals),
+        environment_points=np.column_stack([table, np.zeros(len(table))]),
+    )
+    sampler = AntipodalSampler.for_context(context)
+    assert sampler.support == 0.0
+    T = sampler.sample(context.object, 200, seed=0)
     down = T[T[:, 2, 2] < -0.999]
-    assert len(down) >= 10
+    assert len(down) >= 8
+    assert (down[:, 0, 0].abs() < 0.3).all()  # closing across the capsule, not along it
     hand = gripper.gripper_model("panda")
     centers, halves = hand.box_arrays(None, padding=hand.default_padding)
     corners = torch.tensor(
@@ -249,16 +258,10 @@ def test_a_thin_capsule_lying_on_a_table_is_pinched_from_above_fingertips_clear(
     local = torch.as_tensor(centers)[:, None] + torch.as_tensor(halves)[:, None] * corners
     world = se3.transform_points(down[:, None, None], local[None])  # (K, boxes, 8, 3)
     assert (world[..., 2].amin((1, 2)) > 0.0025).all()  # every box above the table
+    tips = down[:, 2, 3] - hand.fingertip_depth
+    assert (tips < 0.0125).all()  # the pads reach below the capsule's middle
     object_points = se3.transform_points(se3.inverse(down)[:, None], torch.as_tensor(points)[None])
-    pad_back = hand.fingertip_depth - hand.pad_length
     between = (object_points[..., 0].abs() < 0.02) & (object_points[..., 1].abs() < 0.01)
-    on_pads = between & (object_points[..., 2] > pad_back)
-    assert on_pads.any(-1).all()  # each takes the capsule between its pads
-
-    table = np.mgrid[0.3:0.7:0.005, -0.2:0.2:0.005].reshape(2, -1).T
-    context = Context(
-        object=ObjectCloud(points, normals),
-        environment_points=np.column_stack([table, np.zeros(len(table))]),
-    )
+    assert between.any(-1).all()  # each takes the capsule between its fingers
     clear = torch.sigmoid(REGISTRY.create("collision.boxes").logits(down, context))
     assert (clear > 0.5).double().mean() > 0.9

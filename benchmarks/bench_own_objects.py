@@ -41,8 +41,8 @@ def objects(which: str, count: int, lying: bool = False) -> list[tuple[int, int]
     return [(i, s) for s in range(5) for i in shapes][:count]
 
 
-def run_one(index: int, seed: int, rules: Path, folder: Path) -> tuple[str, int, int, str]:
-    """(shape name, successes, executed, note) of one scene run."""
+def run_one(index: int, seed: int, rules: Path, folder: Path) -> tuple[str, int, int, int, str]:
+    """(shape name, successes, firm successes, executed, note) of one scene run."""
     shape = make_shape(index, seed)
     yaw = float(np.random.default_rng(seed).uniform(-np.pi, np.pi))
     scene = write_shape_scene(shape, folder / f"{shape.name}_{seed}", yaw=round(yaw, 3))
@@ -50,7 +50,8 @@ def run_one(index: int, seed: int, rules: Path, folder: Path) -> tuple[str, int,
     report = run_job(request, Display(quiet=True)).report
     done = report.executed
     note = report.no_grasp_reason or ",".join(sorted({e.category for e in done if not e.success}))
-    return shape.name, sum(e.success for e in done), len(done), note
+    firm = sum(e.success and bool(e.firm) for e in done)
+    return shape.name, sum(e.success for e in done), firm, len(done), note
 
 
 def build_timing(folder: Path) -> None:
@@ -85,16 +86,23 @@ def main() -> None:
         return
     which = f"{args.set}{' (lying thin shapes)' if args.lying else ''}"
     print(f"set {which}, rules {args.rules.name}, top-10 executed per object")
-    total_ok = total = 0
+    total_ok = total_firm = total = 0
     start = time.perf_counter()
     with tempfile.TemporaryDirectory(prefix="bench_own_") as tmp:
         for index, seed in objects(args.set, args.count, args.lying):
-            name, ok, n, note = run_one(index, seed, args.rules, Path(tmp))
-            total_ok, total = total_ok + ok, total + 10
-            print(f"{name:>14} seed {seed:>3}: {ok:>2}/10 ({n} executed) {note}", flush=True)
+            name, ok, firm, n, note = run_one(index, seed, args.rules, Path(tmp))
+            total_ok, total_firm, total = total_ok + ok, total_firm + firm, total + 10
+            print(
+                f"{name:>14} seed {seed:>3}: {ok:>2}/10, firm {firm:>2} ({n} executed) {note}",
+                flush=True,
+            )
     rate = total_ok / max(total, 1)
     seconds = time.perf_counter() - start
-    print(f"overall: {total_ok}/{total} = {rate:.1%} top-10 success ({seconds:.0f} s)")
+    firm_rate = total_firm / max(total, 1)
+    print(
+        f"overall: {total_ok}/{total} = {rate:.1%} top-10 success, "
+        f"{total_firm}/{total} = {firm_rate:.1%} firm ({seconds:.0f} s)"
+    )
 
 
 if __name__ == "__main__":

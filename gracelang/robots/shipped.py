@@ -14,7 +14,9 @@ def names() -> list[str]:
 
 
 def path_of(name: str) -> Path:
-    """The file of the shipped description `name`; KeyError if there is none."""
-    if name not in names():
+    """The file of the shipped description `name`; KeyError if there is none. One file check,
+    not a listing: criteria resolve their context's robot at every evaluation."""
+    path = FOLDER / (name + SUFFIX)
+    if not name or Path(name).name != name or not path.is_file():
         raise KeyError(name)
-    return FOLDER / (name + SUFFIX)
+    return path

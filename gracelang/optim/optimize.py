@@ -94,7 +94,7 @@ def _optimize(
     budget = float(params.get("deadline", 0.0))
     deadline = Deadline(budget if budget > 0 else None, begin)
     seed = int(params["seed"])
-    sampler = sampler or AntipodalSampler.for_context(context)
+    sampler = sampler or AntipodalSampler.for_robot(context.robot_description)
     generator = torch.Generator().manual_seed(seed)
     start = time.perf_counter()
     grasps = _initial(context, initial, sampler, drawn_count(params), seed)

@@ -160,7 +160,7 @@ def _own_timings(name: str, timings: dict[str, float]) -> dict[str, float]:
 def _sample(run: Run, context: Any, n: int, seed: int) -> Any:
     try:
         with run.display.stage("sampling", f"sampling {n} grasps (seed {seed})"):
-            sampler = AntipodalSampler.for_context(context)
+            sampler = AntipodalSampler.for_robot(context.robot_description)
             return sampler.sample(context.object, n, seed)
     except SamplingError as e:
         raise NoGrasp(f"the sampler found no candidate: {e}") from e

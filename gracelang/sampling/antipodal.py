@@ -14,11 +14,6 @@ of p1, spans the cloud's extent along that line (within the ray radius) and, if 
 the hand, closes on its midpoint with the surface just behind the fingertips, so the finger
 pads take the part's edges and the tips do not reach far past it (into the table it lies on).
 
-Upward-facing points of a low object (a rod or a bottle lying on a table) also get a grasp
-straight down, along world -z, across the object, its fingertips kept above the surface it
-rests on (`support`, from the environment cloud round it by `for_context`): the spun
-approaches put the fingertips or the lower open finger into the support there (`_from_above`).
-
 The hand is a robot's gripper (`AntipodalSampler.for_robot`, the Panda's by default): its
 opening bounds the widths, its fingertips place the contacts (`CONTACT_BEHIND_TIP`,
 `PINCH_BEHIND_TIP`), its palm, fingers and wrist are the boxes the object must stay out of.
@@ -32,7 +27,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import torch
 
-from gracelang.context import Context, ObjectCloud
+from gracelang.context import ObjectCloud
 from gracelang.geometry import gripper
 from gracelang.geometry.gripper import GripperModel, RobotLike
 from gracelang.sampling import kernels
@@ -47,12 +42,6 @@ WIDTH_MARGIN = 0.008  # [m] the widest span taken is the gripper's max opening l
 _PANDA_TIP = 0.1122
 CONTACT_BEHIND_TIP = (_PANDA_TIP - 0.092, _PANDA_TIP - 0.104)
 PINCH_BEHIND_TIP = (_PANDA_TIP - 0.108, _PANDA_TIP - 0.111)
-# [m] a grasp straight down keeps its padded finger boxes this far above the support (the surface
-# the object rests on, or its lowest seen point where no surface is known): clear of it by more
-# than the 2.5 mm that `collision.boxes` asks in the shipped rules, on a noisy cloud
-SUPPORT_GAP = 0.005
-SUPPORT_RING = 0.03  # [m] the surface round the object's footprint that gives the support
-SUPPORT_BAND = 0.05  # [m] how far below the object's lowest point the surface may lie
 
 
 def _behind(tip: float, behind: tuple[float, float]) -> tuple[float, float]:
@@ -84,7 +73,6 @@ class AntipodalSampler:
     max_points: int = 2048  # object points used (a seeded subsample)
     rounds: int = 6  # candidate rounds (doubling) before giving up on reaching n
     chunk: int = 128  # pinch points handled at once
-    support: float | None = None  # [m] height of the surface the object rests on (world z)
 
     def __post_init__(self) -> None:
         tip = self.hand.fingertip_depth
@@ -94,16 +82,6 @@ class AntipodalSampler:
             object.__setattr__(self, "depth", _behind(tip, CONTACT_BEHIND_TIP))
         if self.pinch_depth is None:
             object.__setattr__(self, "pinch_depth", _behind(tip, PINCH_BEHIND_TIP))
-
-    @classmethod
-    def for_context(cls, context: Context, **values: object) -> AntipodalSampler:
-        """The sampler for the context's robot, with the support under its object taken from
-        its environment cloud (`support_height`); `values` set the other fields."""
-        cloud = context.object
-        support = None
-        if cloud is not None and context.environment_points is not None:
-            support = support_height(cloud.points, context.environment_points)
-        return cls.for_robot(context.robot_description, support=support, **values)
 
     @classmethod
     def for_robot(cls, robot: RobotLike, **values: object) -> AntipodalSampler:
@@ -158,7 +136,6 @@ class AntipodalSampler:
             [
                 self._spun((p1[ok] + p2[ok]) / 2, _unit(p2[ok] - p1[ok]), gen),
                 self._face_on(center[pinched], x[pinched], face[pinched], gen),
-                self._from_above(points, p1, n1),
             ]
         )
         return grasps[self._hand_clear(grasps, points)]
@@ -184,53 +161,6 @@ class AntipodalSampler:
             torch.rand(m, 1, generator=gen, dtype=x.dtype) * 2 * math.pi / k
         )  # (m, k)
         return self._frames(center, x, *_tangents(x), theta, self.depth, gen)
-
-    def _from_above(self, points: torch.Tensor, p1: torch.Tensor, n1: torch.Tensor) -> torch.Tensor:
-        """Grasps straight down (m', 4, 4) across objects low on their support, the way a
-        person takes a rod or a bottle lying on a table: from each upward-facing p1, the
-        approach along world -z, the closing axis the narrowest of `pinch_lines` level lines
-        through p1 across which the cloud fits the hand, the padded finger boxes `SUPPORT_GAP`
-        above `support` (the object's lowest point where it is not known: seen from above, that
-        lies higher than the support, so the fingers stay clear of it too).
-
-        The width is the cloud's extent along the line within `ray_radius` beside it at any
-        height (the flanks below the top, where the pads close), so one hidden flank does not
-        hide the grasp as it hides an antipodal pair. Only where the object is low: its height
-        above the support at p1 puts its middle above the fingertips by at most the spun
-        grasps' mean contact distance behind them (higher: those grasps reach it). There the
-        spun grasps, which come straight down only by chance (a few degrees off vertical puts
-        the lower open finger into the support), put the fingertips into the support at most
-        of the depths they draw. No random draw is made.
-        """
-        hand, k = self.hand, self.pinch_lines
-        tip = hand.fingertip_depth
-        base = float(points[:, 2].min()) if self.support is None else self.support
-        finger_end = hand.finger_mount + hand.finger_length - tip + hand.default_padding
-        tip_height = base + finger_end + SUPPORT_GAP  # of the fingertips
-        usual = tip - (self.depth[0] + self.depth[1]) / 2  # the spun grasps' mean contact depth
-        middle = (p1[:, 2] + base) / 2 - tip_height  # the middle above the fingertips
-        p1 = p1[(n1[:, 2] > math.cos(self.cone)) & (middle >= 0) & (middle < usual)]
-        theta = torch.arange(k, dtype=p1.dtype) * math.pi / k
-        x = torch.stack([torch.cos(theta), torch.sin(theta), torch.zeros(k, dtype=p1.dtype)], 1)
-        side = torch.stack([-x[:, 1], x[:, 0], x[:, 2]], 1)  # (k, 3), level, across each line
-        along = pts_dot(points, p1, x)  # (m, N, k) offsets along each line
-        beside = pts_dot(points, p1, side).abs() < self.ray_radius
-        low = torch.where(beside, along, math.inf).amin(1)  # (m, k)
-        high = torch.where(beside, along, -math.inf).amax(1)
-        width = high - low
-        fits = (width > self.min_width) & (width < self.max_width)
-        best = torch.where(fits, width, math.inf).argmin(1)  # (m,)
-        rows = torch.arange(len(p1))
-        keep = fits[rows, best]
-        line, mid = x[best][keep], ((low + high) / 2)[rows, best][keep]
-        z = torch.zeros_like(line)
-        z[:, 2] = -1.0
-        T = torch.zeros(len(line), 4, 4, dtype=p1.dtype)
-        T[:, :3, 0], T[:, :3, 1], T[:, :3, 2] = line, torch.linalg.cross(z, line, dim=-1), z
-        T[:, :3, 3] = p1[keep] + mid[:, None] * line
-        T[:, 2, 3] = tip_height + tip
-        T[:, 3, 3] = 1.0
-        return T
 
     def _face_on(
         self, center: torch.Tensor, x: torch.Tensor, n1: torch.Tensor, gen: torch.Generator
@@ -356,26 +286,6 @@ def _about_centre(points: torch.Tensor, p: torch.Tensor) -> tuple[torch.Tensor, 
     that replace (m, N, 3) differences then keep their rounding small."""
     centre = points.mean(0)
     return points - centre, p - centre
-
-
-def support_height(object_points: np.ndarray, environment_points: np.ndarray) -> float | None:
-    """Height [m] of the surface the object rests on: the median z of the environment points
-    within `SUPPORT_RING` of the object's footprint (its xy bounds) and at most `SUPPORT_BAND`
-    below its lowest point (a table round a lying object); None if there are none."""
-    lo, hi = object_points.min(0), object_points.max(0)
-    near = np.all(
-        (environment_points[:, :2] > lo[:2] - SUPPORT_RING)
-        & (environment_points[:, :2] < hi[:2] + SUPPORT_RING),
-        axis=1,
-    )
-    z = environment_points[near, 2]
-    z = z[(z <= lo[2]) & (z > lo[2] - SUPPORT_BAND)]
-    return float(np.median(z)) if len(z) else None
-
-
-def pts_dot(points: torch.Tensor, p: torch.Tensor, directions: torch.Tensor) -> torch.Tensor:
-    """(m, N, k) [m] (points_n - p_m) · directions_k, from products (no (m, N, 3) difference)."""
-    return (points @ directions.T)[None] - (p @ directions.T)[:, None]
 
 
 def _squared_distances(pts: torch.Tensor, p: torch.Tensor) -> torch.Tensor:

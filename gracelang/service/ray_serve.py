@@ -16,8 +16,11 @@ while its requests queue and stops them when it is idle, and the front lets it h
 `QUEUE_PER_WORKER` requests per replica it may grow to. Routing changes only the speed:
 an answer depends on the request alone, so every replica gives the same grasps for the same
 request and seed. A replica that dies is started again by Serve, which sends the requests it
-held to it again; where Serve gives up, they are answered with 500 `worker-crashed`. Ray is
-imported only here, when `--ray` asks for it (`pip install 'gracelang[serve]'`).
+held to it again; where Serve gives up, they are answered with 500 `worker-crashed`. Taking
+the deployment down (`RayService.close`: Ctrl-C or SIGTERM) first drains the front: it answers
+new requests with 503 `shutting-down`, as `--workers` does, and waits up to `DRAIN_WAIT` for
+the requests in hand to be answered. Ray is imported only here, when `--ray` asks for it
+(`pip install 'gracelang[serve]'`).
 """
 
 from __future__ import annotations
@@ -49,6 +52,8 @@ INSTALL = "pip install 'gracelang[serve]'"
 UPSCALE_DELAY = 1.0  # [s]
 DOWNSCALE_DELAY = 60.0  # [s]
 LOOK_BACK = 2.0  # [s]
+DRAIN_WAIT = 30.0  # [s] the requests in hand get to be answered when the deployment goes down
+DRAIN_POLL = 0.05  # [s]
 
 
 class GraspReplica:
@@ -89,6 +94,16 @@ class GraspFront:
         self.queue = QUEUE_PER_WORKER * autoscale  # requests a deployment may hold
         self.busy = [0] * len(replicas)
         self.affinity: OrderedDict[str, int] = OrderedDict()
+        self.draining = False
+
+    async def drain(self, wait: float = DRAIN_WAIT) -> int:
+        """Refuse new requests (503 `shutting-down`) and wait up to `wait` [s] for those in
+        hand to be answered; returns how many are still in hand."""
+        self.draining = True
+        until = time.monotonic() + wait
+        while sum(self.busy) and time.monotonic() < until:
+            await asyncio.sleep(DRAIN_POLL)
+        return sum(self.busy)
 
     async def __call__(self, request: Any) -> Any:
         arrived = time.time()  # the deadline counts from here, waiting for a replica included
@@ -99,6 +114,8 @@ class GraspFront:
             return _reply(200, await self._health())
         if method != "POST":
             return _reply(501, bad("bad-request", "GET /health or POST /grasps"))
+        if self.draining:
+            return _reply(503, bad("shutting-down", "the service is shutting down"))
         length = request.headers.get("content-length")
         refused = refuse_post(path, length)
         if refused is not None:
@@ -147,7 +164,7 @@ class GraspFront:
                 | (state if isinstance(state, dict) else {})
             )
         return {
-            "ok": True,
+            "ok": not self.draining,
             "rules_dir": self.rules_dir,
             "replicas": replicas,
             "limits": self.limits.as_dict(),
@@ -178,10 +195,14 @@ class RayService:
     autoscale: int = 1  # the most replicas each of the `replicas` deployments may grow to
 
     def close(self) -> None:
+        """Drain the front (`GraspFront.drain`), then take the application down (and a local
+        Ray instance with it)."""
         import ray
         from ray import serve
 
         try:
+            with contextlib.suppress(Exception):  # a front that is gone has nothing to drain
+                serve.get_app_handle(APP).drain.remote().result(timeout_s=DRAIN_WAIT + 5)
             if self.local:
                 serve.shutdown()
             else:

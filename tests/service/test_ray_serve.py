@@ -144,3 +144,57 @@ def test_serve_ray_without_ray_serve_names_the_extra(
     assert main(argv, stdout=io.StringIO(), stderr=err) == 3
     assert "Ray Serve is not installed" in err.getvalue()
     assert "pip install 'gracelang[serve]'" in err.getvalue()
+
+
+class _Request:
+    """The little of a Starlette request that the front reads."""
+
+    def __init__(self, method: str = "POST", body: bytes = b'{"rules": "small.grace"}') -> None:
+        self.method, self._body = method, body
+        self.url = type("URL", (), {"path": "/grasps" if method == "POST" else "/health"})()
+        self.headers = {"content-length": str(len(body))}
+
+    async def body(self) -> bytes:
+        return self._body
+
+
+class _SlowReplica:
+    """A replica handle whose one answer waits for `release`."""
+
+    def __init__(self) -> None:
+        import asyncio
+
+        self.release = asyncio.Event()
+        self.answer = type("Method", (), {"remote": self._answer})()
+
+    async def _answer(self, data: bytes, arrived: float) -> tuple[int, dict, str]:
+        await self.release.wait()
+        return 200, {"grasps": []}, "replica-0"
+
+
+def test_a_draining_front_refuses_new_requests_and_answers_those_in_hand(
+    folders: tuple[Path, Path],
+) -> None:
+    """Taking the deployment down answers what arrives with 503 `shutting-down`, as
+    `--workers` does, and lets the request in hand be answered first."""
+    pytest.importorskip("starlette", reason="Ray Serve: pip install 'gracelang[serve]'")
+    import asyncio
+
+    from gracelang.service import Limits
+
+    async def scenario() -> tuple[int, int, bytes, int]:
+        replica = _SlowReplica()
+        front = ray_module.GraspFront(str(folders[0]), Limits(), 1, replica)
+        in_hand = asyncio.ensure_future(front(_Request()))
+        await asyncio.sleep(0.01)  # routed: the replica holds it
+        draining = asyncio.ensure_future(front.drain(wait=5.0))
+        await asyncio.sleep(0.01)
+        refused = await asyncio.wait_for(front(_Request()), 5.0)  # not held by the replica
+        assert not draining.done()  # the request in hand is still being answered
+        replica.release.set()
+        left = await draining
+        return (await in_hand).status_code, refused.status_code, refused.body, left
+
+    answered, refused, body, left = asyncio.run(scenario())
+    assert answered == 200 and left == 0
+    assert refused == 503 and json.loads(body)["error"]["kind"] == "shutting-down"

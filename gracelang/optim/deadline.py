@@ -7,7 +7,8 @@ the round before it (the first outer iteration from the first scoring's cost per
 so that the answer comes at the budget, not one round after it. GRaCE-OPT's outer iterations
 spend what is left on the best lineages: an iteration that cannot afford all R perturbs the
 best r it can afford (`affordable`), so a short budget still refines the grasps that will be
-returned first. The budget counts from the
+returned first, and Σ is annealed over the iterations the budget affords (`rounds_after`), so
+the last of them refines with the finest Σ. The budget counts from the
 call (or from `started`: the service counts from the request's arrival) and includes
 sampling. A budget that does not even cover the first scoring is a `DeadlineError`: there is
 no grasp to return. Without a deadline nothing is checked and the results are unchanged.
@@ -85,6 +86,16 @@ class Deadline:
             low, high = (mid, high) if cost(mid) <= left else (low, mid - 1)
         self.cut = self.cut or low < most
         return low
+
+    def rounds_after(self, this: float, each: float, most: int) -> int:
+        """How many rounds of `each` [s] still end within the budget after one of `this` [s]
+        that starts now, up to `most` (`most` without a deadline)."""
+        if self.budget is None:
+            return most
+        left = self.budget - self.elapsed() - this
+        if left <= 0:
+            return 0
+        return most if each <= 0 else min(most, int(left // each))
 
     def allows(self, cost: float) -> bool:
         """Whether a round expected to take `cost` [s] ends within the budget; if not, the

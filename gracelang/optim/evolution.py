@@ -5,7 +5,9 @@ each child climbs L for K gradient steps; parents and children are pooled and th
 highest U are kept. With K = 0 this is the plain evolution strategy (`es`). `adaptive` applies
 the 1/5 success rule to Σ: widen when more than a fifth of the kept grasps are new children.
 `anneal` < 1 shrinks Σ geometrically over the iterations, from Σ at t = 1 to anneal · Σ at t = T:
-coarse steps find the good region, fine ones settle in it (the paper keeps Σ constant).
+coarse steps find the good region, fine ones settle in it (the paper keeps Σ constant). Under a
+deadline the schedule runs over the iterations the budget affords, so that the last iteration
+that runs settles with the finest Σ even when it is not the T-th.
 """
 
 from __future__ import annotations
@@ -37,11 +39,13 @@ class EvolutionSettings:
     adaptive: bool = False
     anneal: float = 1.0  # Σ_T / Σ_1
 
-    def schedule(self, t: int) -> float:
-        """The factor on Σ at outer iteration t (1-based): anneal^((t - 1) / (T - 1))."""
-        if self.steps <= 1:
-            return 1.0
-        return self.anneal ** ((t - 1) / (self.steps - 1))
+    def progress(self, t: int) -> float:
+        """How far outer iteration t (1-based) is along the schedule: (t - 1) / (T - 1)."""
+        return 0.0 if self.steps <= 1 else (t - 1) / (self.steps - 1)
+
+    def schedule(self, progress: float) -> float:
+        """The factor on Σ at `progress` ∈ [0, 1] along the schedule: anneal^progress."""
+        return self.anneal**progress
 
 
 @dataclass(frozen=True)
@@ -72,12 +76,17 @@ def evolve(
     clock = deadline or Deadline()
     keep = len(start.grasps)
     cost = RoundCost(clock.round_cost(settings.perturbations))  # by the parents perturbed
+    along = 0.0  # progress along the schedule, never decreasing
     for t in range(1, settings.steps + 1):
         parents = clock.affordable(cost, keep)
         if parents == 0:
             break
         began = clock.now()
-        sigma_t = sigma * settings.schedule(t)
+        along = max(along, settings.progress(t))
+        if clock.budget is not None:  # anneal over the iterations the budget affords
+            more = clock.rounds_after(cost(parents), cost(keep), settings.steps - t)
+            along = max(along, _anytime_progress(t, more))
+        sigma_t = sigma * settings.schedule(along)
         children, evaluated = _children(
             evaluate, _best(population, parents), settings, sigma_t, generator
         )
@@ -90,6 +99,12 @@ def evolve(
             progress(t, settings.steps, history[-1].best_utility)
         cost.observe(parents, clock.now() - began)
     return population, history, count
+
+
+def _anytime_progress(t: int, more: int) -> float:
+    """Progress along the schedule at iteration t when `more` iterations are still expected to
+    follow it: (t - 1) / (t - 1 + more), 1 for the last one."""
+    return 1.0 if more == 0 else (t - 1) / (t - 1 + more)
 
 
 def _best(population: Population, count: int) -> Population:

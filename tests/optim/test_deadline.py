@@ -134,3 +134,51 @@ def test_a_short_budget_refines_the_best_lineages_it_can_afford(
     kept = int(cut.params["samples"])
     assert cut.deadline_cut and perturbed and all(0 < n < kept for n in perturbed)
     assert cut.utility.max() >= cut.initial.utility.max().item()
+
+
+def test_rounds_after_counts_the_rounds_that_follow_one_within_the_budget(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    """With 4 s left, a 1 s round leaves room for three of 1 s, one of 2.5 s, none of 4 s."""
+    monkeypatch.setattr(deadline_module, "clock", lambda: 6.0)
+    deadline = deadline_module.Deadline(10.0, start=0.0)
+    assert deadline.rounds_after(1.0, 1.0, 9) == 3
+    assert deadline.rounds_after(1.0, 1.0, 2) == 2
+    assert deadline.rounds_after(1.0, 2.5, 9) == 1
+    assert deadline.rounds_after(1.0, 4.0, 9) == 0
+    assert deadline.rounds_after(5.0, 1.0, 9) == 0
+    assert deadline_module.Deadline().rounds_after(1e9, 1e9, 9) == 9
+
+
+@pytest.mark.parametrize("budget, iterations", [(2.5, 2), (3.5, 3)])
+def test_sigma_is_annealed_over_the_iterations_the_budget_affords(
+    hierarchy: gracelang.Hierarchy,
+    monkeypatch: pytest.MonkeyPatch,
+    budget: float,
+    iterations: int,
+) -> None:
+    """An iteration that costs 1 s: a budget that affords `iterations` of T = 6 runs them from
+    the first Σ to anneal · Σ, as a run of T = `iterations` without a deadline does."""
+    import gracelang.optim.evolution as evolution
+
+    class Second(deadline_module.RoundCost):
+        def __call__(self, count: int) -> float:
+            return 1.0
+
+    now = [0.0]
+    children = evolution._children
+
+    def one_second(*args):  # type: ignore[no-untyped-def]
+        now[0] += 1.0
+        return children(*args)
+
+    monkeypatch.setattr(evolution, "RoundCost", Second)
+    monkeypatch.setattr(evolution, "_children", one_second)
+    monkeypatch.setattr(deadline_module, "clock", lambda: now[0])
+    grasps = start_grasps()
+    cut = optimize(hierarchy, Context(), initial=grasps, deadline=budget, started=0.0)
+    plain = optimize(hierarchy, Context(), initial=grasps, steps=iterations)
+    assert cut.iterations == iterations and cut.deadline_cut
+    sigmas = [h.sigma_translation for h in cut.history[1:]]
+    assert sigmas == pytest.approx([h.sigma_translation for h in plain.history[1:]])
+    assert sigmas[-1] == pytest.approx(0.2 * sigmas[0])

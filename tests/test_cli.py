@@ -173,8 +173,16 @@ def test_scene_describes_checks_and_renders(tmp_path: Path) -> None:
     png = tmp_path / "bowl.png"
     code, out, err = run("scene", "bowl", "--check", "--png", str(png))
     assert code == 0, err
-    assert "scene bowl" in out and "simulation check: ok" in out
+    assert "scene bowl" in out and "simulation check with panda: ok" in out
     assert png.stat().st_size > 10_000
+
+
+def test_scene_checks_with_the_robot_asked_for() -> None:
+    code, out, err = run("scene", "bowl", "--check", "--robot", "ur5e_2f85")
+    assert code == 0, err
+    assert "simulation check with ur5e_2f85: ok" in out
+    code, _, err = run("scene", "bowl", "--robot", "kuka")
+    assert code == 2 and "kuka" in err
 
 
 def test_scene_errors_name_the_file_and_key(tmp_path: Path) -> None:

@@ -7,7 +7,7 @@ import sys
 from typing import TextIO
 
 from gracelang import shipped_rules
-from gracelang.cli.common import one_torch_thread
+from gracelang.cli.common import add_robot, one_torch_thread
 from gracelang.cli.registry import EXIT_OK, command
 from gracelang.experiments.grid import EXPERIMENTS
 
@@ -40,7 +40,9 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         metavar="ADDRESS",
         help="run on Ray: 'local' or a cluster address (pip install 'gracelang[ray]')",
     )
-    parser.add_argument("--out", help="results folder (default: bench/EXPERIMENT)")
+    parser.add_argument(
+        "--out", help="results folder (default: bench/EXPERIMENT, bench/EXPERIMENT-ROBOT)"
+    )
     parser.add_argument("--rules", help="one rules file instead of the experiment's")
     parser.add_argument(
         "--without",
@@ -52,6 +54,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--methods", nargs="+", metavar="LABEL", help="only these methods")
     parser.add_argument("--top", type=int, help="grasps executed per trial (default: 10)")
     parser.add_argument("--retry-failed", action="store_true", help="rerun failed trials")
+    add_robot(parser)
 
 
 @command(
@@ -61,7 +64,8 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "they finish, then a markdown table and PNG plots are written. See docs/experiments.md.",
     _arguments,
     epilog="examples: gracec bench samples --seeds 3 --workers 2; "
-    "gracec bench generalize --scenes gen-shelf:0-9 gen-table:0-9; gracec bench targets",
+    "gracec bench generalize --scenes gen-shelf:0-9 gen-table:0-9; gracec bench targets; "
+    "gracec bench targets --robot ur5e_2f85 (results in bench/targets-ur5e_2f85)",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run or resume an experiment; print where its table and plots went."""
@@ -82,6 +86,7 @@ def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         top=args.top,
         retry_failed=args.retry_failed,
         command=" ".join(["gracec", *sys.argv[1:]]),
+        robot=args.robot,
     )
     for name, path in result.files.items():
         print(f"{name}: {path}", file=out)

@@ -8,6 +8,7 @@ import os
 from typing import TYPE_CHECKING, TextIO
 
 from gracelang.compiler.frontend import Analysis
+from gracelang.robots import DEFAULT_ROBOT
 
 if TYPE_CHECKING:
     from gracelang.compiler.ir import HierarchySpec
@@ -40,9 +41,6 @@ def add_min_level(parser: argparse.ArgumentParser) -> None:
     )
 
 
-EXECUTING_ROBOT = "panda"  # the arm the simulated executor drives
-
-
 def _robot(value: str) -> str:
     """--robot's value as the context names it (a shipped name, else the file's path), its
     description checked at argument time: a bad one is a usage error with the loader's message."""
@@ -58,7 +56,7 @@ def add_robot(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--robot",
         type=_robot,
-        default=EXECUTING_ROBOT,
+        default=DEFAULT_ROBOT,
         metavar="NAME|FILE",
         help="the robot the criteria model: a shipped one (gracec robots) or a description "
         "file (docs/own-robot.md); default: panda. The simulator executes with the same robot",

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from typing import TextIO
 
+from gracelang.cli.common import add_robot
 from gracelang.cli.registry import EXIT_OK, command
 
 
@@ -17,6 +18,7 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="also build it: does it settle, is the robot clear, are the targets seen",
     )
+    add_robot(parser)
 
 
 @command(
@@ -26,11 +28,12 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "settles, the robot is clear and the targets are seen. Optionally render it to a PNG with "
     "grasps coloured by score (red low, blue high).",
     _arguments,
-    epilog="example: gracec scene shelf --check --png shelf.png --grasps runs/LAST/grasps.npz",
+    epilog="examples: gracec scene shelf --check --png shelf.png --grasps runs/LAST/grasps.npz; "
+    "gracec scene shelf --check --robot ur5e_2f85 (is the UR5e clear at its home?)",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Describe, optionally check in simulation, and render a scene."""
     from gracelang.runner.scene import scene_command
 
-    print(scene_command(args.scene, args.png, args.grasps, args.check), file=out)
+    print(scene_command(args.scene, args.png, args.grasps, args.check, args.robot), file=out)
     return EXIT_OK

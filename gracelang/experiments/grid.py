@@ -16,6 +16,7 @@ from typing import Any
 
 from gracelang.compiler import optimizer_defaults
 from gracelang.errors import GraceRuntimeError
+from gracelang.robots import DEFAULT_ROBOT
 
 SCENES = ("shelf", "diner")  # the paper's Shelf and Diner
 TOP = 10  # grasps executed per run (the paper's "successes out of 10")
@@ -102,6 +103,7 @@ class TrialSpec:
     target: str
     seed: int
     top: int
+    robot: str = DEFAULT_ROBOT  # a shipped name or a description file's path
 
     @property
     def key(self) -> str:
@@ -117,6 +119,8 @@ class TrialSpec:
             "top": self.top,
             "defaults": optimizer_defaults(self.method.optimizer),
         }
+        if self.robot != DEFAULT_ROBOT:  # the default robot is left out: Panda rows keep their keys
+            config["robot"] = self.robot
         digest = hashlib.sha1(json.dumps(config, sort_keys=True).encode()).hexdigest()[:10]
         return f"{self.method.label}|{self.scene}|{self.target}|{self.seed}|{digest}"
 

@@ -24,6 +24,7 @@ from gracelang.experiments.scenesets import expand_scenes
 from gracelang.experiments.store import ResultStore, write_grasps_csv
 from gracelang.experiments.tables import markdown
 from gracelang.experiments.trial import FAILED, TrialRow
+from gracelang.robots import DEFAULT_ROBOT
 from gracelang.runner.display import Display
 
 if TYPE_CHECKING:
@@ -66,13 +67,15 @@ def plan(
     rules_dir: str | Path | None = None,
     without: Sequence[str] = (),
     top: int | None = None,
+    robot: str = DEFAULT_ROBOT,
 ) -> tuple[list[TrialSpec], list[str]]:
     """The trial specs of `experiment` and the methods that `without` left with no criterion.
 
     `scenes` may hold `builtin` and seed ranges (`gen-shelf:0-9`, see `scenesets`); `targets`
     restricts each scene's target objects (default or `["all"]`: all of `scene.targets`; a name
     that no scene has is an error); `rules` replaces every method's rules file; `without` removes
-    criteria from every hierarchy that has them (e.g. `("stable",)` while stability is unavailable).
+    criteria from every hierarchy that has them (e.g. `("stable",)` while stability is unavailable);
+    `robot` is the robot every trial models and executes with.
     """
     from gracelang.scenes import load_scene
 
@@ -103,6 +106,7 @@ def plan(
                             target,
                             seed,
                             top or experiment.top,
+                            robot,
                         )
                     )
     return specs, skipped
@@ -153,6 +157,7 @@ def run_experiment(
     top: int | None = None,
     retry_failed: bool = False,
     command: str | None = None,
+    robot: str = DEFAULT_ROBOT,
 ) -> ExperimentRun:
     """Run (or resume) an experiment and write its results, table and plots into `out`.
 
@@ -163,8 +168,10 @@ def run_experiment(
         seeds: N for seeds 0..N-1, or the seeds themselves; default the experiment's.
         workers: local processes (1 = in this process); with `ray`, CPUs of a local instance.
         ray: "local" to start a Ray instance here, or a cluster address ("auto", "ray://h:10001").
-        out: the experiment folder (default `bench/<name>`); trials already in its
-            results file are not run again (`retry_failed` reruns the failed ones).
+        out: the experiment folder (default `bench/<name>`, `bench/<name>-<robot>` for a robot
+            other than the Panda); trials already in its results file are not run again
+            (`retry_failed` reruns the failed ones).
+        robot: the robot every trial models and executes with (a shipped name or a file).
         progress: True prints a line per finished trial on stderr; or a callback.
         rules, rules_dir, without: see `plan`. methods: run only these method labels.
         command: the command line, recorded in `table.md`.
@@ -172,8 +179,8 @@ def run_experiment(
     exp = get_experiment(experiment) if isinstance(experiment, str) else experiment
     if methods:
         exp = exp.with_methods(methods)
-    specs, skipped = plan(exp, scenes, seeds, targets, rules, rules_dir, without, top)
-    folder = Path(out) if out is not None else Path("bench") / exp.name
+    specs, skipped = plan(exp, scenes, seeds, targets, rules, rules_dir, without, top, robot)
+    folder = Path(out) if out is not None else Path("bench") / _folder_name(exp.name, robot)
     store = ResultStore(folder)
     todo = set(store.pending([s.key for s in specs], retry_failed))
     pending = [s for s in specs if s.key in todo]
@@ -271,3 +278,11 @@ class ProgressPrinter:
             f"trial {row.timings.get('trial', 0):.1f} s on {row.worker}"
         )
         self.display.progress("trials", done, total)
+
+
+def _folder_name(experiment: str, robot: str) -> str:
+    """`targets`, or `targets-ur5e_2f85` for another robot (a file: its stem), so that the
+    tables of two robots are not mixed in one results file."""
+    if robot == DEFAULT_ROBOT:
+        return experiment
+    return f"{experiment}-{Path(robot).stem}"

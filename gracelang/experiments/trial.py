@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from gracelang.experiments.grid import TrialSpec
+from gracelang.robots import DEFAULT_ROBOT
 
 OK, FAILED = "ok", "failed"
 NOT_EXECUTED = "no_grasp"  # ranked in the top k, but its first priority does not hold
@@ -68,6 +69,7 @@ class TrialRow:
     attempts: int = 1
     worker: str = ""
     folder: str | None = None
+    robot: str = DEFAULT_ROBOT  # what the trial modelled and executed with (`TrialSpec.robot`)
 
     @property
     def successes(self) -> int:
@@ -124,6 +126,7 @@ def _blank(spec: TrialSpec) -> TrialRow:
         spec.top,
         rules=spec.rules_path,
         worker=worker_name(),
+        robot=spec.robot,
     )
 
 
@@ -159,6 +162,7 @@ def _run(spec: TrialSpec, out: str | None) -> TrialRow:
         top=spec.top,
         out=folder,
         render=False,
+        robot=spec.robot,
     )
     if folder is None:  # run_job needs a folder; a temporary one when the caller keeps none
         import tempfile

@@ -23,6 +23,7 @@ from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.explanation.moves import Moves, grasp_moves
 from gracelang.explanation.tradeoff import Tradeoff, tradeoffs
 from gracelang.optim import OptimizationResult, drawn_count, resolve_params
+from gracelang.robots import DEFAULT_ROBOT
 from gracelang.runner import stages
 from gracelang.runner.arm_hints import pregrasp_hints
 from gracelang.runner.display import Display
@@ -44,7 +45,7 @@ class CompareRequest:
     execute: bool = True
     out: Path | None = None  # default: a new folder under runs/
     render: bool = True
-    robot: str = "panda"  # the robot the criteria model: a shipped name or a description file
+    robot: str = DEFAULT_ROBOT  # the robot the criteria model: a shipped name or a description file
 
     @property
     def seed(self) -> int:

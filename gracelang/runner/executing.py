@@ -20,6 +20,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from gracelang.robots import DEFAULT_ROBOT
+
 if TYPE_CHECKING:
     from gracelang.scenes import Scene
     from gracelang.sim import TrialOutcome, World
@@ -55,7 +57,7 @@ class Executor:
     pool: ProcessPoolExecutor | None = None
     extraction: str = "extract"  # how the object is taken away (gracelang.sim.extraction)
     motion: str = "kinematic"  # set along the checked path, or tracked by the motors
-    robot: str = "panda"  # a shipped robot's name or a description file (gracelang.robots)
+    robot: str = DEFAULT_ROBOT  # a shipped robot's name or a description file (gracelang.robots)
 
     @classmethod
     def start(
@@ -65,7 +67,7 @@ class Executor:
         workers: int,
         extraction: str = "extract",
         motion: str = "kinematic",
-        robot: str = "panda",
+        robot: str = DEFAULT_ROBOT,
     ) -> Executor:
         """With workers > 1, start workers - 1 helper processes now (this process is the
         last worker) and have each build its world."""

@@ -25,6 +25,7 @@ from gracelang.compiler.hierarchy import Hierarchy
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
 from gracelang.optim import OptimizationResult
+from gracelang.robots import DEFAULT_ROBOT
 from gracelang.runner import stages
 from gracelang.runner.arm_hints import pregrasp_hints
 from gracelang.runner.display import Display
@@ -49,7 +50,7 @@ class RankRequest:
     method: str | None = None  # the refining optimizer; default: the file's, else grace
     overrides: dict[str, Any] = field(default_factory=dict)  # seed, samples, steps, ...
     min_level: int = 1  # execute only grasps whose levels 1..min_level hold
-    robot: str = "panda"  # the robot the criteria model: a shipped name or a description file
+    robot: str = DEFAULT_ROBOT  # the robot the criteria model: a shipped name or a description file
 
     @property
     def seed(self) -> int:

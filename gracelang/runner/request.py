@@ -6,6 +6,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from gracelang.robots import DEFAULT_ROBOT
+
 
 @dataclass(frozen=True)
 class RunRequest:
@@ -24,7 +26,7 @@ class RunRequest:
     extraction: str = "extract"  # how executed grasps take the object away (sim.extraction)
     motion: str = "kinematic"  # how the arm goes to the grasp: kinematic or tracked (sim.execute)
     min_level: int = 1  # execute only grasps whose levels 1..min_level hold; none: refuse
-    robot: str = "panda"  # the robot the criteria model: a shipped name or a description file
+    robot: str = DEFAULT_ROBOT  # the robot the criteria model: a shipped name or a description file
 
     @property
     def seed(self) -> int:

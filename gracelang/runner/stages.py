@@ -31,6 +31,7 @@ from gracelang.errors import GraceError, GraceRuntimeError
 from gracelang.optim import OptimizationResult, optimize, resolve_params
 from gracelang.optim.pool import constraint_columns
 from gracelang.report import MAX_GRASPS
+from gracelang.robots import DEFAULT_ROBOT
 from gracelang.runner.arm_hints import HintFn
 from gracelang.runner.display import Display
 from gracelang.runner.executing import Executor
@@ -119,7 +120,7 @@ def perceive_scene(
     target: str,
     seed: int = 0,
     task: str | None = None,
-    robot: str = "panda",
+    robot: str = DEFAULT_ROBOT,
 ) -> Perceived:
     """The simulated cameras' view of `target`: the criteria's context (for `robot`, a shipped
     name or a description file) and the page's cloud."""

@@ -19,9 +19,9 @@ import numpy as np
 
 from gracelang.compiler.frontend import use_paths
 from gracelang.errors import GraceError
+from gracelang.robots import DEFAULT_ROBOT
 
 BUILTIN_SCENES = ("shelf", "diner", "box", "bowl")
-DEFAULT_ROBOT = "panda"
 
 
 class RequestError(GraceError):

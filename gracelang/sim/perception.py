@@ -14,6 +14,7 @@ import numpy as np
 
 from gracelang.context import Context, Mesh, ObjectCloud, SceneGeometry
 from gracelang.geometry.clouds import estimate_normals, voxel_keep
+from gracelang.robots import DEFAULT_ROBOT
 from gracelang.scenes.fixtures import scene_boxes
 from gracelang.scenes.model import CameraSpec
 from gracelang.scenes.objects import make_object
@@ -102,7 +103,7 @@ class Perception:
         target: str | None = None,
         task: str | None = None,
         margin: float = CROP_MARGIN,
-        robot: str = "panda",
+        robot: str = DEFAULT_ROBOT,
     ) -> Context:
         """The criteria Context for one target object (default: the scene's first target), for
         `robot` (a shipped name or a description file)."""

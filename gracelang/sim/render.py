@@ -19,6 +19,7 @@ import numpy as np
 from matplotlib.collections import LineCollection
 
 from gracelang.geometry.gripper import GripperModel, gripper_model
+from gracelang.robots import DEFAULT_ROBOT, Robot
 from gracelang.scenes import Scene
 from gracelang.scenes.model import CameraSpec
 from gracelang.sim.cameras import look_from, picture
@@ -157,11 +158,13 @@ def render_scene_png(
     grasps: np.ndarray | None = None,
     scores: np.ndarray | None = None,
     target: str | None = None,
+    robot: str | Path | Robot = DEFAULT_ROBOT,
 ) -> Path:
-    """Validate and render a scene (name, path, Scene or World) with optional grasps to a PNG."""
+    """Validate and render a scene (name, path, Scene or World) with optional grasps, drawn as
+    `robot`'s gripper, to a PNG."""
     if isinstance(scene_or_name, World):
         return _render_target(scene_or_name, png_path, grasps, scores, target)
-    with build_world(scene_or_name, with_robot=False) as world:  # the arm would hide the scene
+    with build_world(scene_or_name, with_robot=False, robot=robot) as world:  # the arm hides it
         return _render_target(world, png_path, grasps, scores, target)
 
 

@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from gracelang.robots import DEFAULT_ROBOT, Robot
 from gracelang.scenes import Scene, load_scene
 from gracelang.sim.perception import perceive
 from gracelang.sim.world import SETTLE_STEPS, World
@@ -46,11 +47,14 @@ class SceneCheck:
         return out
 
 
-def check_scene(scene: Scene | str | Path, seconds: float = 1.0) -> SceneCheck:
-    """Build the scene, let it settle `seconds` and look at each target."""
+def check_scene(
+    scene: Scene | str | Path, seconds: float = 1.0, robot: str | Path | Robot = DEFAULT_ROBOT
+) -> SceneCheck:
+    """Build the scene with `robot` (a shipped name, a description file or a `Robot`), let it
+    settle `seconds` and look at each target."""
     if not isinstance(scene, Scene):
         scene = load_scene(scene)
-    with World(scene) as world:
+    with World(scene, robot=robot) as world:
         world.settle(int(seconds * SETTLE_STEPS))
         moved = {
             o.name: float(

@@ -42,6 +42,7 @@ ALLOWED: dict[str, set[str]] = {
     },
     # the jobs: the one place that joins sim and optim
     # runner -> criteria: compare reports the part a grasp holds (criteria.intention.grasped_part)
+    # runner -> robots: the default robot of the jobs
     "runner": {
         "optim",
         "sim",
@@ -55,6 +56,7 @@ ALLOWED: dict[str, set[str]] = {
         "sensor",
         "report",
         "criteria",
+        "robots",
     },
     # what a run writes: the staged folder, report.json, grasp files, report.html, pictures
     "artifacts": {"optim", "compiler", "io", "report", "geometry"},
@@ -64,7 +66,8 @@ ALLOWED: dict[str, set[str]] = {
     "service": {"runner", "optim", "compiler", "sim", "robots"},
     # a real sensor's cloud or depth image as a Context
     "sensor": {"io", "geometry", "sampling"},
-    "experiments": {"runner", "compiler", "scenes", "shipped_rules"},
+    # robots: the robot a sweep's trials model and execute with
+    "experiments": {"runner", "compiler", "scenes", "shipped_rules", "robots"},
     # rule-file tests: cases run as main jobs; criteria: the part a grasp holds
     "ruletests": {"runner", "criteria", "shipped_rules"},
     "training": {"sim", "scenes", "criteria", "geometry"},

@@ -37,6 +37,32 @@ def test_without_removes_criteria_and_changes_keys() -> None:
     assert not {s.key for s in full} & {s.key for s in reduced}
 
 
+def test_another_robot_gets_its_own_keys_and_the_pandas_keep_theirs() -> None:
+    """A sweep with the UR5e must not resume from the Panda's rows."""
+    exp = get_experiment("samples").with_methods(["GRaCE-50"])
+    panda, _ = plan(exp, scenes=["shelf"], seeds=1, targets=["mug"])
+    ur5e, _ = plan(exp, scenes=["shelf"], seeds=1, targets=["mug"], robot="ur5e_2f85")
+    assert [s.robot for s in panda] == ["panda"] and [s.robot for s in ur5e] == ["ur5e_2f85"]
+    assert panda[0].key != ur5e[0].key
+
+
+def test_a_trial_runs_the_main_job_with_its_robot(monkeypatch) -> None:
+    import gracelang.runner
+    from gracelang.experiments.trial import run_trial
+
+    asked = []
+
+    def run_job(request, *rest):  # type: ignore[no-untyped-def]
+        asked.append(request.robot)
+        raise RuntimeError("stop here")
+
+    monkeypatch.setattr(gracelang.runner, "run_job", run_job)
+    exp = get_experiment("samples").with_methods(["GRaCE-50"])
+    (spec,), _ = plan(exp, scenes=["shelf"], seeds=1, targets=["mug"], robot="ur5e_2f85")
+    row = run_trial(spec)
+    assert asked == ["ur5e_2f85"] and row.robot == "ur5e_2f85" and "stop here" in str(row.error)
+
+
 def test_keys_change_with_the_defaults_of_the_optimizer_a_method_runs(monkeypatch) -> None:
     """filter-1000 runs `filter` on a file that names `grace`: the spec has grace's defaults
     only, so a changed `filter` default must change the key (a resumed sweep reruns it)."""

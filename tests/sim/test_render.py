@@ -67,7 +67,7 @@ def test_scene_command_validates_checks_and_renders(tmp_path):
     text = scene_command(
         "bowl_knife", png=tmp_path / "s.png", grasps=tmp_path / "g.npz", check=True
     )
-    assert "scene bowl_knife" in text and "simulation check: ok" in text
+    assert "scene bowl_knife" in text and "simulation check with panda: ok" in text
     assert "with 2 grasps" in text and (tmp_path / "s.png").exists()
     with pytest.raises(SceneError):
         scene_command(tmp_path / "missing.toml")

@@ -11,7 +11,7 @@ import torch
 
 from gracelang.compiler.evaluation import Evaluation
 from gracelang.compiler.ir import DEFAULT_THRESHOLD, HierarchySpec, SpecializationNeeded
-from gracelang.compiler.parallel import criteria_in_parallel, gradients_unordered
+from gracelang.compiler.parallel import criteria_in_parallel
 from gracelang.errors import BackendError
 from gracelang.lang.conditions import Situation
 
@@ -104,15 +104,14 @@ class Hierarchy:
         require a gradient the criteria run here one after another: autograd orders a backward
         pass by counters kept per thread, so graphs built on two threads (sharing the arm's IK
         solution) would sum their gradients in an order that depends on what each thread ran
-        before, and the same request would give grasps differing in the last bits. Inside
-        `unordered_gradients` (an optimization under a deadline) they run side by side too.
+        before, and the same request would give grasps differing in the last bits.
         """
         if self.spec.conditional:
             return self.specialize(context).logits(T_world_grasp, context)
         grasps = as_grasps(T_world_grasp)
         backends = self.backends()
         calls = [self._timed(name, b, grasps, context) for name, b in backends.items()]
-        if torch.is_grad_enabled() and grasps.requires_grad and not gradients_unordered():
+        if torch.is_grad_enabled() and grasps.requires_grad:
             outputs = [call() for call in calls]
         else:
             outputs = criteria_in_parallel(calls, [self._costs.get(name, 0.0) for name in backends])

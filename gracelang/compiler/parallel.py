@@ -4,42 +4,19 @@ Criteria are independent functions of the same grasps, and most of their time is
 torch operations or the compiled IK kernel, which release the GIL, so two of them overlap on two
 cores. Torch's grad mode is per thread, so the caller's is carried over. A call made from the
 helper thread itself (a criterion that evaluates a hierarchy) runs everything inline rather than
-wait on its own thread. Gradient evaluations run one criterion after another unless the caller
-accepts gradients summed in an order that may vary (`unordered_gradients`; `Hierarchy.logits`
-says why).
+wait on its own thread.
 """
 
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
-from contextlib import contextmanager
-from contextvars import ContextVar
 
 import torch
 
 _PREFIX = "gracelang-criteria"
 _POOL = ThreadPoolExecutor(max_workers=1, thread_name_prefix=_PREFIX)
-_UNORDERED = ContextVar("gracelang_unordered_gradients", default=False)
-
-
-@contextmanager
-def unordered_gradients(allowed: bool = True) -> Iterator[None]:
-    """Inside the block (with `allowed`), gradient evaluations run their criteria side by side
-    too: faster, at the price of gradients that may differ in their last bits from one run to
-    the next. An optimization under a deadline, whose answer depends on the clock anyway, can
-    pay it."""
-    token = _UNORDERED.set(allowed)
-    try:
-        yield
-    finally:
-        _UNORDERED.reset(token)
-
-
-def gradients_unordered() -> bool:
-    """Whether this thread is inside `unordered_gradients`."""
-    return _UNORDERED.get()
 
 
 def criteria_in_parallel(

@@ -16,7 +16,6 @@ import torch
 
 from gracelang.compiler.evaluation import Evaluation
 from gracelang.compiler.hierarchy import Hierarchy, as_grasps
-from gracelang.compiler.parallel import unordered_gradients
 from gracelang.context import Context
 from gracelang.errors import GraceRuntimeError
 from gracelang.optim.deadline import Deadline
@@ -73,8 +72,7 @@ def optimize(
 
     `deadline` [s] (an override of every method) makes it anytime: it returns the best grasps
     found within the budget, counted from `started` (a `time.perf_counter()` value; default:
-    now), and `DeadlineError` if the first scoring does not fit (`gracelang.optim.deadline`);
-    its gradient evaluations run their criteria side by side (`unordered_gradients`).
+    now), and `DeadlineError` if the first scoring does not fit (`gracelang.optim.deadline`).
     """
     begin = time.perf_counter() if started is None else started
     with single_thread():
@@ -121,8 +119,7 @@ def _optimize(
         constraints = constraint_columns([c.backend for c in hierarchy.spec.criteria])
         limit = int(params.get("pool_max", 0))
         grow = PoolGrowth(draw, int(params["top"]), limit, constraints)
-    with unordered_gradients(deadline.budget is not None):  # its answer depends on the clock
-        run = get_method(method).run(evaluate, grasps, params, generator, progress, grow, deadline)
+    run = get_method(method).run(evaluate, grasps, params, generator, progress, grow, deadline)
     final, first, history, count = run.final, run.first, run.history, run.evaluations
     done = time.perf_counter()
     order = spaced_order(final.grasps, final.utility, float(params.get("top_spacing", 0.0)))

@@ -1,5 +1,4 @@
-"""`criteria_in_parallel`: order, grad mode, errors, no deadlock when nested, and gradient
-evaluations on one thread unless `unordered_gradients` allows two."""
+"""`criteria_in_parallel`: order, grad mode, errors, and no deadlock when nested."""
 
 from __future__ import annotations
 
@@ -8,17 +7,7 @@ import threading
 import pytest
 import torch
 
-import gracelang
-from gracelang.compiler.hierarchy import Hierarchy
-from gracelang.compiler.parallel import (
-    criteria_in_parallel,
-    gradients_unordered,
-    unordered_gradients,
-)
-from gracelang.context import Context
-from gracelang.criteria.registry import Registry
-from gracelang.optim import optimize
-from tests.optim.test_optimize import SOURCE, start_grasps
+from gracelang.compiler.parallel import criteria_in_parallel
 
 
 def test_results_come_back_in_order_with_the_callers_grad_mode() -> None:
@@ -88,40 +77,3 @@ def test_gradient_steps_give_the_same_grasps_whatever_ran_before() -> None:
 
     first = [grasps(seed) for seed in (0, 1)]
     assert [grasps(seed) for seed in (0, 1)] == first
-
-
-def test_gradient_evaluations_run_side_by_side_only_where_unordered_gradients_allow(
-    test_registry: Registry, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    """One thread for a gradient evaluation (the same grasps to the last bit), two inside
-    `unordered_gradients`, which an optimization under a deadline enters."""
-    hierarchy = gracelang.compile_source(SOURCE, registry=test_registry)
-    threads: list[str] = []
-    unordered: list[bool] = []
-    timed = Hierarchy._timed
-
-    def recording(self, name, backend, grasps, context):  # type: ignore[no-untyped-def]
-        call = timed(self, name, backend, grasps, context)
-
-        def run() -> torch.Tensor:
-            threads.append(threading.current_thread().name)
-            if grasps.requires_grad and threading.current_thread() is threading.main_thread():
-                unordered.append(gradients_unordered())  # the caller's setting
-            return call()
-
-        return run
-
-    monkeypatch.setattr(Hierarchy, "_timed", recording)
-    grasps = start_grasps().requires_grad_()
-    hierarchy.logits(grasps, Context())
-    assert len(threads) == 2 and len(set(threads)) == 1
-    threads.clear()
-    with unordered_gradients():
-        hierarchy.logits(grasps, Context())
-    assert len(set(threads)) == 2
-    unordered.clear()
-    optimize(hierarchy, Context(), initial=start_grasps())
-    assert unordered and not any(unordered)
-    unordered.clear()
-    optimize(hierarchy, Context(), initial=start_grasps(), deadline=3600.0)
-    assert unordered and all(unordered)

@@ -85,7 +85,8 @@ def evolve(
         along = max(along, settings.progress(t))
         if clock.budget is not None:  # anneal over the iterations the budget affords
             more = clock.rounds_after(cost(parents), cost(keep), settings.steps - t)
-            along = max(along, _anytime_progress(t, more))
+            if more < settings.steps - t:
+                along = max(along, _anytime_progress(t, more))
         sigma_t = sigma * settings.schedule(along)
         children, evaluated = _children(
             evaluate, _best(population, parents), settings, sigma_t, generator

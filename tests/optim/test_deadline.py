@@ -33,13 +33,17 @@ class Ticks:
         return self.t
 
 
-@pytest.mark.parametrize("method", METHODS)
+@pytest.mark.parametrize(
+    ("method", "steps"), [*((m, 6) for m in METHODS if m != "filter"), ("grace", 1), ("filter", 0)]
+)
 def test_no_deadline_and_an_ample_one_give_the_same_grasps(
-    hierarchy: gracelang.Hierarchy, method: str
+    hierarchy: gracelang.Hierarchy, method: str, steps: int
 ) -> None:
-    plain = optimize(hierarchy, Context(), method, initial=start_grasps())
-    none = optimize(hierarchy, Context(), method, initial=start_grasps(), deadline=None)
-    ample = optimize(hierarchy, Context(), method, initial=start_grasps(), deadline=3600.0)
+    """Steps 1 too: a run of one iteration is the last the budget affords and the first."""
+    given = {"steps": steps} if steps else {}  # `filter` has no iterations
+    plain = optimize(hierarchy, Context(), method, initial=start_grasps(), **given)
+    none = optimize(hierarchy, Context(), method, initial=start_grasps(), deadline=None, **given)
+    ample = optimize(hierarchy, Context(), method, initial=start_grasps(), deadline=3600.0, **given)
     assert torch.equal(plain.grasps, none.grasps) and torch.equal(plain.grasps, ample.grasps)
     assert not plain.deadline_cut and not ample.deadline_cut
     assert plain.iterations == ample.iterations == len(plain.history) - 1

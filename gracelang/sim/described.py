@@ -13,10 +13,7 @@ description (gracelang/robots, docs/own-robot.md):
   without an SRDF; the gripper's own links are never checked against each other or the arm
   (its knuckles touch by design and the mount joins it to the flange);
 - the fingers: the actuated joint in position control, its mimic joints tied to it by gear
-  constraints (PyBullet ignores URDF `<mimic>`), so that a linkage such as the 2F-85's moves as
-  one and stops as one where a pad meets the object. A pad-to-pad opening maps to the actuated
-  joint by the description's opening curve; the motor's effort is the description's closing
-  force per finger times |d opening / d q| (virtual work over both fingers);
+  constraints (gracelang.sim.linkage);
 - the links that hold the object: on each side, the finger link nearest the pad centre
   (±max_opening / 2, 0, tcp_depth in the grasp frame, fully open).
 """
@@ -32,17 +29,13 @@ from gracelang.geometry.gripper import gripper_model
 from gracelang.robots import Robot
 from gracelang.sim._quiet import quiet_stdout
 from gracelang.sim.bodies import pose_to_pq, pq_to_pose
+from gracelang.sim.linkage import Linkage, links_below, pad_links
 from gracelang.sim.motion.limits import JointLimits, arm_limits
 from gracelang.sim.motion.selfcollision import link_pairs
 from gracelang.sim.robot import Panda, grip_pads
 from gracelang.sim.robot_urdf import write_combined_urdf
 
 DEFAULT_ACCELERATION = 5.0  # [rad/s²] per joint where the URDF gives none (before SCALE)
-FINGER_GAIN = 0.3  # position gain of the actuated finger joint
-# [s] the fingers cross their whole travel in this time at most: within the executor's close
-# phase (execute.CLOSE_STEPS, 0.25 s), as the Panda's do
-FINGER_TRAVEL_TIME = 0.2
-GEAR_FORCE = 1000.0  # [N m] or [N] a gear constraint may apply to keep a mimic joint in step
 
 
 class DescribedRobot(Panda):
@@ -115,18 +108,7 @@ class DescribedRobot(Panda):
 
     def _below(self, link: int) -> list[int]:
         """`link` and every link that hangs below it."""
-        n = pb.getNumJoints(self.body, physicsClientId=self.client)
-        parent = {
-            j: pb.getJointInfo(self.body, j, physicsClientId=self.client)[16] for j in range(n)
-        }
-        out = []
-        for j in range(n):
-            k = j
-            while k >= 0 and k != link:
-                k = parent[k]
-            if k == link:
-                out.append(j)
-        return out
+        return links_below(self.body, self.client, link)
 
     def _names(self) -> tuple[dict[str, int], dict[str, int]]:
         """Joint name -> index and link name -> index (a link's index is its parent joint's)."""
@@ -147,68 +129,23 @@ class DescribedRobot(Panda):
                 welded.add(j)
         return frozenset(welded)
 
-    # -- fingers --------------------------------------------------------------------------
+    # -- fingers (gracelang.sim.linkage) ---------------------------------------------------
     def _fingers(self, robot: Robot, joints: dict[str, int], names: dict[str, str]) -> None:
-        """The actuated joint, the mimics as (index, multiplier, offset), the opening curve and
-        the actuated joint's effort for the closing force; gear constraints on the mimics."""
-        actuated, *mimics = robot.gripper.joints
-        self._actuated = joints[names.get(actuated.name, actuated.name)]
-        self._actuated_joint = actuated
-        self._mimics = [(joints[names.get(m.name, m.name)], m.multiplier, m.offset) for m in mimics]
-        curve = np.array(robot.gripper.opening_curve, dtype=float)  # (n, 2): opening, q
-        if len(curve) < 2:  # a linear joint between its open and closed values
-            curve = np.array([[0.0, actuated.closed], [robot.gripper.max_opening, actuated.open]])
-        order = np.argsort(curve[:, 1])
-        self._q_curve, self._opening_curve = curve[order, 1], curve[order, 0]
-        slope = abs(np.ptp(self._opening_curve) / max(np.ptp(self._q_curve), 1e-9))
-        self._torque_per_newton = slope  # effort = closing force per finger · |d opening / d q|
-        self._finger_speed = float(np.ptp(self._q_curve)) / FINGER_TRAVEL_TIME
-        for j, _, _ in self._mimics:  # no default velocity motor fights the gear
-            pb.setJointMotorControl2(
-                self.body, j, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=self.client
-            )
-        for j, multiplier, _ in self._mimics:
-            c = pb.createConstraint(
-                self.body,
-                self._actuated,
-                self.body,
-                j,
-                jointType=pb.JOINT_GEAR,
-                jointAxis=[1, 0, 0],
-                parentFramePosition=[0, 0, 0],
-                childFramePosition=[0, 0, 0],
-                physicsClientId=self.client,
-            )
-            pb.changeConstraint(
-                c, gearRatio=-multiplier, maxForce=GEAR_FORCE, erp=1.0, physicsClientId=self.client
-            )
+        self.linkage = Linkage(self.body, self.client, robot.gripper, joints, names)
 
     def _finger_rest(self) -> dict[int, tuple[float, float, float]]:
-        """(lower, upper, rest) of every finger joint for the IK: held open."""
-        q_open = self._actuated_joint.open
-        out = {self._actuated: (q_open, q_open, q_open)}
-        for j, multiplier, offset in self._mimics:
-            value = multiplier * q_open + offset
-            out[j] = (value, value, value)
-        return out
-
-    def _joint_value(self, opening: float) -> float:
-        return float(np.interp(opening, self._opening_curve[::-1], self._q_curve[::-1]))
+        return self.linkage.rest()
 
     def set_opening(self, opening: float) -> None:
         """Teleport every finger joint to a pad-to-pad opening [m]."""
-        q = self._joint_value(opening)
-        pb.resetJointState(self.body, self._actuated, q, physicsClientId=self.client)
-        for j, multiplier, offset in self._mimics:
-            pb.resetJointState(self.body, j, multiplier * q + offset, physicsClientId=self.client)
+        self.linkage.set_opening(opening)
 
     def set_fingers(self, per_finger: float) -> None:
         self.set_opening(2 * per_finger)
 
     def opening(self) -> float:
         """[m] distance between the finger pads, from the actuated joint by the opening curve."""
-        q = pb.getJointState(self.body, self._actuated, physicsClientId=self.client)[0]
-        return float(np.interp(q, self._q_curve, self._opening_curve))
+        return self.linkage.opening()
 
     def reset_controls(self) -> None:
         """Home configuration, fingers open, motors holding there."""
@@ -219,43 +156,15 @@ class DescribedRobot(Panda):
         self.command_fingers(open_half, self.closing_force)
 
     def command_fingers(self, per_finger: float, force: float) -> None:
-        """Drive the actuated joint towards the opening 2 · per_finger [m] with `force` [N] per
-        finger at the pads; the gear constraints carry the mimic joints along."""
-        pb.setJointMotorControl2(
-            self.body,
-            self._actuated,
-            pb.POSITION_CONTROL,
-            targetPosition=self._joint_value(2 * per_finger),
-            force=force * self._torque_per_newton,
-            positionGain=FINGER_GAIN,
-            maxVelocity=self._finger_speed,
-            physicsClientId=self.client,
-        )
+        """Drive the fingers towards the opening 2 · per_finger [m] with `force` [N] per
+        finger at the pads."""
+        self.linkage.command(2 * per_finger, force)
 
     def _pad_links(self) -> tuple[int, int]:
-        """The finger link on each side nearest the pad centre, fully open (grasp frame)."""
+        """The finger link on each side nearest the pad centre, fully open."""
         self.set_arm(self.home)
         self.set_opening(self.description.gripper.max_opening)
-        T_grasp_world = np.linalg.inv(self.hand_pose() @ np.linalg.inv(self.T_grasp_hand))
-        below = self._finger_descendants()
-        half = self.description.gripper.max_opening / 2
-        picked = []
-        for side in (1.0, -1.0):
-            pad = np.array([side * half, 0.0, self.description.gripper.tcp_depth])
-            best, best_distance = -1, np.inf
-            for link in below:
-                lo, hi = pb.getAABB(self.body, link, physicsClientId=self.client)
-                centre = T_grasp_world @ np.array([*((np.add(lo, hi)) / 2), 1.0])
-                distance = float(np.linalg.norm(centre[:3] - pad))
-                if distance < best_distance:
-                    best, best_distance = link, distance
-            picked.append(best)
-        return picked[0], picked[1]
-
-    def _finger_descendants(self) -> list[int]:
-        """Links below a finger joint that have collision geometry."""
-        roots = [self._actuated, *(j for j, _, _ in self._mimics)]
-        below = sorted({k for root in roots for k in self._below(root)})
-        return [
-            k for k in below if pb.getCollisionShapeData(self.body, k, physicsClientId=self.client)
-        ]
+        T_world_grasp = self.hand_pose() @ np.linalg.inv(self.T_grasp_hand)
+        return pad_links(
+            self.body, self.client, self.linkage, T_world_grasp, self.description.gripper
+        )

@@ -1,6 +1,7 @@
 """Floating-hand trials for fast stability labels (as ACRONYM's labeller does).
 
-The Panda hand alone, held by a constraint, is put at the pre-grasp, moved straight in, closed
+A robot's gripper alone (the Panda hand by default; gracelang.sim.hands builds any described
+one), held by a constraint, is put at the pre-grasp, moved straight in, closed
 on the object floating in zero gravity, then gravity comes on and the hand shakes; the grasp is
 stable if the object is still between the fingers afterwards. The outcome's `grip` is how the
 object moved in the grip from the end of closing to the end of the shake (gracelang.sim.grip;
@@ -19,17 +20,16 @@ from pathlib import Path
 import numpy as np
 import pybullet as pb
 
-from gracelang.geometry.gripper import PREGRASP_DISTANCE, T_GRASP_PANDA_HAND, T_GRASP_TCP
+from gracelang.geometry.gripper import DEFAULT, RobotLike, gripper_model
 from gracelang.scenes.objects import PartedObject, make_object
 from gracelang.sim import bodies, grip
 from gracelang.sim.armsearch import translate
-from gracelang.sim.assets import write_hand_urdf
-from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE
+from gracelang.sim.execute import HELD_DISTANCE
+from gracelang.sim.hands import load_hand
 from gracelang.sim.outcome import GRASP_FAILURE, SIM_ERROR, SUCCESS, TrialOutcome
-from gracelang.sim.robot import FINGER_OPEN, grip_pads
+from gracelang.sim.robot import grip_pads
 from gracelang.sim.world import TIME_STEP, reset_physics
 
-FINGERS = (0, 1)  # joint and link indices in the hand-only URDF
 CLOSE_STEPS, SHAKE_STEPS = 50, 96  # at 240 Hz
 SHAKE_AMPLITUDE = 0.02  # [m] along the approach axis and world z
 SHAKE_ANGLE = 0.35  # [rad] about the closing axis
@@ -38,15 +38,19 @@ PENETRATION = 0.002  # [m] allowed while moving in
 
 
 class FloatingHand:
-    """One object and the Panda hand in their own DIRECT client, rebuilt exactly per trial."""
+    """One object and a robot's gripper (`robot`: a shipped name, a description file or a
+    description; the Panda by default) in their own DIRECT client, rebuilt exactly per trial."""
 
-    def __init__(self, obj: PartedObject | str, **params: float):
+    def __init__(self, obj: PartedObject | str, robot: RobotLike | None = None, **params: float):
         self.model = make_object(obj, **params) if isinstance(obj, str) else obj
+        self.gripper = DEFAULT if robot is None else gripper_model(robot)
         self.client = pb.connect(pb.DIRECT)
         self._folder = Path(tempfile.mkdtemp(prefix="gracelang_hand_"))
         # the generated assets go even if the object is never closed (also at interpreter exit)
         weakref.finalize(self, shutil.rmtree, self._folder, ignore_errors=True)
-        self._hand_urdf = write_hand_urdf(self._folder)
+        R_grasp_body = self.gripper.T_grasp_base[:3, :3]
+        self._approach = R_grasp_body.T @ np.array([0.0, 0.0, 1.0])  # grasp +z in the body
+        self._R_grasp_body = R_grasp_body
         self._build()
 
     def _build(self) -> None:
@@ -57,8 +61,10 @@ class FloatingHand:
         pb.changeDynamics(
             self.object, -1, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c
         )
-        self.hand = pb.loadURDF(self._hand_urdf, [0, 0, 1], physicsClientId=c)
-        grip_pads(self.hand, FINGERS, c)
+        self._hand = load_hand(c, self.gripper, self._folder)
+        self.hand = self._hand.body
+        self._T_com_body = np.linalg.inv(self._hand.T_body_com)
+        grip_pads(self.hand, self._hand.finger_links, c)
         self.constraint = pb.createConstraint(
             self.hand,
             -1,
@@ -72,8 +78,8 @@ class FloatingHand:
         )
 
     def _place(self, T_object_hand: np.ndarray, teleport: bool) -> None:
-        # PyBullet places a base by its inertial frame; the hand URDF keeps it at the link origin.
-        position, quaternion = bodies.pose_to_pq(T_object_hand)
+        # PyBullet places a base by its inertial frame, `T_body_com` from the body's frame.
+        position, quaternion = bodies.pose_to_pq(T_object_hand @ self._hand.T_body_com)
         if teleport:
             pb.resetBasePositionAndOrientation(
                 self.hand, position, quaternion, physicsClientId=self.client
@@ -100,23 +106,15 @@ class FloatingHand:
         c = self.client
         self._build()
         pb.setGravity(0, 0, 0, physicsClientId=c)
-        for j in FINGERS:
-            pb.resetJointState(self.hand, j, FINGER_OPEN, physicsClientId=c)
+        self._hand.open()
+        T_grasp_body, back = self._hand.T_grasp_body, self.gripper.pregrasp_distance
         for s in np.linspace(0.0, 1.0, 6):  # straight in from the pre-grasp, checked kinematically
-            T = translate(T_object_grasp, (0, 0, -PREGRASP_DISTANCE * (1 - s))) @ T_GRASP_PANDA_HAND
+            T = translate(T_object_grasp, (0, 0, -back * (1 - s))) @ T_grasp_body
             self._place(T, teleport=True)
             if self._penetrating():
                 return TrialOutcome.failed(GRASP_FAILURE, "collision on the approach", {})
-        T_hand = T_object_grasp @ T_GRASP_PANDA_HAND
-        pb.setJointMotorControlArray(
-            self.hand,
-            FINGERS,
-            pb.POSITION_CONTROL,
-            targetPositions=[0.0, 0.0],
-            forces=[CLOSE_FORCE] * 2,
-            positionGains=[0.05] * 2,
-            physicsClientId=c,
-        )
+        T_hand = T_object_grasp @ T_grasp_body
+        self._hand.close()
         for _ in range(CLOSE_STEPS):
             pb.stepSimulation(physicsClientId=c)
         closed = self._in_hand()
@@ -129,26 +127,33 @@ class FloatingHand:
     def _in_hand(self) -> tuple[np.ndarray, np.ndarray]:
         """(T_world_grip, T_world_object), each (4, 4): what gracelang.sim.grip compares."""
         c = self.client
-        T_world_hand = bodies.body_pose(c, self.hand)  # the hand URDF's base is its link origin
-        T_world_tcp = T_world_hand @ np.linalg.inv(T_GRASP_PANDA_HAND) @ T_GRASP_TCP
-        fingers = [pb.getLinkState(self.hand, link, physicsClientId=c)[4] for link in FINGERS]
+        T_world_hand = bodies.body_pose(c, self.hand) @ self._T_com_body
+        T_world_tcp = (
+            T_world_hand @ np.linalg.inv(self._hand.T_grasp_body) @ self.gripper.T_grasp_tcp
+        )
+        fingers = [
+            pb.getLinkState(self.hand, link, physicsClientId=c)[4]
+            for link in self._hand.finger_links
+        ]
         return grip.grip_frame(T_world_tcp, np.array(fingers)), bodies.body_pose(c, self.object)
 
     def _shaken(self, T_hand: np.ndarray, t: float) -> np.ndarray:
+        """The hand's pose at time t: along the approach and world z, turned about the closing
+        axis (grasp x), both by the grasp frame's axes in the body's frame."""
         phase = np.sin(2 * np.pi * SHAKE_FREQUENCY * t)
-        T = translate(T_hand, (0, 0, SHAKE_AMPLITUDE * phase))
+        T = translate(T_hand, self._approach * (SHAKE_AMPLITUDE * phase))
         T[2, 3] += SHAKE_AMPLITUDE * np.cos(2 * np.pi * SHAKE_FREQUENCY * t)
-        angle = SHAKE_ANGLE * phase
-        R = np.eye(4)  # rotate about the closing axis (hand y = grasp x)
-        R[:3, :3] = [
-            [np.cos(angle), 0, np.sin(angle)],
-            [0, 1, 0],
-            [-np.sin(angle), 0, np.cos(angle)],
-        ]
+        c, s = np.cos(SHAKE_ANGLE * phase), np.sin(SHAKE_ANGLE * phase)
+        R = np.eye(4)
+        R[:3, :3] = (
+            self._R_grasp_body.T
+            @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
+            @ (self._R_grasp_body)
+        )
         return T @ R
 
     def _verdict(self) -> TrialOutcome:
-        for link in FINGERS:
+        for link in self._hand.finger_links:
             if not pb.getClosestPoints(
                 self.hand, self.object, HELD_DISTANCE, link, physicsClientId=self.client
             ):
@@ -174,8 +179,11 @@ class FloatingHand:
 
 
 def floating_hand_trial(
-    obj: PartedObject | str, T_object_grasp: np.ndarray, **params: float
+    obj: PartedObject | str,
+    T_object_grasp: np.ndarray,
+    robot: RobotLike | None = None,
+    **params: float,
 ) -> TrialOutcome:
     """One floating-hand stability label for an object kind (or model) and a grasp on it."""
-    with FloatingHand(obj, **params) as lab:
+    with FloatingHand(obj, robot, **params) as lab:
         return lab.trial(T_object_grasp)

@@ -123,3 +123,40 @@ def write_combined_urdf(robot: Robot, folder: Path) -> CombinedUrdf:
     path = folder / f"{robot.name}_sim.urdf"
     ET.ElementTree(arm).write(path, encoding="unicode")
     return CombinedUrdf(path, names, accelerations)
+
+
+def write_gripper_urdf(robot: Robot, folder: Path) -> Path:
+    """Write `<name>_gripper.urdf` into `folder`: the gripper's `base_link` and every link below
+    it alone (the floating hand), with absolute mesh paths and the same names."""
+    gripper = robot.gripper
+    if gripper.urdf is None or gripper.base_link is None:
+        raise ValueError(f"{robot.name}: the gripper has no URDF to simulate")
+    source = _read(gripper.urdf)
+    _fix_meshes(source, gripper.urdf)
+    joints = source.findall("joint")
+    keep, grown = {gripper.base_link}, True
+    while grown:  # the links below base_link, through any joint
+        below = {
+            child.get("link", "")
+            for j in joints
+            if (parent := j.find("parent")) is not None
+            and (child := j.find("child")) is not None
+            and parent.get("link") in keep
+        }
+        grown, keep = not below <= keep, keep | below
+    hand = ET.Element("robot", name=f"{robot.name}_gripper")
+    base = next(link for link in source.findall("link") if link.get("name") == gripper.base_link)
+    hand.append(base)  # the root first: PyBullet's base is the first link without a parent
+    for link in source.findall("link"):
+        if link.get("name") in keep and link is not base:
+            hand.append(link)
+    for j in joints:
+        child = j.find("child")
+        if child is not None and child.get("link") in keep - {gripper.base_link}:
+            hand.append(j)
+    for link in hand.findall("link"):
+        if link.find("inertial") is None:
+            _add_inertial(link)
+    path = folder / f"{robot.name}_gripper.urdf"
+    ET.ElementTree(hand).write(path, encoding="unicode")
+    return path

@@ -1,14 +1,16 @@
 """Grasps for the stability dataset: simple antipodal pairs on the cloud and perturbations of them.
 
 The perturbed half makes failures as common as successes. Everything is numpy and seeded; grasps
-are in the object frame with gracelang's grasp convention (+z approach, +x closing).
+are in the object frame with gracelang's grasp convention (+z approach, +x closing). The gripper
+(its opening, TCP depth, boxes and pre-grasp distance) is a `GripperModel`, the Panda's by
+default.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from gracelang.geometry.gripper import MAX_OPENING, PREGRASP_DISTANCE, TCP_OFFSET, hand_boxes
+from gracelang.geometry.gripper import DEFAULT, GripperModel
 
 PAIR_COSINE = np.cos(np.radians(25.0))  # the pair's normals oppose within 25°
 LINE_TOLERANCE = 0.004  # [m] the partner lies this close to the line along -n_i
@@ -20,7 +22,11 @@ APPROACH_CANDIDATES = 12  # approach angles tried about each closing axis
 
 
 def antipodal_pairs(
-    points: np.ndarray, normals: np.ndarray, n: int, rng: np.random.Generator
+    points: np.ndarray,
+    normals: np.ndarray,
+    n: int,
+    rng: np.random.Generator,
+    hand: GripperModel = DEFAULT,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Up to n (centre (n, 3), closing axis (n, 3)) of point pairs with opposing normals."""
     centres, axes = [], []
@@ -31,7 +37,12 @@ def antipodal_pairs(
         along = np.einsum("cnk,ck->cn", v, inward)
         perp = np.linalg.norm(v - along[..., None] * inward[:, None, :], axis=-1)
         opposed = np.einsum("nk,ck->cn", normals, inward) > PAIR_COSINE
-        ok = (along > MIN_WIDTH) & (along < MAX_OPENING - 0.004) & (perp < LINE_TOLERANCE) & opposed
+        ok = (
+            (along > MIN_WIDTH)
+            & (along < hand.max_opening - 0.004)
+            & (perp < LINE_TOLERANCE)
+            & opposed
+        )
         rows = np.flatnonzero(ok.any(axis=1))
         for r in rows:
             j = rng.choice(np.flatnonzero(ok[r]))
@@ -43,7 +54,7 @@ def antipodal_pairs(
 
 
 def grasps_from_pairs(
-    centres: np.ndarray, axes: np.ndarray, rng: np.random.Generator
+    centres: np.ndarray, axes: np.ndarray, rng: np.random.Generator, hand: GripperModel = DEFAULT
 ) -> np.ndarray:
     """Candidates (n, A, 4, 4): closing along each axis, A random approaches about it, one depth."""
     n = len(centres)
@@ -57,28 +68,32 @@ def grasps_from_pairs(
     xs = np.broadcast_to(x[:, None], z.shape)
     T = np.tile(np.eye(4), (n, APPROACH_CANDIDATES, 1, 1))
     T[..., :3, :3] = np.stack([xs, np.cross(z, xs), z], axis=-1)
-    T[..., :3, 3] = centres[:, None] - (TCP_OFFSET + depth[:, None]) * z
+    T[..., :3, 3] = centres[:, None] - (hand.tcp_offset + depth[:, None]) * z
     return T
 
 
-def choose_clear(T: np.ndarray, points: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+def choose_clear(
+    T: np.ndarray, points: np.ndarray, rng: np.random.Generator, hand: GripperModel = DEFAULT
+) -> np.ndarray:
     """(n, 4, 4): per row of candidates (n, A, 4, 4), a random one whose approach sweep is clear.
 
     Grasps that collide on the way in are easy failures; preferring clear approaches keeps the
     dataset about the harder question of whether the object holds. Rows with none clear keep any.
     """
-    hits = sweep_hits(T.reshape(-1, 4, 4), points).reshape(T.shape[:2])  # (n, A)
+    hits = sweep_hits(T.reshape(-1, 4, 4), points, hand).reshape(T.shape[:2])  # (n, A)
     score = rng.random(hits.shape) + 2.0 * (hits == 0)
     return T[np.arange(len(T)), score.argmax(axis=1)]
 
 
-def sweep_hits(T_object_grasp: np.ndarray, points: np.ndarray) -> np.ndarray:
+def sweep_hits(
+    T_object_grasp: np.ndarray, points: np.ndarray, hand: GripperModel = DEFAULT
+) -> np.ndarray:
     """(B,) how many cloud points the open hand's boxes sweep through on the straight approach."""
     R, t = T_object_grasp[:, :3, :3], T_object_grasp[:, :3, 3]
     p = np.einsum("bji,bnj->bni", R, points[None] - t[:, None])  # (B, N, 3) grasp frame
     count = np.zeros(len(T_object_grasp), np.int64)
-    for box in hand_boxes(MAX_OPENING, padding=0.001):
-        lo = box.center - box.half_extents - np.array([0, 0, PREGRASP_DISTANCE])
+    for box in hand.hand_boxes(hand.max_opening, padding=0.001):
+        lo = box.center - box.half_extents - np.array([0, 0, hand.pregrasp_distance])
         hi = box.center + box.half_extents
         count += ((p > lo) & (p < hi)).all(axis=-1).sum(axis=-1)
     return count
@@ -96,15 +111,19 @@ def perturb(T: np.ndarray, rng: np.random.Generator) -> np.ndarray:
 
 
 def sample_grasps(
-    points: np.ndarray, normals: np.ndarray, n: int, rng: np.random.Generator
+    points: np.ndarray,
+    normals: np.ndarray,
+    n: int,
+    rng: np.random.Generator,
+    hand: GripperModel = DEFAULT,
 ) -> tuple[np.ndarray, np.ndarray]:
     """n grasps (n, 4, 4), the first half antipodal and the rest perturbed; and a perturbed flag."""
     n_pairs = n - n // 2
-    centres, axes = antipodal_pairs(points, normals, n_pairs, rng)
+    centres, axes = antipodal_pairs(points, normals, n_pairs, rng, hand)
     if len(centres) == 0:  # nothing antipodal: random closing axes through random points
         centres = points[rng.choice(len(points), size=n_pairs)]
         axes = _unit(rng.normal(size=(n_pairs, 3)))
-    base = choose_clear(grasps_from_pairs(centres, axes, rng), points, rng)
+    base = choose_clear(grasps_from_pairs(centres, axes, rng, hand), points, rng, hand)
     parents = base[rng.choice(len(base), size=n - len(base))]
     T = np.concatenate([base, perturb(parents, rng)])
     flag = np.concatenate([np.zeros(len(base), bool), np.ones(len(parents), bool)])

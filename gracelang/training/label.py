@@ -16,6 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gracelang.geometry.gripper import DEFAULT, RobotLike, gripper_model
 from gracelang.scenes.objects import PartedObject
 from gracelang.training.grasps import sample_grasps
 from gracelang.training.objects import (
@@ -41,6 +42,7 @@ class ChunkSpec:
     grasps: int
     cloud_points: int
     label: str = LABELS[0]
+    robot: str = ""  # the gripper's robot: a shipped name or a description file; "": the Panda
 
     @property
     def kinds(self) -> tuple[str, ...]:
@@ -55,7 +57,9 @@ def make_chunk(spec: ChunkSpec) -> dict[str, np.ndarray]:
     rng = spec.rng()
     kind = spec.kinds[spec.index % len(spec.kinds)]
     instance = random_instance(kind, rng)
-    labelled = label_object(instance.build(), spec.grasps, spec.cloud_points, rng, spec.label)
+    labelled = label_object(
+        instance.build(), spec.grasps, spec.cloud_points, rng, spec.label, spec.robot or None
+    )
     return {
         "kind": np.array(kind),
         "params": np.array(repr(sorted(instance.params.items()))),
@@ -69,22 +73,24 @@ def label_object(
     cloud_points: int,
     rng: np.random.Generator,
     label: str = LABELS[0],
+    robot: RobotLike | None = None,
 ) -> dict[str, np.ndarray]:
     """Cloud, grasps and floating-hand labels (`label`: one of LABELS) of any part-labelled
-    object (library or mesh)."""
+    object (library or mesh), by `robot`'s gripper (the Panda's by default)."""
     from gracelang.sim.floating import FloatingHand  # the simulator only in the workers
 
     if label not in LABELS:
         raise ValueError(f"label must be one of {', '.join(LABELS)}, not '{label}'")
     points, normals = surface_cloud(obj, cloud_points, rng)
-    T_object_grasp, perturbed = sample_grasps(points, normals, grasps, rng)
+    hand = DEFAULT if robot is None else gripper_model(robot)
+    T_object_grasp, perturbed = sample_grasps(points, normals, grasps, rng, hand)
     n = len(T_object_grasp)
     labels, held = np.empty(n, np.int8), np.zeros(n, bool)
     rotation, slip = np.full(n, np.nan, np.float32), np.full(n, np.nan, np.float32)
     details = []
-    with FloatingHand(obj) as hand:
+    with FloatingHand(obj, hand.robot) as lab:
         for k, T in enumerate(T_object_grasp):
-            outcome = hand.trial(T)
+            outcome = lab.trial(T)
             good = outcome.firm if label == "firm" else outcome.success
             labels[k] = (
                 HELD if good else (FAILED if outcome.category != "sim_error" else SIM_FAILED)

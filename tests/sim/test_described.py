@@ -65,8 +65,8 @@ def test_the_linkage_closes_as_one(diner) -> None:
     for _ in range(60):
         pb.stepSimulation(physicsClientId=diner.client)
     assert robot.opening() < 0.005
-    q = pb.getJointState(robot.body, robot._actuated, physicsClientId=diner.client)[0]
-    for joint, multiplier, offset in robot._mimics:
+    q = pb.getJointState(robot.body, robot.linkage.actuated, physicsClientId=diner.client)[0]
+    for joint, multiplier, offset in robot.linkage.mimics:
         value = pb.getJointState(robot.body, joint, physicsClientId=diner.client)[0]
         assert value == pytest.approx(multiplier * q + offset, abs=0.01)
     diner.mark_dirty()

@@ -12,9 +12,9 @@ from __future__ import annotations
 import argparse
 import functools
 import json
-import os
 from pathlib import Path
 
+from gracelang.cache import cache_root, write_atomic
 from gracelang.criteria.collision import arm_spheres
 from gracelang.criteria.collision.arm_spheres import ArmSpheres
 from gracelang.criteria.collision.fit_arm_spheres import fit_robot
@@ -24,13 +24,9 @@ FITTED = Path(__file__).with_name("fitted_spheres")  # {arm hash}.json of the sh
 
 
 def cache_dir() -> Path:
-    """Where spheres fitted to a robot's meshes are kept: `$GRACELANG_CACHE/arm_spheres`, else
-    `$XDG_CACHE_HOME/gracelang/arm_spheres` (`~/.cache` without it)."""
-    root = os.environ.get("GRACELANG_CACHE")
-    if root:
-        return Path(root) / "arm_spheres"
-    xdg = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(xdg) / "gracelang" / "arm_spheres"
+    """Where spheres fitted to a robot's meshes are kept: `arm_spheres` in the user cache
+    (gracelang.cache)."""
+    return cache_root() / "arm_spheres"
 
 
 @functools.lru_cache(maxsize=8)
@@ -55,10 +51,7 @@ def for_robot(robot: Robot) -> ArmSpheres:
 
 def _write(path: Path, data: dict) -> None:
     """JSON at `path`, whole or not at all when processes write it at once."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    partial = path.with_suffix(f".{os.getpid()}.tmp")
-    partial.write_text(json.dumps(data, indent=1) + "\n")
-    partial.replace(path)
+    write_atomic(path, (json.dumps(data, indent=1) + "\n").encode())
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -16,17 +16,29 @@ import numpy as np
 import torch
 
 from gracelang.errors import BackendError
-from gracelang.geometry.gripper import closing_region
+from gracelang.geometry.gripper import DEFAULT, GripperModel
 
 if TYPE_CHECKING:
     from gracelang.context import Context
 
 POOL_FACTOR = 2  # the pool holds this many times `points` cloud points (if the cloud has them)
-REGION = closing_region()
-REGION_CENTER = torch.tensor(REGION.center, dtype=torch.float64)  # (3,) [m] grasp frame
 CACHE_KEY = "stability/pool"
-GATE_RADIUS = 0.04  # [m] `contact_gate`: no object point within half the opening, no contact
-GATE_SOFTNESS = 0.004  # [m]
+GATE_SOFTNESS = 0.004  # [m] `contact_gate`
+
+
+def region_center(hand: GripperModel = DEFAULT) -> torch.Tensor:
+    """(3,) [m] float64, the centre of a gripper's closing region in the grasp frame: where
+    both classifiers look for object points."""
+    return torch.tensor(hand.closing_region().center, dtype=torch.float64)
+
+
+def gate_radius(hand: GripperModel = DEFAULT) -> float:
+    """[m] `contact_gate`'s radius: no object point within half the opening, no contact."""
+    return hand.max_opening / 2
+
+
+REGION_CENTER = region_center()  # the default gripper's (the Panda's)
+GATE_RADIUS = gate_radius()
 
 
 def object_pool(
@@ -86,20 +98,25 @@ def nearest_and_indices(
 
 
 def contact_gate(
-    T_world_grasp: torch.Tensor, pool_points: torch.Tensor, nearest: torch.Tensor
+    T_world_grasp: torch.Tensor,
+    pool_points: torch.Tensor,
+    nearest: torch.Tensor,
+    centre: torch.Tensor = REGION_CENTER,
+    radius: float = GATE_RADIUS,
 ) -> torch.Tensor:
     """(B,) logit that some object point is near the closing region: (r - d) / s, with d the
-    distance [m] from the region's centre to its nearest pool point `nearest` (B,) (from
-    `nearest_and_indices`), r = `GATE_RADIUS` (half the opening), s = `GATE_SOFTNESS`.
+    distance [m] from the region's centre (`centre` (3,), grasp frame) to its nearest pool
+    point `nearest` (B,) (from `nearest_and_indices`), r = `radius` (`gate_radius`: half the
+    opening), s = `GATE_SOFTNESS`.
 
     A learned classifier only ever saw grasps on objects; far from every point its output is
     an extrapolation (measured: p near 1 a metre away), which the optimizer would climb. No
     contact, no stable grasp: the gate is about +10 on the object and falls 2.5 per cm beyond.
     d is differentiable in the grasp.
     """
-    centre_world = region_centre(T_world_grasp)
+    centre_world = region_centre(T_world_grasp, centre)
     d = (centre_world - pool_points[nearest].to(centre_world.dtype)).norm(dim=-1)
-    return (GATE_RADIUS - d) / GATE_SOFTNESS
+    return (radius - d) / GATE_SOFTNESS
 
 
 def region_centre(

@@ -13,43 +13,44 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-from gracelang.criteria.stability.features import REGION_CENTER
-from gracelang.geometry.gripper import FINGER_MOUNT, MAX_OPENING, TCP_OFFSET
+from gracelang.criteria.stability.features import region_center
+from gracelang.geometry.gripper import DEFAULT, GripperModel
 
 SCALE = 0.04  # [m] positions are divided by this (about half the opening)
 IN_FEATURES = 7
 CHUNK = 32  # grasps per slice: keeps the (chunk, points, features) activations in cache
 
 
-def control_points() -> torch.Tensor:
+def control_points(hand: GripperModel = DEFAULT) -> torch.Tensor:
     """(C, 3) [m] gripper control points in the grasp frame: pads, tips, finger roots, palm."""
-    half = MAX_OPENING / 2
-    rows = [
-        (x, 0.0, z)
-        for x in (-half, half)
-        for z in (FINGER_MOUNT, FINGER_MOUNT + 0.5 * (TCP_OFFSET - FINGER_MOUNT), TCP_OFFSET)
-    ]
-    rows += [(0.0, 0.0, FINGER_MOUNT), (0.0, 0.0, 0.0)]
+    half, mount, tcp = hand.max_opening / 2, hand.finger_mount, hand.tcp_offset
+    rows = [(x, 0.0, z) for x in (-half, half) for z in (mount, mount + 0.5 * (tcp - mount), tcp)]
+    rows += [(0.0, 0.0, mount), (0.0, 0.0, 0.0)]
     return torch.tensor(rows, dtype=torch.float32)
 
 
 class StabilityNet(nn.Module):
-    """Logits (B,) from object points (B, K, 3) [m] and normals (B, K, 3), grasp frame."""
+    """Logits (B,) from object points (B, K, 3) [m] and normals (B, K, 3), grasp frame, for
+    the gripper `hand` (its closing region's centre and control points; the Panda's by
+    default). The hand is geometry, not weights: the state dict holds only the layers."""
 
-    def __init__(self, width: int = 8, features: int = 32, hidden: int = 32):
+    def __init__(
+        self, width: int = 8, features: int = 32, hidden: int = 32, hand: GripperModel = DEFAULT
+    ):
         super().__init__()
         self.width, self.features, self.hidden = width, features, hidden
         self.first = nn.Linear(IN_FEATURES, width)
         self.second = nn.Linear(width, features)
         self.head = nn.Sequential(nn.Linear(features, hidden), nn.ReLU(), nn.Linear(hidden, 1))
-        self.register_buffer("control", control_points(), persistent=False)
+        self.register_buffer("control", control_points(hand), persistent=False)
+        self.register_buffer("centre", region_center(hand), persistent=False)
 
     def _first_affine(self) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
         """The first layer on object points as p·Wₚ + n·Wₙ + b (region centre, scale and the
         zero indicator folded in): Wₚ (3, width), Wₙ (3, width), b (width,)."""
         W = self.first.weight  # (width, 7)
         Wp, Wn = (W[:, :3] / SCALE).T, W[:, 3:6].T
-        return Wp, Wn, self.first.bias - REGION_CENTER.to(W.dtype) @ Wp
+        return Wp, Wn, self.first.bias - self.get_buffer("centre").to(W.dtype) @ Wp
 
     def point_features(self, points: torch.Tensor, normals: torch.Tensor) -> torch.Tensor:
         """(..., features) per-point features of object points (..., 3) and normals (..., 3)."""
@@ -114,7 +115,7 @@ class StabilityNet(nn.Module):
     def control_features(self) -> torch.Tensor:
         """(features,) pooled features of the gripper's control points (indicator 1, normal 0)."""
         control = self.get_buffer("control")  # (C, 3) [m], registered in __init__
-        rel = (control - REGION_CENTER.to(control.dtype)) / SCALE
+        rel = (control - self.get_buffer("centre").to(control.dtype)) / SCALE
         x = torch.cat((rel, torch.zeros_like(rel), torch.ones_like(rel[:, :1])), -1)
         return torch.relu(self.second(torch.relu(self.first(x)))).amax(0)
 

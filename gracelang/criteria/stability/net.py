@@ -8,11 +8,17 @@ import torch
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
+from gracelang.criteria.hand import context_hand
 from gracelang.criteria.logit_ops import logit_and
 from gracelang.criteria.registry import register
-from gracelang.criteria.stability.features import contact_gate, nearest_and_indices, object_pool
+from gracelang.criteria.stability.features import (
+    contact_gate,
+    gate_radius,
+    nearest_and_indices,
+    object_pool,
+)
 from gracelang.criteria.stability.threads import one_thread
-from gracelang.criteria.stability.weights import load_network
+from gracelang.criteria.stability.weights import load_network, weights_for
 from gracelang.geometry.validate import require_grasps
 
 if TYPE_CHECKING:
@@ -29,21 +35,26 @@ class NetStability(Criterion):
     pool, `features.py`), in the grasp frame, with their normals, go through a shared MLP and a
     max-pool together with the gripper's control points (`model.py`); the logit is the network's
     output divided by `temperature`, and-ed with `features.contact_gate` (no object point near
-    the closing region, no stable grasp: the network never saw such grasps). The shipped
-    weights were trained on floating-hand close-and-shake trials by
-    `gracelang.training` (docs/stability.md).
+    the closing region, no stable grasp: the network never saw such grasps). The weights are
+    the context robot's gripper's (`weights.weights_for`), trained on that gripper's
+    floating-hand close-and-shake trials by `gracelang.training` (docs/stability.md).
     Gradients w.r.t. the grasp flow through the selected points' coordinates (float32 inside).
     """
 
     params = builtin_params("stability.net")
 
     double: ClassVar[bool] = False  # float64 inside (for gradient checks); float32 is faster
-    weights: ClassVar[str] = ""  # path of other weights (a subclass sets it); "": the shipped ones
+    # path of other weights (a subclass sets it); "": the context robot's gripper's
+    # (`weights.weights_for`: shipped, else trained into the user cache)
+    weights: ClassVar[str] = ""
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         require_grasps(T_world_grasp, self.name)
         s = self.settings
-        model = load_network(self.weights, self.double)
+        hand = context_hand(context)
+        path = self.weights or str(weights_for(hand.robot))
+        model = load_network(path, self.double, hand.robot)
+        centre, radius = model.get_buffer("centre"), gate_radius(hand)
         dtype = torch.float64 if self.double else torch.float32
         pool_p, pool_n = object_pool(context, s["points"], s["seed"], self.name)
         pool = torch.cat((pool_p, pool_n), 1).to(dtype)  # (M, 6) position, normal
@@ -51,9 +62,11 @@ class NetStability(Criterion):
         def evaluate(T_all: torch.Tensor) -> torch.Tensor:
             out = [T_all.new_zeros(0)]
             for T in T_all.split(SELECT_CHUNK):
-                index, nearest = nearest_and_indices(T.detach().to(dtype), pool[:, :3], s["points"])
+                index, nearest = nearest_and_indices(
+                    T.detach().to(dtype), pool[:, :3], s["points"], centre
+                )
                 net = model.forward_world(T, pool, index).double() / s["temperature"]
-                out.append(logit_and(net, contact_gate(T, pool_p, nearest)))
+                out.append(logit_and(net, contact_gate(T, pool_p, nearest, centre, radius)))
             return torch.cat(out)
 
         return one_thread(evaluate, T_world_grasp)

@@ -41,6 +41,7 @@ COMMAND_MODULES = (
     "intent",
     "scene",
     "bench",
+    "train",
     "lsp",
     "view",
     "serve",

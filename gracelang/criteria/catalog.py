@@ -44,8 +44,9 @@ BUILTINS: dict[str, Builtin] = {
             "stability.net",
             (
                 "Learned stability: a PointNet-style network over the object points near the "
-                "closing region, and-ed with a contact gate; weights shipped "
-                "(docs/stability.md)."
+                "closing region, and-ed with a contact gate; the robot's gripper's weights "
+                "(shipped for the Panda and the 2F-85; gracec train stability for others; "
+                "docs/stability.md)."
             ),
             "gracelang.criteria.stability.net",
             ("torch",),

@@ -29,12 +29,14 @@ class StabilityData:
     labels: np.ndarray  # (G,) 1 held, 0 failed
     instance: np.ndarray  # (G,) index into the instances
 
-    def context(self, i: int) -> Context:
-        """The context a criterion sees for instance i: its cloud with normals, world = object."""
+    def context(self, i: int, robot: str = "panda") -> Context:
+        """The context a criterion sees for instance i: its cloud with normals, world = object,
+        and `robot` (a shipped name or a description file) whose gripper labelled it."""
         return Context.from_arrays(
             self.points[i].astype(np.float64),
             object_normals=self.normals[i].astype(np.float64),
             object_kind=str(self.kinds[i]),
+            robot=robot,
         )
 
     def grasps_of(self, i: int) -> np.ndarray:

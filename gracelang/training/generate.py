@@ -1,11 +1,12 @@
 """Generate (or resume) the stability dataset: one .npz chunk per object instance.
 
     python -m gracelang.training.generate data/stability --train 400 \
-        --heldout 60 --grasps 40 --workers 2 --seed 0 [--label firm|held]
+        --heldout 60 --grasps 40 --workers 2 --seed 0 [--label firm|held] [--robot NAME|FILE]
 
 `--label firm` (the default) labels a grasp 1 when the floating hand holds it firmly (no 15°
 turn or 1 cm slide in the grip, gracelang.sim.grip); `--label held` when it holds it at all,
-the labelling behind the shipped weights.
+the labelling behind the shipped weights. `--robot` labels with that robot's gripper (a
+shipped name or a description file; the Panda's hand by default).
 
 A chunk is written atomically (temporary file, then rename) as soon as it is labelled, so an
 interrupted run loses at most the chunks in flight; rerunning the same command skips the chunks
@@ -76,7 +77,19 @@ def manifest(args: argparse.Namespace) -> dict:
         "perturb_translation": grasp_module.PERTURB_TRANSLATION,
         "perturb_rotation": grasp_module.PERTURB_ROTATION,
         "labeller": LABELLERS[args.label],
+        **robot_entries(args.robot),
     }
+
+
+def robot_entries(robot: str) -> dict:
+    """The manifest's gripper (its robot's name and the gripper part's hash); none for the
+    default hand, whose manifests predate the choice."""
+    if not robot:
+        return {}
+    from gracelang.robots import file_hash, resolve_robot
+
+    described = resolve_robot(robot)
+    return {"robot": described.name, "gripper": file_hash(described, "gripper")}
 
 
 def check_manifest(folder: Path, wanted: dict) -> None:
@@ -92,7 +105,7 @@ def check_manifest(folder: Path, wanted: dict) -> None:
 
 def pending(folder: Path, args: argparse.Namespace) -> list[ChunkSpec]:
     specs = [
-        ChunkSpec(args.seed, split, i, args.grasps, args.cloud_points, args.label)
+        ChunkSpec(args.seed, split, i, args.grasps, args.cloud_points, args.label, args.robot)
         for split, count in (("heldout", args.heldout), ("train", args.train))
         for i in range(count)
     ]
@@ -145,6 +158,9 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
         choices=LABELS,
         default=LABELS[0],
         help="1 for a firm success (default) or for any held grasp (the shipped weights')",
+    )
+    p.add_argument(
+        "--robot", default="", help="label with this robot's gripper (default: the Panda hand)"
     )
     return p.parse_args(argv)
 

@@ -11,6 +11,7 @@ import torch
 
 from gracelang.criteria.stability.features import (
     POOL_FACTOR,
+    REGION_CENTER,
     object_pool,
     select_in_grasp_frame,
 )
@@ -18,9 +19,14 @@ from gracelang.training.dataset import StabilityData
 
 
 def dataset_inputs(
-    data: StabilityData, points: int, seed: int, pool_fraction: float = 1.0
+    data: StabilityData,
+    points: int,
+    seed: int,
+    pool_fraction: float = 1.0,
+    centre: torch.Tensor = REGION_CENTER,
 ) -> tuple[torch.Tensor, torch.Tensor]:
-    """(G, k, 3) points and (G, k, 3) normals, float32, for every grasp of `data`.
+    """(G, k, 3) points and (G, k, 3) normals, float32, for every grasp of `data`, selected
+    around the closing region's centre `centre` (3,) of the gripper that labelled them.
 
     `pool_fraction` < 1 keeps only that share of each cloud first (a sparser cloud, so the same
     number of nearest points covers more of the object): a density augmentation.
@@ -46,7 +52,7 @@ def dataset_inputs(
         pool_p, pool_n = object_pool(sub.context(0), points, seed, "training")
         T = torch.from_numpy(np.asarray(data.T_object_grasp[g], dtype=np.float64))
         with torch.no_grad():
-            p, n = select_in_grasp_frame(T, pool_p, pool_n, points)
+            p, n = select_in_grasp_frame(T, pool_p, pool_n, points, centre)
         out_p[g, : p.shape[1]] = p.float()
         out_n[g, : n.shape[1]] = n.float()
     return out_p, out_n

@@ -28,13 +28,14 @@ def accuracy(logits: np.ndarray, labels: np.ndarray, threshold: float = 0.0) -> 
     return float(((np.asarray(logits) > threshold) == np.asarray(labels).astype(bool)).mean())
 
 
-def criterion_logits(criterion: Criterion, data: StabilityData) -> np.ndarray:
-    """Logits (G,) of a criterion on every grasp of a dataset, one batch per object instance."""
+def criterion_logits(criterion: Criterion, data: StabilityData, robot: str = "panda") -> np.ndarray:
+    """Logits (G,) of a criterion on every grasp of a dataset, one batch per object instance,
+    in contexts of `robot` (the one whose gripper labelled them)."""
     out = np.zeros(len(data.labels))
     for i in range(len(data.kinds)):
         g = data.grasps_of(i)
         if len(g):
             T = torch.from_numpy(np.asarray(data.T_object_grasp[g], dtype=np.float64))
             with torch.no_grad():
-                out[g] = criterion.logits(T, data.context(i)).numpy()
+                out[g] = criterion.logits(T, data.context(i, robot)).numpy()
     return out

@@ -19,7 +19,10 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from gracelang.criteria.stability.features import REGION_CENTER, region_center
 from gracelang.criteria.stability.model import StabilityNet
+from gracelang.geometry.gripper import gripper_model
+from gracelang.robots import DEFAULT_ROBOT
 from gracelang.training.dataset import StabilityData, load_chunks
 from gracelang.training.inputs import dataset_inputs
 from gracelang.training.metrics import accuracy, roc_auc
@@ -37,10 +40,13 @@ def split_instances(data: StabilityData, seed: int, val_share: float = 0.1) -> n
     return val[data.instance]
 
 
-def build_inputs(data: StabilityData, points: int, seed: int) -> tuple[torch.Tensor, ...]:
-    """Points, normals, labels for every grasp, plus a sparser-cloud copy (augmentation)."""
-    p1, n1 = dataset_inputs(data, points, seed)
-    p2, n2 = dataset_inputs(data, points, seed + 1, pool_fraction=0.4)
+def build_inputs(
+    data: StabilityData, points: int, seed: int, centre: torch.Tensor = REGION_CENTER
+) -> tuple[torch.Tensor, ...]:
+    """Points, normals, labels for every grasp, plus a sparser-cloud copy (augmentation),
+    selected around the labelling gripper's closing-region centre `centre`."""
+    p1, n1 = dataset_inputs(data, points, seed, centre=centre)
+    p2, n2 = dataset_inputs(data, points, seed + 1, pool_fraction=0.4, centre=centre)
     y = torch.from_numpy(data.labels.astype(np.float32))
     return torch.cat([p1, p2]), torch.cat([n1, n2]), torch.cat([y, y])
 
@@ -64,14 +70,17 @@ def evaluate(model: StabilityNet, p: torch.Tensor, n: torch.Tensor, y: torch.Ten
 
 
 def train(args: argparse.Namespace) -> dict:
+    """Fit the network on the training split of `args.data`, for the gripper of `args.robot`
+    (the Panda's hand when empty); the state of the best validation epoch and its figures."""
     torch.manual_seed(args.seed)
+    hand = gripper_model(args.robot or DEFAULT_ROBOT)
     data = load_chunks(args.data, "train")
     val = split_instances(data, args.seed)
-    p, n, y = build_inputs(data, args.points, args.seed)
+    p, n, y = build_inputs(data, args.points, args.seed, region_center(hand))
     val2 = np.concatenate([val, val])
     fit_idx = torch.from_numpy(np.flatnonzero(~val2))
     val_idx = torch.from_numpy(np.flatnonzero(val))  # full-density copy only
-    model = StabilityNet(args.width, args.features, args.hidden)
+    model = StabilityNet(args.width, args.features, args.hidden, hand)
     opt = torch.optim.AdamW(model.parameters(), lr=args.lr, weight_decay=1e-4)
     steps = args.epochs * (len(fit_idx) // args.batch + 1)
     sched = torch.optim.lr_scheduler.OneCycleLR(opt, max_lr=args.lr, total_steps=steps)
@@ -109,12 +118,10 @@ def train(args: argparse.Namespace) -> dict:
     }
 
 
-def save(result: dict, args: argparse.Namespace) -> None:
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    torch.save(result["state"], out / WEIGHTS_FILE)
+def make_card(result: dict, args: argparse.Namespace) -> dict:
+    """The JSON card of trained weights: architecture, settings, dataset manifest, figures."""
     manifest = json.loads((Path(args.data) / "manifest.json").read_text())
-    card = {
+    return {
         "architecture": {"width": args.width, "features": args.features, "hidden": args.hidden},
         "points": args.points,
         "training": {k: getattr(args, k) for k in ("epochs", "batch", "lr", "seed")},
@@ -123,7 +130,13 @@ def save(result: dict, args: argparse.Namespace) -> None:
         "training_held_share": round(result["held"], 4),
         "validation": result["validation"],
     }
-    (out / CARD_FILE).write_text(json.dumps(card, indent=2) + "\n")
+
+
+def save(result: dict, args: argparse.Namespace) -> None:
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    torch.save(result["state"], out / WEIGHTS_FILE)
+    (out / CARD_FILE).write_text(json.dumps(make_card(result, args), indent=2) + "\n")
     print(f"wrote {out / WEIGHTS_FILE} and {out / CARD_FILE}")
 
 
@@ -139,6 +152,7 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     p.add_argument("--batch", type=int, default=128)
     p.add_argument("--lr", type=float, default=3e-3)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--robot", default="", help="the gripper that labelled the data (the Panda's)")
     return p.parse_args(argv)
 
 

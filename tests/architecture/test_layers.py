@@ -14,9 +14,10 @@ import pytest
 from import_graph import PACKAGE, Import, imports, stage_of
 
 # Leaf modules every stage may use: the error hierarchy, the Context data type, the lazy-export
-# helper and the torch thread setting. They import nothing of ours but `errors` (and `context`
-# the robot descriptions, a stage that imports nothing of ours but `errors`).
-SHARED = {"errors", "context", "lazy", "threads"}
+# helper, the torch thread setting and the user cache folder. They import nothing of ours but
+# `errors` (and `context` the robot descriptions, a stage that imports nothing of ours but
+# `errors`).
+SHARED = {"errors", "context", "lazy", "threads", "cache"}
 
 ALLOWED: dict[str, set[str]] = {
     "gracelang": set(),  # the public API: names resolved lazily (gracelang/lazy.py)
@@ -39,6 +40,7 @@ ALLOWED: dict[str, set[str]] = {
         "io",
         "shipped_rules",  # a rules argument may name a shipped file; `gracec rules`, `init`
         "robots",  # `gracec robots`
+        "training",  # `gracec train`
     },
     # the jobs: the one place that joins sim and optim
     # runner -> criteria: compare reports the part a grasp holds (criteria.intention.grasped_part)
@@ -67,7 +69,7 @@ ALLOWED: dict[str, set[str]] = {
     "experiments": {"runner", "compiler", "scenes", "shipped_rules"},
     # rule-file tests: cases run as main jobs; criteria: the part a grasp holds
     "ruletests": {"runner", "criteria", "shipped_rules"},
-    "training": {"sim", "scenes", "criteria", "geometry"},
+    "training": {"sim", "scenes", "criteria", "geometry", "robots"},
     "lsp": {"gracelang", "lang", "compiler", "schema"},  # gracelang: __version__ only
     "client": set(),  # the grasp service's client: the standard library only
     "shipped_rules": set(),  # where the shipped .grace files are, and rules names

@@ -1,0 +1,115 @@
+"""Stability weights for any robot's gripper, end to end (`gracec train stability`).
+
+1. label: `train` training-kind and `heldout` held-out-kind object instances, `grasps` grasps
+   each, in that gripper's floating hand (`generate`, held labels as the shipped weights'; the
+   chunks go to `data_folder`, so an interrupted run resumes);
+2. train: the network with the gripper's geometry on the CPU (`train`);
+3. measure: `stability.net` itself (contact gate included) on the held-out kinds, never used
+   for training: ROC AUC and accuracy go into the card;
+4. keep: `<gripper hash>.pt` and its `.json` card written atomically into the weights folder
+   (the user cache by default, where `stability.net` looks after the shipped weights).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import torch
+
+from gracelang.cache import write_atomic
+from gracelang.criteria.stability.net import NetStability
+from gracelang.criteria.stability.weights import cache_folder, gripper_key
+from gracelang.robots import resolve_robot, robot_key
+from gracelang.training import generate
+from gracelang.training import train as training
+from gracelang.training.budget import Budget
+from gracelang.training.dataset import load_chunks
+from gracelang.training.metrics import accuracy, criterion_logits, roc_auc
+
+
+def data_folder(key: str) -> Path:
+    """Where a gripper's labelled chunks are kept between runs (resumable)."""
+    return cache_folder() / "data" / key
+
+
+def train_gripper(
+    robot: str, budget: Budget, out: Path | None = None, data: Path | None = None
+) -> dict:
+    """Label, train, measure and keep weights for `robot`'s gripper (a shipped name or a
+    description file); returns the card. Progress goes to stdout."""
+    described = resolve_robot(robot)
+    key = gripper_key(described)
+    robot_arg = robot_key(robot)
+    out = cache_folder() if out is None else out
+    data = data_folder(key) if data is None else data
+    start = time.perf_counter()
+    print(f"labelling with the {described.name} gripper ({key[:12]}) into {data}", flush=True)
+    generate.run(
+        generate.parse(
+            [
+                str(data),
+                "--train",
+                str(budget.train),
+                "--heldout",
+                str(budget.heldout),
+                "--grasps",
+                str(budget.grasps),
+                "--workers",
+                str(budget.workers),
+                "--seed",
+                str(budget.seed),
+                "--label",
+                "held",
+                "--robot",
+                robot_arg,
+            ]
+        )
+    )
+    labelled = time.perf_counter() - start
+    print(f"labelled in {labelled / 60:.1f} min; training", flush=True)
+    args = training.parse(
+        [
+            str(data),
+            "--epochs",
+            str(budget.epochs),
+            "--seed",
+            str(budget.seed),
+            "--robot",
+            robot_arg,
+        ]
+    )
+    result = training.train(args)
+    card = training.make_card(result, args)
+    candidate = data / "candidate"
+    candidate.mkdir(exist_ok=True)
+    torch.save(result["state"], candidate / f"{key}.pt")
+    (candidate / f"{key}.json").write_text(json.dumps(card, indent=2) + "\n")
+    card["heldout"] = heldout_figures(candidate / f"{key}.pt", data, robot_arg)
+    card["gripper"], card["robot"] = key, described.name
+    card["wall_s"] = round(time.perf_counter() - start, 1)
+    h = card["heldout"]
+    print(
+        f"held-out kinds ({h['grasps']} grasps, {h['held']:.0%} held): ROC AUC {h['auc']:.3f}, "
+        f"accuracy {h['accuracy']:.3f}",
+        flush=True,
+    )
+    write_atomic(out / f"{key}.json", (json.dumps(card, indent=2) + "\n").encode())
+    write_atomic(out / f"{key}.pt", (candidate / f"{key}.pt").read_bytes())  # the card first
+    print(f"wrote {out / f'{key}.pt'} in {card['wall_s'] / 60:.1f} min", flush=True)
+    return card
+
+
+def heldout_figures(weights: Path, data: Path, robot: str) -> dict:
+    """`stability.net` with `weights` on the held-out split of `data`, in `robot`'s contexts."""
+    heldout = load_chunks(data, "heldout")
+    candidate = type("Candidate", (NetStability,), {"weights": str(weights)})()
+    logits = criterion_logits(candidate, heldout, robot)
+    return {
+        "objects": len(heldout.kinds),
+        "grasps": len(heldout.labels),
+        "held": round(float(heldout.labels.mean()), 4),
+        "auc": roc_auc(logits, heldout.labels),
+        "accuracy": accuracy(logits, heldout.labels),
+    }

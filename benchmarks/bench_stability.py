@@ -3,6 +3,7 @@ their speed.
 
     python -m benchmarks.bench_stability                    # the shipped held-out set
     python -m benchmarks.bench_stability --data FOLDER      # a generated dataset's held-out split
+    python -m benchmarks.bench_stability --data FOLDER --robot ur5e_2f85   # another gripper's
 
 The held-out set (`gracelang/criteria/stability/weights/heldout.npz`) holds object kinds never
 seen in training, labelled by the floating-hand trial; see docs/stability.md for how it and the
@@ -27,7 +28,7 @@ from gracelang.training.metrics import accuracy, criterion_logits, roc_auc
 HELDOUT = Path(__file__).resolve().parents[1] / "gracelang/criteria/stability/weights/heldout.npz"
 
 
-def report_accuracy(data) -> None:
+def report_accuracy(data, robot: str = "panda") -> None:
     kinds = data.kinds[data.instance]
     print(
         f"held-out set: {len(data.labels)} grasps on {len(data.kinds)} objects "
@@ -35,7 +36,7 @@ def report_accuracy(data) -> None:
     )
     print(f"{'classifier':<22}{'subset':<12}{'grasps':>7}{'held':>7}{'accuracy':>10}{'ROC AUC':>9}")
     for crit in (NetStability(), AntipodalStability()):
-        logits = criterion_logits(crit, data)
+        logits = criterion_logits(crit, data, robot)
         for subset in ("all", *sorted(set(data.kinds))):
             m = np.ones(len(kinds), bool) if subset == "all" else kinds == subset
             acc, auc = accuracy(logits[m], data.labels[m]), roc_auc(logits[m], data.labels[m])
@@ -73,12 +74,15 @@ def report_speed(data, batch: int, repeats: int) -> None:
 def main(argv: list[str] | None = None) -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--data", help="a generated dataset folder (default: the shipped held-out set)")
+    p.add_argument(
+        "--robot", default="panda", help="the robot whose gripper labelled --data (default panda)"
+    )
     p.add_argument("--batch", type=int, default=20000)
     p.add_argument("--repeats", type=int, default=5)
     args = p.parse_args(argv)
     print(machine())
     data = load_chunks(args.data, "heldout") if args.data else load_packed(HELDOUT)
-    report_accuracy(data)
+    report_accuracy(data, args.robot)
     report_speed(data, args.batch, args.repeats)
 
 

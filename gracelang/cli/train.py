@@ -45,8 +45,9 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "it never saw. The weights are kept under the gripper's content hash in the user cache "
     "($GRACELANG_CACHE, else $XDG_CACHE_HOME/gracelang, else ~/.cache/gracelang), where "
     "stability.net finds them for every robot with that gripper; the Panda's and the Robotiq "
-    "2F-85's ship with gracelang. With the defaults it takes about 15 minutes on 2 cores; an "
-    "interrupted run resumes its labelling. stability.antipodal needs no training.",
+    "2F-85's ship with gracelang. With the defaults it takes under 15 minutes on 2 cores "
+    "(8.7 measured for the 2F-85 with another job running); an interrupted run resumes its "
+    "labelling. stability.antipodal needs no training.",
     _arguments,
     epilog="examples:\n  gracec train stability --robot my_robot.toml\n"
     "  gracec train stability --robot ur5e_2f85 --train 40 --epochs 2   # a quick look",

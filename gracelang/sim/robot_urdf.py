@@ -126,11 +126,15 @@ def write_combined_urdf(robot: Robot, folder: Path) -> CombinedUrdf:
 
 
 def write_gripper_urdf(robot: Robot, folder: Path) -> Path:
-    """Write `<name>_gripper.urdf` into `folder`: the gripper's `base_link` and every link below
-    it alone (the floating hand), with absolute mesh paths and the same names."""
+    """Write `<name>_gripper.urdf` into `folder` (once: a floating hand rebuilt per trial reuses
+    it): the gripper's `base_link` and every link below it alone, with absolute mesh paths and
+    the same names."""
     gripper = robot.gripper
     if gripper.urdf is None or gripper.base_link is None:
         raise ValueError(f"{robot.name}: the gripper has no URDF to simulate")
+    path = folder / f"{robot.name}_gripper.urdf"
+    if path.exists():
+        return path
     source = _read(gripper.urdf)
     _fix_meshes(source, gripper.urdf)
     joints = source.findall("joint")
@@ -157,6 +161,5 @@ def write_gripper_urdf(robot: Robot, folder: Path) -> Path:
     for link in hand.findall("link"):
         if link.find("inertial") is None:
             _add_inertial(link)
-    path = folder / f"{robot.name}_gripper.urdf"
     ET.ElementTree(hand).write(path, encoding="unicode")
     return path

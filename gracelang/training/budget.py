@@ -9,7 +9,8 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class Budget:
-    """How much data and training; the defaults fit 15 minutes on 2 cores (docs/stability.md)."""
+    """How much data and training; the defaults fit 15 minutes on 2 cores (8.7 measured for the
+    2F-85 with another job running: docs/stability.md, Another gripper)."""
 
     train: int = 200  # training-kind object instances
     heldout: int = 30  # held-out-kind object instances, for the reported figures only

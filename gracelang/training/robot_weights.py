@@ -20,8 +20,8 @@ import torch
 
 from gracelang.cache import write_atomic
 from gracelang.criteria.stability.net import NetStability
-from gracelang.criteria.stability.weights import cache_folder, gripper_key
-from gracelang.robots import resolve_robot, robot_key
+from gracelang.criteria.stability.weights import SHIPPED_GRIPPERS, cache_folder, gripper_key
+from gracelang.robots import DEFAULT_ROBOT, resolve_robot, robot_key
 from gracelang.training import generate
 from gracelang.training import train as training
 from gracelang.training.budget import Budget
@@ -45,6 +45,15 @@ def train_gripper(
     out = cache_folder() if out is None else out
     data = data_folder(key) if data is None else data
     start = time.perf_counter()
+    if (
+        key == gripper_key(resolve_robot(DEFAULT_ROBOT))
+        or (SHIPPED_GRIPPERS / f"{key}.pt").is_file()
+    ):
+        print(
+            f"note: the {described.name} gripper's weights ship with gracelang and stability.net "
+            f"keeps using them; these go to {out}",
+            flush=True,
+        )
     print(f"labelling with the {described.name} gripper ({key[:12]}) into {data}", flush=True)
     generate.run(
         generate.parse(

@@ -62,7 +62,7 @@ def weights_for(robot: Robot) -> Path:
     raise BackendError(
         "stability.net",
         f"no weights for the gripper of robot {robot.name!r} ({robot.source}); train them "
-        f"with `{train_command(robot)}` (about 15 minutes on 2 cores), or use "
+        f"with `{train_command(robot)}` (under 15 minutes on 2 cores), or use "
         "stability.antipodal, which needs none",
     )
 

@@ -3,7 +3,7 @@ their speed.
 
     python -m benchmarks.bench_stability                    # the shipped held-out set
     python -m benchmarks.bench_stability --data FOLDER      # a generated dataset's held-out split
-    python -m benchmarks.bench_stability --data FOLDER --robot ur5e_2f85   # another gripper's
+    python -m benchmarks.bench_stability --robot ur5e_2f85  # the 2F-85's shipped held-out set
 
 The held-out set (`gracelang/criteria/stability/weights/heldout.npz`) holds object kinds never
 seen in training, labelled by the floating-hand trial; see docs/stability.md for how it and the
@@ -26,6 +26,19 @@ from gracelang.training.dataset import load_chunks, load_packed
 from gracelang.training.metrics import accuracy, criterion_logits, roc_auc
 
 HELDOUT = Path(__file__).resolve().parents[1] / "gracelang/criteria/stability/weights/heldout.npz"
+
+
+def heldout_of(robot: str) -> Path:
+    """The shipped held-out set labelled by `robot`'s gripper (the Panda's: `HELDOUT`)."""
+    from gracelang.criteria.stability.weights import SHIPPED, SHIPPED_GRIPPERS, weights_for
+    from gracelang.robots import resolve_robot
+
+    weights = weights_for(resolve_robot(robot))
+    if weights == SHIPPED:
+        return HELDOUT
+    if weights.parent != SHIPPED_GRIPPERS:
+        raise SystemExit(f"no shipped held-out set for {robot}'s gripper: pass --data FOLDER")
+    return weights.with_name(f"{weights.stem}_heldout.npz")
 
 
 def report_accuracy(data, robot: str = "panda") -> None:
@@ -75,13 +88,15 @@ def main(argv: list[str] | None = None) -> None:
     p = argparse.ArgumentParser(description=__doc__)
     p.add_argument("--data", help="a generated dataset folder (default: the shipped held-out set)")
     p.add_argument(
-        "--robot", default="panda", help="the robot whose gripper labelled --data (default panda)"
+        "--robot",
+        default="panda",
+        help="the robot whose gripper labelled the held-out set (default panda)",
     )
     p.add_argument("--batch", type=int, default=20000)
     p.add_argument("--repeats", type=int, default=5)
     args = p.parse_args(argv)
     print(machine())
-    data = load_chunks(args.data, "heldout") if args.data else load_packed(HELDOUT)
+    data = load_chunks(args.data, "heldout") if args.data else load_packed(heldout_of(args.robot))
     report_accuracy(data, args.robot)
     report_speed(data, args.batch, args.repeats)
 

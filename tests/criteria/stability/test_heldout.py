@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 
 from gracelang.criteria.stability import AntipodalStability, NetStability
 from gracelang.criteria.stability.weights import SHIPPED
@@ -42,3 +43,20 @@ def test_both_classifiers_rank_heldout_grasps_and_the_network_ranks_better():
     assert analytic > 0.7
     assert net > 0.85
     assert net > analytic
+
+
+def test_the_2f85_weights_rank_the_2f85_s_heldout_grasps():
+    """The 2F-85's held-out split (its floating-hand labels, kinds never trained on), as the
+    weights' card reports it."""
+    import json
+
+    from gracelang.criteria.stability.weights import SHIPPED_GRIPPERS, gripper_key
+    from gracelang.robots import resolve_robot
+
+    key = gripper_key(resolve_robot("ur5e_2f85"))
+    data = load_packed(SHIPPED_GRIPPERS / f"{key}_heldout.npz")
+    card = json.loads((SHIPPED_GRIPPERS / f"{key}.json").read_text())
+    assert set(data.kinds).isdisjoint(card["dataset"]["train_kinds"])
+    auc = roc_auc(criterion_logits(NetStability(), data, "xarm7_2f85"), data.labels)
+    assert auc >= 0.9
+    assert auc == pytest.approx(card["heldout"]["auc"], abs=1e-3)

@@ -120,11 +120,13 @@ def bench_reach(repeats: int, batch: int, profile: bool) -> None:
         _profile(lambda: criterion.logits(children(parents, 99), context).sum().backward())
 
 
-def bench_robot(repeats: int, batch: int, profile: bool, free_arm: bool = True) -> None:
+def bench_robot(
+    repeats: int, batch: int, profile: bool, free_arm: bool = True, robot: str = "panda"
+) -> None:
     """collision.robot on ES-like children of grasps at the shelf's middle board, warm-started,
     with the IK solution shared with execution.reach: its own cost is the difference between
-    the two criteria together and execution.reach alone."""
-    context = Context(environment_points=shelf_cloud(20000))
+    the two criteria together and execution.reach alone; for `robot`'s arm and gripper."""
+    context = Context(environment_points=shelf_cloud(20000), robot=robot)
     reach, robot = ReachCriterion(), RobotCollision(free_arm=free_arm)
     parents = grasps_near_object(batch, seed=0)
     p = torch.sigmoid(robot.logits(parents, context))  # warms the IK and free-arm stores
@@ -256,7 +258,9 @@ def _profile(fn: Callable[[], object]) -> None:
 BENCHES: dict[str, Callable[[argparse.Namespace], None]] = {
     "reach": lambda args: bench_reach(args.repeats, 2000, args.profile),
     "boxes": lambda args: bench_boxes(args.repeats, 10000, args.profile),
-    "robot": lambda args: [bench_robot(args.repeats, 500, args.profile, f) for f in (False, True)],
+    "robot": lambda args: [
+        bench_robot(args.repeats, 500, args.profile, f, args.robot) for f in (False, True)
+    ],
     "plan": lambda args: bench_plan(args.repeats, 500, args.profile),
     "exact": lambda args: bench_exact(args.repeats, 5000, args.profile),
     "ik": lambda args: bench_ik_solvers(40, 2000),
@@ -269,6 +273,7 @@ def main() -> None:
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--profile", action="store_true", help="print where the time goes")
     parser.add_argument("--only", choices=sorted(BENCHES), help="run one benchmark")
+    parser.add_argument("--robot", default="panda", help="the robot of the `robot` benchmark")
     args = parser.parse_args()
     torch.set_num_threads(args.threads)
     print(

@@ -13,7 +13,7 @@ run costs when the wall clock is inflated by other load. Target: at most 1.2 s
 median wall time for every shipped file. The paper: ~14 s per grasp.
 
 Run: python benchmarks/bench_optimize.py [--rules rules/sec.grace ...] [--scene shelf]
-     [--repeats 3] [--param anneal=1 ...]
+     [--repeats 3] [--param anneal=1 ...] [--robot ur5e_2f85]
 """
 
 from __future__ import annotations
@@ -66,11 +66,13 @@ def scene_for(rules: Path) -> str:
     return "diner" if rules.stem.startswith("use") else "shelf"
 
 
-def perceived(scene: str, cache: dict[str, tuple[str, gracelang.Context]]):  # type: ignore
+def perceived(scene: str, cache: dict[str, tuple[str, gracelang.Context]], robot: str):  # type: ignore
+    """The scene's target and its context for `robot` (perceived once per scene)."""
     if scene not in cache:
-        with sim.build_world(scene) as world:
+        with sim.build_world(scene, robot=robot) as world:
             target = world.scene.target
-            cache[scene] = (target, sim.perceive(world, target=target).context(target))
+            cloud = sim.perceive(world, target=target)
+            cache[scene] = (target, cloud.context(target, robot=robot))
     return cache[scene]
 
 
@@ -113,18 +115,19 @@ def main() -> None:
     parser.add_argument(
         "--param", action="append", default=[], help="optimizer override KEY=VALUE, e.g. anneal=1"
     )
+    parser.add_argument("--robot", default="panda", help="a shipped robot or a description file")
     args = parser.parse_args()
     overrides = {**PAPER, **{k: float(v) for k, _, v in (p.partition("=") for p in args.param)}}
     files = (
         [Path(r) for r in args.rules] if args.rules else sorted((ROOT / "rules").glob("*.grace"))
     )
     print(f"machine: {machine()}")
-    print(f"sampling + GRaCE-OPT, {overrides}, median over {args.repeats} seeds:")
+    print(f"sampling + GRaCE-OPT, {overrides}, {args.robot}, median over {args.repeats} seeds:")
     print(f"{'rules':<22}{'target':<9}{'median':>9}   shares of the total time")
     cache: dict = {}
     medians = {}
     for rules in files:
-        target, context = perceived(args.scene or scene_for(rules), cache)
+        target, context = perceived(args.scene or scene_for(rules), cache, args.robot)
         medians[rules.name] = measure(rules, target, context, args.repeats, overrides)
     worst = max(medians, key=medians.get)  # type: ignore[arg-type]
     print(f"slowest: {worst} {medians[worst]:.3f} s (target 1.2 s)")

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from gracelang.errors import GraceError
-from gracelang.robots import Robot, resolve_robot, robot_key
+from gracelang.robots import DEFAULT_ROBOT, Robot, resolve_robot, robot_key
 
 
 class ContextError(GraceError):
@@ -139,7 +139,7 @@ class Context:
     # the robot the criteria model: a shipped description's name (`gracec robots`) or a
     # description file's path, read when a criterion asks for `robot_description`; a path or a
     # `Robot` given here is kept as its name or its file's path
-    robot: str = "panda"
+    robot: str = DEFAULT_ROBOT
 
     def __post_init__(self) -> None:
         if not isinstance(self.robot, str):
@@ -170,7 +170,7 @@ class Context:
         task: str | None = None,
         scene_boxes: Sequence[tuple[Any, Any]] = (),
         scene_meshes: Sequence[tuple[Any, Any]] = (),
-        robot: str | Path | Robot = "panda",
+        robot: str | Path | Robot = DEFAULT_ROBOT,
     ) -> Context:
         """Build a context from numpy arrays (any array-like), validating shapes and values.
 

@@ -9,28 +9,9 @@ import pytest
 
 from gracelang.robots import RobotError, load_robot, resolve_robot, shipped_names
 from gracelang.robots.shipped import path_of
+from tests.robots.box_gripper import BOX_GRIPPER
 
 PANDA = path_of("panda").read_text(encoding="utf-8")
-
-# A gripper no URDF knows: boxes only, a 14 cm stroke, on the Panda's flange.
-BOX_GRIPPER = """
-[gripper]
-grasp_frame = { xyz = [0.0, 0.0, 0.01] }
-tcp_depth = 0.15
-fingertip_depth = 0.16
-max_opening = 0.14
-pregrasp_distance = 0.06
-collision_padding = 0.002
-closing_force = 60.0
-finger = { mount_depth = 0.06, length = 0.10, thickness = 0.02, width = 0.03 }
-pad = { length = 0.03, width = 0.03 }
-palm = { center = [0.0, 0.0, 0.03], half_extents = [0.11, 0.04, 0.03] }
-
-[[gripper.joints]]
-name = "stroke"
-open = 0.07
-closed = 0.0
-"""
 
 
 def _write(tmp_path: Path, text: str, name: str = "robot.toml") -> Path:

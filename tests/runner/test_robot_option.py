@@ -13,27 +13,8 @@ from cli_testkit import run, small_rules
 
 from gracelang.cli.common import executes
 from gracelang.cli.registry import EXIT_USAGE
-from gracelang.robots.shipped import path_of
 from gracelang.runner import stages
-
-# A gripper no URDF knows (tests/robots/test_load.py has the same): boxes only.
-BOX_GRIPPER = """
-[gripper]
-tcp_depth = 0.15
-fingertip_depth = 0.16
-max_opening = 0.14
-pregrasp_distance = 0.06
-collision_padding = 0.002
-closing_force = 60.0
-finger = { mount_depth = 0.06, length = 0.10, thickness = 0.02, width = 0.03 }
-pad = { length = 0.03, width = 0.03 }
-palm = { center = [0.0, 0.0, 0.03], half_extents = [0.11, 0.04, 0.03] }
-
-[[gripper.joints]]
-name = "stroke"
-open = 0.07
-closed = 0.0
-"""
+from tests.robots.box_gripper import write_box_robot
 
 
 @pytest.fixture
@@ -83,10 +64,7 @@ def test_the_robot_reaches_the_context_and_the_executor(
 
 
 def test_a_gripper_without_a_urdf_is_not_executed(tmp_path: Path) -> None:
-    panda = path_of("panda").read_text(encoding="utf-8")
-    boxes = panda[: panda.index("[gripper]")] + BOX_GRIPPER
-    path = tmp_path / "boxes.toml"
-    path.write_text(boxes.replace('name = "panda"', 'name = "boxes"'), encoding="utf-8")
+    path = write_box_robot(tmp_path)
     err = io.StringIO()
     assert executes(str(path), True, err) is False
     assert "the gripper has no URDF for the simulator" in err.getvalue()

@@ -23,39 +23,16 @@ from gracelang.criteria.stability.weights import (
 )
 from gracelang.errors import BackendError
 from gracelang.robots import resolve_robot
-from gracelang.robots.shipped import path_of
 from gracelang.sim import FloatingHand
 from gracelang.sim.handgrasps import grasp_in_object
-
-# A gripper no URDF knows: boxes only (as tests/runner/test_robot_option.py's).
-BOX_GRIPPER = """
-[gripper]
-tcp_depth = 0.12
-fingertip_depth = 0.13
-max_opening = 0.09
-pregrasp_distance = 0.05
-collision_padding = 0.002
-closing_force = 40.0
-finger = { mount_depth = 0.07, length = 0.06, thickness = 0.02, width = 0.02 }
-pad = { length = 0.02, width = 0.02 }
-palm = { center = [0.0, 0.0, 0.035], half_extents = [0.07, 0.03, 0.035] }
-
-[[gripper.joints]]
-name = "stroke"
-open = 0.045
-closed = 0.0
-"""
+from tests.robots.box_gripper import write_box_robot
 
 
 @pytest.fixture
 def boxes(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     """A Panda arm with a box gripper, and an empty user cache."""
     monkeypatch.setenv("GRACELANG_CACHE", str(tmp_path / "cache"))
-    panda = path_of("panda").read_text(encoding="utf-8")
-    path = tmp_path / "boxes.toml"
-    text = panda[: panda.index("[gripper]")] + BOX_GRIPPER
-    path.write_text(text.replace('name = "panda"', 'name = "boxes"'), encoding="utf-8")
-    return path
+    return write_box_robot(tmp_path)
 
 
 def _grasps() -> torch.Tensor:

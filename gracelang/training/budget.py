@@ -20,44 +20,24 @@ class Budget:
     seed: int = 0
 
 
+# each option of `Budget` but the seed, and its help ({} is the default)
+_OPTIONS = (
+    ("train", "training object instances (default {})"),
+    ("heldout", "held-out-kind instances, measured only (default {})"),
+    ("grasps", "grasps labelled per instance (default {})"),
+    ("epochs", "training epochs (default {})"),
+    ("workers", "labelling processes (default {}; 0: this one)"),
+)
+
+
 def add_budget_arguments(parser: argparse.ArgumentParser) -> None:
     """The budget's options, with the defaults of `Budget`."""
     b = Budget()
-    parser.add_argument(
-        "--train",
-        type=int,
-        default=b.train,
-        metavar="N",
-        help=f"training object instances (default {b.train})",
-    )
-    parser.add_argument(
-        "--heldout",
-        type=int,
-        default=b.heldout,
-        metavar="N",
-        help=f"held-out-kind instances, measured only (default {b.heldout})",
-    )
-    parser.add_argument(
-        "--grasps",
-        type=int,
-        default=b.grasps,
-        metavar="N",
-        help=f"grasps labelled per instance (default {b.grasps})",
-    )
-    parser.add_argument(
-        "--epochs",
-        type=int,
-        default=b.epochs,
-        metavar="N",
-        help=f"training epochs (default {b.epochs})",
-    )
-    parser.add_argument(
-        "--workers",
-        type=int,
-        default=b.workers,
-        metavar="N",
-        help=f"labelling processes (default {b.workers}; 0: this one)",
-    )
+    for name, text in _OPTIONS:
+        default = getattr(b, name)
+        parser.add_argument(
+            f"--{name}", type=int, default=default, metavar="N", help=text.format(default)
+        )
     parser.add_argument("--seed", type=int, default=b.seed, help="seed of every random choice")
 
 

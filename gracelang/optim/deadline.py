@@ -109,16 +109,16 @@ class Deadline:
 @dataclass
 class RoundCost:
     """[s] a round of work on `count` units is expected to take: the last round's cost, of which
-    FIXED_SHARE does not shrink with the count (before any round, `first_estimate` per unit)."""
+    FIXED_SHARE does not shrink with the count (before any round, a round of `most` units at
+    `first_estimate` per unit, with the same fixed share)."""
 
-    first_estimate: float  # [s] per unit before any round is seen
+    first_estimate: float  # [s] per unit of a whole round, before any round is seen
+    most: int  # the units of a whole round
     last: tuple[int, float] | None = None  # (count, seconds) of the last round
 
     def observe(self, count: int, seconds: float) -> None:
         self.last = (count, seconds)
 
     def __call__(self, count: int) -> float:
-        if self.last is None:
-            return self.first_estimate * count
-        seen, seconds = self.last
+        seen, seconds = self.last or (self.most, self.first_estimate * self.most)
         return seconds * (FIXED_SHARE + (1 - FIXED_SHARE) * count / seen)

@@ -75,7 +75,7 @@ def evolve(
     count = 0
     clock = deadline or Deadline()
     keep = len(start.grasps)
-    cost = RoundCost(clock.round_cost(settings.perturbations))  # by the parents perturbed
+    cost = RoundCost(clock.round_cost(settings.perturbations), keep)  # by the parents perturbed
     along = 0.0  # progress along the schedule, never decreasing
     for t in range(1, settings.steps + 1):
         parents = clock.affordable(cost, keep)

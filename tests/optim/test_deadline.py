@@ -104,10 +104,11 @@ def test_affordable_counts_the_rounds_that_end_within_the_budget(
 
 
 def test_a_round_cost_keeps_its_fixed_share_when_the_count_shrinks() -> None:
-    cost = deadline_module.RoundCost(first_estimate=0.01)
+    cost = deadline_module.RoundCost(first_estimate=0.01, most=50)
     assert cost(50) == pytest.approx(0.5)
-    cost.observe(50, 0.2)
     share = deadline_module.FIXED_SHARE
+    assert cost(10) == pytest.approx(0.5 * (share + (1 - share) * 10 / 50))  # before any round
+    cost.observe(50, 0.2)
     assert cost(50) == pytest.approx(0.2)
     assert cost(10) == pytest.approx(0.2 * (share + (1 - share) * 10 / 50))
     assert cost(10) > 0.2 * 10 / 50  # never the linear share alone

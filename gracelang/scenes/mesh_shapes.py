@@ -268,11 +268,65 @@ def cross(rng):
     return Shape("cross", _join(trimesh.creation.box([a, w, w]), trimesh.creation.box([w, a, w])))
 
 
+# Thin shapes lying on their side: 1.5-4 cm thick, 8-20 cm long (a person pinches them from
+# above, across their thickness).
+
+
+def rod(rng):
+    r = _u(rng, 0.0075, 0.02)
+    return Shape("rod", _lying(trimesh.creation.cylinder(r, _u(rng, 0.08, 0.2), sections=24)))
+
+
+def thin_capsule(rng):
+    r = _u(rng, 0.0075, 0.015)
+    return Shape("thin_capsule", _lying(trimesh.creation.capsule(_u(rng, 0.07, 0.16), r)))
+
+
+def marker(rng):
+    """A felt marker: a round body, a cap a little wider at one end, a cone to the nib (its
+    base a little inside the body's end, so that no vertex is shared by the two)."""
+    r, length = _u(rng, 0.008, 0.011), _u(rng, 0.11, 0.14)
+    cap = 0.35 * length
+    body = _moved(trimesh.creation.cylinder(r, length - cap, sections=24), [0, 0, -cap / 2])
+    top = _moved(
+        trimesh.creation.cylinder(r + 0.0015, cap, sections=24), [0, 0, length / 2 - cap / 2]
+    )
+    nib = _revolve([(0, 0), (0.95 * r, 0), (0.3 * r, 0.012), (0, 0.012)], sections=24)
+    nib = _moved(nib, [0, 0, -length / 2], [1, 0, 0], np.pi)
+    return Shape("marker", _lying(_join(body, top, nib)))
+
+
+def lying_bottle(rng):
+    r, h = _u(rng, 0.015, 0.02), _u(rng, 0.12, 0.2)
+    profile = [(0, 0), (r, 0), (r, h * 0.65), (0.55 * r, h * 0.8), (0.55 * r, h), (0, h)]
+    return Shape("lying_bottle", _moved(_revolve(profile), [0, 0, -h / 2], [0, 1, 0], np.pi / 2))
+
+
+def square_bar(rng):
+    w, t = _u(rng, 0.015, 0.04), _u(rng, 0.015, 0.03)
+    return Shape("square_bar", trimesh.creation.box([_u(rng, 0.08, 0.2), w, t]))
+
+
+def hex_rod(rng):
+    r = _u(rng, 0.009, 0.018)
+    return Shape("hex_rod", _lying(trimesh.creation.cylinder(r, _u(rng, 0.08, 0.2), sections=6)))
+
+
+LYING_THIN: tuple[Callable[[np.random.Generator], Shape], ...] = (
+    rod, thin_capsule, marker, lying_bottle, square_bar, hex_rod,
+)  # fmt: skip
+
+
 GENERATORS: tuple[Callable[[np.random.Generator], Shape], ...] = (
     box, tall_box, cylinder, capsule, cone, frustum, mug, cup, small_bowl, bottle, ring, l_shape,
     t_shape, star, random_prism, random_hull, hex_prism, ellipsoid, hammer, dumbbell, wedge,
-    bracket, pipe, cross,
+    bracket, pipe, cross, *LYING_THIN,
 )  # fmt: skip
+
+
+def lying_indices() -> tuple[int, ...]:
+    """Indices into GENERATORS of the thin shapes that lie on their side (the capsule too)."""
+    return tuple(GENERATORS.index(g) for g in (capsule, *LYING_THIN))
 
 
 def make_shape(index: int, seed: int) -> Shape:

@@ -10,7 +10,7 @@ import pytest
 import trimesh
 
 from gracelang.scenes import SceneError, load_scene
-from gracelang.scenes.mesh_shapes import make_shape, write_shape_scene
+from gracelang.scenes.mesh_shapes import GENERATORS, lying_indices, make_shape, write_shape_scene
 from gracelang.scenes.meshes import MeshFileError, MeshWarning
 
 SCENE = """[scene]
@@ -88,11 +88,21 @@ def test_bad_object_tables_name_the_key(tmp_path, keys, match):
 
 
 def test_every_generated_shape_passes_the_checks():
-    for index in range(24):
+    for index in range(len(GENERATORS)):
         shape = make_shape(index, 100 + index)
         assert shape.mesh.is_watertight, shape.name
         assert 0.005 < shape.mesh.extents.max() < 0.3, shape.name
         assert abs(shape.mesh.bounds[0, 2]) < 1e-9, shape.name
+
+
+def test_the_lying_thin_shapes_are_thin_long_and_lie_along_x():
+    for index in lying_indices()[1:]:  # the capsule (first) may be up to 5 cm thick
+        for seed in range(10):
+            shape = make_shape(index, seed)
+            length, width, height = shape.mesh.extents
+            assert 0.08 <= length <= 0.21, shape.name
+            assert min(width, height) >= 0.015 and max(width, height) <= 0.041, shape.name
+            assert shape.mesh.is_watertight, shape.name
 
 
 def test_a_mesh_scene_survives_the_writer(tmp_path):

@@ -1,0 +1,115 @@
+"""Firm success of the chosen grasps, and of the same grasps perturbed by ±1 cm and ±15°.
+
+    python benchmarks/bench_robustness.py                 # handover on shelf, diner, box, bowl
+    python benchmarks/bench_robustness.py --rules rules/sec.grace \
+        --scenes gen-shelf:500-502 gen-table:500-502 --draws 4
+
+Each scene is one run of the main job (`gracec RULES --scene S --seed 0`, top 10 executed, no
+pictures): its executed grasps are the unperturbed figure. Each of them is then executed again
+(PyBullet, the arm, from the same reset scene) `--draws` times, moved by `--shift` [m] in a
+direction drawn uniformly on the sphere and turned about its approach axis by an angle drawn
+uniformly in ±`--turn` [°]: a centimetre of perception error and a misjudged yaw. Prints per
+scene the success and firm success of both, then the perturbed grasps that failed, by outcome
+category. The draws are seeded (`--seed`), so a rerun executes the same perturbations.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import tempfile
+import time
+from collections import Counter
+from pathlib import Path
+
+import numpy as np
+
+from gracelang import sim
+from gracelang.experiments.scenesets import expand_scenes
+from gracelang.runner import RunRequest, run_job
+from gracelang.runner.display import Display
+from gracelang.sim.execute import execute_grasp
+
+SCENES = ("shelf", "diner", "box", "bowl")
+
+
+def perturbations(count: int, shift: float, turn: float, rng: np.random.Generator) -> np.ndarray:
+    """(count, 4, 4) transforms in the grasp frame: a move of `shift` [m] in a uniform direction,
+    then a turn about +z (the approach) uniform in ±`turn` [rad]."""
+    direction = rng.normal(size=(count, 3))
+    direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+    angle = rng.uniform(-turn, turn, count)
+    out = np.tile(np.eye(4), (count, 1, 1))
+    c, s = np.cos(angle), np.sin(angle)
+    out[:, 0, 0], out[:, 0, 1], out[:, 1, 0], out[:, 1, 1] = c, -s, s, c
+    out[:, :3, 3] = shift * direction
+    return out
+
+
+def run_scene(args: argparse.Namespace, scene: str, out: Path) -> tuple[list, list, str]:
+    """The executed grasps' (T_world_grasp, outcome) unperturbed and perturbed, and the target."""
+    request = RunRequest(
+        args.rules, scene, overrides={"seed": args.seed}, top=args.top,
+        out=out / scene.replace(":", "_"), render=False,
+    )  # fmt: skip
+    run = run_job(request, Display(quiet=True))
+    report = run.report
+    if run.result is None or not report.executed:
+        return [], [], report.target
+    grasps = run.result.grasps.detach().numpy()
+    chosen = [(grasps[g.rank - 1], g) for g in report.executed]
+    rng = np.random.default_rng(args.seed)
+    moved = []
+    with sim.build_world(scene) as world:
+        for k, (T, _) in enumerate(chosen):
+            for j, dT in enumerate(perturbations(args.draws, args.shift, args.turn, rng)):
+                outcome = execute_grasp(world, T @ dT, report.target, seed=k * args.draws + j)
+                moved.append(outcome)
+    return chosen, moved, report.target
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--rules", type=Path, default=Path("rules/handover.grace"))
+    parser.add_argument("--scenes", nargs="+", default=list(SCENES))
+    parser.add_argument("--top", type=int, default=10)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--draws", type=int, default=4, help="perturbations per grasp")
+    parser.add_argument("--shift", type=float, default=0.01, help="[m] the move's length")
+    parser.add_argument("--turn", type=float, default=15.0, help="[deg] the largest turn")
+    args = parser.parse_args()
+    args.turn = math.radians(args.turn)
+    rows, failures = [], Counter()
+    with tempfile.TemporaryDirectory(prefix="bench_robustness_") as tmp:
+        for scene in expand_scenes(args.scenes):
+            start = time.perf_counter()
+            chosen, moved, target = run_scene(args, scene, Path(tmp))
+            plain = [g for _, g in chosen]
+            rows.append(
+                (scene, target, len(plain), sum(g.success for g in plain),
+                 sum(bool(g.firm) for g in plain), len(moved),
+                 sum(o.success for o in moved), sum(o.firm for o in moved))
+            )  # fmt: skip
+            failures.update(f"{o.category}: {o.detail.split(':')[0]}" for o in moved if not o.firm)
+            print(f"{scene}: done in {time.perf_counter() - start:.0f} s", flush=True)
+    print(
+        f"\n{args.rules}, seed {args.seed}, top {args.top}; perturbed {args.draws} times each "
+        f"by {args.shift * 100:g} cm and up to {math.degrees(args.turn):g}° about the approach\n"
+    )
+    print("| scene | target | executed | success | firm | perturbed | success | firm |")
+    print("|---|---|---|---|---|---|---|---|")
+    for scene, target, *counts in rows:
+        print(f"| {scene} | {target} | " + " | ".join(str(c) for c in counts) + " |")
+    total = [sum(r[i] for r in rows) for i in range(2, 8)]
+    print("| all | | " + " | ".join(str(c) for c in total) + " |")
+    if total[0] and total[3]:
+        print(f"\nfirm: {total[2] / total[0]:.1%} unperturbed, {total[5] / total[3]:.1%} perturbed")
+    print("\nperturbed grasps not firm, by outcome:")
+    for what, n in failures.most_common():
+        print(f"  {n:4d}  {what}")
+    if not failures:
+        print("  none")
+
+
+if __name__ == "__main__":
+    main()

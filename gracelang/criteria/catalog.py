@@ -8,6 +8,7 @@ here and imports `module` only when a criterion is created. Each criterion class
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 from gracelang.schema.params import BackendSchema, Param
@@ -53,6 +54,23 @@ BUILTINS: dict[str, Builtin] = {
             Param("points", "integer", 512, "object points sampled per grasp", 16, 8192),
             Param("temperature", "number", 1.0, "divides the logit", 0.0, None, low_open=True),
             Param("seed", "integer", 0, "seed of the deterministic point sampling", 0, None),
+            Param(
+                "shift",
+                "length",
+                0.0,
+                "robustness: p is the mean over the grasp moved this far both ways along each "
+                "axis (and turned by `turn`); 0: the grasp alone",
+                0.0,
+                0.05,
+            ),
+            Param(
+                "turn",
+                "angle",
+                0.0,
+                "robustness: the grasp also turned this far both ways about its approach",
+                0.0,
+                math.pi / 2,
+            ),
         ),
         _builtin(
             "stability.antipodal",

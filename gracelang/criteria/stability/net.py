@@ -11,6 +11,7 @@ from gracelang.criteria.catalog import builtin_params
 from gracelang.criteria.hand import context_hand
 from gracelang.criteria.logit_ops import logit_and
 from gracelang.criteria.registry import register
+from gracelang.criteria.stability import robust
 from gracelang.criteria.stability.features import (
     contact_gate,
     gate_radius,
@@ -39,6 +40,7 @@ class NetStability(Criterion):
     the context robot's gripper's (`weights.weights_for`), trained on that gripper's
     floating-hand close-and-shake trials by `gracelang.training` (docs/stability.md).
     Gradients w.r.t. the grasp flow through the selected points' coordinates (float32 inside).
+    With `shift` or `turn` set, p is the mean over the grasp's small moves (`robust.py`).
     """
 
     params = builtin_params("stability.net")
@@ -69,4 +71,8 @@ class NetStability(Criterion):
                 out.append(logit_and(net, contact_gate(T, pool_p, nearest, centre, radius)))
             return torch.cat(out)
 
-        return one_thread(evaluate, T_world_grasp)
+        moves = robust.stencil(float(s["shift"]), float(s["turn"]))
+        if len(moves) == 1:
+            return one_thread(evaluate, T_world_grasp)
+        logits = one_thread(evaluate, robust.moved(T_world_grasp, moves))
+        return robust.mean_probability_logit(logits.reshape(len(T_world_grasp), len(moves)))

@@ -14,6 +14,7 @@ points, without gradients (scoring) and with them (optimisation steps).
 from __future__ import annotations
 
 import argparse
+import math
 from pathlib import Path
 
 import numpy as np
@@ -26,6 +27,16 @@ from gracelang.training.dataset import load_chunks, load_packed
 from gracelang.training.metrics import accuracy, criterion_logits, roc_auc
 
 HELDOUT = Path(__file__).resolve().parents[1] / "gracelang/criteria/stability/weights/heldout.npz"
+ROBUST = {"shift": 0.01, "turn": math.radians(15)}  # the robust net: 1 cm, 15° (9 poses)
+
+
+def classifiers(points: int = 512) -> list[tuple[str, object]]:
+    """(label, criterion): the net, the robust net, the analytic classifier."""
+    return [
+        ("stability.net", NetStability(points=points)),
+        ("net, 1 cm / 15°", NetStability(points=points, **ROBUST)),
+        ("stability.antipodal", AntipodalStability(points=points)),
+    ]
 
 
 def heldout_of(robot: str) -> Path:
@@ -48,13 +59,13 @@ def report_accuracy(data, robot: str = "panda") -> None:
         f"({', '.join(sorted(set(data.kinds)))}), {data.labels.mean():.1%} held"
     )
     print(f"{'classifier':<22}{'subset':<12}{'grasps':>7}{'held':>7}{'accuracy':>10}{'ROC AUC':>9}")
-    for crit in (NetStability(), AntipodalStability()):
+    for label, crit in classifiers():
         logits = criterion_logits(crit, data, robot)
         for subset in ("all", *sorted(set(data.kinds))):
             m = np.ones(len(kinds), bool) if subset == "all" else kinds == subset
             acc, auc = accuracy(logits[m], data.labels[m]), roc_auc(logits[m], data.labels[m])
             print(
-                f"{crit.name:<22}{subset:<12}{m.sum():>7}{data.labels[m].mean():>7.0%}"
+                f"{label:<22}{subset:<12}{m.sum():>7}{data.labels[m].mean():>7.0%}"
                 f"{acc:>10.3f}{auc:>9.3f}"
             )
 
@@ -71,7 +82,7 @@ def grasps_for_speed(data, count: int) -> tuple[torch.Tensor, object]:
 def report_speed(data, batch: int, repeats: int) -> None:
     T, ctx = grasps_for_speed(data, batch)
     print(f"speed, {batch} grasps, 512 object points, median of {repeats}:")
-    for crit in (NetStability(points=512), AntipodalStability(points=512)):
+    for label, crit in classifiers(512):
         with torch.no_grad():
             t = median_seconds(lambda c=crit: c.logits(T, ctx), repeats, warmup=True)
         small = T[: batch // 10].clone().requires_grad_(True)
@@ -79,7 +90,7 @@ def report_speed(data, batch: int, repeats: int) -> None:
             lambda c=crit, s=small: c.logits(s, ctx).sum().backward(), repeats, warmup=True
         )
         print(
-            f"  {crit.name:<22}{batch / t:>10.0f} grasps/s scoring, "
+            f"  {label:<22}{batch / t:>10.0f} grasps/s scoring, "
             f"{len(small) / tg:>8.0f} grasps/s with gradients"
         )
 

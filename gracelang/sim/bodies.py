@@ -13,6 +13,7 @@ from gracelang.scenes.objects import PartedObject
 from gracelang.sim.assets import write_object_assets
 
 OBJECT_FRICTION = 0.8
+OBJECT_SPINNING_FRICTION, OBJECT_ROLLING_FRICTION = 0.002, 0.0005
 FIXTURE_FRICTION = 0.6
 PART_COLORS = {  # rgb per part name, so pictures show where handles are
     "handle": (0.25, 0.35, 0.75),
@@ -130,8 +131,8 @@ def add_object(
         body,
         -1,
         lateralFriction=OBJECT_FRICTION if friction is None else friction,
-        spinningFriction=0.002,
-        rollingFriction=0.0005,
+        spinningFriction=OBJECT_SPINNING_FRICTION,
+        rollingFriction=OBJECT_ROLLING_FRICTION,
         physicsClientId=client,
     )
     if not fixed:  # resting clutter sleeps and costs nothing until touched

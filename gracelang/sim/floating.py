@@ -35,6 +35,32 @@ SHAKE_AMPLITUDE = 0.02  # [m] along the approach axis and world z
 SHAKE_ANGLE = 0.35  # [rad] about the closing axis
 SHAKE_FREQUENCY = 2.5  # [Hz]
 PENETRATION = 0.002  # [m] allowed while moving in
+APPROACH_CHECKS = 6  # poses checked from the pre-grasp to the grasp, both included
+
+
+def approach_poses(
+    T_object_grasp: np.ndarray, T_grasp_body: np.ndarray, back: float
+) -> list[np.ndarray]:
+    """The hand body's poses (4, 4) straight in from the pre-grasp `back` [m] behind the grasp
+    to the grasp, where every engine checks the approach kinematically."""
+    return [
+        translate(T_object_grasp, (0, 0, -back * (1 - s))) @ T_grasp_body
+        for s in np.linspace(0.0, 1.0, APPROACH_CHECKS)
+    ]
+
+
+def shaken_pose(T_hand: np.ndarray, t: float, R_grasp_body: np.ndarray) -> np.ndarray:
+    """The hand body's pose at time t [s] of the shake from its grasp pose T_hand (4, 4): along
+    the approach and world z, turned about the closing axis (grasp x), both by the grasp
+    frame's axes in the body's frame (R_grasp_body)."""
+    approach = R_grasp_body.T @ np.array([0.0, 0.0, 1.0])  # grasp +z in the body
+    phase = np.sin(2 * np.pi * SHAKE_FREQUENCY * t)
+    T = translate(T_hand, approach * (SHAKE_AMPLITUDE * phase))
+    T[2, 3] += SHAKE_AMPLITUDE * np.cos(2 * np.pi * SHAKE_FREQUENCY * t)
+    c, s = np.cos(SHAKE_ANGLE * phase), np.sin(SHAKE_ANGLE * phase)
+    R = np.eye(4)
+    R[:3, :3] = R_grasp_body.T @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]]) @ R_grasp_body
+    return T @ R
 
 
 class FloatingHand:
@@ -48,9 +74,8 @@ class FloatingHand:
         self._folder = Path(tempfile.mkdtemp(prefix="gracelang_hand_"))
         # the generated assets go even if the object is never closed (also at interpreter exit)
         weakref.finalize(self, shutil.rmtree, self._folder, ignore_errors=True)
-        R_grasp_body = self.gripper.T_grasp_base[:3, :3]
-        self._approach = R_grasp_body.T @ np.array([0.0, 0.0, 1.0])  # grasp +z in the body
-        self._R_grasp_body = R_grasp_body
+        self._R_grasp_body = self.gripper.T_grasp_base[:3, :3]
+        self.last_sink = 0.0  # [m] the deepest finger contact when the last trial closed
         self._build()
 
     def _build(self) -> None:
@@ -108,8 +133,7 @@ class FloatingHand:
         pb.setGravity(0, 0, 0, physicsClientId=c)
         self._hand.open()
         T_grasp_body, back = self._hand.T_grasp_body, self.gripper.pregrasp_distance
-        for s in np.linspace(0.0, 1.0, 6):  # straight in from the pre-grasp, checked kinematically
-            T = translate(T_object_grasp, (0, 0, -back * (1 - s))) @ T_grasp_body
+        for T in approach_poses(T_object_grasp, T_grasp_body, back):
             self._place(T, teleport=True)
             if self._penetrating():
                 return TrialOutcome.failed(GRASP_FAILURE, "collision on the approach", {})
@@ -118,11 +142,23 @@ class FloatingHand:
         for _ in range(CLOSE_STEPS):
             pb.stepSimulation(physicsClientId=c)
         closed = self._in_hand()
+        self.last_sink = self._finger_sink()
         pb.setGravity(0, 0, -9.81, physicsClientId=c)
         for k in range(SHAKE_STEPS):
-            self._place(self._shaken(T_hand, k * TIME_STEP), teleport=False)
+            self._place(shaken_pose(T_hand, k * TIME_STEP, self._R_grasp_body), teleport=False)
             pb.stepSimulation(physicsClientId=c)
         return replace(self._verdict(), grip=grip.in_hand(*closed, *self._in_hand(), 0.0))
+
+    def _finger_sink(self) -> float:
+        """[m] how deep the finger contacts sink into the object, the deepest of them."""
+        depths = [
+            -p[8]
+            for link in self._hand.finger_links
+            for p in pb.getContactPoints(
+                self.hand, self.object, link, -1, physicsClientId=self.client
+            )
+        ]
+        return max([0.0, *depths])
 
     def _in_hand(self) -> tuple[np.ndarray, np.ndarray]:
         """(T_world_grip, T_world_object), each (4, 4): what gracelang.sim.grip compares."""
@@ -136,21 +172,6 @@ class FloatingHand:
             for link in self._hand.finger_links
         ]
         return grip.grip_frame(T_world_tcp, np.array(fingers)), bodies.body_pose(c, self.object)
-
-    def _shaken(self, T_hand: np.ndarray, t: float) -> np.ndarray:
-        """The hand's pose at time t: along the approach and world z, turned about the closing
-        axis (grasp x), both by the grasp frame's axes in the body's frame."""
-        phase = np.sin(2 * np.pi * SHAKE_FREQUENCY * t)
-        T = translate(T_hand, self._approach * (SHAKE_AMPLITUDE * phase))
-        T[2, 3] += SHAKE_AMPLITUDE * np.cos(2 * np.pi * SHAKE_FREQUENCY * t)
-        c, s = np.cos(SHAKE_ANGLE * phase), np.sin(SHAKE_ANGLE * phase)
-        R = np.eye(4)
-        R[:3, :3] = (
-            self._R_grasp_body.T
-            @ np.array([[1, 0, 0], [0, c, -s], [0, s, c]])
-            @ (self._R_grasp_body)
-        )
-        return T @ R
 
     def _verdict(self) -> TrialOutcome:
         for link in self._hand.finger_links:

@@ -1,0 +1,342 @@
+"""Floating-hand trials in MuJoCo: the protocol and outcome of gracelang.sim.floating, in a
+second physics engine, so that a label can be checked against another contact model.
+
+The model is built per object from the project's own files: the gripper's URDF (the Panda
+hand's of gracelang.sim.assets, or a described gripper's from gracelang.sim.robot_urdf),
+compiled by MuJoCo, given a free joint and welded to a mocap body that the trial moves; the
+object is the same convex pieces PyBullet collides, with the same mass and centre of mass.
+Each finger joint is pushed closed by an actuator whose force is the gripper's closing force
+(damped so that the fingers close in about the time PyBullet's do); a described gripper's
+mimic joints follow the actuated one through MuJoCo's joint equalities.
+
+Friction: PyBullet combines a pair's coefficients by product (lateral) and cross products
+(spinning, rolling); MuJoCo takes the larger geom's unless one has priority. The hand's geoms
+get priority and the pair's PyBullet values, so each contact has the same coefficients in both
+engines.
+
+MuJoCo is an optional dependency: `pip install 'gracelang[mujoco]'`.
+"""
+
+from __future__ import annotations
+
+import shutil
+import tempfile
+import time
+import weakref
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gracelang.errors import BackendUnavailableError
+from gracelang.geometry.gripper import DEFAULT, RobotLike, gripper_model
+from gracelang.scenes.objects import PartedObject, make_object
+from gracelang.sim import grip
+from gracelang.sim.assets import write_hand_urdf
+from gracelang.sim.bodies import (
+    OBJECT_FRICTION,
+    OBJECT_ROLLING_FRICTION,
+    OBJECT_SPINNING_FRICTION,
+)
+from gracelang.sim.execute import CLOSE_FORCE, HELD_DISTANCE
+from gracelang.sim.floating import (
+    CLOSE_STEPS,
+    PENETRATION,
+    SHAKE_STEPS,
+    approach_poses,
+    shaken_pose,
+)
+from gracelang.sim.outcome import GRASP_FAILURE, SIM_ERROR, SUCCESS, TrialOutcome
+from gracelang.sim.robot import FINGER_FRICTION, FINGER_OPEN, FINGER_SPINNING_FRICTION
+from gracelang.sim.world import TIME_STEP
+
+BULLET_DEFAULT_FRICTION = 0.5  # PyBullet's lateral friction of a link nothing sets: the palm
+SUBSTEPS = 4  # MuJoCo steps per protocol step (TIME_STEP): a stiffer, steadier contact
+FINGER_SPEED = 0.4  # [m/s] closing speed the damping allows at the closing force
+# in MuJoCo steps: the stiffest contact and weld that stay stable (MuJoCo's solref guide);
+# finger contacts then sink a fraction of a millimetre at the closing force
+STIFFEST = 2.0
+PANDA_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
+PANDA_FINGERS = ("panda_leftfinger", "panda_rightfinger")
+HAND, OBJECT, TARGET = "gracelang_hand", "gracelang_object", "gracelang_target"
+
+
+def import_mujoco() -> Any:
+    """The mujoco module, or an error that says how to install it."""
+    try:
+        import mujoco
+    except ImportError as e:
+        raise BackendUnavailableError(
+            "mujoco", "MuJoCo is not installed", "pip install 'gracelang[mujoco]'"
+        ) from e
+    return mujoco
+
+
+def bullet_friction(a: tuple[float, float, float], b: tuple[float, float, float]) -> list[float]:
+    """[sliding, torsional, rolling] of a contact between two PyBullet bodies whose (lateral,
+    spinning, rolling) are `a` and `b`: Bullet's combination rules (btManifoldResult)."""
+    lateral = min(a[0] * b[0], 10.0)
+    spinning = min(a[1] * b[0] + a[0] * b[1], 10.0)
+    rolling = min(a[2] * b[0] + a[0] * b[2], 10.0)
+    return [lateral, spinning, rolling]
+
+
+class MujocoHand:
+    """One object and a robot's gripper (the Panda by default) in a MuJoCo model, reset
+    exactly per trial: the interface of gracelang.sim.floating.FloatingHand."""
+
+    def __init__(self, obj: PartedObject | str, robot: RobotLike | None = None, **params: float):
+        self.mj = import_mujoco()
+        self.model = make_object(obj, **params) if isinstance(obj, str) else obj
+        self.gripper = DEFAULT if robot is None else gripper_model(robot)
+        self._folder = Path(tempfile.mkdtemp(prefix="gracelang_mujoco_"))
+        weakref.finalize(self, shutil.rmtree, self._folder, ignore_errors=True)
+        self.last_sink = 0.0  # [m] the deepest finger contact when the last trial closed
+        self._T_grasp_body = self.gripper.T_grasp_base
+        self._R_grasp_body = self._T_grasp_body[:3, :3]
+        self.m = self._compile()
+        self.d = self.mj.MjData(self.m)
+        self._index()
+
+    # -- the model ------------------------------------------------------------------------
+
+    def _compile(self) -> Any:
+        mj = self.mj
+        g = self.gripper.robot.gripper
+        self._panda = g == DEFAULT.robot.gripper
+        if not self._panda and g.urdf is None:
+            raise ValueError(f"{self.gripper.robot.name}: MuJoCo needs the gripper's URDF")
+        if self._panda:
+            urdf = Path(write_hand_urdf(self._folder))
+        else:
+            from gracelang.sim.robot_urdf import write_gripper_urdf
+
+            urdf = write_gripper_urdf(self.gripper.robot, self._folder)
+        spec = mj.MjSpec.from_file(str(urdf))
+        spec.option.timestep = TIME_STEP / SUBSTEPS
+        spec.option.integrator = mj.mjtIntegrator.mjINT_IMPLICITFAST
+        spec.option.cone = mj.mjtCone.mjCONE_ELLIPTIC
+        spec.option.gravity = [0.0, 0.0, 0.0]
+        root = spec.worldbody.first_body()
+        root.name = HAND
+        root.add_freejoint()
+        self._add_fingers(spec)
+        pad = (FINGER_FRICTION, FINGER_SPINNING_FRICTION, 0.0)
+        palm = (BULLET_DEFAULT_FRICTION, 0.0, 0.0)
+        thing = (OBJECT_FRICTION, OBJECT_SPINNING_FRICTION, OBJECT_ROLLING_FRICTION)
+        fingers = set(self._finger_bodies)
+        for geom in spec.geoms:  # the hand's (the URDF's collision geometry only)
+            geom.contype, geom.conaffinity = 1, 0  # touches the object, not itself
+            geom.priority, geom.condim = 1, 6
+            geom.margin = geom.gap = 0.0
+            geom.solref = [STIFFEST * spec.option.timestep, 1.0]
+            geom.friction = bullet_friction(pad if geom.parent.name in fingers else palm, thing)
+        self._add_object(spec)
+        target = spec.worldbody.add_body(name=TARGET, mocap=True)
+        target.name = TARGET
+        weld = spec.add_equality(
+            type=mj.mjtEq.mjEQ_WELD,
+            objtype=mj.mjtObj.mjOBJ_BODY,
+            name1=HAND,
+            name2=TARGET,
+        )
+        weld.solref = [STIFFEST * spec.option.timestep, 1.0]
+        return spec.compile()
+
+    def _add_fingers(self, spec: Any) -> None:
+        """An actuator pushing each driven finger joint closed with the closing force; a
+        described gripper's mimic joints tied to its actuated one."""
+        mj = self.mj
+        g = self.gripper.robot.gripper
+        if self._panda:
+            self._finger_bodies = PANDA_FINGERS
+            driven = [(j, CLOSE_FORCE, -1.0) for j in PANDA_JOINTS]
+            self._open = {j: FINGER_OPEN for j in PANDA_JOINTS}
+        else:
+            raise NotImplementedError("MuJoCo floating hand: only the Panda hand so far")
+        for name, force, direction in driven:
+            act = spec.add_actuator(name=f"close_{name}", target=name)
+            act.trntype = mj.mjtTrn.mjTRN_JOINT
+            act.gaintype = mj.mjtGain.mjGAIN_FIXED
+            act.biastype = mj.mjtBias.mjBIAS_AFFINE
+            act.gainprm[0] = direction * force  # ctrl 1: the closing force towards closed
+            act.biasprm[2] = -force / FINGER_SPEED  # damping: at most FINGER_SPEED
+            act.forcelimited = True
+            act.forcerange = [-force, force]
+            act.ctrlrange = [0.0, 1.0]
+        del g
+
+    def _add_object(self, spec: Any) -> None:
+        """The object's convex pieces as mesh geoms of one free body, each piece's share of
+        the mass by volume (MuJoCo hulls each mesh, as PyBullet does each OBJ group)."""
+        body = spec.worldbody.add_body(name=OBJECT)
+        body.add_freejoint()
+        volumes = np.array([p.hull.volume for p in self.model.pieces])
+        for k, (piece, volume) in enumerate(zip(self.model.pieces, volumes, strict=True)):
+            name = f"piece{k}"
+            spec.add_mesh(name=name, uservert=np.asarray(piece.hull.vertices).ravel().tolist())
+            geom = body.add_geom(name=name, type=self.mj.mjtGeom.mjGEOM_MESH, meshname=name)
+            geom.mass = float(self.model.mass * volume / volumes.sum())
+            geom.contype, geom.conaffinity = 0, 1
+            geom.margin = geom.gap = 0.0
+            geom.condim = 6
+            geom.solref = [STIFFEST * TIME_STEP / SUBSTEPS, 1.0]
+            geom.friction = [OBJECT_FRICTION, OBJECT_SPINNING_FRICTION, OBJECT_ROLLING_FRICTION]
+
+    def _index(self) -> None:
+        mj, m = self.mj, self.m
+        body = {mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, b): b for b in range(m.nbody)}
+        self._hand, self._object = body[HAND], body[OBJECT]
+        self._target = int(m.body_mocapid[body[TARGET]])
+        self._fingers = [body[n] for n in self._finger_bodies]
+        self._object_geoms = [k for k in range(m.ngeom) if m.geom_bodyid[k] == self._object]
+        in_hand = set(self._hand_bodies(body[HAND]))
+        self._hand_geoms = [k for k in range(m.ngeom) if m.geom_bodyid[k] in in_hand]
+        self._finger_geoms = [
+            [k for k in self._hand_geoms if m.geom_bodyid[k] == f] for f in self._fingers
+        ]
+        self._hand_qpos = int(m.jnt_qposadr[m.body_jntadr[self._hand]])
+        self._object_qpos = int(m.jnt_qposadr[m.body_jntadr[self._object]])
+        self._open_qpos = {
+            int(m.jnt_qposadr[mj.mj_name2id(m, mj.mjtObj.mjOBJ_JOINT, j)]): q
+            for j, q in self._open.items()
+        }
+
+    def _hand_bodies(self, root: int) -> list[int]:
+        parent = self.m.body_parentid
+        out = []
+        for b in range(self.m.nbody):
+            k = b
+            while k > 0 and k != root:
+                k = parent[k]
+            if k == root:
+                out.append(b)
+        return out
+
+    # -- a trial --------------------------------------------------------------------------
+
+    def trial(self, T_object_grasp: np.ndarray) -> TrialOutcome:
+        """Label one grasp (4, 4), given in the object frame (bottom centre, as the library)."""
+        start = time.perf_counter()
+        try:
+            outcome = self._run(np.asarray(T_object_grasp, dtype=float))
+        except self.mj.FatalError as e:
+            outcome = TrialOutcome.failed(SIM_ERROR, f"MuJoCo failed: {e}", {})
+        outcome.timings["total"] = time.perf_counter() - start
+        return outcome
+
+    def trials(self, T_object_grasps: np.ndarray) -> list[TrialOutcome]:
+        """Label a batch (B, 4, 4) of grasps, each from the same reset state."""
+        return [self.trial(T) for T in np.asarray(T_object_grasps, dtype=float).reshape(-1, 4, 4)]
+
+    def _run(self, T_object_grasp: np.ndarray) -> TrialOutcome:
+        mj, m, d = self.mj, self.m, self.d
+        mj.mj_resetData(m, d)
+        m.opt.gravity[:] = 0.0
+        for adr, q in self._open_qpos.items():
+            d.qpos[adr] = q
+        for T in approach_poses(T_object_grasp, self._T_grasp_body, self.gripper.pregrasp_distance):
+            self._place(T, teleport=True)
+            if self._penetration() > PENETRATION:
+                return TrialOutcome.failed(GRASP_FAILURE, "collision on the approach", {})
+        T_hand = T_object_grasp @ self._T_grasp_body
+        d.ctrl[:] = 1.0
+        self._steps(CLOSE_STEPS)
+        closed = self._in_hand()
+        self.last_sink = self._finger_sink()
+        m.opt.gravity[:] = [0.0, 0.0, -9.81]
+        for k in range(SHAKE_STEPS):
+            self._place(shaken_pose(T_hand, k * TIME_STEP, self._R_grasp_body), teleport=False)
+            self._steps(1)
+        verdict = self._verdict()
+        return TrialOutcome(
+            verdict.success,
+            verdict.category,
+            verdict.detail,
+            grip=grip.in_hand(*closed, *self._in_hand(), 0.0),
+        )
+
+    def _steps(self, n: int) -> None:
+        for _ in range(n * SUBSTEPS):
+            self.mj.mj_step(self.m, self.d)
+        if self.d.warning[self.mj.mjtWarning.mjWARN_BADQACC].number:
+            raise self.mj.FatalError("the simulation diverged")
+
+    def _place(self, T_object_body: np.ndarray, teleport: bool) -> None:
+        """The mocap target at the hand body's pose; `teleport` moves the hand there too."""
+        quat = np.empty(4)
+        self.mj.mju_mat2Quat(quat, np.ascontiguousarray(T_object_body[:3, :3]).ravel())
+        self.d.mocap_pos[self._target] = T_object_body[:3, 3]
+        self.d.mocap_quat[self._target] = quat
+        if teleport:
+            a = self._hand_qpos
+            self.d.qpos[a : a + 3] = T_object_body[:3, 3]
+            self.d.qpos[a + 3 : a + 7] = quat
+            self.d.qvel[:] = 0.0
+            self.mj.mj_forward(self.m, self.d)
+
+    def _penetration(self) -> float:
+        """[m] the deepest contact between the hand and the object now (0: none)."""
+        d, deepest = self.d, 0.0
+        hand, obj = set(self._hand_geoms), set(self._object_geoms)
+        for c in d.contact[: d.ncon]:
+            if {c.geom1, c.geom2} & hand and {c.geom1, c.geom2} & obj:
+                deepest = max(deepest, -float(c.dist))
+        return deepest
+
+    def _finger_sink(self) -> float:
+        """[m] how deep the finger contacts sink into the object, the deepest of them."""
+        d, deepest = self.d, 0.0
+        fingers = {k for geoms in self._finger_geoms for k in geoms}
+        for c in d.contact[: d.ncon]:
+            if {c.geom1, c.geom2} & fingers:
+                deepest = max(deepest, -float(c.dist))
+        return deepest
+
+    def _distance(self, geoms: list[int], within: float) -> float:
+        """[m] the nearest of `geoms` to the object, up to `within`."""
+        best = within
+        fromto = np.zeros(6)
+        for a in geoms:
+            for b in self._object_geoms:
+                best = min(best, self.mj.mj_geomDistance(self.m, self.d, a, b, within, fromto))
+        return best
+
+    def _verdict(self) -> TrialOutcome:
+        for geoms in self._finger_geoms:
+            if self._distance(geoms, 2 * HELD_DISTANCE) > HELD_DISTANCE:
+                return TrialOutcome.failed(GRASP_FAILURE, "dropped during the shake", {})
+        return TrialOutcome(True, SUCCESS, "held through the shake", {})
+
+    def _in_hand(self) -> tuple[np.ndarray, np.ndarray]:
+        """(T_world_grip, T_world_object), each (4, 4): what gracelang.sim.grip compares."""
+        T_world_hand = self._pose(self._hand)
+        T_world_tcp = T_world_hand @ np.linalg.inv(self._T_grasp_body) @ self.gripper.T_grasp_tcp
+        fingers = np.array([self.d.xpos[f] for f in self._fingers])
+        return grip.grip_frame(T_world_tcp, fingers), self._pose(self._object)
+
+    def _pose(self, body: int) -> np.ndarray:
+        T = np.eye(4)
+        T[:3, :3] = self.d.xmat[body].reshape(3, 3)
+        T[:3, 3] = self.d.xpos[body]
+        return T
+
+    def close(self) -> None:
+        shutil.rmtree(self._folder, ignore_errors=True)
+
+    def __enter__(self) -> MujocoHand:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+def mujoco_hand_trial(
+    obj: PartedObject | str,
+    T_object_grasp: np.ndarray,
+    robot: RobotLike | None = None,
+    **params: float,
+) -> TrialOutcome:
+    """One MuJoCo floating-hand stability label for an object kind (or model) and a grasp."""
+    with MujocoHand(obj, robot, **params) as lab:
+        return lab.trial(T_object_grasp)

@@ -1,0 +1,79 @@
+"""The MuJoCo floating hand: holds across the middle, drops beside, agrees with PyBullet there."""
+
+from __future__ import annotations
+
+import builtins
+
+import numpy as np
+import pytest
+
+from gracelang.errors import BackendUnavailableError
+from gracelang.sim import GRASP_FAILURE, SUCCESS, FloatingHand
+from gracelang.sim.handgrasps import grasp_in_object
+from gracelang.sim.mujoco_hand import bullet_friction, import_mujoco
+
+ACROSS = {  # (kind, grasp): the fingers close across the object's middle
+    "can": grasp_in_object((0, 0, 0.09), (0, 0, -1), (1, 0, 0)),
+    "box": grasp_in_object((0, 0, 0.06), (1, 0, 0), (0, 1, 0)),
+}
+BESIDE = grasp_in_object((0.15, 0, 0.09), (0, 0, -1), (1, 0, 0))
+
+
+@pytest.fixture(scope="module")
+def labs():
+    pytest.importorskip("mujoco")
+    from gracelang.sim.mujoco_hand import MujocoHand
+
+    made = {kind: (MujocoHand(kind), FloatingHand(kind)) for kind in ACROSS}
+    yield made
+    for pair in made.values():
+        for lab in pair:
+            lab.close()
+
+
+@pytest.mark.parametrize("kind", sorted(ACROSS))
+def test_a_grasp_across_the_middle_holds_firmly_in_both_engines(labs, kind):
+    for lab in labs[kind]:
+        outcome = lab.trial(ACROSS[kind])
+        assert outcome.success and outcome.category == SUCCESS, (type(lab), outcome.detail)
+        assert outcome.firm, (type(lab), outcome.grip)
+
+
+def test_a_grasp_beside_the_can_drops_in_both_engines(labs):
+    for lab in labs["can"]:
+        outcome = lab.trial(BESIDE)
+        assert outcome.category == GRASP_FAILURE and "dropped" in outcome.detail, type(lab)
+
+
+def test_the_palm_into_the_can_is_a_collision_and_trials_repeat_exactly(labs):
+    mujoco_lab = labs["can"][0]
+    palm = mujoco_lab.trial(grasp_in_object((0, 0, 0.04), (0, 0, -1), (1, 0, 0)))
+    assert palm.category == GRASP_FAILURE and "collision" in palm.detail
+    first, again = mujoco_lab.trials(np.stack([ACROSS["can"], ACROSS["can"]]))
+    assert first.grip == again.grip
+
+
+def test_the_finger_contacts_sink_under_a_millimetre_at_the_closing_force(labs):
+    mujoco_lab = labs["box"][0]
+    mujoco_lab.trial(ACROSS["box"])
+    assert 0.0 < mujoco_lab.last_sink < 0.001
+
+
+def test_a_contact_gets_pybullets_combined_friction():
+    lateral, spinning, rolling = bullet_friction((1.5, 0.05, 0.0), (0.8, 0.002, 0.0005))
+    assert lateral == pytest.approx(1.2)
+    assert spinning == pytest.approx(0.05 * 0.8 + 1.5 * 0.002)
+    assert rolling == pytest.approx(1.5 * 0.0005)
+
+
+def test_without_mujoco_the_error_says_how_to_install_it(monkeypatch):
+    real_import = builtins.__import__
+
+    def no_mujoco(name, *args, **kwargs):
+        if name == "mujoco" or name.startswith("mujoco."):
+            raise ImportError("No module named 'mujoco'")
+        return real_import(name, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "__import__", no_mujoco)
+    with pytest.raises(BackendUnavailableError, match=r"pip install 'gracelang\[mujoco\]'"):
+        import_mujoco()

@@ -1,12 +1,14 @@
 """Generate (or resume) the stability dataset: one .npz chunk per object instance.
 
     python -m gracelang.training.generate data/stability --train 400 \
-        --heldout 60 --grasps 40 --workers 2 --seed 0 [--label firm|held] [--robot NAME|FILE]
+        --heldout 60 --grasps 40 --workers 2 --seed 0 [--label firm|held] [--robot NAME|FILE] \
+        [--engine pybullet|mujoco]
 
 `--label firm` (the default) labels a grasp 1 when the floating hand holds it firmly (no 15°
 turn or 1 cm slide in the grip, gracelang.sim.grip); `--label held` when it holds it at all,
 the labelling behind the shipped weights. `--robot` labels with that robot's gripper (a
-shipped name or a description file; the Panda's hand by default).
+shipped name or a description file; the Panda's hand by default). `--engine mujoco` runs the
+floating hand in MuJoCo (`pip install 'gracelang[mujoco]'`) instead of PyBullet.
 
 A chunk is written atomically (temporary file, then rename) as soon as it is labelled, so an
 interrupted run loses at most the chunks in flight; rerunning the same command skips the chunks
@@ -28,7 +30,7 @@ import numpy as np
 
 from gracelang.training import grasps as grasp_module
 from gracelang.training import objects as object_module
-from gracelang.training.label import LABELS, ChunkSpec, make_chunk
+from gracelang.training.label import DEFAULT_ENGINE, ENGINES, LABELS, ChunkSpec, make_chunk
 
 LABELLERS = {
     "held": "gracelang.sim.floating.FloatingHand (close, then shake)",
@@ -78,6 +80,8 @@ def manifest(args: argparse.Namespace) -> dict:
         "perturb_rotation": grasp_module.PERTURB_ROTATION,
         "labeller": LABELLERS[args.label],
         **robot_entries(args.robot),
+        # the default engine's manifests name none (they predate the choice)
+        **({} if args.engine == DEFAULT_ENGINE else {"engine": args.engine}),
     }
 
 
@@ -105,7 +109,16 @@ def check_manifest(folder: Path, wanted: dict) -> None:
 
 def pending(folder: Path, args: argparse.Namespace) -> list[ChunkSpec]:
     specs = [
-        ChunkSpec(args.seed, split, i, args.grasps, args.cloud_points, args.label, args.robot)
+        ChunkSpec(
+            args.seed,
+            split,
+            i,
+            args.grasps,
+            args.cloud_points,
+            args.label,
+            args.robot,
+            args.engine,
+        )
         for split, count in (("heldout", args.heldout), ("train", args.train))
         for i in range(count)
     ]
@@ -161,6 +174,12 @@ def parse(argv: list[str] | None = None) -> argparse.Namespace:
     )
     p.add_argument(
         "--robot", default="", help="label with this robot's gripper (default: the Panda hand)"
+    )
+    p.add_argument(
+        "--engine",
+        choices=ENGINES,
+        default=DEFAULT_ENGINE,
+        help="the floating hand's physics engine (mujoco: pip install 'gracelang[mujoco]')",
     )
     return p.parse_args(argv)
 

@@ -1,6 +1,8 @@
 """One chunk of the dataset: an object instance, its cloud, grasps and floating-hand labels.
 
 The only module of the training package that imports the simulator; it runs in worker processes.
+The trials run in PyBullet (the default, the labels behind the shipped weights) or in MuJoCo
+(`engine`, gracelang.sim.engines).
 Every chunk is fully determined by (seed, split, index), so chunks can be made in any order.
 
 A label is 1 for a firm success (`firm`, the default: held through the shake without turning
@@ -18,6 +20,7 @@ import numpy as np
 
 from gracelang.geometry.gripper import DEFAULT, RobotLike, gripper_model
 from gracelang.scenes.objects import PartedObject
+from gracelang.sim.engines import DEFAULT_ENGINE, ENGINES
 from gracelang.training.grasps import sample_grasps
 from gracelang.training.objects import (
     HELDOUT_KINDS,
@@ -43,6 +46,7 @@ class ChunkSpec:
     cloud_points: int
     label: str = LABELS[0]
     robot: str = ""  # the gripper's robot: a shipped name or a description file; "": the Panda
+    engine: str = DEFAULT_ENGINE  # one of gracelang.sim.engines.ENGINES
 
     @property
     def kinds(self) -> tuple[str, ...]:
@@ -58,7 +62,13 @@ def make_chunk(spec: ChunkSpec) -> dict[str, np.ndarray]:
     kind = spec.kinds[spec.index % len(spec.kinds)]
     instance = random_instance(kind, rng)
     labelled = label_object(
-        instance.build(), spec.grasps, spec.cloud_points, rng, spec.label, spec.robot or None
+        instance.build(),
+        spec.grasps,
+        spec.cloud_points,
+        rng,
+        spec.label,
+        spec.robot or None,
+        spec.engine,
     )
     return {
         "kind": np.array(kind),
@@ -74,13 +84,17 @@ def label_object(
     rng: np.random.Generator,
     label: str = LABELS[0],
     robot: RobotLike | None = None,
+    engine: str = DEFAULT_ENGINE,
 ) -> dict[str, np.ndarray]:
     """Cloud, grasps and floating-hand labels (`label`: one of LABELS) of any part-labelled
-    object (library or mesh), by `robot`'s gripper (the Panda's by default)."""
-    from gracelang.sim.floating import FloatingHand  # the simulator only in the workers
+    object (library or mesh), by `robot`'s gripper (the Panda's by default), in `engine`'s
+    floating hand (one of ENGINES)."""
+    from gracelang.sim.engines import floating_lab  # the trials only in the workers
 
     if label not in LABELS:
         raise ValueError(f"label must be one of {', '.join(LABELS)}, not '{label}'")
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {', '.join(ENGINES)}, not '{engine}'")
     points, normals = surface_cloud(obj, cloud_points, rng)
     hand = DEFAULT if robot is None else gripper_model(robot)
     T_object_grasp, perturbed = sample_grasps(points, normals, grasps, rng, hand)
@@ -88,7 +102,7 @@ def label_object(
     labels, held = np.empty(n, np.int8), np.zeros(n, bool)
     rotation, slip = np.full(n, np.nan, np.float32), np.full(n, np.nan, np.float32)
     details = []
-    with FloatingHand(obj, hand.robot) as lab:
+    with floating_lab(engine, obj, hand.robot) as lab:
         for k, T in enumerate(T_object_grasp):
             outcome = lab.trial(T)
             good = outcome.firm if label == "firm" else outcome.success

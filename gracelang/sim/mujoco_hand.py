@@ -9,10 +9,16 @@ Each finger joint is pushed closed by an actuator whose force is the gripper's c
 (damped so that the fingers close in about the time PyBullet's do); a described gripper's
 mimic joints follow the actuated one through MuJoCo's joint equalities.
 
-Friction: PyBullet combines a pair's coefficients by product (lateral) and cross products
-(spinning, rolling); MuJoCo takes the larger geom's unless one has priority. The hand's geoms
-get priority and the pair's PyBullet values, so each contact has the same coefficients in both
-engines.
+Contacts are made alike where the two engines differ:
+
+- friction: PyBullet combines a pair's coefficients by product (lateral) and cross products
+  (spinning, rolling); MuJoCo takes the larger geom's unless one has priority. The hand's geoms
+  get priority and the pair's PyBullet values, so each contact has the same coefficients;
+- compliance: a link whose URDF `<contact>` gives a stiffness and damping (the Panda's
+  fingers: 30 kN/m, 1 kN s/m) gets that spring in MuJoCo too, so the fingers sink about as
+  deep at the closing force (about 1 mm at 40 N); other geoms are as stiff as MuJoCo allows;
+- the hand's drive: PyBullet's constraint is force-limited and takes some 30 ms to follow a
+  jump of its target; the weld's time constant is set to follow it alike.
 
 MuJoCo is an optional dependency: `pip install 'gracelang[mujoco]'`.
 """
@@ -23,6 +29,7 @@ import shutil
 import tempfile
 import time
 import weakref
+import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
@@ -53,9 +60,13 @@ from gracelang.sim.world import TIME_STEP
 BULLET_DEFAULT_FRICTION = 0.5  # PyBullet's lateral friction of a link nothing sets: the palm
 SUBSTEPS = 4  # MuJoCo steps per protocol step (TIME_STEP): a stiffer, steadier contact
 FINGER_SPEED = 0.4  # [m/s] closing speed the damping allows at the closing force
-# in MuJoCo steps: the stiffest contact and weld that stay stable (MuJoCo's solref guide);
-# finger contacts then sink a fraction of a millimetre at the closing force
+# in MuJoCo steps: the stiffest contacts and joint limits that stay stable (MuJoCo's solref
+# guide), for the geoms of links whose URDF gives no contact stiffness
 STIFFEST = 2.0
+IMPRATIO = 10.0  # friction as hard as the normal force: MuJoCo's advice for grasping
+# [s] the weld's time constant: the hand follows a jump of its target as PyBullet's
+# force-limited constraint makes it (80 % of the shake's first 2 cm step in 8 steps)
+HAND_TIMECONST = 0.008
 PANDA_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
 PANDA_FINGERS = ("panda_leftfinger", "panda_rightfinger")
 HAND, OBJECT, TARGET = "gracelang_hand", "gracelang_object", "gracelang_target"
@@ -70,6 +81,21 @@ def import_mujoco() -> Any:
             "mujoco", "MuJoCo is not installed", "pip install 'gracelang[mujoco]'"
         ) from e
     return mujoco
+
+
+def urdf_contacts(urdf: Path) -> dict[str, tuple[float, float]]:
+    """(stiffness [N/m], damping [N s/m]) of each link whose URDF `<contact>` gives both
+    (a PyBullet extension that MuJoCo's URDF compiler does not read)."""
+    out = {}
+    for link in ET.parse(urdf).getroot().iter("link"):
+        stiffness = link.find("contact/stiffness")
+        damping = link.find("contact/damping")
+        if stiffness is not None and damping is not None:
+            out[link.get("name", "")] = (
+                float(stiffness.get("value", "0")),
+                float(damping.get("value", "0")),
+            )
+    return out
 
 
 def bullet_friction(a: tuple[float, float, float], b: tuple[float, float, float]) -> list[float]:
@@ -116,20 +142,30 @@ class MujocoHand:
         spec.option.timestep = TIME_STEP / SUBSTEPS
         spec.option.integrator = mj.mjtIntegrator.mjINT_IMPLICITFAST
         spec.option.cone = mj.mjtCone.mjCONE_ELLIPTIC
+        spec.option.impratio = IMPRATIO
         spec.option.gravity = [0.0, 0.0, 0.0]
         root = spec.worldbody.first_body()
         root.name = HAND
         root.add_freejoint()
+        for joint in spec.joints:  # the fingers stop at their limits, not past them
+            joint.solref_limit = [STIFFEST * spec.option.timestep, 1.0]
         self._add_fingers(spec)
         pad = (FINGER_FRICTION, FINGER_SPINNING_FRICTION, 0.0)
         palm = (BULLET_DEFAULT_FRICTION, 0.0, 0.0)
         thing = (OBJECT_FRICTION, OBJECT_SPINNING_FRICTION, OBJECT_ROLLING_FRICTION)
         fingers = set(self._finger_bodies)
+        compliance = urdf_contacts(urdf)
         for geom in spec.geoms:  # the hand's (the URDF's collision geometry only)
             geom.contype, geom.conaffinity = 1, 0  # touches the object, not itself
             geom.priority, geom.condim = 1, 6
             geom.margin = geom.gap = 0.0
-            geom.solref = [STIFFEST * spec.option.timestep, 1.0]
+            spring = compliance.get(geom.parent.name)
+            # MuJoCo's negative solref: a spring [N/m] and damper [N s/m], as Bullet's
+            geom.solref = (
+                [-spring[0], -spring[1]]
+                if spring is not None
+                else [STIFFEST * spec.option.timestep, 1.0]
+            )
             geom.friction = bullet_friction(pad if geom.parent.name in fingers else palm, thing)
         self._add_object(spec)
         target = spec.worldbody.add_body(name=TARGET, mocap=True)
@@ -140,7 +176,7 @@ class MujocoHand:
             name1=HAND,
             name2=TARGET,
         )
-        weld.solref = [STIFFEST * spec.option.timestep, 1.0]
+        weld.solref = [HAND_TIMECONST, 1.0]
         return spec.compile()
 
     def _add_fingers(self, spec: Any) -> None:

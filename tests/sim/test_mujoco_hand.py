@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import builtins
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,7 +11,8 @@ import pytest
 from gracelang.errors import BackendUnavailableError
 from gracelang.sim import GRASP_FAILURE, SUCCESS, FloatingHand
 from gracelang.sim.handgrasps import grasp_in_object
-from gracelang.sim.mujoco_hand import bullet_friction, import_mujoco
+from gracelang.sim.assets import write_hand_urdf
+from gracelang.sim.mujoco_hand import bullet_friction, import_mujoco, urdf_contacts
 
 ACROSS = {  # (kind, grasp): the fingers close across the object's middle
     "can": grasp_in_object((0, 0, 0.09), (0, 0, -1), (1, 0, 0)),
@@ -53,10 +55,13 @@ def test_the_palm_into_the_can_is_a_collision_and_trials_repeat_exactly(labs):
     assert first.grip == again.grip
 
 
-def test_the_finger_contacts_sink_under_a_millimetre_at_the_closing_force(labs):
-    mujoco_lab = labs["box"][0]
-    mujoco_lab.trial(ACROSS["box"])
-    assert 0.0 < mujoco_lab.last_sink < 0.001
+def test_the_finger_contacts_sink_alike_in_both_engines_at_the_closing_force(labs):
+    # both take the finger URDF's contact spring (30 kN/m): about 1 mm at 40 N
+    sinks = []
+    for lab in labs["box"]:
+        lab.trial(ACROSS["box"])
+        sinks.append(lab.last_sink)
+    assert all(0.0005 < s < 0.002 for s in sinks), sinks
 
 
 def test_a_contact_gets_pybullets_combined_friction():
@@ -64,6 +69,14 @@ def test_a_contact_gets_pybullets_combined_friction():
     assert lateral == pytest.approx(1.2)
     assert spinning == pytest.approx(0.05 * 0.8 + 1.5 * 0.002)
     assert rolling == pytest.approx(1.5 * 0.0005)
+
+
+def test_the_panda_fingers_take_their_urdf_contact_spring(tmp_path):
+    springs = urdf_contacts(Path(write_hand_urdf(tmp_path)))
+    assert springs == {
+        "panda_leftfinger": (30000.0, 1000.0),
+        "panda_rightfinger": (30000.0, 1000.0),
+    }
 
 
 def test_without_mujoco_the_error_says_how_to_install_it(monkeypatch):

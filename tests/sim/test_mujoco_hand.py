@@ -10,8 +10,8 @@ import pytest
 
 from gracelang.errors import BackendUnavailableError
 from gracelang.sim import GRASP_FAILURE, SUCCESS, FloatingHand
-from gracelang.sim.handgrasps import grasp_in_object
 from gracelang.sim.assets import write_hand_urdf
+from gracelang.sim.handgrasps import grasp_in_object
 from gracelang.sim.mujoco_hand import bullet_friction, import_mujoco, urdf_contacts
 
 ACROSS = {  # (kind, grasp): the fingers close across the object's middle

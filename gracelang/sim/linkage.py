@@ -22,6 +22,26 @@ FINGER_TRAVEL_TIME = 0.2
 GEAR_FORCE = 1000.0  # [N m] or [N] a gear constraint may apply to keep a mimic joint in step
 
 
+def joint_curve(gripper: Gripper) -> tuple[np.ndarray, np.ndarray]:
+    """(q (n,), opening (n,) [m]): the actuated joint's values in increasing order and the
+    pad-to-pad opening at each, from the description's opening curve (or a straight line
+    between its open and closed values)."""
+    actuated = gripper.joints[0]
+    curve = np.array(gripper.opening_curve, dtype=float)  # (n, 2): opening, q
+    if len(curve) < 2:  # a linear joint between its open and closed values
+        curve = np.array([[0.0, actuated.closed], [gripper.max_opening, actuated.open]])
+    order = np.argsort(curve[:, 1])
+    return curve[order, 1], curve[order, 0]
+
+
+def finger_drive(q_curve: np.ndarray, opening_curve: np.ndarray) -> tuple[float, float]:
+    """(effort per newton at the pads, speed [rad/s or m/s]) of the actuated joint: its effort
+    is the closing force per finger times |d opening / d q|, and it crosses its whole travel
+    in FINGER_TRAVEL_TIME."""
+    slope = abs(np.ptp(opening_curve) / max(np.ptp(q_curve), 1e-9))
+    return float(slope), float(np.ptp(q_curve)) / FINGER_TRAVEL_TIME
+
+
 class Linkage:
     """The finger joints of `gripper` in `body`; `joints` maps the body's joint names to
     indices and `names` a gripper joint's own name to its name in the body."""
@@ -40,14 +60,8 @@ class Linkage:
         self.actuated = joints[names.get(actuated.name, actuated.name)]
         self.actuated_joint = actuated
         self.mimics = [(joints[names.get(m.name, m.name)], m.multiplier, m.offset) for m in mimics]
-        curve = np.array(gripper.opening_curve, dtype=float)  # (n, 2): opening, q
-        if len(curve) < 2:  # a linear joint between its open and closed values
-            curve = np.array([[0.0, actuated.closed], [gripper.max_opening, actuated.open]])
-        order = np.argsort(curve[:, 1])
-        self.q_curve, self.opening_curve = curve[order, 1], curve[order, 0]
-        slope = abs(np.ptp(self.opening_curve) / max(np.ptp(self.q_curve), 1e-9))
-        self.torque_per_newton = slope  # effort = closing force per finger · |d opening / d q|
-        self.speed = float(np.ptp(self.q_curve)) / FINGER_TRAVEL_TIME
+        self.q_curve, self.opening_curve = joint_curve(gripper)
+        self.torque_per_newton, self.speed = finger_drive(self.q_curve, self.opening_curve)
         for j, _, _ in self.mimics:  # no default velocity motor fights the gear
             pb.setJointMotorControl2(
                 body, j, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=client

@@ -53,13 +53,14 @@ from gracelang.sim.floating import (
     approach_poses,
     shaken_pose,
 )
+from gracelang.sim.linkage import finger_drive, joint_curve
 from gracelang.sim.outcome import GRASP_FAILURE, SIM_ERROR, SUCCESS, TrialOutcome
 from gracelang.sim.robot import FINGER_FRICTION, FINGER_OPEN, FINGER_SPINNING_FRICTION
 from gracelang.sim.world import TIME_STEP
 
 BULLET_DEFAULT_FRICTION = 0.5  # PyBullet's lateral friction of a link nothing sets: the palm
 SUBSTEPS = 4  # MuJoCo steps per protocol step (TIME_STEP): a stiffer, steadier contact
-FINGER_SPEED = 0.4  # [m/s] closing speed the damping allows at the closing force
+FINGER_SPEED = 0.4  # [m/s] the Panda's fingers' closing speed at the closing force
 # in MuJoCo steps: the stiffest contacts and joint limits that stay stable (MuJoCo's solref
 # guide), for the geoms of links whose URDF gives no contact stiffness
 STIFFEST = 2.0
@@ -70,6 +71,11 @@ HAND_TIMECONST = 0.008
 PANDA_JOINTS = ("panda_finger_joint1", "panda_finger_joint2")
 PANDA_FINGERS = ("panda_leftfinger", "panda_rightfinger")
 HAND, OBJECT, TARGET = "gracelang_hand", "gracelang_object", "gracelang_target"
+# (lateral, spinning, rolling) as PyBullet has them: the pads' (gracelang.sim.robot.grip_pads),
+# the rest of the hand's and the object's (gracelang.sim.bodies.add_object)
+PAD = (FINGER_FRICTION, FINGER_SPINNING_FRICTION, 0.0)
+PALM = (BULLET_DEFAULT_FRICTION, 0.0, 0.0)
+THING = (OBJECT_FRICTION, OBJECT_SPINNING_FRICTION, OBJECT_ROLLING_FRICTION)
 
 
 def import_mujoco() -> Any:
@@ -150,10 +156,6 @@ class MujocoHand:
         for joint in spec.joints:  # the fingers stop at their limits, not past them
             joint.solref_limit = [STIFFEST * spec.option.timestep, 1.0]
         self._add_fingers(spec)
-        pad = (FINGER_FRICTION, FINGER_SPINNING_FRICTION, 0.0)
-        palm = (BULLET_DEFAULT_FRICTION, 0.0, 0.0)
-        thing = (OBJECT_FRICTION, OBJECT_SPINNING_FRICTION, OBJECT_ROLLING_FRICTION)
-        fingers = set(self._finger_bodies)
         compliance = urdf_contacts(urdf)
         for geom in spec.geoms:  # the hand's (the URDF's collision geometry only)
             geom.contype, geom.conaffinity = 1, 0  # touches the object, not itself
@@ -166,7 +168,7 @@ class MujocoHand:
                 if spring is not None
                 else [STIFFEST * spec.option.timestep, 1.0]
             )
-            geom.friction = bullet_friction(pad if geom.parent.name in fingers else palm, thing)
+            geom.friction = bullet_friction(PALM, THING)  # the pads' are set once found
         self._add_object(spec)
         target = spec.worldbody.add_body(name=TARGET, mocap=True)
         target.name = TARGET
@@ -181,26 +183,41 @@ class MujocoHand:
 
     def _add_fingers(self, spec: Any) -> None:
         """An actuator pushing each driven finger joint closed with the closing force; a
-        described gripper's mimic joints tied to its actuated one."""
-        mj = self.mj
+        described gripper's mimic joints follow its actuated one by the joint equalities
+        MuJoCo's URDF compiler makes of `<mimic>` (held as stiff as the contacts)."""
         g = self.gripper.robot.gripper
         if self._panda:
-            self._finger_bodies = PANDA_FINGERS
-            driven = [(j, CLOSE_FORCE, -1.0) for j in PANDA_JOINTS]
             self._open = {j: FINGER_OPEN for j in PANDA_JOINTS}
-        else:
-            raise NotImplementedError("MuJoCo floating hand: only the Panda hand so far")
-        for name, force, direction in driven:
-            act = spec.add_actuator(name=f"close_{name}", target=name)
-            act.trntype = mj.mjtTrn.mjTRN_JOINT
-            act.gaintype = mj.mjtGain.mjGAIN_FIXED
-            act.biastype = mj.mjtBias.mjBIAS_AFFINE
-            act.gainprm[0] = direction * force  # ctrl 1: the closing force towards closed
-            act.biasprm[2] = -force / FINGER_SPEED  # damping: at most FINGER_SPEED
-            act.forcelimited = True
-            act.forcerange = [-force, force]
-            act.ctrlrange = [0.0, 1.0]
-        del g
+            for j in PANDA_JOINTS:  # both close towards 0 along their own axis
+                self._actuate(spec, j, CLOSE_FORCE, -1.0, CLOSE_FORCE / FINGER_SPEED)
+            return
+        actuated, *mimics = g.joints
+        q_curve, opening_curve = joint_curve(g)
+        per_newton, speed = finger_drive(q_curve, opening_curve)
+        q_open = float(np.interp(g.max_opening, opening_curve[::-1], q_curve[::-1]))
+        self._open = {actuated.name: q_open}
+        self._open |= {m.name: m.multiplier * q_open + m.offset for m in mimics}
+        effort = g.closing_force * per_newton
+        closing = float(np.sign(actuated.closed - actuated.open))
+        self._actuate(spec, actuated.name, effort, closing, effort / speed)
+        for equality in spec.equalities:
+            equality.solref = [STIFFEST * spec.option.timestep, 1.0]
+
+    def _actuate(
+        self, spec: Any, joint: str, effort: float, closing: float, damping: float
+    ) -> None:
+        """Push `joint` towards its closed side (`closing`: ±1) with `effort` [N or N m],
+        damped by `damping` (so at most effort / damping fast) and never more than `effort`."""
+        mj = self.mj
+        act = spec.add_actuator(name=f"close_{joint}", target=joint)
+        act.trntype = mj.mjtTrn.mjTRN_JOINT
+        act.gaintype = mj.mjtGain.mjGAIN_FIXED
+        act.biastype = mj.mjtBias.mjBIAS_AFFINE
+        act.gainprm[0] = closing * effort  # ctrl 1: the whole effort towards closed
+        act.biasprm[2] = -damping
+        act.forcelimited = True
+        act.forcerange = [-effort, effort]
+        act.ctrlrange = [0.0, 1.0]
 
     def _add_object(self, spec: Any) -> None:
         """The object's convex pieces as mesh geoms of one free body, each piece's share of
@@ -224,19 +241,58 @@ class MujocoHand:
         body = {mj.mj_id2name(m, mj.mjtObj.mjOBJ_BODY, b): b for b in range(m.nbody)}
         self._hand, self._object = body[HAND], body[OBJECT]
         self._target = int(m.body_mocapid[body[TARGET]])
-        self._fingers = [body[n] for n in self._finger_bodies]
         self._object_geoms = [k for k in range(m.ngeom) if m.geom_bodyid[k] == self._object]
         in_hand = set(self._hand_bodies(body[HAND]))
         self._hand_geoms = [k for k in range(m.ngeom) if m.geom_bodyid[k] in in_hand]
-        self._finger_geoms = [
-            [k for k in self._hand_geoms if m.geom_bodyid[k] == f] for f in self._fingers
-        ]
         self._hand_qpos = int(m.jnt_qposadr[m.body_jntadr[self._hand]])
-        self._object_qpos = int(m.jnt_qposadr[m.body_jntadr[self._object]])
         self._open_qpos = {
             int(m.jnt_qposadr[mj.mj_name2id(m, mj.mjtObj.mjOBJ_JOINT, j)]): q
             for j, q in self._open.items()
         }
+        self._fingers = (
+            [body[n] for n in PANDA_FINGERS] if self._panda else self._pad_bodies(in_hand)
+        )
+        self._finger_geoms = [
+            [k for k in self._hand_geoms if m.geom_bodyid[k] == f] for f in self._fingers
+        ]
+        for k in (k for geoms in self._finger_geoms for k in geoms):
+            m.geom_friction[k] = bullet_friction(PAD, THING)
+
+    def _pad_bodies(self, in_hand: set[int]) -> list[int]:
+        """The bodies that hold the object, as gracelang.sim.linkage.pad_links picks them: on
+        each side the one with geometry below a finger joint whose geometry's centre is
+        nearest the pad centre (±max_opening / 2 along x at the TCP depth in the grasp frame),
+        the fingers fully open and the grasp frame at the world's origin."""
+        mj, m, d = self.mj, self.m, self.d
+        g = self.gripper.robot.gripper
+        mj.mj_resetData(m, d)
+        self._place(self._T_grasp_body, teleport=True)
+        for adr, q in self._open_qpos.items():
+            d.qpos[adr] = q
+        mj.mj_kinematics(m, d)
+        below = {b for b in in_hand if m.body_jntnum[b] > 0 and b != self._hand}
+        below = {b for b in in_hand if b in below or self._ancestor_in(b, below)}
+        centre: dict[int, list[np.ndarray]] = {}
+        for k in self._hand_geoms:
+            b = int(m.geom_bodyid[k])
+            if b in below:
+                point = d.geom_xpos[k] + d.geom_xmat[k].reshape(3, 3) @ m.geom_aabb[k][:3]
+                centre.setdefault(b, []).append(point)
+        picked = []
+        for side in (1.0, -1.0):
+            pad = np.array([side * g.max_opening / 2, 0.0, g.tcp_depth])
+            picked.append(
+                min(centre, key=lambda b: np.linalg.norm(np.mean(centre[b], axis=0) - pad))
+            )
+        return picked
+
+    def _ancestor_in(self, body: int, bodies: set[int]) -> bool:
+        k = int(self.m.body_parentid[body])
+        while k > 0:
+            if k in bodies:
+                return True
+            k = int(self.m.body_parentid[k])
+        return False
 
     def _hand_bodies(self, root: int) -> list[int]:
         parent = self.m.body_parentid

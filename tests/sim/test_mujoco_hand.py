@@ -90,3 +90,20 @@ def test_without_mujoco_the_error_says_how_to_install_it(monkeypatch):
     monkeypatch.setattr(builtins, "__import__", no_mujoco)
     with pytest.raises(BackendUnavailableError, match=r"pip install 'gracelang\[mujoco\]'"):
         import_mujoco()
+
+
+def test_the_2f85_closes_its_linkage_on_a_can_and_drops_it_beside():
+    pytest.importorskip("mujoco")
+    from gracelang.sim.mujoco_hand import MujocoHand
+
+    # grasp_in_object places the Panda's TCP: the 2F-85's pads reach 2.7 cm deeper
+    with MujocoHand("can", "ur5e_2f85") as lab:
+        across = lab.trial(grasp_in_object((0, 0, 0.125), (0, 0, -1), (1, 0, 0)))
+        assert across.success and across.firm, (across.detail, across.grip)
+        beside = lab.trial(grasp_in_object((0.15, 0, 0.125), (0, 0, -1), (1, 0, 0)))
+        assert "dropped" in beside.detail
+        joints = lab.gripper.robot.gripper.joints  # the actuated one first, then its mimics
+        q = [lab.d.joint(j.name).qpos[0] for j in joints]
+        assert q[0] == pytest.approx(0.8, abs=0.05)  # closed on nothing
+        for joint, value in zip(joints[1:], q[1:], strict=True):
+            assert value == pytest.approx(joint.multiplier * q[0] + joint.offset, abs=0.05)

@@ -2,16 +2,17 @@
 
     python benchmarks/bench_engines.py                 # 10 training objects, 10 grasps each
     python benchmarks/bench_engines.py --objects 20 --grasps 40 --seed 1 --list
+    python benchmarks/bench_engines.py --robot ur5e_2f85      # the Robotiq 2F-85's linkage
 
 The grasps are the stability dataset's: the training objects `0..N-1` of `--seed` (as
 `python -m gracelang.training.generate` draws them: the instance, its cloud and its grasps,
-half antipodal and half perturbed), each judged in both engines' floating Panda hand
-(gracelang.sim.engines). Prints per engine the successes, the firm successes (turned < 15°,
-slid < 1 cm in the grip: gracelang.sim.grip), the finger contacts' sink at the closing force
-and the time per trial; then how often the two agree on held and on firm, and each
-disagreement's cause: the approach (a collision in one engine only), held (dropped in one),
-or firm (which measurement is past its threshold in which engine). `--list` prints every
-disagreeing grasp with both outcomes.
+half antipodal and half perturbed), each judged in both engines' floating hand
+(gracelang.sim.engines; the Panda's, or `--robot`'s gripper). Prints per engine the
+successes, the firm successes (turned < 15°, slid < 1 cm in the grip: gracelang.sim.grip),
+the finger contacts' sink at the closing force and the time per trial; then how often the
+two agree on held and on firm, and each disagreement's cause: the approach (a collision in
+one engine only), held (dropped in one), or firm (which measurement is past its threshold in
+which engine). `--list` prints every disagreeing grasp with both outcomes.
 """
 
 from __future__ import annotations
@@ -24,6 +25,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gracelang.geometry.gripper import gripper_model
+from gracelang.robots import DEFAULT_ROBOT
+from gracelang.scenes.objects import PartedObject
 from gracelang.sim.engines import ENGINES, floating_lab
 from gracelang.sim.outcome import TrialOutcome
 from gracelang.training.grasps import sample_grasps
@@ -43,23 +47,28 @@ class Judged:
     sinks: tuple[float | None, ...]  # None: the hand never closed
 
 
-def grasps_of(seed: int, index: int, count: int) -> tuple[str, object, np.ndarray]:
-    """(kind, object, grasps (count, 4, 4)) of the dataset's training chunk `index`."""
+def grasps_of(
+    seed: int, index: int, count: int, robot: str = DEFAULT_ROBOT
+) -> tuple[str, PartedObject, np.ndarray]:
+    """(kind, object, grasps (count, 4, 4)) of the dataset's training chunk `index`, drawn
+    for `robot`'s gripper."""
     spec = ChunkSpec(seed, "train", index, count, CLOUD_POINTS)
     rng = spec.rng()
     kind = spec.kinds[index % len(spec.kinds)]
     obj = random_instance(kind, rng).build()
     points, normals = surface_cloud(obj, CLOUD_POINTS, rng)
-    T_object_grasp, _ = sample_grasps(points, normals, count, rng)
+    T_object_grasp, _ = sample_grasps(points, normals, count, rng, gripper_model(robot))
     return kind, obj, T_object_grasp
 
 
-def judge(seed: int, objects: int, grasps: int) -> tuple[list[Judged], dict[str, float]]:
+def judge(
+    seed: int, objects: int, grasps: int, robot: str = DEFAULT_ROBOT
+) -> tuple[list[Judged], dict[str, float]]:
     """Every grasp judged in every engine, and each engine's trial time [s] in all."""
     judged, seconds = [], dict.fromkeys(ENGINES, 0.0)
     for index in range(objects):
-        kind, obj, T_object_grasp = grasps_of(seed, index, grasps)
-        labs = [floating_lab(engine, obj) for engine in ENGINES]  # type: ignore[arg-type]
+        kind, obj, T_object_grasp = grasps_of(seed, index, grasps, robot)
+        labs = [floating_lab(engine, obj, robot) for engine in ENGINES]
         try:
             for k, T in enumerate(T_object_grasp):
                 outcomes, sinks = [], []
@@ -135,10 +144,11 @@ def main() -> None:
     parser.add_argument("--objects", type=int, default=10, help="training objects 0..N-1")
     parser.add_argument("--grasps", type=int, default=10, help="grasps per object")
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--robot", default=DEFAULT_ROBOT, help="whose gripper (default: Panda)")
     parser.add_argument("--list", action="store_true", help="print every disagreeing grasp")
     args = parser.parse_args()
     start = time.perf_counter()
-    judged, seconds = judge(args.seed, args.objects, args.grasps)
+    judged, seconds = judge(args.seed, args.objects, args.grasps, args.robot)
     report(judged, seconds, args.list)
     print(f"\n{time.perf_counter() - start:.0f} s")
 

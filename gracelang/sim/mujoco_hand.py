@@ -64,6 +64,9 @@ FINGER_SPEED = 0.4  # [m/s] the Panda's fingers' closing speed at the closing fo
 # in MuJoCo steps: the stiffest contacts and joint limits that stay stable (MuJoCo's solref
 # guide), for the geoms of links whose URDF gives no contact stiffness
 STIFFEST = 2.0
+# [kg m²] on a linkage's joints, as MuJoCo's own gripper models have: without it the stiff
+# mimic equalities on links of a few grams chatter and the fingers fly shut
+LINKAGE_ARMATURE = 1e-3
 IMPRATIO = 10.0  # friction as hard as the normal force: MuJoCo's advice for grasping
 # [s] the weld's time constant: the hand follows a jump of its target as PyBullet's
 # force-limited constraint makes it (80 % of the shake's first 2 cm step in 8 steps)
@@ -202,6 +205,9 @@ class MujocoHand:
         self._actuate(spec, actuated.name, effort, closing, effort / speed)
         for equality in spec.equalities:
             equality.solref = [STIFFEST * spec.option.timestep, 1.0]
+        for joint in spec.joints:
+            if joint.name in self._open:
+                joint.armature = LINKAGE_ARMATURE
 
     def _actuate(
         self, spec: Any, joint: str, effort: float, closing: float, damping: float

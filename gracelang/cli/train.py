@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import TextIO
 
 from gracelang.cli.common import _robot, one_torch_thread
-from gracelang.cli.registry import EXIT_OK, command
+from gracelang.cli.registry import EXIT_OK, EXIT_USAGE, command
 from gracelang.training.budget import add_budget_arguments, budget_of
 
 
@@ -28,6 +28,13 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         type=Path,
         metavar="FOLDER",
         help="write the weights here (default: the user cache, where stability.net finds them)",
+    )
+    parser.add_argument(
+        "--engine",
+        default="pybullet",
+        metavar="pybullet|mujoco",
+        help="the floating hand's physics engine (default: pybullet, the shipped weights'; "
+        "mujoco: pip install 'gracelang[mujoco]')",
     )
     parser.add_argument(
         "--data",
@@ -50,13 +57,18 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "labelling. stability.antipodal needs no training.",
     _arguments,
     epilog="examples:\n  gracec train stability --robot my_robot.toml\n"
-    "  gracec train stability --robot ur5e_2f85 --train 40 --epochs 2   # a quick look",
+    "  gracec train stability --robot ur5e_2f85 --train 40 --epochs 2   # a quick look\n"
+    "  gracec train stability --robot ur5e_2f85 --engine mujoco   # labelled in MuJoCo",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Label, train, measure, keep (gracelang.training.robot_weights); progress on `out`."""
+    from gracelang.training.label import ENGINES  # the simulator only once a run starts
     from gracelang.training.robot_weights import train_gripper
 
+    if args.engine not in ENGINES:
+        print(f"error: --engine must be one of {', '.join(ENGINES)}", file=err)
+        return EXIT_USAGE
     one_torch_thread()
     with contextlib.redirect_stdout(out):
-        train_gripper(args.robot, budget_of(args), args.out, args.data)
+        train_gripper(args.robot, budget_of(args), args.out, args.data, args.engine)
     return EXIT_OK

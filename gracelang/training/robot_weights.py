@@ -35,15 +35,21 @@ def data_folder(key: str) -> Path:
 
 
 def train_gripper(
-    robot: str, budget: Budget, out: Path | None = None, data: Path | None = None
+    robot: str,
+    budget: Budget,
+    out: Path | None = None,
+    data: Path | None = None,
+    engine: str = generate.DEFAULT_ENGINE,
 ) -> dict:
     """Label, train, measure and keep weights for `robot`'s gripper (a shipped name or a
-    description file); returns the card. Progress goes to stdout."""
+    description file), labelling in `engine`'s floating hand; returns the card. Progress goes
+    to stdout."""
     described = resolve_robot(robot)
     key = gripper_key(described)
     robot_arg = robot_key(robot)
     out = cache_folder() if out is None else out
-    data = data_folder(key) if data is None else data
+    if data is None:  # each engine's labels in their own folder
+        data = data_folder(key) if engine == generate.DEFAULT_ENGINE else data_folder(key) / engine
     start = time.perf_counter()
     if (
         key == gripper_key(resolve_robot(DEFAULT_ROBOT))
@@ -73,6 +79,8 @@ def train_gripper(
                 "held",
                 "--robot",
                 robot_arg,
+                "--engine",
+                engine,
             ]
         )
     )
@@ -96,7 +104,7 @@ def train_gripper(
     torch.save(result["state"], candidate / f"{key}.pt")
     (candidate / f"{key}.json").write_text(json.dumps(card, indent=2) + "\n")
     card["heldout"] = heldout_figures(candidate / f"{key}.pt", data, robot_arg)
-    card["gripper"], card["robot"] = key, described.name
+    card["gripper"], card["robot"], card["engine"] = key, described.name, engine
     card["wall_s"] = round(time.perf_counter() - start, 1)
     h = card["heldout"]
     print(

@@ -108,3 +108,17 @@ def test_held_labelling_reads_as_the_shipped_weights_dataset():
     shipped = json.loads(card.read_text())["dataset"]
     assert shipped == generate.manifest(generate.parse(["x", "--label", "held", "--train", "400"]))
     assert generate.manifest(generate.parse(["x"]))["labeller"] == generate.LABELLERS["firm"]
+
+
+def test_mujoco_labels_the_same_grasps_and_its_manifest_says_so(tiny_dataset, tmp_path):
+    pytest.importorskip("mujoco")
+    generate.run(
+        generate.parse(
+            [str(tmp_path), *TINY, "--workers", "0", "--seed", "5", "--engine", "mujoco"]
+        )
+    )
+    assert json.loads((tmp_path / "manifest.json").read_text())["engine"] == "mujoco"
+    assert "engine" not in generate.manifest(generate.parse(["x"]))  # pybullet: as shipped
+    with np.load(tmp_path / "train_00001.npz") as a, np.load(tiny_dataset / "train_00001.npz") as b:
+        np.testing.assert_array_equal(a["T_object_grasp"], b["T_object_grasp"])
+        assert set(np.unique(a["labels"])) <= {0, 1}

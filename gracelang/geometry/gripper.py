@@ -109,17 +109,27 @@ class GripperModel:
     T_grasp_base: np.ndarray  # (4, 4) the gripper base (URDF link) in the grasp frame
     T_grasp_tcp: np.ndarray  # (4, 4)
 
+    def rise(self, opening: float | None = None) -> float:
+        """[m] How far along +z the pads sit at `opening` (fully open by default) beyond where
+        they sit fully open: 0 for parallel fingers; a linkage's pads move on an arc as they
+        close (the description's opening curve gives their depth)."""
+        opening = self.max_opening if opening is None else opening
+        curve = np.array(self.robot.gripper.tcp_curve)
+        o = float(np.clip(opening, curve[0, 0], self.max_opening))
+        return float(np.interp(o, curve[:, 0], curve[:, 1])) - self.tcp_offset
+
     def hand_boxes(self, opening: float | None = None, padding: float = 0.0) -> tuple[HandBox, ...]:
-        """Palm and both fingers at a given opening (distance between the finger pads) [m],
-        fully open by default; below `min_opening` the fingers stay where they stop. These are
-        the solid parts of the hand that must stay clear of the environment."""
+        """Palm and both fingers posed at a given opening (distance between the finger pads)
+        [m], fully open by default; below `min_opening` the fingers stay where they stop. These
+        are the solid parts of the hand that must stay clear of the environment. A finger box
+        reaches from its mount to its tip, which moves out along +z with the pads (`rise`)."""
         opening = self.max_opening if opening is None else opening
         if not 0.0 <= opening <= self.max_opening:
             raise ValueError(f"opening must be in [0, {self.max_opening}] m, got {opening}")
-        z_mid = self.finger_mount + self.finger_length / 2
+        length = self.finger_length + self.rise(opening)
+        z_mid = self.finger_mount + length / 2
         finger_half = (
-            np.array([self.finger_thickness / 2, self.finger_width / 2, self.finger_length / 2])
-            + padding
+            np.array([self.finger_thickness / 2, self.finger_width / 2, length / 2]) + padding
         )
         x_finger = max(opening, self.min_opening) / 2 + self.finger_thickness / 2
         return (
@@ -133,7 +143,7 @@ class GripperModel:
         network looks at (it was trained with this box; `finger_region` is the whole
         fingers')."""
         opening = self.max_opening if opening is None else opening
-        z_mid = self.finger_mount + self.finger_length - self.pad_length / 2
+        z_mid = self.fingertip_at(opening) - self.pad_length / 2
         return HandBox(
             "closing_region",
             np.array([0.0, 0.0, z_mid]),
@@ -145,11 +155,17 @@ class GripperModel:
         and width: where a grasp holds the object (the intention criterion's contact region,
         the analytic stability terms' fill and opposition)."""
         opening = self.max_opening if opening is None else opening
+        length = self.finger_length + self.rise(opening)
         return HandBox(
             "finger_region",
-            np.array([0.0, 0.0, self.finger_mount + self.finger_length / 2]),
-            np.array([opening / 2, self.finger_width / 2, self.finger_length / 2]),
+            np.array([0.0, 0.0, self.finger_mount + length / 2]),
+            np.array([opening / 2, self.finger_width / 2, length / 2]),
         )
+
+    def fingertip_at(self, opening: float | None = None) -> float:
+        """[m] Base to the finger boxes' tips along +z with the pads at `opening` (fully open by
+        default): the description's finger `mount_depth + length`, moved by `rise`."""
+        return self.finger_mount + self.finger_length + self.rise(opening)
 
     def outline(self, opening: float | None = None) -> np.ndarray:
         """(4, 2, 3) [m] line segments that draw the hand in the grasp frame: the stem from the

@@ -109,6 +109,9 @@ class Gripper:
     palm: Box  # everything of the gripper that is not a finger
     joints: tuple[FingerJoint, ...]  # the actuated joint first, then its mimics
     opening_curve: tuple[tuple[float, float], ...]  # (opening [m], actuated joint value), sorted
+    # (opening [m], TCP depth [m]) at the same openings: the pads' depth along +z as the fingers
+    # close (a linkage's pads move on an arc; parallel fingers keep `tcp_depth`)
+    tcp_curve: tuple[tuple[float, float], ...]
 
 
 @dataclass(frozen=True)

@@ -281,28 +281,43 @@ def _finger_joints(t: _Table, urdf: Urdf | None) -> tuple[FingerJoint, ...]:
 
 
 def _opening_curve(
-    t: _Table, actuated: FingerJoint, max_opening: float
-) -> tuple[tuple[float, float], ...]:
+    t: _Table, actuated: FingerJoint, max_opening: float, tcp_depth: float
+) -> tuple[tuple[tuple[float, float], ...], tuple[tuple[float, float], ...]]:
+    """(opening, joint value) and (opening, TCP depth) pairs from `opening_curve`, whose rows
+    are [opening, q] or, for pads that move along +z as the fingers close, [opening, q, depth]."""
     if not t.has("opening_curve"):
-        return ((0.0, actuated.closed), (max_opening, actuated.open))
+        ends = (0.0, max_opening)
+        return ((0.0, actuated.closed), (max_opening, actuated.open)), tuple(
+            (o, tcp_depth) for o in ends
+        )
     rows = t.data["opening_curve"]
     if not isinstance(rows, list) or len(rows) < 2:
-        raise t.error("opening_curve", "must be ≥ 2 pairs [opening, joint value]")
+        raise t.error("opening_curve", "must be ≥ 2 rows [opening, joint value(, tcp depth)]")
     sub = _Table(
         {str(i): r for i, r in enumerate(rows)},
         t.file,
-        t.key,
+        f"{t.key}.opening_curve",
         {str(i) for i in range(len(rows))},
         set(),
     )
-    curve = tuple(sub.numbers(str(i), 2) for i in range(len(rows)))
+    width = len(rows[0]) if isinstance(rows[0], list) and len(rows[0]) in (2, 3) else 2
+    curve = tuple(sub.numbers(str(i), width) for i in range(len(rows)))
     openings = [c[0] for c in curve]
     if openings != sorted(set(openings)) or openings[0] < 0.0 or openings[-1] != max_opening:
         raise t.error(
             "opening_curve",
             f"openings must rise strictly from ≥ 0 to max_opening ({max_opening}), got {openings}",
         )
-    return tuple((c[0], c[1]) for c in curve)
+    depths = [c[2] if width == 3 else tcp_depth for c in curve]
+    if depths[-1] != tcp_depth or min(depths) <= 0:
+        raise t.error(
+            "opening_curve",
+            f"tcp depths must be > 0 and end at tcp_depth ({tcp_depth}) fully open, got {depths}",
+        )
+    return (
+        tuple((c[0], c[1]) for c in curve),
+        tuple((o, d) for o, d in zip(openings, depths, strict=True)),
+    )
 
 
 def _gripper(table: _Table, folder: Path, arm: Arm, arm_urdf: Urdf) -> Gripper:
@@ -337,6 +352,7 @@ def _gripper(table: _Table, folder: Path, arm: Arm, arm_urdf: Urdf) -> Gripper:
     max_opening = t.number("max_opening", positive=True)
     tcp = t.number("tcp_depth", positive=True)
     joints = _finger_joints(t, urdf)
+    opening_curve, tcp_curve = _opening_curve(t, joints[0], max_opening, tcp)
     gripper = Gripper(
         urdf=path,
         base_link=base,
@@ -351,7 +367,8 @@ def _gripper(table: _Table, folder: Path, arm: Arm, arm_urdf: Urdf) -> Gripper:
         pad=pad,
         palm=_box(t, "palm"),
         joints=joints,
-        opening_curve=_opening_curve(t, joints[0], max_opening),
+        opening_curve=opening_curve,
+        tcp_curve=tcp_curve,
     )
     tcp_in_flange = apply(arm.T_flange_gripper, apply(grasp, (0.0, 0.0, tcp)))
     if tcp_in_flange[2] <= 0:

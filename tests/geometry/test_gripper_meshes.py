@@ -42,3 +42,19 @@ def test_the_panda_fingers_move_with_the_opening() -> None:
     shut, wide = collision_vertices(gripper, 0.0), collision_vertices(gripper, 0.08)
     left = next(k for k in shut if k.startswith("panda_leftfinger"))
     assert np.mean(wide[left][:, 0]) - np.mean(shut[left][:, 0]) == pytest.approx(0.04)
+
+
+def test_a_linkage_s_fingers_without_their_rise_are_caught() -> None:
+    real = gripper_model("ur5e_2f85")
+    flat = dataclasses.replace(
+        real.robot.gripper,
+        tcp_curve=tuple((o, real.tcp_offset) for o, _ in real.robot.gripper.tcp_curve),
+    )
+    still = dataclasses.replace(real, robot=dataclasses.replace(real.robot, gripper=flat))
+    assert uncovered(real, real.min_opening) == {}
+    assert uncovered(still, real.min_opening)  # closed, the pads stand out past the open tips
+
+
+def test_parallel_fingers_do_not_rise() -> None:
+    panda = gripper_model("panda")
+    assert all(panda.rise(o) == 0.0 for o in (0.0, 0.04, 0.08))

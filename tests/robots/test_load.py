@@ -158,7 +158,41 @@ def test_a_gripper_made_of_boxes_loads_from_its_description_alone(tmp_path: Path
     robot = load_robot(_write(tmp_path, arm + BOX_GRIPPER))
     assert robot.gripper.urdf is None and robot.gripper.max_opening == 0.14
     assert robot.gripper.opening_curve == ((0.0, 0.0), (0.14, 0.07))
+    assert robot.gripper.tcp_curve == ((0.0, 0.15), (0.14, 0.15))  # parallel: no rise
     assert robot.tcp_in_base() == pytest.approx((0.0, 0.0, 0.16))
+
+
+def test_an_opening_curve_with_the_pads_depth(tmp_path: Path) -> None:
+    arm = PANDA[: PANDA.index("[gripper]")]
+    curve = "opening_curve = [[0.0, 0.0, 0.165], [0.07, 0.035, 0.16], [0.14, 0.07, 0.15]]\n"
+    robot = load_robot(
+        _write(
+            tmp_path, arm + BOX_GRIPPER.replace("[[gripper.joints]]", curve + "[[gripper.joints]]")
+        )
+    )
+    assert robot.gripper.opening_curve == ((0.0, 0.0), (0.07, 0.035), (0.14, 0.07))
+    assert robot.gripper.tcp_curve == ((0.0, 0.165), (0.07, 0.16), (0.14, 0.15))
+
+
+def test_an_opening_curve_whose_depth_is_not_the_tcp_s_fully_open(tmp_path: Path) -> None:
+    arm = PANDA[: PANDA.index("[gripper]")]
+    curve = "opening_curve = [[0.0, 0.0, 0.165], [0.14, 0.07, 0.151]]\n"
+    path = _write(
+        tmp_path, arm + BOX_GRIPPER.replace("[[gripper.joints]]", curve + "[[gripper.joints]]")
+    )
+    _fails(path, "gripper.opening_curve", "end at tcp_depth")
+
+
+def test_an_opening_curve_with_rows_of_two_lengths(tmp_path: Path) -> None:
+    arm = PANDA[: PANDA.index("[gripper]")]
+    curve = "opening_curve = [[0.0, 0.0, 0.165], [0.14, 0.07]]\n"
+    _fails(
+        _write(
+            tmp_path, arm + BOX_GRIPPER.replace("[[gripper.joints]]", curve + "[[gripper.joints]]")
+        ),
+        "gripper.opening_curve",
+        "must be a list",
+    )
 
 
 def test_resolving_names_and_files(tmp_path: Path) -> None:

@@ -39,3 +39,38 @@ def test_closed_the_fingers_stop_at_the_smallest_opening() -> None:
     assert gripper.min_opening == 0.0015
     _, left, _ = gripper.hand_boxes(0.0)
     assert left.center[0] - left.half_extents[0] == pytest.approx(0.0015 / 2)
+
+
+def test_the_tcp_curve_is_where_the_pads_are_at_each_opening() -> None:
+    gripper = gripper_model("ur5e_2f85")
+    for opening, depth in gripper.robot.gripper.tcp_curve:
+        left, right = _pads(opening)
+        assert left[:, 2].mean() == pytest.approx(depth, abs=2e-4)
+        assert right[:, 2].mean() == pytest.approx(depth, abs=2e-4)
+        assert gripper.rise(opening) == pytest.approx(depth - gripper.tcp_offset)
+
+
+def test_the_finger_boxes_reach_the_pad_tips_at_each_opening_and_no_further() -> None:
+    gripper = gripper_model("ur5e_2f85")
+    for opening, _ in gripper.robot.gripper.tcp_curve:
+        _, left, _ = gripper.hand_boxes(opening)
+        pad, _ = _pads(opening)
+        tip = left.center[2] + left.half_extents[2]
+        assert tip == pytest.approx(gripper.fingertip_at(opening))
+        assert pad[:, 2].max() <= tip + 3e-4  # the box encloses the pad ...
+        assert tip - pad[:, 2].max() < 5e-4  # ... and ends at its tip
+    # fully open the finger boxes stop at the open pads' tips, 14 mm short of the closed ones
+    _, open_finger, _ = gripper.hand_boxes()
+    assert open_finger.center[2] + open_finger.half_extents[2] == pytest.approx(
+        gripper.fingertip_depth, abs=2e-4
+    )
+    assert gripper.rise(gripper.min_opening) == pytest.approx(0.014, abs=5e-4)
+
+
+def test_the_closing_region_follows_the_pads() -> None:
+    gripper = gripper_model("ur5e_2f85")
+    for opening in (gripper.max_opening, 0.04, gripper.min_opening):
+        pad, _ = _pads(opening)
+        assert gripper.closing_region(opening).center[2] == pytest.approx(
+            pad[:, 2].mean(), abs=1e-3
+        )

@@ -90,7 +90,7 @@ def grasp_terms(p: torch.Tensor, n: torch.Tensor, cfg: TermSettings) -> dict[str
     mid = 0.5 * ((left * x).sum(-1) + (right * x).sum(-1))
     z_mean = (w * p[..., 2]).sum(-1) / (mass + 1e-9)
     hand = cfg.hand
-    z_tip = hand.finger_mount + hand.finger_length  # [m] the fingertips along +z
+    z_tip = hand.fingertip_at(cfg.width)  # [m] the fingertips along +z, closed to the width
     return {
         "fill": 1.0 - torch.exp(-mass / FILL_POINTS),
         "opposition": q_left * q_right,

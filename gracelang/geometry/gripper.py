@@ -162,6 +162,31 @@ class GripperModel:
             np.array([opening / 2, self.finger_width / 2, length / 2]),
         )
 
+    @property
+    def grip_tip_depth(self) -> float:
+        """[m] Base to the fingertips closed onto an object along +z: `fingertip_depth` moved
+        by the pads' rise at the smallest opening. A linkage's tips move out as it closes, most
+        onto the thin parts a pinch holds; this is where they then hold and what they must
+        clear (the sampler's and the stability network's depths are taken from it). Parallel
+        fingers: `fingertip_depth`."""
+        return self.fingertip_depth + self.rise(self.min_opening)
+
+    def closing_sweep(self, opening: float | None = None, padding: float = 0.0) -> HandBox | None:
+        """The space in front of the fingertips that they sweep as they close from `opening`
+        (fully open by default) onto the thinnest object, across both fingers, grown by
+        `padding`; None where the pads do not rise (parallel fingers sweep only the space
+        between the pads, where the object is)."""
+        opening = self.max_opening if opening is None else opening
+        low, high = self.fingertip_at(opening), self.fingertip_at(self.min_opening)
+        if high <= low:
+            return None
+        return HandBox(
+            "closing_sweep",
+            np.array([0.0, 0.0, (low + high) / 2]),
+            np.array([opening / 2 + self.finger_thickness, self.finger_width / 2, (high - low) / 2])
+            + padding,
+        )
+
     def fingertip_at(self, opening: float | None = None) -> float:
         """[m] Base to the finger boxes' tips along +z with the pads at `opening` (fully open by
         default): the description's finger `mount_depth + length`, moved by `rise`."""

@@ -53,7 +53,8 @@ class AntipodalSampler:
     """Antipodal grasps on an object cloud (see module doc). Lengths in m, angles in rad.
 
     `max_width`, `depth` and `pinch_depth` left None come from `hand`: its max opening less
-    `WIDTH_MARGIN`, and its fingertip depth less `CONTACT_BEHIND_TIP` / `PINCH_BEHIND_TIP`.
+    `WIDTH_MARGIN`, and its fingertips' depth closed (`grip_tip_depth`) less
+    `CONTACT_BEHIND_TIP` / `PINCH_BEHIND_TIP`.
     """
 
     hand: GripperModel = field(default=gripper.DEFAULT, repr=False, compare=False)
@@ -75,7 +76,7 @@ class AntipodalSampler:
     chunk: int = 128  # pinch points handled at once
 
     def __post_init__(self) -> None:
-        tip = self.hand.fingertip_depth
+        tip = self.hand.grip_tip_depth
         if self.max_width is None:
             object.__setattr__(self, "max_width", self.hand.max_opening - WIDTH_MARGIN)
         if self.depth is None:

@@ -13,7 +13,7 @@ from gracelang.criteria.collision import point_boxes, sphere_tree
 from gracelang.criteria.collision.sphere_tree import SphereTree
 from gracelang.criteria.hand import context_hand, hand_opening, or_hand
 from gracelang.criteria.registry import register
-from gracelang.geometry.gripper import DEFAULT, GripperModel
+from gracelang.geometry.gripper import DEFAULT, GripperModel, HandBox
 from gracelang.geometry.validate import require_grasps
 
 if TYPE_CHECKING:
@@ -36,14 +36,14 @@ def obstacle_points(context: Context, with_object: bool) -> np.ndarray | None:
 def cloud_index(context: Context, with_object: bool = False) -> SphereTree | None:
     """Sphere tree of the obstacle cloud, built once per context (None if empty)."""
     key = (context.environment_points, context.object, with_object)  # held: ids stay valid
-    cached = context.cache.get(CACHE_KEY)
+    cached = context.cache.get((CACHE_KEY, with_object))
     if cached is not None and all(a is b for a, b in zip(cached[0], key, strict=True)):
         return cached[1]
     points = obstacle_points(context, with_object)
     if points is None:
         return None
     tree = sphere_tree.build(points)
-    context.cache[CACHE_KEY] = (key, tree)
+    context.cache[(CACHE_KEY, with_object)] = (key, tree)
     return tree
 
 
@@ -74,6 +74,8 @@ class BoxesCollision(Criterion):
     With `approach` > 0 (by default the gripper's pre-grasp distance) each box is swept back
     along -z by that length: the hand's straight path
     in from the pre-grasp must be clear as well as its final pose (the executor moves that way).
+    Where the pads move out along +z as they close (a linkage's), the space the fingertips
+    sweep at the grasp is a box too (`GripperModel.closing_sweep`).
     """
 
     params = builtin_params("collision.boxes")
@@ -93,17 +95,38 @@ class BoxesCollision(Criterion):
         boxes = hand.box_arrays(opening, padding, wrist=True)
         return swept_boxes(*boxes, or_hand(s["approach"], hand.pregrasp_distance))
 
+    def closing_sweep(self, hand: GripperModel = DEFAULT) -> HandBox | None:
+        """Where `hand`'s fingertips move out along +z as they close at the grasp (a linkage's;
+        `GripperModel.closing_sweep`), grown by the padding; None for parallel fingers."""
+        s = self.settings
+        opening = hand_opening(self.name, s["opening"], hand)
+        return hand.closing_sweep(opening, or_hand(s["padding"], hand.default_padding))
+
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
-        """d_min (B,) [m], differentiable w.r.t. the grasps."""
+        """d_min (B,) [m], differentiable w.r.t. the grasps.
+
+        The closing sweep spans the space between the tips, where the object is, so it is
+        measured against the environment alone and joined to the hand's in the smooth minimum.
+        """
         require_grasps(T_world_grasp, self.name)
         tree = cloud_index(context, self.settings["object"])
         B = T_world_grasp.shape[0]
         if tree is None or B == 0:
             return torch.full((B,), self.horizon, dtype=torch.float64) + 0 * T_world_grasp.sum()
-        centers, halves = self.boxes(context_hand(context))
-        return point_boxes.smooth_min_distance(
-            T_world_grasp, tree, centers, halves, self.settings["smoothing"], self.horizon
+        hand = context_hand(context)
+        tau = self.settings["smoothing"]
+        d_min = point_boxes.smooth_min_distance(
+            T_world_grasp, tree, *self.boxes(hand), tau, self.horizon
         )
+        sweep = self.closing_sweep(hand)
+        environment = cloud_index(context, False) if sweep is not None else None
+        if sweep is None or environment is None:
+            return d_min
+        d_sweep = point_boxes.smooth_min_distance(
+            T_world_grasp, environment, sweep.center[None], sweep.half_extents[None], tau,
+            self.horizon,
+        )  # fmt: skip
+        return -tau * torch.logsumexp(torch.stack([d_min, d_sweep]) / -tau, 0)
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         d_min = self.distances(T_world_grasp, context)

@@ -16,17 +16,31 @@ import numpy as np
 import torch
 
 from gracelang.errors import BackendError
-from gracelang.geometry.gripper import closing_region
+from gracelang.geometry.gripper import DEFAULT, GripperModel, closing_region
 
 if TYPE_CHECKING:
     from gracelang.context import Context
 
 POOL_FACTOR = 2  # the pool holds this many times `points` cloud points (if the cloud has them)
-REGION = closing_region()
+REGION = closing_region()  # the shipped weights' gripper's: the default robot's (the Panda's)
 REGION_CENTER = torch.tensor(REGION.center, dtype=torch.float64)  # (3,) [m] grasp frame
 CACHE_KEY = "stability/pool"
 GATE_RADIUS = 0.04  # [m] `contact_gate`: no object point within half the opening, no contact
 GATE_SOFTNESS = 0.004  # [m]
+
+
+def as_trained(T_world_grasp: torch.Tensor, hand: GripperModel) -> torch.Tensor:
+    """(B, 4, 4) grasps of `hand` as the shipped weights' gripper (the default robot's, whose
+    closing region is `REGION`) would hold the object: moved along +z by the difference of the
+    two hands' closed fingertip depths (`grip_tip_depth`), so that the network sees between its
+    pads the points that lie between this hand's closed onto them (as the grasp sampler places
+    contacts by the same tips). The grasps themselves where the hand is the default robot's."""
+    shift = hand.grip_tip_depth - DEFAULT.grip_tip_depth
+    if shift == 0.0:
+        return T_world_grasp
+    offset = torch.eye(4, dtype=T_world_grasp.dtype)
+    offset[2, 3] = shift
+    return T_world_grasp @ offset
 
 
 def object_pool(

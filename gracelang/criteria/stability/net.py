@@ -8,9 +8,15 @@ import torch
 
 from gracelang.criteria.base import Criterion
 from gracelang.criteria.catalog import builtin_params
+from gracelang.criteria.hand import context_hand
 from gracelang.criteria.logit_ops import logit_and
 from gracelang.criteria.registry import register
-from gracelang.criteria.stability.features import contact_gate, nearest_and_indices, object_pool
+from gracelang.criteria.stability.features import (
+    as_trained,
+    contact_gate,
+    nearest_and_indices,
+    object_pool,
+)
 from gracelang.criteria.stability.threads import one_thread
 from gracelang.criteria.stability.weights import load_network
 from gracelang.geometry.validate import require_grasps
@@ -31,7 +37,8 @@ class NetStability(Criterion):
     output divided by `temperature`, and-ed with `features.contact_gate` (no object point near
     the closing region, no stable grasp: the network never saw such grasps). The shipped
     weights were trained on floating-hand close-and-shake trials by
-    `gracelang.training` (docs/stability.md).
+    `gracelang.training` (docs/stability.md) with the Panda hand; another robot's grasps are
+    judged as the Panda's with its fingertips where that robot's are (`features.as_trained`).
     Gradients w.r.t. the grasp flow through the selected points' coordinates (float32 inside).
     """
 
@@ -56,4 +63,4 @@ class NetStability(Criterion):
                 out.append(logit_and(net, contact_gate(T, pool_p, nearest)))
             return torch.cat(out)
 
-        return one_thread(evaluate, T_world_grasp)
+        return one_thread(evaluate, as_trained(T_world_grasp, context_hand(context)))

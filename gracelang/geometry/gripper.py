@@ -10,6 +10,7 @@ T_world_grasp · Rz(-π/2), so grasp x = hand y and grasp y = -hand x.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -171,21 +172,29 @@ class GripperModel:
         fingers: `fingertip_depth`."""
         return self.fingertip_depth + self.rise(self.min_opening)
 
-    def closing_sweep(self, opening: float | None = None, padding: float = 0.0) -> HandBox | None:
-        """The space in front of the fingertips that they sweep as they close from `opening`
-        (fully open by default) onto the thinnest object, across both fingers, grown by
-        `padding`; None where the pads do not rise (parallel fingers sweep only the space
-        between the pads, where the object is)."""
+    def closing_sweep(
+        self, opening: float | None = None, padding: float = 0.0
+    ) -> tuple[HandBox, ...]:
+        """The space in front of the fingertips posed at `opening` (fully open by default)
+        that they sweep as they close onto the thinnest object, grown by `padding`: per finger
+        one box for each step of the opening curve, from the pad plane at its smaller opening to
+        the finger's back at its larger one, as deep as the tips reach over the step (the curve
+        is linear between its points). Empty where the pads do not rise: parallel fingers sweep
+        only the space between the pads, where the object is."""
         opening = self.max_opening if opening is None else opening
-        low, high = self.fingertip_at(opening), self.fingertip_at(self.min_opening)
-        if high <= low:
-            return None
-        return HandBox(
-            "closing_sweep",
-            np.array([0.0, 0.0, (low + high) / 2]),
-            np.array([opening / 2 + self.finger_thickness, self.finger_width / 2, (high - low) / 2])
-            + padding,
-        )
+        base = self.fingertip_at(opening)
+        steps = [o for o, _ in self.robot.gripper.tcp_curve if o < opening] + [opening]
+        boxes: list[HandBox] = []
+        for small, large in itertools.pairwise(steps):
+            deep = max(self.fingertip_at(small), self.fingertip_at(large))
+            if deep <= base:
+                continue
+            x0, x1 = small / 2, large / 2 + self.finger_thickness
+            half = np.array([(x1 - x0) / 2, self.finger_width / 2, (deep - base) / 2]) + padding
+            for side in (1.0, -1.0):
+                center = np.array([side * (x0 + x1) / 2, 0.0, (base + deep) / 2])
+                boxes.append(HandBox("closing_sweep", center, half.copy()))
+        return tuple(boxes)
 
     def fingertip_at(self, opening: float | None = None) -> float:
         """[m] Base to the finger boxes' tips along +z with the pads at `opening` (fully open by

@@ -57,6 +57,13 @@ def swept_boxes(
     return centers, halves
 
 
+def _arrays(boxes: tuple[HandBox, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Centres and half extents (K, 3) of boxes, (0, 3) each when there are none."""
+    if not boxes:
+        return np.zeros((0, 3)), np.zeros((0, 3))
+    return np.stack([b.center for b in boxes]), np.stack([b.half_extents for b in boxes])
+
+
 @register("collision.boxes")
 class BoxesCollision(Criterion):
     """Clearance: p = σ(C_c (d_min - clearance)), d_min over points and gripper boxes.
@@ -95,12 +102,14 @@ class BoxesCollision(Criterion):
         boxes = hand.box_arrays(opening, padding, wrist=True)
         return swept_boxes(*boxes, or_hand(s["approach"], hand.pregrasp_distance))
 
-    def closing_sweep(self, hand: GripperModel = DEFAULT) -> HandBox | None:
-        """Where `hand`'s fingertips move out along +z as they close at the grasp (a linkage's;
-        `GripperModel.closing_sweep`), grown by the padding; None for parallel fingers."""
+    def closing_sweep(self, hand: GripperModel = DEFAULT) -> tuple[np.ndarray, np.ndarray]:
+        """Centres and half extents (S, 3) [m] of where `hand`'s fingertips move out along +z
+        as they close at the grasp (a linkage's; `GripperModel.closing_sweep`), grown by the
+        padding; S = 0 for parallel fingers."""
         s = self.settings
         opening = hand_opening(self.name, s["opening"], hand)
-        return hand.closing_sweep(opening, or_hand(s["padding"], hand.default_padding))
+        sweep = hand.closing_sweep(opening, or_hand(s["padding"], hand.default_padding))
+        return _arrays(sweep)
 
     def distances(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:
         """d_min (B,) [m], differentiable w.r.t. the grasps.
@@ -119,13 +128,12 @@ class BoxesCollision(Criterion):
             T_world_grasp, tree, *self.boxes(hand), tau, self.horizon
         )
         sweep = self.closing_sweep(hand)
-        environment = cloud_index(context, False) if sweep is not None else None
-        if sweep is None or environment is None:
+        environment = cloud_index(context, False) if len(sweep[0]) else None
+        if environment is None:
             return d_min
         d_sweep = point_boxes.smooth_min_distance(
-            T_world_grasp, environment, sweep.center[None], sweep.half_extents[None], tau,
-            self.horizon,
-        )  # fmt: skip
+            T_world_grasp, environment, *sweep, tau, self.horizon
+        )
         return -tau * torch.logsumexp(torch.stack([d_min, d_sweep]) / -tau, 0)
 
     def logits(self, T_world_grasp: torch.Tensor, context: Context) -> torch.Tensor:

@@ -59,8 +59,7 @@ class ExactCollision(Criterion):
         opening = hand_opening(self.name, self.settings["opening"], hand)
         padding = or_hand(self.settings["padding"], hand.default_padding)
         self._centers, self._halves = hand.box_arrays(opening, padding, wrist=True)
-        sweep = hand.closing_sweep(opening, padding)  # where a linkage's fingertips close
-        if sweep is not None:
+        for sweep in hand.closing_sweep(opening, padding):  # where a linkage's tips close
             self._centers = np.vstack([self._centers, sweep.center])
             self._halves = np.vstack([self._halves, sweep.half_extents])
         self._pieces = tuple(self._engine.box(h) for h in self._halves)

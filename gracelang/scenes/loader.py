@@ -1,7 +1,8 @@
 """Reading scene files (TOML) into typed `Scene` objects, with errors that name file and key.
 
     [scene]            name, description, targets = ["mug"], floor_z
-    [robot]            position = [x, y, z], yaw (rad), home = [7 joint angles]
+    [robot]            position = [x, y, z], yaw (rad), home = [7 joint angles],
+                       [robot.homes] NAME = [joint angles] (another robot's home)
     [[fixture]]        name, type (table|shelf|container|bowl|block), position, yaw, size, ...
     [[object]]         name, kind, position, rpy or yaw, params = {...}, fixed
                        or a user's file: mesh = "x.obj" | urdf = "x.urdf", scale, mass,
@@ -186,11 +187,13 @@ def parse_scene(data: dict[str, Any], source: str) -> Scene:
 
 
 def _robot(r: _Reader) -> RobotSpec:
-    r.check_keys({"position", "yaw", "home"})
+    r.check_keys({"position", "yaw", "home", "homes"})
     T = pose_matrix(r.vector("position", 3, [0.0, 0.0, 0.0]), (0.0, 0.0, r.number("yaw", 0.0)))
+    homes = _Reader(r.source, r.table.get("homes", {}), r.key("homes"))
+    named = tuple((name, homes.vector(name, None)) for name in homes.table)
     if r.has("home"):
-        return RobotSpec(T, r.vector("home", 7))
-    return RobotSpec(T)
+        return RobotSpec(T, r.vector("home", 7), named)
+    return RobotSpec(T, homes=named)
 
 
 def _fixture(r: _Reader) -> FixtureSpec:

@@ -94,10 +94,17 @@ class ObjectSpec:
 
 @dataclass(frozen=True)
 class RobotSpec:
-    """Where the Panda stands and its joint configuration before each trial."""
+    """Where the robot stands and its joint configuration before each trial: `home` is the
+    Panda's; another robot starts from its description's `ready` pose unless `homes` names it
+    (a ready pose may reach into a scene's furniture)."""
 
     T_world_base: np.ndarray  # (4, 4)
     home: tuple[float, ...] = (0.0, -0.6, 0.0, -2.2, 0.0, 1.7, 0.785)  # [rad] 7 arm joints
+    homes: tuple[tuple[str, tuple[float, ...]], ...] = ()  # (robot name, arm joints [rad])
+
+    def home_of(self, robot: str) -> tuple[float, ...] | None:
+        """The scene's home for the robot named `robot` (a description's `name`), if it has one."""
+        return next((q for name, q in self.homes if name == robot), None)
 
 
 @dataclass(frozen=True)

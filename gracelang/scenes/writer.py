@@ -107,6 +107,9 @@ def scene_to_toml(scene: Scene, header: str = "") -> str:
         f"yaw = {_num(_yaw(scene.robot.T_world_base))}",
         f"home = {_vec(scene.robot.home)}",
     ]
+    if scene.robot.homes:
+        lines += ["", "[robot.homes]"]
+        lines += [f"{name} = {_vec(q)}" for name, q in scene.robot.homes]
     for block in (
         [_fixture(f) for f in scene.fixtures]
         + [_object(o) for o in scene.objects]

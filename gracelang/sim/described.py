@@ -6,7 +6,8 @@ description (gracelang/robots, docs/own-robot.md):
 - the body: one URDF, the arm's with the gripper's links under `tip_link` at the mount
   (gracelang.sim.robot_urdf); the IK target is the gripper's base link, T_world_grasp ·
   T_grasp_base (`geometry.gripper_model`);
-- home: the description's `ready` pose; joint bounds, velocities and efforts from the URDF;
+- home: the scene's home for this robot (`[robot.homes]`), else the description's `ready`
+  pose; joint bounds, velocities and efforts from the URDF;
   accelerations from the URDF's `drake:acceleration` where it has them, else
   DEFAULT_ACCELERATION (motion.limits scales both for timing);
 - self-collision: the SRDF's pairs between the arm's links (motion.selfcollision), none
@@ -48,9 +49,16 @@ GEAR_FORCE = 1000.0  # [N m] or [N] a gear constraint may apply to keep a mimic 
 class DescribedRobot(Panda):
     """A fixed-base robot from a description, in a PyBullet client, fingers open at home."""
 
-    def __init__(self, client: int, T_world_base: np.ndarray, robot: Robot, folder: Path):
+    def __init__(
+        self,
+        client: int,
+        T_world_base: np.ndarray,
+        robot: Robot,
+        folder: Path,
+        home: tuple[float, ...] | None = None,
+    ):
         self.client, self.description = client, robot
-        self.home = np.asarray(robot.arm.ready, dtype=float)
+        self.home = np.asarray(robot.arm.ready if home is None else home, dtype=float)
         model = gripper_model(robot)
         self.T_grasp_hand, self.T_grasp_tcp = model.T_grasp_base, model.T_grasp_tcp
         self.pregrasp_distance = robot.gripper.pregrasp_distance

@@ -19,7 +19,7 @@ import pybullet as pb
 
 from gracelang.errors import GraceRuntimeError
 from gracelang.robots import DEFAULT_ROBOT, Robot, resolve_robot, robot_key
-from gracelang.scenes import Scene, load_scene
+from gracelang.scenes import Scene, SceneError, load_scene
 from gracelang.scenes.fixtures import fixture_boxes
 from gracelang.scenes.objects import PartedObject, make_object
 from gracelang.sim import bodies
@@ -51,7 +51,8 @@ class World:
     `robot` is a shipped robot's name, a description file or a `Robot` (gracelang/robots):
     the shipped Panda is pybullet_data's Panda (gracelang.sim.robot) at the scene's base and
     home; any other description is its own URDFs (gracelang.sim.described) at the scene's base,
-    at home in its `ready` pose (a scene's `home` is the Panda's).
+    at home in the scene's `[robot.homes]` entry for it, else its `ready` pose (a scene's
+    `home` is the Panda's).
     """
 
     def __init__(
@@ -123,7 +124,15 @@ class World:
             return Panda(self.client, T_world_base, self.scene.robot.home)
         from gracelang.sim.described import DescribedRobot
 
-        return DescribedRobot(self.client, T_world_base, self.description, self._folder)
+        home = self.scene.robot.home_of(self.description.name)
+        if home is not None and len(home) != self.description.arm.dof:
+            raise SceneError(
+                str(self.scene.source),
+                f"robot.homes.{self.description.name}",
+                f"{self.description.arm.dof} joint values (the arm's joints)",
+                list(home),
+            )
+        return DescribedRobot(self.client, T_world_base, self.description, self._folder, home)
 
     # -- state ----------------------------------------------------------------------------
     def settle(self, steps: int = SETTLE_STEPS) -> None:

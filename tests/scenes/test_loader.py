@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import numpy as np
 import pytest
 
@@ -129,6 +131,29 @@ def test_round_trip_through_toml(tmp_path, name):
     for a, b in zip(again.objects, scene.objects, strict=True):
         assert a.T_world_object == pytest.approx(b.T_world_object, abs=1e-5)
     assert [f.boards for f in again.fixtures] == [f.boards for f in scene.fixtures]
+    assert again.robot.homes == scene.robot.homes
+
+
+HOMES = """
+[robot]
+position = [0, 0, 0]
+
+[robot.homes]
+ur5e_2f85 = [0.0, -1.9, 2.2, -1.9, -1.57, 0.0]
+"""
+
+
+def test_a_scene_may_give_another_robot_its_home(tmp_path):
+    scene = load_scene(write(tmp_path, MINIMAL + HOMES))
+    assert scene.robot.home_of("ur5e_2f85") == (0.0, -1.9, 2.2, -1.9, -1.57, 0.0)
+    assert scene.robot.home_of("panda") is None  # the Panda's is `home`
+    assert load_scene("shelf").robot.home_of("ur5e_2f85") is not None
+
+
+def test_a_robot_home_that_is_not_a_list_of_numbers_is_named(tmp_path):
+    path = write(tmp_path, MINIMAL + HOMES.replace("[0.0, -1.9", '["a", -1.9'))
+    with pytest.raises(SceneError, match=re.escape("robot.homes.ur5e_2f85")):
+        load_scene(path)
 
 
 def test_describe_scene_lists_what_is_there():

@@ -6,12 +6,16 @@ reference grasp with the 2F-85's fingertips where the Panda's would be lifts the
 
 from __future__ import annotations
 
+import dataclasses
+import re
+
 import numpy as np
 import pybullet as pb
 import pytest
 
 from gracelang.geometry.gripper import FINGERTIP_DEPTH, gripper_model
 from gracelang.robots import resolve_robot
+from gracelang.scenes import SceneError, load_scene
 from gracelang.sim import ROBOT_ERROR, SUCCESS, build_world, execute_grasp, reference_grasps
 from gracelang.sim.described import DEFAULT_ACCELERATION, DescribedRobot
 from gracelang.sim.robot import Panda
@@ -90,13 +94,32 @@ def test_the_shipped_panda_is_pybullet_data_s() -> None:
 
 
 def test_a_home_inside_the_scene_is_the_failure_it_is() -> None:
-    """The UR5e's ready pose reaches into the shelf's front (its wrist_2_link): no motion can
-    start there, and the outcome says so rather than that no path was found."""
-    with build_world("shelf", seed=0, robot=ROBOT) as world:
+    """The UR5e's ready pose reaches into the shelf's front (its wrist_2_link): from there no
+    motion can start, and the outcome says so rather than that no path was found."""
+    shelf = load_scene("shelf")
+    at_ready = dataclasses.replace(shelf, robot=dataclasses.replace(shelf.robot, homes=()))
+    with build_world(at_ready, seed=0, robot=ROBOT) as world:
         G = reference_grasps("shelf", "mug", world.object_pose("mug"))[0]
         outcome = execute_grasp(world, G, "mug")
     assert outcome.category == ROBOT_ERROR
     assert outcome.detail.startswith("home collides with shelf (wrist_2_link)"), outcome.detail
+
+
+def test_the_scene_s_home_for_the_robot_is_where_it_starts() -> None:
+    shelf = load_scene("shelf")
+    with build_world(shelf, seed=0, robot=ROBOT) as world:
+        assert world.robot is not None
+        assert tuple(world.robot.home) == shelf.robot.home_of(ROBOT)
+        assert tuple(world.robot.arm_q()) == pytest.approx(shelf.robot.home_of(ROBOT))
+
+
+def test_a_scene_s_home_of_the_wrong_length_is_named() -> None:
+    shelf = load_scene("shelf")
+    short = dataclasses.replace(
+        shelf, robot=dataclasses.replace(shelf.robot, homes=((ROBOT, (0.0,)),))
+    )
+    with pytest.raises(SceneError, match=re.escape(f"robot.homes.{ROBOT}")):
+        build_world(short, seed=0, robot=ROBOT)
 
 
 def test_an_arm_with_an_srdf_checks_its_own_links_and_not_the_gripper_s() -> None:

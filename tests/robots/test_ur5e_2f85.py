@@ -3,6 +3,8 @@ linkage's, and its TCP and fingertips sit where the pads are."""
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -74,3 +76,29 @@ def test_the_closing_region_follows_the_pads() -> None:
         assert gripper.closing_region(opening).center[2] == pytest.approx(
             pad[:, 2].mean(), abs=1e-3
         )
+
+
+def _beyond_the_open_tips(opening: float) -> np.ndarray:
+    """The gripper's collision vertices past its open fingertips, with the pads at `opening`."""
+    gripper = gripper_model("ur5e_2f85")
+    points = np.concatenate(list(collision_vertices(gripper, opening).values()))
+    return points[points[:, 2] > gripper.fingertip_at() + 3e-4]
+
+
+def test_the_closing_sweep_encloses_the_tips_closing_and_no_more() -> None:
+    gripper = gripper_model("ur5e_2f85")
+    sweep = gripper.closing_sweep()
+    curve = [o for o, _ in gripper.robot.gripper.tcp_curve]
+    openings = sorted({*curve, *((a + b) / 2 for a, b in itertools.pairwise(curve))})
+    for opening in openings:
+        points = _beyond_the_open_tips(opening)
+        inside = np.zeros(len(points), dtype=bool)
+        for box in sweep:
+            inside |= (np.abs(points - box.center) <= box.half_extents + 3e-4).all(axis=1)
+        assert inside.all(), (opening, points[~inside][:3])
+    # one box per step and finger, each as deep as the tips get over its step (at its ends)
+    steps = list(itertools.pairwise(curve))
+    assert len(sweep) == 2 * len(steps)
+    for box, (small, large) in zip(sweep, [s for s in steps for _ in (1, -1)], strict=True):
+        deepest = max(_beyond_the_open_tips(o)[:, 2].max() for o in (small, large) if o < 0.086)
+        assert box.center[2] + box.half_extents[2] == pytest.approx(deepest, abs=5e-4)

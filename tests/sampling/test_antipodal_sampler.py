@@ -193,6 +193,7 @@ def test_the_default_hand_is_the_pandas_at_its_measured_depths() -> None:
     assert s.max_width == gripper.MAX_OPENING - 0.008
     assert s.depth == (0.092, 0.104) and s.pinch_depth == (0.108, 0.111)
     assert AntipodalSampler.for_robot("panda") == s
+    assert gripper.DEFAULT.grip_tip_depth == gripper.FINGERTIP_DEPTH  # parallel: no rise
 
 
 @pytest.mark.parametrize("robot", ["ur5e_2f85", "xarm7_2f85"])
@@ -200,14 +201,17 @@ def test_another_gripper_grasps_between_its_own_pads(robot: str) -> None:
     s = AntipodalSampler.for_robot(robot)
     hand = gripper.gripper_model(robot)
     assert s.max_width == hand.max_opening - 0.008
-    pad_back = hand.fingertip_depth - hand.pad_length
-    assert pad_back < s.depth[0] < s.depth[1] < hand.fingertip_depth
+    # the 2F-85's pads rise 14 mm as they close: contacts lie between the closed pads
+    tip = hand.grip_tip_depth
+    assert tip == pytest.approx(hand.fingertip_depth + 0.014, abs=5e-4)
+    pad_back = tip - hand.pad_length
+    assert pad_back < s.depth[0] < s.depth[1] < tip
     cloud = box_cloud((0.015, 0.015, 0.06))
     T = s.sample(cloud, 40, seed=3)
     local = se3.transform_points(se3.inverse(T)[:, None], torch.as_tensor(cloud.points)[None])
     between = (local[..., 0].abs() < 0.02) & (local[..., 1].abs() < 0.01)  # (K, N)
     # each grasp's contacts lie on the pads: object points between them at the pads' depths
-    on_pads = between & (local[..., 2] > pad_back) & (local[..., 2] < hand.fingertip_depth)
+    on_pads = between & (local[..., 2] > pad_back) & (local[..., 2] < tip)
     assert on_pads.any(-1).all()
     for box in hand.hand_boxes()[:1]:
         inside = torch.as_tensor(box.half_extents) - (local - torch.as_tensor(box.center)).abs()

@@ -66,3 +66,40 @@ def test_a_left_out_pregrasp_is_the_robots_pregrasp_distance() -> None:
         expected = gripper_model(robot).pregrasp_distance
         assert pregrasp_distance(None, context) == expected
         assert pregrasp_distance(0.08, context) == 0.08
+
+
+# In the grasp frame: in front of the 2F-85's open fingertips, between them, where the closed
+# tips reach (past the open ones, short of the closed ones).
+BEFORE_2F85_TIPS = np.array([0.0, 0.0, 0.158])
+
+
+@pytest.mark.parametrize("criterion", [BoxesCollision, ExactCollision])
+def test_the_2f85_s_closing_sweep_must_clear_the_environment(criterion) -> None:
+    c = criterion(approach=0.0) if criterion is BoxesCollision else criterion()
+    T = torch.eye(4, dtype=torch.float64)[None]
+    if criterion is ExactCollision:
+        where = np.eye(4)
+        where[:3, 3] = BEFORE_2F85_TIPS
+        scene = SceneGeometry(boxes=(Box(where, np.full(3, 0.002)),))
+        robot, panda = Context(scene=scene, robot="ur5e_2f85"), Context(scene=scene)
+    else:
+        robot = Context(environment_points=BEFORE_2F85_TIPS[None], robot="ur5e_2f85")
+        panda = Context(environment_points=BEFORE_2F85_TIPS[None])
+    assert c.logits(T, robot).item() < 0
+    assert c.logits(T, panda).item() > 0  # 4.6 cm past the Panda's fingertips
+
+
+def test_the_closing_sweep_spans_the_object_and_is_not_checked_against_it() -> None:
+    """The target's own points lie between the tips: `object` checks them against the hand's
+    boxes, and the sweep only against the environment."""
+    c = BoxesCollision(approach=0.0, object=True)
+    T = torch.eye(4, dtype=torch.float64)[None]
+    normals = np.array([[0.0, 0.0, -1.0]])
+    held = Context.from_arrays(BEFORE_2F85_TIPS[None], object_normals=normals, robot="ur5e_2f85")
+    assert c.logits(T, held).item() > 0
+
+
+def test_the_panda_s_boxes_have_no_closing_sweep() -> None:
+    panda = BoxesCollision()
+    assert len(panda.closing_sweep(DEFAULT)[0]) == 0
+    assert len(panda.closing_sweep(gripper_model("ur5e_2f85"))[0]) == 16

@@ -11,6 +11,7 @@ from stability_testkit import box_context, good_grasp, poor_grasps, poor_start, 
 from gracelang.criteria.stability import NetStability
 from gracelang.criteria.stability.features import (
     REGION_CENTER,
+    as_trained,
     contact_gate,
     nearest_and_indices,
     nearest_indices,
@@ -20,6 +21,7 @@ from gracelang.criteria.stability.features import (
 from gracelang.criteria.stability.model import CHUNK
 from gracelang.criteria.stability.weights import SHIPPED, card_path, load_network
 from gracelang.errors import BackendError
+from gracelang.geometry.gripper import DEFAULT, gripper_model
 from gracelang.geometry.se3 import perturb
 
 
@@ -147,3 +149,13 @@ def test_gradient_steps_on_log_p_raise_p():
     before, after = probabilities(crit, T0.numpy(), ctx), probabilities(crit, T.numpy(), ctx)
     assert before[0] < 0.5
     assert after[0] > before[0] + 0.3
+
+
+def test_another_hand_is_judged_as_the_panda_with_its_closed_fingertips_there() -> None:
+    T = torch.eye(4, dtype=torch.float64)[None]
+    assert as_trained(T, DEFAULT) is T  # the Panda's grasps as they are
+    hand = gripper_model("ur5e_2f85")
+    moved = as_trained(T, hand)
+    tip_panda = moved[0] @ torch.tensor([0.0, 0.0, DEFAULT.grip_tip_depth, 1.0], dtype=T.dtype)
+    assert tip_panda[2].item() == pytest.approx(hand.grip_tip_depth)
+    assert torch.equal(moved[0, :3, :3], T[0, :3, :3])

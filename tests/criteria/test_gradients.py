@@ -25,6 +25,7 @@ from gracelang.criteria.execution.robot import arm_for
 from gracelang.criteria.registry import REGISTRY
 from gracelang.criteria.stability import NetStability
 from gracelang.geometry import se3
+from gracelang.geometry.gripper import gripper_model
 from gracelang.robots import shipped_names
 from tests.criteria.collision.collision_scenes import grasps_near_object, shelf_boxes, shelf_cloud
 from tests.criteria.intention.intent_testkit import stick_cloud, top_down_grasps
@@ -62,11 +63,15 @@ def robot(request: pytest.FixtureRequest) -> str:
 @pytest.fixture(scope="module")
 def stability_gradients(robot: str) -> Family:
     """A carton's cloud with normals; a grasp across it, one off-centre and tilted, and one
-    closing 45° off its faces (outside the friction cone, where the score still slopes)."""
+    closing 45° off its faces (outside the friction cone, where the score still slopes), each
+    moved back along its approach so that the robot's closed fingertips are where the Panda's
+    are (as the sampler places them)."""
     points, normals = box_cloud()
     context = Context.from_arrays(points, object_normals=normals, object_kind="box", robot=robot)
     shifted = grasp([0.012, 0.004, 0.045], [0.1, 0, -1], [1, 0.2, 0])
-    grasps = tensor(np.stack([good_grasp(), shifted, poor_grasps()[2]]))
+    back = np.eye(4)
+    back[2, 3] = -(gripper_model(robot).grip_tip_depth - gripper_model("panda").grip_tip_depth)
+    grasps = tensor(np.stack([good_grasp(), shifted, poor_grasps()[2]]) @ back)
     return Family(context, grasps, classes={"stability.net": Float64Net})
 
 

@@ -205,7 +205,7 @@ class GripperModel:
         """(4, 2, 3) [m] line segments that draw the hand in the grasp frame: the stem from the
         gripper base, the palm bar and the two fingers at `opening` (fully open by default)."""
         x = (self.max_opening if opening is None else opening) / 2
-        z0, z1 = self.finger_mount, self.finger_mount + self.finger_length
+        z0, z1 = self.finger_mount, self.fingertip_at(opening)
         return np.array(
             [
                 [[0, 0, 0], [0, 0, z0]],

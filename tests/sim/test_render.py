@@ -18,9 +18,11 @@ def test_gripper_outline_matches_the_grasp_frame():
     assert sorted(fingers[:, 0, 0]) == pytest.approx([-0.04, 0.04])
     assert fingers[:, 1, 2] == pytest.approx([0.1122, 0.1122], abs=2e-3)
     assert np.all(segments[:, :, 1] == 0)
-    wide = gripper_model("ur5e_2f85").outline()  # the 2F-85: 8.6 cm open, fingers to 16.4 cm
+    wide = gripper_model("ur5e_2f85").outline()  # the 2F-85: 8.6 cm open, its tips at 14.9 cm
     assert sorted(wide[2:, 0, 0]) == pytest.approx([-0.043, 0.043])
-    assert wide[2:, 1, 2] == pytest.approx([0.1635, 0.1635], abs=1e-3)
+    assert wide[2:, 1, 2] == pytest.approx([0.1492, 0.1492], abs=1e-3)
+    shut = gripper_model("ur5e_2f85").outline(0.01)  # closing, the tips move out along +z
+    assert shut[2:, 1, 2] == pytest.approx([0.1632, 0.1632], abs=1e-3)
 
 
 def test_render_with_grasps_draws_them(tmp_path, worlds):

@@ -10,6 +10,7 @@ T_world_grasp · Rz(-π/2), so grasp x = hand y and grasp y = -hand x.
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -109,17 +110,27 @@ class GripperModel:
     T_grasp_base: np.ndarray  # (4, 4) the gripper base (URDF link) in the grasp frame
     T_grasp_tcp: np.ndarray  # (4, 4)
 
+    def rise(self, opening: float | None = None) -> float:
+        """[m] How far along +z the pads sit at `opening` (fully open by default) beyond where
+        they sit fully open: 0 for parallel fingers; a linkage's pads move on an arc as they
+        close (the description's opening curve gives their depth)."""
+        opening = self.max_opening if opening is None else opening
+        curve = np.array(self.robot.gripper.tcp_curve)
+        o = float(np.clip(opening, curve[0, 0], self.max_opening))
+        return float(np.interp(o, curve[:, 0], curve[:, 1])) - self.tcp_offset
+
     def hand_boxes(self, opening: float | None = None, padding: float = 0.0) -> tuple[HandBox, ...]:
-        """Palm and both fingers at a given opening (distance between the finger pads) [m],
-        fully open by default; below `min_opening` the fingers stay where they stop. These are
-        the solid parts of the hand that must stay clear of the environment."""
+        """Palm and both fingers posed at a given opening (distance between the finger pads)
+        [m], fully open by default; below `min_opening` the fingers stay where they stop. These
+        are the solid parts of the hand that must stay clear of the environment. A finger box
+        reaches from its mount to its tip, which moves out along +z with the pads (`rise`)."""
         opening = self.max_opening if opening is None else opening
         if not 0.0 <= opening <= self.max_opening:
             raise ValueError(f"opening must be in [0, {self.max_opening}] m, got {opening}")
-        z_mid = self.finger_mount + self.finger_length / 2
+        length = self.finger_length + self.rise(opening)
+        z_mid = self.finger_mount + length / 2
         finger_half = (
-            np.array([self.finger_thickness / 2, self.finger_width / 2, self.finger_length / 2])
-            + padding
+            np.array([self.finger_thickness / 2, self.finger_width / 2, length / 2]) + padding
         )
         x_finger = max(opening, self.min_opening) / 2 + self.finger_thickness / 2
         return (
@@ -133,7 +144,7 @@ class GripperModel:
         network looks at (it was trained with this box; `finger_region` is the whole
         fingers')."""
         opening = self.max_opening if opening is None else opening
-        z_mid = self.finger_mount + self.finger_length - self.pad_length / 2
+        z_mid = self.fingertip_at(opening) - self.pad_length / 2
         return HandBox(
             "closing_region",
             np.array([0.0, 0.0, z_mid]),
@@ -145,17 +156,56 @@ class GripperModel:
         and width: where a grasp holds the object (the intention criterion's contact region,
         the analytic stability terms' fill and opposition)."""
         opening = self.max_opening if opening is None else opening
+        length = self.finger_length + self.rise(opening)
         return HandBox(
             "finger_region",
-            np.array([0.0, 0.0, self.finger_mount + self.finger_length / 2]),
-            np.array([opening / 2, self.finger_width / 2, self.finger_length / 2]),
+            np.array([0.0, 0.0, self.finger_mount + length / 2]),
+            np.array([opening / 2, self.finger_width / 2, length / 2]),
         )
+
+    @property
+    def grip_tip_depth(self) -> float:
+        """[m] Base to the fingertips closed onto an object along +z: `fingertip_depth` moved
+        by the pads' rise at the smallest opening. A linkage's tips move out as it closes, most
+        onto the thin parts a pinch holds; this is where they then hold and what they must
+        clear (the sampler's and the stability network's depths are taken from it). Parallel
+        fingers: `fingertip_depth`."""
+        return self.fingertip_depth + self.rise(self.min_opening)
+
+    def closing_sweep(
+        self, opening: float | None = None, padding: float = 0.0
+    ) -> tuple[HandBox, ...]:
+        """The space in front of the fingertips posed at `opening` (fully open by default)
+        that they sweep as they close onto the thinnest object, grown by `padding`: per finger
+        one box for each step of the opening curve, from the pad plane at its smaller opening to
+        the finger's back at its larger one, as deep as the tips reach over the step (the curve
+        is linear between its points). Empty where the pads do not rise: parallel fingers sweep
+        only the space between the pads, where the object is."""
+        opening = self.max_opening if opening is None else opening
+        base = self.fingertip_at(opening)
+        steps = [o for o, _ in self.robot.gripper.tcp_curve if o < opening] + [opening]
+        boxes: list[HandBox] = []
+        for small, large in itertools.pairwise(steps):
+            deep = max(self.fingertip_at(small), self.fingertip_at(large))
+            if deep <= base:
+                continue
+            x0, x1 = small / 2, large / 2 + self.finger_thickness
+            half = np.array([(x1 - x0) / 2, self.finger_width / 2, (deep - base) / 2]) + padding
+            for side in (1.0, -1.0):
+                center = np.array([side * (x0 + x1) / 2, 0.0, (base + deep) / 2])
+                boxes.append(HandBox("closing_sweep", center, half.copy()))
+        return tuple(boxes)
+
+    def fingertip_at(self, opening: float | None = None) -> float:
+        """[m] Base to the finger boxes' tips along +z with the pads at `opening` (fully open by
+        default): the description's finger `mount_depth + length`, moved by `rise`."""
+        return self.finger_mount + self.finger_length + self.rise(opening)
 
     def outline(self, opening: float | None = None) -> np.ndarray:
         """(4, 2, 3) [m] line segments that draw the hand in the grasp frame: the stem from the
         gripper base, the palm bar and the two fingers at `opening` (fully open by default)."""
         x = (self.max_opening if opening is None else opening) / 2
-        z0, z1 = self.finger_mount, self.finger_mount + self.finger_length
+        z0, z1 = self.finger_mount, self.fingertip_at(opening)
         return np.array(
             [
                 [[0, 0, 0], [0, 0, z0]],

@@ -29,7 +29,7 @@ GATE_SOFTNESS = 0.004  # [m] `contact_gate`
 def region_center(hand: GripperModel = DEFAULT) -> torch.Tensor:
     """(3,) [m] float64, the centre of a gripper's closing region in the grasp frame: where
     both classifiers look for object points."""
-    return torch.tensor(hand.closing_region().center, dtype=torch.float64)
+    return torch.tensor(hand.closing_region(hand.min_opening).center, dtype=torch.float64)
 
 
 def gate_radius(hand: GripperModel = DEFAULT) -> float:

@@ -15,11 +15,13 @@ from gracelang.criteria.stability.features import (
     nearest_and_indices,
     nearest_indices,
     object_pool,
+    region_center,
     select_in_grasp_frame,
 )
 from gracelang.criteria.stability.model import CHUNK
 from gracelang.criteria.stability.weights import SHIPPED, card_path, load_network
 from gracelang.errors import BackendError
+from gracelang.geometry.gripper import DEFAULT, gripper_model
 from gracelang.geometry.se3 import perturb
 
 
@@ -147,3 +149,15 @@ def test_gradient_steps_on_log_p_raise_p():
     before, after = probabilities(crit, T0.numpy(), ctx), probabilities(crit, T.numpy(), ctx)
     assert before[0] < 0.5
     assert after[0] > before[0] + 0.3
+
+
+def test_a_linkage_looks_between_its_pads_closed_and_the_panda_where_it_always_did() -> None:
+    """Both classifiers look for points round the closing region's centre; a linkage's pads
+    rise as they close, and they hold an object closed onto it: the centre is theirs there."""
+    hand = gripper_model("ur5e_2f85")
+    centre = region_center(hand)
+    closed_tips = hand.fingertip_at(hand.min_opening)
+    assert float(centre[2]) == pytest.approx(closed_tips - hand.pad_length / 2)
+    assert float(centre[2]) > hand.closing_region().center[2] + 0.01  # above the open pads
+    assert torch.equal(region_center(DEFAULT), REGION_CENTER)
+    assert float(REGION_CENTER[2]) == DEFAULT.closing_region().center[2]  # open or closed

@@ -30,7 +30,7 @@ RUNTIME_DATA = (
     "gracelang/grammar/grace.lark",
     "gracelang/criteria/stability/weights/stability_net.pt",
     "gracelang/criteria/stability/weights/grippers/"  # the 2F-85's, by its gripper hash
-    "dd9f09ef0e30dd02227c6e299e3317c3ba5fd6985fad068deb3646ddce3acb6d.pt",
+    "839f574d7fa8d23892df5cc4d48e5445a270029b1ef24125021b64fd28d90d46.pt",
     "gracelang/criteria/collision/arm_spheres.json",
     "gracelang/criteria/intention/tasks.toml",
     "gracelang/intent/lexicon.toml",

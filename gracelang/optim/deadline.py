@@ -22,10 +22,11 @@ from dataclasses import dataclass, field
 
 from gracelang.errors import GraceRuntimeError
 
-# A first round's cost per grasp it makes, in first-scoring costs per grasp: an outer iteration
-# of handover.grace on the shelf (children perturbed, K = 2 gradient steps, IK from a fresh
-# warm-start store, scored) took 2.6-3.9 times the first scoring's cost per child
-FIRST_ROUND = 4.0
+# A first round's cost per grasp it makes, in first-scoring costs per grasp: the first outer
+# iteration of handover.grace on the shelf (children perturbed, K = 2 gradient steps, IK from a
+# fresh warm-start store, scored) took 2.2-3.4 times the first scoring's cost per child (median
+# 2.8, seeds 0-9 on an idle machine)
+FIRST_ROUND = 3.0
 # The share of an outer iteration's cost that does not shrink with the lineages it perturbs
 # (each evaluation's fixed work): handover.grace on the shelf took 0.07-0.09 s for 6 lineages
 # and 0.16-0.20 s for 47-50, about 0.3-0.45 fixed; taken high so that a small last round

@@ -1,6 +1,7 @@
 """Deadlines through the service: handover requests on the shelf with a 0.5 s budget.
 
     python benchmarks/bench_service_deadline.py [--deadline 0.5] [--seeds 10] [--repeats 2]
+                                                [--first-seed 0]
 
 Serves `rules/` in this process (`gracelang.service`, in-process HTTP server on a free
 loopback port) and asks through `gracelang.client` for rules/handover.grace on the built-in
@@ -39,6 +40,9 @@ def main() -> int:
     parser.add_argument("--deadline", type=float, default=0.5)
     parser.add_argument("--seeds", type=int, default=10)
     parser.add_argument("--repeats", type=int, default=2)
+    parser.add_argument(
+        "--first-seed", type=int, default=0, help="seeds from here (the tuned ones are 0-9)"
+    )
     args = parser.parse_args()
     one_torch_thread()
     server = make_server(GraspService(ROOT / "rules"), "127.0.0.1", 0)
@@ -47,7 +51,8 @@ def main() -> int:
     ask = {"rules": "handover.grace", "scene": "shelf"}
     client.grasps(**ask, seed=0)  # warm: scene, rules, backends
     latencies, ratios, iterations, full_seconds, first, refused = [], [], [], [], [], 0
-    for seed in range(args.seeds):
+    seeds = range(args.first_seed, args.first_seed + args.seeds)
+    for seed in seeds:
         start = time.perf_counter()
         full = client.grasps(**ask, seed=seed)
         full_seconds.append(time.perf_counter() - start)
@@ -73,7 +78,7 @@ def main() -> int:
     iterations = iterations or [0]
     print(f"machine: {machine()}")
     print(
-        f"handover.grace on the shelf, seeds 0-{args.seeds - 1}: full run median "
+        f"handover.grace on the shelf, seeds {seeds[0]}-{seeds[-1]}: full run median "
         f"{statistics.median(full_seconds):.2f} s, steps {full['iterations']}; its sampling "
         f"and first scoring (what a deadline must cover) median {statistics.median(first):.3f} s"
     )

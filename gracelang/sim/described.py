@@ -14,7 +14,7 @@ description (gracelang/robots, docs/own-robot.md):
   without an SRDF; the gripper's own links are never checked against each other or the arm
   (its knuckles touch by design and the mount joins it to the flange);
 - the fingers: the actuated joint in position control, its mimic joints tied to it by gear
-  constraints (gracelang.sim.linkage);
+  constraints, every finger link with the linkage's least inertia (gracelang.sim.linkage);
 - the links that hold the object: on each side, the finger link nearest the pad centre
   (±max_opening / 2, 0, tcp_depth in the grasp frame, fully open).
 """

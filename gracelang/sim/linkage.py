@@ -2,10 +2,14 @@
 
 The actuated joint runs in position control; its mimic joints are tied to it by gear
 constraints (PyBullet ignores URDF `<mimic>`), so that a linkage such as the 2F-85's moves as
-one and stops as one where a pad meets the object. A pad-to-pad opening maps to the actuated
-joint by the description's opening curve; the motor's effort is the closing force per finger
-times |d opening / d q| (virtual work over both fingers). The arm executor's robot
-(gracelang.sim.described) and the floating hand (gracelang.sim.floating) share it.
+one and stops as one where a pad meets the object. Every finger link turns with at least
+LINKAGE_ARMATURE of inertia about each axis, as the MuJoCo hand's linkage joints have
+armature: links of a few grams pressed by the closing force otherwise let the gear
+constraints give way, and the 2F-85's pads tilt instead of staying parallel. A pad-to-pad
+opening maps to the actuated joint by the description's opening curve; the motor's effort is
+the closing force per finger times |d opening / d q| (virtual work over both fingers). The
+arm executor's robot (gracelang.sim.described) and the floating hand (gracelang.sim.floating)
+share it.
 """
 
 from __future__ import annotations
@@ -20,6 +24,11 @@ FINGER_GAIN = 0.3  # position gain of the actuated finger joint
 # phase (execute.CLOSE_STEPS, 0.25 s), as the Panda's do
 FINGER_TRAVEL_TIME = 0.2
 GEAR_FORCE = 1000.0  # [N m] or [N] a gear constraint may apply to keep a mimic joint in step
+# [kg m²] the least inertia of a finger link about each of its principal axes (the MuJoCo
+# hand's LINKAGE_ARMATURE): the 2F-85's links have 1e-6 .. 3e-5, and closed on an object with
+# 100 N per pad their inner finger joints then run 0.1 .. 0.3 rad past their mimic values
+# (pads tilted, held at the corners of their tips); with it they stay within 0.02 rad
+LINKAGE_ARMATURE = 1e-3
 
 
 def joint_curve(gripper: Gripper) -> tuple[np.ndarray, np.ndarray]:
@@ -62,6 +71,14 @@ class Linkage:
         self.mimics = [(joints[names.get(m.name, m.name)], m.multiplier, m.offset) for m in mimics]
         self.q_curve, self.opening_curve = joint_curve(gripper)
         self.torque_per_newton, self.speed = finger_drive(self.q_curve, self.opening_curve)
+        for link in self.links():
+            inertia = pb.getDynamicsInfo(body, link, physicsClientId=client)[2]
+            pb.changeDynamics(
+                body,
+                link,
+                localInertiaDiagonal=[max(float(i), LINKAGE_ARMATURE) for i in inertia],
+                physicsClientId=client,
+            )
         for j, _, _ in self.mimics:  # no default velocity motor fights the gear
             pb.setJointMotorControl2(
                 body, j, pb.VELOCITY_CONTROL, force=0.0, physicsClientId=client
@@ -86,6 +103,11 @@ class Linkage:
     def roots(self) -> list[int]:
         """Every finger joint's index, the actuated one first."""
         return [self.actuated, *(j for j, _, _ in self.mimics)]
+
+    def links(self) -> list[int]:
+        """Every link that moves with a finger joint (the joints' links and what hangs below
+        them), in index order."""
+        return sorted({k for root in self.roots for k in links_below(self.body, self.client, root)})
 
     def rest(self) -> dict[int, tuple[float, float, float]]:
         """(lower, upper, rest) of every finger joint for the IK: held open."""
@@ -147,9 +169,9 @@ def pad_links(
     """The links that hold the object: on each side, the finger link (one with collision
     geometry below a finger joint) nearest the pad centre, ±max_opening / 2 along x at the TCP
     depth in the grasp frame, with the fingers posed fully open and the grasp at T_world_grasp."""
-    roots = linkage.roots
-    below = sorted({k for root in roots for k in links_below(body, client, root)})
-    below = [k for k in below if pb.getCollisionShapeData(body, k, physicsClientId=client)]
+    below = [
+        k for k in linkage.links() if pb.getCollisionShapeData(body, k, physicsClientId=client)
+    ]
     T_grasp_world = np.linalg.inv(T_world_grasp)
     half = gripper.max_opening / 2
     picked = []

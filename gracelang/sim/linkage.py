@@ -27,7 +27,9 @@ GEAR_FORCE = 1000.0  # [N m] or [N] a gear constraint may apply to keep a mimic 
 # [kg m²] the least inertia of a finger link about each of its principal axes (the MuJoCo
 # hand's LINKAGE_ARMATURE): the 2F-85's links have 1e-6 .. 3e-5, and closed on an object with
 # 100 N per pad their inner finger joints then run 0.1 .. 0.3 rad past their mimic values
-# (pads tilted, held at the corners of their tips); with it they stay within 0.02 rad
+# (pads tilted, held at the corners of their tips); with it they stay within 0.02 rad. An
+# object pressed on an inner knuckle (the floating hand's, free in zero gravity) still turns
+# that side's outer knuckle off finger_joint: the gear between the fingers gives way there
 LINKAGE_ARMATURE = 1e-3
 
 

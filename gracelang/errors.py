@@ -7,6 +7,7 @@ render or test them without parsing messages.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from types import ModuleType
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:
@@ -56,6 +57,17 @@ class BackendUnavailableError(BackendError):
         self.reason = reason
         self.hint = hint
         super().__init__(backend, reason + (f" ({hint})" if hint else ""))
+
+
+def require_module(module: str, backend: str, install: str, reason: str = "") -> ModuleType:
+    """`import module`, raising BackendUnavailableError(backend, `reason` (default: what is
+    missing), `pip install <install>`) if it is missing, so that the message names the fix."""
+    try:  # as an import statement does (a fromlist returns the submodule itself)
+        return __import__(module, fromlist=["__name__"])
+    except ImportError as e:
+        raise BackendUnavailableError(
+            backend, reason or f"{module} is missing: {e}", f"pip install {install}"
+        ) from e
 
 
 class UnknownBackendError(BackendError):

@@ -22,7 +22,7 @@ from concurrent.futures.process import BrokenProcessPool
 from dataclasses import replace
 from typing import Any, Protocol
 
-from gracelang.errors import BackendUnavailableError
+from gracelang.errors import require_module
 from gracelang.experiments.grid import TrialSpec
 from gracelang.experiments.trial import FAILED, TrialRow, failed_row, prepare_worker, run_trial
 
@@ -176,13 +176,8 @@ class _Ray:
 
 
 def import_ray() -> Any:
-    try:
-        import ray
-    except ImportError as e:
-        raise BackendUnavailableError(
-            "ray", "Ray is not installed", "pip install 'gracelang[ray]'"
-        ) from e
-    return ray
+    """The ray module, or an error that says how to install it."""
+    return require_module("ray", "ray", "'gracelang[ray]'", "Ray is not installed")
 
 
 def ray_init_args(address: str, workers: int | None) -> dict[str, Any]:

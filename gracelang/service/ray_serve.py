@@ -36,7 +36,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from gracelang.errors import BackendUnavailableError
+from gracelang.errors import require_module
 from gracelang.service.http import READ_TIMEOUT
 from gracelang.service.limits import Limits
 from gracelang.service.replies import bad, health, refuse_post, respond
@@ -213,11 +213,7 @@ class RayService:
 
 def import_serve() -> Any:
     """Ray Serve, or a BackendUnavailableError with the install line."""
-    try:
-        from ray import serve
-    except ImportError as e:
-        raise BackendUnavailableError("ray", "Ray Serve is not installed", INSTALL) from e
-    return serve
+    return require_module("ray.serve", "ray", "'gracelang[serve]'", "Ray Serve is not installed")
 
 
 def start(

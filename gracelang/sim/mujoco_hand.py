@@ -35,7 +35,7 @@ from typing import Any
 
 import numpy as np
 
-from gracelang.errors import BackendUnavailableError
+from gracelang.errors import require_module
 from gracelang.geometry.gripper import DEFAULT, RobotLike, gripper_model
 from gracelang.scenes.objects import PartedObject, make_object
 from gracelang.sim import grip
@@ -83,13 +83,7 @@ THING = (OBJECT_FRICTION, OBJECT_SPINNING_FRICTION, OBJECT_ROLLING_FRICTION)
 
 def import_mujoco() -> Any:
     """The mujoco module, or an error that says how to install it."""
-    try:
-        import mujoco
-    except ImportError as e:
-        raise BackendUnavailableError(
-            "mujoco", "MuJoCo is not installed", "pip install 'gracelang[mujoco]'"
-        ) from e
-    return mujoco
+    return require_module("mujoco", "mujoco", "'gracelang[mujoco]'", "MuJoCo is not installed")
 
 
 def urdf_contacts(urdf: Path) -> dict[str, tuple[float, float]]:

@@ -6,8 +6,7 @@ import math
 
 import pytest
 
-from gracelang.criteria.requires import require_module
-from gracelang.errors import BackendUnavailableError
+from gracelang.errors import BackendUnavailableError, require_module
 
 
 def test_an_installed_module_is_returned() -> None:

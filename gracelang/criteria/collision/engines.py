@@ -13,8 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from gracelang.criteria.requires import require_module
-from gracelang.errors import BackendUnavailableError
+from gracelang.errors import BackendUnavailableError, require_module
 
 BACKEND = "collision.coal"
 

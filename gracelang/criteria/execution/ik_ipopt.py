@@ -20,7 +20,7 @@ from gracelang.criteria.execution.chain import SerialChain
 from gracelang.criteria.execution.ik_dls import IKResult, pose_error
 from gracelang.criteria.execution.kinematics import fk
 from gracelang.criteria.execution.robot import BACKEND
-from gracelang.criteria.requires import require_module
+from gracelang.errors import require_module
 
 REGULARISATION = 1e-9  # μ: picks one solution of the redundant arm without moving the optimum
 _IPOPT_OPTIONS = {

@@ -21,8 +21,7 @@ import torch
 
 from gracelang.criteria.execution import kinematics
 from gracelang.criteria.execution.chain import SerialChain
-from gracelang.criteria.requires import require_module
-from gracelang.errors import BackendError, BackendUnavailableError
+from gracelang.errors import BackendError, BackendUnavailableError, require_module
 from gracelang.geometry.gripper import gripper_model
 from gracelang.robots import Robot, RobotError, file_hash, resolve_robot
 

@@ -86,14 +86,9 @@ def run_scene(
     rules: Path, scene: str, top: int, seed: int, out: Path, motion: str = "kinematic"
 ) -> list[Record]:
     """The records of one run of the main job on `scene` (its top `top` grasps executed)."""
-    from gracelang.runner import RunRequest, run_job
-    from gracelang.runner.display import Display
+    from _runs import run_on_scene
 
-    request = RunRequest(
-        rules, scene, overrides={"seed": seed}, top=top, out=out / scene.replace(":", "_"),
-        render=False, workers=1, motion=motion,
-    )  # fmt: skip
-    outcome = run_job(request, Display(quiet=True))
+    outcome = run_on_scene(rules, scene, top, seed, out, workers=1, motion=motion)
     result = outcome.result
     if result is None or not outcome.report.executed:
         return []

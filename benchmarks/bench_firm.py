@@ -16,24 +16,22 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import tempfile
 import time
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).parent))
+from _runs import run_on_scene
+
 from gracelang.experiments.scenesets import expand_scenes
-from gracelang.runner import RunRequest, run_job
-from gracelang.runner.display import Display
 from gracelang.sim.grip import Grip
 
 SCENES = ("shelf", "diner", "box", "bowl")
 
 
 def run_scene(rules: Path, scene: str, top: int, seed: int, out: Path):
-    request = RunRequest(
-        rules, scene, overrides={"seed": seed}, top=top, out=out / scene.replace(":", "_"),
-        render=False,
-    )  # fmt: skip
-    return run_job(request, Display(quiet=True)).report
+    return run_on_scene(rules, scene, top, seed, out).report
 
 
 def describe(g) -> str:

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import sys
 import tempfile
 import time
 from collections import Counter
@@ -24,10 +25,11 @@ from pathlib import Path
 
 import numpy as np
 
+sys.path.insert(0, str(Path(__file__).parent))
+from _runs import run_on_scene
+
 from gracelang import sim
 from gracelang.experiments.scenesets import expand_scenes
-from gracelang.runner import RunRequest, run_job
-from gracelang.runner.display import Display
 from gracelang.sim.execute import execute_grasp
 
 SCENES = ("shelf", "diner", "box", "bowl")
@@ -48,11 +50,7 @@ def perturbations(count: int, shift: float, turn: float, rng: np.random.Generato
 
 def run_scene(args: argparse.Namespace, scene: str, out: Path) -> tuple[list, list, str]:
     """The executed grasps' (T_world_grasp, outcome) unperturbed and perturbed, and the target."""
-    request = RunRequest(
-        args.rules, scene, overrides={"seed": args.seed}, top=args.top,
-        out=out / scene.replace(":", "_"), render=False,
-    )  # fmt: skip
-    run = run_job(request, Display(quiet=True))
+    run = run_on_scene(args.rules, scene, args.top, args.seed, out)
     report = run.report
     if run.result is None or not report.executed:
         return [], [], report.target

@@ -1,7 +1,7 @@
 """Deadlines through the service: handover requests on the shelf with a 0.5 s budget.
 
     python benchmarks/bench_service_deadline.py [--deadline 0.5] [--seeds 10] [--repeats 2]
-                                                [--first-seed 0]
+                                                [--first-seed 0] [--each]
 
 Serves `rules/` in this process (`gracelang.service`, in-process HTTP server on a free
 loopback port) and asks through `gracelang.client` for rules/handover.grace on the built-in
@@ -43,6 +43,7 @@ def main() -> int:
     parser.add_argument(
         "--first-seed", type=int, default=0, help="seeds from here (the tuned ones are 0-9)"
     )
+    parser.add_argument("--each", action="store_true", help="print every deadline request")
     args = parser.parse_args()
     one_torch_thread()
     server = make_server(GraspService(ROOT / "rules"), "127.0.0.1", 0)
@@ -71,6 +72,14 @@ def main() -> int:
             latencies.append(time.perf_counter() - start)
             iterations.append(timed["iterations"])
             ratios.append(abs(max(timed["utility"]) - best) / abs(best))
+            if args.each:
+                print(
+                    f"seed {seed}: {latencies[-1]:.3f} s, {timed['iterations']} iterations, "
+                    f"pool {timed['timings']['sampling'] + timed['timings']['pool']:.3f} s, "
+                    f"best U {max(timed['utility']):.3f} ({100 * ratios[-1]:.1f} % below "
+                    f"{best:.3f})",
+                    flush=True,
+                )
     server.shutdown()
     p95 = float(np.percentile(latencies, 95))
     within = sum(r <= 0.10 for r in ratios)

@@ -7,8 +7,10 @@ the round before it (the first outer iteration from the first scoring's cost per
 so that the answer comes at the budget, not one round after it. GRaCE-OPT's outer iterations
 spend what is left on the best lineages: an iteration that cannot afford all R perturbs the
 best r it can afford (`affordable`), so a short budget still refines the grasps that will be
-returned first, and Σ is annealed over the iterations the budget affords (`rounds_after`), so
-the last of them refines with the finest Σ. The budget counts from the
+returned first; where the budget cannot carry all R through the rest of the schedule, only the
+best `top` are perturbed (`evolution._lineages`), and the pool grows only within a share of
+the budget (`pool.GROWTH_SHARE`). Σ is annealed over the iterations the budget affords
+(`rounds_after`), so the last of them refines with the finest Σ. The budget counts from the
 call (or from `started`: the service counts from the request's arrival) and includes
 sampling. A budget that does not even cover the first scoring is a `DeadlineError`: there is
 no grasp to return. Without a deadline nothing is checked and the results are unchanged.
@@ -98,10 +100,10 @@ class Deadline:
             return 0
         return most if each <= 0 else min(most, int(left // each))
 
-    def allows(self, cost: float) -> bool:
-        """Whether a round expected to take `cost` [s] ends within the budget; if not, the
-        deadline is marked as having cut the run."""
-        if self.budget is None or self.elapsed() + cost <= self.budget:
+    def allows(self, cost: float, share: float = 1.0) -> bool:
+        """Whether a round expected to take `cost` [s] ends within `share` of the budget; if
+        not, the deadline is marked as having cut the run."""
+        if self.budget is None or self.elapsed() + cost <= share * self.budget:
             return True
         self.cut = True
         return False

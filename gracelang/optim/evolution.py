@@ -38,6 +38,7 @@ class EvolutionSettings:
     grad_clip: float = 0.0
     adaptive: bool = False
     anneal: float = 1.0  # Σ_T / Σ_1
+    focus: int = 0  # lineages perturbed when a deadline cuts the schedule short (0: all R)
 
     def progress(self, t: int) -> float:
         """How far outer iteration t (1-based) is along the schedule: (t - 1) / (T - 1)."""
@@ -78,13 +79,14 @@ def evolve(
     cost = RoundCost(clock.round_cost(settings.perturbations), keep)  # by the parents perturbed
     along = 0.0  # progress along the schedule, never decreasing
     for t in range(1, settings.steps + 1):
-        parents = clock.affordable(cost, keep)
+        most = _lineages(clock, cost, keep, settings, t)
+        parents = clock.affordable(cost, most)
         if parents == 0:
             break
         began = clock.now()
         along = max(along, settings.progress(t))
         if clock.budget is not None:  # anneal over the iterations the budget affords
-            more = clock.rounds_after(cost(parents), cost(keep), settings.steps - t)
+            more = clock.rounds_after(cost(parents), cost(most), settings.steps - t)
             if more < settings.steps - t:
                 along = max(along, _anytime_progress(t, more))
         sigma_t = sigma * settings.schedule(along)
@@ -100,6 +102,21 @@ def evolve(
             progress(t, settings.steps, history[-1].best_utility)
         cost.observe(parents, clock.now() - began)
     return population, history, count
+
+
+def _lineages(
+    clock: Deadline, cost: RoundCost, keep: int, settings: EvolutionSettings, t: int
+) -> int:
+    """The lineages iteration t may perturb: all R, unless the budget cannot carry R through
+    the rest of the schedule; then the best `focus`, so that the budget buys the grasps to be
+    returned more iterations rather than all R fewer (the deadline is marked as cutting)."""
+    if settings.focus <= 0 or settings.focus >= keep or clock.budget is None:
+        return keep
+    rest = settings.steps - t + 1  # this iteration and those after it
+    if clock.rounds_after(0.0, cost(keep), rest) == rest:
+        return keep
+    clock.cut = True
+    return settings.focus
 
 
 def _anytime_progress(t: int, more: int) -> float:

@@ -125,6 +125,7 @@ def _evolution(
         grad_clip=float(params.get("grad_clip", 0.0)),
         adaptive=bool(params["adaptive"]),
         anneal=float(params["anneal"]),
+        focus=int(params.get("top", 0)),
     )
     if int(params.get("pool", 0)) > 0:
         start = time.perf_counter()

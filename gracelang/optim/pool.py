@@ -55,7 +55,7 @@ def start_from_pool(
     round_ = 0
     while grow is not None and len(pool) < grow.limit and grow.feasible(scored) < grow.enough:
         count = min(len(pool), grow.limit - len(pool))
-        if not clock.allows(_growth_cost(clock, count)):
+        if not clock.allows(_growth_cost(clock, count), share=GROWTH_SHARE):
             break
         round_ += 1
         try:
@@ -75,6 +75,9 @@ def _growth_cost(deadline: Deadline, count: int) -> float:
     return 2.0 * deadline.first_cost * count
 
 
+# The share of a deadline's budget by whose end growth rounds must end: the rest is left to the
+# outer iterations, which refine the grasps the growth finds
+GROWTH_SHARE = 0.5
 PREFERENCES = ("intention",)  # criterion families the growth test leaves out (module doc)
 
 

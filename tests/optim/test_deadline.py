@@ -187,3 +187,34 @@ def test_sigma_is_annealed_over_the_iterations_the_budget_affords(
     sigmas = [h.sigma_translation for h in cut.history[1:]]
     assert sigmas == pytest.approx([h.sigma_translation for h in plain.history[1:]])
     assert sigmas[-1] == pytest.approx(0.2 * sigmas[0])
+
+
+@pytest.mark.parametrize("budget, focused", [(1.0, True), (100.0, False)])
+def test_a_budget_short_of_the_schedule_perturbs_only_the_lineages_to_be_returned(
+    hierarchy: gracelang.Hierarchy, monkeypatch: pytest.MonkeyPatch, budget: float, focused: bool
+) -> None:
+    """T = 6 iterations of 0.5 s on all R = 12 lineages, 0.125 s on 4: 1 s cannot carry all 12
+    through the schedule, so each iteration perturbs the best `top` = 4 and all six run (two
+    would on all 12); 100 s can, and every iteration perturbs all 12."""
+    import gracelang.optim.evolution as evolution
+
+    class Fixed(deadline_module.RoundCost):
+        def __call__(self, count: int) -> float:
+            return 0.5 if count == 12 else 0.125
+
+    now = [0.0]
+    perturbed: list[int] = []
+    children = evolution._children
+
+    def timed(evaluate, parents, *rest):  # type: ignore[no-untyped-def]
+        perturbed.append(len(parents.utility))
+        now[0] += 0.5 if len(parents.utility) == 12 else 0.125
+        return children(evaluate, parents, *rest)
+
+    monkeypatch.setattr(evolution, "RoundCost", Fixed)
+    monkeypatch.setattr(evolution, "_children", timed)
+    monkeypatch.setattr(deadline_module, "clock", lambda: now[0])
+    grasps = start_grasps()
+    run = optimize(hierarchy, Context(), initial=grasps, deadline=budget, top=4, started=0.0)
+    assert perturbed == ([4] * 6 if focused else [12] * 6)
+    assert run.deadline_cut == focused

@@ -219,3 +219,48 @@ def test_spaced_order_is_a_permutation_and_zero_is_the_utility_order() -> None:
     by_u = torch.sort(utility, descending=True, stable=True).indices
     assert torch.equal(spaced_order(grasps, utility, 0.0), by_u)
     assert order[0] == by_u[0]
+
+
+def test_under_a_deadline_the_pool_grows_only_within_its_share_of_the_budget(
+    hierarchy: gracelang.Hierarchy, context: Context, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Each reading of the clock advances 10 ms and a grasp drawn and scored costs 3 ms:
+    the pool of 40 grows to 80 (the round ends within half of 0.5 s), not to 160 (it would
+    not), though the whole budget would afford that round too; the rest of the budget goes to
+    the outer iterations."""
+    from gracelang.optim import deadline as deadline_module
+    from gracelang.optim import pool as pool_module
+
+    now = [0.0]
+
+    def ticks() -> float:
+        now[0] += 0.01
+        return now[0]
+
+    monkeypatch.setattr(deadline_module, "clock", ticks)
+    monkeypatch.setattr(pool_module, "_growth_cost", lambda clock, count: 0.003 * count)
+    sampler = FakeSampler()
+    optimize(
+        hierarchy,
+        context,
+        sampler=sampler,
+        pool=40,
+        pool_max=300,
+        deadline=0.5,
+        started=0.0,
+        **SMALL,
+    )
+    assert sampler.asked == [40, 40]
+    monkeypatch.setattr(pool_module, "GROWTH_SHARE", 1.0)
+    sampler, now[0] = FakeSampler(), 0.0
+    optimize(
+        hierarchy,
+        context,
+        sampler=sampler,
+        pool=40,
+        pool_max=300,
+        deadline=0.5,
+        started=0.0,
+        **SMALL,
+    )
+    assert sampler.asked[:3] == [40, 40, 80]

@@ -30,7 +30,7 @@ RUNTIME_DATA = (
     "gracelang/grammar/grace.lark",
     "gracelang/criteria/stability/weights/stability_net.pt",
     "gracelang/criteria/stability/weights/grippers/"  # the 2F-85's, by its gripper hash
-    "839f574d7fa8d23892df5cc4d48e5445a270029b1ef24125021b64fd28d90d46.pt",
+    "7982d74dfc23975a7f9d0bb438e1dc3f8407bcb721cd2e94c98bda34b082b940.pt",
     "gracelang/criteria/collision/arm_spheres.json",
     "gracelang/criteria/intention/tasks.toml",
     "gracelang/intent/lexicon.toml",

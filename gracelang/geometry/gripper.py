@@ -96,6 +96,7 @@ class GripperModel:
     fingertip_depth: float  # [m]
     finger_length: float  # [m] along +z
     finger_thickness: float  # [m] along x
+    tip_thickness: float  # [m] along x, of what reaches beyond the open tips as they close
     finger_width: float  # [m] along y
     pad_width: float  # [m] along y
     pad_length: float  # [m] along z
@@ -178,9 +179,9 @@ class GripperModel:
         """The space in front of the fingertips posed at `opening` (fully open by default)
         that they sweep as they close onto the thinnest object, grown by `padding`: per finger
         one box for each step of the opening curve, from the pad plane at its smaller opening to
-        the finger's back at its larger one, as deep as the tips reach over the step (the curve
-        is linear between its points). Empty where the pads do not rise: parallel fingers sweep
-        only the space between the pads, where the object is."""
+        the tip's back (`tip_thickness` outwards) at its larger one, as deep as the tips reach
+        over the step (the curve is linear between its points). Empty where the pads do not
+        rise: parallel fingers sweep only the space between the pads, where the object is."""
         opening = self.max_opening if opening is None else opening
         base = self.fingertip_at(opening)
         steps = [o for o, _ in self.robot.gripper.tcp_curve if o < opening] + [opening]
@@ -189,7 +190,7 @@ class GripperModel:
             deep = max(self.fingertip_at(small), self.fingertip_at(large))
             if deep <= base:
                 continue
-            x0, x1 = small / 2, large / 2 + self.finger_thickness
+            x0, x1 = small / 2, large / 2 + self.tip_thickness
             half = np.array([(x1 - x0) / 2, self.finger_width / 2, (deep - base) / 2]) + padding
             for side in (1.0, -1.0):
                 center = np.array([side * (x0 + x1) / 2, 0.0, (base + deep) / 2])
@@ -262,6 +263,7 @@ def gripper_model(robot: RobotLike = DEFAULT_ROBOT) -> GripperModel:
         fingertip_depth=g.fingertip_depth,
         finger_length=g.finger.length,
         finger_thickness=g.finger.thickness,
+        tip_thickness=g.finger.tip_thickness or g.finger.thickness,
         finger_width=g.finger.width,
         pad_width=g.pad.width,
         pad_length=g.pad.length,

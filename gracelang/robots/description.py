@@ -81,6 +81,9 @@ class Finger:
     length: float  # along +z, from there to the fingertip
     thickness: float  # along x, from the inner pad outwards
     width: float  # along y
+    # along x, from the inner pad outwards, of the part that reaches beyond the open fingertips
+    # as a linkage closes (the pad and what carries it): what sweeps the space in front of them
+    tip_thickness: float | None = None  # None: `thickness`
 
 
 @dataclass(frozen=True)

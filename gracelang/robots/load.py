@@ -54,6 +54,7 @@ _OPTIONAL_GRIPPER = {"urdf", "base_link", "grasp_frame", "opening_curve"}
 _TRANSFORM = {"xyz", "rpy", "rotation"}
 _BOX = {"center", "half_extents"}
 _FINGER = {"mount_depth", "length", "thickness", "width"}
+_OPTIONAL_FINGER = {"tip_thickness"}
 _PAD = {"length", "width"}
 _JOINT = {"name", "open", "closed", "mimic", "multiplier", "offset"}
 _MESH_SUFFIXES = {".stl", ".obj", ".dae", ".ply", ".off", ".glb", ".gltf"}
@@ -341,10 +342,13 @@ def _gripper(table: _Table, folder: Path, arm: Arm, arm_urdf: Urdf) -> Gripper:
         if t.has("grasp_frame")
         else transform(identity, (0.0, 0.0, 0.0))
     )
-    f = t.table("finger", _FINGER, _FINGER)
-    finger = Finger(
-        *(f.number(k, positive=True) for k in ("mount_depth", "length", "thickness", "width"))
-    )
+    f = t.table("finger", _FINGER | _OPTIONAL_FINGER, _FINGER)
+    sizes = {k: f.number(k, positive=True) for k in ("mount_depth", "length", "thickness", "width")}
+    tip = f.number("tip_thickness", positive=True) if f.has("tip_thickness") else None
+    finger = Finger(**sizes, tip_thickness=tip)
+    if finger.tip_thickness is not None and finger.tip_thickness > finger.thickness:
+        thicker = f"{finger.tip_thickness} is thicker than the finger ({finger.thickness})"
+        raise f.error("tip_thickness", thicker)
     p = t.table("pad", _PAD, _PAD)
     pad = Pad(p.number("length", positive=True), p.number("width", positive=True))
     if pad.length > finger.length:

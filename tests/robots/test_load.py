@@ -48,6 +48,12 @@ def test_a_zero_or_negative_opening(tmp_path: Path, value: str) -> None:
     _fails(path, "gripper.max_opening", "must be > 0")
 
 
+def test_a_finger_tip_thicker_than_its_finger(tmp_path: Path) -> None:
+    old = "thickness = 0.0264, width = 0.022 }"
+    path = _panda_with(tmp_path, old, "thickness = 0.0264, width = 0.022, tip_thickness = 0.03 }")
+    _fails(path, "gripper.finger.tip_thickness", "thicker than the finger (0.0264)")
+
+
 def test_an_unknown_key_is_named_with_the_closest_known_one(tmp_path: Path) -> None:
     path = _panda_with(tmp_path, "max_opening = 0.08", "max_openning = 0.08")
     _fails(path, "gripper.max_openning", "unknown key", "did you mean 'max_opening'")

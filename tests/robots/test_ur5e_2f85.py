@@ -102,3 +102,24 @@ def test_the_closing_sweep_encloses_the_tips_closing_and_no_more() -> None:
     for box, (small, large) in zip(sweep, [s for s in steps for _ in (1, -1)], strict=True):
         deepest = max(_beyond_the_open_tips(o)[:, 2].max() for o in (small, large) if o < 0.086)
         assert box.center[2] + box.half_extents[2] == pytest.approx(deepest, abs=5e-4)
+
+
+def test_the_closing_sweep_encloses_what_reaches_beyond_the_open_tips() -> None:
+    """At each opening of the curve, every collision vertex of a finger that lies in front of
+    the open tips is inside one of the closing sweep's boxes, and `tip_thickness` is how far
+    they reach outwards from the pad plane."""
+    gripper = gripper_model("ur5e_2f85")
+    sweep = gripper.closing_sweep()
+    centers = np.array([b.center for b in sweep])
+    halves = np.array([b.half_extents for b in sweep])
+    base = gripper.fingertip_at()
+    outwards = 0.0
+    for opening, _ in gripper.robot.gripper.tcp_curve:
+        for name, vertices in collision_vertices(gripper, opening).items():
+            ahead = vertices[vertices[:, 2] > base + 1e-4]
+            if "finger" not in name or not len(ahead):
+                continue
+            inside = (np.abs(ahead[:, None, :] - centers[None]) <= halves[None] + 2e-4).all(-1)
+            assert inside.any(axis=1).all(), (name, opening)
+            outwards = max(outwards, float(ahead[:, 0].max()) - opening / 2)
+    assert gripper.tip_thickness - 5e-4 < outwards <= gripper.tip_thickness

@@ -11,8 +11,13 @@ it is built. Nothing here imports the simulator: `load_scene("gen-shelf:7")` ret
     gen-shelf:SEED   a shelf with 1 to 3 boards at random heights and depth, up to 6 upright
                      objects a board, the target on a random board
     gen-box:SEED     an open container on a table, up to 8 small objects inside
+    gen-lying:SEED   a table as gen-table's with a thin shape lying on its side as the target (a
+                     rod, capsule, marker, bottle or bar from mesh_shapes.LYING_THIN, sizes
+                     from the seed) and 2 to 6 library objects apart from it
 
-Fewer objects than drawn stand in a scene when they do not fit (footprints as circles).
+Fewer objects than drawn stand in a scene when they do not fit (footprints as circles). A
+generated shape is not in the library: its mesh file is written once into the user cache
+(gracelang.scenes.mesh_cache), so the name alone still gives the scene.
 """
 
 from __future__ import annotations
@@ -23,6 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from gracelang.scenes.mesh_cache import mesh_source
+from gracelang.scenes.mesh_shapes import GENERATORS, LYING_THIN, Shape, make_shape
 from gracelang.scenes.model import FixtureSpec, ObjectSpec, RobotSpec, Scene, pose_matrix
 from gracelang.scenes.objects import make_object
 
@@ -67,8 +74,13 @@ def hash_family(family: str) -> int:
 
 
 def _footprint(kind: str) -> float:
-    """Radius [m] of the object's footprint about its origin (xy half diagonal)."""
-    lo, hi = make_object(kind).mesh.bounds
+    """Radius [m] of the library object's footprint about its origin (xy half diagonal)."""
+    return mesh_footprint(make_object(kind).mesh.bounds)
+
+
+def mesh_footprint(bounds: np.ndarray) -> float:
+    """Radius [m] of a footprint about the origin from (2, 3) mesh bounds (xy half diagonal)."""
+    lo, hi = bounds
     return float(math.hypot(max(abs(lo[0]), hi[0]), max(abs(lo[1]), hi[1])))
 
 
@@ -131,19 +143,65 @@ def _target(rng: np.random.Generator, objects: tuple[ObjectSpec, ...], candidate
     return str(names[int(rng.integers(len(names)))])
 
 
-def _table(name: str, rng: np.random.Generator) -> Scene:
+def _table_top(rng: np.random.Generator) -> tuple[FixtureSpec, _Surface]:
+    """A table of random size and yaw around the robot, and its top to put objects on."""
     size = (rng.uniform(0.5, 0.8), rng.uniform(0.6, 1.2))
     centre, angle = _around(rng, rng.uniform(0.5, 0.7))
     yaw = angle + rng.uniform(-0.5, 0.5)
     T_table = pose_matrix((*centre, 0.0), (0.0, 0.0, yaw))
     table = FixtureSpec("table", "table", T_table, size, thickness=0.04)
-    surface = _Surface(T_table, (size[0] / 2 - 0.02, size[1] / 2 - 0.02), 1.0)
+    return table, _Surface(T_table, (size[0] / 2 - 0.02, size[1] / 2 - 0.02), 1.0)
+
+
+def _table(name: str, rng: np.random.Generator) -> Scene:
+    table, surface = _table_top(rng)
     taken = [(0.0, 0.0, 0.2)]  # keep the robot's base clear
     objects = _objects(
         _place(rng, surface, _kinds(rng, int(rng.integers(4, 10)), UPRIGHT + LYING), taken)
     )
     target = _target(rng, objects, {o.name for o in objects})
     return _scene(name, "a generated table", (table,), objects, target, TABLE_FLOOR)
+
+
+def _lying(name: str, rng: np.random.Generator) -> Scene:
+    table, surface = _table_top(rng)
+    maker = LYING_THIN[int(rng.integers(len(LYING_THIN)))]
+    shape = make_shape(GENERATORS.index(maker), int(rng.integers(2**31)))
+    taken = [(0.0, 0.0, 0.2)]
+    T = _in_reach(rng, surface, mesh_footprint(shape.mesh.bounds), taken)
+    target = ObjectSpec(shape.name, shape.kind, T, source=mesh_source(shape))
+    clutter = _place(rng, surface, _kinds(rng, int(rng.integers(2, 7)), UPRIGHT + LYING), taken)
+    objects = (target, *_objects(clutter))
+    what = f"a generated table with a lying {_size(shape)}"
+    return _scene(name, what, (table,), objects, target.name, TABLE_FLOOR)
+
+
+def _in_reach(
+    rng: np.random.Generator, surface: _Surface, radius: float, taken: list[tuple]
+) -> np.ndarray:
+    """A pose on `surface` in the reach band for a footprint of `radius`, added to `taken`; the
+    surface's centre (always in the band: tables stand 0.5 to 0.7 m away) when none is drawn."""
+    hx, hy = surface.half[0] - radius, surface.half[1] - radius
+    local = np.array([0.0, 0.0, 0.0, 1.0])
+    for _ in range(200):
+        draw = np.array([rng.uniform(-hx, hx), rng.uniform(-hy, hy), 0.0, 1.0])
+        xy = (surface.T_world_surface @ draw)[:2]
+        if REACH[0] <= float(np.linalg.norm(xy)) <= REACH[1] and all(
+            math.dist(xy, t[:2]) > radius + t[2] + GAP for t in taken
+        ):
+            local = draw
+            break
+    xy = (surface.T_world_surface @ local)[:2]
+    taken.append((xy[0], xy[1], radius))
+    T = surface.T_world_surface @ pose_matrix(local[:3], (0.0, 0.0, rng.uniform(-math.pi, math.pi)))
+    T[2, 3] += 0.001  # just above the surface; the world settles it
+    return T
+
+
+def _size(shape: Shape) -> str:
+    """`rod 1.6 x 14.2 cm`: the shape's name, thickness and length."""
+    extent = sorted(shape.mesh.extents)
+    return f"{shape.name} {100 * extent[0]:.1f} x {100 * extent[2]:.1f} cm"
 
 
 def _shelf(name: str, rng: np.random.Generator) -> Scene:
@@ -218,4 +276,5 @@ FAMILIES: dict[str, Callable[[str, np.random.Generator], Scene]] = {
     "gen-table": _table,
     "gen-shelf": _shelf,
     "gen-box": _box,
+    "gen-lying": _lying,
 }

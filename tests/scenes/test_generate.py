@@ -7,10 +7,23 @@ import math
 import numpy as np
 import pytest
 
-from gracelang.scenes import SceneError, load_scene
-from gracelang.scenes.generate import FAMILIES, REACH, _footprint
+from gracelang.scenes import ObjectSpec, SceneError, load_scene
+from gracelang.scenes.generate import FAMILIES, REACH, _footprint, mesh_footprint
+from gracelang.scenes.meshes import read_mesh
 
 NAMES = [f"{family}:{seed}" for family in FAMILIES for seed in range(8)]
+
+
+@pytest.fixture(autouse=True)
+def _cache(monkeypatch: pytest.MonkeyPatch, tmp_path) -> None:
+    """Generated meshes go to a cache folder of the test's own."""
+    monkeypatch.setenv("GRACELANG_CACHE", str(tmp_path / "cache"))
+
+
+def _radius(spec: ObjectSpec) -> float:
+    if spec.source is None:
+        return _footprint(spec.kind)
+    return mesh_footprint(read_mesh(spec.source.path).bounds)
 
 
 @pytest.mark.parametrize("name", NAMES)
@@ -24,7 +37,7 @@ def test_a_generated_scene_is_valid(name: str) -> None:
     for i, a in enumerate(scene.objects):  # footprints never overlap
         for b in scene.objects[i + 1 :]:
             gap = math.dist(a.T_world_object[:2, 3], b.T_world_object[:2, 3])
-            assert gap > _footprint(a.kind) + _footprint(b.kind)
+            assert gap > _radius(a) + _radius(b)
         assert math.dist(a.T_world_object[:2, 3], (0.0, 0.0)) > 0.2  # the base stays clear
 
 

@@ -7,14 +7,19 @@ their speed.
 
 The held-out set (`gracelang/criteria/stability/weights/heldout.npz`) holds object kinds never
 seen in training, labelled by the floating-hand trial; see docs/stability.md for how it and the
-shipped weights were made. Speed: the median of repeats for a batch of grasps with 512 object
-points, without gradients (scoring) and with them (optimisation steps).
+shipped weights were made. Each classifier is scored on the whole clouds (the training
+clouds' kind: points all round the object) and, on all grasps, on the clouds seen from above
+(`seen_from_above`: the points whose normals do not face down, as cameras above a table see
+an object resting on it; refilled to the same count). Speed: the median of repeats for a
+batch of grasps with 512 object points, without gradients (scoring) and with them
+(optimisation steps).
 """
 
 from __future__ import annotations
 
 import argparse
 import math
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +28,7 @@ import torch
 from benchmarks._machine import machine, median_seconds
 from gracelang.criteria.stability import AntipodalStability, NetStability
 from gracelang.geometry.se3 import perturb
-from gracelang.training.dataset import load_chunks, load_packed
+from gracelang.training.dataset import StabilityData, load_chunks, load_packed
 from gracelang.training.metrics import accuracy, criterion_logits, roc_auc
 
 HELDOUT = Path(__file__).resolve().parents[1] / "gracelang/criteria/stability/weights/heldout.npz"
@@ -52,6 +57,20 @@ def heldout_of(robot: str) -> Path:
     return weights.with_name(f"{weights.stem}_heldout.npz")
 
 
+UNSEEN_BELOW = -0.2  # n_z under which a point faces the support: the cameras above do not see it
+
+
+def seen_from_above(data: StabilityData) -> StabilityData:
+    """`data` with each cloud cut to the points whose normal's z (the object frame's up: the
+    instances rest on z = 0) is at least UNSEEN_BELOW, repeated cyclically to the same count."""
+    count = data.points.shape[1]
+    keep = [np.flatnonzero(n[:, 2] >= UNSEEN_BELOW) for n in data.normals]
+    rows = [k[np.arange(count) % len(k)] for k in keep]
+    points = np.stack([p[r] for p, r in zip(data.points, rows, strict=True)])
+    normals = np.stack([n[r] for n, r in zip(data.normals, rows, strict=True)])
+    return replace(data, points=points, normals=normals)
+
+
 def report_accuracy(data, robot: str = "panda") -> None:
     kinds = data.kinds[data.instance]
     print(
@@ -68,6 +87,12 @@ def report_accuracy(data, robot: str = "panda") -> None:
                 f"{label:<22}{subset:<12}{m.sum():>7}{data.labels[m].mean():>7.0%}"
                 f"{acc:>10.3f}{auc:>9.3f}"
             )
+        above = criterion_logits(crit, seen_from_above(data), robot)
+        acc, auc = accuracy(above, data.labels), roc_auc(above, data.labels)
+        print(
+            f"{label:<22}{'from above':<12}{len(kinds):>7}{data.labels.mean():>7.0%}"
+            f"{acc:>10.3f}{auc:>9.3f}"
+        )
 
 
 def grasps_for_speed(data, count: int) -> tuple[torch.Tensor, object]:

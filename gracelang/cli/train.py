@@ -37,6 +37,13 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         "mujoco: pip install 'gracelang[mujoco]')",
     )
     parser.add_argument(
+        "--label",
+        default="held",
+        metavar="held|firm",
+        help="what a label of 1 asks of the floating hand: held through the shake (default, the "
+        "Panda's shipped weights'), or firm: held without turning 15° or sliding 1 cm in the grip",
+    )
+    parser.add_argument(
         "--data",
         type=Path,
         metavar="FOLDER",
@@ -62,13 +69,16 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Label, train, measure, keep (gracelang.training.robot_weights); progress on `out`."""
-    from gracelang.training.label import ENGINES  # the simulator only once a run starts
+    from gracelang.training.label import ENGINES, LABELS  # the simulator once a run starts
     from gracelang.training.robot_weights import train_gripper
 
     if args.engine not in ENGINES:
         print(f"error: --engine must be one of {', '.join(ENGINES)}", file=err)
         return EXIT_USAGE
+    if args.label not in LABELS:
+        print(f"error: --label must be one of {', '.join(LABELS)}", file=err)
+        return EXIT_USAGE
     one_torch_thread()
     with contextlib.redirect_stdout(out):
-        train_gripper(args.robot, budget_of(args), args.out, args.data, args.engine)
+        train_gripper(args.robot, budget_of(args), args.out, args.data, args.engine, args.label)
     return EXIT_OK

@@ -1,8 +1,8 @@
 """Stability weights for any robot's gripper, end to end (`gracec train stability`).
 
 1. label: `train` training-kind and `heldout` held-out-kind object instances, `grasps` grasps
-   each, in that gripper's floating hand (`generate`, held labels as the shipped weights'; the
-   chunks go to `data_folder`, so an interrupted run resumes);
+   each, in that gripper's floating hand (`generate`; `label` firm or held, see
+   `training.label`; the chunks go to `data_folder`, so an interrupted run resumes);
 2. train: the network with the gripper's geometry on the CPU (`train`);
 3. measure: `stability.net` itself (contact gate included) on the held-out kinds, never used
    for training: ROC AUC and accuracy go into the card;
@@ -28,6 +28,8 @@ from gracelang.training.budget import Budget
 from gracelang.training.dataset import load_chunks
 from gracelang.training.metrics import accuracy, criterion_logits, roc_auc
 
+DEFAULT_LABEL = "held"  # the shipped weights'
+
 
 def data_folder(key: str) -> Path:
     """Where a gripper's labelled chunks are kept between runs (resumable)."""
@@ -40,16 +42,18 @@ def train_gripper(
     out: Path | None = None,
     data: Path | None = None,
     engine: str = generate.DEFAULT_ENGINE,
+    label: str = DEFAULT_LABEL,
 ) -> dict:
     """Label, train, measure and keep weights for `robot`'s gripper (a shipped name or a
-    description file), labelling in `engine`'s floating hand; returns the card. Progress goes
-    to stdout."""
+    description file), labelling in `engine`'s floating hand with `label` labels; returns the
+    card. Progress goes to stdout."""
     described = resolve_robot(robot)
     key = gripper_key(described)
     robot_arg = robot_key(robot)
     out = cache_folder() if out is None else out
-    if data is None:  # each engine's labels in their own folder
-        data = data_folder(key) if engine == generate.DEFAULT_ENGINE else data_folder(key) / engine
+    if data is None:  # each engine's and each kind of label's in their own folder
+        parts = [engine] if engine != generate.DEFAULT_ENGINE else []
+        data = data_folder(key).joinpath(*parts, *([label] if label != DEFAULT_LABEL else []))
     start = time.perf_counter()
     if (
         key == gripper_key(resolve_robot(DEFAULT_ROBOT))
@@ -76,7 +80,7 @@ def train_gripper(
                 "--seed",
                 str(budget.seed),
                 "--label",
-                "held",
+                label,
                 "--robot",
                 robot_arg,
                 "--engine",
@@ -105,6 +109,7 @@ def train_gripper(
     (candidate / f"{key}.json").write_text(json.dumps(card, indent=2) + "\n")
     card["heldout"] = heldout_figures(candidate / f"{key}.pt", data, robot_arg)
     card["gripper"], card["robot"], card["engine"] = key, described.name, engine
+    card["label"] = label
     card["wall_s"] = round(time.perf_counter() - start, 1)
     h = card["heldout"]
     print(

@@ -60,6 +60,24 @@ def test_a_tiny_training_run_writes_weights_that_stability_net_loads(boxes: Path
     assert torch.isfinite(NetStability().logits(_grasps(), context)).all()
 
 
+def test_firm_labels_are_kept_apart_and_named_in_the_card(boxes: Path) -> None:
+    import json
+
+    from gracelang.training.robot_weights import data_folder
+
+    out = io.StringIO()
+    argv = ["train", "stability", "--robot", str(boxes), "--train", "2", "--heldout", "1"]
+    argv += ["--grasps", "4", "--epochs", "1", "--workers", "0", "--label", "firm"]
+    assert main(argv, out, io.StringIO()) == 0, out.getvalue()
+    key = gripper_key(resolve_robot(boxes))
+    manifest = json.loads((data_folder(key) / "firm" / "manifest.json").read_text())
+    assert "firm: turned < 15°" in manifest["labeller"]
+    assert json.loads((cache_folder() / f"{key}.json").read_text())["label"] == "firm"
+    err = io.StringIO()
+    assert main([*argv[:-1], "tight"], io.StringIO(), err) == 2
+    assert "--label must be one of firm, held" in err.getvalue()
+
+
 def test_the_panda_keeps_its_weights_and_both_2f85_robots_share_theirs() -> None:
     assert weights_for(resolve_robot("panda")) == SHIPPED
     ur5e, xarm7 = resolve_robot("ur5e_2f85"), resolve_robot("xarm7_2f85")

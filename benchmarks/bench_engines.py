@@ -28,7 +28,7 @@ import numpy as np
 from gracelang.geometry.gripper import gripper_model
 from gracelang.robots import DEFAULT_ROBOT
 from gracelang.scenes.objects import PartedObject
-from gracelang.sim.engines import ENGINES, floating_lab
+from gracelang.sim.engines import ENGINES, disagreement, floating_lab
 from gracelang.sim.outcome import TrialOutcome
 from gracelang.training.grasps import sample_grasps
 from gracelang.training.label import ChunkSpec
@@ -87,19 +87,7 @@ def judge(
 
 def cause(j: Judged) -> str | None:
     """Why the engines disagree on this grasp (None: they agree on held and on firm)."""
-    a, b = j.outcomes
-    if a.success == b.success and a.firm == b.firm:
-        return None
-    collided = [e for e, o in zip(ENGINES, j.outcomes, strict=True) if "collision" in o.detail]
-    if len(collided) == 1:
-        return f"approach: a collision in {collided[0]} only"
-    if a.success != b.success:
-        return f"held: in {ENGINES[0] if a.success else ENGINES[1]} only"
-    firm, loose = (0, 1) if a.firm else (1, 0)
-    grip = j.outcomes[loose].grip
-    assert grip is not None
-    failed = ", ".join(f.split()[0] for f in grip.failures())  # "turned", "slid"
-    return f"firm: in {ENGINES[firm]} only; {failed} in {ENGINES[loose]}"
+    return disagreement(j.outcomes)
 
 
 def describe(o: TrialOutcome) -> str:

@@ -5,10 +5,15 @@
 trial closed [m]): gracelang.sim.floating.FloatingHand in PyBullet (the default, the labels
 behind the shipped weights) or gracelang.sim.mujoco_hand.MujocoHand in MuJoCo (optional:
 `pip install 'gracelang[mujoco]'`).
+
+`disagreement(outcomes)` says why the engines judged one grasp differently: the approach (a
+collision in one engine only), held (dropped in one) or firm (which measurement is past its
+threshold in which engine); benchmarks/bench_engines.py and `gracec bench engines` count them.
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Protocol
 
 import numpy as np
@@ -38,15 +43,40 @@ class FloatingLab(Protocol):
 
 
 def floating_lab(
-    engine: str, obj: PartedObject | str, robot: RobotLike | None = None, **params: float
+    engine: str,
+    obj: PartedObject | str,
+    robot: RobotLike | None = None,
+    *,
+    mass: float | None = None,
+    friction: float | None = None,
+    **params: float,
 ) -> FloatingLab:
-    """The floating hand of `engine` (one of ENGINES) for `obj` and `robot`'s gripper."""
+    """The floating hand of `engine` (one of ENGINES) for `obj` and `robot`'s gripper; `mass`
+    [kg] and `friction` are a scene object's own (default: the model's and the library's)."""
     if engine == "pybullet":
         from gracelang.sim.floating import FloatingHand
 
-        return FloatingHand(obj, robot, **params)
+        return FloatingHand(obj, robot, mass=mass, friction=friction, **params)
     if engine == "mujoco":
         from gracelang.sim.mujoco_hand import MujocoHand
 
-        return MujocoHand(obj, robot, **params)
+        return MujocoHand(obj, robot, mass=mass, friction=friction, **params)
     raise ValueError(f"engine must be one of {', '.join(ENGINES)}, not '{engine}'")
+
+
+def disagreement(outcomes: Sequence[TrialOutcome], engines: Sequence[str] = ENGINES) -> str | None:
+    """Why two engines' outcomes of one grasp (in `engines` order) differ on held or on firm,
+    e.g. "held: in pybullet only" or "firm: in mujoco only; turned in pybullet" (None: they
+    agree on both)."""
+    a, b = outcomes
+    if a.success == b.success and a.firm == b.firm:
+        return None
+    collided = [e for e, o in zip(engines, outcomes, strict=True) if "collision" in o.detail]
+    if len(collided) == 1:
+        return f"approach: a collision in {collided[0]} only"
+    if a.success != b.success:
+        return f"held: in {engines[0] if a.success else engines[1]} only"
+    firm, loose = (0, 1) if a.firm else (1, 0)
+    grip = outcomes[loose].grip
+    failed = ", ".join(f.split()[0] for f in grip.failures()) if grip else "no grip"
+    return f"firm: in {engines[firm]} only; {failed} in {engines[loose]}"

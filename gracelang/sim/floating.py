@@ -65,10 +65,21 @@ def shaken_pose(T_hand: np.ndarray, t: float, R_grasp_body: np.ndarray) -> np.nd
 
 class FloatingHand:
     """One object and a robot's gripper (`robot`: a shipped name, a description file or a
-    description; the Panda by default) in their own DIRECT client, rebuilt exactly per trial."""
+    description; the Panda by default) in their own DIRECT client, rebuilt exactly per trial.
+    `mass` [kg] and `friction` (lateral) are a scene object's own, where it sets them; by
+    default the model's mass and the library's friction, as in a world."""
 
-    def __init__(self, obj: PartedObject | str, robot: RobotLike | None = None, **params: float):
+    def __init__(
+        self,
+        obj: PartedObject | str,
+        robot: RobotLike | None = None,
+        *,
+        mass: float | None = None,
+        friction: float | None = None,
+        **params: float,
+    ):
         self.model = make_object(obj, **params) if isinstance(obj, str) else obj
+        self.mass, self.friction = mass, friction
         self.gripper = DEFAULT if robot is None else gripper_model(robot)
         self.client = pb.connect(pb.DIRECT)
         self._folder = Path(tempfile.mkdtemp(prefix="gracelang_hand_"))
@@ -82,7 +93,9 @@ class FloatingHand:
         """A fresh client state per trial: no contact cache survives from the previous one."""
         c = self.client
         reset_physics(c)
-        self.object = bodies.add_object(c, self.model, np.eye(4), self._folder, "object")
+        self.object = bodies.add_object(
+            c, self.model, np.eye(4), self._folder, "object", mass=self.mass, friction=self.friction
+        )
         pb.changeDynamics(
             self.object, -1, activationState=pb.ACTIVATION_STATE_DISABLE_SLEEPING, physicsClientId=c
         )

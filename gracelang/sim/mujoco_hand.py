@@ -112,11 +112,22 @@ def bullet_friction(a: tuple[float, float, float], b: tuple[float, float, float]
 
 class MujocoHand:
     """One object and a robot's gripper (the Panda by default) in a MuJoCo model, reset
-    exactly per trial: the interface of gracelang.sim.floating.FloatingHand."""
+    exactly per trial: the interface of gracelang.sim.floating.FloatingHand (`mass` [kg] and
+    `friction` too: a scene object's own, by default the model's mass and the library's)."""
 
-    def __init__(self, obj: PartedObject | str, robot: RobotLike | None = None, **params: float):
+    def __init__(
+        self,
+        obj: PartedObject | str,
+        robot: RobotLike | None = None,
+        *,
+        mass: float | None = None,
+        friction: float | None = None,
+        **params: float,
+    ):
         self.mj = import_mujoco()
         self.model = make_object(obj, **params) if isinstance(obj, str) else obj
+        self.mass = self.model.mass if mass is None else mass
+        self._thing = (OBJECT_FRICTION if friction is None else friction, *THING[1:])
         self.gripper = DEFAULT if robot is None else gripper_model(robot)
         self._folder = Path(tempfile.mkdtemp(prefix="gracelang_mujoco_"))
         weakref.finalize(self, shutil.rmtree, self._folder, ignore_errors=True)
@@ -165,7 +176,7 @@ class MujocoHand:
                 if spring is not None
                 else [STIFFEST * spec.option.timestep, 1.0]
             )
-            geom.friction = bullet_friction(PALM, THING)  # the pads' are set once found
+            geom.friction = bullet_friction(PALM, self._thing)  # the pads' are set once found
         self._add_object(spec)
         target = spec.worldbody.add_body(name=TARGET, mocap=True)
         target.name = TARGET
@@ -229,12 +240,12 @@ class MujocoHand:
             name = f"piece{k}"
             spec.add_mesh(name=name, uservert=np.asarray(piece.hull.vertices).ravel().tolist())
             geom = body.add_geom(name=name, type=self.mj.mjtGeom.mjGEOM_MESH, meshname=name)
-            geom.mass = float(self.model.mass * volume / volumes.sum())
+            geom.mass = float(self.mass * volume / volumes.sum())
             geom.contype, geom.conaffinity = 0, 1
             geom.margin = geom.gap = 0.0
             geom.condim = 6
             geom.solref = [STIFFEST * TIME_STEP / SUBSTEPS, 1.0]
-            geom.friction = [OBJECT_FRICTION, OBJECT_SPINNING_FRICTION, OBJECT_ROLLING_FRICTION]
+            geom.friction = list(self._thing)
 
     def _index(self) -> None:
         mj, m = self.mj, self.m
@@ -256,7 +267,7 @@ class MujocoHand:
             [k for k in self._hand_geoms if m.geom_bodyid[k] == f] for f in self._fingers
         ]
         for k in (k for geoms in self._finger_geoms for k in geoms):
-            m.geom_friction[k] = bullet_friction(PAD, THING)
+            m.geom_friction[k] = bullet_friction(PAD, self._thing)
 
     def _pad_bodies(self, in_hand: set[int]) -> list[int]:
         """The bodies that hold the object, as gracelang.sim.linkage.pad_links picks them: on

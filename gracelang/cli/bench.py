@@ -18,8 +18,8 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
         "--scenes",
         nargs="+",
         help="default: the experiment's (shelf, diner; generalize: the held-out generated "
-        "scenes; targets: builtin). 'builtin' is every shipped scene, FAMILY:FIRST-LAST a seed "
-        "range of a generated family (gen-shelf:0-9: seeds 0 to 9)",
+        "scenes; targets, engines: builtin). 'builtin' is every shipped scene, FAMILY:FIRST-LAST "
+        "a seed range of a generated family (gen-shelf:0-9: seeds 0 to 9)",
     )
     parser.add_argument(
         "--targets",
@@ -61,11 +61,15 @@ def _arguments(parser: argparse.ArgumentParser) -> None:
     "bench",
     "rerun the paper's experiments",
     "Run (or resume) one of the paper's experiments: trials are appended to a results file as "
-    "they finish, then a markdown table and PNG plots are written. See docs/experiments.md.",
+    "they finish, then a markdown table and PNG plots are written. See docs/experiments.md. "
+    "`engines` judges each executed grasp again in PyBullet and in MuJoCo and reports their "
+    "agreement: the judge there is the floating hand on the target object alone, not the arm "
+    "in the scene (docs/engines.md).",
     _arguments,
     epilog="examples: gracec bench samples --seeds 3 --workers 2; "
     "gracec bench generalize --scenes gen-shelf:0-9 gen-table:0-9; gracec bench targets; "
-    "gracec bench targets --robot ur5e_2f85 (results in bench/targets-ur5e_2f85)",
+    "gracec bench targets --robot ur5e_2f85 (results in bench/targets-ur5e_2f85); "
+    "gracec bench engines --scenes gen-shelf:960-962",
 )
 def run(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     """Run or resume an experiment; print where its table and plots went."""

@@ -74,6 +74,9 @@ class Experiment:
     contrasts: tuple[tuple[str, str, str], ...] = ()
     # (method, baseline) compared side by side, per scene family and per scene/target
     versus: tuple[str, ...] = ()
+    # judge every executed grasp again by the floating hand of each physics engine, on the
+    # target alone (gracelang.runner.engines_judge)
+    engines: bool = False
 
     def with_methods(self, labels: Sequence[str]) -> Experiment:
         """The experiment restricted to the named methods (unknown names are an error)."""
@@ -104,6 +107,7 @@ class TrialSpec:
     seed: int
     top: int
     robot: str = DEFAULT_ROBOT  # a shipped name or a description file's path
+    engines: bool = False  # also judge the executed grasps in each engine's floating hand
 
     @property
     def key(self) -> str:
@@ -121,6 +125,8 @@ class TrialSpec:
         }
         if self.robot != DEFAULT_ROBOT:  # the default robot is left out: Panda rows keep their keys
             config["robot"] = self.robot
+        if self.engines:
+            config["engines"] = True
         digest = hashlib.sha1(json.dumps(config, sort_keys=True).encode()).hexdigest()[:10]
         return f"{self.method.label}|{self.scene}|{self.target}|{self.seed}|{digest}"
 
@@ -239,6 +245,19 @@ def _targets() -> Experiment:
     )
 
 
+def _engines() -> Experiment:
+    return Experiment(
+        "engines",
+        "GRaCE-50's executed grasps judged by the floating hand in PyBullet and in MuJoCo, "
+        "on the target alone (S; E and C)",
+        (Method("GRaCE-50", "grace", SEC, {"samples": 50}),),
+        table="engines",
+        scenes=("builtin",),
+        seeds=1,
+        engines=True,
+    )
+
+
 EXPERIMENTS: dict[str, Experiment] = {
     e.name: e
     for e in (
@@ -249,6 +268,7 @@ EXPERIMENTS: dict[str, Experiment] = {
         _steps(),
         _generalize(),
         _targets(),
+        _engines(),
     )
 }
 

@@ -107,6 +107,7 @@ def plan(
                             seed,
                             top or experiment.top,
                             robot,
+                            experiment.engines,
                         )
                     )
     return specs, skipped

@@ -6,8 +6,10 @@ held without turning or sliding in the hand), the top-1 success rate and the opt
 (sampling + optimizing); a per-object table and a failure-category table (paper Table IV) follow.
 The priorities table gives mean criterion probabilities of the initial samples and of the
 returned grasps (paper Table V). `generalize` and `targets` compare two methods on executed
-success (`comparison`). Every table ends with the agreement metric (`metrics`), the failure
-breakdown and the outcome categories. Failed trials (crashed twice) are counted, not averaged in.
+success (`comparison`); `engines` sets each engine's floating-hand verdicts on the executed
+grasps beside the arm's and counts the engines' disagreements by cause (`engines_table`).
+Every table ends with the agreement metric (`metrics`), the failure breakdown and the outcome
+categories. Failed trials (crashed twice) are counted, not averaged in.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from gracelang.experiments.comparison import (
     method_table,
     versus_table,
 )
+from gracelang.experiments.engines_table import engines_parts
 from gracelang.experiments.grid import Experiment
 from gracelang.experiments.rowstats import by, md_table, ok_rows, scene_objects, stat, top_mean
 from gracelang.experiments.trial import NOT_EXECUTED, TrialRow
@@ -168,6 +171,8 @@ def markdown(experiment: Experiment, rows: Sequence[TrialRow], preamble: str = "
                 f"## Raising a criterion: its mean p over the top {top}, raised vs lowered (gain)",
                 contrast_table(experiment, rows),
             ]
+    elif experiment.table == "engines":
+        parts += engines_parts(rows)
     elif experiment.table in ("generalize", "targets"):
         parts += [f"## Executed top-{top} success per method", method_table(experiment, rows)]
         if experiment.table == "generalize":

@@ -3,6 +3,8 @@
 A trial is the runner's main job (`gracelang.runner.run_job`) with a hierarchy derived for the
 experiment, quiet, and its report turned into a `TrialRow`. `run_trial` never raises: whatever
 goes wrong becomes a row with `status = "failed"` and the error, so a sweep never loses a trial.
+A trial of an `engines` experiment then judges each executed grasp again by the floating hand
+of every physics engine, on the target alone (`EngineRecord`, gracelang.runner.engines_judge).
 """
 
 from __future__ import annotations
@@ -16,11 +18,29 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from gracelang.experiments.grid import TrialSpec
 from gracelang.robots import DEFAULT_ROBOT
 
 OK, FAILED = "ok", "failed"
 NOT_EXECUTED = "no_grasp"  # ranked in the top k, but its first priority does not hold
+
+
+@dataclass(frozen=True)
+class EngineRecord:
+    """One executed grasp judged by the floating hand of one engine, on the target alone
+    (gracelang.runner.engines_judge): held, firm and the grip's measurements."""
+
+    engine: str  # gracelang.sim.engines.ENGINES
+    success: bool  # held through the shake
+    firm: bool
+    category: str
+    detail: str
+    rise: float | None = None
+    rotation: float | None = None  # [rad]
+    slip: float | None = None  # [m]
+    failures: tuple[str, ...] = ()  # the grip's measurements past their threshold
 
 
 @dataclass(frozen=True)
@@ -41,6 +61,8 @@ class GraspRecord:
     rise: float | None = None  # the grip's measurements, as in report.json
     rotation: float | None = None  # [rad]
     slip: float | None = None  # [m]
+    engines: tuple[EngineRecord, ...] = ()  # the floating hand's verdicts (`engines` trials)
+    disagreement: str | None = None  # why those verdicts differ (None: they agree)
 
 
 @dataclass(frozen=True)
@@ -93,8 +115,16 @@ class TrialRow:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> TrialRow:
-        grasps = tuple(GraspRecord(**g) for g in data.get("grasps", ()))
+        grasps = tuple(_grasp_record(g) for g in data.get("grasps", ()))
         return cls(**{**data, "grasps": grasps})
+
+
+def _grasp_record(data: dict[str, Any]) -> GraspRecord:
+    engines = tuple(
+        EngineRecord(**{**e, "failures": tuple(e.get("failures", ()))})
+        for e in data.get("engines", ())
+    )
+    return GraspRecord(**{**data, "engines": engines})
 
 
 def prepare_worker() -> None:
@@ -171,7 +201,55 @@ def _run(spec: TrialSpec, out: str | None) -> TrialRow:
             outcome = run_job(replace(request, out=Path(tmp)), Display(quiet=True), hierarchy)
     else:
         outcome = run_job(request, Display(quiet=True), hierarchy)
-    return _row(spec, hierarchy, outcome, str(folder) if folder else None)
+    row = _row(spec, hierarchy, outcome, str(folder) if folder else None)
+    if spec.engines and outcome.T_world_target is not None:
+        row = _judged_in_engines(spec, row, outcome.T_world_target)
+    return row
+
+
+def _judged_in_engines(spec: TrialSpec, row: TrialRow, T_world_target: Any) -> TrialRow:
+    """`row` with each executed grasp judged by the floating hand of every engine."""
+    from gracelang.runner.engines_judge import judge_in_engines
+
+    start = time.perf_counter()
+    executed = [g for g in row.grasps if g.executed]
+    judged = judge_in_engines(
+        spec.scene,
+        spec.target,
+        T_world_target,
+        [np.asarray(g.T_world_grasp) for g in executed],
+        spec.robot,
+    )
+    verdicts = {
+        g.rank: replace(g, engines=_engine_records(j), disagreement=j.cause)
+        for g, j in zip(executed, judged, strict=True)
+    }
+    grasps = tuple(verdicts.get(g.rank, g) for g in row.grasps)
+    timings = {**row.timings, "engines": time.perf_counter() - start}
+    return replace(row, grasps=grasps, timings=timings)
+
+
+def _engine_records(judged: Any) -> tuple[EngineRecord, ...]:
+    return tuple(
+        EngineRecord(
+            engine,
+            o.success,
+            o.firm,
+            o.category,
+            o.detail,
+            **(
+                {
+                    "rise": o.grip.rise,
+                    "rotation": o.grip.rotation,
+                    "slip": o.grip.slip,
+                    "failures": tuple(o.grip.failures()),
+                }
+                if o.grip is not None
+                else {}
+            ),
+        )
+        for engine, o in zip(judged.engines, judged.outcomes, strict=True)
+    )
 
 
 def _row(spec: TrialSpec, hierarchy: Any, outcome: Any, folder: str | None) -> TrialRow:

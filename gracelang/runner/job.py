@@ -10,6 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from gracelang.artifacts import RunFolder, RunReport
 from gracelang.artifacts.grasp_files import save_grasps
 from gracelang.compiler import compile_file
@@ -30,6 +32,8 @@ class RunOutcome:
     result: OptimizationResult | None
     folder: Path
     perceived: Perceived | None = None  # what the run perceived (None: nothing)
+    # (4, 4) the target's settled pose, the one the grasps were planned on (None: no world)
+    T_world_target: np.ndarray | None = None
 
 
 def run_job(
@@ -56,6 +60,7 @@ def run_job(
         scene, request.seed, workers, request.extraction, request.motion, request.robot
     )
     run = Run(folder, {"report.json": report}, display)
+    T_world_target = None
     try:
         with run:
             stages.page_at_close(run, hierarchy)
@@ -65,6 +70,7 @@ def run_job(
                 run.perceived = perceived = stages.perceive_scene(
                     run.display, world, target, request.seed, report.task, request.robot
                 )
+                T_world_target = world.object_pose(target)
                 here = stages.specialize(hierarchy, perceived.context, report)
                 run.result = result = stages.optimize_grasps(
                     run.display, report, here, perceived.context, request.method,
@@ -86,4 +92,6 @@ def run_job(
                     stages.render_picture(run, world, result, target)
     finally:
         executor.close()
-    return RunOutcome(report, run.result, run.published or folder.final, run.perceived)
+    return RunOutcome(
+        report, run.result, run.published or folder.final, run.perceived, T_world_target
+    )

@@ -5,10 +5,11 @@
 
 Experiments (`EXPERIMENTS`): samples (Fig. 4), ablation, optimizer (Fig. 11), priorities
 (Table V), steps (Fig. 12); generalize (held-out generated scenes) and targets (every target of
-every built-in scene), GRaCE-50 against a filter baseline (docs/experiments.md). Trials run
-serially, in local processes (`workers`) or on Ray (`ray="local"` or an address; `pip install
-'gracelang[ray]'`); results are appended as trials finish, so an interrupted sweep resumes where
-it stopped.
+every built-in scene), GRaCE-50 against a filter baseline (docs/experiments.md); engines,
+GRaCE-50's executed grasps judged again by the floating hand in PyBullet and MuJoCo, on the
+target alone (docs/engines.md). Trials run serially, in local processes (`workers`) or on Ray
+(`ray="local"` or an address; `pip install 'gracelang[ray]'`); results are appended as trials
+finish, so an interrupted sweep resumes where it stopped.
 """
 
 from typing import TYPE_CHECKING

@@ -1,0 +1,51 @@
+"""The engines' disagreement cause on synthetic outcomes, and a scene object's mass and
+friction in both floating labs."""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as pb
+import pytest
+
+from gracelang.sim.engines import disagreement
+from gracelang.sim.grip import Grip
+from gracelang.sim.outcome import GRASP_FAILURE, SUCCESS, TrialOutcome
+
+FIRM = Grip(None, 0.01, 0.001)
+TURNED = Grip(None, float(np.radians(30)), 0.001)
+HELD = TrialOutcome(True, SUCCESS, "held through the shake", grip=FIRM)
+LOOSE = TrialOutcome(True, SUCCESS, "held through the shake", grip=TURNED)
+DROPPED = TrialOutcome(False, GRASP_FAILURE, "dropped during the shake", grip=TURNED)
+HIT = TrialOutcome.failed(GRASP_FAILURE, "collision on the approach", {})
+
+
+def test_agreeing_engines_have_no_cause():
+    assert disagreement((HELD, HELD)) is None
+    assert disagreement((HIT, DROPPED)) is None  # both not held, neither firm
+
+
+def test_each_disagreement_names_the_engine_and_the_measurement():
+    assert disagreement((HIT, HELD)) == "approach: a collision in pybullet only"
+    assert disagreement((DROPPED, HELD)) == "held: in mujoco only"
+    assert disagreement((HELD, LOOSE)) == "firm: in pybullet only; turned in mujoco"
+    assert disagreement((LOOSE, HELD), ("a", "b")) == "firm: in b only; turned in a"
+
+
+def test_the_pybullet_lab_takes_the_scene_object_s_mass_and_friction():
+    from gracelang.sim.floating import FloatingHand
+
+    with FloatingHand("can", mass=0.75, friction=0.3) as lab:
+        mass, lateral = pb.getDynamicsInfo(lab.object, -1, physicsClientId=lab.client)[:2]
+        assert (mass, lateral) == pytest.approx((0.75, 0.3))
+
+
+def test_the_mujoco_lab_takes_the_scene_object_s_mass_and_friction():
+    pytest.importorskip("mujoco")
+    from gracelang.sim.mujoco_hand import PAD, MujocoHand, bullet_friction
+
+    with MujocoHand("can", mass=0.75, friction=0.3) as lab:
+        geoms = lab._object_geoms
+        assert float(lab.m.body_mass[lab._object]) == pytest.approx(0.75)
+        assert lab.m.geom_friction[geoms[0]][0] == pytest.approx(0.3)
+        pad = lab._finger_geoms[0][0]
+        assert lab.m.geom_friction[pad][0] == pytest.approx(bullet_friction(PAD, (0.3, 0, 0))[0])

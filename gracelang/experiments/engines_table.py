@@ -2,25 +2,34 @@
 
 Each executed grasp of a trial carries one verdict per engine (`GraspRecord.engines`) and the
 cause of their disagreement, if any (`GraspRecord.disagreement`, from
-gracelang.sim.engines.disagreement). The judge is the floating hand on the target alone, not the
-arm in the scene; the arm's own outcome in PyBullet is shown beside it for reference.
+gracelang.sim.engines.disagreement), and how deep the object reaches between the pads
+(`GraspRecord.pad_depth`). The judge is the floating hand on the target alone, not the arm in the
+scene; the arm's own outcome in PyBullet is shown beside it for reference.
 """
 
 from __future__ import annotations
 
 import math
+import statistics
 from collections import Counter
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 
 from gracelang.experiments.rowstats import md_table, ok_rows, scene_objects
 from gracelang.experiments.trial import EngineRecord, GraspRecord, TrialRow
 
 ARM = "arm in the scene (PyBullet)"
+SHALLOW = 0.005  # [m] of the object between the pads: a pinch by the pads' last millimetres
 JUDGE_NOTE = (
     "The judge is the floating hand on the target object alone (its convex pieces, mass and "
     "friction, at the pose the run planned on), not the arm in the scene: the arm is not "
     "modelled in MuJoCo. Held: both fingers on the object after the shake; firm: held, turned "
     "< 15° and slid < 1 cm in the grip. The arm's own outcome is the first line."
+)
+
+
+DEPTH_NOTE = (
+    "The object between the pads: how far the object reaches from the fingertips towards the "
+    "palm between the pads (gracelang.sim.engines.pad_depth)."
 )
 
 
@@ -72,11 +81,41 @@ def agreement_table(rows: Sequence[TrialRow]) -> str:
 
 
 def cause_table(rows: Sequence[TrialRow]) -> str:
-    """The disagreements counted by cause, the most frequent first."""
-    causes = Counter(g.disagreement for _, g in judged(rows) if g.disagreement)
+    """The disagreements counted by cause, the most frequent first, each with the median depth
+    of the object between the pads (agreeing grasps last, for comparison)."""
+    grasps = [g for _, g in judged(rows)]
+    causes = Counter(g.disagreement for g in grasps if g.disagreement)
     if not causes:
         return "The engines agree on every judged grasp."
-    return md_table(["disagreement", "grasps"], causes.most_common())
+    body = [
+        [cause, count, _median_mm(g.pad_depth for g in grasps if g.disagreement == cause)]
+        for cause, count in causes.most_common()
+    ]
+    agree = [g for g in grasps if g.disagreement is None]
+    body.append(["(they agree)", len(agree), _median_mm(g.pad_depth for g in agree)])
+    return md_table(["disagreement", "grasps", "object between the pads, median"], body)
+
+
+def depth_table(rows: Sequence[TrialRow]) -> str:
+    """Shallow pinches (less than SHALLOW of the object between the pads) against the rest:
+    how many disagree."""
+    depths = [(g, g.pad_depth) for _, g in judged(rows) if len(g.engines) == 2]
+    known = [(g, d) for g, d in depths if d is not None]
+    body = []
+    for label, mine in (
+        (f"< {SHALLOW * 1000:.0f} mm", [g for g, d in known if d < SHALLOW]),
+        (f"≥ {SHALLOW * 1000:.0f} mm", [g for g, d in known if d >= SHALLOW]),
+    ):
+        held = sum(g.engines[0].success != g.engines[1].success for g in mine)
+        firm = sum(g.engines[0].firm != g.engines[1].firm for g in mine)
+        body.append([label, len(mine), _share(held, len(mine)), _share(firm, len(mine))])
+    header = ["object between the pads", "grasps", "disagree on held", "disagree on firm"]
+    return md_table(header, body)
+
+
+def _median_mm(depths: Iterable[float | None]) -> str:
+    known = sorted(d for d in depths if d is not None)
+    return f"{1000 * statistics.median(known):.1f} mm" if known else "–"
 
 
 def target_table(rows: Sequence[TrialRow]) -> str:
@@ -114,7 +153,10 @@ def disagreement_list(rows: Sequence[TrialRow]) -> str:
     for r, g in judged(rows):
         if g.disagreement is None:
             continue
-        lines.append(f"- {r.scene}/{r.target} seed {r.seed} #{g.rank}: {g.disagreement}")
+        depth = (
+            f" ({g.pad_depth * 1000:.1f} mm between the pads)" if g.pad_depth is not None else ""
+        )
+        lines.append(f"- {r.scene}/{r.target} seed {r.seed} #{g.rank}: {g.disagreement}{depth}")
         lines += [f"  - {e.engine}: {describe(e)}" for e in g.engines]
         lines.append(f"  - arm: {g.detail}")
     return "\n".join(lines)
@@ -129,7 +171,9 @@ def engines_parts(rows: Sequence[TrialRow]) -> list[str]:
         "## Agreement of the engines",
         agreement_table(rows),
         "## Disagreements by cause",
+        DEPTH_NOTE,
         cause_table(rows),
+        depth_table(rows),
         "## Per scene and target",
         target_table(rows),
     ]

@@ -63,6 +63,7 @@ class GraspRecord:
     slip: float | None = None  # [m]
     engines: tuple[EngineRecord, ...] = ()  # the floating hand's verdicts (`engines` trials)
     disagreement: str | None = None  # why those verdicts differ (None: they agree)
+    pad_depth: float | None = None  # [m] the object between the pads, from the fingertips
 
 
 @dataclass(frozen=True)
@@ -221,7 +222,7 @@ def _judged_in_engines(spec: TrialSpec, row: TrialRow, T_world_target: Any) -> T
         spec.robot,
     )
     verdicts = {
-        g.rank: replace(g, engines=_engine_records(j), disagreement=j.cause)
+        g.rank: replace(g, engines=_engine_records(j), disagreement=j.cause, pad_depth=j.depth)
         for g, j in zip(executed, judged, strict=True)
     }
     grasps = tuple(verdicts.get(g.rank, g) for g in row.grasps)

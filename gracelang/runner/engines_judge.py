@@ -4,7 +4,8 @@
 chose. The arm is not modelled in MuJoCo, so the judge is the floating hand
 (gracelang.sim.engines) on the target object alone, not the arm in the scene: the same convex
 pieces, mass and friction as the scene's object, each grasp taken into the object's frame at
-the settled pose the run planned on.
+the settled pose the run planned on. Each judgement also says how deep the object reaches
+between the pads (`depth`), where the engines' contact models part most on shallow pinches.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ class EngineJudgement:
     engines: tuple[str, ...]
     outcomes: tuple[TrialOutcome, ...]
     cause: str | None
+    depth: float  # [m] the object between the pads, from the fingertips towards the palm
 
 
 def judge_in_engines(
@@ -43,12 +45,13 @@ def judge_in_engines(
     `robot`'s floating gripper in every engine of gracelang.sim.engines.ENGINES."""
     from gracelang import sim
     from gracelang.sim.decompose import object_model
-    from gracelang.sim.engines import ENGINES, disagreement, floating_lab
+    from gracelang.sim.engines import ENGINES, disagreement, floating_lab, pad_depth, surface
 
     spec = sim.load_scene(scene).object(target)
     if spec.source is not None and spec.source.urdf:
         raise sim.SimError(f"'{target}' is a URDF object: the floating hand has no model of it")
     model = object_model(spec)
+    points = surface(model)
     T_object_world = np.linalg.inv(T_world_target)
     judged = []
     with ExitStack() as stack:
@@ -61,5 +64,7 @@ def judge_in_engines(
         for T in T_world_grasps:
             T_object_grasp = T_object_world @ np.asarray(T, dtype=float)
             outcomes = tuple(lab.trial(T_object_grasp) for lab in labs)
-            judged.append(EngineJudgement(ENGINES, outcomes, disagreement(outcomes, ENGINES)))
+            cause = disagreement(outcomes, ENGINES)
+            depth = pad_depth(points, T_object_grasp, robot)
+            judged.append(EngineJudgement(ENGINES, outcomes, cause, depth))
     return judged

@@ -9,6 +9,8 @@ behind the shipped weights) or gracelang.sim.mujoco_hand.MujocoHand in MuJoCo (o
 `disagreement(outcomes)` says why the engines judged one grasp differently: the approach (a
 collision in one engine only), held (dropped in one) or firm (which measurement is past its
 threshold in which engine); benchmarks/bench_engines.py and `gracec bench engines` count them.
+`pad_depth` says how deep a grasp's object reaches between the pads: the engines part most on
+shallow pinches.
 """
 
 from __future__ import annotations
@@ -18,12 +20,13 @@ from typing import Protocol
 
 import numpy as np
 
-from gracelang.geometry.gripper import RobotLike
+from gracelang.geometry.gripper import DEFAULT, RobotLike, gripper_model
 from gracelang.scenes.objects import PartedObject
 from gracelang.sim.outcome import TrialOutcome
 
 ENGINES = ("pybullet", "mujoco")
 DEFAULT_ENGINE = ENGINES[0]
+SURFACE_POINTS = 20_000  # samples of an object's surface that `pad_depth` looks at
 
 
 class FloatingLab(Protocol):
@@ -80,3 +83,27 @@ def disagreement(outcomes: Sequence[TrialOutcome], engines: Sequence[str] = ENGI
     grip = outcomes[loose].grip
     failed = ", ".join(f.split()[0] for f in grip.failures()) if grip else "no grip"
     return f"firm: in {engines[firm]} only; {failed} in {engines[loose]}"
+
+
+def surface(obj: PartedObject, count: int = SURFACE_POINTS) -> np.ndarray:
+    """(count, 3) points [m] on the object's surface, in its frame (the same ones every call)."""
+    import trimesh
+
+    return np.asarray(trimesh.sample.sample_surface(obj.mesh, count, seed=0)[0])
+
+
+def pad_depth(
+    points: np.ndarray, T_object_grasp: np.ndarray, robot: RobotLike | None = None
+) -> float:
+    """[m] How far the object's surface `points` (N, 3, in its frame; `surface`) reach from the
+    fingertips towards the palm between `robot`'s pads (the closing region: the pads' width at
+    the full opening) for the grasp (4, 4) in the object frame; 0: nothing between them. A fork
+    pinched by the last 3 mm of the pads has 0.003."""
+    gripper = DEFAULT if robot is None else gripper_model(robot)
+    T_grasp_object = np.linalg.inv(T_object_grasp)
+    local = points @ T_grasp_object[:3, :3].T + T_grasp_object[:3, 3]
+    region = gripper.closing_region()
+    tip = float(region.center[2] + region.half_extents[2])
+    lateral = np.all(np.abs(local[:, :2] - region.center[:2]) <= region.half_extents[:2], axis=1)
+    inside = local[lateral & (local[:, 2] <= tip), 2]
+    return float(tip - inside.min()) if len(inside) else 0.0

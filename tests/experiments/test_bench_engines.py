@@ -13,6 +13,7 @@ from bench_tasks import ok_row, spec
 from gracelang.experiments.engines_table import (
     agreement_table,
     cause_table,
+    depth_table,
     disagreement_list,
     judge_table,
     target_table,
@@ -27,12 +28,21 @@ TURNED = EngineRecord("mujoco", True, False, "success", "held", None, 0.6, 0.002
 DROPPED = EngineRecord("mujoco", False, False, "grasp_failure", "dropped", None, 0.2, 0.05)
 
 
-def _row(target: str, verdicts: list[tuple[EngineRecord, EngineRecord, str | None]]) -> TrialRow:
-    """A row of 2 + len(verdicts) grasps: the judged ones first, then one the arm left out."""
+Verdicts = list[tuple[EngineRecord, EngineRecord, str | None, float]]
+
+
+def _row(target: str, verdicts: Verdicts) -> TrialRow:
+    """A row of 1 + len(verdicts) grasps: the judged ones first, then one the arm left out."""
     row = ok_row(replace(spec(target), top=len(verdicts) + 1), successes=len(verdicts))
     grasps = [
-        replace(g, firm=True, engines=(a, replace(b, engine="mujoco")), disagreement=cause)
-        for g, (a, b, cause) in zip(row.grasps, verdicts, strict=False)
+        replace(
+            g,
+            firm=True,
+            engines=(a, replace(b, engine="mujoco")),
+            disagreement=cause,
+            pad_depth=depth,
+        )
+        for g, (a, b, cause, depth) in zip(row.grasps, verdicts, strict=False)
     ]
     left_out = replace(row.grasps[-1], executed=False, success=False, category="no_grasp")
     return replace(row, grasps=(*grasps, left_out))
@@ -41,8 +51,17 @@ def _row(target: str, verdicts: list[tuple[EngineRecord, EngineRecord, str | Non
 def rows() -> list[TrialRow]:
     firm_mujoco = replace(HELD, engine="mujoco")
     return [
-        _row("mug", [(HELD, firm_mujoco, None), (HELD, TURNED, "firm: in pybullet only; turned")]),
-        _row("can", [(HELD, DROPPED, "held: in pybullet only"), (HELD, firm_mujoco, None)]),
+        _row(
+            "mug",
+            [
+                (HELD, firm_mujoco, None, 0.02),
+                (HELD, TURNED, "firm: in pybullet only; turned", 0.01),
+            ],
+        ),
+        _row(
+            "can",
+            [(HELD, DROPPED, "held: in pybullet only", 0.003), (HELD, firm_mujoco, None, 0.03)],
+        ),
     ]
 
 
@@ -75,9 +94,16 @@ def test_agreement_and_causes() -> None:
     assert "| held | 3 (75 %) |" in text and "| firm | 2 (50 %) |" in text
     assert "| both | 2 (50 %) |" in text
     causes = cause_table(rows())
-    assert "| firm: in pybullet only; turned | 1 |" in causes
-    assert "| held: in pybullet only | 1 |" in causes
+    assert "| firm: in pybullet only; turned | 1 | 10.0 mm |" in causes
+    assert "| held: in pybullet only | 1 | 3.0 mm |" in causes
+    assert "| (they agree) | 2 | 25.0 mm |" in causes
     assert "agree on every" in cause_table(rows()[:0])
+
+
+def test_shallow_pinches_are_counted_apart() -> None:
+    text = depth_table(rows())
+    assert "| < 5 mm | 1 | 1 (100 %) | 1 (100 %) |" in text
+    assert "| ≥ 5 mm | 3 | 0 (0 %) | 1 (33 %) |" in text
 
 
 def test_per_target_and_each_disagreement() -> None:
@@ -85,7 +111,7 @@ def test_per_target_and_each_disagreement() -> None:
     assert "| shelf/mug | 2 | 2 | 2 | 2 | 2 | 2 | 1 | 1 |" in text
     assert "| shelf/can | 2 | 2 | 2 | 2 | 2 | 1 | 1 | 1 |" in text
     listing = disagreement_list(rows())
-    assert "shelf/mug seed 0 #2: firm: in pybullet only; turned" in listing
+    assert "shelf/mug seed 0 #2: firm: in pybullet only; turned (10.0 mm between" in listing
     assert "mujoco: held; 34.4°, 0.20 cm (turned 34°)" in listing
 
 
@@ -108,4 +134,5 @@ def test_a_short_real_run_judges_every_executed_grasp_in_both_engines(tmp_path: 
     assert executed and all(len(g.engines) == 2 for g in executed)
     assert [e.engine for e in executed[0].engines] == ["pybullet", "mujoco"]
     assert "engines" in row.timings
+    assert all(g.pad_depth is not None and 0 < g.pad_depth < 0.05 for g in executed)
     assert "## Agreement of the engines" in run.files["table"].read_text()

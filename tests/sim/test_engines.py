@@ -7,7 +7,8 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from gracelang.sim.engines import disagreement
+from gracelang.geometry.gripper import DEFAULT
+from gracelang.sim.engines import disagreement, pad_depth
 from gracelang.sim.grip import Grip
 from gracelang.sim.outcome import GRASP_FAILURE, SUCCESS, TrialOutcome
 
@@ -49,3 +50,18 @@ def test_the_mujoco_lab_takes_the_scene_object_s_mass_and_friction():
         assert lab.m.geom_friction[geoms[0]][0] == pytest.approx(0.3)
         pad = lab._finger_geoms[0][0]
         assert lab.m.geom_friction[pad][0] == pytest.approx(bullet_friction(PAD, (0.3, 0, 0))[0])
+
+
+def test_pad_depth_is_how_far_the_object_reaches_from_the_fingertips():
+    tip = DEFAULT.closing_region().center[2] + DEFAULT.closing_region().half_extents[2]
+    slab = np.array([[x, y, z] for x in (-0.01, 0.01) for y in (-0.05, 0.05) for z in (0.0, 0.02)])
+    grid = np.array(
+        [[x, y, z] for x in (-0.01, 0.01) for y in (-0.005, 0.005) for z in (0.0, 0.02)]
+    )
+    points = np.vstack([slab, grid])
+    T = np.eye(4)
+    T[:3, :3] = np.diag([1.0, -1.0, -1.0])  # approach down onto the slab's top (z = 0.02)
+    T[2, 3] = 0.02 + tip - 0.003  # the fingertips 3 mm below its top
+    assert pad_depth(points, T) == pytest.approx(0.003)
+    T[2, 3] = 0.02 + tip + 0.01  # 1 cm above it: nothing between the pads
+    assert pad_depth(points, T) == 0.0

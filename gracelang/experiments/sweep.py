@@ -272,13 +272,21 @@ class ProgressPrinter:
             f"FAILED after {row.attempts} attempts: {(row.error or '').splitlines()[0]}"
             if row.status == FAILED
             else f"{row.successes}/{row.top} succeeded ({row.firm_successes} firm), "
-            f"optimize {row.optimize_seconds or 0:.1f} s"
+            f"optimize {row.optimize_seconds or 0:.1f} s{_engines_note(row)}"
         )
         self.display.note(
             f"[{done}/{total}] {row.method} {row.scene}/{row.target} seed {row.seed}: {what}; "
             f"trial {row.timings.get('trial', 0):.1f} s on {row.worker}"
         )
         self.display.progress("trials", done, total)
+
+
+def _engines_note(row: TrialRow) -> str:
+    """ ", engines agree on 9/10" for a row whose grasps the engines judged; else ""."""
+    judged = [g for g in row.grasps if g.engines]
+    if not judged:
+        return ""
+    return f", engines agree on {sum(g.disagreement is None for g in judged)}/{len(judged)}"
 
 
 def _folder_name(experiment: str, robot: str) -> str:

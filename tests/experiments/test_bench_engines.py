@@ -3,6 +3,7 @@ synthetic verdicts, and one short real run (slow)."""
 
 from __future__ import annotations
 
+import io
 import json
 from dataclasses import replace
 from pathlib import Path
@@ -19,7 +20,7 @@ from gracelang.experiments.engines_table import (
     target_table,
 )
 from gracelang.experiments.grid import EXPERIMENTS
-from gracelang.experiments.sweep import plan
+from gracelang.experiments.sweep import ProgressPrinter, plan
 from gracelang.experiments.tables import markdown
 from gracelang.experiments.trial import EngineRecord, TrialRow
 
@@ -113,6 +114,13 @@ def test_per_target_and_each_disagreement() -> None:
     listing = disagreement_list(rows())
     assert "shelf/mug seed 0 #2: firm: in pybullet only; turned (10.0 mm between" in listing
     assert "mujoco: held; 34.4°, 0.20 cm (turned 34°)" in listing
+
+
+def test_the_progress_line_says_how_often_the_engines_agree() -> None:
+    stream = io.StringIO()
+    ProgressPrinter(1, stream)(1, 1, rows()[0])
+    assert "2/3 succeeded (2 firm)" in stream.getvalue()
+    assert "engines agree on 1/2" in stream.getvalue()
 
 
 def test_the_table_says_what_the_judge_is() -> None:

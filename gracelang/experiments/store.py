@@ -13,7 +13,7 @@ import warnings
 from collections.abc import Iterable
 from pathlib import Path
 
-from gracelang.experiments.trial import FAILED, NOT_EXECUTED, TrialRow
+from gracelang.experiments.trial import FAILED, NOT_EXECUTED, GraspRecord, TrialRow
 
 RESULTS = "results.jsonl"
 
@@ -99,15 +99,20 @@ GRASP_COLUMNS = (
 
 
 def write_grasps_csv(rows: Iterable[TrialRow], path: str | Path) -> Path:
-    """One line per ranked grasp (a failed trial: one line without grasp), `p_<criterion>` too."""
+    """One line per ranked grasp (a failed trial: one line without grasp), `p_<criterion>` too;
+    where the engines judged the grasps, `<engine>_held` and `<engine>_firm` of each engine,
+    `disagreement` and `pad_depth` [m] last."""
     import csv
 
     rows = list(rows)
     criteria = list(dict.fromkeys(c for r in rows for g in r.grasps for c in g.probabilities))
+    engines = list(dict.fromkeys(e.engine for r in rows for g in r.grasps for e in g.engines))
+    judged = [f"{e}_{what}" for e in engines for what in ("held", "firm")]
+    judged += ["disagreement", "pad_depth"] if engines else []
     path = Path(path)
     with path.open("w", newline="", encoding="utf-8") as f:
         writer = csv.writer(f)
-        writer.writerow([*GRASP_COLUMNS, *(f"p_{c}" for c in criteria)])
+        writer.writerow([*GRASP_COLUMNS, *(f"p_{c}" for c in criteria), *judged])
         for r in rows:
             head = [r.key, r.experiment, r.method, r.optimizer, r.scene, r.target, r.seed, r.status]
             times = [r.timings.get("optimize", ""), r.timings.get("trial", "")]
@@ -133,6 +138,18 @@ def write_grasps_csv(rows: Iterable[TrialRow], path: str | Path) -> Path:
                         *("" if v is None else v for v in (g.rise, g.rotation, g.slip)),
                         *times,
                         *(g.probabilities.get(c, "") for c in criteria),
+                        *(_judged(g, engines) if engines else ()),
                     ]
                 )
     return path
+
+
+def _judged(g: GraspRecord, engines: list[str]) -> list[object]:
+    """The engines' columns of one grasp (blank where an engine did not judge it)."""
+    verdicts = {e.engine: e for e in g.engines}
+    cells: list[object] = []
+    for engine in engines:
+        v = verdicts.get(engine)
+        cells += ["", ""] if v is None else [v.success, v.firm]
+    depth = "" if g.pad_depth is None else g.pad_depth
+    return [*cells, g.disagreement or "", depth]

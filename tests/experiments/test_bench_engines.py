@@ -3,6 +3,7 @@ synthetic verdicts, and one short real run (slow)."""
 
 from __future__ import annotations
 
+import csv
 import io
 import json
 from dataclasses import replace
@@ -20,6 +21,7 @@ from gracelang.experiments.engines_table import (
     target_table,
 )
 from gracelang.experiments.grid import EXPERIMENTS
+from gracelang.experiments.store import write_grasps_csv
 from gracelang.experiments.sweep import ProgressPrinter, plan
 from gracelang.experiments.tables import markdown
 from gracelang.experiments.trial import EngineRecord, TrialRow
@@ -80,6 +82,14 @@ def test_the_verdicts_survive_the_results_file() -> None:
     back = TrialRow.from_dict(json.loads(row.to_json()))
     assert back == row
     assert back.grasps[1].engines[1].failures == ("turned 34°",)
+
+
+def test_grasps_csv_has_each_engine_s_verdict(tmp_path: Path) -> None:
+    path = write_grasps_csv(rows(), tmp_path / "grasps.csv")
+    lines = list(csv.DictReader(path.open(encoding="utf-8")))
+    assert [line["mujoco_firm"] for line in lines[:3]] == ["True", "False", ""]
+    assert lines[1]["disagreement"] == "firm: in pybullet only; turned"
+    assert float(lines[1]["pad_depth"]) == 0.01 and lines[2]["pybullet_held"] == ""
 
 
 def test_judges_count_held_and_firm_of_the_judged_grasps() -> None:

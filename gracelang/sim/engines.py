@@ -96,14 +96,15 @@ def pad_depth(
     points: np.ndarray, T_object_grasp: np.ndarray, robot: RobotLike | None = None
 ) -> float:
     """[m] How far the object's surface `points` (N, 3, in its frame; `surface`) reach from the
-    fingertips towards the palm between `robot`'s pads (the closing region: the pads' width at
-    the full opening) for the grasp (4, 4) in the object frame; 0: nothing between them. A fork
+    fingertips towards the palm between `robot`'s pads for the grasp (4, 4) in the object
+    frame: within the pads' width and the full opening, from the tips closed onto an object
+    (`grip_tip_depth`: a linkage's tips move out as it closes); 0: nothing between them. A fork
     pinched by the last 3 mm of the pads has 0.003."""
     gripper = DEFAULT if robot is None else gripper_model(robot)
     T_grasp_object = np.linalg.inv(T_object_grasp)
     local = points @ T_grasp_object[:3, :3].T + T_grasp_object[:3, 3]
     region = gripper.closing_region()
-    tip = float(region.center[2] + region.half_extents[2])
+    tip = gripper.grip_tip_depth
     lateral = np.all(np.abs(local[:, :2] - region.center[:2]) <= region.half_extents[:2], axis=1)
     inside = local[lateral & (local[:, 2] <= tip), 2]
     return float(tip - inside.min()) if len(inside) else 0.0

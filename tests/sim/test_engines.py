@@ -7,7 +7,7 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from gracelang.geometry.gripper import DEFAULT
+from gracelang.geometry.gripper import DEFAULT, gripper_model
 from gracelang.sim.engines import disagreement, pad_depth
 from gracelang.sim.grip import Grip
 from gracelang.sim.outcome import GRASP_FAILURE, SUCCESS, TrialOutcome
@@ -53,7 +53,7 @@ def test_the_mujoco_lab_takes_the_scene_object_s_mass_and_friction():
 
 
 def test_pad_depth_is_how_far_the_object_reaches_from_the_fingertips():
-    tip = DEFAULT.closing_region().center[2] + DEFAULT.closing_region().half_extents[2]
+    tip = DEFAULT.grip_tip_depth
     slab = np.array([[x, y, z] for x in (-0.01, 0.01) for y in (-0.05, 0.05) for z in (0.0, 0.02)])
     grid = np.array(
         [[x, y, z] for x in (-0.01, 0.01) for y in (-0.005, 0.005) for z in (0.0, 0.02)]
@@ -65,3 +65,10 @@ def test_pad_depth_is_how_far_the_object_reaches_from_the_fingertips():
     assert pad_depth(points, T) == pytest.approx(0.003)
     T[2, 3] = 0.02 + tip + 0.01  # 1 cm above it: nothing between the pads
     assert pad_depth(points, T) == 0.0
+
+
+def test_a_linkage_s_depth_is_taken_from_its_tips_closed_onto_the_object():
+    points = np.array([(0.0, 0.0, 0.0), (0.0, 0.0, 0.1)])  # a needle along the approach
+    T = np.eye(4)
+    T[2, 3] = -gripper_model("ur5e_2f85").grip_tip_depth + 0.002  # its tip 2 mm past the tips
+    assert pad_depth(points, T, "ur5e_2f85") == pytest.approx(0.002)

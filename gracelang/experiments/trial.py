@@ -16,12 +16,13 @@ import time
 import traceback
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
-from typing import Any
-
-import numpy as np
+from typing import TYPE_CHECKING, Any
 
 from gracelang.experiments.grid import TrialSpec
 from gracelang.robots import DEFAULT_ROBOT
+
+if TYPE_CHECKING:
+    from gracelang.runner.engines_judge import EngineJudgement
 
 OK, FAILED = "ok", "failed"
 NOT_EXECUTED = "no_grasp"  # ranked in the top k, but its first priority does not hold
@@ -210,6 +211,8 @@ def _run(spec: TrialSpec, out: str | None) -> TrialRow:
 
 def _judged_in_engines(spec: TrialSpec, row: TrialRow, T_world_target: Any) -> TrialRow:
     """`row` with each executed grasp judged by the floating hand of every engine."""
+    import numpy as np
+
     from gracelang.runner.engines_judge import judge_in_engines
 
     start = time.perf_counter()
@@ -230,27 +233,17 @@ def _judged_in_engines(spec: TrialSpec, row: TrialRow, T_world_target: Any) -> T
     return replace(row, grasps=grasps, timings=timings)
 
 
-def _engine_records(judged: Any) -> tuple[EngineRecord, ...]:
-    return tuple(
-        EngineRecord(
-            engine,
-            o.success,
-            o.firm,
-            o.category,
-            o.detail,
-            **(
-                {
-                    "rise": o.grip.rise,
-                    "rotation": o.grip.rotation,
-                    "slip": o.grip.slip,
-                    "failures": tuple(o.grip.failures()),
-                }
-                if o.grip is not None
-                else {}
-            ),
-        )
-        for engine, o in zip(judged.engines, judged.outcomes, strict=True)
-    )
+def _engine_records(judged: EngineJudgement) -> tuple[EngineRecord, ...]:
+    records = []
+    for engine, o in zip(judged.engines, judged.outcomes, strict=True):
+        record = EngineRecord(engine, o.success, o.firm, o.category, o.detail)
+        if o.grip is not None:
+            g = o.grip
+            record = replace(
+                record, rise=g.rise, rotation=g.rotation, slip=g.slip, failures=tuple(g.failures())
+            )
+        records.append(record)
+    return tuple(records)
 
 
 def _row(spec: TrialSpec, hierarchy: Any, outcome: Any, folder: str | None) -> TrialRow:

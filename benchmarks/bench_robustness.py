@@ -11,6 +11,11 @@ direction drawn uniformly on the sphere and turned about its approach axis by an
 uniformly in ±`--turn` [°]: a centimetre of perception error and a misjudged yaw. Prints per
 scene the success and firm success of both, then the perturbed grasps that failed, by outcome
 category. The draws are seeded (`--seed`), so a rerun executes the same perturbations.
+
+`--engines` judges the same grasps, unperturbed and perturbed, again by the floating hand of
+each engine (PyBullet and MuJoCo, gracelang.runner.engines_judge: the target object alone,
+not the arm in the scene, which MuJoCo does not model) and prints their firm success beside
+the arm's.
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ from _runs import run_on_scene
 
 from gracelang import sim
 from gracelang.experiments.scenesets import expand_scenes
+from gracelang.runner.engines_judge import judge_in_engines
 from gracelang.sim.execute import execute_grasp
 
 SCENES = ("shelf", "diner", "box", "bowl")
@@ -48,22 +54,31 @@ def perturbations(count: int, shift: float, turn: float, rng: np.random.Generato
     return out
 
 
-def run_scene(args: argparse.Namespace, scene: str, out: Path) -> tuple[list, list, str]:
-    """The executed grasps' (T_world_grasp, outcome) unperturbed and perturbed, and the target."""
+def run_scene(args: argparse.Namespace, scene: str, out: Path) -> tuple[list, list, str, dict]:
+    """The executed grasps' (T_world_grasp, outcome) unperturbed and perturbed, the target, and
+    with `--engines` each engine's floating-hand firm count on both ({engine: (plain, moved)})."""
     run = run_on_scene(args.rules, scene, args.top, args.seed, out)
     report = run.report
     if run.result is None or not report.executed:
-        return [], [], report.target
+        return [], [], report.target, {}
     grasps = run.result.grasps.detach().numpy()
     chosen = [(grasps[g.rank - 1], g) for g in report.executed]
     rng = np.random.default_rng(args.seed)
-    moved = []
+    moved, moved_grasps = [], []
     with sim.build_world(scene) as world:
         for k, (T, _) in enumerate(chosen):
             for j, dT in enumerate(perturbations(args.draws, args.shift, args.turn, rng)):
                 outcome = execute_grasp(world, T @ dT, report.target, seed=k * args.draws + j)
                 moved.append(outcome)
-    return chosen, moved, report.target
+                moved_grasps.append(T @ dT)
+    engines: dict[str, tuple[int, int]] = {}
+    if args.engines and run.T_world_target is not None:
+        plain = [T for T, _ in chosen]
+        judged = judge_in_engines(scene, report.target, run.T_world_target, plain + moved_grasps)
+        for e, engine in enumerate(judged[0].engines if judged else ()):
+            firm = [bool(j.outcomes[e].firm) for j in judged]
+            engines[engine] = (sum(firm[: len(plain)]), sum(firm[len(plain) :]))
+    return chosen, moved, report.target, engines
 
 
 def main() -> None:
@@ -75,13 +90,19 @@ def main() -> None:
     parser.add_argument("--draws", type=int, default=4, help="perturbations per grasp")
     parser.add_argument("--shift", type=float, default=0.01, help="[m] the move's length")
     parser.add_argument("--turn", type=float, default=15.0, help="[deg] the largest turn")
+    parser.add_argument(
+        "--engines", action="store_true", help="judge them by each engine's floating hand too"
+    )
     args = parser.parse_args()
     args.turn = math.radians(args.turn)
-    rows, failures = [], Counter()
+    rows, failures, by_engine = [], Counter(), Counter()
     with tempfile.TemporaryDirectory(prefix="bench_robustness_") as tmp:
         for scene in expand_scenes(args.scenes):
             start = time.perf_counter()
-            chosen, moved, target = run_scene(args, scene, Path(tmp))
+            chosen, moved, target, engines = run_scene(args, scene, Path(tmp))
+            for engine, (plain_firm, moved_firm) in engines.items():
+                by_engine[engine, "plain"] += plain_firm
+                by_engine[engine, "moved"] += moved_firm
             plain = [g for _, g in chosen]
             rows.append(
                 (scene, target, len(plain), sum(g.success for g in plain),
@@ -102,6 +123,12 @@ def main() -> None:
     print("| all | | " + " | ".join(str(c) for c in total) + " |")
     if total[0] and total[3]:
         print(f"\nfirm: {total[2] / total[0]:.1%} unperturbed, {total[5] / total[3]:.1%} perturbed")
+    for engine in dict.fromkeys(e for e, _ in by_engine):
+        plain, moved = by_engine[engine, "plain"], by_engine[engine, "moved"]
+        print(
+            f"floating hand, {engine}: firm {plain}/{total[0]} = {plain / max(total[0], 1):.1%} "
+            f"unperturbed, {moved}/{total[3]} = {moved / max(total[3], 1):.1%} perturbed"
+        )
     print("\nperturbed grasps not firm, by outcome:")
     for what, n in failures.most_common():
         print(f"  {n:4d}  {what}")

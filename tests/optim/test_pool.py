@@ -239,28 +239,13 @@ def test_under_a_deadline_the_pool_grows_only_within_its_share_of_the_budget(
 
     monkeypatch.setattr(deadline_module, "clock", ticks)
     monkeypatch.setattr(pool_module, "_growth_cost", lambda clock, count: 0.003 * count)
-    sampler = FakeSampler()
-    optimize(
-        hierarchy,
-        context,
-        sampler=sampler,
-        pool=40,
-        pool_max=300,
-        deadline=0.5,
-        started=0.0,
-        **SMALL,
-    )
-    assert sampler.asked == [40, 40]
+
+    def asked() -> list[int]:
+        sampler, now[0] = FakeSampler(), 0.0
+        budget = {"deadline": 0.5, "started": 0.0}
+        optimize(hierarchy, context, sampler=sampler, pool=40, pool_max=300, **budget, **SMALL)
+        return sampler.asked
+
+    assert asked() == [40, 40]
     monkeypatch.setattr(pool_module, "GROWTH_SHARE", 1.0)
-    sampler, now[0] = FakeSampler(), 0.0
-    optimize(
-        hierarchy,
-        context,
-        sampler=sampler,
-        pool=40,
-        pool_max=300,
-        deadline=0.5,
-        started=0.0,
-        **SMALL,
-    )
-    assert sampler.asked[:3] == [40, 40, 80]
+    assert asked()[:3] == [40, 40, 80]

@@ -10,11 +10,12 @@ the *executed* grasps whose criteria are all above 0.5 (every entry of
   solution for the pre-grasp, inside the environment);
 - `no free motion`: "no collision-free motion to the pre-grasp" (the planner found no path);
 - `arm hit on the approach`: "collision on the approach with X (links)" where the links named
-  include an arm link (`panda_link1` .. `panda_link7`);
+  include a link of the trial robot's arm (`robots.arm_links`: the Panda's `panda_link1` ..
+  `panda_link8`, the UR5e's `shoulder_link` .. `tool0`);
 - `other robot error`: any other `robot_error` outcome (kept, so that a new executor message
   of that category is still counted rather than lost).
 
-A collision of the hand alone on the final approach (only `panda_hand` or the fingers named), a
+A collision of the hand alone on the final approach (only the gripper's links named), a
 drop or a short lift is not counted: that is the hand's path into the grasp, `collision.boxes`'
 business. Approach collisions of confident grasps are shown beside the metric
 (`Agreement.approach`), and every failure is in the failure breakdown.
@@ -26,9 +27,11 @@ import re
 from collections import Counter
 from collections.abc import Iterable
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 from gracelang.experiments.rowstats import ok_rows
 from gracelang.experiments.trial import GraspRecord, TrialRow
+from gracelang.robots import DEFAULT_ROBOT, arm_links, resolve_robot
 
 CONFIDENT = 0.5  # every criterion above this: the hierarchy believes the grasp is feasible
 ARM_FAILURES = (  # (kind, prefix of TrialOutcome.detail), see gracelang/sim/execute.py
@@ -37,7 +40,7 @@ ARM_FAILURES = (  # (kind, prefix of TrialOutcome.detail), see gracelang/sim/exe
     ("no free motion", "no collision-free motion"),
 )
 APPROACH = "collision on the approach"  # shown beside the metric; in it if an arm link hit
-ARM_LINK = re.compile(r"\bpanda_link[1-7]\b")
+HIT_LINKS = re.compile(r"\(([^()]*)\)\s*$")  # "... with shelf (link_a, link_b)": the robot's links
 OTHER_ROBOT_ERROR = "other robot error"
 ARM_ON_APPROACH = "arm hit on the approach"
 ROBOT_ERROR = "robot_error"  # gracelang.sim.outcome.ROBOT_ERROR (not imported: no simulator)
@@ -49,14 +52,21 @@ def family(scene: str) -> str:
     return head if sep and seed.isdigit() else scene
 
 
-def arm_failure(g: GraspRecord) -> str | None:
-    """The kind of robot collision or missing IK that stopped an executed grasp, or None."""
+@lru_cache(maxsize=16)
+def _arm_links(robot: str) -> frozenset[str]:
+    return frozenset(arm_links(resolve_robot(robot)))
+
+
+def arm_failure(g: GraspRecord, robot: str = DEFAULT_ROBOT) -> str | None:
+    """The kind of robot collision or missing IK that stopped an executed grasp of a trial with
+    `robot` (a shipped name or a description file), or None."""
     if not g.executed or g.success:
         return None
     for kind, prefix in ARM_FAILURES:
         if g.detail.startswith(prefix):
             return kind
-    if g.detail.startswith(APPROACH) and ARM_LINK.search(g.detail):
+    hit = HIT_LINKS.search(g.detail) if g.detail.startswith(APPROACH) else None
+    if hit and {name.strip() for name in hit.group(1).split(",")} & _arm_links(robot):
         return ARM_ON_APPROACH
     return OTHER_ROBOT_ERROR if g.category == ROBOT_ERROR else None
 
@@ -90,10 +100,12 @@ class Agreement:
 
 
 def agreement(rows: Iterable[TrialRow]) -> Agreement:
-    sure = [g for g in executed(rows) if confident(g)]
-    kinds = Counter(k for g in sure if (k := arm_failure(g)) is not None)
-    failed = sum(not g.success for g in sure)
-    approach = sum(g.detail.startswith(APPROACH) and arm_failure(g) is None for g in sure)
+    sure = [(g, r.robot) for r in ok_rows(rows) for g in r.grasps if g.executed and confident(g)]
+    failures = [arm_failure(g, robot) for g, robot in sure]
+    kinds = Counter(k for k in failures if k is not None)
+    failed = sum(not g.success for g, _ in sure)
+    pairs = zip(sure, failures, strict=True)
+    approach = sum(g.detail.startswith(APPROACH) and k is None for (g, _), k in pairs)
     return Agreement(len(sure), sum(kinds.values()), failed, approach, dict(kinds))
 
 

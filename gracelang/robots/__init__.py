@@ -24,7 +24,7 @@ from gracelang.robots.description import (
     Transform,
 )
 from gracelang.robots.errors import RobotError
-from gracelang.robots.hashing import file_hash
+from gracelang.robots.hashing import arm_links, file_hash
 from gracelang.robots.load import load_robot
 
 __all__ = [
@@ -39,6 +39,7 @@ __all__ = [
     "Robot",
     "RobotError",
     "Transform",
+    "arm_links",
     "file_hash",
     "load_robot",
     "resolve_robot",

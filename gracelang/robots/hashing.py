@@ -50,11 +50,17 @@ def _meshes(urdf: Path, base: str, links: set[str] | None) -> list[str]:
     return [_digest(m) for link in sorted(links) for m in parsed.collision_meshes.get(link, ())]
 
 
+def arm_links(robot: Robot) -> tuple[str, ...]:
+    """The links the arm's joints move, from its base to its tip link, in chain order."""
+    arm = robot.arm
+    chain = read_urdf(arm.urdf, str(arm.urdf)).chain(arm.base_link, arm.tip_link) or ()
+    return tuple(j.child for j in chain)
+
+
 def _part(robot: Robot, part: Part) -> dict[str, Any]:
     if part == "arm":
         arm = robot.arm
-        chain = read_urdf(arm.urdf, str(arm.urdf)).chain(arm.base_link, arm.tip_link) or ()
-        links = {arm.base_link, *(j.child for j in chain)}
+        links = {arm.base_link, *arm_links(robot)}
         return {"arm": _canonical(arm), "meshes": _meshes(arm.urdf, arm.base_link, links)}
     gripper = robot.gripper
     meshes = (

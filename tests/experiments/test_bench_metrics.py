@@ -180,3 +180,22 @@ def test_an_arm_link_hit_on_the_approach_counts_and_a_hand_hit_does_not():
     )
     assert arm_failure(grasp("collision on the approach with shelf (panda_hand)")) is None
     assert arm_failure(grasp("collision on the approach with bowl (panda_leftfinger)")) is None
+
+
+def test_an_arm_hit_is_read_with_the_trial_robot_s_links():
+    """The UR5e's forearm is its arm, its 2F-85's knuckle its hand; Panda link names are not
+    the UR5e's."""
+    from gracelang.experiments.metrics import ARM_ON_APPROACH, arm_failure
+
+    def grasp(detail: str) -> GraspRecord:
+        return GraspRecord(1, -1.0, {"a": 0.9}, 2, True, False, "grasp_failure", detail, 0.1, [])
+
+    forearm = grasp("collision on the approach with shelf (forearm_link, left_outer_knuckle)")
+    assert arm_failure(forearm, "ur5e_2f85") == ARM_ON_APPROACH
+    assert arm_failure(forearm) is None  # not the Panda's
+    knuckle = grasp("collision on the approach with shelf (left_outer_knuckle)")
+    assert arm_failure(knuckle, "ur5e_2f85") is None
+    assert (
+        arm_failure(grasp("collision on the approach with shelf (panda_link6)"), "ur5e_2f85")
+        is None
+    )

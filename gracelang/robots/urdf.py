@@ -21,6 +21,13 @@ _PREFIXED = re.compile(r"(<\/?|\s)([A-Za-z_][\w.-]*):([A-Za-z_][\w.-]*)")
 MOVABLE = ("revolute", "continuous", "prismatic")
 
 
+def read_text(path: Path) -> str:
+    """A URDF's text with namespaced names (`drake:acceleration`, often without the namespace's
+    declaration, which ElementTree refuses) flattened to `drake_acceleration`."""
+    text = path.read_text(encoding="utf-8", errors="replace")
+    return _PREFIXED.sub(lambda m: f"{m[1]}{m[2]}_{m[3]}" if m[2] != "xmlns" else m[0], text)
+
+
 @dataclass(frozen=True)
 class UrdfJoint:
     """One `<joint>`: its kind, the links it joins, its origin, axis, limits and mimic."""
@@ -136,8 +143,7 @@ def read_urdf(path: Path, where: str) -> Urdf:
     """Parse `path`; RobotError naming `where` (the description's file and key) if it cannot."""
     if not path.is_file():
         raise RobotError(f"{where}: no such file: {path}")
-    text = path.read_text(encoding="utf-8", errors="replace")
-    text = _PREFIXED.sub(lambda m: f"{m[1]}{m[2]}_{m[3]}" if m[2] != "xmlns" else m[0], text)
+    text = read_text(path)
     try:
         root = ET.fromstring(text)
     except ET.ParseError as e:

@@ -11,18 +11,17 @@ joints to the actuated one itself (gracelang.sim.described).
 from __future__ import annotations
 
 import math
-import re
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
 from gracelang.robots import Robot
 from gracelang.robots.packages import package_folder
+from gracelang.robots.urdf import read_text
 
 PREFIX = "gripper_"
 MOUNT_JOINT = "gracelang_gripper_mount"
 MASS, INERTIA = 1e-3, 1e-8  # [kg], [kg m²] of a link the URDF gives no inertial
-_PREFIXED = re.compile(r"(<\/?|\s)([A-Za-z_][\w.-]*):([A-Za-z_][\w.-]*)")
 
 
 @dataclass(frozen=True)
@@ -36,10 +35,7 @@ class CombinedUrdf:
 
 
 def _read(path: Path) -> ET.Element:
-    text = path.read_text(encoding="utf-8", errors="replace")
-    # namespaced attributes (drake:acceleration) without their declaration, as robots.urdf does
-    text = _PREFIXED.sub(lambda m: f"{m[1]}{m[2]}_{m[3]}" if m[2] != "xmlns" else m[0], text)
-    return ET.fromstring(text)
+    return ET.fromstring(read_text(path))
 
 
 def _absolute(filename: str, urdf: Path) -> str:

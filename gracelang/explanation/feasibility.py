@@ -12,16 +12,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from gracelang.geometry.gripper import box_arrays
+from gracelang.geometry.gripper import GripperModel, RobotLike, gripper_model
 from gracelang.optim.result import OptimizationResult
 from gracelang.report import SceneCloud
 
 NEAR = 0.02  # [m] a body this close to the hand's boxes is named as what it hits
 
 
-def infeasibility(result: OptimizationResult, cloud: SceneCloud | None = None) -> str | None:
+def infeasibility(
+    result: OptimizationResult, cloud: SceneCloud | None = None, robot: RobotLike | None = None
+) -> str | None:
     """None when some grasp satisfies every level; else the sentence above (the part about the
-    hand only with a labelled `cloud`)."""
+    hand, `robot`'s (the Panda's by default), only with a labelled `cloud`)."""
     evaluation = result.evaluation
     if not len(result):
         return None
@@ -46,7 +48,8 @@ def infeasibility(result: OptimizationResult, cloud: SceneCloud | None = None) -
         f"no grasp reaches level {reached + 1} ({' & '.join(names)}): {what} {verb} ({among})"
     )
     first = int(np.flatnonzero(keep)[0])
-    hit = _nearest_body(result.grasps[first].detach().numpy(), cloud) if cloud else None
+    hand = gripper_model() if robot is None else gripper_model(robot)
+    hit = _nearest_body(result.grasps[first].detach().numpy(), cloud, hand) if cloud else None
     if hit is not None:
         sentence += (
             f"; the hand of grasp {first + 1} comes within {hit[1] * 1000:.0f} mm of {hit[0]}"
@@ -54,15 +57,20 @@ def infeasibility(result: OptimizationResult, cloud: SceneCloud | None = None) -
     return sentence
 
 
-def _nearest_body(T_world_grasp: np.ndarray, cloud: SceneCloud) -> tuple[str, float] | None:
-    """The body of the cloud (not the target) nearest to the open hand's boxes, within NEAR."""
+def _nearest_body(
+    T_world_grasp: np.ndarray, cloud: SceneCloud, hand: GripperModel
+) -> tuple[str, float] | None:
+    """The body of the cloud (not the target) nearest to the open hand's boxes or the space its
+    fingertips sweep as they close (a linkage's, `GripperModel.closing_sweep`), within NEAR."""
     focus = np.asarray(cloud.focus or (True,) * len(cloud.names), dtype=bool)
     others = ~focus[cloud.labels]  # (N,) not the target's points
     if not others.any():
         return None
     points = cloud.points_world[others]
     local = (points - T_world_grasp[:3, 3]) @ T_world_grasp[:3, :3]  # (M, 3) grasp frame
-    centers, halves = box_arrays(padding=0.0)  # (K, 3) each
+    boxes = hand.hand_boxes() + hand.closing_sweep()
+    centers = np.stack([b.center for b in boxes])  # (K, 3)
+    halves = np.stack([b.half_extents for b in boxes])
     q = np.abs(local[:, None, :] - centers[None]) - halves[None]  # (M, K, 3)
     outside = np.linalg.norm(np.clip(q, 0.0, None), axis=2)
     distance = (outside + np.clip(q.max(axis=2), None, 0.0)).min(axis=1)  # (M,) signed

@@ -77,7 +77,8 @@ def run_job(
                     request.overrides,
                 )  # fmt: skip
                 save_grasps(result, folder, report, export=request.export)
-                report.infeasible = infeasibility(result, perceived.cloud)
+                robot = perceived.context.robot_description
+                report.infeasible = infeasibility(result, perceived.cloud, robot)
                 if report.infeasible:
                     run.display.note(f"not every level holds: {report.infeasible}")
                 if request.execute:

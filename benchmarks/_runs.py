@@ -2,11 +2,22 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 from typing import Any
 
 from gracelang.runner import RunRequest, run_job
 from gracelang.runner.display import Display
+
+SCENES = ("shelf", "diner", "box", "bowl")  # the built-in scenes these benchmarks run by default
+
+
+def add_run_arguments(parser: argparse.ArgumentParser, rules: str) -> None:
+    """--rules (default `rules`), --scenes, --top and --seed: what `run_on_scene` takes."""
+    parser.add_argument("--rules", type=Path, default=Path(rules))
+    parser.add_argument("--scenes", nargs="+", default=list(SCENES))
+    parser.add_argument("--top", type=int, default=10)
+    parser.add_argument("--seed", type=int, default=0)
 
 
 def run_on_scene(rules: Path, scene: str, top: int, seed: int, out: Path, **fields: Any) -> Any:

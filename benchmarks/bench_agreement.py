@@ -44,7 +44,6 @@ from gracelang.experiments.scenesets import expand_scenes
 from gracelang.experiments.trial import GraspRecord
 
 AGREE, DISAGREE, EXCLUDED = "agree", "disagree", "not a motion case"
-SCENES = ("shelf", "diner", "box", "bowl")
 QUALITY = "grasp_failure: after closing (grasp quality)"
 HAND_ON_APPROACH = "grasp_failure: the hand alone hit on the approach"
 
@@ -169,11 +168,10 @@ def _line(r: Record) -> str:
 
 
 def main() -> None:
+    from _runs import add_run_arguments
+
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rules", type=Path, default=Path("rules/plan.grace"))
-    parser.add_argument("--scenes", nargs="+", default=list(SCENES))
-    parser.add_argument("--top", type=int, default=10)
-    parser.add_argument("--seed", type=int, default=0)
+    add_run_arguments(parser, "rules/plan.grace")
     parser.add_argument("--motion", default="kinematic", help="the executor's: kinematic, tracked")
     parser.add_argument("--json", type=Path, help="write every executed grasp's record here")
     args = parser.parse_args()

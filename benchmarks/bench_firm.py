@@ -22,12 +22,10 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _runs import run_on_scene
+from _runs import add_run_arguments, run_on_scene
 
 from gracelang.experiments.scenesets import expand_scenes
 from gracelang.sim.grip import Grip
-
-SCENES = ("shelf", "diner", "box", "bowl")
 
 
 def run_scene(rules: Path, scene: str, top: int, seed: int, out: Path):
@@ -61,10 +59,7 @@ def floating(count: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rules", type=Path, default=Path("rules/handover.grace"))
-    parser.add_argument("--scenes", nargs="+", default=list(SCENES))
-    parser.add_argument("--top", type=int, default=10)
-    parser.add_argument("--seed", type=int, default=0)
+    add_run_arguments(parser, "rules/handover.grace")
     parser.add_argument("--all", action="store_true", help="list the firm successes too")
     parser.add_argument("--floating", type=int, default=0, help="label N dataset objects instead")
     args = parser.parse_args()

@@ -31,14 +31,12 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).parent))
-from _runs import run_on_scene
+from _runs import add_run_arguments, run_on_scene
 
 from gracelang import sim
 from gracelang.experiments.scenesets import expand_scenes
 from gracelang.runner.engines_judge import judge_in_engines
 from gracelang.sim.execute import execute_grasp
-
-SCENES = ("shelf", "diner", "box", "bowl")
 
 
 def perturbations(count: int, shift: float, turn: float, rng: np.random.Generator) -> np.ndarray:
@@ -83,10 +81,7 @@ def run_scene(args: argparse.Namespace, scene: str, out: Path) -> tuple[list, li
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--rules", type=Path, default=Path("rules/handover.grace"))
-    parser.add_argument("--scenes", nargs="+", default=list(SCENES))
-    parser.add_argument("--top", type=int, default=10)
-    parser.add_argument("--seed", type=int, default=0)
+    add_run_arguments(parser, "rules/handover.grace")
     parser.add_argument("--draws", type=int, default=4, help="perturbations per grasp")
     parser.add_argument("--shift", type=float, default=0.01, help="[m] the move's length")
     parser.add_argument("--turn", type=float, default=15.0, help="[deg] the largest turn")
